@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.10)
+project(replan_control)
+set(CMAKE_CXX_STANDARD 17)
+find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs replan_core)
+catkin_package()

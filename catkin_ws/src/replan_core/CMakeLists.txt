@@ -1,0 +1,111 @@
+cmake_minimum_required(VERSION 3.10)
+project(replan_core)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# ROS packages: used by the planner node and tools only, never by the core library.
+find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs geometry_msgs sensor_msgs visualization_msgs std_msgs tf2_ros)
+find_package(Eigen3 REQUIRED)
+find_package(ompl REQUIRED)
+find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES replan_core
+  CATKIN_DEPENDS replan_msgs
+  DEPENDS EIGEN3 OMPL OCTOMAP
+)
+
+# The description package's source folder: the ROS-free tools find robot models there without rospack.
+get_filename_component(REPLAN_DESCRIPTION_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../replan_description ABSOLUTE)
+
+set(REPLAN_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+
+# ---- ROS-free core library: one folder per module under src/ (model, gait, environment, ...). ----
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER CORE_SOURCES EXCLUDE REGEX ".*/src/node/.*")
+add_library(replan_core SHARED ${CORE_SOURCES})
+target_include_directories(replan_core PUBLIC include)
+target_include_directories(replan_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS}
+                           ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(replan_core PUBLIC ${OMPL_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${urdfdom_LIBRARIES} yaml-cpp
+                      Threads::Threads)
+target_compile_definitions(replan_core PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
+target_compile_options(replan_core PRIVATE ${REPLAN_WARNINGS})
+
+# ---- Command-line tools: tools/<name>.cpp -> replan_<name>, ROS-free. ----
+file(GLOB TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
+foreach(src ${TOOL_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(replan_${name} ${src})
+  target_link_libraries(replan_${name} replan_core)
+  target_compile_definitions(replan_${name} PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
+  target_compile_options(replan_${name} PRIVATE ${REPLAN_WARNINGS})
+  install(TARGETS replan_${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+
+# ---- Benchmarks: benchmark/<name>.cpp -> bench_<name>, print JSON. Not tests. ----
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/*.cpp)
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bench_${name} ${src})
+  target_link_libraries(bench_${name} replan_core)
+  target_compile_definitions(bench_${name} PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
+  target_compile_options(bench_${name} PRIVATE ${REPLAN_WARNINGS})
+endforeach()
+
+# ---- ROS nodes (thin): src/node/<name>_node.cpp. ----
+file(GLOB NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/node/*_node.cpp)
+file(GLOB NODE_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/node/*.cpp)
+list(FILTER NODE_SUPPORT EXCLUDE REGEX ".*_node\\.cpp$")
+if(NODE_SUPPORT)
+  add_library(replan_core_ros ${NODE_SUPPORT})
+  target_include_directories(replan_core_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(replan_core_ros replan_core ${catkin_LIBRARIES})
+  add_dependencies(replan_core_ros ${catkin_EXPORTED_TARGETS})
+  target_compile_options(replan_core_ros PRIVATE ${REPLAN_WARNINGS})
+endif()
+foreach(src ${NODE_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "_node$" "" exe ${name})
+  add_executable(${exe} ${src})
+  target_include_directories(${exe} PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${exe} replan_core ${catkin_LIBRARIES})
+  if(NODE_SUPPORT)
+    target_link_libraries(${exe} replan_core_ros)
+  endif()
+  add_dependencies(${exe} ${catkin_EXPORTED_TARGETS})
+  target_compile_options(${exe} PRIVATE ${REPLAN_WARNINGS})
+  install(TARGETS ${exe} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+
+install(TARGETS replan_core LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/replan_core/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+# ---- Tests: test/<module>/test_*.cpp -> one plain gtest executable each (no ROS). ----
+if(CATKIN_ENABLE_TESTING)
+  file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)
+  foreach(src ${TEST_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    catkin_add_gtest(${name} ${src})
+    if(TARGET ${name})
+      target_link_libraries(${name} replan_core gtest_main)
+      target_compile_definitions(${name} PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
+      target_compile_options(${name} PRIVATE ${REPLAN_WARNINGS})
+    endif()
+  endforeach()
+  # rostests of the ROS nodes of this package
+  find_package(rostest REQUIRED)
+  file(GLOB ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.test)
+  foreach(t ${ROSTESTS})
+    add_rostest(${t})
+  endforeach()
+endif()

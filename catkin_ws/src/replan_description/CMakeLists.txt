@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.10)
+project(replan_description)
+find_package(catkin REQUIRED)
+catkin_package()
+install(DIRECTORY urdf config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,3 @@
+Header header
+Contact[] contacts
+uint64 total_events            # robot-obstacle contact events since start

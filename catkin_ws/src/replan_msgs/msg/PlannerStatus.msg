@@ -1,0 +1,19 @@
+# What the planner did last and why.
+uint8 STATE_IDLE=0             # no goal
+uint8 STATE_PLANNING=1
+uint8 STATE_EXECUTING=2        # a valid plan is being walked
+uint8 STATE_STOPPING=3         # no valid plan: a stop trajectory was sent
+uint8 STATE_GOAL_REACHED=4
+uint8 STATE_FAILED=5           # goal unreachable or invalid
+
+Header header
+uint8 state
+uint32 plan_id
+string replan_reason           # e.g. "obstacle moved: step 4 collides", "goal changed", "shorter plan found"
+string message                 # failures and rejected inputs, human readable
+float64 planning_time_ms       # last planning query
+float64 replan_latency_ms      # last update received -> trajectory published
+uint32 replans
+uint32 failures
+uint64 rejected_inputs
+int32 steps_remaining
