@@ -1,0 +1,61 @@
+/// @file
+/// φ_lower in the core: the lower-body motion, one sample per controller cycle, with its footsteps
+/// and the checks the generator computed. ROS-free; the nodes convert it to replan_msgs.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "replan_core/common/pose2d.h"
+
+namespace replan {
+
+/// Which feet bear weight. Values match replan_msgs/LowerBodySample.
+enum class SupportPhase : uint8_t { kDouble = 0, kLeft = 1, kRight = 2 };
+
+/// One sample of φ_lower.
+struct LowerBodySample {
+  std::array<double, 12> q{};  ///< leg joints, left chain then right chain (Robot::legJointNames() order)
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  ///< free-flyer (base_link) in the world
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d com_acceleration = Eigen::Vector3d::Zero();
+  Eigen::Vector3d zmp = Eigen::Vector3d::Zero();  ///< cart-table ZMP reference (z = floor)
+  std::array<Eigen::Isometry3d, 2> feet{{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()}};  ///< sole frames, by Side
+  SupportPhase support = SupportPhase::kDouble;
+  int step_index = -1;  ///< index into LowerBodyTrajectory::footsteps of the step in progress; -1 standing
+};
+
+/// Sample range of one step: the double support before it, then the swing.
+struct StepTiming {
+  int64_t double_support_begin = 0;  ///< absolute cycle index
+  int64_t swing_begin = 0;           ///< lift-off
+  int64_t swing_end = 0;             ///< touch-down (first double-support sample after the swing)
+};
+
+/// Quality checks returned with every trajectory.
+struct GaitChecks {
+  double min_zmp_margin = 0.0;            ///< m; smallest distance of the ZMP reference inside the support polygon
+  int joint_limit_violations = 0;         ///< samples × joints outside the URDF limits
+  double max_ik_residual = 0.0;           ///< m (position) / rad (orientation), the larger
+  double max_multibody_zmp_deviation = 0.0;  ///< m; cart-table ZMP vs. the ZMP of all link masses
+};
+
+struct LowerBodyTrajectory {
+  int64_t start_index = 0;  ///< k₀: absolute controller cycle of samples[0]
+  double dt = 0.005;        ///< s
+  std::vector<LowerBodySample> samples;
+  /// footsteps[0] and [1] are the initial stance (left, right); footsteps[i+2] is the i-th step taken.
+  std::vector<Footstep> footsteps;
+  std::vector<StepTiming> timing;  ///< one entry per step taken (footsteps.size() - 2)
+  GaitChecks checks;
+
+  int64_t endIndex() const { return start_index + static_cast<int64_t>(samples.size()); }
+  bool contains(int64_t k) const { return k >= start_index && k < endIndex(); }
+  const LowerBodySample& at(int64_t k) const { return samples[static_cast<size_t>(k - start_index)]; }
+};
+
+}  // namespace replan
