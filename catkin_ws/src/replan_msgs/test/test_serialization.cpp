@@ -1,16 +1,16 @@
 // Every travelling message must survive ROS serialization unchanged.
 #include <gtest/gtest.h>
-#include <ros/serialization.h>
+#include <replan_msgs/Contacts.h>
 #include <replan_msgs/ControllerState.h>
-#include <replan_msgs/Footsteps.h>
 #include <replan_msgs/FloorZones.h>
+#include <replan_msgs/Footsteps.h>
 #include <replan_msgs/Goal.h>
 #include <replan_msgs/LowerBodyTrajectory.h>
 #include <replan_msgs/Obstacles3D.h>
 #include <replan_msgs/PlannerStatus.h>
 #include <replan_msgs/ServerStatus.h>
 #include <replan_msgs/StartSignal.h>
-#include <replan_msgs/Contacts.h>
+#include <ros/serialization.h>
 
 template <typename M>
 M roundTrip(const M& in) {
