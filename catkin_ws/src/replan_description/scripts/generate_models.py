@@ -101,7 +101,10 @@ def hrp2c():
     """An HRP-2-class humanoid from public figures: 1.54 m, ~58 kg, 30 actuated DoF."""
     m = Model("hrp2c")
     d = math.radians
-    m.link("base_link", 8.0, ("box", 0.20, 0.26, 0.14), (0, 0, 0.0), color="dark")
+    # base_link is the massless root (KDL ignores a root link's inertia); the pelvis carries the mass.
+    m.link("base_link")
+    m.link("waist_link", 8.0, ("box", 0.20, 0.26, 0.14), (0, 0, 0.0), color="dark")
+    m.joint("waist_joint", "base_link", "waist_link", (0, 0, 0))
     # Legs: hip yaw-roll-pitch, knee pitch, ankle pitch-roll (HRP-2 order).
     for side, s in (("l", 1.0), ("r", -1.0)):
         p = side + "_"
@@ -169,7 +172,9 @@ def mini_biped():
     """
     m = Model("mini_biped")
     d = math.radians
-    m.link("pelvis", 3.0, ("box", 0.12, 0.16, 0.08), (0, 0, 0), color="dark")
+    m.link("pelvis")
+    m.link("PelvisBody", 3.0, ("box", 0.12, 0.16, 0.08), (0, 0, 0), color="dark")
+    m.joint("PelvisFix", "pelvis", "PelvisBody", (0, 0, 0))
     m.link("torso", 4.0, ("box", 0.12, 0.18, 0.25), (0, 0, 0.17), color="white")
     m.joint("WaistFix", "pelvis", "torso", (0, 0, 0.0))
     for side, s in (("Left", 1.0), ("Right", -1.0)):

@@ -7,6 +7,8 @@
   <material name="red"><color rgba="0.8 0.25 0.2 1"/></material>
   <material name="white"><color rgba="0.92 0.92 0.92 1"/></material>
   <link name="base_link">
+  </link>
+  <link name="waist_link">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="8"/><inertia ixx="0.0581333" ixy="0" ixz="0" iyy="0.0397333" iyz="0" izz="0.0717333"/></inertial>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.2 0.26 0.14"/></geometry><material name="dark"/></visual>
     <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.2 0.26 0.14"/></geometry></collision>
@@ -165,6 +167,10 @@
     <visual><origin xyz="0 0 -0.06" rpy="0 0 0"/><geometry><box size="0.05 0.04 0.1"/></geometry><material name="dark"/></visual>
     <collision><origin xyz="0 0 -0.06" rpy="0 0 0"/><geometry><box size="0.05 0.04 0.1"/></geometry></collision>
   </link>
+  <joint name="waist_joint" type="fixed">
+    <parent link="base_link"/><child link="waist_link"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
   <joint name="l_hip_yaw" type="revolute">
     <parent link="base_link"/><child link="l_hip_yaw_link"/>
     <origin xyz="0 0.095 -0.07" rpy="0 0 0"/>

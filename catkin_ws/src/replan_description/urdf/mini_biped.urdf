@@ -7,6 +7,8 @@
   <material name="red"><color rgba="0.8 0.25 0.2 1"/></material>
   <material name="white"><color rgba="0.92 0.92 0.92 1"/></material>
   <link name="pelvis">
+  </link>
+  <link name="PelvisBody">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="3"/><inertia ixx="0.008" ixy="0" ixz="0" iyy="0.0052" iyz="0" izz="0.01"/></inertial>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.12 0.16 0.08"/></geometry><material name="dark"/></visual>
     <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.12 0.16 0.08"/></geometry></collision>
@@ -80,6 +82,10 @@
   </link>
   <link name="RightSole">
   </link>
+  <joint name="PelvisFix" type="fixed">
+    <parent link="pelvis"/><child link="PelvisBody"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
   <joint name="WaistFix" type="fixed">
     <parent link="pelvis"/><child link="torso"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
