@@ -1,0 +1,201 @@
+#!/usr/bin/python3
+"""Draws the PNG report of one closed-loop run from its bag (and its run JSON, when given).
+
+    run_report.py RUN.bag OUT.png [--json RUN.json] [--scenario SCENE.yaml]
+
+Panels: the walk from above (obstacles, floor zones, footsteps of every plan, the waist path, goals),
+the CoM and ZMP references against the measured ZMP, the replanning-latency histogram and the
+controller's lateness histogram. Every figure is read from the recorded topics; a panel whose topic
+is missing from the bag says so instead of drawing anything.
+"""
+import argparse
+import json
+import math
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+TOPICS = {
+    "state": "/replan/measured_state",
+    "command": "/replan/joint_command",
+    "footsteps": "/replan/footsteps",
+    "planner": "/replan/planner/status",
+    "controller": "/replan/controller/state",
+    "obstacles": "/replan/obstacles_3d",
+    "zones": "/replan/obstacles_2d",
+    "goal": "/replan/goal",
+}
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def read_bag(path):
+    import rosbag
+
+    data = {k: [] for k in TOPICS}
+    wanted = {v: k for k, v in TOPICS.items()}
+    with rosbag.Bag(path) as bag:
+        available = set(bag.get_type_and_topic_info().topics)
+        for topic, msg, t in bag.read_messages(topics=[t for t in wanted if t in available]):
+            data[wanted[topic]].append((t.to_sec(), msg))
+    return data
+
+
+def rectangle(cx, cy, yaw, length, width):
+    c, s = math.cos(yaw), math.sin(yaw)
+    pts = []
+    for dx, dy in ((1, 1), (-1, 1), (-1, -1), (1, -1)):
+        x, y = 0.5 * length * dx, 0.5 * width * dy
+        pts.append((cx + c * x - s * y, cy + s * x + c * y))
+    return pts
+
+
+def draw_obstacle(ax, o, alpha, label=None):
+    yaw = yaw_of(o.pose.orientation)
+    x, y = o.pose.position.x, o.pose.position.y
+    if o.shape == 0 and len(o.size) == 3:  # box
+        ax.add_patch(Polygon(rectangle(x, y, yaw, o.size[0], o.size[1]), closed=True, fc="0.35", ec="k",
+                             alpha=alpha, label=label))
+    elif o.shape in (1, 2) and o.size:  # cylinder, sphere
+        ax.add_patch(Circle((x, y), o.size[0], fc="0.35", ec="k", alpha=alpha, label=label))
+    else:
+        ax.plot([x], [y], "ks", alpha=alpha)
+    if alpha > 0.5:
+        ax.annotate(o.id, (x, y), fontsize=7, ha="center", va="center", color="w")
+
+
+def panel_top(ax, data, sole_size):
+    ax.set_title("Walk from above")
+    ax.set_aspect("equal")
+    ax.grid(True, lw=0.3)
+    if data["zones"]:
+        for z in data["zones"][-1][1].zones:
+            ax.add_patch(Polygon([(p.x, p.y) for p in z.polygon.points], closed=True, fc="tab:cyan", alpha=0.35))
+    if data["obstacles"]:
+        first, last = data["obstacles"][0][1], data["obstacles"][-1][1]
+        for o in first.obstacles:
+            draw_obstacle(ax, o, 0.25)
+        for o in last.obstacles:
+            draw_obstacle(ax, o, 0.9)
+        tracks = {}
+        for _, msg in data["obstacles"]:
+            for o in msg.obstacles:
+                tracks.setdefault(o.id, []).append((o.pose.position.x, o.pose.position.y))
+        for pts in tracks.values():
+            if math.hypot(pts[-1][0] - pts[0][0], pts[-1][1] - pts[0][1]) > 0.02:
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], "k:", lw=1)
+    n = len(data["footsteps"])
+    for i, (_, msg) in enumerate(data["footsteps"]):
+        latest = i == n - 1
+        for st in msg.steps:
+            color = "tab:blue" if st.side == 0 else "tab:red"
+            ax.add_patch(Polygon(rectangle(st.x, st.y, st.yaw, sole_size[0], sole_size[1]), closed=True,
+                                 fill=latest, fc=color, ec=color, alpha=0.55 if latest else 0.15, lw=0.6))
+    if data["state"]:
+        xs = [m.base_pose.position.x for _, m in data["state"]]
+        ys = [m.base_pose.position.y for _, m in data["state"]]
+        ax.plot(xs, ys, "k-", lw=1.2, label="waist (measured)")
+    for _, g in data["goal"]:
+        ax.plot([g.x], [g.y], "g*", ms=12)
+        ax.arrow(g.x, g.y, 0.25 * math.cos(g.yaw), 0.25 * math.sin(g.yaw), color="g", width=0.01)
+    ax.autoscale_view()
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    if data["state"]:
+        ax.legend(loc="best", fontsize=7)
+
+
+def panel_com_zmp(ax, data):
+    ax.set_title("CoM and ZMP (lateral)")
+    if not data["command"]:
+        ax.text(0.5, 0.5, "no /replan/joint_command in the bag", ha="center", transform=ax.transAxes)
+        return
+    t0 = data["command"][0][0]
+    t = [s - t0 for s, _ in data["command"]]
+    ax.plot(t, [m.zmp_reference.y for _, m in data["command"]], "tab:orange", lw=0.8, label="ZMP reference y")
+    ax.plot(t, [m.com_reference.y for _, m in data["command"]], "tab:green", lw=1.2, label="CoM reference y")
+    if data["state"]:
+        ax.plot([s - t0 for s, _ in data["state"]], [m.zmp.y for _, m in data["state"]], "k", lw=0.4, alpha=0.6,
+                label="measured ZMP y")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("y (m)")
+    ax.legend(fontsize=7)
+    ax.grid(True, lw=0.3)
+
+
+def panel_latency(ax, data, run):
+    ax.set_title("Replanning latency")
+    values = []
+    last_replans = None
+    for _, m in data["planner"]:
+        if last_replans is not None and m.replans > last_replans and m.replan_latency_ms > 0:
+            values.append(m.replan_latency_ms)
+        last_replans = m.replans
+    if not values:
+        ax.text(0.5, 0.5, "no replan in this run", ha="center", transform=ax.transAxes)
+        return
+    ax.hist(values, bins=min(30, max(5, len(values))), color="tab:purple")
+    ax.set_xlabel("obstacle/goal update -> trajectory (ms)")
+    ax.set_ylabel("replans")
+    if run and "replan_latency_ms" in run:
+        r = run["replan_latency_ms"]
+        ax.set_title("Replanning latency (p50 %.1f, p95 %.1f, max %.1f ms)" % (r["p50"], r["p95"], r["max"]))
+
+
+def panel_lateness(ax, data, run):
+    ax.set_title("Controller lateness")
+    if not data["controller"]:
+        ax.text(0.5, 0.5, "no /replan/controller/state in the bag", ha="center", transform=ax.transAxes)
+        return
+    last = data["controller"][-1][1]
+    counts = list(last.lateness_histogram)
+    if not counts or last.histogram_bin_us <= 0:
+        ax.text(0.5, 0.5, "empty histogram", ha="center", transform=ax.transAxes)
+        return
+    edges = [i * last.histogram_bin_us for i in range(len(counts))]
+    ax.bar(edges, counts, width=last.histogram_bin_us, align="edge", color="tab:gray", log=True)
+    ax.axvline(2500, color="r", lw=1, label="2.5 ms")
+    ax.set_xlabel("wake-up lateness (us)")
+    ax.set_ylabel("cycles")
+    ax.set_title("Controller lateness: %d cycles, %d late, max %.0f us" % (last.cycle, last.late_cycles,
+                                                                           last.lateness_max_us))
+    ax.legend(fontsize=7)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("bag")
+    ap.add_argument("out")
+    ap.add_argument("--json", help="the run result JSON, for the title")
+    ap.add_argument("--sole", nargs=2, type=float, default=(0.24, 0.14), help="sole length and width (m)")
+    args = ap.parse_args()
+    run = None
+    if args.json:
+        with open(args.json) as f:
+            run = json.load(f)
+    data = read_bag(args.bag)
+    fig = plt.figure(figsize=(14, 9))
+    grid = fig.add_gridspec(2, 3)
+    panel_top(fig.add_subplot(grid[:, 0:2]), data, args.sole)
+    panel_com_zmp(fig.add_subplot(grid[0, 2]), data)
+    lower = grid[1, 2].subgridspec(2, 1, hspace=0.6)
+    panel_latency(fig.add_subplot(lower[0]), data, run)
+    panel_lateness(fig.add_subplot(lower[1]), data, run)
+    if run:
+        fig.suptitle("%s: reached_goal=%s fell=%s contacts=%d time %.1f s, %d steps, %d replans" % (
+            run.get("scenario"), run.get("reached_goal"), run.get("fell"), run.get("robot_obstacle_contacts", -1),
+            run.get("time_to_goal_s") or -1, run.get("steps_executed", -1), run.get("replans", -1)))
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=90)
+    print("report: wrote %s" % args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
