@@ -18,12 +18,13 @@ namespace replan {
 
 enum class GaitStatus {
   kOk,
-  kEmptySequence,     ///< no footstep to walk
-  kNonFinite,         ///< NaN or inf in the initial state or a footstep
-  kUnreachableStep,   ///< a step outside the reach of the legs, or feet overlapping
-  kIkFailed,          ///< IK did not converge at some sample
-  kJointLimits,       ///< IK converged outside the joint limits
-  kBadSpliceIndex,    ///< k₀ outside the trajectory, or before a step that cannot be changed any more
+  kEmptySequence,    ///< no footstep to walk
+  kNonFinite,        ///< NaN or inf in the initial state or a footstep
+  kUnreachableStep,  ///< a step outside the reach of the legs (IK or joint limits fail along it), feet overlapping
+                     ///< or crossing, or an apex out of range
+  kIkFailed,         ///< IK did not converge at a sample outside any new step (kept step, final settle)
+  kJointLimits,      ///< IK converged outside the joint limits at a sample outside any new step
+  kBadSpliceIndex,   ///< k₀ outside the trajectory, or before a step that cannot be changed any more
   kBadParameters,
 };
 const char* toString(GaitStatus s);
@@ -46,14 +47,41 @@ class WalkingPatternGenerator {
   /// A standing state: feet at the config's separation around `centre`, CoM at rest above them.
   WalkState standingState(const Pose2D& centre) const;
 
-  /// Generates the walk from `initial` through `steps` (each step: the foot that lands and where), ending at
-  /// rest. The first sample has index `start_index`. Not real-time safe (allocates).
+  /// Empty when the generator is usable; otherwise why not (the robot or the parameters). generate() and
+  /// splice() then return kBadParameters with this reason.
+  const std::string& initError() const;
+  /// Height of the cart-table CoM above the floor (m): the parameter, or derived from the standing posture.
+  double comHeight() const;
+  /// Leg joints of the standing posture (left, right), the IK warm start of a fresh walk.
+  Vector6d standingPosture(Side side) const;
+
+  /// Reachability of one step, for the action-set builder. The stance foot stands at the origin, the swing foot
+  /// starts at `swing_start_in_stance` (the overload without it: beside the stance foot at the config's
+  /// separation), and lands at `landing_in_stance`, with swing apex `apex_height` (0: the default). Generates the
+  /// whole one-step walk (weight shift, swing, settle; about 500 samples, ~1 ms with the closed-form IK) with
+  /// every check of generate(), so kOk here means generate() accepts this step from rest. Thread-safe.
+  GaitStatus checkStep(Side swing, const Pose2D& swing_start_in_stance, const Pose2D& landing_in_stance,
+                       double apex_height, std::string* error = nullptr) const;
+  GaitStatus checkStep(Side swing, const Pose2D& landing_in_stance, double apex_height,
+                       std::string* error = nullptr) const;
+  /// checkStep(...) == kOk.
+  bool isStepReachable(Side swing, const Pose2D& landing_in_stance, double apex_height = 0.0) const;
+
+  /// Generates the walk from `initial` through `steps` (each step: the foot that lands and where its sole centre
+  /// lands on the floor), ending at rest. The first sample has index `start_index`. A step with apex_height 0
+  /// takes default_apex_height. Fails, with a reason and an empty `out` (its checks still filled), on
+  /// non-finite input, an empty sequence, a step that crosses or overlaps the stance foot or that the legs
+  /// cannot reach (kUnreachableStep), or an IK failure or joint-limit violation along the motion.
+  /// Not real-time safe (allocates); thread-safe (const).
   GaitStatus generate(const WalkState& initial, const std::vector<Footstep>& steps, int64_t start_index,
                       LowerBodyTrajectory* out, std::string* error) const;
 
   /// Regenerates `current` from cycle k0 on: steps whose swing began before k0 are kept, `new_steps` replace all
   /// later ones. The result starts at k0 and is continuous with `current` at k0 in joints and in CoM position,
-  /// velocity and acceleration. An empty `new_steps` brings the feet together and stops.
+  /// velocity and acceleration: its first sample is current.at(k0). An empty `new_steps` brings the feet
+  /// together (one closing step of the trailing foot unless they stand side by side already) and stops.
+  /// When k0 falls in a double support whose support foot the new steps keep, the weight shift and its timing
+  /// are kept; otherwise a fresh double support starts at k0.
   GaitStatus splice(const LowerBodyTrajectory& current, int64_t k0, const std::vector<Footstep>& new_steps,
                     LowerBodyTrajectory* out, std::string* error) const;
 

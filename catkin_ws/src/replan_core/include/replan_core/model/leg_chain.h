@@ -35,6 +35,11 @@ class LegChain {
   const Vector6d& upper() const { return upper_; }
   /// Joint axes in their joint frames (unit).
   const Eigen::Vector3d& axis(int i) const { return axes_[i]; }
+  bool prismatic(int i) const { return prismatic_[i]; }
+  /// Fixed transform from the previous joint's moving frame (the base for i = 0) to joint i's frame.
+  const Eigen::Isometry3d& preTransform(int i) const { return pre_[i]; }
+  /// Fixed transform from the last joint's moving frame to the sole frame.
+  const Eigen::Isometry3d& tipTransform() const { return tip_; }
 
   /// Sole pose in the base frame. Real-time safe: no allocation.
   Eigen::Isometry3d forward(const Vector6d& q) const;

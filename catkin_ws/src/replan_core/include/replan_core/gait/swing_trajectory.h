@@ -1,0 +1,51 @@
+/// @file
+/// The swing foot between lift-off and touch-down. The sole stays flat (no roll or pitch).
+///
+/// x, y and yaw follow a quintic phase s(t) from the start to the landing pose over [kLiftFraction, 1 −
+/// kLiftFraction] of the swing, so the foot leaves and reaches the floor vertically. The height is the sum of
+/// a lift to the clearance height (kClearance, or half the apex if lower), quintic over the first and last
+/// 2·kLiftFraction of the swing, and a bump over the phase, (apex − clearance)·16 s²(1 − s)². The bump is
+/// highest halfway between the two poses, where an obstacle between them is, and low while the foot is still
+/// behind the body: that keeps a 0.25 m apex within the ankle's range. Position, velocity and acceleration are
+/// continuous and zero at both ends.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "replan_core/common/pose2d.h"
+
+namespace replan {
+
+class SwingTrajectory {
+ public:
+  /// Fraction of the swing before the horizontal motion starts (and after it ends): the foot moves vertically.
+  static constexpr double kLiftFraction = 0.15;
+  /// m; height of the lift part (capped at half the apex); the foot is at half of it when it starts moving.
+  static constexpr double kClearance = 0.02;
+
+  SwingTrajectory() = default;
+  SwingTrajectory(const Pose2D& start, const Pose2D& end, double apex_height, double duration);
+
+  double duration() const { return duration_; }
+  double apexHeight() const { return apex_; }
+  double clearance() const { return clearance_; }
+  const Pose2D& start() const { return start_; }
+  const Pose2D& end() const { return end_; }
+
+  /// Sole pose at time t in [0, duration] (clamped). Real-time safe.
+  Eigen::Isometry3d pose(double t) const;
+  /// Linear velocity of the sole centre and yaw rate at time t. Real-time safe.
+  Eigen::Vector3d velocity(double t, double* yaw_rate = nullptr) const;
+
+ private:
+  double horizontalPhase(double t, double* rate) const;
+  double height(double t, double* rate) const;
+
+  Pose2D start_, end_;
+  double delta_yaw_ = 0.0;
+  double apex_ = 0.0;
+  double clearance_ = 0.0;
+  double duration_ = 1.0;
+};
+
+}  // namespace replan

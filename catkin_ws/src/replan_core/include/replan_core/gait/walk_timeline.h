@@ -1,0 +1,81 @@
+/// @file
+/// The schedule of a walk on the controller's cycle timeline: when each step's double support and swing
+/// happen, where each foot is, and the ZMP reference. Built for a fresh walk, or for a splice, where the steps
+/// whose swing began before k0 are kept and the reference already sent is kept for as long as it still holds.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "replan_core/gait/lower_body_trajectory.h"
+#include "replan_core/gait/zmp_reference.h"
+
+namespace replan {
+
+/// Phase durations in cycles.
+struct TimelineDurations {
+  int64_t single_support = 140;
+  /// m; a swing with a higher apex lasts single_support·apex / slow_swing_apex, keeping the joint speeds
+  /// of a high step-over about those of a normal step. 0 disables.
+  double slow_swing_apex = 0.125;
+  int64_t double_support = 20;
+  int64_t initial_double_support = 120;
+  int64_t final_settle = 240;
+  /// Starting from rest, the ZMP stays put this long before the first weight shift: the CoM has to start moving
+  /// before the ZMP does (the cart-table is non-minimum-phase), and the preview needs to see the shift coming.
+  int64_t initial_zmp_hold = 60;
+  int64_t final_zmp_shift = 60;  ///< the ZMP moves to the feet centre over this, after the last touch-down
+  int64_t rest_blend = 40;       ///< the CoM is blended onto exact rest over this, before the hold
+  int64_t rest_hold = 20;        ///< last samples, exactly at rest
+};
+
+struct WalkTimeline {
+  int64_t begin = 0;                ///< first sample (start index, or k0 of a splice)
+  int64_t end = 0;                  ///< one past the last sample
+  std::vector<Footstep> footsteps;  ///< initial stance (left, right), then the steps (LowerBodyTrajectory layout)
+  std::vector<StepTiming> timing;   ///< per step
+  std::vector<Pose2D> swing_start;  ///< per step: the swing foot at lift-off
+  std::vector<Pose2D> support;      ///< per step: the stance foot during the swing
+  int kept_steps = 0;               ///< steps taken over from the spliced trajectory
+  bool closing_step = false;        ///< a step added to bring the feet together (splice with no new step)
+  Pose2D feet_before_new[2];        ///< the feet on the floor when the first new step's double support begins
+  int64_t zmp_copy_end = 0;         ///< for k in [begin, zmp_copy_end) the reference is the spliced trajectory's
+  ZmpReference zmp;                 ///< the reference from zmp_copy_end on
+  Pose2D final_feet[2];
+  Eigen::Vector2d final_centre = Eigen::Vector2d::Zero();
+  int64_t blend_begin = 0;  ///< CoM blend onto exact rest over [blend_begin, rest_begin)
+  int64_t rest_begin = 0;   ///< samples from here on are at rest
+
+  int numSteps() const { return static_cast<int>(timing.size()); }
+};
+
+/// Where a splice of `t` at k0 continues from: the feet once every step whose swing began before k0 has landed,
+/// how many steps that is, their centre and heading, and the foot that moves next (the other one than the last
+/// kept step's; left when none is kept).
+struct SpliceStance {
+  Pose2D feet[2];
+  Pose2D centre;
+  int kept_steps = 0;
+  Side next = Side::kLeft;
+};
+SpliceStance spliceStance(const LowerBodyTrajectory& t, int64_t k0);
+
+/// Swing duration (cycles) of a step with this apex.
+int64_t swingCycles(const TimelineDurations& d, double apex_height);
+
+/// Midpoint of two sole centres.
+Eigen::Vector2d feetCentre(const Pose2D& a, const Pose2D& b);
+
+/// A fresh walk from `feet` (by Side) through `steps`, the ZMP starting at `initial_zmp`, first sample `start`.
+void scheduleWalk(const Pose2D feet[2], const Eigen::Vector2d& initial_zmp, const std::vector<Footstep>& steps,
+                  int64_t start, const TimelineDurations& d, WalkTimeline* out);
+
+/// A splice of `current` at k0 with `new_steps`. When `new_steps` is empty and the feet are not side by side at
+/// `feet_separation` after the kept steps, one closing step (apex `closing_apex`) brings the trailing foot beside
+/// the other. Returns false with a reason when k0 is outside `current` or `current` is malformed.
+bool scheduleSplice(const LowerBodyTrajectory& current, int64_t k0, const std::vector<Footstep>& new_steps,
+                    const TimelineDurations& d, double feet_separation, double closing_apex, WalkTimeline* out,
+                    std::string* error);
+
+}  // namespace replan

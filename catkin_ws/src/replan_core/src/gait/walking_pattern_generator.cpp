@@ -1,0 +1,613 @@
+#include "replan_core/gait/walking_pattern_generator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+#include "replan_core/common/logger.h"
+#include "replan_core/gait/interpolation.h"
+#include "replan_core/gait/leg_ik.h"
+#include "replan_core/gait/multibody_zmp.h"
+#include "replan_core/gait/preview_control.h"
+#include "replan_core/gait/support_polygon.h"
+#include "replan_core/gait/swing_trajectory.h"
+#include "replan_core/gait/walk_timeline.h"
+
+namespace replan {
+
+const char* toString(GaitStatus s) {
+  switch (s) {
+    case GaitStatus::kOk:
+      return "ok";
+    case GaitStatus::kEmptySequence:
+      return "empty footstep sequence";
+    case GaitStatus::kNonFinite:
+      return "non-finite input";
+    case GaitStatus::kUnreachableStep:
+      return "unreachable step";
+    case GaitStatus::kIkFailed:
+      return "inverse kinematics failed";
+    case GaitStatus::kJointLimits:
+      return "joint limits violated";
+    case GaitStatus::kBadSpliceIndex:
+      return "bad splice index";
+    case GaitStatus::kBadParameters:
+      return "bad parameters";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kGravity = 9.81;
+// Soles closer than twice this are overlapping: the feet need a gap to pass each other.
+constexpr double kSoleClearance = 0.005;
+// Fixed shape of the final double support (s): the ZMP moves to the feet centre, then the CoM is blended onto
+// exact rest and held. final_settle >= 0.8 s leaves the preview at least 0.3 s to settle before the blend.
+constexpr double kFinalZmpShift = 0.30;
+constexpr double kRestBlend = 0.20;
+constexpr double kRestHold = 0.10;
+
+const Logger& log() {
+  static const Logger logger("replan.gait");
+  return logger;
+}
+
+int64_t cycles(double seconds, double dt) { return static_cast<int64_t>(std::llround(seconds / dt)); }
+
+std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string fmt(const char* format, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof(buf), format, args);
+  va_end(args);
+  return buf;
+}
+
+// Heading halfway between two yaws, along the shorter arc.
+double meanYaw(double a, double b) { return wrapAngle(a + 0.5 * wrapAngle(b - a)); }
+
+double yawOf(const Eigen::Isometry3d& t) { return std::atan2(t.linear()(1, 0), t.linear()(0, 0)); }
+
+Eigen::Isometry3d basePose(const Eigen::Vector2d& com_xy, double yaw, const Eigen::Vector2d& offset, double height) {
+  Eigen::Isometry3d b = Eigen::Isometry3d::Identity();
+  const Eigen::Matrix2d r = Eigen::Rotation2Dd(yaw).toRotationMatrix();
+  const Eigen::Vector2d xy = com_xy - r * offset;
+  b.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  b.translation() = Eigen::Vector3d(xy.x(), xy.y(), height);
+  return b;
+}
+
+bool sameIsometry(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) { return a.matrix() == b.matrix(); }
+
+}  // namespace
+
+struct WalkingPatternGenerator::Impl {
+  std::string error;
+  double com_height = 0.0;
+  double waist_height = 0.0;
+  PreviewController preview;
+  LegIk ik[2];
+  LinkMasses masses;
+  Vector6d standing_q[2];
+  Eigen::Vector2d standing_offset = Eigen::Vector2d::Zero();  ///< whole-body CoM − base (x, y), base frame
+  TimelineDurations durations;
+
+  /// Samples of `tl`, from the CoM pass, the rest blend, then feet, waist and IK. `copy` (splice) is the first
+  /// sample, taken as is; otherwise the walk starts from `initial`.
+  GaitStatus synthesize(const Robot& robot, const GaitParameters& params, const WalkTimeline& tl,
+                        const WalkState* initial, const LowerBodyTrajectory* current, LowerBodyTrajectory* out,
+                        std::string* error) const;
+  /// Static checks of new steps from `feet` on: finite, apex in range, sides, overlap, and reach of the legs in
+  /// the double support after each landing. Resolves apex 0 to the default.
+  GaitStatus validateSteps(const Robot& robot, const GaitParameters& params, const Pose2D feet_in[2],
+                           std::vector<Footstep>* steps, int first_index, std::string* error) const;
+  /// IK of both legs for feet poses (world) with the base placed so that the whole-body CoM is at com_xy.
+  bool standStill(const Pose2D feet[2], Vector6d q[2], std::string* why) const;
+};
+
+WalkingPatternGenerator::WalkingPatternGenerator(std::shared_ptr<const Robot> robot, const GaitParameters& params)
+    : robot_(std::move(robot)), params_(params) {
+  auto impl = std::make_shared<Impl>();
+  impl_ = impl;
+  Impl& im = *impl;
+  if (!robot_) {
+    im.error = "walking pattern generator: no robot";
+    return;
+  }
+  if (!params_.validate(&im.error)) return;
+  const Robot& r = *robot_;
+  for (int s = 0; s < 2; ++s) {
+    if (!im.ik[s].build(r.legs[s], &im.error)) return;
+  }
+  if (!im.masses.build(r, &im.error)) return;
+  im.waist_height = r.config.standing_waist_height;
+  const double dt = params_.dt;
+  TimelineDurations& d = im.durations;
+  d.single_support = cycles(params_.single_support, dt);
+  d.slow_swing_apex = params_.slow_swing_apex;
+  d.double_support = cycles(params_.double_support, dt);
+  d.initial_double_support = cycles(params_.initial_double_support, dt);
+  d.final_settle = cycles(params_.final_settle, dt);
+  d.initial_zmp_hold = d.initial_double_support / 2;
+  d.final_zmp_shift = cycles(kFinalZmpShift, dt);
+  d.rest_blend = cycles(kRestBlend, dt);
+  d.rest_hold = std::max<int64_t>(2, cycles(kRestHold, dt));
+
+  // Standing posture: feet at the config's separation, waist at its height above their centre. The CoM offset
+  // from the waist follows from the posture, and the posture from where the waist is: a few fixed-point rounds.
+  const double half = 0.5 * r.config.feet_separation;
+  const Pose2D feet[2] = {Pose2D(0.0, half, 0.0), Pose2D(0.0, -half, 0.0)};
+  for (int s = 0; s < 2; ++s) im.standing_q[s] = 0.5 * (r.legs[s].lower() + r.legs[s].upper());
+  std::vector<Eigen::Vector3d> coms(im.masses.size());
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  for (int round = 0; round < 6; ++round) {
+    const Eigen::Isometry3d base = basePose(Eigen::Vector2d::Zero(), 0.0, im.standing_offset, im.waist_height);
+    for (int s = 0; s < 2; ++s) {
+      double res = 0.0;
+      const Eigen::Isometry3d target = base.inverse() * feet[s].toIsometry();
+      const bool ok = round == 0 ? im.ik[s].solveGlobal(target, &im.standing_q[s], &res)
+                                 : im.ik[s].solve(target, &im.standing_q[s], &res);
+      if (!ok || !r.legs[s].withinLimits(im.standing_q[s])) {
+        im.error =
+            fmt("walking pattern generator: no standing posture of the %s leg within its limits with the "
+                "waist at %.3f m and the feet %.3f m apart (IK residual %.2g)",
+                sideName(static_cast<Side>(s)), im.waist_height, r.config.feet_separation, res);
+        return;
+      }
+    }
+    im.masses.linkComs(base, im.standing_q[0], im.standing_q[1], coms.data());
+    com = im.masses.centerOfMass(coms.data());
+    im.standing_offset = (com - base.translation()).head<2>();
+  }
+  im.com_height = params_.com_height > 0.0 ? params_.com_height : com.z();
+  PreviewController::Design pd;
+  pd.dt = dt;
+  pd.com_height = im.com_height;
+  pd.gravity = kGravity;
+  pd.horizon = static_cast<int>(cycles(params_.preview_horizon, dt));
+  if (!im.preview.design(pd, &im.error)) return;
+  log().info(
+      "%s: dt %.3f s, single support %.2f s, double support %.2f s (initial %.2f, final settle %.2f), "
+      "CoM height %.3f m, preview %d samples (Riccati: %d iterations), IK %s",
+      r.config.name.c_str(), dt, params_.single_support, params_.double_support, params_.initial_double_support,
+      params_.final_settle, im.com_height, pd.horizon, im.preview.riccatiIterations(),
+      im.ik[0].hasAnalyticSolver() ? "closed form + Newton" : "Newton");
+}
+
+const std::string& WalkingPatternGenerator::initError() const { return impl_->error; }
+double WalkingPatternGenerator::comHeight() const { return impl_->com_height; }
+Vector6d WalkingPatternGenerator::standingPosture(Side side) const { return impl_->standing_q[static_cast<int>(side)]; }
+
+WalkState WalkingPatternGenerator::standingState(const Pose2D& centre) const {
+  WalkState s;
+  const double half = robot_ ? 0.5 * robot_->config.feet_separation : 0.0;
+  s.feet[0] = centre.compose(Pose2D(0.0, half, 0.0));
+  s.feet[1] = centre.compose(Pose2D(0.0, -half, 0.0));
+  s.com = Eigen::Vector3d(centre.x, centre.y, impl_->com_height);
+  return s;
+}
+
+bool WalkingPatternGenerator::Impl::standStill(const Pose2D feet[2], Vector6d q[2], std::string* why) const {
+  const LegChain* legs[2] = {&ik[0].chain(), &ik[1].chain()};
+  const double yaw = meanYaw(feet[0].yaw, feet[1].yaw);
+  const Eigen::Isometry3d base = basePose(feetCentre(feet[0], feet[1]), yaw, standing_offset, waist_height);
+  for (int s = 0; s < 2; ++s) {
+    q[s] = standing_q[s];
+    double res = 0.0;
+    const Eigen::Isometry3d target = base.inverse() * feet[s].toIsometry();
+    bool ok = ik[s].solve(target, &q[s], &res) && legs[s]->withinLimits(q[s]);
+    if (!ok) ok = ik[s].solveGlobal(target, &q[s], &res) && legs[s]->withinLimits(q[s]);
+    if (!ok) {
+      if (why)
+        *why = fmt("the %s leg cannot reach its sole %s (IK residual %.3g)", sideName(static_cast<Side>(s)),
+                   res > ik[s].options().accept ? "at all" : "within its joint limits", res);
+      return false;
+    }
+  }
+  return true;
+}
+
+GaitStatus WalkingPatternGenerator::Impl::validateSteps(const Robot& robot, const GaitParameters& params,
+                                                        const Pose2D feet_in[2], std::vector<Footstep>* steps,
+                                                        int first_index, std::string* error) const {
+  const double length = robot.config.sole_length, width = robot.config.sole_width;
+  Pose2D feet[2] = {feet_in[0], feet_in[1]};
+  for (size_t j = 0; j < steps->size(); ++j) {
+    Footstep& st = (*steps)[j];
+    const int index = first_index + static_cast<int>(j);
+    const int side = static_cast<int>(st.side);
+    const std::string name = fmt("step %d (%s foot to x %.3f, y %.3f, yaw %.3f)", index, sideName(st.side), st.pose.x,
+                                 st.pose.y, st.pose.yaw);
+    if (st.side != Side::kLeft && st.side != Side::kRight) {
+      *error = fmt("step %d: invalid side", index);
+      return GaitStatus::kBadParameters;
+    }
+    if (!st.pose.isFinite() || !std::isfinite(st.apex_height)) {
+      *error = name + ": non-finite pose or apex height";
+      return GaitStatus::kNonFinite;
+    }
+    if (st.apex_height == 0.0) st.apex_height = params.default_apex_height;
+    if (st.apex_height < 0.0 || st.apex_height > params.max_apex_height) {
+      *error = name + fmt(": apex height %.3f m outside (0, %.3f]", st.apex_height, params.max_apex_height);
+      return GaitStatus::kUnreachableStep;
+    }
+    const Pose2D& stance = feet[1 - side];
+    const Pose2D rel = stance.relative(st.pose);
+    if (sideSign(st.side) * rel.y <= 0.0) {
+      *error = name + fmt(": lands on the wrong side of the stance foot (lateral %.3f m), the legs would cross", rel.y);
+      return GaitStatus::kUnreachableStep;
+    }
+    if (solesOverlap(stance, st.pose, length, width, kSoleClearance)) {
+      *error = name + ": the soles would overlap (or pass closer than 1 cm)";
+      return GaitStatus::kUnreachableStep;
+    }
+    // The swing passes the stance foot halfway; its floor projection must not cut through the stance sole.
+    const Pose2D& from = feet[side];
+    for (double s : {0.25, 0.5, 0.75}) {
+      const Pose2D p(from.x + s * (st.pose.x - from.x), from.y + s * (st.pose.y - from.y),
+                     wrapAngle(from.yaw + s * wrapAngle(st.pose.yaw - from.yaw)));
+      if (solesOverlap(stance, p, length, width, 0.0)) {
+        *error = name + ": the swing foot would pass through the stance foot";
+        return GaitStatus::kUnreachableStep;
+      }
+    }
+    feet[side] = st.pose;
+    Vector6d q[2];
+    std::string why;
+    if (!standStill(feet, q, &why)) {
+      *error = name + ": beyond the reach of the legs in the double support after it: " + why;
+      return GaitStatus::kUnreachableStep;
+    }
+  }
+  return GaitStatus::kOk;
+}
+
+GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const GaitParameters& params,
+                                                     const WalkTimeline& tl, const WalkState* initial,
+                                                     const LowerBodyTrajectory* current, LowerBodyTrajectory* out,
+                                                     std::string* error) const {
+  const double dt = params.dt;
+  const int64_t n = tl.end - tl.begin;
+  const int horizon = preview.horizon();
+  const double zc = com_height;
+  const bool copy_first = current != nullptr;
+  LowerBodyTrajectory traj;
+  traj.start_index = tl.begin;
+  traj.dt = dt;
+  traj.footsteps = tl.footsteps;
+  traj.timing = tl.timing;
+  if (n < 1) {
+    *error = "internal: empty timeline";
+    return GaitStatus::kBadParameters;
+  }
+  traj.samples.resize(static_cast<size_t>(n));
+  GaitChecks& checks = traj.checks;
+  checks.min_zmp_margin = checks.min_cart_table_zmp_margin = 1e9;
+
+  // ---- ZMP reference over the samples and the preview window beyond them.
+  const int64_t total = n + horizon + 1;
+  std::vector<double> ref[2] = {std::vector<double>(total), std::vector<double>(total)};
+  const int64_t n_copy = copy_first ? std::clamp<int64_t>(tl.zmp_copy_end - tl.begin, 0, total) : 0;
+  for (int64_t i = 0; i < n_copy; ++i) {
+    const int64_t k = tl.begin + i;
+    const Eigen::Vector3d& z = current->contains(k) ? current->at(k).zmp : current->samples.back().zmp;
+    ref[0][i] = z.x();
+    ref[1][i] = z.y();
+  }
+  tl.zmp.fill(tl.begin + n_copy, total - n_copy, ref[0].data() + n_copy, ref[1].data() + n_copy);
+
+  // ---- CoM by preview control.
+  CartState x[2];
+  if (copy_first) {
+    const LowerBodySample& s0 = current->at(tl.begin);
+    traj.samples[0] = s0;
+    for (int a = 0; a < 2; ++a) x[a] = CartState(s0.com[a], s0.com_velocity[a], s0.com_acceleration[a]);
+  } else {
+    for (int a = 0; a < 2; ++a)
+      x[a] = CartState(initial->com[a], initial->com_velocity[a], initial->com_acceleration[a]);
+  }
+  for (int64_t i = 0; i < n; ++i) {
+    LowerBodySample& s = traj.samples[i];
+    if (i > 0 || !copy_first) {
+      s.com = Eigen::Vector3d(x[0][0], x[1][0], zc);
+      s.com_velocity = Eigen::Vector3d(x[0][1], x[1][1], 0.0);
+      s.com_acceleration = Eigen::Vector3d(x[0][2], x[1][2], 0.0);
+      s.zmp = Eigen::Vector3d(ref[0][i], ref[1][i], 0.0);
+    }
+    if (i + 1 == n) break;
+    for (int a = 0; a < 2; ++a) x[a] = preview.advance(x[a], preview.jerk(x[a], ref[a].data() + i + 1));
+  }
+
+  // ---- Onto exact rest: the preview only converges asymptotically, so the CoM is blended onto the feet centre
+  // (position, velocity and acceleration consistently) and then held.
+  {
+    const int64_t bb = std::max(tl.blend_begin, tl.begin + 1), rb = tl.rest_begin;
+    const Eigen::Vector2d target = tl.final_centre;
+    bool recorded = false;
+    for (int64_t k = std::max(bb, tl.begin + (copy_first ? 1 : 0)); k < tl.end; ++k) {
+      LowerBodySample& s = traj.samples[k - tl.begin];
+      const Eigen::Vector2d d = s.com.head<2>() - target;
+      if (k >= rb && !recorded) {
+        checks.rest_blend_correction = d.norm();
+        recorded = true;
+      }
+      if (k >= rb) {
+        s.com = Eigen::Vector3d(target.x(), target.y(), zc);
+        s.com_velocity.setZero();
+        s.com_acceleration.setZero();
+        continue;
+      }
+      const double len = static_cast<double>(rb - bb) * dt;
+      const double tau = static_cast<double>(k - bb) / static_cast<double>(rb - bb);
+      const double w = quinticStep(tau), w1 = quinticStepRate(tau) / len, w2 = quinticStepAccel(tau) / (len * len);
+      const Eigen::Vector2d v = s.com_velocity.head<2>(), acc = s.com_acceleration.head<2>();
+      s.com.head<2>() = target + (1.0 - w) * d;
+      s.com_velocity.head<2>() = (1.0 - w) * v - w1 * d;
+      s.com_acceleration.head<2>() = (1.0 - w) * acc - 2.0 * w1 * v - w2 * d;
+    }
+  }
+
+  // ---- Feet, waist, IK, whole-body CoM, multibody ZMP and checks, sample by sample.
+  const int n_steps = tl.numSteps();
+  const int m = masses.size();
+  std::vector<Eigen::Vector3d> ring(3 * static_cast<size_t>(m));
+  Pose2D landed[2] = {tl.footsteps[0].pose, tl.footsteps[1].pose};
+  int cursor = 0;
+  int swing_of = -1;
+  SwingTrajectory swing;
+  Vector6d q[2] = {standing_q[0], standing_q[1]};
+  Eigen::Vector2d offset = standing_offset;
+  int poly_key = -2;
+  std::vector<Eigen::Vector2d> polygon;
+  const double zc_g = zc / kGravity;
+  const LegChain* legs[2] = {&robot.legs[0], &robot.legs[1]};
+  std::string first_limit_error;
+  bool limit_in_new_step = false;
+  int64_t prev_valid = -1;
+
+  for (int64_t i = 0; i < n; ++i) {
+    const int64_t k = tl.begin + i;
+    while (cursor < n_steps && k >= tl.timing[cursor].swing_end) {
+      const Footstep& f = tl.footsteps[cursor + 2];
+      landed[static_cast<int>(f.side)] = f.pose;
+      ++cursor;
+    }
+    LowerBodySample& s = traj.samples[i];
+    Eigen::Vector3d* coms = &ring[(i % 3) * m];
+    bool in_swing = false;
+    int swing_side = -1;
+    Eigen::Isometry3d feet[2] = {landed[0].toIsometry(), landed[1].toIsometry()};
+    double yaws[2] = {landed[0].yaw, landed[1].yaw};
+    SupportPhase support = SupportPhase::kDouble;
+    int step_index = -1;
+    if (cursor < n_steps) {
+      step_index = cursor + 2;
+      const StepTiming& t = tl.timing[cursor];
+      if (k >= t.swing_begin) {
+        const Footstep& f = tl.footsteps[cursor + 2];
+        if (swing_of != cursor) {
+          swing = SwingTrajectory(tl.swing_start[cursor], f.pose, f.apex_height,
+                                  static_cast<double>(t.swing_end - t.swing_begin) * dt);
+          swing_of = cursor;
+        }
+        swing_side = static_cast<int>(f.side);
+        feet[swing_side] = swing.pose(static_cast<double>(k - t.swing_begin) * dt);
+        yaws[swing_side] = yawOf(feet[swing_side]);
+        support = f.side == Side::kLeft ? SupportPhase::kRight : SupportPhase::kLeft;
+        in_swing = true;
+      }
+    }
+
+    if (copy_first && i == 0) {
+      // The spliced trajectory's own sample: only what the next samples need.
+      for (int a = 0; a < 2; ++a) q[a] = Eigen::Map<const Vector6d>(s.q.data() + 6 * a);
+      masses.linkComs(s.base, q[0], q[1], coms);
+      const Eigen::Vector3d wb = masses.centerOfMass(coms);
+      offset = Eigen::Rotation2Dd(-yawOf(s.base)).toRotationMatrix() * (wb - s.base.translation()).head<2>();
+      prev_valid = i;
+      continue;
+    }
+    s.feet[0] = feet[0];
+    s.feet[1] = feet[1];
+    s.support = support;
+    s.step_index = step_index;
+    const double yaw = meanYaw(yaws[0], yaws[1]);
+    const LowerBodySample* prev = prev_valid >= 0 ? &traj.samples[prev_valid] : nullptr;
+    const bool at_rest = k >= tl.rest_begin;
+    s.base = basePose(s.com.head<2>(), yaw, offset, waist_height);
+    if (prev && at_rest && sameIsometry(prev->base, s.base) && sameIsometry(prev->feet[0], feet[0]) &&
+        sameIsometry(prev->feet[1], feet[1])) {
+      // Held still: the same inputs give the same joints, bit for bit.
+      s.q = prev->q;
+      std::copy(&ring[((i - 1) % 3) * m], &ring[((i - 1) % 3) * m] + m, coms);
+    } else {
+      // The first sample of a fresh walk has no previous offset: iterate the waist placement to a fixed point.
+      const int rounds = (i == 0) ? 4 : 1;
+      for (int round = 0; round < rounds; ++round) {
+        s.base = basePose(s.com.head<2>(), yaw, offset, waist_height);
+        const Eigen::Isometry3d base_inv = s.base.inverse();
+        for (int a = 0; a < 2; ++a) {
+          double res = 0.0;
+          const bool ok = ik[a].solve(base_inv * feet[a], &q[a], &res);
+          checks.max_ik_residual = std::max(checks.max_ik_residual, res);
+          if (!ok) {
+            *error =
+                fmt("IK of the %s leg failed at cycle %lld (%s of step %d), residual %.3g: the sole is out of "
+                    "reach of the leg there",
+                    sideName(static_cast<Side>(a)), static_cast<long long>(k), in_swing ? "swing" : "double support",
+                    step_index - 2, res);
+            out->checks = checks;
+            out->samples.clear();
+            // Along a new step, the step is out of reach; elsewhere (a kept step, the settle) the IK failed.
+            return step_index - 2 >= tl.kept_steps ? GaitStatus::kUnreachableStep : GaitStatus::kIkFailed;
+          }
+        }
+        masses.linkComs(s.base, q[0], q[1], coms);
+        const Eigen::Vector3d wb = masses.centerOfMass(coms);
+        // Lagging by one sample (5 ms) keeps one IK per leg and sample; the error is the offset's change per cycle.
+        if (!at_rest) offset = Eigen::Rotation2Dd(-yaw).toRotationMatrix() * (wb - s.base.translation()).head<2>();
+      }
+      for (int a = 0; a < 2; ++a) {
+        std::copy(q[a].data(), q[a].data() + 6, s.q.data() + 6 * a);
+        for (int j = 0; j < LegChain::kNumJoints; ++j) {
+          if (q[a][j] < legs[a]->lower()[j] || q[a][j] > legs[a]->upper()[j]) {
+            ++checks.joint_limit_violations;
+            if (first_limit_error.empty()) {
+              limit_in_new_step = step_index - 2 >= tl.kept_steps;
+              first_limit_error =
+                  fmt("joint '%s' = %.4f rad outside [%.4f, %.4f] at cycle %lld (%s of step %d)",
+                      legs[a]->jointNames()[j].c_str(), q[a][j], legs[a]->lower()[j], legs[a]->upper()[j],
+                      static_cast<long long>(k), in_swing ? "swing" : "double support", step_index - 2);
+            }
+          }
+        }
+      }
+    }
+    const Eigen::Vector3d wb = masses.centerOfMass(coms);
+    checks.max_com_tracking_error = std::max(checks.max_com_tracking_error, (wb - s.com).head<2>().norm());
+    prev_valid = i;
+
+    // Support polygon of this phase: the stance sole, or the hull of both.
+    const int key = in_swing ? 2 * cursor + 1 : 2 * cursor;
+    if (key != poly_key) {
+      const double l = robot.config.sole_length, w = robot.config.sole_width;
+      polygon = in_swing ? supportPolygon(landed[1 - swing_side], l, w) : supportPolygon(landed[0], landed[1], l, w);
+      poly_key = key;
+    }
+    checks.min_zmp_margin = std::min(checks.min_zmp_margin, polygonMargin(polygon, s.zmp.head<2>()));
+    const Eigen::Vector2d cart = s.com.head<2>() - zc_g * s.com_acceleration.head<2>();
+    checks.min_cart_table_zmp_margin = std::min(checks.min_cart_table_zmp_margin, polygonMargin(polygon, cart));
+
+    if (i >= 2) {
+      const int64_t c = i - 1;
+      const Eigen::Vector2d mb = multibodyZmp(masses.masses(), &ring[((c - 1) % 3) * m], &ring[(c % 3) * m],
+                                              &ring[((c + 1) % 3) * m], dt, kGravity);
+      const LowerBodySample& sc = traj.samples[c];
+      const Eigen::Vector2d ct = sc.com.head<2>() - zc_g * sc.com_acceleration.head<2>();
+      checks.max_multibody_zmp_deviation = std::max(checks.max_multibody_zmp_deviation, (mb - ct).norm());
+    }
+  }
+  if (checks.joint_limit_violations > 0) {
+    *error = fmt("%d joint-limit violations; the first: ", checks.joint_limit_violations) + first_limit_error;
+    out->checks = checks;
+    out->samples.clear();
+    return limit_in_new_step ? GaitStatus::kUnreachableStep : GaitStatus::kJointLimits;
+  }
+  *out = std::move(traj);
+  return GaitStatus::kOk;
+}
+
+GaitStatus WalkingPatternGenerator::generate(const WalkState& initial, const std::vector<Footstep>& steps_in,
+                                             int64_t start_index, LowerBodyTrajectory* out, std::string* error) const {
+  std::string local;
+  if (!error) error = &local;
+  LowerBodyTrajectory empty;
+  *out = empty;
+  const Impl& im = *impl_;
+  if (!im.error.empty()) {
+    *error = im.error;
+    return GaitStatus::kBadParameters;
+  }
+  if (steps_in.empty()) {
+    *error = "no footstep to walk: the sequence is empty";
+    return GaitStatus::kEmptySequence;
+  }
+  if (!initial.feet[0].isFinite() || !initial.feet[1].isFinite() || !initial.com.allFinite() ||
+      !initial.com_velocity.allFinite() || !initial.com_acceleration.allFinite()) {
+    *error = "the initial state has a non-finite foot pose or CoM state";
+    return GaitStatus::kNonFinite;
+  }
+  if (std::abs(initial.com.z() - im.com_height) > 0.02) {
+    *error = fmt("the initial CoM height %.3f m is not the cart-table height %.3f m", initial.com.z(), im.com_height);
+    return GaitStatus::kBadParameters;
+  }
+  const Robot& robot = *robot_;
+  if (solesOverlap(initial.feet[0], initial.feet[1], robot.config.sole_length, robot.config.sole_width, 0.0)) {
+    *error = "the initial feet overlap";
+    return GaitStatus::kUnreachableStep;
+  }
+  std::vector<Footstep> steps = steps_in;
+  const GaitStatus valid = im.validateSteps(robot, params_, initial.feet, &steps, 0, error);
+  if (valid != GaitStatus::kOk) return valid;
+  const Eigen::Vector2d zmp0 = initial.com.head<2>() - im.com_height / kGravity * initial.com_acceleration.head<2>();
+  WalkTimeline tl;
+  scheduleWalk(initial.feet, zmp0, steps, start_index, im.durations, &tl);
+  return im.synthesize(robot, params_, tl, &initial, nullptr, out, error);
+}
+
+GaitStatus WalkingPatternGenerator::splice(const LowerBodyTrajectory& current, int64_t k0,
+                                           const std::vector<Footstep>& new_steps_in, LowerBodyTrajectory* out,
+                                           std::string* error) const {
+  std::string local;
+  if (!error) error = &local;
+  const Impl& im = *impl_;
+  // `out` may alias `current`: nothing is written to it before the end.
+  if (!im.error.empty()) {
+    *error = im.error;
+    return GaitStatus::kBadParameters;
+  }
+  if (std::abs(current.dt - params_.dt) > 1e-12) {
+    *error = fmt("splice: the trajectory's dt %.4f s is not the generator's %.4f s", current.dt, params_.dt);
+    return GaitStatus::kBadParameters;
+  }
+  std::vector<Footstep> new_steps = new_steps_in;
+  for (size_t j = 0; j < new_steps.size(); ++j) {
+    if (!new_steps[j].pose.isFinite() || !std::isfinite(new_steps[j].apex_height)) {
+      *error = fmt("splice: new step %zu has a non-finite pose or apex height", j);
+      return GaitStatus::kNonFinite;
+    }
+  }
+  WalkTimeline probe;
+  if (!scheduleSplice(current, k0, {}, im.durations, robot_->config.feet_separation, params_.default_apex_height,
+                      &probe, error))
+    return GaitStatus::kBadSpliceIndex;
+  const GaitStatus valid =
+      im.validateSteps(*robot_, params_, probe.feet_before_new, &new_steps, probe.kept_steps, error);
+  if (valid != GaitStatus::kOk) return valid;
+  WalkTimeline tl;
+  if (new_steps.empty()) {
+    tl = std::move(probe);
+    if (tl.closing_step) {
+      std::vector<Footstep> closing(tl.footsteps.begin() + 2 + tl.kept_steps, tl.footsteps.end());
+      const GaitStatus ok = im.validateSteps(*robot_, params_, tl.feet_before_new, &closing, tl.kept_steps, error);
+      if (ok != GaitStatus::kOk) {
+        *error = "splice: the closing step that brings the feet together fails: " + *error;
+        return ok;
+      }
+    }
+  } else if (!scheduleSplice(current, k0, new_steps, im.durations, robot_->config.feet_separation,
+                             params_.default_apex_height, &tl, error)) {
+    return GaitStatus::kBadSpliceIndex;
+  }
+  LowerBodyTrajectory result;
+  const GaitStatus status = im.synthesize(*robot_, params_, tl, nullptr, &current, &result, error);
+  *out = std::move(result);
+  return status;
+}
+
+GaitStatus WalkingPatternGenerator::checkStep(Side swing, const Pose2D& swing_start_in_stance,
+                                              const Pose2D& landing_in_stance, double apex_height,
+                                              std::string* error) const {
+  WalkState s;
+  s.feet[static_cast<int>(otherSide(swing))] = Pose2D(0.0, 0.0, 0.0);
+  s.feet[static_cast<int>(swing)] = swing_start_in_stance;
+  const Eigen::Vector2d c = feetCentre(s.feet[0], s.feet[1]);
+  s.com = Eigen::Vector3d(c.x(), c.y(), impl_->com_height);
+  LowerBodyTrajectory t;
+  return generate(s, {Footstep{swing, landing_in_stance, apex_height}}, 0, &t, error);
+}
+
+GaitStatus WalkingPatternGenerator::checkStep(Side swing, const Pose2D& landing_in_stance, double apex_height,
+                                              std::string* error) const {
+  const double sep = robot_ ? robot_->config.feet_separation : 0.0;
+  return checkStep(swing, Pose2D(0.0, sideSign(swing) * sep, 0.0), landing_in_stance, apex_height, error);
+}
+
+bool WalkingPatternGenerator::isStepReachable(Side swing, const Pose2D& landing_in_stance, double apex_height) const {
+  return checkStep(swing, landing_in_stance, apex_height, nullptr) == GaitStatus::kOk;
+}
+
+}  // namespace replan

@@ -1,0 +1,421 @@
+// The walking pattern generator end to end: walks of every kind, physical checks on the samples, bad input, splice.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "replan_core/gait/footstep_pattern.h"
+#include "replan_core/gait/support_polygon.h"
+#include "replan_core/gait/walk_timeline.h"
+#include "replan_core/gait/walking_pattern_generator.h"
+
+using namespace replan;
+
+namespace {
+
+std::shared_ptr<const Robot> robot(const std::string& name) {
+  std::string error;
+  auto r = loadRobotShared(name, &error);
+  EXPECT_TRUE(r) << error;
+  return r;
+}
+
+const WalkingPatternGenerator& generator(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<WalkingPatternGenerator>> cache;
+  auto& g = cache[name];
+  if (!g) {
+    auto r = robot(name);
+    GaitParameters p;
+    std::string error;
+    EXPECT_TRUE(GaitParameters::forRobot(*r, &p, &error)) << error;
+    g = std::make_unique<WalkingPatternGenerator>(r, p);
+    EXPECT_EQ(g->initError(), "");
+  }
+  return *g;
+}
+
+// URDF velocity limits of the 12 leg joints, in sample order.
+std::array<double, 12> velocityLimits(const Robot& r) {
+  std::array<double, 12> v;
+  for (int j = 0; j < 12; ++j) v[j] = r.model.joints()[r.model.jointIndex(r.legs[j / 6].jointNames()[j % 6])].velocity;
+  return v;
+}
+
+double yawOf(const Eigen::Isometry3d& t) { return std::atan2(t.linear()(1, 0), t.linear()(0, 0)); }
+
+LowerBodyTrajectory walk(const WalkingPatternGenerator& gen, const RegularWalk& w, int64_t start = 0) {
+  const std::vector<Footstep> steps = regularWalk(Pose2D(), gen.robot().config.feet_separation, w);
+  LowerBodyTrajectory t;
+  std::string error;
+  const GaitStatus s = gen.generate(gen.standingState(Pose2D()), steps, start, &t, &error);
+  EXPECT_EQ(s, GaitStatus::kOk) << error;
+  return t;
+}
+
+// Every physical property that every trajectory must have.
+void expectSound(const WalkingPatternGenerator& gen, const LowerBodyTrajectory& t) {
+  ASSERT_FALSE(t.samples.empty());
+  const Robot& r = gen.robot();
+  ASSERT_EQ(t.timing.size() + 2, t.footsteps.size());
+  // Forward kinematics of the joints puts each sole where the sample says, within 1 mm and 1 mrad.
+  double worst_pos = 0.0, worst_rot = 0.0;
+  for (const LowerBodySample& s : t.samples) {
+    for (int side = 0; side < 2; ++side) {
+      const Vector6d q = Eigen::Map<const Vector6d>(s.q.data() + 6 * side);
+      EXPECT_TRUE(r.legs[side].withinLimits(q)) << "joint limits";
+      const Eigen::Isometry3d fk = s.base * r.legs[side].forward(q);
+      worst_pos = std::max(worst_pos, (fk.translation() - s.feet[side].translation()).norm());
+      worst_rot = std::max(worst_rot, Eigen::AngleAxisd(fk.linear() * s.feet[side].linear().transpose()).angle());
+      EXPECT_GE(s.feet[side].translation().z(), -1e-12);
+    }
+    EXPECT_TRUE(s.com.allFinite() && s.base.matrix().allFinite());
+  }
+  EXPECT_LT(worst_pos, 1e-3);
+  EXPECT_LT(worst_rot, 1e-3);
+  EXPECT_EQ(t.checks.joint_limit_violations, 0);
+  EXPECT_LT(t.checks.max_ik_residual, 1e-6);
+  // Both the reference and the cart-table ZMP stay inside the support polygon.
+  EXPECT_GT(t.checks.min_zmp_margin, 0.01);
+  EXPECT_GT(t.checks.min_cart_table_zmp_margin, 0.0);
+  // The whole-body CoM (all link masses) follows the planned one.
+  EXPECT_LT(t.checks.max_com_tracking_error, 0.003);
+  EXPECT_LT(t.checks.max_multibody_zmp_deviation, 0.15);
+
+  // Ends at rest: double support, CoM over the feet centre, still, the last samples identical.
+  const LowerBodySample& last = t.samples.back();
+  EXPECT_EQ(last.support, SupportPhase::kDouble);
+  EXPECT_EQ(last.step_index, -1);
+  const Eigen::Vector3d centre = 0.5 * (last.feet[0].translation() + last.feet[1].translation());
+  EXPECT_LT((last.com - centre).head<2>().norm(), 1e-6);
+  EXPECT_LT(last.com_velocity.norm(), 1e-3);
+  EXPECT_LT(last.com_acceleration.norm(), 1e-3);
+  EXPECT_LT(t.checks.rest_blend_correction, 0.003) << "the preview had not settled before the rest blend";
+  for (size_t i = t.samples.size() - 10; i < t.samples.size(); ++i) {
+    EXPECT_EQ(t.samples[i].q, last.q);
+    EXPECT_TRUE(t.samples[i].base.matrix() == last.base.matrix());
+  }
+  EXPECT_NEAR(last.feet[0].translation().z(), 0.0, 1e-12);
+  EXPECT_NEAR(last.feet[1].translation().z(), 0.0, 1e-12);
+  // The feet end where the footsteps say.
+  Pose2D feet[2] = {t.footsteps[0].pose, t.footsteps[1].pose};
+  for (size_t i = 2; i < t.footsteps.size(); ++i) feet[static_cast<int>(t.footsteps[i].side)] = t.footsteps[i].pose;
+  for (int side = 0; side < 2; ++side) {
+    EXPECT_LT((last.feet[side].translation().head<2>() - feet[side].position()).norm(), 1e-9);
+    EXPECT_NEAR(wrapAngle(yawOf(last.feet[side]) - feet[side].yaw), 0.0, 1e-9);
+  }
+  // Waist: its height, and the heading halfway between the feet.
+  for (const LowerBodySample& s : t.samples) {
+    EXPECT_NEAR(s.base.translation().z(), r.config.standing_waist_height, 1e-12);
+    const double a = yawOf(s.feet[0]), b = yawOf(s.feet[1]);
+    EXPECT_NEAR(wrapAngle(yawOf(s.base) - (a + 0.5 * wrapAngle(b - a))), 0.0, 1e-9);
+  }
+  // Continuity: no joint moves faster than its URDF velocity limit, the CoM has no velocity jump.
+  const std::array<double, 12> vmax = velocityLimits(r);
+  for (size_t i = 1; i < t.samples.size(); ++i) {
+    for (int j = 0; j < 12; ++j) EXPECT_LT(std::abs(t.samples[i].q[j] - t.samples[i - 1].q[j]), vmax[j] * t.dt);
+    EXPECT_LT((t.samples[i].com_velocity - t.samples[i - 1].com_velocity).norm(), 0.01);
+  }
+}
+
+}  // namespace
+
+TEST(WalkingPatternGenerator, StraightWalkAdvancesTheCoMByTheStrides) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 8;
+  w.stride = 0.2;
+  const LowerBodyTrajectory t = walk(gen, w, 1000);
+  expectSound(gen, t);
+  EXPECT_EQ(t.start_index, 1000);
+  EXPECT_EQ(t.timing.size(), 8u);
+  // 7 advancing steps of 0.2 m: the robot stops 1.4 m ahead, never moving sideways by more than the sway.
+  EXPECT_NEAR(t.samples.back().com.x(), 1.4, 1e-6);
+  for (const auto& s : t.samples) EXPECT_LT(std::abs(s.com.y()), 0.095);
+  // The CoM never walks backwards by more than the start transient.
+  for (size_t i = 1; i < t.samples.size(); ++i) EXPECT_GT(t.samples[i].com.x() - t.samples[i - 1].com.x(), -1e-4);
+  // Timing: 0.6 s initial double support, then 0.7 s swings separated by 0.1 s, then 1.2 s settling.
+  EXPECT_EQ(t.timing[0].double_support_begin, 1000);
+  EXPECT_EQ(t.timing[0].swing_begin, 1120);
+  EXPECT_EQ(t.timing[0].swing_end, 1260);
+  EXPECT_EQ(t.timing[1].swing_begin, 1280);
+  EXPECT_EQ(t.endIndex(), t.timing.back().swing_end + 240);
+}
+
+TEST(WalkingPatternGenerator, SupportPhasesMatchTheTimeline) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 4;
+  const LowerBodyTrajectory t = walk(gen, w);
+  for (size_t i = 0; i < t.timing.size(); ++i) {
+    const StepTiming& st = t.timing[i];
+    const Side swing = t.footsteps[i + 2].side;
+    const SupportPhase single = swing == Side::kLeft ? SupportPhase::kRight : SupportPhase::kLeft;
+    EXPECT_EQ(t.at(st.swing_begin - 1).support, SupportPhase::kDouble);
+    EXPECT_EQ(t.at(st.swing_begin).support, single);
+    EXPECT_EQ(t.at(st.swing_end - 1).support, single);
+    EXPECT_EQ(t.at(st.swing_end).support, SupportPhase::kDouble);
+    EXPECT_EQ(t.at(st.swing_begin).step_index, static_cast<int>(i + 2));
+    // The stance foot does not move while the other one swings.
+    const int stance = 1 - static_cast<int>(swing);
+    EXPECT_TRUE(t.at(st.swing_begin).feet[stance].matrix() == t.at(st.swing_end - 1).feet[stance].matrix());
+    // Single support: the ZMP reference sits on the stance sole centre.
+    EXPECT_LT((t.at(st.swing_begin + 10).zmp - t.at(st.swing_begin).feet[stance].translation()).norm(), 1e-9);
+  }
+}
+
+TEST(WalkingPatternGenerator, TurnInPlace) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 6;
+  w.stride = 0.0;
+  w.turn = 0.2;
+  const LowerBodyTrajectory t = walk(gen, w);
+  expectSound(gen, t);
+  // Five turning steps of 0.2 rad: both feet and the waist end at 1.0 rad, around the same spot.
+  const LowerBodySample& last = t.samples.back();
+  EXPECT_NEAR(yawOf(last.base), 1.0, 1e-9);
+  EXPECT_NEAR(yawOf(last.feet[0]), 1.0, 1e-9);
+  EXPECT_LT(last.com.head<2>().norm(), 1e-6);
+}
+
+TEST(WalkingPatternGenerator, SideStepsToTheRight) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 6;
+  w.stride = 0.0;
+  w.lateral = -0.1;
+  const LowerBodyTrajectory t = walk(gen, w);
+  expectSound(gen, t);
+  EXPECT_EQ(t.footsteps[2].side, Side::kRight);  // the foot on the side of the motion leads
+  EXPECT_NEAR(t.samples.back().com.y(), -0.3, 1e-6);
+  EXPECT_NEAR(t.samples.back().com.x(), 0.0, 1e-6);
+}
+
+TEST(WalkingPatternGenerator, BackwardSteps) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 6;
+  w.stride = -0.15;
+  const LowerBodyTrajectory t = walk(gen, w);
+  expectSound(gen, t);
+  EXPECT_NEAR(t.samples.back().com.x(), -0.75, 1e-6);
+}
+
+TEST(WalkingPatternGenerator, StepOverWithA25cmApex) {
+  // Stepping over a bar: both feet pass it with a 0.25 m apex; the closing step is a normal one.
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 4;
+  w.stride = 0.2;
+  std::vector<Footstep> steps = regularWalk(Pose2D(), gen.robot().config.feet_separation, w);
+  for (int i = 0; i < 3; ++i) steps[i].apex_height = 0.25;
+  LowerBodyTrajectory t;
+  std::string error;
+  ASSERT_EQ(gen.generate(gen.standingState(Pose2D()), steps, 0, &t, &error), GaitStatus::kOk) << error;
+  expectSound(gen, t);
+  for (size_t i = 0; i < 3; ++i) {
+    const StepTiming& st = t.timing[i];
+    const int side = static_cast<int>(t.footsteps[i + 2].side);
+    double top = 0.0;
+    for (int64_t k = st.swing_begin; k < st.swing_end; ++k) top = std::max(top, t.at(k).feet[side].translation().z());
+    EXPECT_NEAR(top, 0.25, 1e-4) << "step " << i;
+    // A high step takes longer: 0.25 / 0.125 times the 0.7 s swing.
+    EXPECT_EQ(st.swing_end - st.swing_begin, 280);
+    // Vertical lift-off and touch-down: below 1 cm the sole moves straight up or down.
+    const Eigen::Vector2d lift = t.at(st.swing_begin).feet[side].translation().head<2>();
+    const Eigen::Vector2d land = t.at(st.swing_end).feet[side].translation().head<2>();
+    const int64_t n = st.swing_end - st.swing_begin;
+    int vertical = 0;
+    for (int64_t k = st.swing_begin; k < st.swing_end; ++k) {
+      const Eigen::Vector3d p = t.at(k).feet[side].translation();
+      if (p.z() >= 0.01 - 1e-9) continue;
+      ++vertical;
+      EXPECT_LT((p.head<2>() - (k - st.swing_begin < n / 2 ? lift : land)).norm(), 1e-9) << k;
+    }
+    EXPECT_GT(vertical, 10);
+  }
+}
+
+TEST(WalkingPatternGenerator, GenericIkWalksTheMiniBiped) {
+  const auto& gen = generator("mini_biped");
+  RegularWalk w;
+  w.steps = 6;
+  w.stride = 0.08;
+  w.apex_height = 0.03;
+  const LowerBodyTrajectory t = walk(gen, w);
+  expectSound(gen, t);
+  EXPECT_NEAR(t.samples.back().com.x(), 0.4, 1e-6);
+}
+
+TEST(WalkingPatternGenerator, RejectsBadInputWithAReasonAndNoTrajectory) {
+  const auto& gen = generator("hrp2c");
+  const double sep = gen.robot().config.feet_separation;
+  const WalkState start = gen.standingState(Pose2D());
+  LowerBodyTrajectory t;
+  std::string error;
+  int line = 0;
+  auto expectRejected = [&](const WalkState& s, const std::vector<Footstep>& steps, GaitStatus expected) {
+    SCOPED_TRACE("case " + std::to_string(++line));
+    t.samples.resize(3);
+    error.clear();
+    EXPECT_EQ(gen.generate(s, steps, 0, &t, &error), expected);
+    EXPECT_TRUE(t.samples.empty());
+    EXPECT_FALSE(error.empty());
+  };
+  expectRejected(start, {}, GaitStatus::kEmptySequence);
+  expectRejected(start, {{Side::kLeft, Pose2D(NAN, sep / 2, 0.0), 0.05}}, GaitStatus::kNonFinite);
+  expectRejected(start, {{Side::kLeft, Pose2D(0.1, sep / 2, 0.0), INFINITY}}, GaitStatus::kNonFinite);
+  WalkState nan_state = start;
+  nan_state.com_velocity.x() = NAN;
+  expectRejected(nan_state, {{Side::kLeft, Pose2D(0.1, sep / 2, 0.0), 0.05}}, GaitStatus::kNonFinite);
+  // Beyond the reach of the legs: a 1 m step, a 0.5 m lateral step, a 1 rad twist.
+  expectRejected(start, {{Side::kLeft, Pose2D(1.0, sep / 2, 0.0), 0.05}}, GaitStatus::kUnreachableStep);
+  EXPECT_NE(error.find("reach"), std::string::npos) << error;
+  expectRejected(start, {{Side::kLeft, Pose2D(0.0, 0.6, 0.0), 0.05}}, GaitStatus::kUnreachableStep);
+  expectRejected(start, {{Side::kLeft, Pose2D(0.0, sep / 2, 1.2), 0.05}}, GaitStatus::kUnreachableStep);
+  // Feet overlapping, and legs crossing.
+  expectRejected(start, {{Side::kLeft, Pose2D(0.05, -sep / 2 + 0.1, 0.0), 0.05}}, GaitStatus::kUnreachableStep);
+  EXPECT_NE(error.find("overlap"), std::string::npos) << error;
+  expectRejected(start, {{Side::kLeft, Pose2D(0.1, -sep, 0.0), 0.05}}, GaitStatus::kUnreachableStep);
+  // Apex out of range.
+  expectRejected(start, {{Side::kLeft, Pose2D(0.1, sep / 2, 0.0), 0.5}}, GaitStatus::kUnreachableStep);
+  expectRejected(start, {{Side::kLeft, Pose2D(0.1, sep / 2, 0.0), -0.01}}, GaitStatus::kUnreachableStep);
+  // A bad step later in the sequence is found too.
+  std::vector<Footstep> steps = regularWalk(Pose2D(), sep, RegularWalk());
+  steps[3].pose.x += 0.9;
+  expectRejected(start, steps, GaitStatus::kUnreachableStep);
+  EXPECT_NE(error.find("step 3"), std::string::npos) << error;
+}
+
+TEST(WalkingPatternGenerator, StepReachabilityHelper) {
+  const auto& gen = generator("hrp2c");
+  const double sep = gen.robot().config.feet_separation;
+  EXPECT_TRUE(gen.isStepReachable(Side::kLeft, Pose2D(0.2, sep, 0.0)));
+  EXPECT_TRUE(gen.isStepReachable(Side::kRight, Pose2D(-0.1, -sep - 0.05, -0.2)));
+  EXPECT_FALSE(gen.isStepReachable(Side::kLeft, Pose2D(0.9, sep, 0.0)));
+  EXPECT_FALSE(gen.isStepReachable(Side::kLeft, Pose2D(0.0, 0.05, 0.0)));  // overlapping
+  EXPECT_FALSE(gen.isStepReachable(Side::kRight, Pose2D(0.0, sep, 0.0)));  // crossing
+  std::string error;
+  EXPECT_EQ(gen.checkStep(Side::kLeft, Pose2D(0.9, sep, 0.0), 0.05, &error), GaitStatus::kUnreachableStep);
+  EXPECT_FALSE(error.empty());
+}
+
+TEST(WalkingPatternGenerator, SplicedTrajectoryIsContinuousAtRandomK0) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 8;
+  w.stride = 0.2;
+  const LowerBodyTrajectory t = walk(gen, w, 500);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int64_t> pick(t.start_index, t.endIndex() - 2);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int64_t k0 = pick(rng);
+    // The new suffix: shorter strides, from the feet after the kept steps.
+    const SpliceStance stance = spliceStance(t, k0);
+    const size_t kept = static_cast<size_t>(stance.kept_steps);
+    RegularWalk more;
+    more.steps = 4;
+    more.stride = 0.1;
+    more.first = stance.next == Side::kLeft ? RegularWalk::First::kLeft : RegularWalk::First::kRight;
+    const std::vector<Footstep> suffix = regularWalk(stance.centre, gen.robot().config.feet_separation, more);
+    LowerBodyTrajectory s;
+    std::string error;
+    ASSERT_EQ(gen.splice(t, k0, suffix, &s, &error), GaitStatus::kOk) << "k0 " << k0 << ": " << error;
+    expectSound(gen, s);
+    ASSERT_EQ(s.start_index, k0);
+    // Its first sample is the current one; the next one moves on by one step of the motion.
+    const LowerBodySample &a = t.at(k0), &b = s.samples[0], &c = s.samples[1];
+    EXPECT_EQ(a.q, b.q);
+    EXPECT_TRUE(a.com == b.com && a.com_velocity == b.com_velocity && a.com_acceleration == b.com_acceleration);
+    const std::array<double, 12> vmax = velocityLimits(gen.robot());
+    for (int j = 0; j < 12; ++j) EXPECT_LT(std::abs(c.q[j] - b.q[j]), vmax[j] * t.dt) << "k0 " << k0;
+    EXPECT_LT((c.com - (b.com + b.com_velocity * t.dt)).norm(), 1e-4) << "k0 " << k0;
+    EXPECT_LT((c.com_velocity - (b.com_velocity + b.com_acceleration * t.dt)).norm(), 2e-3) << "k0 " << k0;
+    EXPECT_LT((c.com_acceleration - b.com_acceleration).norm(), 0.3) << "k0 " << k0;
+    // The steps whose swing had begun are kept, with their timing; the new ones follow.
+    ASSERT_EQ(s.timing.size(), kept + suffix.size());
+    for (size_t i = 0; i < kept; ++i) {
+      EXPECT_EQ(s.timing[i].swing_begin, t.timing[i].swing_begin);
+      EXPECT_EQ(s.timing[i].swing_end, t.timing[i].swing_end);
+    }
+    for (size_t i = 0; i < suffix.size(); ++i) EXPECT_EQ(s.footsteps[kept + 2 + i].pose.x, suffix[i].pose.x);
+    // While a kept swing finishes, the swing foot follows exactly the old path.
+    if (kept > 0) {
+      for (int64_t k = k0; k < std::min(t.timing[kept - 1].swing_end, s.endIndex()); ++k)
+        for (int side = 0; side < 2; ++side) EXPECT_TRUE(s.at(k).feet[side].isApprox(t.at(k).feet[side], 1e-12));
+    }
+  }
+}
+
+TEST(WalkingPatternGenerator, SpliceWithTheSameStepsReproducesTheTrajectory) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 6;
+  const LowerBodyTrajectory t = walk(gen, w);
+  for (int64_t k0 :
+       {t.timing[2].swing_begin + 30, t.timing[3].double_support_begin + 5, t.timing[0].swing_begin - 50}) {
+    size_t kept = 0;
+    while (kept < t.timing.size() && t.timing[kept].swing_begin < k0) ++kept;
+    const std::vector<Footstep> suffix(t.footsteps.begin() + 2 + kept, t.footsteps.end());
+    LowerBodyTrajectory s;
+    std::string error;
+    ASSERT_EQ(gen.splice(t, k0, suffix, &s, &error), GaitStatus::kOk) << error;
+    ASSERT_EQ(s.endIndex(), t.endIndex());
+    for (int64_t k = k0; k < t.endIndex(); ++k) {
+      EXPECT_LT((s.at(k).com - t.at(k).com).norm(), 1e-9) << k;
+      for (int j = 0; j < 12; ++j) ASSERT_NEAR(s.at(k).q[j], t.at(k).q[j], 1e-9) << k;
+    }
+  }
+}
+
+TEST(WalkingPatternGenerator, SpliceWithNoStepsStopsWithTheFeetTogether) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 6;
+  const LowerBodyTrajectory t = walk(gen, w);
+  const int64_t k0 = t.timing[2].swing_begin + 20;  // during the third swing
+  LowerBodyTrajectory s;
+  std::string error;
+  ASSERT_EQ(gen.splice(t, k0, {}, &s, &error), GaitStatus::kOk) << error;
+  expectSound(gen, s);
+  // The third step lands, then one closing step brings the trailing foot beside it.
+  ASSERT_EQ(s.timing.size(), 4u);
+  const Pose2D rel = s.footsteps[4].pose.relative(s.footsteps[5].pose);
+  EXPECT_NEAR(rel.x, 0.0, 1e-9);
+  EXPECT_NEAR(std::abs(rel.y), gen.robot().config.feet_separation, 1e-9);
+  EXPECT_LT(s.endIndex(), t.endIndex());
+}
+
+TEST(WalkingPatternGenerator, SpliceRejectsAnIndexOutsideTheTrajectory) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 3;
+  const LowerBodyTrajectory t = walk(gen, w, 100);
+  LowerBodyTrajectory s;
+  std::string error;
+  EXPECT_EQ(gen.splice(t, 99, {}, &s, &error), GaitStatus::kBadSpliceIndex);
+  EXPECT_EQ(gen.splice(t, t.endIndex(), {}, &s, &error), GaitStatus::kBadSpliceIndex);
+  EXPECT_TRUE(s.samples.empty());
+  EXPECT_FALSE(error.empty());
+}
+
+TEST(WalkingPatternGenerator, CartTableAndMultibodyZmpStayInsideTheSupportPolygon) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 6;
+  w.stride = 0.25;
+  const LowerBodyTrajectory t = walk(gen, w);
+  const double zc_g = gen.comHeight() / 9.81;
+  const double l = gen.robot().config.sole_length, wd = gen.robot().config.sole_width;
+  for (const LowerBodySample& s : t.samples) {
+    std::vector<Eigen::Vector2d> poly;
+    auto pose = [](const Eigen::Isometry3d& f) { return Pose2D(f.translation().x(), f.translation().y(), yawOf(f)); };
+    if (s.support == SupportPhase::kDouble)
+      poly = supportPolygon(pose(s.feet[0]), pose(s.feet[1]), l, wd);
+    else
+      poly = supportPolygon(pose(s.feet[s.support == SupportPhase::kLeft ? 0 : 1]), l, wd);
+    EXPECT_GT(polygonMargin(poly, s.zmp.head<2>()), 0.01);
+    EXPECT_GT(polygonMargin(poly, s.com.head<2>() - zc_g * s.com_acceleration.head<2>()), 0.0);
+  }
+  EXPECT_GT(t.checks.min_cart_table_zmp_margin, 0.0);
+}
