@@ -11,5 +11,9 @@
   <depend>replan_core</depend>
   <depend>sensor_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>eigen</depend>
+  <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>python3-rospy</test_depend>
 </package>

@@ -23,3 +23,5 @@ float64 histogram_bin_us
 uint64[] lateness_histogram    # counts per bin of histogram_bin_us, last bin open-ended
 bool realtime_scheduling       # SCHED_FIFO was granted
 bool memory_locked             # mlockall succeeded
+uint64 trajectories_refused    # handed to the loop too late (after their start index) or while stopping
+LowerBodySample last_sample    # the posture held once the buffer runs out (at cycle buffer_end - 1)

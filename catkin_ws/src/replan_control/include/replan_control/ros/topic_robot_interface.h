@@ -1,0 +1,58 @@
+/// @file
+/// The simulator's robot interface: the loop's commands go out on a JointCommand topic, the measured state
+/// comes in on a MeasuredState topic. The loop never touches ROS: it pushes into a lock-free ring and posts
+/// a semaphore (sem_post never blocks); a publisher thread drains the ring and publishes.
+#pragma once
+
+#include <replan_msgs/MeasuredState.h>
+#include <ros/ros.h>
+#include <semaphore.h>
+
+#include <atomic>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "replan_control/robot_interface.h"
+#include "replan_control/spsc_ring.h"
+
+namespace replan {
+namespace control {
+
+class TopicRobotInterface : public RobotInterface {
+ public:
+  /// Publishes on `command_topic`, subscribes to `measured_topic` (relative to `nh`); `frame_id` stamps the
+  /// command header. The publisher thread starts here.
+  TopicRobotInterface(ros::NodeHandle& nh, const std::string& command_topic, const std::string& measured_topic,
+                      const std::vector<std::string>& joint_names, const std::string& frame_id);
+  ~TopicRobotInterface() override;
+
+  /// Real-time safe: copies into the ring and posts the semaphore. A full ring drops the command (counted).
+  void write(const JointCommandData& command) override;
+  /// Real-time safe: the newest measured state received since the last call.
+  bool readMeasured(MeasuredStateData* measured) override;
+
+  uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
+  uint64_t published() const { return published_.load(std::memory_order_relaxed); }
+  uint64_t measuredRejected() const { return measured_rejected_.load(std::memory_order_relaxed); }
+
+ private:
+  void publisherMain();
+  void onMeasured(const replan_msgs::MeasuredState::ConstPtr& msg);
+
+  ros::Publisher publisher_;
+  ros::Subscriber subscriber_;
+  std::vector<std::string> joint_names_;
+  std::string frame_id_;
+  SpscRing<JointCommandData, 128> commands_;
+  SpscRing<MeasuredStateData, 8> measured_;
+  sem_t available_;
+  std::atomic<bool> quit_{false};
+  std::atomic<uint64_t> dropped_{0};
+  std::atomic<uint64_t> published_{0};
+  std::atomic<uint64_t> measured_rejected_{0};
+  std::thread thread_;
+};
+
+}  // namespace control
+}  // namespace replan

@@ -1,0 +1,86 @@
+#include "replan_control/ros/topic_robot_interface.h"
+
+#include <replan_msgs/JointCommand.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+
+#include "replan_control/ros/conversions.h"
+
+namespace replan {
+namespace control {
+
+TopicRobotInterface::TopicRobotInterface(ros::NodeHandle& nh, const std::string& command_topic,
+                                         const std::string& measured_topic, const std::vector<std::string>& joint_names,
+                                         const std::string& frame_id)
+    : joint_names_(joint_names), frame_id_(frame_id) {
+  sem_init(&available_, 0, 0);
+  publisher_ = nh.advertise<replan_msgs::JointCommand>(command_topic, 50);
+  subscriber_ =
+      nh.subscribe(measured_topic, 10, &TopicRobotInterface::onMeasured, this, ros::TransportHints().tcpNoDelay());
+  thread_ = std::thread(&TopicRobotInterface::publisherMain, this);
+}
+
+TopicRobotInterface::~TopicRobotInterface() {
+  quit_.store(true);
+  sem_post(&available_);
+  if (thread_.joinable()) thread_.join();
+  sem_destroy(&available_);
+}
+
+void TopicRobotInterface::write(const JointCommandData& command) {
+  if (!commands_.push(command)) {
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  sem_post(&available_);
+}
+
+bool TopicRobotInterface::readMeasured(MeasuredStateData* measured) {
+  bool any = false;
+  while (measured_.pop(measured)) any = true;
+  return any;
+}
+
+void TopicRobotInterface::onMeasured(const replan_msgs::MeasuredState::ConstPtr& msg) {
+  MeasuredStateData m;
+  fromMessage(*msg, &m);
+  const double qn = m.base_orientation.norm();
+  if (!m.base_position.allFinite() || !m.zmp.allFinite() || !std::isfinite(qn) || std::abs(qn - 1.0) > 1e-3 ||
+      !std::isfinite(m.left_normal_force) || !std::isfinite(m.right_normal_force)) {
+    measured_rejected_.fetch_add(1, std::memory_order_relaxed);
+    ROS_WARN_THROTTLE(5.0, "controller: rejected a measured state (non-finite value or quaternion norm %.4f)", qn);
+    return;
+  }
+  timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  m.stamp_ns = static_cast<int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+  measured_.push(m);  // a full ring means the loop is not reading: dropping the newest is harmless
+}
+
+void TopicRobotInterface::publisherMain() {
+  replan_msgs::JointCommand msg;
+  msg.header.frame_id = frame_id_;
+  msg.name = joint_names_;
+  JointCommandData command;
+  while (!quit_.load()) {
+    timespec deadline;
+    clock_gettime(CLOCK_REALTIME, &deadline);
+    deadline.tv_nsec += 100000000;
+    if (deadline.tv_nsec >= 1000000000) {
+      deadline.tv_nsec -= 1000000000;
+      ++deadline.tv_sec;
+    }
+    if (sem_timedwait(&available_, &deadline) != 0) continue;
+    while (commands_.pop(&command)) {
+      toMessage(command, &msg);
+      msg.header.stamp = ros::Time::now();
+      publisher_.publish(msg);
+      published_.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+}
+
+}  // namespace control
+}  // namespace replan
