@@ -9,8 +9,11 @@
   <depend>roscpp</depend>
   <depend>replan_msgs</depend>
   <depend>replan_core</depend>
+  <depend>replan_control</depend>
+  <depend>eigen</depend>
   <depend>visualization_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -1,0 +1,251 @@
+#include "replan_server/trajectory_validator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace replan {
+namespace server {
+
+using control::ControlSample;
+using control::kLegJoints;
+
+const char* toString(Verdict v) {
+  switch (v) {
+    case Verdict::kAccepted:
+      return "accepted";
+    case Verdict::kMalformed:
+      return "malformed";
+    case Verdict::kJointLimits:
+      return "joint limits";
+    case Verdict::kTooLate:
+      return "too late";
+    case Verdict::kDiscontinuous:
+      return "discontinuous";
+    case Verdict::kNotAtRest:
+      return "not at rest";
+    case Verdict::kNotStarted:
+      return "not started";
+  }
+  return "?";
+}
+
+bool ValidatorConfig::validate(std::string* error) const {
+  auto fail = [&](const char* m) {
+    *error = m;
+    return false;
+  };
+  if (!(dt >= 0.001 && dt <= 0.05)) return fail("dt must be in [0.001, 0.05] s");
+  if (frame_id.empty()) return fail("frame_id must not be empty");
+  if (start_margin_cycles < 1 || start_margin_cycles > 2000) return fail("start_margin_cycles must be in [1, 2000]");
+  if (!(continuity_tolerance > 0.0 && continuity_tolerance <= 0.5))
+    return fail("continuity_tolerance must be in (0, 0.5] rad");
+  if (!(base_continuity_tolerance > 0.0 && base_continuity_tolerance <= 0.5))
+    return fail("base_continuity_tolerance must be in (0, 0.5] m");
+  if (!(limit_tolerance >= 0.0 && limit_tolerance <= 0.1)) return fail("limit_tolerance must be in [0, 0.1] rad");
+  if (rest_samples < 2 || rest_samples > 2000) return fail("rest_samples must be in [2, 2000]");
+  if (!(rest_joint_velocity > 0.0 && rest_joint_velocity <= 1.0))
+    return fail("rest_joint_velocity must be in (0, 1] rad/s");
+  if (!(rest_com_velocity > 0.0 && rest_com_velocity <= 0.5)) return fail("rest_com_velocity must be in (0, 0.5] m/s");
+  if (!(com_support_margin >= -0.1 && com_support_margin <= 0.1))
+    return fail("com_support_margin must be in [-0.1, 0.1] m");
+  if (!(rest_sole_height_difference > 0.0 && rest_sole_height_difference <= 0.1))
+    return fail("rest_sole_height_difference must be in (0, 0.1] m");
+  if (max_samples < 2) return fail("max_samples must be at least 2");
+  return true;
+}
+
+TrajectoryValidator::TrajectoryValidator(const Robot& robot, const ValidatorConfig& config)
+    : robot_(robot), config_(config), joint_names_(robot.legJointNames()) {
+  for (int s = 0; s < 2; ++s) {
+    for (int i = 0; i < 6; ++i) {
+      lower_[static_cast<size_t>(6 * s + i)] = robot.legs[s].lower()[i];
+      upper_[static_cast<size_t>(6 * s + i)] = robot.legs[s].upper()[i];
+    }
+  }
+}
+
+void TrajectoryValidator::solePoses(const ControlSample& s, Eigen::Isometry3d soles[2]) const {
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() = s.base_position;
+  base.linear() = s.base_orientation.normalized().toRotationMatrix();
+  for (int side = 0; side < 2; ++side) {
+    Vector6d q;
+    for (int i = 0; i < 6; ++i) q[i] = s.q[static_cast<size_t>(6 * side + i)];
+    soles[side] = base * robot_.legs[side].forward(q);
+  }
+}
+
+ValidationResult TrajectoryValidator::malformed(const TrajectoryCandidate& t) const {
+  auto bad = [](const std::string& why) { return ValidationResult{Verdict::kMalformed, why}; };
+  if (t.frame_id != config_.frame_id) return bad("frame_id '" + t.frame_id + "' is not '" + config_.frame_id + "'");
+  if (t.start_index < 0) return bad("negative start index " + std::to_string(t.start_index));
+  if (t.samples.empty()) return {};
+  if (!(std::abs(t.dt - config_.dt) < 1e-9))
+    return bad("dt " + std::to_string(t.dt) + " s is not the controller period " + std::to_string(config_.dt));
+  if (t.joint_names != joint_names_) return bad("joint names are not the robot's 12 leg joints in chain order");
+  if (t.samples.size() > config_.max_samples)
+    return bad(std::to_string(t.samples.size()) + " samples, more than the buffer's " +
+               std::to_string(config_.max_samples));
+  int previous_step = t.samples.front().step_index;
+  for (size_t i = 0; i < t.samples.size(); ++i) {
+    const ControlSample& s = t.samples[i];
+    for (int j = 0; j < kLegJoints; ++j)
+      if (!std::isfinite(s.q[static_cast<size_t>(j)]))
+        return bad("sample " + std::to_string(i) + ": joint " + joint_names_[static_cast<size_t>(j)] +
+                   " is not finite");
+    if (!s.base_position.allFinite() || !s.base_orientation.coeffs().allFinite() || !s.com.allFinite() ||
+        !s.zmp.allFinite())
+      return bad("sample " + std::to_string(i) + ": base pose, CoM or ZMP is not finite");
+    if (std::abs(s.base_orientation.norm() - 1.0) > 1e-3)
+      return bad("sample " + std::to_string(i) + ": base orientation is not a unit quaternion");
+    if (s.support > 2) return bad("sample " + std::to_string(i) + ": unknown support phase");
+    // Step indices run consecutively: the same step, the next one, or standing (-1) in between.
+    const int step = s.step_index;
+    if (step < -1 || (step != previous_step && step != -1 && previous_step != -1 && step != previous_step + 1))
+      return bad("sample " + std::to_string(i) + ": step index jumps from " + std::to_string(previous_step) + " to " +
+                 std::to_string(step));
+    if (step != -1) previous_step = step;
+  }
+  return {};
+}
+
+ValidationResult TrajectoryValidator::limits(const TrajectoryCandidate& t) const {
+  for (size_t i = 0; i < t.samples.size(); ++i) {
+    for (size_t j = 0; j < static_cast<size_t>(kLegJoints); ++j) {
+      const double q = t.samples[i].q[j];
+      if (q < lower_[j] - config_.limit_tolerance || q > upper_[j] + config_.limit_tolerance) {
+        std::ostringstream os;
+        os << "sample " << i << ": " << joint_names_[j] << " = " << q << " rad outside [" << lower_[j] << ", "
+           << upper_[j] << "]";
+        return {Verdict::kJointLimits, os.str()};
+      }
+    }
+  }
+  return {};
+}
+
+ValidationResult TrajectoryValidator::continuity(const TrajectoryCandidate& t,
+                                                 const control::TrajectoryBuffer& buffer) const {
+  if (buffer.empty()) return {};
+  const int64_t k0 = t.start_index;
+  // Past the buffer's end the controller holds its last sample: that is what k0 continues.
+  const ControlSample& old = buffer.contains(k0) ? buffer.at(k0) : buffer.last();
+  const ControlSample& next = t.samples.front();
+  size_t worst = 0;
+  double worst_gap = 0.0;
+  for (size_t j = 0; j < static_cast<size_t>(kLegJoints); ++j) {
+    const double gap = std::abs(next.q[j] - old.q[j]);
+    if (gap > worst_gap) {
+      worst_gap = gap;
+      worst = j;
+    }
+  }
+  std::ostringstream os;
+  if (worst_gap > config_.continuity_tolerance) {
+    os << "at k0 = " << k0 << " " << joint_names_[worst] << " jumps " << worst_gap << " rad from the buffer (tolerance "
+       << config_.continuity_tolerance << ")";
+    return {Verdict::kDiscontinuous, os.str()};
+  }
+  const double base_gap = (next.base_position - old.base_position).norm();
+  if (base_gap > config_.base_continuity_tolerance) {
+    os << "at k0 = " << k0 << " the base jumps " << base_gap << " m from the buffer (tolerance "
+       << config_.base_continuity_tolerance << ")";
+    return {Verdict::kDiscontinuous, os.str()};
+  }
+  return {};
+}
+
+ValidationResult TrajectoryValidator::atRest(const TrajectoryCandidate& t) const {
+  auto bad = [](const std::string& why) { return ValidationResult{Verdict::kNotAtRest, why}; };
+  const ControlSample& last = t.samples.back();
+  if (last.support != 0) return bad("the last sample is not in double support");
+  const size_t n = t.samples.size();
+  const size_t first =
+      n > static_cast<size_t>(config_.rest_samples) ? n - static_cast<size_t>(config_.rest_samples) : 0;
+  for (size_t i = first + 1; i < n; ++i) {
+    const ControlSample& a = t.samples[i - 1];
+    const ControlSample& b = t.samples[i];
+    for (size_t j = 0; j < static_cast<size_t>(kLegJoints); ++j) {
+      const double speed = std::abs(b.q[j] - a.q[j]) / config_.dt;
+      if (speed > config_.rest_joint_velocity) {
+        std::ostringstream os;
+        os << joint_names_[j] << " still moves at " << speed << " rad/s " << (n - i) << " samples before the end";
+        return bad(os.str());
+      }
+    }
+    const double com_speed = (b.com - a.com).norm() / config_.dt;
+    if (com_speed > config_.rest_com_velocity) {
+      std::ostringstream os;
+      os << "the CoM still moves at " << com_speed << " m/s " << (n - i) << " samples before the end";
+      return bad(os.str());
+    }
+  }
+  Eigen::Isometry3d soles[2];
+  solePoses(last, soles);
+  if (std::abs(soles[0].translation().z() - soles[1].translation().z()) > config_.rest_sole_height_difference)
+    return bad("the soles are not on the same floor at the end");
+  std::vector<Eigen::Vector2d> corners;
+  const double hl = 0.5 * robot_.config.sole_length, hw = 0.5 * robot_.config.sole_width;
+  for (const auto& sole : soles)
+    for (double sx : {-hl, hl})
+      for (double sy : {-hw, hw}) corners.push_back((sole * Eigen::Vector3d(sx, sy, 0.0)).head<2>());
+  if (!insideConvexHull(corners, last.com.head<2>(), config_.com_support_margin)) {
+    std::ostringstream os;
+    os << "the final CoM (" << last.com.x() << ", " << last.com.y() << ") is not over the feet";
+    return bad(os.str());
+  }
+  return {};
+}
+
+ValidationResult TrajectoryValidator::validate(const TrajectoryCandidate& t, int64_t current_cycle,
+                                               const control::TrajectoryBuffer& buffer) const {
+  ValidationResult r = malformed(t);
+  if (!r.accepted() || t.samples.empty()) return r;
+  r = limits(t);
+  if (!r.accepted()) return r;
+  if (t.start_index < current_cycle + config_.start_margin_cycles) {
+    return {Verdict::kTooLate, "start index " + std::to_string(t.start_index) + " is not " +
+                                   std::to_string(config_.start_margin_cycles) + " cycles after the controller's " +
+                                   std::to_string(current_cycle)};
+  }
+  r = continuity(t, buffer);
+  if (!r.accepted()) return r;
+  return atRest(t);
+}
+
+bool insideConvexHull(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p, double margin) {
+  if (points.size() < 3) return false;
+  // Andrew's monotone chain, counter-clockwise.
+  std::vector<Eigen::Vector2d> pts = points;
+  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i - 1]) <= 0) --k;
+    hull[k++] = pts[i - 1];
+  }
+  hull.resize(k - 1);
+  if (hull.size() < 3) return false;
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d& a = hull[i];
+    const Eigen::Vector2d& b = hull[(i + 1) % hull.size()];
+    const Eigen::Vector2d edge = b - a;
+    // Signed distance to the left of the edge (inside for a counter-clockwise hull).
+    const double distance = (edge.x() * (p.y() - a.y()) - edge.y() * (p.x() - a.x())) / edge.norm();
+    if (distance < margin) return false;
+  }
+  return true;
+}
+
+}  // namespace server
+}  // namespace replan
