@@ -155,7 +155,7 @@ void ControlLoop::threadMain() {
     step();
     const int64_t done = monotonicNs();
     // A late cycle is never skipped: the next deadlines stay on the grid and the loop catches up.
-    statistics_.recordCycle(woke - deadline, done > deadline + period);
+    statistics_.recordCycle(woke - deadline, done > deadline + period, deadline);
   }
 }
 

@@ -20,10 +20,16 @@ double LatenessSnapshot::quantile(double q) const {
   return max_us;
 }
 
-void LatenessStatistics::recordCycle(int64_t lateness_ns, bool overrun) {
+void LatenessStatistics::recordCycle(int64_t lateness_ns, bool overrun, int64_t deadline_ns) {
   const int64_t ns = std::max<int64_t>(lateness_ns, 0);
   cycles_.fetch_add(1, std::memory_order_relaxed);
-  if (static_cast<double>(ns) > late_threshold_us_ * 1e3) late_.fetch_add(1, std::memory_order_relaxed);
+  if (static_cast<double>(ns) > late_threshold_us_ * 1e3) {
+    const uint64_t index = late_.fetch_add(1, std::memory_order_relaxed);
+    if (index < static_cast<uint64_t>(kLateEvents)) {
+      late_deadline_ns_[index].store(deadline_ns, std::memory_order_relaxed);
+      late_ns_[index].store(ns, std::memory_order_relaxed);
+    }
+  }
   if (overrun) overruns_.fetch_add(1, std::memory_order_relaxed);
   sum_ns_.fetch_add(static_cast<uint64_t>(ns), std::memory_order_relaxed);
   int64_t max = max_ns_.load(std::memory_order_relaxed);
@@ -41,6 +47,8 @@ void LatenessStatistics::reset() {
   max_ns_ = 0;
   sum_ns_ = 0;
   for (auto& h : histogram_) h = 0;
+  for (auto& e : late_deadline_ns_) e = 0;
+  for (auto& e : late_ns_) e = 0;
 }
 
 LatenessSnapshot LatenessStatistics::snapshot() const {
@@ -60,6 +68,10 @@ LatenessSnapshot LatenessStatistics::snapshot() const {
   s.overruns = overruns_.load(std::memory_order_relaxed);
   s.max_us = static_cast<double>(max_ns_.load(std::memory_order_relaxed)) * 1e-3;
   s.mean_us = counted ? static_cast<double>(sum_ns_.load(std::memory_order_relaxed)) * 1e-3 / counted : 0.0;
+  const uint64_t events = std::min<uint64_t>(s.late_cycles, kLateEvents);
+  for (uint64_t i = 0; i < events; ++i)
+    s.late_events.emplace_back(late_deadline_ns_[i].load(std::memory_order_relaxed),
+                               late_ns_[i].load(std::memory_order_relaxed));
   s.p50_us = s.quantile(0.5);
   s.p99_us = s.quantile(0.99);
   s.p999_us = s.quantile(0.999);

@@ -6,6 +6,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace replan {
@@ -22,6 +23,8 @@ struct LatenessSnapshot {
   double p50_us = 0.0, p99_us = 0.0, p999_us = 0.0;  ///< upper edge of the bin holding the quantile
   double max_us = 0.0;                               ///< exact
   double mean_us = 0.0;
+  /// The first late cycles: CLOCK_MONOTONIC deadline (ns) and lateness (ns), to correlate with the system.
+  std::vector<std::pair<int64_t, int64_t>> late_events;
 
   /// Upper edge of the histogram bin holding quantile q in [0, 1]; max_us for the open-ended bin.
   double quantile(double q) const;
@@ -34,8 +37,10 @@ class LatenessStatistics {
 
   explicit LatenessStatistics(double late_threshold_us = 2500.0) : late_threshold_us_(late_threshold_us) {}
 
-  /// One cycle woke `lateness_ns` after its deadline. Real-time safe (lock-free atomics).
-  void recordCycle(int64_t lateness_ns, bool overrun);
+  static constexpr int kLateEvents = 64;
+
+  /// One cycle woke `lateness_ns` after its CLOCK_MONOTONIC `deadline_ns`. Real-time safe (lock-free atomics).
+  void recordCycle(int64_t lateness_ns, bool overrun, int64_t deadline_ns = 0);
   /// One cycle had no sample to play. Real-time safe.
   void recordUnderrun() { underruns_.fetch_add(1, std::memory_order_relaxed); }
   /// Clears every counter. Call while no cycle is recorded (not real-time safe against concurrent records).
@@ -57,6 +62,8 @@ class LatenessStatistics {
   std::atomic<int64_t> max_ns_{0};
   std::atomic<uint64_t> sum_ns_{0};
   std::array<std::atomic<uint64_t>, kBins + 1> histogram_{};
+  std::array<std::atomic<int64_t>, kLateEvents> late_deadline_ns_{};
+  std::array<std::atomic<int64_t>, kLateEvents> late_ns_{};
 };
 
 }  // namespace control
