@@ -15,6 +15,7 @@ find_package(fcl REQUIRED)
 find_package(octomap REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
 
 catkin_package(
@@ -37,7 +38,7 @@ target_include_directories(replan_core PUBLIC include)
 target_include_directories(replan_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS}
                            ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(replan_core PUBLIC ${OMPL_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${urdfdom_LIBRARIES} yaml-cpp
-                      Threads::Threads)
+                      assimp::assimp Threads::Threads)
 target_compile_definitions(replan_core PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
 target_compile_options(replan_core PRIVATE ${REPLAN_WARNINGS})
 
