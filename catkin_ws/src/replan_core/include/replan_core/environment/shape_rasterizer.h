@@ -5,11 +5,13 @@
 /// exact cell/shape overlap, never a subset), so a 1 cm bar still occupies the 2 cm cells it passes through.
 #pragma once
 
-#include <octomap/OcTreeKey.h>
-
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
+
+// octomap's key header needs <cstdint> and <cstddef> first.
+#include <octomap/OcTreeKey.h>
 
 #include "replan_core/environment/obstacle_shape.h"
 

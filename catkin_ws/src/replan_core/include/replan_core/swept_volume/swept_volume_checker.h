@@ -1,0 +1,68 @@
+/// @file
+/// The planner's step check: is action a, taken from support sole s after previous action p, free in the
+/// current map? One FCL query per volume in free space; on a collision, the earliest colliding piece.
+#pragma once
+
+#include <fcl/geometry/octree/octree.h>
+
+#include <memory>
+#include <string>
+
+#include "replan_core/swept_volume/swept_volume_set.h"
+
+namespace replan {
+
+enum class StepCheck {
+  kFree,
+  kCollision,
+  kUnknownAction,  ///< action or previous action not in the set
+  kNonFinitePose,
+};
+const char* toString(StepCheck c);
+
+/// The piece that collided, in the world frame, for visualization and the planner's status.
+struct PieceHit {
+  StepPhase phase = StepPhase::kUp;
+  std::string link;      ///< the link whose sweep the piece holds
+  float t_begin = 0.0f;  ///< s since the lift-off of the step (up) or of this action's swing (down)
+  float t_end = 0.0f;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< box centre and axes, world
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
+};
+
+/// Counters, readable from any thread.
+struct CheckCounters {
+  uint64_t checks = 0, collisions = 0, fcl_queries = 0;
+};
+
+class SweptVolumeChecker {
+ public:
+  /// `tree` is the map's live FCL octree (OccupancyMap::fclTree()); checks see every later map update.
+  SweptVolumeChecker(std::shared_ptr<const SweptVolumeSet> set, std::shared_ptr<const fcl::OcTree<double>> tree);
+
+  const SweptVolumeSet& set() const { return *set_; }
+
+  /// Checks the step that lands `action` from support sole `support` (floor pose of the support foot on side
+  /// `support_side`), the feet having been placed by `previous_action` (ActionSet::standingAction() for a
+  /// walk's first step). Sets `hit` (when given) to the earliest colliding piece. No allocation unless `hit`
+  /// is set and a collision is found; not thread-safe per instance (use one checker per thread).
+  StepCheck check(const Pose2D& support, Side support_side, int previous_action, int action,
+                  PieceHit* hit = nullptr) const;
+
+  /// The world boxes of a step's volume (both halves), for visualization.
+  void stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
+                  std::vector<PieceHit>* pieces) const;
+
+  const CheckCounters& counters() const { return counters_; }
+
+ private:
+  bool volumeCollides(const VolumeRange& range, const Eigen::Isometry3d& support, bool mirror, int* piece) const;
+  bool boxCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents) const;
+  PieceHit worldPiece(const VolumePiece& p, const Eigen::Isometry3d& support, bool mirror) const;
+
+  std::shared_ptr<const SweptVolumeSet> set_;
+  std::shared_ptr<const fcl::OcTree<double>> tree_;
+  mutable CheckCounters counters_;
+};
+
+}  // namespace replan

@@ -1,0 +1,91 @@
+/// @file
+/// The precomputed swept volumes of a dense action set, as stored on disk and checked by the planner.
+///
+/// A step (previous action p, action a) from support sole s sweeps up(pose of p) ∪ down(a), both in the
+/// frame of s:
+/// - down(a): the second half of a's swing, from the apex to touch-down, then the double support before the
+///   next lift-off — union over the contexts of neighbouring steps (previous and next step at the extremes
+///   of the action set);
+/// - up(pose): the first half of the next swing, lift-off to apex, when the feet stand at `pose` — union
+///   over next steps at the extremes of the action set and every apex level.
+/// This is DESIGN.md's half-step split applied to our gait: each half depends on one relative foot pose.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "replan_core/action_set/action_set.h"
+#include "replan_core/swept_volume/volume_piece.h"
+
+namespace replan {
+
+struct SweptVolumeParameters {
+  double margin = 0.015;         ///< m added around every piece, on top of the measured sampling allowance
+  double sample_period = 0.001;  ///< s, fine sampling of the gait's motion when building
+  double piece_travel = 0.05;    ///< m, a new piece starts when a link point has moved this far
+  int leaf_pieces = 2;           ///< pieces per AABB-tree leaf
+  int threads = 2;               ///< precompute workers
+  bool validate(std::string* error) const;
+};
+
+enum class SweptVolumeStatus {
+  kOk,
+  kCacheMiss,     ///< no cache file for this content hash
+  kCacheCorrupt,  ///< a cache file that does not parse or does not match its hash
+  kIoError,
+  kBadParameters,
+  kGaitFailed,  ///< the gait could not walk the context steps needed for a volume
+  kEmptyActionSet,
+};
+const char* toString(SweptVolumeStatus s);
+
+class SweptVolumeSet {
+ public:
+  /// Bumped whenever the layout or the way volumes are computed changes.
+  static constexpr uint32_t kFormatVersion = 1;
+
+  const ActionSet& actions() const { return actions_; }
+  const SweptVolumeParameters& parameters() const { return params_; }
+  uint64_t contentHash() const { return content_hash_; }
+  const std::vector<std::string>& linkNames() const { return link_names_; }
+
+  const VolumeRange& upVolume(int pose_index) const { return up_[static_cast<size_t>(pose_index)]; }
+  const VolumeRange& downVolume(int action) const { return down_[static_cast<size_t>(action)]; }
+  const std::vector<VolumeNode>& nodes() const { return nodes_; }
+  const std::vector<VolumePiece>& pieces() const { return pieces_; }
+
+  /// Bytes held by the whole set (actions, trees, pieces, names).
+  size_t memoryUsage() const;
+
+  /// Writes the set to `path` atomically (temporary file, then rename).
+  SweptVolumeStatus save(const std::string& path, std::string* error) const;
+  /// Reads a set; fails with kCacheCorrupt when the file is damaged or its hash is not `expected_hash`.
+  static SweptVolumeStatus load(const std::string& path, uint64_t expected_hash, SweptVolumeSet* set,
+                                std::string* error);
+
+  // ---- assembly (used by the builder and by tests that build volumes from given pieces) ----
+  void reset(const ActionSet& actions, const SweptVolumeParameters& params, uint64_t content_hash,
+             const std::vector<std::string>& link_names);
+  /// Stores a volume made of `pieces` (support sole frame) and builds its AABB tree.
+  VolumeRange addVolume(std::vector<VolumePiece> pieces);
+  void setUpVolume(int pose_index, const VolumeRange& r) { up_[static_cast<size_t>(pose_index)] = r; }
+  void setDownVolume(int action, const VolumeRange& r) { down_[static_cast<size_t>(action)] = r; }
+
+ private:
+  int buildNode(std::vector<VolumePiece>* pieces, int begin, int end, std::vector<VolumeNode>* nodes) const;
+
+  ActionSet actions_;
+  SweptVolumeParameters params_;
+  uint64_t content_hash_ = 0;
+  std::vector<std::string> link_names_;
+  std::vector<VolumeRange> up_;    ///< by pose index
+  std::vector<VolumeRange> down_;  ///< by action id
+  std::vector<VolumeNode> nodes_;
+  std::vector<VolumePiece> pieces_;
+};
+
+/// The corners of a piece's box in its frame (support sole frame, left swing).
+void pieceCorners(const VolumePiece& p, Eigen::Vector3d corners[8]);
+
+}  // namespace replan

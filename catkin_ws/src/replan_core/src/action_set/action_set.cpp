@@ -1,0 +1,135 @@
+#include "replan_core/action_set/action_set.h"
+
+#include <cmath>
+#include <limits>
+
+namespace replan {
+
+namespace {
+
+std::vector<double> gridValues(double lo, double hi, double step) {
+  std::vector<double> v;
+  const int n = static_cast<int>(std::floor((hi - lo) / step + 1e-9));
+  for (int i = 0; i <= n; ++i) v.push_back(lo + i * step);
+  return v;
+}
+
+Pose2D mirror(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
+
+}  // namespace
+
+ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
+  ActionSetParameters p;
+  const double k = config.feet_separation > 0.0 ? config.feet_separation / 0.19 : 1.0;
+  p.x_min *= k;
+  p.x_max *= k;
+  p.x_step *= k;
+  p.y_min *= k;
+  p.y_max *= k;
+  p.y_step *= k;
+  for (double& h : p.apex_levels) h *= std::min(1.0, k);
+  p.sole_clearance *= k;
+  return p;
+}
+
+bool ActionSetParameters::validate(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  const double vals[] = {x_min, x_max, x_step, y_min, y_max, y_step, yaw_min, yaw_max, yaw_step, sole_clearance};
+  for (double v : vals)
+    if (!std::isfinite(v)) return fail("action set parameters must be finite");
+  if (x_min > x_max || y_min > y_max || yaw_min > yaw_max) return fail("action set: a min exceeds its max");
+  if (x_step <= 0.0 || y_step <= 0.0 || yaw_step <= 0.0) return fail("action set: steps must be > 0");
+  if (y_min <= 0.0) return fail("action set: y_min must be > 0 (the swing foot stays on its own side)");
+  if (apex_levels.empty()) return fail("action set: at least one apex level");
+  for (double h : apex_levels)
+    if (!(h > 0.0 && h <= 0.5)) return fail("action set: apex levels must lie in (0, 0.5] m");
+  if (sole_clearance < 0.0) return fail("action set: sole_clearance must be >= 0");
+  return true;
+}
+
+bool solesClear(const Pose2D& rel, double length, double width, double clearance) {
+  const double hl = 0.5 * (length + clearance), hw = 0.5 * (width + clearance);
+  const Eigen::Vector2d c(rel.x, rel.y);
+  const double co = std::cos(rel.yaw), si = std::sin(rel.yaw);
+  const Eigen::Vector2d axes[4] = {{1, 0}, {0, 1}, {co, si}, {-si, co}};
+  for (const auto& a : axes) {
+    // Projection radius of a rectangle on axis a: hl |a·u| + hw |a·v|.
+    const double r_support = hl * std::abs(a.x()) + hw * std::abs(a.y());
+    const double r_swing = hl * std::abs(a.dot(axes[2])) + hw * std::abs(a.dot(axes[3]));
+    if (std::abs(a.dot(c)) > r_support + r_swing) return true;
+  }
+  return false;
+}
+
+ActionSet ActionSet::enumerate(const RobotConfig& config, const ActionSetParameters& params) {
+  std::vector<Pose2D> poses;
+  for (double x : gridValues(params.x_min, params.x_max, params.x_step))
+    for (double y : gridValues(params.y_min, params.y_max, params.y_step))
+      for (double yaw : gridValues(params.yaw_min, params.yaw_max, params.yaw_step)) {
+        const Pose2D p(x, y, std::abs(yaw) < 1e-12 ? 0.0 : yaw);
+        if (solesClear(p, config.sole_length, config.sole_width, params.sole_clearance)) poses.push_back(p);
+      }
+  std::vector<std::pair<int, int>> actions;
+  for (int i = 0; i < static_cast<int>(poses.size()); ++i)
+    for (int h = 0; h < static_cast<int>(params.apex_levels.size()); ++h) actions.emplace_back(i, h);
+  return fromPoses(poses, params.apex_levels, actions);
+}
+
+ActionSet ActionSet::fromPoses(const std::vector<Pose2D>& poses, const std::vector<double>& apex_levels,
+                               const std::vector<std::pair<int, int>>& actions) {
+  ActionSet s;
+  s.poses_ = poses;
+  s.apex_levels_ = apex_levels;
+  for (const auto& a : actions) {
+    FootstepAction fa;
+    fa.pose_index = a.first;
+    fa.apex_level = a.second;
+    fa.landing = poses[static_cast<size_t>(a.first)];
+    fa.apex_height = apex_levels[static_cast<size_t>(a.second)];
+    s.actions_.push_back(fa);
+  }
+  s.index();
+  return s;
+}
+
+void ActionSet::index() {
+  by_pose_.assign(poses_.size(), {});
+  for (int i = 0; i < static_cast<int>(actions_.size()); ++i)
+    by_pose_[static_cast<size_t>(actions_[static_cast<size_t>(i)].pose_index)].push_back(i);
+}
+
+Pose2D ActionSet::relativeLanding(Side support_side, int id) const {
+  const Pose2D& p = action(id).landing;
+  return support_side == Side::kRight ? p : mirror(p);
+}
+
+Footstep ActionSet::apply(const Pose2D& support, Side support_side, int id) const {
+  Footstep f;
+  f.side = otherSide(support_side);
+  f.pose = support.compose(relativeLanding(support_side, id));
+  f.apex_height = action(id).apex_height;
+  return f;
+}
+
+int ActionSet::nearest(const Pose2D& rel, double apex) const {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < static_cast<int>(actions_.size()); ++i) {
+    const FootstepAction& a = actions_[static_cast<size_t>(i)];
+    const double dyaw = 0.2 * wrapAngle(a.landing.yaw - rel.yaw);
+    const double d =
+        std::hypot(a.landing.x - rel.x, a.landing.y - rel.y) + std::abs(dyaw) + 1e-3 * std::abs(a.apex_height - apex);
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
+int ActionSet::standingAction(double feet_separation) const { return nearest({0.0, feet_separation, 0.0}, 0.0); }
+
+}  // namespace replan

@@ -1,0 +1,138 @@
+#include "replan_core/swept_volume/swept_volume_checker.h"
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/narrowphase/collision.h>
+
+namespace replan {
+
+const char* toString(StepCheck c) {
+  switch (c) {
+    case StepCheck::kFree:
+      return "free";
+    case StepCheck::kCollision:
+      return "collision";
+    case StepCheck::kUnknownAction:
+      return "unknown action";
+    case StepCheck::kNonFinitePose:
+      return "non-finite pose";
+  }
+  return "?";
+}
+
+namespace {
+
+// Volumes are stored for a left swing (support = right foot). A right swing is their mirror image in the
+// support frame's xz plane: y -> -y, which maps a rotation R to M R M (M = diag(1, -1, 1)).
+Eigen::Vector3d mirrored(const Eigen::Vector3d& v, bool mirror) {
+  return mirror ? Eigen::Vector3d(v.x(), -v.y(), v.z()) : v;
+}
+Eigen::Matrix3d mirrored(const Eigen::Matrix3d& r, bool mirror) {
+  if (!mirror) return r;
+  const Eigen::Matrix3d m = Eigen::Vector3d(1, -1, 1).asDiagonal();
+  return m * r * m;
+}
+
+}  // namespace
+
+SweptVolumeChecker::SweptVolumeChecker(std::shared_ptr<const SweptVolumeSet> set,
+                                       std::shared_ptr<const fcl::OcTree<double>> tree)
+    : set_(std::move(set)), tree_(std::move(tree)) {}
+
+bool SweptVolumeChecker::boxCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) const {
+  ++counters_.fcl_queries;
+  const fcl::Box<double> box(2.0 * half);
+  fcl::CollisionRequest<double> request;  // one contact, no cost, no contact points: the fastest query
+  fcl::CollisionResult<double> result;
+  fcl::collide(&box, pose, tree_.get(), fcl::Transform3d::Identity(), request, result);
+  return result.isCollision();
+}
+
+bool SweptVolumeChecker::volumeCollides(const VolumeRange& range, const Eigen::Isometry3d& support, bool mirror,
+                                        int* piece) const {
+  if (range.node_count == 0) return false;
+  const VolumeNode* nodes = set_->nodes().data() + range.first_node;
+  const VolumePiece* pieces = set_->pieces().data() + range.first_piece;
+  int stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  int best = -1;
+  float best_t = 1e30f;
+  while (top > 0) {
+    const VolumeNode& n = nodes[stack[--top]];
+    if (n.t_min >= best_t) continue;  // cannot hold an earlier collision than the one found
+    Eigen::Isometry3d pose = support;
+    pose.translation() = support * mirrored(n.centre(), mirror);
+    if (!boxCollides(pose, n.halfExtents())) continue;
+    if (n.left < 0) {
+      for (int i = n.first_piece; i < n.first_piece + n.piece_count; ++i) {
+        const VolumePiece& p = pieces[i];
+        if (p.t_begin >= best_t) continue;
+        Eigen::Isometry3d pp = Eigen::Isometry3d::Identity();
+        pp.linear() = support.linear() * mirrored(p.rotation(), mirror);
+        pp.translation() = support * mirrored(p.centre(), mirror);
+        if (boxCollides(pp, p.halfExtents())) {
+          best = i;
+          best_t = p.t_begin;
+        }
+      }
+    } else if (top + 2 <= 64) {
+      // Earlier subtree on top, so that the first collision found tends to be the earliest.
+      const bool left_first = nodes[n.left].t_min <= nodes[n.right].t_min;
+      stack[top++] = left_first ? n.right : n.left;
+      stack[top++] = left_first ? n.left : n.right;
+    }
+  }
+  if (best >= 0 && piece) *piece = best;
+  return best >= 0;
+}
+
+PieceHit SweptVolumeChecker::worldPiece(const VolumePiece& p, const Eigen::Isometry3d& support, bool mirror) const {
+  PieceHit h;
+  h.phase = p.phase;
+  h.link = p.link >= 0 && p.link < static_cast<int>(set_->linkNames().size()) ? set_->linkNames()[p.link] : "";
+  h.t_begin = p.t_begin;
+  h.t_end = p.t_end;
+  h.pose.linear() = support.linear() * mirrored(p.rotation(), mirror);
+  h.pose.translation() = support * mirrored(p.centre(), mirror);
+  h.half_extents = p.halfExtents();
+  return h;
+}
+
+StepCheck SweptVolumeChecker::check(const Pose2D& support, Side support_side, int previous_action, int action,
+                                    PieceHit* hit) const {
+  const ActionSet& actions = set_->actions();
+  if (!actions.valid(action) || !actions.valid(previous_action)) return StepCheck::kUnknownAction;
+  if (!support.isFinite()) return StepCheck::kNonFinitePose;
+  ++counters_.checks;
+  const Eigen::Isometry3d s = support.toIsometry(0.0);
+  const bool mirror = support_side == Side::kLeft;
+  const VolumeRange& up = set_->upVolume(actions.action(previous_action).pose_index);
+  const VolumeRange& down = set_->downVolume(action);
+  int piece = -1;
+  // The up half comes first in time: a collision there is the earliest.
+  if (volumeCollides(up, s, mirror, &piece)) {
+    ++counters_.collisions;
+    if (hit) *hit = worldPiece(set_->pieces()[up.first_piece + static_cast<uint32_t>(piece)], s, mirror);
+    return StepCheck::kCollision;
+  }
+  if (volumeCollides(down, s, mirror, &piece)) {
+    ++counters_.collisions;
+    if (hit) *hit = worldPiece(set_->pieces()[down.first_piece + static_cast<uint32_t>(piece)], s, mirror);
+    return StepCheck::kCollision;
+  }
+  return StepCheck::kFree;
+}
+
+void SweptVolumeChecker::stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
+                                    std::vector<PieceHit>* out) const {
+  out->clear();
+  const ActionSet& actions = set_->actions();
+  if (!actions.valid(action) || !actions.valid(previous_action) || !support.isFinite()) return;
+  const Eigen::Isometry3d s = support.toIsometry(0.0);
+  const bool mirror = support_side == Side::kLeft;
+  for (const VolumeRange* r : {&set_->upVolume(actions.action(previous_action).pose_index), &set_->downVolume(action)})
+    for (uint32_t i = 0; i < r->piece_count; ++i)
+      out->push_back(worldPiece(set_->pieces()[r->first_piece + i], s, mirror));
+}
+
+}  // namespace replan
