@@ -65,7 +65,7 @@ void setLogSink(LogSink sink) {
 void setMinLogLevel(LogLevel level) { minLevelRef().store(static_cast<int>(level)); }
 LogLevel minLogLevel() { return static_cast<LogLevel>(minLevelRef().load()); }
 
-#define REPLAN_DEFINE_LOG_METHOD(method, level)     \
+#define REPLAN_DEFINE_LOG_METHOD(method, level) \
   void Logger::method(const char* fmt, ...) const { \
     va_list args;                                   \
     va_start(args, fmt);                            \

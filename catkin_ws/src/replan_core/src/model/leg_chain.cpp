@@ -47,8 +47,7 @@ bool LegChain::build(const RobotModel& model, const std::string& base_link, cons
     ++n;
   }
   if (n != kNumJoints) {
-    if (error)
-      *error = "leg " + base_link + " -> " + sole_frame + " has " + std::to_string(n) + " actuated joints, not 6";
+    if (error) *error = "leg " + base_link + " -> " + sole_frame + " has " + std::to_string(n) + " actuated joints, not 6";
     return false;
   }
   tip_ = acc;

@@ -122,8 +122,8 @@ ConfigStatus loadRobotConfig(const std::string& path, RobotConfig* config, std::
   }
   RobotConfig c;
   c.source_path = path;
-  if (!checkKeys(path, root, {"name", "urdf", "base_link", "legs", "sole", "standing", "upper_body_posture", "gait"},
-                 "", error))
+  if (!checkKeys(path, root,
+                 {"name", "urdf", "base_link", "legs", "sole", "standing", "upper_body_posture", "gait"}, "", error))
     return ConfigStatus::kInvalid;
   std::string urdf;
   if (!readString(path, root, "name", &c.name, error) || !readString(path, root, "urdf", &urdf, error) ||
@@ -218,7 +218,8 @@ ConfigStatus loadRobot(const std::string& name_or_path, Robot* robot, std::strin
   const std::string path = resolveRobotConfigPath(name_or_path);
   ConfigStatus status = loadRobotConfig(path, &r.config, error);
   if (status != ConfigStatus::kOk) return status;
-  if (RobotModel::fromUrdfFile(r.config.urdf_path, &r.model, error) != ModelStatus::kOk) return ConfigStatus::kInvalid;
+  if (RobotModel::fromUrdfFile(r.config.urdf_path, &r.model, error) != ModelStatus::kOk)
+    return ConfigStatus::kInvalid;
   if (r.model.linkIndex(r.config.base_link) < 0) {
     *error = path + ": base_link '" + r.config.base_link + "' is not a link of " + r.config.urdf_path;
     return ConfigStatus::kInvalid;

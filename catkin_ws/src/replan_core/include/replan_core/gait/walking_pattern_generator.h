@@ -18,12 +18,12 @@ namespace replan {
 
 enum class GaitStatus {
   kOk,
-  kEmptySequence,    ///< no footstep to walk
-  kNonFinite,        ///< NaN or inf in the initial state or a footstep
-  kUnreachableStep,  ///< a step outside the reach of the legs, or feet overlapping
-  kIkFailed,         ///< IK did not converge at some sample
-  kJointLimits,      ///< IK converged outside the joint limits
-  kBadSpliceIndex,   ///< k₀ outside the trajectory, or before a step that cannot be changed any more
+  kEmptySequence,     ///< no footstep to walk
+  kNonFinite,         ///< NaN or inf in the initial state or a footstep
+  kUnreachableStep,   ///< a step outside the reach of the legs, or feet overlapping
+  kIkFailed,          ///< IK did not converge at some sample
+  kJointLimits,       ///< IK converged outside the joint limits
+  kBadSpliceIndex,    ///< k₀ outside the trajectory, or before a step that cannot be changed any more
   kBadParameters,
 };
 const char* toString(GaitStatus s);

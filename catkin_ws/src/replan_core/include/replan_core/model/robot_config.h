@@ -25,10 +25,10 @@ struct RobotConfig {
   std::string source_path;  ///< the YAML file this came from
   std::string urdf_path;    ///< absolute
   std::string base_link;
-  LegConfig legs[2];                   ///< indexed by Side
-  double sole_length = 0.0;            ///< along the sole x axis (m)
-  double sole_width = 0.0;             ///< along the sole y axis (m)
-  double feet_separation = 0.0;        ///< lateral distance between sole centres when standing (m)
+  LegConfig legs[2];        ///< indexed by Side
+  double sole_length = 0.0; ///< along the sole x axis (m)
+  double sole_width = 0.0;  ///< along the sole y axis (m)
+  double feet_separation = 0.0;  ///< lateral distance between sole centres when standing (m)
   double standing_waist_height = 0.0;  ///< base_link height above the floor when standing (m)
   /// Joint → angle (rad) for every actuated joint that is not a leg joint.
   std::map<std::string, double> upper_body_posture;

@@ -28,8 +28,8 @@ struct Link {
   int parent_joint = -1;  ///< -1 for the root
   std::vector<int> child_joints;
   double mass = 0.0;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< in the link frame
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the CoM, link-frame axes
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();           ///< in the link frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       ///< about the CoM, link-frame axes
   std::vector<CollisionGeometry> collisions;
 };
 
