@@ -1,0 +1,52 @@
+/// @file
+/// The robot's collision bodies as the swept-volume code sees them, and its configuration at any instant of a
+/// φ_lower trajectory (the 5 ms samples interpolated: joints and base position linearly, base orientation by
+/// slerp — the motion the controller's servos follow between two commands).
+#pragma once
+
+#include <fcl/geometry/collision_geometry.h>
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "replan_core/gait/lower_body_trajectory.h"
+#include "replan_core/model/robot_config.h"
+
+namespace replan {
+
+struct RobotBody {
+  int link = -1;  ///< index into RobotModel::links()
+  std::string name;
+  bool lower_body = false;  ///< base link or a leg chain link; the rest is the upper body at fixed posture
+  /// Corners of each collision primitive's bounding box, link frame: their convex hull holds the link.
+  std::vector<Eigen::Vector3d> corners;
+  /// The exact primitives as FCL shapes, with their poses in the link frame.
+  std::vector<std::shared_ptr<fcl::CollisionGeometry<double>>> shapes;
+  std::vector<Eigen::Isometry3d> shape_origins;
+};
+
+class RobotBodies {
+ public:
+  /// Every link with collision geometry. Mesh geometry is not supported and makes `error` say so.
+  static bool fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out, std::string* error);
+
+  const Robot& robot() const { return *robot_; }
+  const std::vector<RobotBody>& bodies() const { return bodies_; }
+  /// The body that is this one's mirror image in the sagittal plane (itself for a centre link), found from
+  /// the geometry of the standing robot, not from names.
+  int mirrorBody(int body) const { return mirror_[static_cast<size_t>(body)]; }
+
+  /// World poses of all model links at time t (s since samples[0]); t is clamped into the trajectory.
+  /// Real-time safe once `link_poses` and `q` have their size.
+  void linkPosesAt(const LowerBodyTrajectory& traj, double t, std::vector<Eigen::Isometry3d>* link_poses,
+                   Eigen::VectorXd* q) const;
+
+ private:
+  std::shared_ptr<const Robot> robot_;
+  std::vector<RobotBody> bodies_;
+  std::vector<int> mirror_;
+};
+
+}  // namespace replan

@@ -1,0 +1,109 @@
+#include "replan_core/swept_volume/robot_bodies.h"
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace replan {
+
+bool RobotBodies::fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out, std::string* error) {
+  RobotBodies b;
+  b.robot_ = robot;
+  const RobotModel& model = robot->model;
+  if (model.linkIndex(robot->config.base_link) != model.rootLink()) {
+    if (error)
+      *error = "base link '" + robot->config.base_link + "' is not the URDF root: φ_lower's base pose cannot drive FK";
+    return false;
+  }
+  std::vector<bool> lower(model.links().size(), false);
+  lower[static_cast<size_t>(model.linkIndex(robot->config.base_link))] = true;
+  for (const auto& leg : robot->legs) {
+    for (int l : leg.childLinks()) lower[static_cast<size_t>(l)] = true;
+    lower[static_cast<size_t>(leg.soleLink())] = true;
+  }
+  for (size_t li = 0; li < model.links().size(); ++li) {
+    const Link& link = model.links()[li];
+    if (link.collisions.empty()) continue;
+    RobotBody body;
+    body.link = static_cast<int>(li);
+    body.name = link.name;
+    body.lower_body = lower[li];
+    for (const auto& g : link.collisions) {
+      Eigen::Vector3d half = Eigen::Vector3d::Zero();
+      switch (g.type) {
+        case CollisionGeometry::Type::kBox:
+          half = 0.5 * g.size;
+          body.shapes.push_back(std::make_shared<fcl::Box<double>>(g.size));
+          break;
+        case CollisionGeometry::Type::kCylinder:
+          half = {g.size.x(), g.size.x(), 0.5 * g.size.y()};
+          body.shapes.push_back(std::make_shared<fcl::Cylinder<double>>(g.size.x(), g.size.y()));
+          break;
+        case CollisionGeometry::Type::kSphere:
+          half = Eigen::Vector3d::Constant(g.size.x());
+          body.shapes.push_back(std::make_shared<fcl::Sphere<double>>(g.size.x()));
+          break;
+        case CollisionGeometry::Type::kMesh:
+          if (error) *error = "link '" + link.name + "': mesh collision geometry is not supported by swept volumes";
+          return false;
+      }
+      body.shape_origins.push_back(g.origin);
+      for (int i = 0; i < 8; ++i)
+        body.corners.push_back(g.origin * Eigen::Vector3d(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(),
+                                                          i & 4 ? half.z() : -half.z()));
+    }
+    b.bodies_.push_back(std::move(body));
+  }
+  // Mirror pairs from the standing posture: reflect each body's centre in the base frame's xz plane and take
+  // the body whose centre lies nearest.
+  Eigen::VectorXd q = robot->composeConfiguration(Vector6d::Zero(), Vector6d::Zero());
+  std::vector<Eigen::Isometry3d> poses;
+  model.forwardKinematics(Eigen::Isometry3d::Identity(), q, &poses);
+  std::vector<Eigen::Vector3d> centres;
+  for (const auto& body : b.bodies_) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& p : body.corners) c += poses[static_cast<size_t>(body.link)] * p;
+    centres.push_back(c / static_cast<double>(body.corners.size()));
+  }
+  for (size_t i = 0; i < centres.size(); ++i) {
+    const Eigen::Vector3d m(centres[i].x(), -centres[i].y(), centres[i].z());
+    int best = static_cast<int>(i);
+    double best_d = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < centres.size(); ++j) {
+      const double d = (centres[j] - m).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(j);
+      }
+    }
+    b.mirror_.push_back(best);
+  }
+  *out = std::move(b);
+  return true;
+}
+
+void RobotBodies::linkPosesAt(const LowerBodyTrajectory& traj, double t, std::vector<Eigen::Isometry3d>* link_poses,
+                              Eigen::VectorXd* q) const {
+  const double f = std::clamp(t / traj.dt, 0.0, static_cast<double>(traj.samples.size() - 1));
+  const size_t i = std::min(static_cast<size_t>(f), traj.samples.size() - 1);
+  const size_t j = std::min(i + 1, traj.samples.size() - 1);
+  const double s = f - static_cast<double>(i);
+  const LowerBodySample& a = traj.samples[i];
+  const LowerBodySample& b = traj.samples[j];
+  Vector6d ql, qr;
+  for (int k = 0; k < 6; ++k) {
+    ql[k] = (1.0 - s) * a.q[static_cast<size_t>(k)] + s * b.q[static_cast<size_t>(k)];
+    qr[k] = (1.0 - s) * a.q[static_cast<size_t>(k + 6)] + s * b.q[static_cast<size_t>(k + 6)];
+  }
+  *q = robot_->composeConfiguration(ql, qr);
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() = (1.0 - s) * a.base.translation() + s * b.base.translation();
+  base.linear() = Eigen::Quaterniond(a.base.linear()).slerp(s, Eigen::Quaterniond(b.base.linear())).toRotationMatrix();
+  robot_->model.forwardKinematics(base, *q, link_poses);
+}
+
+}  // namespace replan

@@ -1,0 +1,500 @@
+#include "replan_core/swept_volume/swept_volume_builder.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "replan_core/common/logger.h"
+
+namespace replan {
+
+namespace {
+
+const Logger kLog("replan.swept_volume");
+
+// ---- content hash (FNV-1a 64) ----
+struct Hasher {
+  uint64_t h = 1469598103934665603ull;
+  void bytes(const void* data, size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) {
+      h ^= p[i];
+      h *= 1099511628211ull;
+    }
+  }
+  void number(double v) { bytes(&v, sizeof(v)); }
+  void text(const std::string& s) {
+    number(static_cast<double>(s.size()));
+    bytes(s.data(), s.size());
+  }
+  void file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text(path.empty() ? std::string() : ss.str());
+  }
+};
+
+// ---- accumulation of one half-step volume over the context walks ----
+struct PieceAccum {
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< box axes in the support frame
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30), hi = Eigen::Vector3d::Constant(-1e30);
+  double max_step = 0.0;  ///< largest travel of a point between two fine samples in this window
+  int k_begin = 0, k_end = 0;
+  float t_begin = 0.0f, t_end = 0.0f;
+};
+
+struct VolumeAccum {
+  bool initialized = false;
+  std::vector<std::vector<PieceAccum>> bodies;  ///< per (canonical) body: its windows
+};
+
+/// Corner positions of every body at every fine instant of one half, in the canonical support frame.
+struct HalfSamples {
+  int instants = 0;
+  std::vector<std::vector<Eigen::Vector3d>> points;  ///< [instant][slot-major corners]: body b at offset[b]
+  std::vector<Eigen::Matrix3d> rotations;            ///< [instant * nbodies + slot]
+  std::vector<double> times;
+};
+
+class HalfSampler {
+ public:
+  explicit HalfSampler(const RobotBodies& bodies) : bodies_(bodies) {
+    size_t off = 0;
+    for (const auto& b : bodies.bodies()) {
+      offsets_.push_back(off);
+      off += b.corners.size();
+    }
+  }
+  /// Samples [t0, t1] of `traj`; points are put in `support`'s frame, mirrored when `mirror` (then body b is
+  /// stored in the slot of its mirror body). `t_ref` is subtracted from the stored times.
+  void sample(const LowerBodyTrajectory& traj, double t0, double t1, double period, const Eigen::Isometry3d& support,
+              bool mirror, double t_ref, HalfSamples* out) {
+    const auto& bodies = bodies_.bodies();
+    const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / period - 1e-9)));
+    out->instants = n + 1;
+    out->points.assign(static_cast<size_t>(n + 1), {});
+    out->rotations.assign(static_cast<size_t>(n + 1) * bodies.size(), Eigen::Matrix3d::Identity());
+    out->times.assign(static_cast<size_t>(n + 1), 0.0);
+    const Eigen::Isometry3d inv = support.inverse();
+    const Eigen::Matrix3d m = Eigen::Vector3d(1, -1, 1).asDiagonal();
+    for (int k = 0; k <= n; ++k) {
+      const double t = t0 + (t1 - t0) * k / n;
+      out->times[static_cast<size_t>(k)] = t - t_ref;
+      bodies_.linkPosesAt(traj, t, &poses_, &q_);
+      auto& pts = out->points[static_cast<size_t>(k)];
+      pts.resize(offsets_.empty() ? 0 : offsets_.back() + bodies.back().corners.size());
+      for (size_t b = 0; b < bodies.size(); ++b) {
+        const size_t slot = mirror ? static_cast<size_t>(bodies_.mirrorBody(static_cast<int>(b))) : b;
+        const Eigen::Isometry3d local = inv * poses_[static_cast<size_t>(bodies[b].link)];
+        out->rotations[static_cast<size_t>(k) * bodies.size() + slot] =
+            mirror ? Eigen::Matrix3d(m * local.linear() * m) : Eigen::Matrix3d(local.linear());
+        // A body and its mirror have the same number of corners on a symmetric robot; a mismatch is clipped.
+        const size_t count = std::min(bodies[b].corners.size(), bodies[slot].corners.size());
+        for (size_t c = 0; c < count; ++c) {
+          Eigen::Vector3d p = local * bodies[b].corners[c];
+          if (mirror) p.y() = -p.y();
+          pts[offsets_[slot] + c] = p;
+        }
+      }
+    }
+  }
+  size_t offset(size_t body) const { return offsets_[body]; }
+
+ private:
+  const RobotBodies& bodies_;
+  std::vector<size_t> offsets_;
+  std::vector<Eigen::Isometry3d> poses_;
+  Eigen::VectorXd q_;
+};
+
+double stepLength(const HalfSamples& s, size_t first, size_t count, int k) {
+  double d = 0.0;
+  for (size_t c = 0; c < count; ++c)
+    d = std::max(
+        d, (s.points[static_cast<size_t>(k)][first + c] - s.points[static_cast<size_t>(k - 1)][first + c]).norm());
+  return d;
+}
+
+void accumulate(const RobotBodies& rb, const HalfSampler& sampler, const HalfSamples& s, double piece_travel,
+                VolumeAccum* acc) {
+  const auto& bodies = rb.bodies();
+  if (!acc->initialized) {
+    // Windows from the first context walk: a new piece whenever a point of the body has travelled piece_travel.
+    acc->bodies.assign(bodies.size(), {});
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      std::vector<int> cuts = {0};
+      double travel = 0.0;
+      for (int k = 1; k < s.instants; ++k) {
+        travel += stepLength(s, sampler.offset(b), bodies[b].corners.size(), k);
+        if (travel > piece_travel && k < s.instants - 1) {
+          cuts.push_back(k);
+          travel = 0.0;
+        }
+      }
+      cuts.push_back(s.instants - 1);
+      for (size_t w = 0; w + 1 < cuts.size(); ++w) {
+        PieceAccum p;
+        p.k_begin = cuts[w];
+        p.k_end = cuts[w + 1];
+        const int mid = (p.k_begin + p.k_end) / 2;
+        p.axes = s.rotations[static_cast<size_t>(mid) * bodies.size() + b];
+        p.t_begin = static_cast<float>(s.times[static_cast<size_t>(p.k_begin)]);
+        p.t_end = static_cast<float>(s.times[static_cast<size_t>(p.k_end)]);
+        acc->bodies[b].push_back(p);
+      }
+    }
+    acc->initialized = true;
+  }
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    const size_t first = sampler.offset(b), count = bodies[b].corners.size();
+    for (PieceAccum& p : acc->bodies[b]) {
+      const Eigen::Matrix3d at = p.axes.transpose();
+      for (int k = p.k_begin; k <= std::min(p.k_end, s.instants - 1); ++k) {
+        for (size_t c = 0; c < count; ++c) {
+          const Eigen::Vector3d l = at * s.points[static_cast<size_t>(k)][first + c];
+          p.lo = p.lo.cwiseMin(l);
+          p.hi = p.hi.cwiseMax(l);
+        }
+        if (k > p.k_begin) p.max_step = std::max(p.max_step, stepLength(s, first, count, k));
+      }
+    }
+  }
+}
+
+std::vector<VolumePiece> finalize(const VolumeAccum& acc, StepPhase phase, double margin, double* allowance) {
+  std::vector<VolumePiece> out;
+  for (size_t b = 0; b < acc.bodies.size(); ++b)
+    for (const PieceAccum& p : acc.bodies[b]) {
+      if (p.lo.x() > p.hi.x()) continue;
+      *allowance = std::max(*allowance, p.max_step);
+      // Margin, the sampling allowance, and 10 µm for the float storage.
+      const Eigen::Vector3d half = 0.5 * (p.hi - p.lo) + Eigen::Vector3d::Constant(margin + p.max_step + 1e-5);
+      VolumePiece v;
+      v.set(p.axes * (0.5 * (p.lo + p.hi)), Eigen::Quaterniond(p.axes), half);
+      v.t_begin = p.t_begin;
+      v.t_end = p.t_end;
+      v.link = static_cast<int16_t>(b);
+      v.phase = phase;
+      out.push_back(v);
+    }
+  return out;
+}
+
+// ---- the context walks ----
+struct Corners {
+  std::vector<Pose2D> previous;                 ///< 8 landing poses for the previous step p
+  std::vector<std::pair<Pose2D, double>> next;  ///< 16: 8 poses x {lowest, highest apex} for the next step n
+};
+
+Pose2D mirrorPose(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
+
+struct Walk {
+  LowerBodyTrajectory traj;
+  Pose2D right_support, left_support;  ///< the sole poses that support x and n
+};
+
+/// Walks (p, x@h, n) from a standing stance: p is a right step from the left foot, x a left step from the
+/// right foot, n a right step from the left foot. Fails when the gait fails or violates joint limits.
+bool walk(const MotionSource& motion, const Pose2D& p, const Pose2D& x, double h, const Pose2D& n, double n_apex,
+          Walk* w, std::string* why) {
+  const WalkState start = motion.standing(Pose2D());
+  const Pose2D left0 = start.feet[static_cast<int>(Side::kLeft)];
+  std::vector<Footstep> steps(3);
+  steps[0].side = Side::kRight;
+  steps[0].pose = left0.compose(mirrorPose(p));
+  steps[0].apex_height = 0.05;
+  steps[1].side = Side::kLeft;
+  steps[1].pose = steps[0].pose.compose(x);
+  steps[1].apex_height = h;
+  steps[2].side = Side::kRight;
+  steps[2].pose = steps[1].pose.compose(mirrorPose(n));
+  steps[2].apex_height = n_apex;
+  steps[0].apex_height = std::min(0.05, n_apex);
+  const GaitStatus st = motion.generate(start, steps, &w->traj, why);
+  if (st != GaitStatus::kOk) {
+    if (why) *why = "gait status " + std::to_string(static_cast<int>(st)) + ": " + *why;
+    return false;
+  }
+  if (w->traj.checks.joint_limit_violations > 0 || w->traj.timing.size() != 3) {
+    if (why) *why = "joint limits";
+    return false;
+  }
+  w->right_support = steps[0].pose;
+  w->left_support = steps[1].pose;
+  return true;
+}
+
+struct PoseResult {
+  bool up_ok = false;
+  std::vector<int> kept_actions;               ///< candidate action ids
+  std::vector<std::vector<VolumePiece>> down;  ///< parallel to kept_actions
+  std::vector<VolumePiece> up;
+  size_t runs = 0, failures = 0;
+  double allowance = 0.0;
+  std::string last_failure;
+};
+
+double seconds(const LowerBodyTrajectory& t, int64_t k) { return static_cast<double>(k - t.start_index) * t.dt; }
+
+void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Corners& corners,
+               const MotionSource& motion, const SweptVolumeParameters& params, PoseResult* r) {
+  HalfSampler sampler(rb);
+  HalfSamples samples;
+  VolumeAccum up;
+  std::vector<bool> n_covered(corners.next.size(), false);
+  const Pose2D& x = cand.poses()[static_cast<size_t>(pose)];
+  const std::vector<int>& ids = cand.actionsAtPose(pose);
+  Walk w;
+  auto addUp = [&](size_t ni) {
+    const StepTiming& tn = w.traj.timing[2];
+    const double lift = seconds(w.traj, tn.swing_begin), mid = 0.5 * (lift + seconds(w.traj, tn.swing_end));
+    sampler.sample(w.traj, lift, mid, params.sample_period, w.left_support.toIsometry(), true, lift, &samples);
+    accumulate(rb, sampler, samples, params.piece_travel, &up);
+    n_covered[ni] = true;
+  };
+  int surviving_level = -1;
+  for (size_t li = 0; li < ids.size(); ++li) {
+    const FootstepAction& a = cand.action(ids[li]);
+    VolumeAccum down;
+    bool ok = true;
+    for (size_t pi = 0; pi < corners.previous.size() && ok; ++pi) {
+      const size_t ni = (static_cast<size_t>(a.apex_level) * corners.previous.size() + pi) % corners.next.size();
+      ++r->runs;
+      std::string why;
+      if (!walk(motion, corners.previous[pi], x, a.apex_height, corners.next[ni].first, corners.next[ni].second, &w,
+                &why)) {
+        ok = false;
+        ++r->failures;
+        r->last_failure = why;
+        break;
+      }
+      const StepTiming& tx = w.traj.timing[1];
+      const double lift = seconds(w.traj, tx.swing_begin);
+      const double mid = 0.5 * (lift + seconds(w.traj, tx.swing_end));
+      const double next_lift = seconds(w.traj, w.traj.timing[2].swing_begin);
+      sampler.sample(w.traj, mid, next_lift, params.sample_period, w.right_support.toIsometry(), false, lift, &samples);
+      accumulate(rb, sampler, samples, params.piece_travel, &down);
+      addUp(ni);
+    }
+    if (!ok) continue;
+    surviving_level = ids[li];
+    r->kept_actions.push_back(ids[li]);
+    r->down.push_back(finalize(down, StepPhase::kDown, params.margin, &r->allowance));
+  }
+  if (surviving_level < 0) return;
+  // Next-step corners whose walk failed with another apex of x: walk them with a surviving one.
+  const FootstepAction& a = cand.action(surviving_level);
+  for (size_t ni = 0; ni < corners.next.size(); ++ni) {
+    if (n_covered[ni]) continue;
+    ++r->runs;
+    std::string why;
+    if (!walk(motion, corners.previous[0], x, a.apex_height, corners.next[ni].first, corners.next[ni].second, &w,
+              &why)) {
+      ++r->failures;
+      r->last_failure = why;
+      r->kept_actions.clear();  // the up volume of this pose cannot be certified
+      r->down.clear();
+      return;
+    }
+    addUp(ni);
+  }
+  r->up = finalize(up, StepPhase::kUp, params.margin, &r->allowance);
+  r->up_ok = true;
+}
+
+/// The 8 extreme poses of the candidate set (one per octant of its normalized x/y/θ range) that the gait can
+/// walk as a single step, the furthest first.
+bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* corners, size_t* runs,
+                   std::string* error) {
+  const auto& poses = cand.poses();
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30), hi = -lo;
+  for (const auto& p : poses) {
+    lo = lo.cwiseMin(Eigen::Vector3d(p.x, p.y, p.yaw));
+    hi = hi.cwiseMax(Eigen::Vector3d(p.x, p.y, p.yaw));
+  }
+  const Eigen::Vector3d mid = 0.5 * (lo + hi), range = (hi - lo).cwiseMax(1e-9);
+  const double h_lo = cand.apexLevels().front(), h_hi = cand.apexLevels().back();
+  for (int o = 0; o < 8; ++o) {
+    const Eigen::Vector3d d(o & 1 ? 1 : -1, o & 2 ? 1 : -1, o & 4 ? 1 : -1);
+    std::vector<std::pair<double, int>> order;
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const Eigen::Vector3d u = (Eigen::Vector3d(poses[i].x, poses[i].y, poses[i].yaw) - mid).cwiseQuotient(range);
+      order.emplace_back(-d.dot(u), static_cast<int>(i));
+    }
+    std::sort(order.begin(), order.end());
+    bool found = false;
+    for (size_t k = 0; k < order.size() && k < 40 && !found; ++k) {
+      const Pose2D& c = poses[static_cast<size_t>(order[k].second)];
+      // The corner must be walkable as previous step and as next step at both apex extremes.
+      Walk w;
+      std::string why;
+      ++*runs;
+      if (!walk(motion, c, c, h_lo, c, h_hi, &w, &why)) continue;
+      found = true;
+      corners->previous.push_back(c);
+      corners->next.emplace_back(c, h_lo);
+      corners->next.emplace_back(c, h_hi);
+    }
+    if (!found) {
+      if (error) *error = "no walkable corner pose in octant " + std::to_string(o) + " of the action set";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+uint64_t sweptVolumeContentHash(const Robot& robot, const GaitParameters& g, const ActionSetParameters& a,
+                                const SweptVolumeParameters& p) {
+  Hasher h;
+  h.number(SweptVolumeSet::kFormatVersion);
+  h.number(static_cast<double>(sizeof(VolumePiece)));
+  h.file(robot.config.urdf_path);
+  h.file(robot.config.source_path);
+  for (double v : {g.dt, g.single_support, g.double_support, g.initial_double_support, g.final_settle,
+                   g.preview_horizon, g.com_height, g.default_apex_height, g.max_apex_height})
+    h.number(v);
+  for (double v :
+       {a.x_min, a.x_max, a.x_step, a.y_min, a.y_max, a.y_step, a.yaw_min, a.yaw_max, a.yaw_step, a.sole_clearance})
+    h.number(v);
+  for (double v : a.apex_levels) h.number(v);
+  // Not the thread count: it does not change the result.
+  for (double v : {p.margin, p.sample_period, p.piece_travel, static_cast<double>(p.leaf_pieces)}) h.number(v);
+  return h.h;
+}
+
+SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, const ActionSet& cand,
+                                    const MotionSource& motion, const SweptVolumeParameters& params,
+                                    uint64_t content_hash, const BuildProgressCallback& progress, SweptVolumeSet* out,
+                                    BuildReport* report, std::string* error) {
+  const auto t_start = std::chrono::steady_clock::now();
+  BuildReport local;
+  if (!report) report = &local;
+  *report = BuildReport();
+  if (!params.validate(error)) return SweptVolumeStatus::kBadParameters;
+  if (cand.size() == 0) {
+    if (error) *error = "no candidate action";
+    return SweptVolumeStatus::kEmptyActionSet;
+  }
+  report->candidate_actions = cand.size();
+  Corners corners;
+  if (!chooseCorners(cand, motion, &corners, &report->gait_runs, error)) return SweptVolumeStatus::kGaitFailed;
+
+  const size_t n_poses = cand.poses().size();
+  std::vector<PoseResult> results(n_poses);
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex progress_mutex;
+  auto worker = [&]() {
+    for (size_t i = next++; i < n_poses; i = next++) {
+      buildPose(*bodies, cand, static_cast<int>(i), corners, motion, params, &results[i]);
+      const size_t d = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        BuildProgress bp;
+        bp.done = d;
+        bp.total = n_poses;
+        bp.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        progress(bp);
+      }
+    }
+  };
+  const int n_threads = std::max(1, std::min<int>(params.threads, static_cast<int>(n_poses)));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n_threads; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  report->threads = n_threads;
+
+  // Assemble the kept actions, re-indexing the poses that kept at least one action.
+  std::vector<Pose2D> poses;
+  std::vector<std::pair<int, int>> acts;
+  std::vector<int> pose_of_result(n_poses, -1);
+  std::string last_failure;
+  for (size_t i = 0; i < n_poses; ++i) {
+    const PoseResult& r = results[i];
+    report->gait_runs += r.runs;
+    report->gait_failures += r.failures;
+    report->sampling_allowance = std::max(report->sampling_allowance, r.allowance);
+    if (!r.last_failure.empty()) last_failure = r.last_failure;
+    if (!r.up_ok || r.kept_actions.empty()) continue;
+    pose_of_result[i] = static_cast<int>(poses.size());
+    poses.push_back(cand.poses()[i]);
+    for (int id : r.kept_actions) acts.emplace_back(pose_of_result[i], cand.action(id).apex_level);
+  }
+  if (acts.empty()) {
+    if (error) *error = "the gait walked no action of the set (last failure: " + last_failure + ")";
+    return SweptVolumeStatus::kGaitFailed;
+  }
+  const ActionSet kept = ActionSet::fromPoses(poses, cand.apexLevels(), acts);
+  std::vector<std::string> names;
+  for (const auto& b : bodies->bodies()) names.push_back(b.name);
+  out->reset(kept, params, content_hash, names);
+  int action_id = 0;
+  for (size_t i = 0; i < n_poses; ++i) {
+    if (pose_of_result[i] < 0) continue;
+    PoseResult& r = results[i];
+    out->setUpVolume(pose_of_result[i], out->addVolume(std::move(r.up)));
+    for (auto& d : r.down) out->setDownVolume(action_id++, out->addVolume(std::move(d)));
+  }
+  report->kept_actions = kept.size();
+  report->kept_poses = poses.size();
+  report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (report->gait_failures > 0)
+    kLog.info("%zu of %zu context walks failed (last: %s); their actions were dropped", report->gait_failures,
+              report->gait_runs, last_failure.c_str());
+  return SweptVolumeStatus::kOk;
+}
+
+SweptVolumeStatus loadOrBuildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, const GaitParameters& gait,
+                                          const ActionSetParameters& action_params, const MotionSource& motion,
+                                          const SweptVolumeParameters& params, const std::string& cache_dir,
+                                          const BuildProgressCallback& progress, SweptVolumeSet* out,
+                                          BuildReport* report, std::string* error) {
+  const Robot& robot = bodies->robot();
+  if (!action_params.validate(error) || !params.validate(error)) return SweptVolumeStatus::kBadParameters;
+  const uint64_t hash = sweptVolumeContentHash(robot, gait, action_params, params);
+  char name[64];
+  std::snprintf(name, sizeof(name), "swept_volumes_%016llx.bin", static_cast<unsigned long long>(hash));
+  const std::string path = cache_dir + "/" + robot.config.name + "_" + name;
+  std::string why;
+  const SweptVolumeStatus st = SweptVolumeSet::load(path, hash, out, &why);
+  if (st == SweptVolumeStatus::kOk) {
+    kLog.info("swept volumes loaded from %s: %zu actions, %.1f MB", path.c_str(), out->actions().size(),
+              out->memoryUsage() / 1e6);
+    return st;
+  }
+  kLog.info("swept volumes: %s; precomputing with %d threads", why.c_str(), params.threads);
+  int last_pct = -1;
+  auto log_progress = [&](const BuildProgress& p) {
+    const int pct = static_cast<int>(100 * p.done / std::max<size_t>(1, p.total));
+    if (pct / 5 != last_pct / 5) {
+      last_pct = pct;
+      kLog.info("swept volumes: %3d %% (%zu/%zu landing poses, %.1f s)", pct, p.done, p.total, p.elapsed_s);
+    }
+    if (progress) progress(p);
+  };
+  const ActionSet cand = ActionSet::enumerate(robot.config, action_params);
+  const SweptVolumeStatus b = buildSweptVolumes(bodies, cand, motion, params, hash, log_progress, out, report, error);
+  if (b != SweptVolumeStatus::kOk) return b;
+  std::error_code ec;
+  std::filesystem::create_directories(cache_dir, ec);
+  const SweptVolumeStatus s = out->save(path, error);
+  if (s != SweptVolumeStatus::kOk) {
+    kLog.warn("swept volumes computed but not cached: %s", error ? error->c_str() : "");
+  } else {
+    kLog.info("swept volumes cached in %s: %zu actions, %.1f MB", path.c_str(), out->actions().size(),
+              out->memoryUsage() / 1e6);
+  }
+  return SweptVolumeStatus::kOk;
+}
+
+}  // namespace replan

@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "replan_core/action_set/action_set.h"
+
+using namespace replan;
+
+namespace {
+RobotConfig hrp2Like() {
+  RobotConfig c;
+  c.sole_length = 0.24;
+  c.sole_width = 0.14;
+  c.feet_separation = 0.19;
+  return c;
+}
+}  // namespace
+
+TEST(ActionSet, SolesClearance) {
+  EXPECT_TRUE(solesClear({0.0, 0.19, 0.0}, 0.24, 0.14, 0.02));   // 5 cm gap
+  EXPECT_FALSE(solesClear({0.0, 0.15, 0.0}, 0.24, 0.14, 0.02));  // 1 cm gap < clearance
+  EXPECT_FALSE(solesClear({0.0, 0.13, 0.0}, 0.24, 0.14, 0.0));   // overlap
+  EXPECT_TRUE(solesClear({0.30, 0.0, 0.0}, 0.24, 0.14, 0.02));   // ahead, 6 cm gap
+  // Rotating the swing foot by 0.3 rad at 0.17 m brings its inner heel corner to the support sole.
+  EXPECT_TRUE(solesClear({0.0, 0.17, 0.0}, 0.24, 0.14, 0.02));
+  EXPECT_FALSE(solesClear({0.0, 0.17, 0.3}, 0.24, 0.14, 0.02));
+}
+
+TEST(ActionSet, DenseGridWithinBoundsAndNoOverlap) {
+  const RobotConfig c = hrp2Like();
+  const ActionSetParameters p = ActionSetParameters::forRobot(c);
+  std::string error;
+  ASSERT_TRUE(p.validate(&error)) << error;
+  const ActionSet set = ActionSet::enumerate(c, p);
+  EXPECT_GE(set.size(), 2000u);
+  EXPECT_EQ(set.size(), set.poses().size() * p.apex_levels.size());
+  for (const auto& a : set.actions()) {
+    EXPECT_TRUE(solesClear(a.landing, c.sole_length, c.sole_width, p.sole_clearance));
+    EXPECT_GE(a.landing.x, p.x_min - 1e-9);
+    EXPECT_LE(a.landing.x, p.x_max + 1e-9);
+    EXPECT_GT(a.landing.y, 0.0);
+    EXPECT_LE(a.apex_height, 0.25 + 1e-9);
+  }
+  EXPECT_NEAR(set.actions().back().apex_height, 0.25, 1e-12);
+}
+
+TEST(ActionSet, ApplyMirrorsForTheRightSwing) {
+  const ActionSet set = ActionSet::fromPoses({{0.2, 0.2, 0.1}}, {0.05, 0.1}, {{0, 0}, {0, 1}});
+  const Footstep left = set.apply({1.0, 0.0, M_PI / 2}, Side::kRight, 1);
+  EXPECT_EQ(left.side, Side::kLeft);
+  EXPECT_NEAR(left.pose.x, 1.0 - 0.2, 1e-12);
+  EXPECT_NEAR(left.pose.y, 0.2, 1e-12);
+  EXPECT_NEAR(left.pose.yaw, M_PI / 2 + 0.1, 1e-12);
+  EXPECT_NEAR(left.apex_height, 0.1, 1e-12);
+  const Footstep right = set.apply({0.0, 0.0, 0.0}, Side::kLeft, 0);
+  EXPECT_EQ(right.side, Side::kRight);
+  EXPECT_NEAR(right.pose.y, -0.2, 1e-12);
+  EXPECT_NEAR(right.pose.yaw, -0.1, 1e-12);
+  EXPECT_EQ(set.actionsAtPose(0).size(), 2u);
+  EXPECT_EQ(set.nearest({0.19, 0.21, 0.1}, 0.2), 1);
+}
+
+TEST(ActionSet, ParametersAreValidated) {
+  ActionSetParameters p;
+  std::string error;
+  p.x_step = 0.0;
+  EXPECT_FALSE(p.validate(&error));
+  p = ActionSetParameters();
+  p.y_min = -0.1;
+  EXPECT_FALSE(p.validate(&error));
+  p = ActionSetParameters();
+  p.apex_levels = {0.6};
+  EXPECT_FALSE(p.validate(&error));
+}
