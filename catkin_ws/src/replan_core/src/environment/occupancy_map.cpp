@@ -28,6 +28,7 @@ bool OccupancyMapParameters::validate(std::string* error) const {
   if (!(max_range > 0.0 && max_range <= 100.0)) return fail("max_range must lie in (0, 100] m");
   if (max_points_per_cloud < 1) return fail("max_points_per_cloud must be >= 1");
   if (max_cells_per_obstacle < 1) return fail("max_cells_per_obstacle must be >= 1");
+  if (!(std::abs(min_point_height) <= 1.0)) return fail("min_point_height must lie in [-1, 1] m");
   return true;
 }
 
@@ -176,16 +177,22 @@ MapStatus OccupancyMap::insertPointCloud(const std::vector<Eigen::Vector3d>& poi
     if (error) *error = "sensor origin has NaN or inf values";
     return MapStatus::kNonFinitePoint;
   }
-  size_t finite = 0;
-  for (const auto& p : points) finite += p.allFinite() ? 1 : 0;
+  size_t finite = 0, floor = 0;
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    ++finite;
+    if (p.z() < params_.min_point_height) ++floor;
+  }
   result->points_rejected = points.size() - finite;
+  result->points_floor = floor;
+  finite -= floor;
   // Decimate evenly so that one flood of points cannot stall the planner.
   const size_t stride = std::max<size_t>(1, (finite + params_.max_points_per_cloud - 1) / params_.max_points_per_cloud);
   octomap::Pointcloud cloud;
   cloud.reserve(finite / stride + 1);
   size_t n = 0;
   for (const auto& p : points) {
-    if (!p.allFinite()) continue;
+    if (!p.allFinite() || p.z() < params_.min_point_height) continue;
     if (n++ % stride == 0)
       cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   }

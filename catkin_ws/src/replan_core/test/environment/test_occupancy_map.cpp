@@ -177,9 +177,12 @@ TEST(OccupancyMap, PointCloudInputIsBoundedAndValidated) {
   std::vector<Eigen::Vector3d> pts;
   for (int i = 0; i < 1000; ++i) pts.emplace_back(1.0, -0.5 + 0.001 * i, 0.3);
   pts.emplace_back(std::numeric_limits<double>::quiet_NaN(), 0, 0);
+  pts.emplace_back(1.0, 0.0, 0.005);  // the floor
   CloudInsertion ins;
   ASSERT_EQ(map.insertPointCloud(pts, {0, 0, 0.3}, &ins), MapStatus::kOk);
   EXPECT_EQ(ins.points_rejected, 1u);
+  EXPECT_EQ(ins.points_floor, 1u);
+  EXPECT_FALSE(map.isOccupied({1.0, 0.0, 0.005}));
   EXPECT_LE(ins.points_used, 100u);
   EXPECT_GE(ins.points_used, 50u);
   const uint64_t rev = map.revision();

@@ -24,9 +24,11 @@
 namespace replan {
 
 struct OccupancyMapParameters {
-  double resolution = 0.02;                 ///< m, cell size
-  double max_range = 6.0;                   ///< m, point-cloud rays are cut here (bounds the insertion time)
-  size_t max_points_per_cloud = 20000;      ///< larger clouds are decimated evenly (bounds the insertion time)
+  double resolution = 0.02;             ///< m, cell size
+  double max_range = 6.0;               ///< m, point-cloud rays are cut here (bounds the insertion time)
+  size_t max_points_per_cloud = 20000;  ///< larger clouds are decimated evenly (bounds the insertion time)
+  /// m; cloud points below this height are the floor, not obstacles: the soles stand there (floor at z = 0)
+  double min_point_height = 0.02;
   size_t max_cells_per_obstacle = 2000000;  ///< a tracked obstacle occupying more is rejected
   bool validate(std::string* error) const;
 };
@@ -36,6 +38,7 @@ struct CloudInsertion {
   size_t points_in = 0;
   size_t points_used = 0;      ///< after dropping non-finite points and decimation
   size_t points_rejected = 0;  ///< non-finite
+  size_t points_floor = 0;     ///< below min_point_height
   size_t cells_changed = 0;    ///< fused-map cells added or deleted
 };
 
