@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -198,38 +199,46 @@ Pose2D mirrorPose(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
 
 struct Walk {
   LowerBodyTrajectory traj;
-  Pose2D right_support, left_support;  ///< the sole poses that support x and n
+  std::vector<Pose2D> supports;  ///< the support sole of each step taken
 };
 
-/// Walks (p, x@h, n) from a standing stance: p is a right step from the left foot, x a left step from the
-/// right foot, n a right step from the left foot. Fails when the gait fails or violates joint limits.
-bool walk(const MotionSource& motion, const Pose2D& p, const Pose2D& x, double h, const Pose2D& n, double n_apex,
-          Walk* w, std::string* why) {
+/// Walks from the standing stance a sequence of steps given relative to their support sole (left-swing form;
+/// mirrored for right swings), the first swing on `first`. Fails when the gait fails or violates joint limits.
+bool walkSequence(const MotionSource& motion, Side first, const std::vector<std::pair<Pose2D, double>>& rel, Walk* w,
+                  std::string* why) {
   const WalkState start = motion.standing(Pose2D());
-  const Pose2D left0 = start.feet[static_cast<int>(Side::kLeft)];
-  std::vector<Footstep> steps(3);
-  steps[0].side = Side::kRight;
-  steps[0].pose = left0.compose(mirrorPose(p));
-  steps[0].apex_height = 0.05;
-  steps[1].side = Side::kLeft;
-  steps[1].pose = steps[0].pose.compose(x);
-  steps[1].apex_height = h;
-  steps[2].side = Side::kRight;
-  steps[2].pose = steps[1].pose.compose(mirrorPose(n));
-  steps[2].apex_height = n_apex;
-  steps[0].apex_height = std::min(0.05, n_apex);
-  const GaitStatus st = motion.generate(start, steps, &w->traj, why);
+  std::vector<Footstep> steps;
+  w->supports.clear();
+  Pose2D feet[2] = {start.feet[0], start.feet[1]};
+  Side swing = first;
+  for (const auto& r : rel) {
+    const Pose2D support = feet[static_cast<int>(otherSide(swing))];
+    Footstep f;
+    f.side = swing;
+    f.pose = support.compose(swing == Side::kLeft ? r.first : mirrorPose(r.first));
+    f.apex_height = r.second;
+    steps.push_back(f);
+    w->supports.push_back(support);
+    feet[static_cast<int>(swing)] = f.pose;
+    swing = otherSide(swing);
+  }
+  std::string detail;
+  const GaitStatus st = motion.generate(start, steps, &w->traj, &detail);
   if (st != GaitStatus::kOk) {
-    if (why) *why = "gait status " + std::to_string(static_cast<int>(st)) + ": " + *why;
+    if (why) *why = "gait status " + std::to_string(static_cast<int>(st)) + ": " + detail;
     return false;
   }
-  if (w->traj.checks.joint_limit_violations > 0 || w->traj.timing.size() != 3) {
+  if (w->traj.checks.joint_limit_violations > 0 || w->traj.timing.size() != rel.size()) {
     if (why) *why = "joint limits";
     return false;
   }
-  w->right_support = steps[0].pose;
-  w->left_support = steps[1].pose;
   return true;
+}
+
+/// (p, x@h, n): p a right step from the left foot, x a left step from the right foot, n a right step.
+bool walk(const MotionSource& motion, const Pose2D& p, const Pose2D& x, double h, const Pose2D& n, double n_apex,
+          Walk* w, std::string* why) {
+  return walkSequence(motion, Side::kRight, {{p, std::min(0.05, n_apex)}, {x, h}, {n, n_apex}}, w, why);
 }
 
 struct PoseResult {
@@ -253,12 +262,12 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
   const Pose2D& x = cand.poses()[static_cast<size_t>(pose)];
   const std::vector<int>& ids = cand.actionsAtPose(pose);
   Walk w;
-  auto addUp = [&](size_t ni) {
-    const StepTiming& tn = w.traj.timing[2];
+  auto addUp = [&](size_t ni, size_t step) {
+    const StepTiming& tn = w.traj.timing[step];
     const double lift = seconds(w.traj, tn.swing_begin), mid = 0.5 * (lift + seconds(w.traj, tn.swing_end));
-    sampler.sample(w.traj, lift, mid, params.sample_period, w.left_support.toIsometry(), true, lift, &samples);
+    sampler.sample(w.traj, lift, mid, params.sample_period, w.supports[step].toIsometry(), true, lift, &samples);
     accumulate(rb, sampler, samples, params.piece_travel, &up);
-    n_covered[ni] = true;
+    if (ni < n_covered.size()) n_covered[ni] = true;
   };
   int surviving_level = -1;
   for (size_t li = 0; li < ids.size(); ++li) {
@@ -280,9 +289,25 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
       const double lift = seconds(w.traj, tx.swing_begin);
       const double mid = 0.5 * (lift + seconds(w.traj, tx.swing_end));
       const double next_lift = seconds(w.traj, w.traj.timing[2].swing_begin);
-      sampler.sample(w.traj, mid, next_lift, params.sample_period, w.right_support.toIsometry(), false, lift, &samples);
+      sampler.sample(w.traj, mid, next_lift, params.sample_period, w.supports[1].toIsometry(), false, lift, &samples);
       accumulate(rb, sampler, samples, params.piece_travel, &down);
-      addUp(ni);
+      addUp(ni, 2);
+    }
+    // x as the first step of a walk, from rest, followed by a next step at the first corner.
+    if (ok) {
+      ++r->runs;
+      std::string why;
+      if (walkSequence(motion, Side::kLeft, {{x, a.apex_height}, corners.next[0]}, &w, &why)) {
+        const double lift = seconds(w.traj, w.traj.timing[0].swing_begin);
+        const double mid = 0.5 * (lift + seconds(w.traj, w.traj.timing[0].swing_end));
+        sampler.sample(w.traj, mid, seconds(w.traj, w.traj.timing[1].swing_begin), params.sample_period,
+                       w.supports[0].toIsometry(), false, lift, &samples);
+        accumulate(rb, sampler, samples, params.piece_travel, &down);
+      } else {
+        ok = false;
+        ++r->failures;
+        r->last_failure = why;
+      }
     }
     if (!ok) continue;
     surviving_level = ids[li];
@@ -304,7 +329,23 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
       r->down.clear();
       return;
     }
-    addUp(ni);
+    addUp(ni, 2);
+  }
+  // The standing stance is also where every walk starts: its up volume covers first steps from rest.
+  const WalkState rest = motion.standing(Pose2D());
+  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
+  if (std::abs(stance.x - x.x) < 1e-6 && std::abs(stance.y - x.y) < 1e-6 &&
+      std::abs(wrapAngle(stance.yaw - x.yaw)) < 1e-6) {
+    for (const auto& n : corners.next) {
+      ++r->runs;
+      std::string why;
+      if (!walkSequence(motion, Side::kRight, {n}, &w, &why)) {
+        ++r->failures;
+        r->last_failure = why;
+        continue;  // a first step the gait cannot walk from rest is not a context to cover
+      }
+      addUp(corners.next.size(), 0);
+    }
   }
   r->up = finalize(up, StepPhase::kUp, params.margin, &r->allowance);
   r->up_ok = true;
@@ -452,6 +493,12 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
     kLog.info("%zu of %zu context walks failed (last: %s); their actions were dropped", report->gait_failures,
               report->gait_runs, last_failure.c_str());
   return SweptVolumeStatus::kOk;
+}
+
+std::string defaultSweptVolumeCacheDir() {
+  if (const char* d = std::getenv("REPLAN_CACHE_DIR"); d && *d) return d;
+  if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/replan";
+  return "/tmp/replan_cache";
 }
 
 SweptVolumeStatus loadOrBuildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, const GaitParameters& gait,

@@ -57,6 +57,9 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
                                     uint64_t content_hash, const BuildProgressCallback& progress, SweptVolumeSet* out,
                                     BuildReport* report, std::string* error);
 
+/// $REPLAN_CACHE_DIR if set, else $HOME/.cache/replan (else /tmp/replan_cache).
+std::string defaultSweptVolumeCacheDir();
+
 /// Loads the set from `cache_dir` when a file for this content hash exists, else builds and stores it.
 /// Logs which one happened and how long it took.
 SweptVolumeStatus loadOrBuildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, const GaitParameters& gait,
