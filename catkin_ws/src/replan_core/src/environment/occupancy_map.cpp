@@ -17,6 +17,19 @@ const Logger kLog("replan.environment");
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
+
+// Interleaves the key bits as octomap's child index does: x in bit 0, y in bit 1, z in bit 2 of each level.
+uint64_t morton(uint64_t packed) {
+  auto spread = [](uint64_t v) {
+    v &= 0xffff;
+    v = (v | (v << 16)) & 0x0000ff0000ffull;
+    v = (v | (v << 8)) & 0x00f00f00f00full;
+    v = (v | (v << 4)) & 0x0c30c30c30c3ull;
+    v = (v | (v << 2)) & 0x249249249249ull;
+    return v;
+  };
+  return spread(packed >> 32) | (spread(packed >> 16) << 1) | (spread(packed) << 2);
+}
 }  // namespace
 
 bool OccupancyMapParameters::validate(std::string* error) const {
@@ -60,11 +73,47 @@ const std::vector<uint64_t>* OccupancyMap::obstacleCells(const std::string& id) 
 bool OccupancyMap::occupiedByAnySource(uint64_t key) const {
   if (tracked_count_.count(key)) return true;
   if (static_cells_.count(key)) return true;
+  if (!sensor_->getRoot()) return false;
   const octomap::OcTreeNode* n = sensor_->search(unpackKey(key));
   return n && sensor_->isNodeOccupied(n);
 }
 
-void OccupancyMap::occupy(uint64_t key) { tree_->setNodeValue(unpackKey(key), tree_->getClampingThresMaxLog(), false); }
+void OccupancyMap::occupy(uint64_t key) { pending_.push_back({morton(key), key, tree_->getClampingThresMaxLog()}); }
+
+void OccupancyMap::flush() {
+  if (pending_.empty()) return;
+  std::stable_sort(pending_.begin(), pending_.end(),
+                   [](const PendingCell& a, const PendingCell& b) { return a.morton < b.morton; });
+  if (!tree_->getRoot()) tree_->setNodeValue(unpackKey(pending_.front().key), pending_.front().value, false);
+  flushRecurs(tree_->getRoot(), 0, false, pending_.data(), pending_.data() + pending_.size());
+  pending_.clear();
+}
+
+void OccupancyMap::flushRecurs(octomap::OcTreeNode* node, unsigned depth, bool fresh, const PendingCell* begin,
+                               const PendingCell* end) {
+  const unsigned tree_depth = tree_->getTreeDepth();
+  if (depth == tree_depth) {
+    node->setLogOdds((end - 1)->value);  // the last queued value of this cell wins
+    return;
+  }
+  // A pruned leaf stands for all its cells: give them its value before changing some.
+  if (!fresh && !tree_->nodeHasChildren(node)) tree_->expandNode(node);
+  const unsigned shift = 3 * (tree_depth - 1 - depth);
+  for (const PendingCell* p = begin; p != end;) {
+    const unsigned idx = static_cast<unsigned>((p->morton >> shift) & 7);
+    const PendingCell* q = p;
+    while (q != end && ((q->morton >> shift) & 7) == idx) ++q;
+    bool child_fresh = false;
+    if (!tree_->nodeChildExists(node, idx)) {
+      tree_->createNodeChild(node, idx);
+      child_fresh = true;
+    }
+    flushRecurs(tree_->getNodeChild(node, idx), depth + 1, child_fresh, p, q);
+    p = q;
+  }
+  // Eight equal leaves collapse into one (as octomap's own updates do): fewer nodes for FCL to walk.
+  if (!tree_->pruneNode(node)) node->updateOccupancyChildren();  // max: occupied when a cell below is
+}
 
 void OccupancyMap::vacate(uint64_t key) {
   if (!occupiedByAnySource(key)) markFree(key);
@@ -73,7 +122,7 @@ void OccupancyMap::vacate(uint64_t key) {
 void OccupancyMap::markFree(uint64_t key) {
   // Free at the clamping minimum rather than deleted: octomap 1.9's deleteNode() frees a parent that lost its last
   // child without freeing its child array. FCL skips free branches as fast as missing ones.
-  tree_->setNodeValue(unpackKey(key), tree_->getClampingThresMinLog(), false);
+  pending_.push_back({morton(key), key, tree_->getClampingThresMinLog()});
 }
 
 bool OccupancyMap::fusedOccupied(const octomap::OcTreeKey& key) const {
@@ -118,6 +167,7 @@ MapStatus OccupancyMap::place(const std::string& id, const ObstacleShape& shape,
   it->second.shape = shape;
   it->second.pose = pose;
   replaceCells(&it->second.cells, std::move(cells), update);
+  flush();
   ++revision_;
   return MapStatus::kOk;
 }
@@ -162,6 +212,7 @@ MapStatus OccupancyMap::removeObstacle(const std::string& id, ObstacleUpdate* up
   const auto it = obstacles_.find(id);
   if (it == obstacles_.end()) return MapStatus::kUnknownObstacle;
   replaceCells(&it->second.cells, std::vector<uint64_t>(), update);
+  flush();
   obstacles_.erase(it);
   ++revision_;
   return MapStatus::kOk;
@@ -213,6 +264,7 @@ MapStatus OccupancyMap::insertPointCloud(const std::vector<Eigen::Vector3d>& poi
     }
   }
   sensor_->resetChangeDetection();
+  flush();
   if (result->cells_changed > 0) ++revision_;
   return MapStatus::kOk;
 }
@@ -232,6 +284,7 @@ void OccupancyMap::clearPointClouds() {
   }
   sensor_->clear();
   for (const uint64_t k : keys) vacate(k);
+  flush();
   ++revision_;
 }
 
@@ -281,6 +334,7 @@ MapStatus OccupancyMap::loadStaticMap(const std::string& path, std::string* erro
   for (const uint64_t k : previous)
     if (!static_cells_.count(k)) vacate(k);
   for (const uint64_t k : static_cells_) occupy(k);
+  flush();
   ++revision_;
   kLog.info("static map %s: %zu occupied cells at %.3f m (source resolution %.3f m)", path.c_str(),
             static_cells_.size(), params_.resolution, loaded->getResolution());

@@ -162,39 +162,71 @@ MapStatus rasterizeShape(const ObstacleShape& shape, const Eigen::Isometry3d& po
     const Eigen::Vector3d axis = r.col(2);
     const bool upright = std::abs(axis.z()) > 1.0 - 1e-9;
     const double radius = shape.size.x();
+    const double res = grid.resolution;
+    // Each test is monotone along a column of cells (fixed i, j): solve it for the range of k instead of
+    // testing every cell, which keeps a moving obstacle's update well under a millisecond.
     for (int i = kb.lo[0]; i <= kb.hi[0]; ++i)
-      for (int j = kb.lo[1]; j <= kb.hi[1]; ++j)
-        for (int k = kb.lo[2]; k <= kb.hi[2]; ++k) {
-          const Eigen::Vector3d c(grid.cellCentre(i), grid.cellCentre(j), grid.cellCentre(k));
-          const Eigen::Vector3d d = c - t;
-          bool hit = false;
-          switch (shape.type) {
-            case ObstacleShape::Type::kBox: {
-              const Eigen::Vector3d dl = r.transpose() * d;
-              hit = (dl.cwiseAbs() - half - cell_reach).maxCoeff() <= 0.0;
-              break;
-            }
-            case ObstacleShape::Type::kCylinder: {
-              const double axial = d.dot(axis);
-              if (std::abs(axial) > half.z() + cell_reach.z()) break;
-              if (upright) {
-                const double dx = std::max(std::abs(d.x()) - h, 0.0), dy = std::max(std::abs(d.y()) - h, 0.0);
-                hit = dx * dx + dy * dy <= radius * radius;
-              } else {
-                hit = (d - axial * axis).norm() <= radius + h * std::sqrt(3.0);
-              }
-              break;
-            }
-            case ObstacleShape::Type::kSphere: {
-              const Eigen::Vector3d e = (d.cwiseAbs().array() - h).cwiseMax(0.0);
-              hit = e.squaredNorm() <= radius * radius;
-              break;
-            }
-            case ObstacleShape::Type::kMesh:
-              break;
+      for (int j = kb.lo[1]; j <= kb.hi[1]; ++j) {
+        const Eigen::Vector3d c0(grid.cellCentre(i), grid.cellCentre(j), grid.cellCentre(kb.lo[2]));
+        const Eigen::Vector3d d0 = c0 - t;
+        double k_lo = 0.0, k_hi = static_cast<double>(kb.hi[2] - kb.lo[2]);
+        // |a + k b| < lim: cells that only touch the shape's faces stay free (a box standing on the floor does not
+        // occupy the layer below it).
+        auto clip = [&](double a, double b, double lim) {
+          lim -= 1e-9;
+          if (std::abs(b) < 1e-12) {
+            if (std::abs(a) > lim) k_hi = -1.0;
+            return;
           }
-          if (hit) cells->push_back(packKey(octomap::OcTreeKey(i, j, k)));
+          double lo = (-lim - a) / b, hi = (lim - a) / b;
+          if (lo > hi) std::swap(lo, hi);
+          k_lo = std::max(k_lo, lo);
+          k_hi = std::min(k_hi, hi);
+        };
+        switch (shape.type) {
+          case ObstacleShape::Type::kBox: {
+            const Eigen::Vector3d a = r.transpose() * d0, b = res * r.row(2).transpose();
+            for (int m = 0; m < 3; ++m) clip(a[m], b[m], half[m] + cell_reach[m]);
+            break;
+          }
+          case ObstacleShape::Type::kCylinder: {
+            if (upright) {
+              const double dx = std::max(std::abs(d0.x()) - h, 0.0), dy = std::max(std::abs(d0.y()) - h, 0.0);
+              if (dx * dx + dy * dy > radius * radius) {
+                k_hi = -1.0;
+                break;
+              }
+              clip(d0.z(), res, half.z() + h);
+            } else {
+              // A tilted cylinder: test each cell of the column.
+              for (int k = kb.lo[2]; k <= kb.hi[2]; ++k) {
+                const Eigen::Vector3d d = d0 + Eigen::Vector3d(0, 0, (k - kb.lo[2]) * res);
+                const double axial = d.dot(axis);
+                if (std::abs(axial) <= half.z() + cell_reach.z() &&
+                    (d - axial * axis).norm() <= radius + h * std::sqrt(3.0))
+                  cells->push_back(packKey(octomap::OcTreeKey(i, j, k)));
+              }
+              k_hi = -1.0;
+            }
+            break;
+          }
+          case ObstacleShape::Type::kSphere: {
+            const double ex = std::max(std::abs(d0.x()) - h, 0.0), ey = std::max(std::abs(d0.y()) - h, 0.0);
+            const double rem = radius * radius - ex * ex - ey * ey;
+            if (rem < 0.0) {
+              k_hi = -1.0;
+              break;
+            }
+            clip(d0.z(), res, std::sqrt(rem) + h);
+            break;
+          }
+          case ObstacleShape::Type::kMesh:
+            k_hi = -1.0;
+            break;
         }
+        const int k0 = static_cast<int>(std::ceil(k_lo)), k1 = static_cast<int>(std::floor(k_hi));
+        for (int k = k0; k <= k1; ++k) cells->push_back(packKey(octomap::OcTreeKey(i, j, kb.lo[2] + k)));
+      }
   }
   if (cells->size() > max_cells) {
     const size_t n = cells->size();

@@ -107,6 +107,15 @@ class OccupancyMap {
   void occupy(uint64_t key);
   void vacate(uint64_t key);
   void markFree(uint64_t key);
+  /// Applies the queued cell values in one pass over the tree (Morton order), updating each inner node once.
+  void flush();
+  struct PendingCell {
+    uint64_t morton;
+    uint64_t key;
+    float value;
+  };
+  void flushRecurs(octomap::OcTreeNode* node, unsigned depth, bool fresh, const PendingCell* begin,
+                   const PendingCell* end);
   bool fusedOccupied(const octomap::OcTreeKey& key) const;
 
   OccupancyMapParameters params_;
@@ -119,6 +128,7 @@ class OccupancyMap {
   std::unordered_set<uint64_t> static_cells_;
   uint64_t revision_ = 0;
   std::vector<uint64_t> scratch_;
+  std::vector<PendingCell> pending_;
 };
 
 }  // namespace replan
