@@ -144,6 +144,25 @@ bool LegIk::solve(const Eigen::Isometry3d& target, Vector6d* q, double* residual
   return solveNumeric(target, q, residual);
 }
 
+bool LegIk::solve(const Eigen::Isometry3d& target, Vector6d* q, double* residual,
+                  Eigen::Isometry3d link_poses[LegChain::kNumJoints]) const {
+  if (use_analytic_) {
+    Vector6d qa;
+    if (solveAnalytic(target, &qa)) {
+      chain_->linkPoses(qa, link_poses);
+      const double r = norm(poseError(target, link_poses[LegChain::kNumJoints - 1] * chain_->tipTransform()));
+      *q = qa;
+      if (r <= options_.tolerance * 100.0) {
+        if (residual) *residual = r;
+        return true;
+      }
+    }
+  }
+  const bool ok = solveNumeric(target, q, residual);
+  chain_->linkPoses(*q, link_poses);
+  return ok;
+}
+
 bool LegIk::solveGlobal(const Eigen::Isometry3d& target, Vector6d* q, double* residual) const {
   const LegChain& ch = *chain_;
   Vector6d best = *q;

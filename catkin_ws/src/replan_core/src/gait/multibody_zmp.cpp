@@ -54,6 +54,12 @@ void LinkMasses::linkComs(const Eigen::Isometry3d& base, const Vector6d& q_left,
   Eigen::Isometry3d leg[2][LegChain::kNumJoints];
   robot_->legs[0].linkPoses(q_left, leg[0]);
   robot_->legs[1].linkPoses(q_right, leg[1]);
+  linkComs(base, leg[0], leg[1], out);
+}
+
+void LinkMasses::linkComs(const Eigen::Isometry3d& base, const Eigen::Isometry3d left[LegChain::kNumJoints],
+                          const Eigen::Isometry3d right[LegChain::kNumJoints], Eigen::Vector3d* out) const {
+  const Eigen::Isometry3d* leg[2] = {left, right};
   for (size_t i = 0; i < mass_.size(); ++i) {
     const int s = segment_[i];
     out[i] = s < 0 ? base * com_[i] : base * (leg[s / 6][s % 6] * com_[i]);

@@ -55,9 +55,10 @@ bool PreviewController::design(const Design& d, std::string* error) {
 }
 
 double PreviewController::jerk(const CartState& x, const double* future_ref) const {
-  double preview = 0.0;
+  // Eigen's dot product vectorises (the plain loop does not, its summation order being fixed).
   const int n = design_.horizon;
-  for (int j = 0; j < n; ++j) preview += f_[j] * future_ref[j];
+  const double preview =
+      Eigen::Map<const Eigen::VectorXd>(f_.data(), n).dot(Eigen::Map<const Eigen::VectorXd>(future_ref, n));
   return preview - k_.dot(x);
 }
 

@@ -121,6 +121,7 @@ WalkingPatternGenerator::WalkingPatternGenerator(std::shared_ptr<const Robot> ro
   const Robot& r = *robot_;
   for (int s = 0; s < 2; ++s) {
     if (!im.ik[s].build(r.legs[s], &im.error)) return;
+    im.ik[s].setAnalyticEnabled(params_.closed_form_ik);
   }
   if (!im.masses.build(r, &im.error)) return;
   im.waist_height = r.config.standing_waist_height;
@@ -174,7 +175,7 @@ WalkingPatternGenerator::WalkingPatternGenerator(std::shared_ptr<const Robot> ro
       "CoM height %.3f m, preview %d samples (Riccati: %d iterations), IK %s",
       r.config.name.c_str(), dt, params_.single_support, params_.double_support, params_.initial_double_support,
       params_.final_settle, im.com_height, pd.horizon, im.preview.riccatiIterations(),
-      im.ik[0].hasAnalyticSolver() ? "closed form + Newton" : "Newton");
+      im.ik[0].analyticEnabled() ? "closed form + Newton" : "Newton");
 }
 
 const std::string& WalkingPatternGenerator::initError() const { return impl_->error; }
@@ -429,9 +430,10 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
       for (int round = 0; round < rounds; ++round) {
         s.base = basePose(s.com.head<2>(), yaw, offset, waist_height);
         const Eigen::Isometry3d base_inv = s.base.inverse();
+        Eigen::Isometry3d link_poses[2][LegChain::kNumJoints];
         for (int a = 0; a < 2; ++a) {
           double res = 0.0;
-          const bool ok = ik[a].solve(base_inv * feet[a], &q[a], &res);
+          const bool ok = ik[a].solve(base_inv * feet[a], &q[a], &res, link_poses[a]);
           checks.max_ik_residual = std::max(checks.max_ik_residual, res);
           if (!ok) {
             *error =
@@ -445,7 +447,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
             return step_index - 2 >= tl.kept_steps ? GaitStatus::kUnreachableStep : GaitStatus::kIkFailed;
           }
         }
-        masses.linkComs(s.base, q[0], q[1], coms);
+        masses.linkComs(s.base, link_poses[0], link_poses[1], coms);
         const Eigen::Vector3d wb = masses.centerOfMass(coms);
         // Lagging by one sample (5 ms) keeps one IK per leg and sample; the error is the offset's change per cycle.
         if (!at_rest) offset = Eigen::Rotation2Dd(-yaw).toRotationMatrix() * (wb - s.base.translation()).head<2>();

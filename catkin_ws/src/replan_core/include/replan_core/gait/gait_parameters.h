@@ -21,6 +21,9 @@ struct GaitParameters {
   /// m; a swing with a higher apex lasts single_support·apex / slow_swing_apex, so that a 0.25 m
   /// step-over keeps the joint speeds of a normal step (within the URDF velocity limits). 0 disables.
   double slow_swing_apex = 0.125;
+  /// Use the closed-form leg IK when the leg has the HRP-2 geometry (the generic Newton solver otherwise, and as
+  /// its fallback). Tests and benchmarks turn it off to exercise the generic solver.
+  bool closed_form_ik = true;
 
   /// Defaults suited to `robot`, with the robot config's `gait:` overrides applied. Unknown override keys and
   /// out-of-range values fail with a reason.

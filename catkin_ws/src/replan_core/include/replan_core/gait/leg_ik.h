@@ -41,6 +41,11 @@ class LegIk {
   /// is at most options().accept. Joint limits are not imposed; check them with LegChain::withinLimits().
   /// Real-time safe (no allocation).
   bool solve(const Eigen::Isometry3d& target, Vector6d* q, double* residual) const;
+  /// solve(), also returning the pose of every chain link at the solution (LegChain::linkPoses), for the mass
+  /// distribution. The closed form then costs one forward-kinematics pass, which also gives the residual.
+  /// Real-time safe.
+  bool solve(const Eigen::Isometry3d& target, Vector6d* q, double* residual,
+             Eigen::Isometry3d link_poses[LegChain::kNumJoints]) const;
   /// The generic damped-Newton solver alone. Real-time safe.
   bool solveNumeric(const Eigen::Isometry3d& target, Vector6d* q, double* residual) const;
   /// The closed form alone; false when not applicable or the target is out of reach. Real-time safe.

@@ -29,6 +29,9 @@ class LinkMasses {
   /// World CoM of every massive link (out[0 .. size()-1]) for a base pose and leg joints. Real-time safe.
   void linkComs(const Eigen::Isometry3d& base, const Vector6d& q_left, const Vector6d& q_right,
                 Eigen::Vector3d* out) const;
+  /// Same, from the leg link poses in the base frame (LegChain::linkPoses of each leg). Real-time safe.
+  void linkComs(const Eigen::Isometry3d& base, const Eigen::Isometry3d left[LegChain::kNumJoints],
+                const Eigen::Isometry3d right[LegChain::kNumJoints], Eigen::Vector3d* out) const;
   /// Whole-body CoM from the output of linkComs(). Real-time safe.
   Eigen::Vector3d centerOfMass(const Eigen::Vector3d* link_coms) const;
 
