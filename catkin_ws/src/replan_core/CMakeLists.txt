@@ -15,6 +15,7 @@ find_package(fcl REQUIRED)
 find_package(octomap REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
 
 catkin_package(
@@ -37,7 +38,7 @@ target_include_directories(replan_core PUBLIC include)
 target_include_directories(replan_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS}
                            ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(replan_core PUBLIC ${OMPL_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${urdfdom_LIBRARIES} yaml-cpp
-                      Threads::Threads)
+                      assimp::assimp Threads::Threads)
 target_compile_definitions(replan_core PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
 target_compile_options(replan_core PRIVATE ${REPLAN_WARNINGS})
 
@@ -98,6 +99,11 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(${name} ${src})
     if(TARGET ${name})
       target_link_libraries(${name} replan_core gtest_main)
+      # test/node/: helpers of the ROS side (replan_core_ros).
+      if(src MATCHES "/test/node/" AND TARGET replan_core_ros)
+        target_include_directories(${name} PRIVATE ${catkin_INCLUDE_DIRS})
+        target_link_libraries(${name} replan_core_ros ${catkin_LIBRARIES})
+      endif()
       target_compile_definitions(${name} PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
       target_compile_options(${name} PRIVATE ${REPLAN_WARNINGS})
     endif()
