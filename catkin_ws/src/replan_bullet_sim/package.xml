@@ -9,11 +9,16 @@
   <depend>roscpp</depend>
   <depend>replan_msgs</depend>
   <depend>replan_core</depend>
+  <depend>replan_description</depend>
+  <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>visualization_msgs</depend>
+  <depend>eigen</depend>
   <depend>bullet</depend>
   <depend>assimp</depend>
+  <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -1,0 +1,32 @@
+/// @file
+/// Builds the floating-base btMultiBody of a robot from replan_core's RobotModel (itself read from the URDF with
+/// urdfdom): inertias, joint limits, effort limits, primitive collision shapes and mesh convex hulls (assimp).
+#pragma once
+
+#include <string>
+
+#include "replan_bullet_sim/simulated_humanoid.h"
+
+namespace replan {
+namespace sim {
+
+struct HumanoidOptions {
+  double collision_margin = 0.001;  ///< m; Bullet's default 0.04 would lift the feet visibly
+  double friction = 1.0;            ///< Coulomb coefficient of every robot link
+  bool self_collision = false;      ///< link-vs-link collisions other than parent/child
+  std::string mesh_base_dir;        ///< for relative mesh paths in the URDF; empty = the URDF's folder
+};
+
+enum class BuildStatus { kOk, kBadMesh, kInvalidModel };
+const char* toString(BuildStatus s);
+
+class HumanoidBuilder {
+ public:
+  /// Builds `robot` into `world` (and keeps it there until `out` is destroyed). The robot starts at the model's
+  /// neutral configuration with base_link at the origin; call SimulatedHumanoid::setState() to place it.
+  static BuildStatus build(std::shared_ptr<const Robot> robot, const HumanoidOptions& options,
+                           btMultiBodyDynamicsWorld* world, SimulatedHumanoid* out, std::string* error);
+};
+
+}  // namespace sim
+}  // namespace replan

@@ -1,0 +1,67 @@
+/// @file
+/// Position-controlled joints, as on a real humanoid's harmonic-drive servos: a cascaded position / velocity servo
+/// per actuated joint tracking the commanded (q, q̇). The outer loop is proportional, q̇* = q̇_ref + k (q_ref − q);
+/// the inner velocity loop is a Bullet joint-motor constraint solved implicitly with the contacts, its impulse
+/// clamped to the URDF effort limit × dt. Being implicit, it is stable at any stiffness; an explicit PD torque at the
+/// stiffness of a position-controlled joint is not at 1 kHz on light links.
+#pragma once
+
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+
+#include <Eigen/Core>
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "replan_bullet_sim/simulated_humanoid.h"
+
+namespace replan {
+namespace sim {
+
+struct ServoOptions {
+  double position_gain = 100.0;     ///< 1/s: position error → velocity command (time constant 1/k)
+  double max_velocity_scale = 1.0;  ///< velocity command clamp, × the URDF velocity limit (0 = no clamp)
+  bool validate(double time_step, std::string* error) const;
+};
+
+class PdMotors {
+ public:
+  PdMotors() = default;
+  ~PdMotors();
+  PdMotors(const PdMotors&) = delete;
+  PdMotors& operator=(const PdMotors&) = delete;
+
+  /// Creates one motor per actuated joint of `humanoid` in `world`; targets start at the current joint positions.
+  void configure(SimulatedHumanoid* humanoid, btMultiBodyDynamicsWorld* world, double time_step,
+                 const ServoOptions& options);
+  const ServoOptions& options() const { return options_; }
+
+  /// New targets; sizes must equal the number of actuated joints and values be finite (false otherwise).
+  /// Real-time safe.
+  bool setTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  const Eigen::VectorXd& targetPositions() const { return q_ref_; }
+  const Eigen::VectorXd& targetVelocities() const { return qd_ref_; }
+
+  /// Sets the motors' velocity commands from the current joint state, before a physics step. Real-time safe.
+  void apply();
+  /// Reads the torques the solver applied, after a physics step. Real-time safe.
+  void readTorques();
+  /// Joint torques of the last step (N m), |τ| ≤ effort limit.
+  const Eigen::VectorXd& torques() const { return tau_; }
+  /// Physics steps × joints whose torque reached the effort limit.
+  uint64_t saturations() const { return saturations_.load(std::memory_order_relaxed); }
+
+ private:
+  void release();
+  SimulatedHumanoid* humanoid_ = nullptr;
+  btMultiBodyDynamicsWorld* world_ = nullptr;
+  double time_step_ = 0.001;
+  ServoOptions options_;
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors_;
+  Eigen::VectorXd q_ref_, qd_ref_, tau_, q_, qd_, velocity_limit_;
+  std::atomic<uint64_t> saturations_{0};
+};
+
+}  // namespace sim
+}  // namespace replan

@@ -1,0 +1,82 @@
+#include "replan_bullet_sim/pd_motors.h"
+
+#include <cmath>
+
+namespace replan {
+namespace sim {
+
+bool ServoOptions::validate(double time_step, std::string* error) const {
+  // The outer loop is explicit: k·dt must stay well below 1 or it overshoots every step.
+  if (!(position_gain > 0.0) || !(position_gain * time_step <= 0.5)) {
+    if (error) *error = "servo.position_gain must be > 0 with position_gain * time_step <= 0.5";
+    return false;
+  }
+  if (!(max_velocity_scale >= 0.0 && std::isfinite(max_velocity_scale))) {
+    if (error) *error = "servo.max_velocity_scale must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+PdMotors::~PdMotors() { release(); }
+
+void PdMotors::release() {
+  if (world_) {
+    for (auto& m : motors_) world_->removeMultiBodyConstraint(m.get());
+  }
+  motors_.clear();
+}
+
+void PdMotors::configure(SimulatedHumanoid* humanoid, btMultiBodyDynamicsWorld* world, double time_step,
+                         const ServoOptions& options) {
+  release();
+  humanoid_ = humanoid;
+  world_ = world;
+  time_step_ = time_step;
+  options_ = options;
+  const int n = humanoid->numJoints();
+  const RobotModel& model = humanoid->robot().model;
+  velocity_limit_ = Eigen::VectorXd::Constant(n, 1e9);
+  for (int i = 0; i < n; ++i) {
+    auto motor = std::make_unique<btMultiBodyJointMotor>(humanoid->multibody(), humanoid->jointBody(i), 0.0,
+                                                         humanoid->effortLimit(i) * time_step);
+    world->addMultiBodyConstraint(motor.get());
+    motors_.push_back(std::move(motor));
+    const double v = model.joints()[model.actuatedJoints()[i]].velocity;
+    if (v > 0.0 && options.max_velocity_scale > 0.0) velocity_limit_[i] = v * options.max_velocity_scale;
+  }
+  humanoid->jointPositions(&q_ref_);
+  qd_ref_ = Eigen::VectorXd::Zero(n);
+  tau_ = Eigen::VectorXd::Zero(n);
+  q_ = q_ref_;
+  qd_ = qd_ref_;
+  saturations_.store(0, std::memory_order_relaxed);
+}
+
+bool PdMotors::setTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  if (q.size() != q_ref_.size() || qd.size() != q_ref_.size() || !q.allFinite() || !qd.allFinite()) return false;
+  q_ref_ = q;
+  qd_ref_ = qd;
+  return true;
+}
+
+void PdMotors::apply() {
+  humanoid_->jointPositions(&q_);
+  for (int i = 0; i < q_.size(); ++i) {
+    double v = qd_ref_[i] + options_.position_gain * (q_ref_[i] - q_[i]);
+    v = std::max(-velocity_limit_[i], std::min(velocity_limit_[i], v));
+    motors_[i]->setVelocityTarget(v, 1.0);
+  }
+}
+
+void PdMotors::readTorques() {
+  uint64_t saturated = 0;
+  for (int i = 0; i < tau_.size(); ++i) {
+    tau_[i] = motors_[i]->getAppliedImpulse(0) / time_step_;
+    if (std::abs(tau_[i]) >= humanoid_->effortLimit(i) * (1.0 - 1e-6)) ++saturated;
+  }
+  if (saturated) saturations_.fetch_add(saturated, std::memory_order_relaxed);
+}
+
+}  // namespace sim
+}  // namespace replan
