@@ -1,0 +1,56 @@
+/// @file
+/// The `run` result of ../shared/DESIGN.md: what the simulator knows itself (goal reached, fall, contacts, zone
+/// violations, steps, final error) and what it reads from the planner, server and controller status topics.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace replan {
+namespace sim {
+
+struct LatencySummary {
+  double p50 = 0.0, p95 = 0.0, max = 0.0;
+};
+
+struct ControllerSummary {
+  uint64_t cycles = 0;
+  uint64_t late_cycles_over_2_5ms = 0;
+  double lateness_p50_us = 0.0, lateness_p99_us = 0.0, lateness_p999_us = 0.0, lateness_max_us = 0.0;
+  bool received = false;  ///< false when no controller state was ever heard
+};
+
+struct RunResult {
+  std::string scenario;
+  bool reached_goal = false;
+  bool fell = false;
+  uint64_t robot_obstacle_contacts = 0;
+  int floor_zone_violations = 0;
+  double time_to_goal_s = -1.0;  ///< -1 when not reached (written as null)
+  int steps_executed = 0;
+  uint32_t replans = 0;
+  uint64_t trajectories_rejected = 0;
+  std::vector<double> replan_latencies_ms;  ///< summarised as replan_latency_ms
+  ControllerSummary controller;
+  double final_xy_error = 0.0, final_yaw_error = 0.0;
+  // Extras (DESIGN.md allows them).
+  std::string end_reason;  ///< "goal reached", "fell: …", "time limit", "shutdown"
+  std::string fall_reason;
+  double sim_time_s = 0.0;
+  double max_contact_depth_m = 0.0;
+  double real_time_factor = 0.0;
+  std::vector<std::string> floor_zone_log;
+};
+
+/// Nearest-rank percentile, q in [0, 1]; 0 for an empty set.
+double percentile(std::vector<double> values, double q);
+LatencySummary summarize(const std::vector<double>& values);
+
+/// The JSON document, fields named exactly as in DESIGN.md.
+std::string toJson(const RunResult& r);
+/// Writes toJson(r) to `path`; false with the reason.
+bool writeRunResult(const RunResult& r, const std::string& path, std::string* error);
+
+}  // namespace sim
+}  // namespace replan

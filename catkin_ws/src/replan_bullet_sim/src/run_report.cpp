@@ -1,0 +1,99 @@
+#include "replan_bullet_sim/run_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace replan {
+namespace sim {
+namespace {
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double rank = std::ceil(q * values.size());
+  const size_t i = static_cast<size_t>(std::max(1.0, rank)) - 1;
+  return values[std::min(i, values.size() - 1)];
+}
+
+LatencySummary summarize(const std::vector<double>& values) {
+  LatencySummary s;
+  s.p50 = percentile(values, 0.50);
+  s.p95 = percentile(values, 0.95);
+  s.max = values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+  return s;
+}
+
+std::string toJson(const RunResult& r) {
+  const LatencySummary lat = summarize(r.replan_latencies_ms);
+  std::ostringstream j;
+  j << "{\"scenario\": " << quote(r.scenario) << ", \"reached_goal\": " << (r.reached_goal ? "true" : "false")
+    << ", \"fell\": " << (r.fell ? "true" : "false") << ", \"robot_obstacle_contacts\": " << r.robot_obstacle_contacts
+    << ", \"floor_zone_violations\": " << r.floor_zone_violations
+    << ", \"time_to_goal_s\": " << (r.time_to_goal_s >= 0.0 ? number(r.time_to_goal_s) : "null")
+    << ", \"steps_executed\": " << r.steps_executed << ", \"replans\": " << r.replans
+    << ", \"trajectories_rejected\": " << r.trajectories_rejected
+    << ", \"replan_latency_ms\": {\"p50\": " << number(lat.p50) << ", \"p95\": " << number(lat.p95)
+    << ", \"max\": " << number(lat.max) << "}"
+    << ", \"controller\": {\"cycles\": " << r.controller.cycles
+    << ", \"late_cycles_over_2_5ms\": " << r.controller.late_cycles_over_2_5ms
+    << ", \"lateness_us\": {\"p50\": " << number(r.controller.lateness_p50_us)
+    << ", \"p99\": " << number(r.controller.lateness_p99_us) << ", \"p999\": " << number(r.controller.lateness_p999_us)
+    << ", \"max\": " << number(r.controller.lateness_max_us)
+    << "}, \"received\": " << (r.controller.received ? "true" : "false") << "}"
+    << ", \"final_pose_error\": {\"xy\": " << number(r.final_xy_error) << ", \"yaw\": " << number(r.final_yaw_error)
+    << "}";
+  j << ", \"end_reason\": " << quote(r.end_reason) << ", \"fall_reason\": " << quote(r.fall_reason)
+    << ", \"sim_time_s\": " << number(r.sim_time_s) << ", \"max_contact_depth_m\": " << number(r.max_contact_depth_m)
+    << ", \"real_time_factor\": " << number(r.real_time_factor)
+    << ", \"replan_latency_samples\": " << r.replan_latencies_ms.size() << ", \"floor_zone_log\": [";
+  for (size_t i = 0; i < r.floor_zone_log.size(); ++i) j << (i ? ", " : "") << quote(r.floor_zone_log[i]);
+  j << "]}\n";
+  return j.str();
+}
+
+bool writeRunResult(const RunResult& r, const std::string& path, std::string* error) {
+  std::ofstream out(path);
+  if (!out) {
+    if (error) *error = "cannot write '" + path + "'";
+    return false;
+  }
+  out << toJson(r);
+  if (!out.good()) {
+    if (error) *error = "write to '" + path + "' failed";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace sim
+}  // namespace replan
