@@ -11,6 +11,10 @@ bool ServoOptions::validate(double time_step, std::string* error) const {
     if (error) *error = "servo.position_gain must be > 0 with position_gain * time_step <= 0.5";
     return false;
   }
+  if (!(extrapolation_horizon >= 0.0 && extrapolation_horizon <= 0.1)) {
+    if (error) *error = "servo.extrapolation_horizon must be in [0, 0.1] s";
+    return false;
+  }
   if (!(max_velocity_scale >= 0.0 && std::isfinite(max_velocity_scale))) {
     if (error) *error = "servo.max_velocity_scale must be >= 0";
     return false;
@@ -57,13 +61,17 @@ bool PdMotors::setTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   if (q.size() != q_ref_.size() || qd.size() != q_ref_.size() || !q.allFinite() || !qd.allFinite()) return false;
   q_ref_ = q;
   qd_ref_ = qd;
+  since_command_ = 0.0;
   return true;
 }
 
 void PdMotors::apply() {
   humanoid_->jointPositions(&q_);
+  const double lead = std::min(since_command_, options_.extrapolation_horizon);
+  since_command_ += time_step_;
   for (int i = 0; i < q_.size(); ++i) {
-    double v = qd_ref_[i] + options_.position_gain * (q_ref_[i] - q_[i]);
+    const double target = q_ref_[i] + qd_ref_[i] * lead;
+    double v = qd_ref_[i] + options_.position_gain * (target - q_[i]);
     v = std::max(-velocity_limit_[i], std::min(velocity_limit_[i], v));
     motors_[i]->setVelocityTarget(v, 1.0);
   }

@@ -22,6 +22,9 @@ namespace sim {
 struct ServoOptions {
   double position_gain = 100.0;     ///< 1/s: position error → velocity command (time constant 1/k)
   double max_velocity_scale = 1.0;  ///< velocity command clamp, × the URDF velocity limit (0 = no clamp)
+  /// s: between two commands (5 ms apart) the position target moves on with the feed-forward velocity, up to this
+  /// long after the last command, so the servo does not lag half a control period behind a moving reference.
+  double extrapolation_horizon = 0.01;
   bool validate(double time_step, std::string* error) const;
 };
 
@@ -60,6 +63,7 @@ class PdMotors {
   ServoOptions options_;
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors_;
   Eigen::VectorXd q_ref_, qd_ref_, tau_, q_, qd_, velocity_limit_;
+  double since_command_ = 0.0;
   std::atomic<uint64_t> saturations_{0};
 };
 
