@@ -1,0 +1,36 @@
+<!-- The Bullet-simulated humanoid and motion-capture room alone (replan_bullet_sim).
+     Topics (namespace ns, default /replan):
+       in:  joint_command (replan_msgs/JointCommand, 200 Hz from the controller), start (replan_msgs/StartSignal),
+            planner/status, server/status, controller/state (for the run result)
+       out: /joint_states (sensor_msgs/JointState, 100 Hz), tf map->odom->base_link (+ robot_state_publisher: links,
+            soles), measured_state (replan_msgs/MeasuredState, 200 Hz), mocap/obstacles_3d (replan_msgs/Obstacles3D,
+            100 Hz), sim/contacts (replan_msgs/Contacts, 50 Hz), goal (replan_msgs/Goal), floor_zones
+            (replan_msgs/FloorZones), sim/markers (visualization_msgs/MarkerArray), sim/depth_points
+            (sensor_msgs/PointCloud2, when the camera is on), /clock (lockstep only) -->
+<launch>
+  <arg name="ns" default="replan"/>
+  <arg name="scenario" default="$(find replan_bringup)/scenarios/demo.yaml"/>
+  <arg name="robot" default="hrp2c"/>          <!-- the URDF for robot_state_publisher: the scenario's robot -->
+  <arg name="robot_override" default=""/>     <!-- non-empty: simulate this robot instead of the scenario's -->
+  <arg name="config" default="$(find replan_bringup)/config/sim.yaml"/>
+  <arg name="camera" default=""/>              <!-- "", "true" or "false": override the scenario's depth camera -->
+  <arg name="lockstep" default="false"/>
+  <arg name="result" default=""/>              <!-- path of the run result JSON -->
+  <arg name="robot_state_publisher" default="true"/>
+  <param if="$(arg lockstep)" name="/use_sim_time" value="true"/>
+  <param name="robot_description" textfile="$(find replan_description)/urdf/$(arg robot).urdf"/>
+  <group ns="$(arg ns)">
+    <node pkg="replan_bullet_sim" type="bullet_sim" name="bullet_sim" output="screen" required="true">
+      <rosparam command="load" file="$(arg config)"/>
+      <param name="scenario" value="$(arg scenario)"/>
+      <param name="robot" value="$(arg robot_override)" type="str"/>
+      <param name="camera/enabled" value="$(arg camera)" type="str"/>
+      <param name="lockstep" value="$(arg lockstep)"/>
+      <param name="result_path" value="$(arg result)"/>
+    </node>
+  </group>
+  <node if="$(arg robot_state_publisher)" pkg="robot_state_publisher" type="robot_state_publisher"
+        name="robot_state_publisher">
+    <param name="publish_frequency" value="100.0"/>
+  </node>
+</launch>
