@@ -1,0 +1,66 @@
+<!-- The whole stack on one machine: Bullet simulator, server, 200 Hz controller, planner,
+     robot_state_publisher, and optionally rviz and a bag.
+
+       roslaunch replan_bringup demo.launch scenario:=/path/scene.yaml rviz:=true record:=true
+
+     For a real robot start the parts alone instead: server.launch, controller.launch, planner.launch
+     (and the robot's own interface in place of sim.launch). -->
+<launch>
+  <arg name="scenario" default="$(find replan_bringup)/scenarios/demo.yaml"/>
+  <arg name="robot" default="hrp2c"/>
+  <arg name="rviz" default="false"/>
+  <arg name="headless" default="true"/>          <!-- false: rviz (implies a display) -->
+  <arg name="record" default="false"/>
+  <arg name="bag" default="$(env HOME)/.ros/replan_demo.bag"/>
+  <arg name="result" default=""/>                <!-- run result JSON written by the simulator at the end -->
+  <arg name="camera" default=""/>                <!-- "", "true", "false": override the scenario's depth camera -->
+  <arg name="auto_start" default="true"/>        <!-- send the start signal once everything is up -->
+  <arg name="start_delay" default="4.0"/>        <!-- s after launch -->
+  <arg name="start_x" default="0.0"/>
+  <arg name="start_y" default="0.0"/>
+  <arg name="start_yaw" default="0.0"/>
+  <arg name="ns" default="replan"/>
+
+  <include file="$(find replan_bringup)/launch/sim.launch">
+    <arg name="ns" value="$(arg ns)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="robot" value="$(arg robot)"/>
+    <arg name="camera" value="$(arg camera)"/>
+    <arg name="result" value="$(arg result)"/>
+  </include>
+
+  <!-- The simulator's motion capture is the localization that the server relays to the planner. -->
+  <group>
+    <remap from="/$(arg ns)/localization/obstacles_3d" to="/$(arg ns)/mocap/obstacles_3d"/>
+    <include file="$(find replan_bringup)/launch/server.launch">
+      <arg name="ns" value="$(arg ns)"/>
+      <arg name="robot" value="$(arg robot)"/>
+    </include>
+  </group>
+
+  <include file="$(find replan_bringup)/launch/controller.launch">
+    <arg name="ns" value="$(arg ns)"/>
+    <arg name="robot" value="$(arg robot)"/>
+    <arg name="start_x" value="$(arg start_x)"/>
+    <arg name="start_y" value="$(arg start_y)"/>
+    <arg name="start_yaw" value="$(arg start_yaw)"/>
+  </include>
+
+  <include file="$(find replan_bringup)/launch/planner.launch">
+    <arg name="ns" value="$(arg ns)"/>
+    <arg name="robot" value="$(arg robot)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+  </include>
+
+  <group ns="$(arg ns)">
+    <node if="$(arg auto_start)" pkg="replan_bringup" type="send_start.py" name="starter" output="screen">
+      <param name="delay" value="$(arg start_delay)"/>
+    </node>
+  </group>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find replan_bringup)/../../../rviz_configs/demo.rviz"/>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder"
+        args="-O $(arg bag) /tf /tf_static /joint_states /diagnostics /move_base_simple/goal
+              -e '/$(arg ns)/.*'"/>
+</launch>

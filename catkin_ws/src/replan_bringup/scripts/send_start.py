@@ -1,0 +1,45 @@
+#!/usr/bin/python3
+"""Sends the start signal once the stack is up: the controller reports its state and the planner its status.
+
+Parameters: ~delay (s, minimum wait after start-up), ~timeout (s, give up waiting for the nodes and start anyway).
+Publishes replan_msgs/StartSignal START on start_request (the server relays it on start).
+"""
+import rospy
+from replan_msgs.msg import ControllerState, PlannerStatus, StartSignal
+
+
+def main():
+    rospy.init_node("starter")
+    delay = rospy.get_param("~delay", 4.0)
+    timeout = rospy.get_param("~timeout", 60.0)
+    if not (0.0 <= delay <= 600.0 and 0.0 < timeout <= 3600.0):
+        rospy.logfatal("starter: ~delay must be in [0, 600] s and ~timeout in (0, 3600] s")
+        return 1
+    rospy.loginfo("starter: delay %.1f s, timeout %.1f s", delay, timeout)
+    seen = {"controller": False, "planner": False}
+    rospy.Subscriber("controller/state", ControllerState, lambda m: seen.__setitem__("controller", True))
+    rospy.Subscriber("planner/status", PlannerStatus, lambda m: seen.__setitem__("planner", True))
+    pub = rospy.Publisher("start_request", StartSignal, queue_size=1, latch=True)
+    t0 = rospy.Time.now()
+    rate = rospy.Rate(10)
+    while not rospy.is_shutdown():
+        waited = (rospy.Time.now() - t0).to_sec()
+        if waited >= delay and all(seen.values()):
+            break
+        if waited >= timeout:
+            rospy.logwarn("starter: still waiting for %s after %.0f s; starting anyway",
+                          [k for k, v in seen.items() if not v], waited)
+            break
+        rate.sleep()
+    msg = StartSignal()
+    msg.header.stamp = rospy.Time.now()
+    msg.header.frame_id = "map"
+    msg.command = StartSignal.START
+    pub.publish(msg)
+    rospy.loginfo("starter: start signal sent")
+    rospy.spin()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
