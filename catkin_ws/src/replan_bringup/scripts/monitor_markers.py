@@ -1,0 +1,174 @@
+#!/usr/bin/python3
+"""rviz monitoring markers that no single node owns.
+
+- the planned CoM and ZMP paths of the accepted trajectory (server -> controller), and the support polygon
+  now (the weight-bearing soles from tf, as the controller's command says);
+- the planner, server and controller status as text above the robot.
+
+Subscribes (relative names, run it in the /replan namespace): trajectory (LowerBodyTrajectory),
+planner/status (PlannerStatus), server/status (ServerStatus), controller/state (ControllerState),
+joint_command (JointCommand, for the support phase), and tf.
+Publishes monitor/markers (visualization_msgs/MarkerArray, latched).
+Parameters: ~robot_config (the robot config YAML: sole frames and size), ~path_stride (samples between path points, >= 1),
+~text_x, ~text_y, ~text_z (where the status text floats, map frame).
+"""
+import math
+
+import rospy
+import tf2_ros
+import yaml
+from geometry_msgs.msg import Point
+from replan_msgs.msg import ControllerState, JointCommand, LowerBodySample, LowerBodyTrajectory, PlannerStatus, ServerStatus
+from visualization_msgs.msg import Marker, MarkerArray
+
+PLANNER_STATES = {0: "idle", 1: "planning", 2: "executing", 3: "stopping", 4: "goal reached", 5: "failed"}
+CONTROLLER_MODES = {0: "idle", 1: "running", 2: "holding", 3: "stopping"}
+VERDICTS = {0: "accepted", 1: "malformed", 2: "joint limits", 3: "too late", 4: "discontinuous", 5: "not at rest",
+            6: "not started"}
+
+
+def convex_hull(points):
+    """Andrew's monotone chain; counter-clockwise, no repeated first point."""
+    pts = sorted(set(points))
+    if len(pts) < 3:
+        return pts
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower, upper = [], []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return lower[:-1] + upper[:-1]
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+class Monitor:
+    def __init__(self):
+        config = rospy.get_param("~robot_config")
+        with open(config) as f:
+            robot = yaml.safe_load(f)
+        self.sole = (float(robot["sole"]["length"]), float(robot["sole"]["width"]))
+        self.soles = [robot["legs"]["left"]["sole_frame"], robot["legs"]["right"]["sole_frame"]]
+        self.support = None
+        self.path_markers = []
+        self.stride = int(rospy.get_param("~path_stride", 4))
+        self.text_pos = (rospy.get_param("~text_x", 0.0), rospy.get_param("~text_y", -1.5),
+                         rospy.get_param("~text_z", 2.0))
+        if min(self.sole) <= 0 or self.stride < 1 or not all(math.isfinite(v) for v in self.text_pos):
+            raise ValueError("monitor_markers: the sole size must be > 0 and ~path_stride >= 1")
+        rospy.loginfo("monitor_markers: sole %.3f x %.3f m, path stride %d", self.sole[0], self.sole[1], self.stride)
+        self.pub = rospy.Publisher("monitor/markers", MarkerArray, queue_size=2, latch=True)
+        self.texts = {"planner": "planner: no status yet", "server": "server: no status yet",
+                      "controller": "controller: no state yet"}
+        rospy.Subscriber("trajectory", LowerBodyTrajectory, self.on_trajectory, queue_size=2)
+        rospy.Subscriber("planner/status", PlannerStatus, self.on_planner, queue_size=5)
+        rospy.Subscriber("server/status", ServerStatus, self.on_server, queue_size=5)
+        rospy.Subscriber("controller/state", ControllerState, self.on_controller, queue_size=5)
+        rospy.Subscriber("joint_command", JointCommand, self.on_command, queue_size=1)
+        self.tf_buffer = tf2_ros.Buffer()
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        rospy.Timer(rospy.Duration(0.2), lambda _: self.publish())
+
+    def marker(self, ns, mid, mtype, frame="map"):
+        m = Marker()
+        m.header.frame_id = frame
+        m.header.stamp = rospy.Time.now()
+        m.ns, m.id, m.type, m.action = ns, mid, mtype, Marker.ADD
+        m.pose.orientation.w = 1.0
+        m.scale.x = m.scale.y = m.scale.z = 1.0
+        m.color.a = 1.0
+        return m
+
+    def on_trajectory(self, msg):
+        if not msg.samples or msg.header.frame_id not in ("map", ""):
+            return
+        com = self.marker("com_path", 0, Marker.LINE_STRIP, msg.header.frame_id or "map")
+        zmp = self.marker("zmp_path", 0, Marker.LINE_STRIP, msg.header.frame_id or "map")
+        com.scale.x, zmp.scale.x = 0.012, 0.008
+        com.color.r, com.color.g, com.color.b = 0.1, 0.9, 0.3
+        zmp.color.r, zmp.color.g, zmp.color.b = 1.0, 0.6, 0.0
+        for s in msg.samples[:: self.stride]:
+            if all(math.isfinite(v) for v in (s.com.x, s.com.y, s.zmp.x, s.zmp.y)):
+                com.points.append(Point(s.com.x, s.com.y, 0.01))
+                zmp.points.append(Point(s.zmp.x, s.zmp.y, 0.005))
+        self.path_markers = [com, zmp]
+        self.publish()
+
+    def on_command(self, m):
+        self.support = m.support
+
+    def support_marker(self):
+        """The support polygon now: the weight-bearing soles (from tf), their convex hull in double support."""
+        marker = self.marker("support_polygon", 0, Marker.LINE_STRIP)
+        marker.scale.x = 0.008
+        marker.color.r, marker.color.g, marker.color.b = 0.95, 0.95, 0.95
+        if self.support is None:
+            return None
+        frames = {LowerBodySample.SUPPORT_LEFT: [self.soles[0]], LowerBodySample.SUPPORT_RIGHT: [self.soles[1]]}.get(
+            self.support, self.soles)
+        corners = []
+        for frame in frames:
+            try:
+                t = self.tf_buffer.lookup_transform("map", frame, rospy.Time(0)).transform
+            except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+                return None
+            yaw = yaw_of(t.rotation)
+            c, s = math.cos(yaw), math.sin(yaw)
+            for dx, dy in ((1, 1), (-1, 1), (-1, -1), (1, -1)):
+                px, py = 0.5 * self.sole[0] * dx, 0.5 * self.sole[1] * dy
+                corners.append((t.translation.x + c * px - s * py, t.translation.y + s * px + c * py))
+        hull = convex_hull(corners)
+        marker.points = [Point(x, y, 0.004) for x, y in hull + hull[:1]]
+        return marker
+
+    def on_planner(self, m):
+        state = PLANNER_STATES.get(m.state, str(m.state))
+        text = "planner: %s, plan %d, %d replans, last %.1f ms" % (state, m.plan_id, m.replans, m.planning_time_ms)
+        if m.replan_reason:
+            text += "\n  why: " + m.replan_reason
+        if m.message:
+            text += "\n  " + m.message
+        self.texts["planner"] = text
+
+    def on_server(self, m):
+        self.texts["server"] = "server: trajectory %d %s (%d accepted, %d rejected)%s" % (
+            m.trajectory_id, VERDICTS.get(m.verdict, str(m.verdict)), m.accepted, m.rejected,
+            ("\n  " + m.reason) if m.verdict and m.reason else "")
+
+    def on_controller(self, m):
+        self.texts["controller"] = "controller: %s, k=%d, %d late, %d underruns, max %.0f us%s" % (
+            CONTROLLER_MODES.get(m.mode, str(m.mode)), m.cycle, m.late_cycles, m.underruns, m.lateness_max_us,
+            "" if m.realtime_scheduling else " (no SCHED_FIFO)")
+
+    def publish(self):
+        t = self.marker("status_text", 0, Marker.TEXT_VIEW_FACING)
+        t.pose.position.x, t.pose.position.y, t.pose.position.z = self.text_pos
+        t.scale.z = 0.12
+        t.color.r = t.color.g = t.color.b = 1.0
+        t.text = "\n".join(self.texts[k] for k in ("planner", "server", "controller"))
+        markers = self.path_markers + [t]
+        support = self.support_marker()
+        if support is not None:
+            markers.append(support)
+        # One latched array with every namespace, so that a late rviz still gets all of them.
+        self.pub.publish(MarkerArray(markers=markers))
+
+
+def main():
+    rospy.init_node("monitor_markers")
+    Monitor()
+    rospy.spin()
+
+
+if __name__ == "__main__":
+    main()
