@@ -198,13 +198,15 @@ bool scheduleSplice(const LowerBodyTrajectory& current, int64_t k0, const std::v
     const Eigen::Vector2d last = addStepZmp(&tl, static_cast<int>(m), sb, new_target);
     finish(&tl, feet, tl.timing.back().swing_end, tl.timing.back().swing_end, last, d);
   } else {
-    // Another support foot: the weight shift restarts from where the ZMP is, with a full double support.
-    const int64_t min_ds = (replaced && m > 0) ? d.double_support : d.initial_double_support;
-    const int64_t sb = replaced ? std::max(current.timing[m].swing_begin, k0 + min_ds) : k0 + min_ds;
-    tl.zmp_copy_end = k0;
-    addSteps(&tl, feet, steps, replaced ? ds_begin : k0, sb, d);
-    const int64_t hold = min_ds == d.initial_double_support ? d.initial_zmp_hold : 0;
-    const Eigen::Vector2d last = addStepZmp(&tl, static_cast<int>(m), k0 + hold, zmp_k0);
+    // Another support foot. The weight is on its way to the old one and the CoM heading there: reversing at
+    // once takes the ZMP out of the feet. So the shift under way finishes as planned, the ZMP stays on the old
+    // support while the CoM turns round, and then moves to the new one: a start from rest, from there.
+    // Walking on from the final settle is a start from rest from where the ZMP is at k0.
+    const int64_t shift_from = replaced ? current.timing[m].swing_begin : k0;
+    const Eigen::Vector2d from = replaced ? old_target : zmp_k0;
+    tl.zmp_copy_end = shift_from;
+    addSteps(&tl, feet, steps, replaced ? ds_begin : k0, shift_from + d.initial_double_support, d);
+    const Eigen::Vector2d last = addStepZmp(&tl, static_cast<int>(m), shift_from + d.initial_zmp_hold, from);
     finish(&tl, feet, tl.timing.back().swing_end, tl.timing.back().swing_end, last, d);
   }
   *out = std::move(tl);

@@ -109,12 +109,33 @@ void expectSound(const WalkingPatternGenerator& gen, const LowerBodyTrajectory& 
     const double a = yawOf(s.feet[0]), b = yawOf(s.feet[1]);
     EXPECT_NEAR(wrapAngle(yawOf(s.base) - (a + 0.5 * wrapAngle(b - a))), 0.0, 1e-9);
   }
-  // Continuity: no joint moves faster than its URDF velocity limit, the CoM has no velocity jump.
+  // Continuity: no joint moves faster than its URDF velocity limit; the CoM velocity changes by its acceleration
+  // (no jump), and the acceleration is bounded by the ZMP staying in the feet (|a| <= g/zc * 0.3 m).
   const std::array<double, 12> vmax = velocityLimits(r);
   for (size_t i = 1; i < t.samples.size(); ++i) {
     for (int j = 0; j < 12; ++j) EXPECT_LT(std::abs(t.samples[i].q[j] - t.samples[i - 1].q[j]), vmax[j] * t.dt);
-    EXPECT_LT((t.samples[i].com_velocity - t.samples[i - 1].com_velocity).norm(), 0.01);
+    const LowerBodySample &p = t.samples[i - 1], &c = t.samples[i];
+    EXPECT_LT((c.com_velocity - p.com_velocity - 0.5 * (p.com_acceleration + c.com_acceleration) * t.dt).norm(), 1e-4);
+    EXPECT_LT(c.com_acceleration.norm(), 9.81 / gen.comHeight() * 0.3);
   }
+}
+
+// The splice `s` of `t` at k0 starts with t's sample k0 and moves on from it by one step of the motion.
+// The preview reacts at once to a new future, so the CoM acceleration may change within one cycle, but by
+// less than what moves the cart-table ZMP by 5 cm.
+void expectContinuousAt(const WalkingPatternGenerator& gen, const LowerBodyTrajectory& t, const LowerBodyTrajectory& s,
+                        int64_t k0) {
+  const double max_acc_step = 0.05 * 9.81 / gen.comHeight();
+  ASSERT_EQ(s.start_index, k0);
+  ASSERT_GE(s.samples.size(), 2u);
+  const LowerBodySample &a = t.at(k0), &b = s.samples[0], &c = s.samples[1];
+  EXPECT_EQ(a.q, b.q);
+  EXPECT_TRUE(a.com == b.com && a.com_velocity == b.com_velocity && a.com_acceleration == b.com_acceleration);
+  const std::array<double, 12> vmax = velocityLimits(gen.robot());
+  for (int j = 0; j < 12; ++j) EXPECT_LT(std::abs(c.q[j] - b.q[j]), vmax[j] * t.dt) << "k0 " << k0;
+  EXPECT_LT((c.com - (b.com + b.com_velocity * t.dt)).norm(), 1e-4) << "k0 " << k0;
+  EXPECT_LT((c.com_velocity - (b.com_velocity + b.com_acceleration * t.dt)).norm(), 2e-3) << "k0 " << k0;
+  EXPECT_LT((c.com_acceleration - b.com_acceleration).norm(), max_acc_step) << "k0 " << k0;
 }
 
 }  // namespace
@@ -323,15 +344,7 @@ TEST(WalkingPatternGenerator, SplicedTrajectoryIsContinuousAtRandomK0) {
     ASSERT_EQ(gen.splice(t, k0, suffix, &s, &error), GaitStatus::kOk) << "k0 " << k0 << ": " << error;
     expectSound(gen, s);
     ASSERT_EQ(s.start_index, k0);
-    // Its first sample is the current one; the next one moves on by one step of the motion.
-    const LowerBodySample &a = t.at(k0), &b = s.samples[0], &c = s.samples[1];
-    EXPECT_EQ(a.q, b.q);
-    EXPECT_TRUE(a.com == b.com && a.com_velocity == b.com_velocity && a.com_acceleration == b.com_acceleration);
-    const std::array<double, 12> vmax = velocityLimits(gen.robot());
-    for (int j = 0; j < 12; ++j) EXPECT_LT(std::abs(c.q[j] - b.q[j]), vmax[j] * t.dt) << "k0 " << k0;
-    EXPECT_LT((c.com - (b.com + b.com_velocity * t.dt)).norm(), 1e-4) << "k0 " << k0;
-    EXPECT_LT((c.com_velocity - (b.com_velocity + b.com_acceleration * t.dt)).norm(), 2e-3) << "k0 " << k0;
-    EXPECT_LT((c.com_acceleration - b.com_acceleration).norm(), 0.3) << "k0 " << k0;
+    expectContinuousAt(gen, t, s, k0);
     // The steps whose swing had begun are kept, with their timing; the new ones follow.
     ASSERT_EQ(s.timing.size(), kept + suffix.size());
     for (size_t i = 0; i < kept; ++i) {
@@ -418,4 +431,41 @@ TEST(WalkingPatternGenerator, CartTableAndMultibodyZmpStayInsideTheSupportPolygo
     EXPECT_GT(polygonMargin(poly, s.com.head<2>() - zc_g * s.com_acceleration.head<2>()), 0.0);
   }
   EXPECT_GT(t.checks.min_cart_table_zmp_margin, 0.0);
+}
+
+TEST(WalkingPatternGenerator, SpliceInEveryPhase) {
+  // k0 in the initial double support (the new walk starts with the other foot), in a double support between
+  // steps (new steps from the other foot than planned), during a swing, and in the final settle (walk on).
+  const auto& gen = generator("hrp2c");
+  const double sep = gen.robot().config.feet_separation;
+  RegularWalk w;
+  w.steps = 5;
+  const LowerBodyTrajectory t = walk(gen, w);
+  struct Case {
+    int64_t k0;
+    bool flip_first_foot;
+  };
+  const Case cases[] = {{t.timing[0].double_support_begin + 30, true},  {t.timing[2].double_support_begin + 10, true},
+                        {t.timing[2].double_support_begin + 10, false}, {t.timing[3].swing_begin + 70, false},
+                        {t.timing.back().swing_end + 100, false},       {t.endIndex() - 1, false}};
+  for (const Case& c : cases) {
+    const SpliceStance stance = spliceStance(t, c.k0);
+    RegularWalk more;
+    more.steps = 3;
+    more.stride = 0.15;
+    const Side first = c.flip_first_foot ? otherSide(stance.next) : stance.next;
+    more.first = first == Side::kLeft ? RegularWalk::First::kLeft : RegularWalk::First::kRight;
+    LowerBodyTrajectory s;
+    std::string error;
+    ASSERT_EQ(gen.splice(t, c.k0, regularWalk(stance.centre, sep, more), &s, &error), GaitStatus::kOk)
+        << "k0 " << c.k0 << ": " << error;
+    SCOPED_TRACE("k0 " + std::to_string(c.k0));
+    expectSound(gen, s);
+    expectContinuousAt(gen, t, s, c.k0);
+    EXPECT_EQ(s.footsteps[2 + stance.kept_steps].side, first);
+    // The new first swing never starts before a full double support has shifted the weight.
+    const StepTiming& st = s.timing[stance.kept_steps];
+    EXPECT_GE(st.swing_begin, c.k0);
+    EXPECT_NEAR(s.samples.back().com.x(), stance.centre.x + 0.3, 1e-6);
+  }
 }

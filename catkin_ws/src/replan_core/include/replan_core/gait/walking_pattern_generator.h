@@ -81,7 +81,9 @@ class WalkingPatternGenerator {
   /// velocity and acceleration: its first sample is current.at(k0). An empty `new_steps` brings the feet
   /// together (one closing step of the trailing foot unless they stand side by side already) and stops.
   /// When k0 falls in a double support whose support foot the new steps keep, the weight shift and its timing
-  /// are kept; otherwise a fresh double support starts at k0.
+  /// are kept. With another support foot, the weight shift under way finishes as planned and is followed by a
+  /// shift to the new support foot as from rest (initial_double_support); walking on from the final settle
+  /// is a start from rest at k0.
   GaitStatus splice(const LowerBodyTrajectory& current, int64_t k0, const std::vector<Footstep>& new_steps,
                     LowerBodyTrajectory* out, std::string* error) const;
 
