@@ -2,7 +2,7 @@
 //
 //   bench_gait [--runs 20] [--robot hrp2c]
 //
-// generate: a 10-step straight walk (about 10 s, ~2000 samples, IK included) from standing.
+// generate: an 11-step straight walk (10.6 s, 2120 samples, IK included) from standing.
 // splice: a 6-step suffix spliced into that walk during its 4th swing (the planner's real-time case).
 // Also the same two with the closed-form IK disabled (generic damped Newton only), and checkStep().
 #include <algorithm>
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   const double sep = robot->config.feet_separation;
   const bool small = robot->config.feet_separation < 0.15;
   RegularWalk w;
-  w.steps = 10;
+  w.steps = 11;
   w.stride = small ? 0.08 : 0.2;
   w.apex_height = small ? 0.03 : 0.0;
   const std::vector<Footstep> steps = regularWalk(Pose2D(), sep, w);

@@ -152,8 +152,8 @@ int main(int argc, char** argv) {
     more.stride = splice_stride;
     if (stance.kept_steps > 0)
       more.first = stance.next == Side::kLeft ? RegularWalk::First::kLeft : RegularWalk::First::kRight;
-    status = gen.splice(traj, splice_at, regularWalk(stance.centre, robot->config.feet_separation, more), &spliced,
-                        &error);
+    status =
+        gen.splice(traj, splice_at, regularWalk(stance.centre, robot->config.feet_separation, more), &spliced, &error);
     if (status != GaitStatus::kOk) {
       std::fprintf(stderr, "splice: %s: %s\n", toString(status), error.c_str());
       return 1;
@@ -232,12 +232,13 @@ int main(int argc, char** argv) {
   const GaitChecks& c = traj.checks;
   std::printf(
       "{\"robot\": \"%s\", \"samples\": %zu, \"steps\": %zu, \"duration_s\": %.3f, \"checks\": {\"min_zmp_margin\": "
-      "%.4f, \"min_cart_table_zmp_margin\": %.4f, \"joint_limit_violations\": %d, \"max_ik_residual\": %.3g, "
+      "%.4f, \"min_cart_table_zmp_margin\": %.4f, \"joint_limit_violations\": %d, \"max_joint_speed_ratio\": %.3f, "
+      "\"max_ik_residual\": %.3g, "
       "\"max_multibody_zmp_deviation\": %.4f, \"max_com_tracking_error\": %.5f, \"rest_blend_correction\": %.3g}, "
       "\"csv\": \"%s\", \"footsteps\": \"%s\"}\n",
       robot->config.name.c_str(), traj.samples.size(), traj.timing.size(), traj.samples.size() * traj.dt,
-      c.min_zmp_margin, c.min_cart_table_zmp_margin, c.joint_limit_violations, c.max_ik_residual,
-      c.max_multibody_zmp_deviation, c.max_com_tracking_error, c.rest_blend_correction, out_path.c_str(),
-      fs_path.c_str());
+      c.min_zmp_margin, c.min_cart_table_zmp_margin, c.joint_limit_violations, c.max_joint_speed_ratio,
+      c.max_ik_residual, c.max_multibody_zmp_deviation, c.max_com_tracking_error, c.rest_blend_correction,
+      out_path.c_str(), fs_path.c_str());
   return 0;
 }

@@ -365,6 +365,10 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
   std::vector<Eigen::Vector2d> polygon;
   const double zc_g = zc / kGravity;
   const LegChain* legs[2] = {&robot.legs[0], &robot.legs[1]};
+  double velocity_limit[2][LegChain::kNumJoints];  // URDF, rad/s; 0 = none
+  for (int a = 0; a < 2; ++a)
+    for (int j = 0; j < LegChain::kNumJoints; ++j)
+      velocity_limit[a][j] = robot.model.joints()[robot.model.jointIndex(legs[a]->jointNames()[j])].velocity;
   std::string first_limit_error;
   bool limit_in_new_step = false;
   int64_t prev_valid = -1;
@@ -418,12 +422,14 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     const double yaw = meanYaw(yaws[0], yaws[1]);
     const LowerBodySample* prev = prev_valid >= 0 ? &traj.samples[prev_valid] : nullptr;
     const bool at_rest = k >= tl.rest_begin;
+    Eigen::Vector3d wb;
     s.base = basePose(s.com.head<2>(), yaw, offset, waist_height);
     if (prev && at_rest && sameIsometry(prev->base, s.base) && sameIsometry(prev->feet[0], feet[0]) &&
         sameIsometry(prev->feet[1], feet[1])) {
       // Held still: the same inputs give the same joints, bit for bit.
       s.q = prev->q;
       std::copy(&ring[((i - 1) % 3) * m], &ring[((i - 1) % 3) * m] + m, coms);
+      wb = masses.centerOfMass(coms);
     } else {
       // The first sample of a fresh walk has no previous offset: iterate the waist placement to a fixed point.
       const int rounds = (i == 0) ? 4 : 1;
@@ -448,7 +454,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
           }
         }
         masses.linkComs(s.base, link_poses[0], link_poses[1], coms);
-        const Eigen::Vector3d wb = masses.centerOfMass(coms);
+        wb = masses.centerOfMass(coms);
         // Lagging by one sample (5 ms) keeps one IK per leg and sample; the error is the offset's change per cycle.
         if (!at_rest) offset = Eigen::Rotation2Dd(-yaw).toRotationMatrix() * (wb - s.base.translation()).head<2>();
       }
@@ -465,10 +471,24 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
                       static_cast<long long>(k), in_swing ? "swing" : "double support", step_index - 2);
             }
           }
+          if (prev && velocity_limit[a][j] > 0.0) {
+            const double ratio = std::abs(q[a][j] - prev->q[6 * a + j]) / (dt * velocity_limit[a][j]);
+            checks.max_joint_speed_ratio = std::max(checks.max_joint_speed_ratio, ratio);
+            if (ratio > 1.0) {
+              ++checks.joint_velocity_violations;
+              if (first_limit_error.empty()) {
+                limit_in_new_step = step_index - 2 >= tl.kept_steps;
+                first_limit_error =
+                    fmt("joint '%s' moves at %.2f rad/s, above its %.2f rad/s, at cycle %lld (%s of "
+                        "step %d)",
+                        legs[a]->jointNames()[j].c_str(), ratio * velocity_limit[a][j], velocity_limit[a][j],
+                        static_cast<long long>(k), in_swing ? "swing" : "double support", step_index - 2);
+              }
+            }
+          }
         }
       }
     }
-    const Eigen::Vector3d wb = masses.centerOfMass(coms);
     checks.max_com_tracking_error = std::max(checks.max_com_tracking_error, (wb - s.com).head<2>().norm());
     prev_valid = i;
 
@@ -492,8 +512,10 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
       checks.max_multibody_zmp_deviation = std::max(checks.max_multibody_zmp_deviation, (mb - ct).norm());
     }
   }
-  if (checks.joint_limit_violations > 0) {
-    *error = fmt("%d joint-limit violations; the first: ", checks.joint_limit_violations) + first_limit_error;
+  if (checks.joint_limit_violations > 0 || checks.joint_velocity_violations > 0) {
+    *error = fmt("%d joint-limit and %d joint-velocity violations; the first: ", checks.joint_limit_violations,
+                 checks.joint_velocity_violations) +
+             first_limit_error;
     out->checks = checks;
     out->samples.clear();
     return limit_in_new_step ? GaitStatus::kUnreachableStep : GaitStatus::kJointLimits;

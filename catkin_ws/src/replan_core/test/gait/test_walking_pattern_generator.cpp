@@ -73,6 +73,9 @@ void expectSound(const WalkingPatternGenerator& gen, const LowerBodyTrajectory& 
   EXPECT_LT(worst_pos, 1e-3);
   EXPECT_LT(worst_rot, 1e-3);
   EXPECT_EQ(t.checks.joint_limit_violations, 0);
+  EXPECT_EQ(t.checks.joint_velocity_violations, 0);
+  EXPECT_GT(t.checks.max_joint_speed_ratio, 0.0);
+  EXPECT_LE(t.checks.max_joint_speed_ratio, 1.0);
   EXPECT_LT(t.checks.max_ik_residual, 1e-6);
   // Both the reference and the cart-table ZMP stay inside the support polygon.
   EXPECT_GT(t.checks.min_zmp_margin, 0.01);

@@ -41,6 +41,8 @@ struct StepTiming {
 struct GaitChecks {
   double min_zmp_margin = 0.0;               ///< m; smallest distance of the ZMP reference inside the support polygon
   int joint_limit_violations = 0;            ///< samples × joints outside the URDF limits
+  int joint_velocity_violations = 0;         ///< samples × joints moving faster than their URDF velocity limit
+  double max_joint_speed_ratio = 0.0;        ///< largest joint speed / its URDF velocity limit (1 = at the limit)
   double max_ik_residual = 0.0;              ///< m (position) / rad (orientation), the larger
   double max_multibody_zmp_deviation = 0.0;  ///< m; cart-table ZMP vs. the ZMP of all link masses
   /// m; smallest distance of the cart-table ZMP (CoM − zc/g·CoM'', what the planned CoM really implies) inside

@@ -29,7 +29,9 @@ enum class GaitStatus {
 };
 const char* toString(GaitStatus s);
 
-/// The state the walk starts from: both soles on the floor, and the CoM state.
+/// The state the walk starts from: both soles on the floor (sole centres), and the CoM state. The CoM height must
+/// be the cart-table height comHeight() within 2 cm (standingState() gives it); its vertical velocity and
+/// acceleration are ignored.
 struct WalkState {
   Pose2D feet[2];  ///< sole centres on the floor, by Side
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
