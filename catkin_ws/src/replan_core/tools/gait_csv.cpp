@@ -234,11 +234,12 @@ int main(int argc, char** argv) {
       "{\"robot\": \"%s\", \"samples\": %zu, \"steps\": %zu, \"duration_s\": %.3f, \"checks\": {\"min_zmp_margin\": "
       "%.4f, \"min_cart_table_zmp_margin\": %.4f, \"joint_limit_violations\": %d, \"max_joint_speed_ratio\": %.3f, "
       "\"max_ik_residual\": %.3g, "
-      "\"max_multibody_zmp_deviation\": %.4f, \"max_com_tracking_error\": %.5f, \"rest_blend_correction\": %.3g}, "
+      "\"max_multibody_zmp_deviation\": %.4f, \"min_multibody_zmp_margin\": %.4f, \"max_com_tracking_error\": %.5f, "
+      "\"rest_blend_correction\": %.3g}, "
       "\"csv\": \"%s\", \"footsteps\": \"%s\"}\n",
       robot->config.name.c_str(), traj.samples.size(), traj.timing.size(), traj.samples.size() * traj.dt,
       c.min_zmp_margin, c.min_cart_table_zmp_margin, c.joint_limit_violations, c.max_joint_speed_ratio,
-      c.max_ik_residual, c.max_multibody_zmp_deviation, c.max_com_tracking_error, c.rest_blend_correction,
-      out_path.c_str(), fs_path.c_str());
+      c.max_ik_residual, c.max_multibody_zmp_deviation, c.min_multibody_zmp_margin, c.max_com_tracking_error,
+      c.rest_blend_correction, out_path.c_str(), fs_path.c_str());
   return 0;
 }

@@ -286,7 +286,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
   }
   traj.samples.resize(static_cast<size_t>(n));
   GaitChecks& checks = traj.checks;
-  checks.min_zmp_margin = checks.min_cart_table_zmp_margin = 1e9;
+  checks.min_zmp_margin = checks.min_cart_table_zmp_margin = checks.min_multibody_zmp_margin = 1e9;
 
   // ---- ZMP reference over the samples and the preview window beyond them.
   const int64_t total = n + horizon + 1;
@@ -362,7 +362,8 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
   Vector6d q[2] = {standing_q[0], standing_q[1]};
   Eigen::Vector2d offset = standing_offset;
   int poly_key = -2;
-  std::vector<Eigen::Vector2d> polygon;
+  std::vector<Eigen::Vector2d> polygon, previous_polygon;  // of samples i and, across a phase change, i - 1
+  int64_t polygon_changed_at = -1;
   const double zc_g = zc / kGravity;
   const LegChain* legs[2] = {&robot.legs[0], &robot.legs[1]};
   double velocity_limit[2][LegChain::kNumJoints];  // URDF, rad/s; 0 = none
@@ -496,6 +497,8 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     const int key = in_swing ? 2 * cursor + 1 : 2 * cursor;
     if (key != poly_key) {
       const double l = robot.config.sole_length, w = robot.config.sole_width;
+      previous_polygon.swap(polygon);
+      polygon_changed_at = i;
       polygon = in_swing ? supportPolygon(landed[1 - swing_side], l, w) : supportPolygon(landed[0], landed[1], l, w);
       poly_key = key;
     }
@@ -510,6 +513,8 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
       const LowerBodySample& sc = traj.samples[c];
       const Eigen::Vector2d ct = sc.com.head<2>() - zc_g * sc.com_acceleration.head<2>();
       checks.max_multibody_zmp_deviation = std::max(checks.max_multibody_zmp_deviation, (mb - ct).norm());
+      const std::vector<Eigen::Vector2d>& poly_c = polygon_changed_at == i ? previous_polygon : polygon;
+      checks.min_multibody_zmp_margin = std::min(checks.min_multibody_zmp_margin, polygonMargin(poly_c, mb));
     }
   }
   if (checks.joint_limit_violations > 0 || checks.joint_velocity_violations > 0) {

@@ -83,6 +83,7 @@ void expectSound(const WalkingPatternGenerator& gen, const LowerBodyTrajectory& 
   // The whole-body CoM (all link masses) follows the planned one.
   EXPECT_LT(t.checks.max_com_tracking_error, 0.003);
   EXPECT_LT(t.checks.max_multibody_zmp_deviation, 0.15);
+  EXPECT_GT(t.checks.min_multibody_zmp_margin, 0.02) << "the multibody ZMP leaves the feet";
 
   // Ends at rest: double support, CoM over the feet centre, still, the last samples identical.
   const LowerBodySample& last = t.samples.back();

@@ -45,6 +45,8 @@ struct GaitChecks {
   double max_joint_speed_ratio = 0.0;        ///< largest joint speed / its URDF velocity limit (1 = at the limit)
   double max_ik_residual = 0.0;              ///< m (position) / rad (orientation), the larger
   double max_multibody_zmp_deviation = 0.0;  ///< m; cart-table ZMP vs. the ZMP of all link masses
+  /// m; smallest distance of that multibody ZMP inside the support polygon: what the robot itself would do.
+  double min_multibody_zmp_margin = 0.0;
   /// m; smallest distance of the cart-table ZMP (CoM − zc/g·CoM'', what the planned CoM really implies) inside
   /// the support polygon. Smaller than min_zmp_margin by the preview tracking error.
   double min_cart_table_zmp_margin = 0.0;
