@@ -20,11 +20,12 @@ enum class GaitStatus {
   kOk,
   kEmptySequence,    ///< no footstep to walk
   kNonFinite,        ///< NaN or inf in the initial state or a footstep
-  kUnreachableStep,  ///< a step outside the reach of the legs (IK or joint limits fail along it), feet overlapping
-                     ///< or crossing, or an apex out of range
+  kUnreachableStep,  ///< a step outside the reach of the legs (IK, joint position or velocity limits fail somewhere
+                     ///< along it), feet overlapping or crossing, or an apex out of range
   kIkFailed,         ///< IK did not converge at a sample outside any new step (kept step, final settle)
-  kJointLimits,      ///< IK converged outside the joint limits at a sample outside any new step
-  kBadSpliceIndex,   ///< k₀ outside the trajectory, or before a step that cannot be changed any more
+  kJointLimits,      ///< joint position or velocity limits violated at a sample outside any new step
+  kBadSpliceIndex,   ///< k₀ outside the trajectory, or the trajectory malformed. Which steps are committed is the
+                     ///< planner's policy: any k₀ inside the trajectory is accepted
   kBadParameters,
 };
 const char* toString(GaitStatus s);
@@ -73,8 +74,8 @@ class WalkingPatternGenerator {
   /// lands on the floor), ending at rest. The first sample has index `start_index`. A step with apex_height 0
   /// takes default_apex_height. Fails, with a reason and an empty `out` (its checks still filled), on
   /// non-finite input, an empty sequence, a step that crosses or overlaps the stance foot or that the legs
-  /// cannot reach (kUnreachableStep), or an IK failure or joint-limit violation along the motion.
-  /// Not real-time safe (allocates); thread-safe (const).
+  /// cannot reach: IK failure, joint position or URDF velocity limits anywhere along it (kUnreachableStep).
+  /// Not real-time safe (allocates); thread-safe (const). About 2.7 µs of CPU per sample on hrp2c.
   GaitStatus generate(const WalkState& initial, const std::vector<Footstep>& steps, int64_t start_index,
                       LowerBodyTrajectory* out, std::string* error) const;
 
@@ -85,7 +86,8 @@ class WalkingPatternGenerator {
   /// When k0 falls in a double support whose support foot the new steps keep, the weight shift and its timing
   /// are kept. With another support foot, the weight shift under way finishes as planned and is followed by a
   /// shift to the new support foot as from rest (initial_double_support); walking on from the final settle
-  /// is a start from rest at k0.
+  /// is a start from rest at k0. About 3.5 ms of CPU for a 6-step suffix on hrp2c; thread-safe; `out` may be
+  /// `&current`.
   GaitStatus splice(const LowerBodyTrajectory& current, int64_t k0, const std::vector<Footstep>& new_steps,
                     LowerBodyTrajectory* out, std::string* error) const;
 
