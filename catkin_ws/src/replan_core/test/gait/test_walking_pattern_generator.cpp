@@ -473,3 +473,37 @@ TEST(WalkingPatternGenerator, SpliceInEveryPhase) {
     EXPECT_NEAR(s.samples.back().com.x(), stance.centre.x + 0.3, 1e-6);
   }
 }
+
+TEST(WalkingPatternGenerator, GenericIkGivesTheSameWalkAsTheClosedFormOnHrp2c) {
+  auto r = robot("hrp2c");
+  GaitParameters p;
+  std::string error;
+  ASSERT_TRUE(GaitParameters::forRobot(*r, &p, &error)) << error;
+  p.closed_form_ik = false;
+  const WalkingPatternGenerator generic(r, p);
+  const auto& closed = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 5;
+  w.turn = 0.1;
+  const LowerBodyTrajectory a = walk(closed, w), b = walk(generic, w);
+  expectSound(generic, b);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (size_t i = 0; i < a.samples.size(); ++i)
+    for (int j = 0; j < 12; ++j) ASSERT_NEAR(a.samples[i].q[j], b.samples[i].q[j], 1e-6) << i;
+}
+
+TEST(WalkingPatternGenerator, RejectsANonFiniteInitialFoot) {
+  const auto& gen = generator("hrp2c");
+  WalkState s = gen.standingState(Pose2D());
+  s.feet[1].yaw = NAN;
+  LowerBodyTrajectory t;
+  std::string error;
+  EXPECT_EQ(gen.generate(s, regularWalk(Pose2D(), 0.19, RegularWalk()), 0, &t, &error), GaitStatus::kNonFinite);
+  EXPECT_TRUE(t.samples.empty());
+  EXPECT_NE(error.find("non-finite"), std::string::npos) << error;
+  // A CoM off the cart-table height is refused rather than silently moved.
+  s = gen.standingState(Pose2D());
+  s.com.z() += 0.1;
+  EXPECT_EQ(gen.generate(s, regularWalk(Pose2D(), 0.19, RegularWalk()), 0, &t, &error), GaitStatus::kBadParameters);
+  EXPECT_TRUE(t.samples.empty());
+}
