@@ -573,47 +573,50 @@ GaitStatus WalkingPatternGenerator::splice(const LowerBodyTrajectory& current, i
   std::string local;
   if (!error) error = &local;
   const Impl& im = *impl_;
-  // `out` may alias `current`: nothing is written to it before the end.
-  if (!im.error.empty()) {
-    *error = im.error;
-    return GaitStatus::kBadParameters;
-  }
-  if (std::abs(current.dt - params_.dt) > 1e-12) {
-    *error = fmt("splice: the trajectory's dt %.4f s is not the generator's %.4f s", current.dt, params_.dt);
-    return GaitStatus::kBadParameters;
-  }
-  std::vector<Footstep> new_steps = new_steps_in;
-  for (size_t j = 0; j < new_steps.size(); ++j) {
-    if (!new_steps[j].pose.isFinite() || !std::isfinite(new_steps[j].apex_height)) {
-      *error = fmt("splice: new step %zu has a non-finite pose or apex height", j);
-      return GaitStatus::kNonFinite;
+  LowerBodyTrajectory result;
+  // Everything goes to `result`, so that `out` may alias `current`.
+  auto run = [&]() -> GaitStatus {
+    if (!im.error.empty()) {
+      *error = im.error;
+      return GaitStatus::kBadParameters;
     }
-  }
-  WalkTimeline probe;
-  if (!scheduleSplice(current, k0, {}, im.durations, robot_->config.feet_separation, params_.default_apex_height,
-                      &probe, error))
-    return GaitStatus::kBadSpliceIndex;
-  const GaitStatus valid =
-      im.validateSteps(*robot_, params_, probe.feet_before_new, &new_steps, probe.kept_steps, error);
-  if (valid != GaitStatus::kOk) return valid;
-  WalkTimeline tl;
-  if (new_steps.empty()) {
-    tl = std::move(probe);
-    if (tl.closing_step) {
-      std::vector<Footstep> closing(tl.footsteps.begin() + 2 + tl.kept_steps, tl.footsteps.end());
-      const GaitStatus ok = im.validateSteps(*robot_, params_, tl.feet_before_new, &closing, tl.kept_steps, error);
-      if (ok != GaitStatus::kOk) {
-        *error = "splice: the closing step that brings the feet together fails: " + *error;
-        return ok;
+    if (std::abs(current.dt - params_.dt) > 1e-12) {
+      *error = fmt("splice: the trajectory's dt %.4f s is not the generator's %.4f s", current.dt, params_.dt);
+      return GaitStatus::kBadParameters;
+    }
+    std::vector<Footstep> new_steps = new_steps_in;
+    for (size_t j = 0; j < new_steps.size(); ++j) {
+      if (!new_steps[j].pose.isFinite() || !std::isfinite(new_steps[j].apex_height)) {
+        *error = fmt("splice: new step %zu has a non-finite pose or apex height", j);
+        return GaitStatus::kNonFinite;
       }
     }
-  } else if (!scheduleSplice(current, k0, new_steps, im.durations, robot_->config.feet_separation,
-                             params_.default_apex_height, &tl, error)) {
-    return GaitStatus::kBadSpliceIndex;
-  }
-  LowerBodyTrajectory result;
-  const GaitStatus status = im.synthesize(*robot_, params_, tl, nullptr, &current, &result, error);
-  *out = std::move(result);
+    WalkTimeline probe;
+    if (!scheduleSplice(current, k0, {}, im.durations, robot_->config.feet_separation, params_.default_apex_height,
+                        &probe, error))
+      return GaitStatus::kBadSpliceIndex;
+    const GaitStatus valid =
+        im.validateSteps(*robot_, params_, probe.feet_before_new, &new_steps, probe.kept_steps, error);
+    if (valid != GaitStatus::kOk) return valid;
+    WalkTimeline tl;
+    if (new_steps.empty()) {
+      tl = std::move(probe);
+      if (tl.closing_step) {
+        std::vector<Footstep> closing(tl.footsteps.begin() + 2 + tl.kept_steps, tl.footsteps.end());
+        const GaitStatus ok = im.validateSteps(*robot_, params_, tl.feet_before_new, &closing, tl.kept_steps, error);
+        if (ok != GaitStatus::kOk) {
+          *error = "splice: the closing step that brings the feet together fails: " + *error;
+          return ok;
+        }
+      }
+    } else if (!scheduleSplice(current, k0, new_steps, im.durations, robot_->config.feet_separation,
+                               params_.default_apex_height, &tl, error)) {
+      return GaitStatus::kBadSpliceIndex;
+    }
+    return im.synthesize(*robot_, params_, tl, nullptr, &current, &result, error);
+  };
+  const GaitStatus status = run();
+  if (status == GaitStatus::kOk || out != &current) *out = std::move(result);
   return status;
 }
 

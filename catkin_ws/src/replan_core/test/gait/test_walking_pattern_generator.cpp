@@ -507,3 +507,25 @@ TEST(WalkingPatternGenerator, RejectsANonFiniteInitialFoot) {
   EXPECT_EQ(gen.generate(s, regularWalk(Pose2D(), 0.19, RegularWalk()), 0, &t, &error), GaitStatus::kBadParameters);
   EXPECT_TRUE(t.samples.empty());
 }
+
+TEST(WalkingPatternGenerator, SpliceIntoItselfAndFailureLeavesNoTrajectory) {
+  const auto& gen = generator("hrp2c");
+  RegularWalk w;
+  w.steps = 4;
+  LowerBodyTrajectory t = walk(gen, w);
+  const LowerBodyTrajectory original = t;
+  std::string error;
+  // A failing splice into another trajectory empties it; into the current one leaves it untouched.
+  LowerBodyTrajectory other = t;
+  const std::vector<Footstep> bad = {{Side::kLeft, Pose2D(3.0, 0.1, 0.0), 0.05}};
+  EXPECT_EQ(gen.splice(t, t.timing[1].swing_begin + 10, bad, &other, &error), GaitStatus::kUnreachableStep);
+  EXPECT_TRUE(other.samples.empty());
+  EXPECT_EQ(gen.splice(t, t.timing[1].swing_begin + 10, bad, &t, &error), GaitStatus::kUnreachableStep);
+  ASSERT_EQ(t.samples.size(), original.samples.size());
+  // A good splice into itself replaces it from k0 on.
+  const int64_t k0 = t.timing[1].swing_begin + 10;
+  ASSERT_EQ(gen.splice(t, k0, {}, &t, &error), GaitStatus::kOk) << error;
+  EXPECT_EQ(t.start_index, k0);
+  expectContinuousAt(gen, original, t, k0);
+  expectSound(gen, t);
+}

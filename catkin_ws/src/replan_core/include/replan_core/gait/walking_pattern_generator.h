@@ -86,8 +86,8 @@ class WalkingPatternGenerator {
   /// When k0 falls in a double support whose support foot the new steps keep, the weight shift and its timing
   /// are kept. With another support foot, the weight shift under way finishes as planned and is followed by a
   /// shift to the new support foot as from rest (initial_double_support); walking on from the final settle
-  /// is a start from rest at k0. About 3.5 ms of CPU for a 6-step suffix on hrp2c; thread-safe; `out` may be
-  /// `&current`.
+  /// is a start from rest at k0. About 3.5 ms of CPU for a 6-step suffix on hrp2c; thread-safe. On failure `out`
+  /// is left empty (a reason in `error`), unless it is `&current`, which then stays as it was.
   GaitStatus splice(const LowerBodyTrajectory& current, int64_t k0, const std::vector<Footstep>& new_steps,
                     LowerBodyTrajectory* out, std::string* error) const;
 
