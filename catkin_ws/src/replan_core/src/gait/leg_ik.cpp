@@ -50,10 +50,9 @@ bool LegIk::build(const LegChain& chain, std::string* error) {
     revolute = revolute && !chain.prismatic(i);
   }
   const Eigen::Isometry3d& tip = chain.tipTransform();
-  const int n = LegChain::kNumJoints;
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d expected[LegChain::kNumJoints] = {z, x, y, y, y, x};
-  bool ok = revolute && n == LegChain::kNumJoints && isIdentityRotation(tip);
+  bool ok = revolute && isIdentityRotation(tip);
   for (int i = 0; ok && i < LegChain::kNumJoints; ++i) ok = isIdentityRotation(pre[i]) && isZero(axes[i] - expected[i]);
   ok = ok && isZero(pre[1].translation()) && isZero(pre[2].translation()) && isZero(pre[5].translation());
   const double a = downLength(pre[3]), b = downLength(pre[4]), c = downLength(tip);
@@ -167,7 +166,6 @@ bool LegIk::solveGlobal(const Eigen::Isometry3d& target, Vector6d* q, double* re
   const LegChain& ch = *chain_;
   Vector6d best = *q;
   double best_res = 1e300;
-  bool best_in_limits = false;
   uint64_t seed = 0x9E3779B97F4A7C15ull;
   auto random01 = [&seed]() {
     seed = seed * 6364136223846793005ull + 1442695040888963407ull;
@@ -194,7 +192,7 @@ bool LegIk::solveGlobal(const Eigen::Isometry3d& target, Vector6d* q, double* re
       if (residual) *residual = res;
       return true;
     }
-    if (!best_in_limits && res < best_res) {
+    if (res < best_res) {  // none within the limits so far: keep the closest for the caller's diagnosis
       best = x;
       best_res = res;
     }
