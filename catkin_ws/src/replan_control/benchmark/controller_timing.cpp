@@ -91,12 +91,12 @@ int64_t monotonicNs() {
   return static_cast<int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
 }
 
-/// A reference that does nothing but sleep to absolute 5 ms deadlines, phase-shifted by half a period, on the
-/// loop's CPU at a lower SCHED_FIFO priority (like cyclictest). When it is stalled at the same time as the loop,
-/// the stall came from the platform (hypervisor, SMI, host), not from the loop's work.
+/// A reference that does nothing but sleep to absolute 1 ms deadlines on the loop's CPU, one SCHED_FIFO priority
+/// above it (like cyclictest), so the loop's own work cannot delay it. When it is stalled at the same time as the
+/// loop, the stall came from the platform (hypervisor, host), not from the loop.
 struct ReferenceSleeper {
-  static constexpr int kEvents = 4096;
-  std::array<std::pair<int64_t, int64_t>, kEvents> stalls{};  ///< (deadline ns, lateness ns) above 1 ms
+  static constexpr int kEvents = 65536;
+  std::array<std::pair<int64_t, int64_t>, kEvents> stalls{};  ///< (deadline ns, lateness ns) above 0.5 ms
   std::atomic<int> count{0};
   std::atomic<bool> quit{false};
   std::atomic<bool> realtime{false};
@@ -106,7 +106,7 @@ struct ReferenceSleeper {
     pinToCpu(cpu, &setup);
     setRealtimePriority(priority, &setup);
     realtime = setup.realtime_scheduling;
-    int64_t deadline = monotonicNs() + period_ns / 2;
+    int64_t deadline = monotonicNs();
     while (!quit.load(std::memory_order_relaxed)) {
       deadline += period_ns;
       const timespec wake{static_cast<time_t>(deadline / 1000000000), static_cast<long>(deadline % 1000000000)};
@@ -114,7 +114,7 @@ struct ReferenceSleeper {
       }
       const int64_t late = monotonicNs() - deadline;
       const int i = count.load(std::memory_order_relaxed);
-      if (late > 1000000 && i < kEvents) {
+      if (late > 500000 && i < kEvents) {
         stalls[static_cast<size_t>(i)] = {deadline, late};
         count.store(i + 1, std::memory_order_release);
       }
@@ -195,9 +195,8 @@ int main(int argc, char** argv) {
   ReferenceSleeper sleeper;
   std::thread reference_thread;
   if (reference)
-    reference_thread = std::thread([&] {
-      sleeper.run(config.cpu, std::max(config.realtime_priority - 1, 0), static_cast<int64_t>(config.dt * 1e9));
-    });
+    reference_thread =
+        std::thread([&] { sleeper.run(config.cpu, std::min(config.realtime_priority + 1, 99), 1000000); });
   const RealtimeSetup rt = loop.start();
   loop.requestStart();
   while (loop.status().mode == ControlMode::kIdle) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -269,7 +268,7 @@ int main(int argc, char** argv) {
       "\"lateness_us\": {\"p50\": %.0f, \"p99\": %.0f, \"p999\": %.0f, \"max\": %.1f, \"mean\": %.1f}, "
       "\"histogram_bin_us\": %.0f, \"trajectories_applied\": %llu, \"trajectories_refused\": %llu, "
       "\"submits_rejected\": %llu, \"commands_dropped\": %llu, \"steal_ms\": %.0f, "
-      "\"reference\": %s, \"reference_stalls_over_1ms\": %d, \"late_cycles_without_reference_stall\": %llu, "
+      "\"reference\": %s, \"reference_stalls_over_0_5ms\": %d, \"late_cycles_without_reference_stall\": %llu, "
       "\"cpu\": %d, \"late_events\": %s}\n",
       robot_name.c_str(), duration, config.dt * 1e3, hogs, hogs_in_process ? "true" : "false",
       std::thread::hardware_concurrency(), u.release, rt.realtime_scheduling ? "true" : "false",

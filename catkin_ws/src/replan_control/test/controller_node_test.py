@@ -34,7 +34,7 @@ class ControllerNodeTest(unittest.TestCase):
         self.start_pub.publish(msg)
 
     def held(self):
-        state = self.monitor.wait_state_after(self.monitor.state.cycle)
+        state = self.monitor.fresh_state()
         return state.last_sample, state
 
     def send(self, msg):
@@ -64,14 +64,14 @@ class ControllerNodeTest(unittest.TestCase):
     def test_3_replacement_keeps_the_past(self):
         m = self.monitor
         hold, _ = self.held()
-        k_a = m.latest_cycle() + 40
+        k_a = m.now_cycle() + 40
         a = bend(hold, k_a, 400, 0.15, 101)
         self.send(a)
         rospy.sleep(0.3)
         # Replace from 200 samples into a with a motion continuing a there.
         k_b = k_a + 200
         b = bend(a.samples[200], k_b, 300, -0.1, 102)
-        self.assertLess(m.latest_cycle() + 20, k_b)
+        self.assertLess(m.now_cycle() + 20, k_b)
         self.send(b)
         m.wait(lambda: m.arrival and m.arrival[-1] > k_b + 300, 10.0, "the end of b")
         knee = self.names[3]
@@ -89,12 +89,12 @@ class ControllerNodeTest(unittest.TestCase):
         first = m.latest_cycle()
         start = hold
         for i in range(30):
-            k0 = m.latest_cycle() + 30
+            k0 = m.now_cycle() + 30
             msg = bend(start, k0, 200, 0.05 * (1 + i % 3), 200 + i)
             self.send(msg)
             rospy.sleep(0.05)
             # The next one continues this one where it will start (about 10 cycles later).
-            start = msg.samples[min(len(msg.samples) - 1, m.latest_cycle() + 30 - k0)]
+            start = msg.samples[min(len(msg.samples) - 1, m.now_cycle() + 30 - k0)]
         last = m.latest_cycle()
         m.wait(lambda: m.arrival[-1] > last + 400, 10.0, "the end of the splices")
         with m.lock:
@@ -107,14 +107,14 @@ class ControllerNodeTest(unittest.TestCase):
     def test_5_empty_trajectory_stops_at_the_next_touch_down(self):
         m = self.monitor
         hold, _ = self.held()
-        k0 = m.latest_cycle() + 40
+        k0 = m.now_cycle() + 40
         walk = bend(hold, k0, 600, 0.1, 300, swing=(100, 300))
         self.send(walk)
         m.wait(lambda: m.arrival[-1] > k0 + 150, 10.0, "the swing")
         empty = LowerBodyTrajectory()
         empty.header.frame_id = "map"
         empty.id = 301
-        empty.start_index = m.latest_cycle() + 20
+        empty.start_index = m.now_cycle() + 20
         empty.dt = 0.005
         empty.joint_names = self.names
         self.send(empty)
@@ -132,7 +132,7 @@ class ControllerNodeTest(unittest.TestCase):
     def test_6_stop_finishes_the_step_holds_and_refuses_until_start(self):
         m = self.monitor
         hold, _ = self.held()
-        k0 = m.latest_cycle() + 40
+        k0 = m.now_cycle() + 40
         walk = bend(hold, k0, 600, 0.1, 400, swing=(100, 300))
         self.send(walk)
         m.wait(lambda: m.arrival[-1] > k0 + 150, 10.0, "the swing")
@@ -145,13 +145,13 @@ class ControllerNodeTest(unittest.TestCase):
         state = m.wait_state_after(k0 + 450)
         self.assertEqual(state.mode, ControllerState.MODE_HOLDING)
         applied = state.trajectories_applied
-        refused_late = bend(state.last_sample, m.latest_cycle() + 40, 100, 0.1, 401)
+        refused_late = bend(state.last_sample, m.now_cycle() + 40, 100, 0.1, 401)
         self.send(refused_late)
         rospy.sleep(0.5)
-        self.assertEqual(m.wait_state_after(m.latest_cycle()).trajectories_applied, applied)
+        self.assertEqual(m.fresh_state().trajectories_applied, applied)
         self.signal(StartSignal.START)
         rospy.sleep(0.2)
-        k1 = m.latest_cycle() + 40
+        k1 = m.now_cycle() + 40
         self.send(bend(state.last_sample, k1, 100, 0.1, 402))
         m.wait(lambda: m.arrival[-1] > k1 + 10, 10.0, "the new trajectory")
         self.assertEqual(m.wait_state_after(k1 + 10).active_trajectory_id, 402)

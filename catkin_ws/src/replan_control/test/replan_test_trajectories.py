@@ -1,7 +1,6 @@
 #!/usr/bin/python3
 """Test trajectories for the controller and server rostests: small smooth leg motions that start from the
 controller's held posture (ControllerState.last_sample) and end at rest. No gait module needed."""
-import copy
 import math
 import os
 import threading
@@ -33,15 +32,16 @@ def bend(start, k0, n, amplitude, traj_id, joints=(3, 9), rest=30, swing=None):
     msg.joint_names = leg_joint_names()
     moving = n - rest
     for i in range(n):
-        s = copy.deepcopy(start)
         phase = 0.5 * (1.0 - math.cos(2.0 * math.pi * i / (moving - 1))) if i < moving else 0.0
-        q = list(s.leg_positions)
+        q = list(start.leg_positions)
         for j in joints:
             q[j] += amplitude * phase
-        s.leg_positions = q
-        s.support = LowerBodySample.SUPPORT_LEFT if swing and swing[0] <= i < swing[1] else LowerBodySample.SUPPORT_DOUBLE
-        s.step_index = 0 if swing and i >= swing[0] else -1
-        msg.samples.append(s)
+        single = swing and swing[0] <= i < swing[1]
+        # The pose, CoM and ZMP objects are shared between samples: they are only serialized.
+        msg.samples.append(LowerBodySample(
+            leg_positions=q, base_pose=start.base_pose, com=start.com, zmp=start.zmp,
+            support=LowerBodySample.SUPPORT_LEFT if single else LowerBodySample.SUPPORT_DOUBLE,
+            step_index=0 if swing and i >= swing[0] else -1))
     return msg
 
 
@@ -55,8 +55,9 @@ class ControllerMonitor:
         self.arrival = []    # cycles in arrival order
         self.state = None
         self.names = None
-        rospy.Subscriber(ns + "/joint_command", JointCommand, self._on_command, queue_size=1000,
-                         tcp_nodelay=True)
+        # No queue limit: a slow test process must lag, never drop a command (the checks count every cycle).
+        rospy.Subscriber(ns + "/joint_command", JointCommand, self._on_command, queue_size=None,
+                         buff_size=2 ** 24, tcp_nodelay=True)
         rospy.Subscriber(ns + "/controller/state", ControllerState, self._on_state, queue_size=10)
 
     def _on_command(self, msg):
@@ -74,8 +75,24 @@ class ControllerMonitor:
             self.state = msg
 
     def latest_cycle(self):
+        """The newest cycle received (may lag behind the controller when this process is slow)."""
         with self.lock:
             return self.arrival[-1] if self.arrival else -1
+
+    def now_cycle(self):
+        """The controller's cycle now, extrapolated from the stamp of the newest command received."""
+        with self.lock:
+            if not self.arrival:
+                return -1
+            c = self.commands[self.arrival[-1]]
+        return c.cycle + int(max(0.0, (rospy.Time.now() - c.header.stamp).to_sec()) / DT)
+
+    def fresh_state(self, timeout=10.0):
+        """A controller state published after this call."""
+        t = rospy.Time.now()
+        self.wait(lambda: self.state is not None and self.state.header.stamp > t, timeout, "a fresh state")
+        with self.lock:
+            return self.state
 
     def wait(self, predicate, timeout=10.0, what="condition"):
         end = rospy.Time.now() + rospy.Duration(timeout)

@@ -16,7 +16,8 @@ TopicRobotInterface::TopicRobotInterface(ros::NodeHandle& nh, const std::string&
                                          const std::string& frame_id)
     : joint_names_(joint_names), frame_id_(frame_id) {
   sem_init(&available_, 0, 0);
-  publisher_ = nh.advertise<replan_msgs::JointCommand>(command_topic, 50);
+  // 1 s of commands per connection before roscpp drops for a slow subscriber.
+  publisher_ = nh.advertise<replan_msgs::JointCommand>(command_topic, 200);
   subscriber_ =
       nh.subscribe(measured_topic, 10, &TopicRobotInterface::onMeasured, this, ros::TransportHints().tcpNoDelay());
   thread_ = std::thread(&TopicRobotInterface::publisherMain, this);
