@@ -225,3 +225,58 @@ TEST(ControlLoop, SplicingWhileTheThreadRunsLosesNoCycle) {
   EXPECT_EQ(f.loop->status().trajectories_refused, 0u);
   EXPECT_EQ(f.loop->statistics().cycles(), n);
 }
+
+namespace {
+
+/// Feeds a measured state once; records whether the loop passed it to the stabilizer.
+class MeasuringRobot : public RecordingRobot {
+ public:
+  MeasuringRobot() : RecordingRobot(100) {}
+  bool readMeasured(MeasuredStateData* m) override {
+    if (delivered_) return false;
+    delivered_ = true;
+    m->zmp = Eigen::Vector3d(0.03, 0.0, 0.0);
+    return true;
+  }
+
+ private:
+  bool delivered_ = false;
+};
+
+/// Shifts the left ankle pitch by a gain times the measured ZMP error in x.
+class AnkleStabilizer : public Stabilizer {
+ public:
+  const char* name() const override { return "test ankle"; }
+  bool configure(const CommandLayout& layout, std::string*) override {
+    ankle_ = layout.leg_index[4];
+    return true;
+  }
+  void correct(const ControlSample& reference, const MeasuredStateData* measured, JointCommandData* c) override {
+    calls_++;
+    if (measured) c->position[ankle_] += 2.0 * (measured->zmp.x() - reference.zmp.x());
+  }
+  int calls_ = 0;
+  int ankle_ = -1;
+};
+
+}  // namespace
+
+TEST(ControlLoop, TheStabilizerCorrectsTheCommandWithTheLatestMeasuredState) {
+  auto robot = hrp2c();
+  MeasuringRobot io;
+  AnkleStabilizer stabilizer;
+  ControlLoopConfig config;
+  config.buffer_duration = 10.0;
+  ControlLoop loop(*robot, config, &io, &stabilizer);
+  ControlSample standing;
+  std::string error;
+  ASSERT_TRUE(standingSample(*robot, Pose2D(), &standing, &error)) << error;
+  loop.setInitialPosture(standing);
+  loop.step();
+  loop.step();
+  EXPECT_EQ(stabilizer.calls_, 2);
+  const double expected = standing.q[4] + 2.0 * (0.03 - standing.zmp.x());
+  EXPECT_NEAR(io.at(0).position[stabilizer.ankle_], expected, 1e-12);
+  // The newest measurement stays available to later cycles (a stabilizer filters it as it likes).
+  EXPECT_NEAR(io.at(1).position[stabilizer.ankle_], expected, 1e-12);
+}

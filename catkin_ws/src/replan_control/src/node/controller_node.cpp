@@ -159,12 +159,7 @@ class ControllerNode {
       d.level = diagnostic_msgs::DiagnosticStatus::WARN;
       d.message += "; late cycles or dropped commands";
     }
-    auto add = [&d](const std::string& key, const std::string& value) {
-      diagnostic_msgs::KeyValue kv;
-      kv.key = key;
-      kv.value = value;
-      d.values.push_back(kv);
-    };
+    auto add = [&d](const std::string& key, const std::string& value) { addDiagnosticValue(&d, key, value); };
     add("cycle", std::to_string(s.cycle));
     add("cycles", std::to_string(t.cycles));
     add("late_cycles", std::to_string(t.late_cycles));

@@ -10,6 +10,14 @@ void toPoint(const Eigen::Vector3d& v, geometry_msgs::Point* p) {
   p->z = v.z();
 }
 Eigen::Vector3d fromPoint(const geometry_msgs::Point& p) { return {p.x, p.y, p.z}; }
+void toPose(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation, geometry_msgs::Pose* pose) {
+  toPoint(position, &pose->position);
+  pose->orientation.w = orientation.w();
+  pose->orientation.x = orientation.x();
+  pose->orientation.y = orientation.y();
+  pose->orientation.z = orientation.z();
+}
+Eigen::Quaterniond fromQuaternion(const geometry_msgs::Quaternion& q) { return {q.w, q.x, q.y, q.z}; }
 
 }  // namespace
 
@@ -22,8 +30,7 @@ bool fromMessage(const replan_msgs::LowerBodySample& msg, ControlSample* sample,
   for (int j = 0; j < kLegJoints; ++j) sample->q[j] = msg.leg_positions[static_cast<size_t>(j)];
   sample->v.fill(0.0);
   sample->base_position = fromPoint(msg.base_pose.position);
-  const auto& o = msg.base_pose.orientation;
-  sample->base_orientation = Eigen::Quaterniond(o.w, o.x, o.y, o.z);
+  sample->base_orientation = fromQuaternion(msg.base_pose.orientation);
   sample->com = fromPoint(msg.com);
   sample->zmp = fromPoint(msg.zmp);
   sample->support = msg.support;
@@ -33,11 +40,7 @@ bool fromMessage(const replan_msgs::LowerBodySample& msg, ControlSample* sample,
 
 void toMessage(const ControlSample& sample, replan_msgs::LowerBodySample* msg) {
   msg->leg_positions.assign(sample.q.begin(), sample.q.end());
-  toPoint(sample.base_position, &msg->base_pose.position);
-  msg->base_pose.orientation.w = sample.base_orientation.w();
-  msg->base_pose.orientation.x = sample.base_orientation.x();
-  msg->base_pose.orientation.y = sample.base_orientation.y();
-  msg->base_pose.orientation.z = sample.base_orientation.z();
+  toPose(sample.base_position, sample.base_orientation, &msg->base_pose);
   toPoint(sample.com, &msg->com);
   toPoint(sample.zmp, &msg->zmp);
   msg->support = sample.support;
@@ -59,8 +62,7 @@ bool fromMessage(const replan_msgs::LowerBodyTrajectory& msg, std::vector<Contro
 
 void fromMessage(const replan_msgs::MeasuredState& msg, MeasuredStateData* m) {
   m->base_position = fromPoint(msg.base_pose.position);
-  const auto& o = msg.base_pose.orientation;
-  m->base_orientation = Eigen::Quaterniond(o.w, o.x, o.y, o.z);
+  m->base_orientation = fromQuaternion(msg.base_pose.orientation);
   m->base_linear_velocity = Eigen::Vector3d(msg.base_twist.linear.x, msg.base_twist.linear.y, msg.base_twist.linear.z);
   m->base_angular_velocity =
       Eigen::Vector3d(msg.base_twist.angular.x, msg.base_twist.angular.y, msg.base_twist.angular.z);
@@ -78,11 +80,7 @@ void toMessage(const JointCommandData& c, replan_msgs::JointCommand* msg) {
     msg->position[i] = c.position[i];
     msg->velocity[i] = c.velocity[i];
   }
-  toPoint(c.base_position, &msg->base_reference.position);
-  msg->base_reference.orientation.w = c.base_orientation.w();
-  msg->base_reference.orientation.x = c.base_orientation.x();
-  msg->base_reference.orientation.y = c.base_orientation.y();
-  msg->base_reference.orientation.z = c.base_orientation.z();
+  toPose(c.base_position, c.base_orientation, &msg->base_reference);
   toPoint(c.com, &msg->com_reference);
   toPoint(c.zmp, &msg->zmp_reference);
   msg->support = c.support;

@@ -73,6 +73,13 @@ std::string ParameterReader::text(const std::string& name, const std::string& fa
   return value;
 }
 
+void addDiagnosticValue(diagnostic_msgs::DiagnosticStatus* status, const std::string& key, const std::string& value) {
+  diagnostic_msgs::KeyValue kv;
+  kv.key = key;
+  kv.value = value;
+  status->values.push_back(kv);
+}
+
 void installRosLogSink() {
   setLogSink([](LogLevel level, const std::string& logger, const std::string& message) {
     switch (level) {

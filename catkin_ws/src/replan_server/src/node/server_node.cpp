@@ -316,12 +316,7 @@ class ServerNode {
     d.hardware_id = robot_->config.name;
     d.level = gate_->timelineKnown() ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN;
     d.message = gate_->timelineKnown() ? "controller timeline known" : "no controller state received";
-    auto add = [&d](const std::string& key, const std::string& value) {
-      diagnostic_msgs::KeyValue kv;
-      kv.key = key;
-      kv.value = value;
-      d.values.push_back(kv);
-    };
+    auto add = [&d](const std::string& key, const std::string& value) { control::addDiagnosticValue(&d, key, value); };
     add("accepted", std::to_string(gate_->accepted()));
     for (int v = 1; v < kNumVerdicts; ++v)
       add(std::string("rejected: ") + toString(static_cast<Verdict>(v)),

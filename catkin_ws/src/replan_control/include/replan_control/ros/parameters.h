@@ -2,6 +2,7 @@
 /// Reading a node's private parameters: default in the call, range checked, each resolved value logged once.
 #pragma once
 
+#include <diagnostic_msgs/DiagnosticStatus.h>
 #include <ros/ros.h>
 
 #include <string>
@@ -27,6 +28,9 @@ class ParameterReader {
   ros::NodeHandle nh_;
   std::string errors_;
 };
+
+/// Appends key = value to a diagnostic status.
+void addDiagnosticValue(diagnostic_msgs::DiagnosticStatus* status, const std::string& key, const std::string& value);
 
 /// Routes replan::Logger (the ROS-free libraries' logs) to rosconsole, under the logger's name.
 void installRosLogSink();
