@@ -11,6 +11,8 @@ TrajectoryGate::TrajectoryGate(const Robot& robot, const ValidatorConfig& config
       spare_(std::make_unique<control::TrajectoryBuffer>(config.max_samples + 4096)) {}
 
 void TrajectoryGate::updateTimeline(const ControllerTimeline& t) {
+  // A controller that is idle again, or whose clock went back, was restarted: its buffer is its held posture.
+  if (timeline_known_ && (t.mode == 0 || t.cycle < timeline_.cycle)) any_accepted_ = false;
   timeline_ = t;
   timeline_known_ = true;
   if (!any_accepted_) {

@@ -174,6 +174,14 @@ TEST(TrajectoryGate, MirrorsTheControllerBufferAndCountsEveryVerdict) {
   timeline.buffer_end = 180;
   gate.updateTimeline(timeline);
   EXPECT_EQ(gate.mirror().endIndex(), 180);
+  // A restarted controller (idle, clock back at 0) holds its standing posture again: the mirror follows.
+  ControllerTimeline restarted;
+  restarted.held = s.standing;
+  restarted.buffer_end = 1;
+  gate.updateTimeline(restarted);
+  EXPECT_EQ(gate.mirror().endIndex(), 1);
+  EXPECT_EQ(gate.mirror().last().q, s.standing.q);
+  EXPECT_EQ(gate.offer(first, 0).verdict, Verdict::kNotStarted);
 }
 
 TEST(ConvexHull, InsideOutsideAndMargin) {

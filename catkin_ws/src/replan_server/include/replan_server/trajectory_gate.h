@@ -29,7 +29,8 @@ class TrajectoryGate {
   TrajectoryGate(const Robot& robot, const ValidatorConfig& config);
 
   /// A new controller state. Before any accepted trajectory the mirror is the controller's held posture;
-  /// when the controller reports our latest trajectory cut short (a stop), the mirror is cut too.
+  /// when the controller reports our latest trajectory cut short (a stop), the mirror is cut too; a restarted
+  /// controller (idle again, or its cycle went back) resets the mirror to its held posture.
   void updateTimeline(const ControllerTimeline& timeline);
   bool timelineKnown() const { return timeline_known_; }
   const ControllerTimeline& timeline() const { return timeline_; }
