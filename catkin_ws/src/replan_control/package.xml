@@ -15,5 +15,6 @@
   <depend>eigen</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>python3-rospy</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>roslib</test_depend>
 </package>

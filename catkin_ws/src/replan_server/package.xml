@@ -16,4 +16,5 @@
   <depend>diagnostic_msgs</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
 </package>
