@@ -142,6 +142,26 @@ class ServerNodeTest(unittest.TestCase):
         m.wait(lambda: m.arrival[-1] > k0 + 5, 5.0, "trajectory 20")
         self.assertEqual(m.wait_state_after(k0 + 5).active_trajectory_id, 20)
 
+    def test_4b_an_empty_trajectory_through_the_server_stops_the_robot_at_touch_down(self):
+        m = self.monitor
+        # Start from rest: once trajectory 20 has been played out, the buffer ends in the held posture.
+        m.wait(lambda: m.state.mode == ControllerState.MODE_HOLDING, 10.0, "the end of trajectory 20")
+        walk = bend(self.held(), 0, 600, 0.1, 30, swing=(100, 300))
+        k0 = walk.start_index = m.now_cycle() + 60
+        self.traj_pub.publish(walk)
+        self.assertEqual(self.verdict_of(30).verdict, ServerStatus.ACCEPTED, self.verdict_of(30).reason)
+        m.wait(lambda: m.arrival[-1] > k0 + 150, 10.0, "the swing")
+        empty = LowerBodyTrajectory(id=31, dt=0.005, joint_names=self.names)
+        empty.header.frame_id = "map"
+        empty.start_index = m.now_cycle() + 20
+        self.traj_pub.publish(empty)
+        self.assertEqual(self.verdict_of(31).verdict, ServerStatus.ACCEPTED, self.verdict_of(31).reason)
+        m.wait(lambda: m.arrival[-1] > k0 + 450, 10.0, "after the touch-down")
+        knee = self.names[3]
+        for k in range(k0 + 300, k0 + 450):
+            self.assertAlmostEqual(m.joint(k, knee), walk.samples[300].leg_positions[3], 9, "cycle %d" % k)
+        self.assertEqual(m.wait_state_after(k0 + 450).buffer_end, k0 + 301)
+
     def test_5_obstacles_are_relayed_and_garbage_is_not(self):
         good = Obstacles3D()
         good.header.frame_id = "map"
