@@ -7,7 +7,6 @@
 #include "replan_bullet_sim/fall_detector.h"
 #include "replan_bullet_sim/floor_zone_monitor.h"
 #include "replan_bullet_sim/mocap_emulator.h"
-#include "replan_bullet_sim/obstacle_script.h"
 #include "replan_bullet_sim/run_report.h"
 #include "replan_bullet_sim/simulated_world.h"
 #include "replan_bullet_sim/standing_posture.h"
@@ -39,17 +38,6 @@ struct StandingWorld {
     world.motors().setTargets(q, Eigen::VectorXd::Zero(q.size()));
   }
 };
-
-TEST(ObstacleScript, InterpolatesLinearlyAndHoldsAfterTheLastPose) {
-  const ObstacleScript script(at(3.2, 1.2, 0.3), {{6.0, at(3.2, 1.2, 0.3)}, {9.0, at(3.2, 0.0, 0.3, 1.0)}});
-  EXPECT_TRUE(script.moves());
-  EXPECT_NEAR(script.poseAt(2.0).translation().y(), 1.2, 1e-12);
-  EXPECT_NEAR(script.poseAt(7.5).translation().y(), 0.6, 1e-12);
-  EXPECT_NEAR(Eigen::AngleAxisd(script.poseAt(7.5).linear()).angle(), 0.5, 1e-9);
-  EXPECT_NEAR(script.poseAt(100.0).translation().y(), 0.0, 1e-12);
-  EXPECT_FALSE(ObstacleScript(at(1, 2, 3), {}).moves());
-  EXPECT_NEAR(ObstacleScript(at(1, 2, 3), {}).poseAt(5.0).translation().x(), 1.0, 1e-12);
-}
 
 TEST(ContactMonitor, CountsTouchingObstaclesOncePerEventWithLinkAndDepth) {
   StandingWorld s;

@@ -6,22 +6,17 @@
 #include <vector>
 
 #include "replan_bullet_sim/floor_zone_monitor.h"
-#include "replan_bullet_sim/obstacle_script.h"
 #include "replan_bullet_sim/simulated_world.h"
 #include "replan_core/common/pose2d.h"
+#include "replan_core/scenario/scenario.h"
 
 namespace replan {
 namespace sim {
 
 struct SceneObstacle {
-  ObstacleBody body;      ///< shape and initial pose; kinematic when scripted
-  ObstacleScript script;  ///< pose over scenario time
-  std::string mesh_uri;   ///< for the Obstacle3D message (file://…), meshes only
-};
-
-struct ScheduledGoal {
-  double t = 0.0;  ///< s of scenario time
-  Pose2D goal;
+  ObstacleBody body;        ///< shape and initial pose; kinematic when scripted
+  ScenarioObstacle motion;  ///< the scenario's obstacle: poseAt(t) over scenario time
+  std::string mesh_uri;     ///< for the Obstacle3D message (file://…), meshes only
 };
 
 struct SimScene {
@@ -34,8 +29,9 @@ struct SimScene {
   double time_limit = 120.0;
   std::vector<SceneObstacle> obstacles;
   std::vector<FloorZonePolygon> floor_zones;
-  std::vector<ScheduledGoal> goal_changes;
+  std::vector<GoalChange> goal_changes;  ///< replan::GoalChange, times in scenario time
   bool depth_camera = false;
+  bool motion_capture = true;  ///< false: the obstacles are not published on the motion-capture flow
 };
 
 }  // namespace sim

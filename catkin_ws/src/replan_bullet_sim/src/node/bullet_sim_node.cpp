@@ -1,0 +1,689 @@
+// The simulator node: a thin ROS shell around replan_bullet_sim's ROS-free world.
+//
+// Everything is loaded and validated before the first topic is advertised: a bad scenario or parameter makes the node
+// exit non-zero with the reason, never run half-way.
+#include <geometry_msgs/TransformStamped.h>
+#include <replan_msgs/Contacts.h>
+#include <replan_msgs/ControllerState.h>
+#include <replan_msgs/FloorZones.h>
+#include <replan_msgs/Goal.h>
+#include <replan_msgs/JointCommand.h>
+#include <replan_msgs/MeasuredState.h>
+#include <replan_msgs/Obstacles3D.h>
+#include <replan_msgs/PlannerStatus.h>
+#include <replan_msgs/ServerStatus.h>
+#include <replan_msgs/StartSignal.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <time.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <atomic>
+#include <unordered_map>
+
+#include "replan_bullet_sim/depth_camera.h"
+#include "replan_bullet_sim/mocap_emulator.h"
+#include "replan_bullet_sim/run_monitor.h"
+#include "replan_bullet_sim/scene_loader.h"
+#include "replan_bullet_sim/standing_posture.h"
+#include "replan_core/common/logger.h"
+#include "ros_conversions.h"
+
+namespace replan {
+namespace sim {
+namespace {
+
+// Reads a private parameter, logging the resolved value once.
+template <typename T>
+T param(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) {
+  T value;
+  pnh.param<T>(name, value, fallback);
+  std::ostringstream os;
+  os << value;
+  ROS_INFO("bullet_sim: %s = %s", name.c_str(), os.str().c_str());
+  return value;
+}
+
+Eigen::Isometry3d xyzRpy(const std::vector<double>& v) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  if (v.size() != 6) return t;
+  t.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  t.linear() = (Eigen::AngleAxisd(v[5], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(v[4], Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  return t;
+}
+
+void installRosLogSink() {
+  setLogSink([](LogLevel level, const std::string& logger, const std::string& message) {
+    switch (level) {
+      case LogLevel::kDebug:
+        ROS_DEBUG("[%s] %s", logger.c_str(), message.c_str());
+        break;
+      case LogLevel::kInfo:
+        ROS_INFO("[%s] %s", logger.c_str(), message.c_str());
+        break;
+      case LogLevel::kWarn:
+        ROS_WARN("[%s] %s", logger.c_str(), message.c_str());
+        break;
+      case LogLevel::kError:
+        ROS_ERROR("[%s] %s", logger.c_str(), message.c_str());
+        break;
+    }
+  });
+}
+
+class BulletSimNode {
+ public:
+  BulletSimNode() : nh_(), pnh_("~") {}
+
+  bool init(std::string* error);
+  void run();
+
+ private:
+  void onCommand(const replan_msgs::JointCommand::ConstPtr& msg);
+  void onStart(const replan_msgs::StartSignal::ConstPtr& msg);
+  void onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg);
+  void onServer(const replan_msgs::ServerStatus::ConstPtr& msg);
+  void onController(const replan_msgs::ControllerState::ConstPtr& msg);
+  ros::Time stamp() const { return lockstep_ ? ros::Time(kClockOffset + world_.time()) : ros::Time::now(); }
+  double runTime() const { return start_time_ < 0.0 ? -1.0 : world_.time() - start_time_; }
+  void publishGoal(const Pose2D& goal);
+  void publishMeasuredState();
+  void publishJointStatesAndTf();
+  void publishContacts();
+  void publishMocap();
+  void publishMarkers();
+  void publishCamera();
+  void finish(const std::string& reason);
+
+  static constexpr double kClockOffset = 1.0;  // ros::Time(0) means "unset"; the sim clock starts at 1 s
+
+  ros::NodeHandle nh_, pnh_;
+  SimScene scene_;
+  std::shared_ptr<const Robot> robot_;
+  SimulatedWorld world_;
+  std::unique_ptr<RunMonitor> monitor_;
+  std::unique_ptr<MocapEmulator> mocap_;
+  std::unique_ptr<DepthCamera> camera_;
+  int camera_link_ = -1;
+  Eigen::Isometry3d camera_offset_ = Eigen::Isometry3d::Identity();
+  double camera_period_ = 0.1, next_camera_ = 0.0;
+
+  bool lockstep_ = false;
+  double lockstep_timeout_ = 1.0;
+  bool wait_for_start_ = true;
+  bool publish_goal_ = true;
+  bool publish_floor_zones_ = true;
+  bool shutdown_on_end_ = true;
+  bool publish_sole_tf_ = false;
+  std::string result_path_;
+  double start_time_ = -1.0;
+  size_t next_goal_change_ = 0;
+  bool finished_ = false;
+  ros::WallTime wall_start_;
+
+  std::unordered_map<std::string, int> joint_index_;
+  Eigen::VectorXd cmd_q_, cmd_qd_, q_, qd_, state_q_, state_qd_;
+  int64_t last_cycle_ = -1;
+  uint64_t commands_ = 0, rejected_commands_ = 0;
+
+  RunResult status_;  // the fields read from the planner, server and controller
+  uint32_t last_plan_id_ = 0;
+  uint32_t last_replans_ = 0;
+
+  ros::Subscriber command_sub_, start_sub_, planner_sub_, server_sub_, controller_sub_;
+  ros::Publisher zones_pub_, joint_state_pub_, measured_pub_, contacts_pub_, mocap_pub_, goal_pub_, markers_pub_,
+      camera_pub_, clock_pub_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
+  std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf_;
+};
+
+bool BulletSimNode::init(std::string* error) {
+  // ---- Everything that can fail, before any topic exists. ----
+  const std::string scenario_path = param<std::string>(pnh_, "scenario", "");
+  if (!scenario_path.empty()) {
+    if (!loadSimScene(scenario_path, &scene_, error)) return false;
+  }
+  // The scenario names its robot; ~robot overrides it (and names the robot when there is no scenario).
+  const std::string robot_override = param<std::string>(pnh_, "robot", "");
+  if (!robot_override.empty()) scene_.robot = robot_override;
+  robot_ = loadRobotShared(scene_.robot, error);
+  if (!robot_) return false;
+
+  WorldOptions wo;
+  wo.time_step = param(pnh_, "time_step", wo.time_step);
+  wo.solver_iterations = param(pnh_, "solver_iterations", wo.solver_iterations);
+  wo.ground_friction = param(pnh_, "ground_friction", wo.ground_friction);
+  wo.humanoid.friction = param(pnh_, "robot_friction", wo.humanoid.friction);
+  wo.humanoid.collision_margin = param(pnh_, "collision_margin", wo.humanoid.collision_margin);
+  wo.humanoid.self_collision = param(pnh_, "self_collision", wo.humanoid.self_collision);
+  wo.servo.position_gain = param(pnh_, "servo/position_gain", wo.servo.position_gain);
+  wo.servo.max_velocity_scale = param(pnh_, "servo/max_velocity_scale", wo.servo.max_velocity_scale);
+  wo.servo.extrapolation_horizon = param(pnh_, "servo/extrapolation_horizon", wo.servo.extrapolation_horizon);
+  if (world_.init(robot_, wo, error) != WorldStatus::kOk) return false;
+  for (const SceneObstacle& o : scene_.obstacles) {
+    if (world_.addObstacle(o.body, error) < 0) return false;
+  }
+  Eigen::Isometry3d base;
+  Eigen::VectorXd q;
+  if (!standingPosture(*robot_, scene_.start, &base, &q, error)) return false;
+  world_.humanoid().setState(base, q);
+  world_.motors().setTargets(q, Eigen::VectorXd::Zero(q.size()));
+
+  MocapOptions mo;
+  mo.rate_hz = param(pnh_, "mocap/rate", mo.rate_hz);
+  mo.latency_s = param(pnh_, "mocap/latency", mo.latency_s);
+  mo.position_noise_m = param(pnh_, "mocap/position_noise", mo.position_noise_m);
+  mo.orientation_noise_rad = param(pnh_, "mocap/orientation_noise", mo.orientation_noise_rad);
+  mo.dropout_probability = param(pnh_, "mocap/dropout_probability", mo.dropout_probability);
+  mo.seed = static_cast<uint32_t>(param(pnh_, "mocap/seed", static_cast<int>(mo.seed)));
+  if (!mo.validate(error)) return false;
+  mocap_ = std::make_unique<MocapEmulator>(mo);
+
+  // The camera: the scenario may ask for it; the launch argument (a string "", "true" or "false") overrides.
+  // Given on the command line (_camera/enabled:=true) it arrives as a bool, from the launch file as a string.
+  bool camera_on = scene_.depth_camera;
+  XmlRpc::XmlRpcValue camera_arg;
+  if (pnh_.getParam("camera/enabled", camera_arg)) {
+    if (camera_arg.getType() == XmlRpc::XmlRpcValue::TypeBoolean) {
+      camera_on = static_cast<bool>(camera_arg);
+    } else if (camera_arg.getType() == XmlRpc::XmlRpcValue::TypeString &&
+               (static_cast<std::string>(camera_arg) == "true" || static_cast<std::string>(camera_arg) == "false")) {
+      camera_on = static_cast<std::string>(camera_arg) == "true";
+    } else if (!(camera_arg.getType() == XmlRpc::XmlRpcValue::TypeString &&
+                 static_cast<std::string>(camera_arg).empty())) {
+      *error = "~camera/enabled must be true, false or \"\" (as the scenario says)";
+      return false;
+    }
+  }
+  ROS_INFO("bullet_sim: camera/enabled = %s", camera_on ? "true" : "false");
+  if (camera_on) {
+    DepthCameraOptions co;
+    co.width = param(pnh_, "camera/width", co.width);
+    co.height = param(pnh_, "camera/height", co.height);
+    co.horizontal_fov = param(pnh_, "camera/horizontal_fov", co.horizontal_fov);
+    co.vertical_fov = param(pnh_, "camera/vertical_fov", co.vertical_fov);
+    co.max_range = param(pnh_, "camera/max_range", co.max_range);
+    co.min_range = param(pnh_, "camera/min_range", co.min_range);
+    co.rate_hz = param(pnh_, "camera/rate", co.rate_hz);
+    co.include_ground = param(pnh_, "camera/include_ground", co.include_ground);
+    if (!co.validate(error)) return false;
+    const std::string link = param<std::string>(pnh_, "camera/link", "head_link");
+    camera_link_ = robot_->model.linkIndex(link);
+    if (camera_link_ < 0) {
+      *error = "~camera/link: no link '" + link + "' in " + robot_->model.name();
+      return false;
+    }
+    std::vector<double> offset;
+    pnh_.param("camera/offset", offset, std::vector<double>{0.1, 0.0, 0.1, 0.0, 0.35, 0.0});
+    if (offset.size() != 6) {
+      *error = "~camera/offset must be [x, y, z, roll, pitch, yaw]";
+      return false;
+    }
+    camera_offset_ = xyzRpy(offset);
+    camera_ = std::make_unique<DepthCamera>(co);
+    camera_period_ = 1.0 / co.rate_hz;
+  }
+
+  RunMonitorOptions ro;
+  ro.fall.min_waist_height = param(pnh_, "fall/min_waist_height_ratio", 0.6) * robot_->config.standing_waist_height;
+  ro.fall.max_tilt = param(pnh_, "fall/max_tilt", ro.fall.max_tilt);
+  if (!ro.validate(error)) return false;
+  monitor_ = std::make_unique<RunMonitor>(scene_, world_, ro);
+
+  lockstep_ = param(pnh_, "lockstep", false);
+  lockstep_timeout_ = param(pnh_, "lockstep_timeout", lockstep_timeout_);
+  wait_for_start_ = param(pnh_, "wait_for_start", wait_for_start_);
+  publish_goal_ = param(pnh_, "publish_goal", publish_goal_);
+  publish_floor_zones_ = param(pnh_, "publish_floor_zones", publish_floor_zones_);
+  shutdown_on_end_ = param(pnh_, "shutdown_on_end", shutdown_on_end_);
+  publish_sole_tf_ = param(pnh_, "publish_sole_tf", publish_sole_tf_);
+  result_path_ = param<std::string>(pnh_, "result_path", "");
+
+  const RobotModel& model = robot_->model;
+  for (int i = 0; i < model.numActuated(); ++i) joint_index_[model.joints()[model.actuatedJoints()[i]].name] = i;
+  cmd_q_ = q;
+  cmd_qd_ = Eigen::VectorXd::Zero(q.size());
+
+  // ---- Topics. ----
+  joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("/joint_states", 10);
+  measured_pub_ = nh_.advertise<replan_msgs::MeasuredState>("measured_state", 10);
+  contacts_pub_ = nh_.advertise<replan_msgs::Contacts>("sim/contacts", 10);
+  mocap_pub_ = nh_.advertise<replan_msgs::Obstacles3D>("mocap/obstacles_3d", 10);
+  goal_pub_ = nh_.advertise<replan_msgs::Goal>("goal", 1, true);
+  markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("sim/markers", 1, true);
+  if (publish_floor_zones_) zones_pub_ = nh_.advertise<replan_msgs::FloorZones>("floor_zones", 1, true);
+  if (camera_) camera_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("sim/depth_points", 2);
+  if (lockstep_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+  static_tf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
+  command_sub_ =
+      nh_.subscribe("joint_command", 10, &BulletSimNode::onCommand, this, ros::TransportHints().tcpNoDelay());
+  start_sub_ = nh_.subscribe("start", 10, &BulletSimNode::onStart, this);
+  planner_sub_ = nh_.subscribe("planner/status", 50, &BulletSimNode::onPlanner, this);
+  server_sub_ = nh_.subscribe("server/status", 50, &BulletSimNode::onServer, this);
+  controller_sub_ = nh_.subscribe("controller/state", 10, &BulletSimNode::onController, this);
+
+  std::vector<geometry_msgs::TransformStamped> statics(1);
+  statics[0].header.stamp = stamp();
+  statics[0].header.frame_id = "map";
+  statics[0].child_frame_id = "odom";
+  statics[0].transform.rotation.w = 1.0;  // ground truth: no odometry drift to correct
+  if (camera_) {
+    geometry_msgs::TransformStamped cam;
+    cam.header.stamp = stamp();
+    cam.header.frame_id = model.links()[camera_link_].name;
+    cam.child_frame_id = "head_camera";
+    cam.transform = toTransformMsg(camera_offset_);
+    statics.push_back(cam);
+  }
+  static_tf_->sendTransform(statics);
+  if (publish_floor_zones_) {
+    replan_msgs::FloorZones zones;
+    zones.header.stamp = stamp();
+    zones.header.frame_id = "map";
+    for (const FloorZonePolygon& z : scene_.floor_zones) {
+      replan_msgs::FloorZone m;
+      m.id = z.id;
+      for (const Eigen::Vector2d& p : z.polygon) {
+        geometry_msgs::Point32 v;
+        v.x = static_cast<float>(p.x());
+        v.y = static_cast<float>(p.y());
+        m.polygon.points.push_back(v);
+      }
+      zones.zones.push_back(m);
+    }
+    zones_pub_.publish(zones);
+  }
+  ROS_INFO("bullet_sim: scenario '%s', robot '%s' (%.1f kg), %zu obstacles, %zu floor zones, %zu goal changes%s",
+           scene_.name.c_str(), model.name().c_str(), model.totalMass(), scene_.obstacles.size(),
+           scene_.floor_zones.size(), scene_.goal_changes.size(), camera_ ? ", depth camera" : "");
+  return true;
+}
+
+void BulletSimNode::onCommand(const replan_msgs::JointCommand::ConstPtr& msg) {
+  const size_t n = msg->name.size();
+  q_ = cmd_q_;  // candidates: a rejected message leaves the current command untouched
+  qd_ = cmd_qd_;
+  bool ok = n > 0 && msg->position.size() == n && (msg->velocity.empty() || msg->velocity.size() == n);
+  if (ok && last_cycle_ >= 0 && msg->cycle < last_cycle_) ok = false;  // time runs forward
+  for (size_t i = 0; ok && i < n; ++i) {
+    auto it = joint_index_.find(msg->name[i]);
+    const double v = msg->velocity.empty() ? 0.0 : msg->velocity[i];
+    if (it == joint_index_.end() || !std::isfinite(msg->position[i]) || !std::isfinite(v)) {
+      ok = false;
+      break;
+    }
+    q_[it->second] = msg->position[i];
+    qd_[it->second] = v;
+  }
+  if (!ok) {
+    ++rejected_commands_;
+    ROS_WARN_THROTTLE(
+        1.0, "bullet_sim: rejected a joint command (sizes, unknown joint, non-finite or old cycle); %lu so far",
+        static_cast<unsigned long>(rejected_commands_));
+    return;
+  }
+  cmd_q_ = q_;
+  cmd_qd_ = qd_;
+  last_cycle_ = msg->cycle;
+  ++commands_;
+  world_.motors().setTargets(cmd_q_, cmd_qd_);
+  if (start_time_ < 0.0 && !wait_for_start_) start_time_ = world_.time();
+}
+
+void BulletSimNode::onStart(const replan_msgs::StartSignal::ConstPtr& msg) {
+  if (msg->command == replan_msgs::StartSignal::START && start_time_ < 0.0) {
+    start_time_ = world_.time();
+    ROS_INFO("bullet_sim: start signal at sim time %.3f s", start_time_);
+    if (publish_goal_) publishGoal(scene_.goal);
+  }
+}
+
+void BulletSimNode::onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg) {
+  // A new latency sample each time the planner reports a new replan.
+  if (msg->replans != last_replans_ || msg->plan_id != last_plan_id_) {
+    if (msg->replan_latency_ms > 0.0 && std::isfinite(msg->replan_latency_ms))
+      status_.replan_latencies_ms.push_back(msg->replan_latency_ms);
+    last_replans_ = msg->replans;
+    last_plan_id_ = msg->plan_id;
+  }
+  status_.replans = msg->replans;
+}
+
+void BulletSimNode::onServer(const replan_msgs::ServerStatus::ConstPtr& msg) {
+  status_.trajectories_rejected = msg->rejected;
+}
+
+void BulletSimNode::onController(const replan_msgs::ControllerState::ConstPtr& msg) {
+  ControllerSummary& c = status_.controller;
+  c.received = true;
+  c.cycles = static_cast<uint64_t>(std::max<int64_t>(0, msg->cycle));
+  if (std::abs(msg->late_threshold_us - 2500.0) < 1.0 || msg->histogram_bin_us <= 0.0) {
+    c.late_cycles_over_2_5ms = msg->late_cycles;
+  } else {
+    uint64_t late = 0;  // the controller counts against another threshold: recount from its histogram
+    for (size_t b = 0; b < msg->lateness_histogram.size(); ++b) {
+      if (b * msg->histogram_bin_us >= 2500.0) late += msg->lateness_histogram[b];
+    }
+    c.late_cycles_over_2_5ms = late;
+  }
+  c.lateness_p50_us = msg->lateness_p50_us;
+  c.lateness_p99_us = msg->lateness_p99_us;
+  c.lateness_p999_us = msg->lateness_p999_us;
+  c.lateness_max_us = msg->lateness_max_us;
+}
+
+void BulletSimNode::publishGoal(const Pose2D& goal) {
+  replan_msgs::Goal g;
+  g.header.stamp = stamp();
+  g.header.frame_id = "map";
+  g.x = goal.x;
+  g.y = goal.y;
+  g.yaw = goal.yaw;
+  g.tolerance_xy = scene_.tolerance_xy;
+  g.tolerance_yaw = scene_.tolerance_yaw;
+  goal_pub_.publish(g);
+  monitor_->setGoal(goal);
+}
+
+void BulletSimNode::publishMeasuredState() {
+  replan_msgs::MeasuredState m;
+  m.header.stamp = stamp();
+  m.header.frame_id = "map";
+  const SimulatedHumanoid& h = world_.humanoid();
+  m.base_pose = toPoseMsg(h.basePose());
+  m.base_twist.linear = toVectorMsg(h.baseLinearVelocity());
+  m.base_twist.angular = toVectorMsg(h.baseAngularVelocity());
+  const FootForces& f = world_.footForces();
+  m.zmp = toPointMsg(f.zmp);
+  m.left_normal_force = f.normal_force[0];
+  m.right_normal_force = f.normal_force[1];
+  measured_pub_.publish(m);
+}
+
+void BulletSimNode::publishJointStatesAndTf() {
+  const SimulatedHumanoid& h = world_.humanoid();
+  const RobotModel& model = robot_->model;
+  h.jointPositions(&state_q_);
+  h.jointVelocities(&state_qd_);
+  sensor_msgs::JointState js;
+  js.header.stamp = stamp();
+  for (int i = 0; i < model.numActuated(); ++i) {
+    js.name.push_back(model.joints()[model.actuatedJoints()[i]].name);
+    js.position.push_back(state_q_[i]);
+    js.velocity.push_back(state_qd_[i]);
+    js.effort.push_back(world_.motors().torques()[i]);
+  }
+  joint_state_pub_.publish(js);
+  std::vector<geometry_msgs::TransformStamped> tfs;
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = js.header.stamp;
+  t.header.frame_id = "odom";
+  t.child_frame_id = model.links()[model.rootLink()].name;
+  const Eigen::Isometry3d base = h.basePose();
+  t.transform = toTransformMsg(base);
+  tfs.push_back(t);
+  if (publish_sole_tf_) {
+    for (int s = 0; s < 2; ++s) {
+      const int sole = world_.soleLink(static_cast<Side>(s));
+      t.header.frame_id = t.child_frame_id = "";
+      t.header.frame_id = model.links()[model.rootLink()].name;
+      t.child_frame_id = model.links()[sole].name;
+      t.transform = toTransformMsg(base.inverse() * h.linkPose(sole));
+      tfs.push_back(t);
+    }
+  }
+  tf_->sendTransform(tfs);
+}
+
+void BulletSimNode::publishContacts() {
+  replan_msgs::Contacts msg;
+  msg.header.stamp = stamp();
+  msg.header.frame_id = "map";
+  for (const ActiveContact& a : monitor_->contacts().active()) {
+    replan_msgs::Contact c;
+    c.robot_link = robot_->model.links()[a.link].name;
+    c.obstacle_id = scene_.obstacles[a.obstacle].body.id;
+    c.depth = a.depth;
+    c.position = toPointMsg(a.position);
+    msg.contacts.push_back(c);
+  }
+  msg.total_events = monitor_->contacts().totalEvents();
+  contacts_pub_.publish(msg);
+}
+
+void BulletSimNode::publishMocap() {
+  const double t = world_.time();
+  if (mocap_->due(t)) {
+    std::vector<Eigen::Isometry3d> poses(world_.numObstacles());
+    for (int i = 0; i < world_.numObstacles(); ++i) poses[i] = world_.obstaclePose(i);
+    mocap_->capture(t, poses);
+  }
+  MocapFrame frame;
+  while (mocap_->deliver(t, &frame)) {
+    replan_msgs::Obstacles3D msg;
+    msg.header.stamp = lockstep_ ? ros::Time(kClockOffset + frame.capture_time)
+                                 : ros::Time::now() - ros::Duration(t - frame.capture_time);
+    msg.header.frame_id = "map";
+    for (size_t k = 0; k < frame.obstacles.size(); ++k)
+      msg.obstacles.push_back(toObstacleMsg(scene_.obstacles[frame.obstacles[k]], frame.poses[k]));
+    mocap_pub_.publish(msg);
+  }
+}
+
+void BulletSimNode::publishMarkers() {
+  visualization_msgs::MarkerArray arr;
+  const ros::Time now = stamp();
+  for (int i = 0; i < world_.numObstacles(); ++i) {
+    const SceneObstacle& o = scene_.obstacles[i];
+    visualization_msgs::Marker m;
+    m.header.stamp = now;
+    m.header.frame_id = "map";
+    m.ns = "sim_obstacles";
+    m.id = i;
+    m.pose = toPoseMsg(world_.obstaclePose(i));
+    m.color.r = 0.55f;
+    m.color.g = 0.45f;
+    m.color.b = 0.35f;
+    m.color.a = 0.8f;
+    switch (o.body.shape) {
+      case ObstacleBody::Shape::kBox:
+        m.type = visualization_msgs::Marker::CUBE;
+        m.scale = toVectorMsg(o.body.size);
+        break;
+      case ObstacleBody::Shape::kCylinder:
+        m.type = visualization_msgs::Marker::CYLINDER;
+        m.scale = toVectorMsg(Eigen::Vector3d(2 * o.body.size.x(), 2 * o.body.size.x(), o.body.size.y()));
+        break;
+      case ObstacleBody::Shape::kSphere:
+        m.type = visualization_msgs::Marker::SPHERE;
+        m.scale = toVectorMsg(Eigen::Vector3d::Constant(2 * o.body.size.x()));
+        break;
+      case ObstacleBody::Shape::kMesh:
+        m.type = visualization_msgs::Marker::MESH_RESOURCE;
+        m.mesh_resource = o.mesh_uri;
+        m.scale = toVectorMsg(Eigen::Vector3d::Constant(o.body.scale));
+        break;
+    }
+    arr.markers.push_back(m);
+  }
+  for (size_t z = 0; z < scene_.floor_zones.size(); ++z) {
+    visualization_msgs::Marker m;
+    m.header.stamp = now;
+    m.header.frame_id = "map";
+    m.ns = "floor_zones";
+    m.id = static_cast<int>(z);
+    m.type = visualization_msgs::Marker::LINE_STRIP;
+    m.pose.orientation.w = 1.0;
+    m.scale.x = 0.02;
+    m.color.r = 0.1f;
+    m.color.g = 0.7f;
+    m.color.b = 0.9f;
+    m.color.a = 1.0f;
+    const auto& poly = scene_.floor_zones[z].polygon;
+    for (size_t k = 0; k <= poly.size(); ++k) {
+      const Eigen::Vector2d& p = poly[k % poly.size()];
+      m.points.push_back(toPointMsg(Eigen::Vector3d(p.x(), p.y(), 0.002)));
+    }
+    arr.markers.push_back(m);
+  }
+  markers_pub_.publish(arr);
+}
+
+void BulletSimNode::publishCamera() {
+  const Eigen::Isometry3d pose = world_.humanoid().linkPose(camera_link_) * camera_offset_;
+  std::vector<Eigen::Vector3f> points;
+  camera_->render(world_, pose, &points);
+  sensor_msgs::PointCloud2 cloud;
+  cloud.header.stamp = stamp();
+  cloud.header.frame_id = "head_camera";
+  sensor_msgs::PointCloud2Modifier mod(cloud);
+  mod.setPointCloud2FieldsByString(1, "xyz");
+  mod.resize(points.size());
+  sensor_msgs::PointCloud2Iterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z");
+  for (const auto& p : points) {
+    *x = p.x();
+    *y = p.y();
+    *z = p.z();
+    ++x;
+    ++y;
+    ++z;
+  }
+  camera_pub_.publish(cloud);
+}
+
+void BulletSimNode::finish(const std::string& reason) {
+  if (finished_) return;
+  finished_ = true;
+  RunResult r = status_;
+  monitor_->fill(world_, &r);
+  r.end_reason = reason;
+  const double wall = (ros::WallTime::now() - wall_start_).toSec();
+  r.real_time_factor = wall > 0.0 ? world_.time() / wall : 0.0;
+  ROS_INFO(
+      "bullet_sim: run ended (%s): reached_goal=%d fell=%d contacts=%lu zone_violations=%d steps=%d "
+      "final error %.3f m / %.3f rad; %lu commands, %lu rejected",
+      reason.c_str(), r.reached_goal, r.fell, static_cast<unsigned long>(r.robot_obstacle_contacts),
+      r.floor_zone_violations, r.steps_executed, r.final_xy_error, r.final_yaw_error,
+      static_cast<unsigned long>(commands_), static_cast<unsigned long>(rejected_commands_));
+  if (!result_path_.empty()) {
+    std::string error;
+    if (writeRunResult(r, result_path_, &error)) {
+      ROS_INFO("bullet_sim: wrote %s", result_path_.c_str());
+    } else {
+      ROS_ERROR("bullet_sim: %s", error.c_str());
+    }
+  }
+}
+
+void BulletSimNode::run() {
+  const double dt = world_.timeStep();
+  const int control_steps = std::max(1, static_cast<int>(std::lround(0.005 / dt)));
+  const int publish_steps = std::max(1, static_cast<int>(std::lround(0.01 / dt)));
+  const int contact_steps = std::max(1, static_cast<int>(std::lround(0.02 / dt)));
+  const int marker_steps = std::max(1, static_cast<int>(std::lround(0.5 / dt)));
+  if (!wait_for_start_) {
+    start_time_ = 0.0;
+    if (publish_goal_) publishGoal(scene_.goal);
+  }
+  publishMarkers();
+  wall_start_ = ros::WallTime::now();
+  timespec next;
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  uint64_t overruns = 0;
+  double end_at = -1.0;  // sim time at which to stop after the run ended (lets the fall or rest show)
+  std::string end_reason = "shutdown";
+  while (ros::ok()) {
+    const int64_t k = world_.steps();
+    if (k % control_steps == 0) {
+      ros::spinOnce();
+      // Lockstep: once the controller runs, do not advance past a 5 ms slot without its command.
+      if (lockstep_ && start_time_ >= 0.0 && last_cycle_ >= 0) {
+        const int64_t expected = static_cast<int64_t>(std::floor(runTime() / 0.005 + 1e-6));
+        const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(lockstep_timeout_);
+        while (ros::ok() && last_cycle_ < expected && ros::WallTime::now() < give_up) {
+          ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0005));
+        }
+      }
+    }
+    const double rt = runTime();
+    for (int i = 0; i < world_.numObstacles(); ++i) {
+      if (scene_.obstacles[i].motion.moves())
+        world_.setObstaclePose(i, scene_.obstacles[i].motion.poseAt(std::max(0.0, rt)));
+    }
+    while (rt >= 0.0 && next_goal_change_ < scene_.goal_changes.size() &&
+           rt >= scene_.goal_changes[next_goal_change_].t) {
+      if (publish_goal_) publishGoal(scene_.goal_changes[next_goal_change_].goal);
+      ROS_INFO("bullet_sim: goal change %zu at t=%.2f s", next_goal_change_, rt);
+      ++next_goal_change_;
+    }
+    world_.step();
+    const RunState state = monitor_->update(world_, runTime());
+    if (lockstep_) {
+      rosgraph_msgs::Clock c;
+      c.clock = stamp();
+      clock_pub_.publish(c);
+    }
+    if (k % control_steps == 0) publishMeasuredState();
+    if (k % publish_steps == 0) publishJointStatesAndTf();
+    if (k % contact_steps == 0) publishContacts();
+    if (k % marker_steps == 0) publishMarkers();
+    if (scene_.motion_capture) publishMocap();
+    if (camera_ && world_.time() >= next_camera_) {
+      next_camera_ = world_.time() + camera_period_;
+      publishCamera();
+    }
+    if (state != RunState::kRunning && end_at < 0.0) {
+      end_reason = state == RunState::kFell ? "fell: " + monitor_->fall().reason() : toString(state);
+      ROS_WARN_COND(state == RunState::kFell, "bullet_sim: the robot fell (%s)", monitor_->fall().reason().c_str());
+      finish(end_reason);
+      end_at = world_.time() + 1.0;
+    }
+    if (end_at >= 0.0 && world_.time() >= end_at && shutdown_on_end_) break;
+    if (!lockstep_) {
+      next.tv_nsec += static_cast<long>(dt * 1e9);
+      while (next.tv_nsec >= 1000000000L) {
+        next.tv_nsec -= 1000000000L;
+        ++next.tv_sec;
+      }
+      timespec now;
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      const double behind = (now.tv_sec - next.tv_sec) + 1e-9 * (now.tv_nsec - next.tv_nsec);
+      if (behind > 0.05) {  // more than 50 ms behind: drop the debt instead of running fast to catch up
+        next = now;
+        ++overruns;
+        ROS_WARN_THROTTLE(5.0, "bullet_sim: physics behind real time (%lu resyncs)",
+                          static_cast<unsigned long>(overruns));
+      } else {
+        clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+      }
+    }
+  }
+  finish(end_reason);
+}
+
+}  // namespace
+}  // namespace sim
+}  // namespace replan
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "bullet_sim");
+  replan::sim::installRosLogSink();
+  replan::sim::BulletSimNode node;
+  std::string error;
+  if (!node.init(&error)) {
+    ROS_FATAL("bullet_sim: %s", error.c_str());
+    std::fprintf(stderr, "bullet_sim: %s\n", error.c_str());
+    return 1;
+  }
+  node.run();
+  return 0;
+}
