@@ -208,6 +208,8 @@ BuildStatus HumanoidBuilder::build(std::shared_ptr<const Robot> robot, const Hum
     collider->setCollisionShape(compound.get());
     collider->setFriction(options.friction);
     collider->setRestitution(0.0);
+    // Static friction: without anchors the iterative solver lets a standing foot creep in yaw (~1e-4 rad/s).
+    collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
     world->addCollisionObject(collider.get(), kRobotGroup, robot_mask);
     if (bi == 0) {
       mb->setBaseCollider(collider.get());

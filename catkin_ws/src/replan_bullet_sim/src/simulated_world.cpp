@@ -76,6 +76,7 @@ WorldStatus SimulatedWorld::init(std::shared_ptr<const Robot> robot, const World
   ground->setFriction(options.ground_friction);
   ground->setRestitution(0.0);
   ground->setUserIndex(kGroundUserIndex);
+  ground->setCollisionFlags(ground->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
   world_->addRigidBody(ground.get(), kGroundGroup, kRobotGroup | kSensorGroup);
   ground_ = std::move(ground);
 

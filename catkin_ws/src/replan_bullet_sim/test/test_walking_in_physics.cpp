@@ -1,0 +1,277 @@
+// Walking in physics, no ROS: gait trajectories played at 200 Hz (the controller's Algorithm 1: legs from φ_lower,
+// upper body fixed) into the Bullet world at 1 kHz. Measures how well the simulated free-flyer follows the plan.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "replan_bullet_sim/ankle_stabilizer.h"
+#include "replan_bullet_sim/contact_monitor.h"
+#include "replan_bullet_sim/fall_detector.h"
+#include "replan_bullet_sim/run_monitor.h"
+#include "replan_bullet_sim/simulated_world.h"
+#include "replan_core/gait/walking_pattern_generator.h"
+
+using namespace replan;
+using namespace replan::sim;
+
+namespace {
+
+constexpr double kControlDt = 0.005;
+constexpr double kBarDepth = 0.02;  // m, along the walk
+
+// Builds footsteps by moving a walking frame (the feet centre) before each step; the foot lands beside it.
+class StepBuilder {
+ public:
+  StepBuilder(const Pose2D& start, double separation) : centre_(start), separation_(separation) {}
+  StepBuilder& step(Side side, double dx, double dy, double dyaw, double apex = 0.0) {
+    centre_ = centre_.compose(Pose2D(dx, dy, dyaw));
+    Footstep f;
+    f.side = side;
+    f.pose = centre_.compose(Pose2D(0.0, sideSign(side) * 0.5 * separation_, 0.0));
+    f.apex_height = apex;
+    steps_.push_back(f);
+    return *this;
+  }
+  const std::vector<Footstep>& steps() const { return steps_; }
+  const Pose2D& centre() const { return centre_; }
+
+ private:
+  Pose2D centre_;
+  double separation_;
+  std::vector<Footstep> steps_;
+};
+
+struct Tracking {
+  bool fell = false;
+  std::string fall_reason;
+  double max_position_error = 0.0;  // m, free-flyer position, 3D
+  double rms_position_error = 0.0;
+  double max_horizontal_error = 0.0;
+  double max_orientation_error = 0.0;  // rad
+  double max_tilt_error = 0.0;         // rad, roll/pitch part
+  double max_yaw_error = 0.0;          // rad
+  double final_feet_error = 0.0;       // m, simulated vs planned feet centre at the end
+  uint64_t obstacle_contacts = 0;
+  int steps = 0;
+  double seconds = 0.0;
+};
+
+void print(const char* name, const Tracking& t) {
+  std::printf(
+      "{\"case\": \"%s\", \"fell\": %s, \"free_flyer_error_m\": {\"max\": %.4f, \"rms\": %.4f, \"max_horizontal\": "
+      "%.4f}, \"orientation_error_rad_max\": %.4f, \"tilt_error_rad_max\": %.4f, \"yaw_error_rad_max\": %.4f, "
+      "\"final_feet_error_m\": %.4f, \"obstacle_contacts\": %lu, "
+      "\"steps_measured\": %d, \"simulated_s\": %.1f}\n",
+      name, t.fell ? "true" : "false", t.max_position_error, t.rms_position_error, t.max_horizontal_error,
+      t.max_orientation_error, t.max_tilt_error, t.max_yaw_error, t.final_feet_error,
+      static_cast<unsigned long>(t.obstacle_contacts), t.steps, t.seconds);
+  std::fflush(stdout);
+}
+
+class WalkingInPhysics : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string error;
+    robot_ = loadRobotShared("hrp2c", &error);
+    ASSERT_TRUE(robot_) << error;
+    GaitParameters params;
+    ASSERT_TRUE(GaitParameters::forRobot(*robot_, &params, &error)) << error;
+    gait_ = std::make_unique<WalkingPatternGenerator>(robot_, params);
+    ASSERT_EQ(world_.init(robot_, WorldOptions(), &error), WorldStatus::kOk) << error;
+  }
+
+  int addBar(double x, double height) {
+    ObstacleBody bar;
+    bar.id = "bar";
+    bar.size = Eigen::Vector3d(kBarDepth, 1.2, height);
+    bar.pose = Eigen::Isometry3d::Identity();
+    bar.pose.translation() = Eigen::Vector3d(x, 0.0, 0.5 * height);
+    std::string error;
+    const int i = world_.addObstacle(bar, &error);
+    EXPECT_GE(i, 0) << error;
+    return i;
+  }
+
+  // Plays `first` and, from cycle `k0` on, `second` (when given): the controller's replacement semantics.
+  // Holds the last sample for `hold_s` after the end.
+  Tracking play(const LowerBodyTrajectory& first, const LowerBodyTrajectory* second = nullptr, int64_t k0 = -1,
+                double hold_s = 1.0) {
+    auto sampleAt = [&](int64_t k) -> const LowerBodySample& {
+      const LowerBodyTrajectory& t = (second && k >= k0) ? *second : first;
+      const int64_t kk = std::max(t.start_index, std::min(k, t.endIndex() - 1));
+      return t.at(kk);
+    };
+    const LowerBodyTrajectory& last = second ? *second : first;
+    const int64_t k_end = last.endIndex() + static_cast<int64_t>(hold_s / kControlDt);
+    auto legs = [&](const LowerBodySample& s) {
+      Vector6d l, r;
+      for (int i = 0; i < 6; ++i) {
+        l[i] = s.q[i];
+        r[i] = s.q[6 + i];
+      }
+      return robot_->composeConfiguration(l, r);
+    };
+    const LowerBodySample& s0 = sampleAt(first.start_index);
+    world_.humanoid().setState(s0.base, legs(s0));
+    FallDetector fall(FallOptions{0.6 * robot_->config.standing_waist_height, 0.6});
+    ContactMonitor contacts(static_cast<int>(robot_->model.links().size()), world_.numObstacles());
+    RunMonitor steps(SimScene(), world_, RunMonitorOptions());
+    AnkleStabilizer stabilizer(*robot_, AnkleStabilizerOptions());
+    Tracking t;
+    double sum_sq = 0.0;
+    int64_t n = 0;
+    const int substeps = static_cast<int>(std::lround(kControlDt / world_.timeStep()));
+    for (int64_t k = first.start_index; k < k_end; ++k) {
+      const LowerBodySample& s = sampleAt(k);
+      const LowerBodySample& s_next = sampleAt(k + 1);
+      Eigen::VectorXd q = legs(s);
+      const Eigen::VectorXd qd = (legs(s_next) - q) / kControlDt;
+      if (use_stabilizer_) {
+        const SimulatedHumanoid& h = world_.humanoid();
+        stabilizer.correct(s, h.basePose(), h.baseAngularVelocity(), world_.footForces(), &q);
+      }
+      world_.motors().setTargets(q, qd);
+      for (int i = 0; i < substeps; ++i) {
+        world_.step();
+        contacts.update(world_.time(), world_.contacts());
+        steps.update(world_, world_.time());
+      }
+      // Compare at the end of the cycle with the sample that commands it.
+      const Eigen::Isometry3d base = world_.humanoid().basePose();
+      const Eigen::Isometry3d& plan = s_next.base;
+      const double e = (base.translation() - plan.translation()).norm();
+      sum_sq += e * e;
+      ++n;
+      t.max_position_error = std::max(t.max_position_error, e);
+      t.max_horizontal_error =
+          std::max(t.max_horizontal_error, (base.translation() - plan.translation()).head<2>().norm());
+      const Eigen::AngleAxisd rot(base.linear() * plan.linear().transpose());
+      const Eigen::Vector3d rv = rot.angle() * rot.axis();
+      t.max_orientation_error = std::max(t.max_orientation_error, rot.angle());
+      t.max_tilt_error = std::max(t.max_tilt_error, rv.head<2>().norm());
+      t.max_yaw_error = std::max(t.max_yaw_error, std::abs(rv.z()));
+      if (fall.update(world_.time(), base)) {
+        t.fell = true;
+        t.fall_reason = fall.reason() + " at t=" + std::to_string(world_.time());
+        break;
+      }
+    }
+    t.rms_position_error = std::sqrt(sum_sq / std::max<int64_t>(1, n));
+    const LowerBodySample& end = last.samples.back();
+    const Eigen::Vector3d planned_centre = 0.5 * (end.feet[0].translation() + end.feet[1].translation());
+    const Pose2D c = RunMonitor::feetCentre(world_);
+    t.final_feet_error = std::hypot(c.x - planned_centre.x(), c.y - planned_centre.y());
+    t.obstacle_contacts = contacts.totalEvents();
+    t.steps = steps.steps();
+    t.seconds = world_.time();
+    return t;
+  }
+
+  std::shared_ptr<const Robot> robot_;
+  std::unique_ptr<WalkingPatternGenerator> gait_;
+  SimulatedWorld world_;
+  bool use_stabilizer_ = std::getenv("REPLAN_SIM_NO_STABILIZER") == nullptr;
+};
+
+TEST_F(WalkingInPhysics, StandsForSixtySeconds) {
+  LowerBodyTrajectory traj;
+  traj.start_index = 0;
+  traj.dt = kControlDt;
+  const WalkState standing = gait_->standingState(Pose2D(0.0, 0.0, 0.0));
+  // A one-sample trajectory held for 60 s: the standing posture the generator starts every walk from.
+  std::string error;
+  StepBuilder b(Pose2D(), robot_->config.feet_separation);
+  b.step(Side::kLeft, 0.0, 0.0, 0.0);
+  LowerBodyTrajectory walk;
+  ASSERT_EQ(gait_->generate(standing, b.steps(), 0, &walk, &error), GaitStatus::kOk) << error;
+  traj.samples = {walk.samples.front()};
+  traj.footsteps = walk.footsteps;
+  const Tracking t = play(traj, nullptr, -1, 60.0);
+  print("standing_60s", t);
+  EXPECT_FALSE(t.fell) << t.fall_reason;
+  EXPECT_LT(t.max_position_error, 0.01);
+  EXPECT_LT(t.max_orientation_error, 0.02);
+  EXPECT_EQ(t.steps, 0);
+}
+
+// The generator reaches at most ~0.27 m ahead of the stance foot (hrp2c, waist at 0.70 m) and hrp2c's soles are
+// 0.24 m long, so a bar is crossed with the trailing toe and the landing heel within ~1.5 cm of it, at the very
+// start and end of the swings where the foot is still low: the 0.15 m bar of the issue cannot be stepped over by
+// this gait (see the report). The bar here is the highest that the swing clears.
+constexpr double kBarHeight = 0.01;
+// REPLAN_SIM_BAR_HEIGHT=0.03 reproduces the trip over a taller bar.
+double barHeight() {
+  return std::getenv("REPLAN_SIM_BAR_HEIGHT") ? std::atof(std::getenv("REPLAN_SIM_BAR_HEIGHT")) : kBarHeight;
+}
+
+std::vector<Footstep> twentySteps(double sep) {
+  StepBuilder b(Pose2D(), sep);
+  // Straight on: the right foot ends at x = 0.6 with its toe 5 mm short of the bar (near face at 0.725).
+  for (int i = 0; i < 6; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, 0.1, 0, 0);
+  // Over it: the left foot lands as far as the legs reach (0.27 m ahead of the right), heel 5 mm past the far face;
+  // the right foot follows beside it.
+  b.step(Side::kLeft, 0.27, 0, 0, 0.2).step(Side::kRight, 0.0, 0, 0, 0.2);
+  // A left turn, side steps to the left, a right turn, feet together at the end.
+  for (int i = 0; i < 4; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, 0.1, 0, 0.2);
+  b.step(Side::kLeft, 0, 0.1, 0).step(Side::kRight, 0, 0.0, 0).step(Side::kLeft, 0, 0.1, 0).step(Side::kRight, 0, 0, 0);
+  b.step(Side::kRight, 0.12, 0, -0.2).step(Side::kLeft, 0.12, 0, -0.2).step(Side::kRight, 0.12, 0, -0.2);
+  b.step(Side::kLeft, 0.0, 0, 0);
+  return b.steps();
+}
+
+TEST_F(WalkingInPhysics, WalksTwentyStepsWithTurnsSideStepsAndABar) {
+  const std::vector<Footstep> steps = twentySteps(robot_->config.feet_separation);
+  ASSERT_EQ(steps.size(), 20u);
+  addBar(0.6 + 0.12 + 0.005 + 0.5 * kBarDepth, barHeight());
+  LowerBodyTrajectory walk;
+  std::string error;
+  ASSERT_EQ(gait_->generate(gait_->standingState(Pose2D()), steps, 0, &walk, &error), GaitStatus::kOk) << error;
+  const Tracking t = play(walk);
+  print("walk_20_steps_turns_side_bar", t);
+  EXPECT_FALSE(t.fell) << t.fall_reason;
+  EXPECT_EQ(t.obstacle_contacts, 0u);
+  EXPECT_EQ(t.steps, 20);
+  EXPECT_LT(t.max_horizontal_error, 0.05);
+  EXPECT_LT(t.final_feet_error, 0.05);
+}
+
+TEST_F(WalkingInPhysics, TripsOverABarTheSwingDoesNotClear) {
+  // The same walk with a 3 cm bar: the landing heel catches it, the contact is counted and the robot falls.
+  addBar(0.6 + 0.12 + 0.005 + 0.5 * kBarDepth, 0.03);
+  LowerBodyTrajectory walk;
+  std::string error;
+  ASSERT_EQ(
+      gait_->generate(gait_->standingState(Pose2D()), twentySteps(robot_->config.feet_separation), 0, &walk, &error),
+      GaitStatus::kOk)
+      << error;
+  const Tracking t = play(walk);
+  print("walk_into_3cm_bar", t);
+  EXPECT_GE(t.obstacle_contacts, 1u);
+  EXPECT_TRUE(t.fell);
+}
+
+TEST_F(WalkingInPhysics, FollowsAReplanSplicedMidWalk) {
+  const double sep = robot_->config.feet_separation;
+  StepBuilder b(Pose2D(), sep);
+  for (int i = 0; i < 8; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, 0.18, 0, 0);
+  b.step(Side::kLeft, 0, 0, 0);
+  LowerBodyTrajectory walk;
+  std::string error;
+  ASSERT_EQ(gait_->generate(gait_->standingState(Pose2D()), b.steps(), 0, &walk, &error), GaitStatus::kOk) << error;
+  // Mid-walk, the planner turns left: replace every step not yet begun, from the start of step 4's double support.
+  const int64_t k0 = walk.timing[4].double_support_begin;
+  // Steps 0-3 are kept (their swings began before k0): the walking frame resumes from step 3's landing.
+  StepBuilder turn(Pose2D(walk.footsteps[2 + 3].pose.x, 0.0, 0.0), sep);
+  for (int i = 0; i < 6; ++i) turn.step(i % 2 ? Side::kRight : Side::kLeft, 0.12, 0, 0.15);
+  turn.step(Side::kLeft, 0, 0, 0);
+  LowerBodyTrajectory spliced;
+  ASSERT_EQ(gait_->splice(walk, k0, turn.steps(), &spliced, &error), GaitStatus::kOk) << error;
+  const Tracking t = play(walk, &spliced, k0);
+  print("replan_splice_mid_walk", t);
+  EXPECT_FALSE(t.fell) << t.fall_reason;
+  EXPECT_LT(t.max_horizontal_error, 0.05);
+  EXPECT_LT(t.final_feet_error, 0.05);
+}
+
+}  // namespace
