@@ -15,6 +15,7 @@
   <arg name="config" default="$(find replan_bringup)/config/sim.yaml"/>
   <arg name="camera" default=""/>              <!-- "", "true" or "false": override the scenario's depth camera -->
   <arg name="lockstep" default="false"/>
+  <arg name="wait_for_start" default="true"/>  <!-- false: scenario time starts with the node, not the start signal -->
   <arg name="result" default=""/>              <!-- path of the run result JSON -->
   <arg name="robot_state_publisher" default="true"/>
   <param if="$(arg lockstep)" name="/use_sim_time" value="true"/>
@@ -26,6 +27,7 @@
       <param name="robot" value="$(arg robot_override)" type="str"/>
       <param name="camera/enabled" value="$(arg camera)" type="str"/>
       <param name="lockstep" value="$(arg lockstep)"/>
+      <param name="wait_for_start" value="$(arg wait_for_start)"/>
       <param name="result_path" value="$(arg result)"/>
     </node>
   </group>

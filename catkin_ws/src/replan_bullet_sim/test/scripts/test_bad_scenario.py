@@ -2,6 +2,7 @@
 """The simulator refuses bad scenario files: it exits non-zero, names the file, line and key, and advertises
 nothing before that."""
 import os
+import re
 import subprocess
 import unittest
 
@@ -24,12 +25,13 @@ def run_sim(scenario):
 
 
 class BadScenario(unittest.TestCase):
-    def check(self, filename, *words):
+    def check(self, filename, line, *words):
         path = os.path.join(DATA, filename)
         p, name = run_sim(path)
         self.assertNotEqual(p.returncode, 0, "the simulator started on " + filename)
         err = p.stderr
-        self.assertIn(filename, err)
+        # "<file>:<line>: '<key>': <reason>"
+        self.assertRegex(err, re.escape(filename) + ":%d: '" % line)
         for w in words:
             self.assertIn(w, err, "message does not mention %r: %s" % (w, err))
         # Nothing advertised: the node never got past loading.
@@ -37,16 +39,16 @@ class BadScenario(unittest.TestCase):
         self.assertFalse([t for t, nodes in pubs if any(name in n for n in nodes)])
 
     def test_unknown_key(self):
-        self.check("unknown_key.yaml", "colour", "line")
+        self.check("unknown_key.yaml", 9, "colour", "unknown key")
 
     def test_bad_value(self):
-        self.check("bad_value.yaml", "time_limit", "line")
+        self.check("bad_value.yaml", 5, "time_limit", "-5")
 
     def test_missing_mesh(self):
-        self.check("missing_mesh.yaml", "no_such_chair.stl")
+        self.check("missing_mesh.yaml", 8, "file", "no_such_chair.stl", "not found")
 
     def test_nan(self):
-        self.check("nan_value.yaml", "line")
+        self.check("nan_value.yaml", 4, "goal.x", "finite")
 
 
 if __name__ == "__main__":
