@@ -1,0 +1,40 @@
+/// @file
+/// The action set's geometry relative to the support foot, precomputed once per checker so that ranking every action
+/// towards a target costs a few subtractions each.
+#pragma once
+
+#include <vector>
+
+#include "replan_core/common/pose2d.h"
+#include "replan_core/planner/step_checker.h"
+
+namespace replan {
+
+/// The "stance centre" of a support foot: where the feet centre would be with the other foot parallel beside it.
+Pose2D stanceCentre(const Footstep& support, double separation);
+
+class ActionTable {
+ public:
+  ActionTable(const StepChecker& checker, double separation);
+
+  int size() const { return static_cast<int>(landing_[0].size()); }
+  double separation() const { return separation_; }
+  /// Landing pose of `action` in the frame of a support foot on side `support`.
+  const Pose2D& relativeLanding(Side support, int action) const { return landing_[idx(support)][action]; }
+  /// Stance centre after `action`, in the frame of a support foot on side `support`.
+  const Pose2D& relativeCentre(Side support, int action) const { return centre_[idx(support)][action]; }
+  /// Actions that put the swing foot parallel beside the support foot, lowest apex first (may be empty).
+  const std::vector<int>& closingActions(Side support) const { return closing_[idx(support)]; }
+  /// Largest stance-centre displacement of one step (m): steps to go >= distance / this.
+  double maxCentreAdvance() const { return max_advance_; }
+
+ private:
+  static int idx(Side s) { return static_cast<int>(s); }
+  double separation_;
+  std::vector<Pose2D> landing_[2];
+  std::vector<Pose2D> centre_[2];
+  std::vector<int> closing_[2];
+  double max_advance_ = 0.0;
+};
+
+}  // namespace replan

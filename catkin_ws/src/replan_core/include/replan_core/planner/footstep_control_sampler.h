@@ -1,0 +1,44 @@
+/// @file
+/// Directed control sampler of the footstep RRT: ranks every action of the dense set by how close its landing brings
+/// the stance to the target, then checks the best ones in order and returns the first valid step.
+#pragma once
+
+#include <ompl/control/DirectedControlSampler.h>
+
+#include <memory>
+#include <vector>
+
+#include "replan_core/planner/action_table.h"
+#include "replan_core/planner/step_checker.h"
+
+namespace replan {
+
+class FootstepControlSampler : public ompl::control::DirectedControlSampler {
+ public:
+  FootstepControlSampler(const ompl::control::SpaceInformation* si, std::shared_ptr<const StepChecker> checker,
+                         std::shared_ptr<const ActionTable> table, double yaw_weight, int checks_per_extension);
+
+  /// OMPL interface: `dest` holds the target on entry and the reached state on success. Returns 1 (one step) on
+  /// success, 0 when none of the best-ranked actions is valid.
+  unsigned int sampleTo(ompl::control::Control* control, const ompl::base::State* source,
+                        ompl::base::State* dest) override;
+  unsigned int sampleTo(ompl::control::Control* control, const ompl::control::Control* previous,
+                        const ompl::base::State* source, ompl::base::State* dest) override;
+
+  /// The planner's entry point: like sampleTo, but skips the actions marked in `used` (already expanded or known
+  /// invalid from this source; empty = none) and marks every action it checks. Returns the chosen action or -1.
+  int bestValidAction(const Footstep& source, const Pose2D& target_centre, std::vector<bool>* used,
+                      StepCheck* last_failure);
+
+  int64_t checks() const { return checks_; }
+
+ private:
+  std::shared_ptr<const StepChecker> checker_;
+  std::shared_ptr<const ActionTable> table_;
+  double yaw_weight_;
+  int checks_per_extension_;
+  int64_t checks_ = 0;
+  std::vector<std::pair<double, int>> ranked_;  ///< preallocated ranking buffer
+};
+
+}  // namespace replan

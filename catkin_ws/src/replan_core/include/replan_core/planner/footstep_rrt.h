@@ -1,0 +1,103 @@
+/// @file
+/// The anytime footstep RRT, an ompl::base::Planner over the footstep control space.
+///
+/// Goal-biased RRT; each extension takes the best valid action towards the target (FootstepControlSampler). When a
+/// stance can close (feet parallel at the goal) the plan is recorded. While time remains the tree restarts with a
+/// branch-and-bound: a stance whose cost so far plus a lower bound of the steps to go is not below the best cost is
+/// never added (Ferguson and Stentz's anytime RRT). Solutions are ompl::control::PathControl, the last state being
+/// the closing step's landing.
+#pragma once
+
+#include <ompl/base/Planner.h>
+#include <ompl/control/SpaceInformation.h>
+#include <ompl/util/RandomNumbers.h>
+#include <ompl/util/Time.h>
+
+#include <memory>
+#include <vector>
+
+#include "replan_core/planner/action_table.h"
+#include "replan_core/planner/footstep_control_sampler.h"
+#include "replan_core/planner/planner_parameters.h"
+#include "replan_core/planner/stance_grid.h"
+#include "replan_core/planner/step_checker.h"
+
+namespace replan {
+
+/// Statistics of the last solve().
+struct FootstepRrtStats {
+  int64_t iterations = 0;
+  int64_t step_checks = 0;
+  int solutions = 0;
+  int restarts = 0;
+  size_t tree_size = 0;
+  double first_solution_s = -1.0;
+  double best_solution_s = -1.0;
+  double best_cost = 0.0;
+  double best_length = 0.0;
+};
+
+class FootstepRrt : public ompl::base::Planner {
+ public:
+  /// `other_feet[i]`: the non-support sole of start state i (the stance the first step swings from).
+  FootstepRrt(const ompl::control::SpaceInformationPtr& si, std::shared_ptr<const StepChecker> checker,
+              std::shared_ptr<const ActionTable> table, const PlannerParameters& params,
+              const Eigen::AlignedBox2d& sampling_box, const Eigen::AlignedBox2d& floor,
+              std::vector<Footstep> other_feet);
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+
+  const FootstepRrtStats& stats() const { return stats_; }
+  /// The best plan's steps (landings with their actions), including the closing step; empty if none.
+  const std::vector<std::pair<Footstep, int>>& bestSteps() const { return best_steps_; }
+
+ private:
+  struct Motion {
+    Footstep support;
+    Pose2D mid;  ///< midpoint of the two soles after this step (path length bookkeeping)
+    int parent = -1;
+    int action = -1;  ///< action from the parent
+    int steps = 0;
+    double length = 0.0;
+    double cost = 0.0;
+    std::vector<bool> used;  ///< by action: already expanded from here or found invalid (empty = none)
+  };
+  double heuristicSteps(const Pose2D& centre) const;
+  bool tryClose(int motion_index);
+  /// Grows one tree until a solution improves the best (returns true) or a limit fires (sets *stop).
+  bool growTree(const ompl::base::PlannerTerminationCondition& ptc, bool* stop);
+  void recordSolution(int motion_index, const Footstep& closing, int closing_action, double cost, double length);
+  void storeSolution(int root, const std::vector<std::pair<Footstep, int>>& steps, double cost, double length);
+  /// The cheapest valid closing step from `support` that lands within the goal tolerance and beats the best plan.
+  bool closeFrom(const Footstep& support, int steps, double length, const Pose2D& mid, Footstep* closing, int* action,
+                 double* cost, double* length_out);
+  /// Re-steers the best plan by pursuing its stance centres `lookahead` m ahead; keeps the result if it is cheaper.
+  bool smoothBest(double lookahead);
+  double elapsed() const;
+  /// One step from tree_[from] towards `target`: the new motion's index, or kFailed / kStalled / kSolved.
+  int extend(int from, const Pose2D& target);
+
+  ompl::control::SpaceInformation* csi_;
+  std::shared_ptr<const StepChecker> checker_;
+  std::shared_ptr<const ActionTable> table_;
+  PlannerParameters params_;
+  Eigen::AlignedBox2d box_;
+  Eigen::AlignedBox2d floor_;
+  std::vector<Footstep> other_feet_;
+  FootstepControlSampler sampler_;
+  ompl::RNG rng_;
+  std::vector<Motion> tree_;
+  StanceGrid grid_;
+  FootstepRrtStats stats_;
+  std::vector<std::pair<Footstep, int>> best_steps_;
+  double best_cost_ = 0.0;
+  bool have_solution_ = false;
+  std::vector<Footstep> roots_;
+  int best_root_ = 0;
+  const class FootstepGoal* goal_ = nullptr;
+  ompl::time::point start_time_;
+  double lower_bound_steps_ = 0.0;
+};
+
+}  // namespace replan

@@ -1,0 +1,28 @@
+/// @file
+/// Parameters of the RRT footstep planner: defaults in one place, ranges validated.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace replan {
+
+struct PlannerParameters {
+  double time_budget = 1.0;        ///< s, hard limit of one query
+  double improvement_time = 0.25;  ///< s spent improving after the first solution (0: return the first solution)
+  int64_t max_iterations = 0;      ///< tree extensions per query, 0 = unlimited (limits make runs reproducible)
+  double goal_bias = 0.2;          ///< probability of extending towards the goal
+  double yaw_weight = 0.25;        ///< m per rad in the distance between stances
+  int checks_per_extension = 8;    ///< best-ranked actions checked before an extension gives up
+  double length_weight = 0.5;      ///< plan cost = steps + length_weight * path length (m)
+  double min_improvement = 0.999;  ///< an anytime solution must cost less than this times the best so far
+  double sampling_margin = 1.0;    ///< m around the start and goal added to the local sampling box (clipped to the map)
+  double global_sampling = 0.3;    ///< probability of sampling the whole floor instead of the local box (detours)
+  double duplicate_distance = 0.01;  ///< m (and rad / yaw_weight): a new stance this close to a known one is dropped
+  uint32_t seed = 1;                 ///< RNG seed: the same seed and limits give the same plan
+
+  /// Checks every range; the error names the parameter.
+  bool validate(std::string* error) const;
+};
+
+}  // namespace replan

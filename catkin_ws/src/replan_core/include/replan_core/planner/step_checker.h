@@ -1,0 +1,53 @@
+/// @file
+/// What the footstep planner needs from the world: the dense action set and the validity of one step.
+///
+/// The planner is written against this interface so that it does not depend on how the environment stores
+/// obstacles or swept volumes. The environment module provides the production implementation (an adapter over its
+/// action set, swept volumes and OctoMap); tests and baselines provide their own.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "replan_core/common/pose2d.h"
+
+namespace replan {
+
+/// Why a step or a stance is not allowed.
+enum class StepStatus {
+  kValid,
+  kCollision,    ///< the legs' swept volume (or the standing legs) intersect an occupied cell
+  kFloorZone,    ///< a sole touches a floor zone
+  kOffFloor,     ///< a sole is not fully on free floor (outside the map, or the floor under it is occupied)
+  kUnreachable,  ///< the action is not in the set, or the feet would overlap
+  kNonFinite,    ///< NaN or inf in a pose
+};
+const char* toString(StepStatus s);
+
+struct StepCheck {
+  StepStatus status = StepStatus::kValid;
+  int piece = -1;  ///< first colliding piece of the swept volume on kCollision (for markers and status), else -1
+  bool valid() const { return status == StepStatus::kValid; }
+};
+
+/// The dense footstep action set and the checks over it. Implementations must be thread-compatible: const methods
+/// may be called concurrently only if the implementation says so; the planner calls them from one thread.
+class StepChecker {
+ public:
+  virtual ~StepChecker() = default;
+
+  /// Number of actions; actions are indexed 0 .. actionCount() - 1.
+  virtual int actionCount() const = 0;
+  /// Where the swing foot lands (side = the other foot, pose, apex height) when `action` is taken from `support`.
+  /// Real-time safe: no allocation.
+  virtual Footstep landing(const Footstep& support, int action) const = 0;
+  /// Is the whole step (swing of the other foot, then landing) allowed when `action` is taken from `support`?
+  virtual StepCheck checkStep(const Footstep& support, int action) const = 0;
+  /// Can the robot stand with its soles at `left` and `right` (placement and standing legs)?
+  virtual StepCheck checkStance(const Footstep& left, const Footstep& right) const = 0;
+  /// The region of the floor the map covers (map frame); footsteps outside it are never valid.
+  virtual Eigen::AlignedBox2d floorBounds() const = 0;
+  /// Lateral distance between sole centres when standing with parallel feet (m).
+  virtual double feetSeparation() const = 0;
+};
+
+}  // namespace replan

@@ -1,0 +1,71 @@
+#include "replan_core/planner/footstep_control_sampler.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "replan_core/planner/footstep_state_space.h"
+
+namespace replan {
+
+FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInformation* si,
+                                               std::shared_ptr<const StepChecker> checker,
+                                               std::shared_ptr<const ActionTable> table, double yaw_weight,
+                                               int checks_per_extension)
+    : ompl::control::DirectedControlSampler(si),
+      checker_(std::move(checker)),
+      table_(std::move(table)),
+      yaw_weight_(yaw_weight),
+      checks_per_extension_(checks_per_extension) {
+  ranked_.reserve(table_->size());
+}
+
+int FootstepControlSampler::bestValidAction(const Footstep& source, const Pose2D& target_centre,
+                                            std::vector<bool>* used, StepCheck* last_failure) {
+  // Rank in the support foot's frame: the table holds each action's stance centre there.
+  const Pose2D t = source.pose.relative(target_centre);
+  const int n = table_->size();
+  ranked_.clear();
+  for (int a = 0; a < n; ++a) {
+    if (used && !used->empty() && (*used)[a]) continue;
+    const Pose2D& c = table_->relativeCentre(source.side, a);
+    const double d = std::hypot(c.x - t.x, c.y - t.y) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw));
+    ranked_.emplace_back(d, a);
+  }
+  // Only the head of the ranking is ever checked: a min-heap pops it in order without sorting the rest.
+  auto greater = [](const std::pair<double, int>& x, const std::pair<double, int>& y) { return x > y; };
+  std::make_heap(ranked_.begin(), ranked_.end(), greater);
+  auto end = ranked_.end();
+  for (int checked = 0; checked < checks_per_extension_ && end != ranked_.begin(); ++checked) {
+    std::pop_heap(ranked_.begin(), end, greater);
+    --end;
+    const int a = end->second;
+    ++checks_;
+    const StepCheck c = checker_->checkStep(source, a);
+    if (used) {
+      if (used->empty()) used->assign(n, false);
+      (*used)[a] = true;  // taken now, or invalid: never again from this source
+    }
+    if (c.valid()) return a;
+    if (last_failure) *last_failure = c;
+  }
+  return -1;
+}
+
+unsigned int FootstepControlSampler::sampleTo(ompl::control::Control* control, const ompl::base::State* source,
+                                              ompl::base::State* dest) {
+  const Footstep from = stateToFootstep(source);
+  const Footstep target = stateToFootstep(dest);
+  const int a = bestValidAction(from, stanceCentre(target, table_->separation()), nullptr, nullptr);
+  if (a < 0) return 0;
+  actionToControl(a, control);
+  footstepToState(checker_->landing(from, a), dest);
+  return 1;
+}
+
+unsigned int FootstepControlSampler::sampleTo(ompl::control::Control* control,
+                                              const ompl::control::Control* /*previous*/,
+                                              const ompl::base::State* source, ompl::base::State* dest) {
+  return sampleTo(control, source, dest);
+}
+
+}  // namespace replan

@@ -1,0 +1,231 @@
+#include "replan_core/planner/footstep_planner.h"
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/Time.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "replan_core/common/logger.h"
+#include "replan_core/planner/action_table.h"
+#include "replan_core/planner/footstep_goal.h"
+#include "replan_core/planner/footstep_rrt.h"
+#include "replan_core/planner/footstep_state_space.h"
+
+namespace replan {
+
+namespace ob = ompl::base;
+
+namespace {
+const Logger kLog("replan.planner");
+// A standing stance counts as "feet together" when each sole is this close to the parallel stance.
+constexpr double kStanceTolerance = 0.02;     // m
+constexpr double kStanceYawTolerance = 0.05;  // rad
+
+bool soleInside(const Eigen::AlignedBox2d& box, const Footstep& f) { return box.contains(f.pose.position()); }
+}  // namespace
+
+const char* toString(StepStatus s) {
+  switch (s) {
+    case StepStatus::kValid:
+      return "valid";
+    case StepStatus::kCollision:
+      return "collision";
+    case StepStatus::kFloorZone:
+      return "floor zone";
+    case StepStatus::kOffFloor:
+      return "off the floor";
+    case StepStatus::kUnreachable:
+      return "unreachable";
+    case StepStatus::kNonFinite:
+      return "non-finite pose";
+  }
+  return "?";
+}
+
+const char* toString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kTimeout:
+      return "no plan within the time budget";
+    case PlanStatus::kInvalidInput:
+      return "invalid input";
+    case PlanStatus::kStartInvalid:
+      return "start stance invalid";
+    case PlanStatus::kGoalOutsideMap:
+      return "goal outside the map";
+    case PlanStatus::kGoalInvalid:
+      return "goal stance invalid";
+    case PlanStatus::kAlreadyAtGoal:
+      return "already at the goal";
+  }
+  return "?";
+}
+
+bool PlannerParameters::validate(std::string* error) const {
+  std::ostringstream e;
+  auto check = [&](bool ok, const char* name, double v, const char* range) {
+    if (!ok && e.tellp() == 0) e << "planner parameter '" << name << "' = " << v << " out of range " << range;
+    return ok;
+  };
+  bool ok = true;
+  ok &= check(std::isfinite(time_budget) && time_budget > 0.0 && time_budget <= 60.0, "time_budget", time_budget,
+              "(0, 60] s");
+  ok &= check(std::isfinite(improvement_time) && improvement_time >= 0.0 && improvement_time <= 60.0,
+              "improvement_time", improvement_time, "[0, 60] s");
+  ok &= check(max_iterations >= 0, "max_iterations", static_cast<double>(max_iterations), ">= 0");
+  ok &= check(goal_bias >= 0.0 && goal_bias <= 1.0, "goal_bias", goal_bias, "[0, 1]");
+  ok &= check(std::isfinite(yaw_weight) && yaw_weight >= 0.0 && yaw_weight <= 10.0, "yaw_weight", yaw_weight,
+              "[0, 10] m/rad");
+  ok &= check(checks_per_extension >= 1 && checks_per_extension <= 10000, "checks_per_extension", checks_per_extension,
+              "[1, 10000]");
+  ok &= check(std::isfinite(length_weight) && length_weight >= 0.0 && length_weight <= 100.0, "length_weight",
+              length_weight, "[0, 100] per m");
+  ok &= check(min_improvement > 0.0 && min_improvement <= 1.0, "min_improvement", min_improvement, "(0, 1]");
+  ok &= check(std::isfinite(sampling_margin) && sampling_margin >= 0.0 && sampling_margin <= 100.0, "sampling_margin",
+              sampling_margin, "[0, 100] m");
+  ok &= check(global_sampling >= 0.0 && global_sampling <= 1.0, "global_sampling", global_sampling, "[0, 1]");
+  ok &= check(std::isfinite(duplicate_distance) && duplicate_distance >= 0.0 && duplicate_distance <= 0.5,
+              "duplicate_distance", duplicate_distance, "[0, 0.5] m");
+  if (!ok && error) *error = e.str();
+  return ok;
+}
+
+Pose2D feetCentre(const Footstep& a, const Footstep& b) {
+  return Pose2D(0.5 * (a.pose.x + b.pose.x), 0.5 * (a.pose.y + b.pose.y),
+                wrapAngle(a.pose.yaw + 0.5 * wrapAngle(b.pose.yaw - a.pose.yaw)));
+}
+
+void stanceAround(const Pose2D& centre, double separation, Footstep* left, Footstep* right) {
+  left->side = Side::kLeft;
+  left->pose = centre.compose(Pose2D(0.0, 0.5 * separation, 0.0));
+  right->side = Side::kRight;
+  right->pose = centre.compose(Pose2D(0.0, -0.5 * separation, 0.0));
+}
+
+double footstepPathLength(const Footstep& left, const Footstep& right, const std::vector<PlannedStep>& steps) {
+  if (steps.empty()) return 0.0;
+  // The sole sequence: the foot that stays first, then every landing.
+  Footstep prev = steps.front().foot.side == Side::kLeft ? right : left;
+  Footstep swing = steps.front().foot.side == Side::kLeft ? left : right;
+  Pose2D mid = feetCentre(prev, swing);
+  double length = 0.0;
+  for (const PlannedStep& s : steps) {
+    const Pose2D m = feetCentre(prev, s.foot);
+    length += std::hypot(m.x - mid.x, m.y - mid.y);
+    mid = m;
+    prev = s.foot;
+  }
+  return length;
+}
+
+FootstepPlanner::FootstepPlanner(std::shared_ptr<const StepChecker> checker, const PlannerParameters& params)
+    : checker_(std::move(checker)),
+      table_(std::make_shared<ActionTable>(*checker_, checker_->feetSeparation())),
+      params_(params) {
+  // OMPL's console output would go around our logger; the planner reports through PlanResult instead.
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
+
+FootstepPlanner::~FootstepPlanner() = default;
+
+PlanResult FootstepPlanner::plan(const PlanRequest& request) const {
+  return plan(request, ob::PlannerTerminationCondition([] { return false; }));
+}
+
+PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTerminationCondition& ptc) const {
+  const auto t0 = ompl::time::now();
+  PlanResult result;
+  auto finish = [&](PlanStatus status, const std::string& message) {
+    result.status = status;
+    result.message = message;
+    result.planning_time_ms = 1e3 * ompl::time::seconds(ompl::time::now() - t0);
+    return result;
+  };
+  if (!request.left.pose.isFinite() || !request.right.pose.isFinite() || !request.goal.isFinite()) {
+    return finish(PlanStatus::kInvalidInput, "non-finite start or goal pose");
+  }
+  if (request.left.side != Side::kLeft || request.right.side != Side::kRight) {
+    return finish(PlanStatus::kInvalidInput, "start stance: left and right soles swapped");
+  }
+  if (!(request.tolerance_xy > 0.0) || !(request.tolerance_yaw > 0.0) || !std::isfinite(request.tolerance_xy) ||
+      !std::isfinite(request.tolerance_yaw)) {
+    return finish(PlanStatus::kInvalidInput, "goal tolerance must be positive and finite");
+  }
+  if (table_->size() == 0) return finish(PlanStatus::kInvalidInput, "empty action set");
+  const double sep = checker_->feetSeparation();
+  const Eigen::AlignedBox2d floor = checker_->floorBounds();
+
+  Footstep goal_left, goal_right;
+  stanceAround(request.goal, sep, &goal_left, &goal_right);
+  if (!soleInside(floor, goal_left) || !soleInside(floor, goal_right)) {
+    result.goal_check.status = StepStatus::kOffFloor;
+    return finish(PlanStatus::kGoalOutsideMap, "goal stance outside the map");
+  }
+  result.goal_check = checker_->checkStance(goal_left, goal_right);
+  if (!result.goal_check.valid()) {
+    return finish(PlanStatus::kGoalInvalid, std::string("goal stance: ") + toString(result.goal_check.status));
+  }
+  result.start_check = checker_->checkStance(request.left, request.right);
+  if (!result.start_check.valid()) {
+    return finish(PlanStatus::kStartInvalid, std::string("start stance: ") + toString(result.start_check.status));
+  }
+  const Pose2D start_centre = feetCentre(request.left, request.right);
+  Footstep parallel_left, parallel_right;
+  stanceAround(start_centre, sep, &parallel_left, &parallel_right);
+  const bool parallel = std::hypot(parallel_left.pose.x - request.left.pose.x,
+                                   parallel_left.pose.y - request.left.pose.y) < kStanceTolerance &&
+                        std::abs(wrapAngle(request.left.pose.yaw - request.right.pose.yaw)) < kStanceYawTolerance;
+  if (parallel && request.first_swing == PlanRequest::FirstSwing::kAny &&
+      std::hypot(start_centre.x - request.goal.x, start_centre.y - request.goal.y) <= request.tolerance_xy &&
+      std::abs(wrapAngle(start_centre.yaw - request.goal.yaw)) <= request.tolerance_yaw) {
+    return finish(PlanStatus::kAlreadyAtGoal, "start stance within the goal tolerance");
+  }
+
+  Eigen::AlignedBox2d box;
+  box.extend(start_centre.position());
+  box.extend(request.goal.position());
+  box.min().array() -= params_.sampling_margin;
+  box.max().array() += params_.sampling_margin;
+  box = box.intersection(floor);
+
+  auto si = makeFootstepSpaceInformation(checker_, floor);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  std::vector<Footstep> others;
+  auto addStart = [&](const Footstep& support, const Footstep& other) {
+    ob::State* s = si->allocState();
+    footstepToState(support, s);
+    pdef->addStartState(s);
+    si->freeState(s);
+    others.push_back(other);
+  };
+  // The support foot is the one that does not swing first.
+  if (request.first_swing != PlanRequest::FirstSwing::kLeft) addStart(request.left, request.right);
+  if (request.first_swing != PlanRequest::FirstSwing::kRight) addStart(request.right, request.left);
+  pdef->setGoal(std::make_shared<FootstepGoal>(si, request.goal, request.tolerance_xy, request.tolerance_yaw, sep));
+
+  FootstepRrt rrt(si, checker_, table_, params_, box, floor, others);
+  rrt.setProblemDefinition(pdef);
+  rrt.setup();
+  const auto budget = ob::timedPlannerTerminationCondition(params_.time_budget);
+  const ob::PlannerStatus status = rrt.solve(ob::plannerOrTerminationCondition(ptc, budget));
+  const FootstepRrtStats& st = rrt.stats();
+  result.iterations = st.iterations;
+  result.step_checks = st.step_checks;
+  result.solutions = st.solutions;
+  result.restarts = st.restarts;
+  result.tree_size = st.tree_size;
+  result.first_solution_ms = st.first_solution_s >= 0.0 ? 1e3 * st.first_solution_s : -1.0;
+  result.best_solution_ms = st.best_solution_s >= 0.0 ? 1e3 * st.best_solution_s : -1.0;
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+    return finish(PlanStatus::kTimeout, "no plan within the time budget");
+  }
+  for (const auto& s : rrt.bestSteps()) result.steps.push_back(PlannedStep{s.first, s.second});
+  result.cost = st.best_cost;
+  result.path_length = footstepPathLength(request.left, request.right, result.steps);
+  return finish(PlanStatus::kSolved, "");
+}
+
+}  // namespace replan

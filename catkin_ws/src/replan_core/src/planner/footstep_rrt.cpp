@@ -1,0 +1,318 @@
+#include "replan_core/planner/footstep_rrt.h"
+
+#include <ompl/control/PathControl.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "replan_core/planner/footstep_goal.h"
+#include "replan_core/planner/footstep_state_space.h"
+
+namespace replan {
+
+namespace ob = ompl::base;
+namespace oc = ompl::control;
+
+namespace {
+// Probability that a random target's heading is the direction of travel from the nearest stance: footsteps walk
+// forwards far more easily than sideways, so most targets ask for that.
+constexpr double kHeadingTowardsTarget = 0.7;
+constexpr double kGridCell = 0.25;  // m
+constexpr int kMaxConnectSteps = 100;
+// extend() results besides a new motion's index.
+constexpr int kFailed = -1;
+constexpr int kStalled = -2;
+constexpr int kSolved = -3;
+
+Pose2D midpoint(const Footstep& a, const Footstep& b) {
+  return Pose2D(0.5 * (a.pose.x + b.pose.x), 0.5 * (a.pose.y + b.pose.y),
+                wrapAngle(a.pose.yaw + 0.5 * wrapAngle(b.pose.yaw - a.pose.yaw)));
+}
+// Far from a target the robot should face its way there; close to it, take the target's own heading.
+constexpr double kFaceTravelBeyond = 0.6;  // m
+
+Pose2D travelTarget(const Pose2D& from, const Pose2D& target) {
+  const double d = std::hypot(target.x - from.x, target.y - from.y);
+  if (d <= kFaceTravelBeyond) return target;
+  const double heading = std::atan2(target.y - from.y, target.x - from.x);
+  // Walking backwards is allowed when the target faces away (a goal behind): keep the closer of the two headings.
+  const double back = wrapAngle(heading + M_PI);
+  const double yaw =
+      std::abs(wrapAngle(heading - from.yaw)) <= std::abs(wrapAngle(back - from.yaw)) + 0.5 ? heading : back;
+  return Pose2D(target.x, target.y, yaw);
+}
+}  // namespace
+
+FootstepRrt::FootstepRrt(const oc::SpaceInformationPtr& si, std::shared_ptr<const StepChecker> checker,
+                         std::shared_ptr<const ActionTable> table, const PlannerParameters& params,
+                         const Eigen::AlignedBox2d& sampling_box, const Eigen::AlignedBox2d& floor,
+                         std::vector<Footstep> other_feet)
+    : ob::Planner(si, "FootstepRRT"),
+      csi_(si.get()),
+      checker_(checker),
+      table_(table),
+      params_(params),
+      box_(sampling_box),
+      floor_(floor),
+      other_feet_(std::move(other_feet)),
+      sampler_(si.get(), checker, table, params.yaw_weight, params.checks_per_extension),
+      rng_(params.seed),
+      grid_(kGridCell, params.yaw_weight) {
+  specs_.approximateSolutions = false;
+  specs_.directed = true;
+  specs_.multithreaded = false;
+}
+
+void FootstepRrt::clear() {
+  ob::Planner::clear();
+  tree_.clear();
+  grid_.clear();
+  best_steps_.clear();
+  have_solution_ = false;
+  stats_ = FootstepRrtStats();
+}
+
+double FootstepRrt::elapsed() const { return ompl::time::seconds(ompl::time::now() - start_time_); }
+
+double FootstepRrt::heuristicSteps(const Pose2D& centre) const {
+  const double d = std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) - goal_->toleranceXy();
+  // Every plan ends with the closing step.
+  return (d > 0.0 ? std::ceil(d / table_->maxCentreAdvance()) : 0.0) + 1.0;
+}
+
+void FootstepRrt::recordSolution(int motion_index, const Footstep& closing, int closing_action, double cost,
+                                 double length) {
+  std::vector<int> chain;
+  for (int i = motion_index; i >= 0; i = tree_[i].parent) chain.push_back(i);
+  std::reverse(chain.begin(), chain.end());
+  std::vector<std::pair<Footstep, int>> steps;
+  for (size_t k = 1; k < chain.size(); ++k) steps.emplace_back(tree_[chain[k]].support, tree_[chain[k]].action);
+  steps.emplace_back(closing, closing_action);
+  storeSolution(chain.front(), steps, cost, length);
+}
+
+void FootstepRrt::storeSolution(int root, const std::vector<std::pair<Footstep, int>>& steps, double cost,
+                                double length) {
+  best_root_ = root;
+  best_steps_ = steps;
+  auto path = std::make_shared<oc::PathControl>(si_);
+  ob::State* state = si_->allocState();
+  oc::Control* control = csi_->allocControl();
+  footstepToState(roots_[root], state);
+  path->append(state);
+  for (const auto& st : steps) {
+    footstepToState(st.first, state);
+    actionToControl(st.second, control);
+    path->append(state, control, 1.0);
+  }
+  si_->freeState(state);
+  csi_->freeControl(control);
+
+  pdef_->clearSolutionPaths();
+  pdef_->addSolutionPath(path, false, 0.0, getName());
+  const double now = elapsed();
+  if (!have_solution_) stats_.first_solution_s = now;
+  stats_.best_solution_s = now;
+  stats_.best_cost = cost;
+  stats_.best_length = length;
+  ++stats_.solutions;
+  best_cost_ = cost;
+  have_solution_ = true;
+}
+
+bool FootstepRrt::closeFrom(const Footstep& support, int steps, double length, const Pose2D& mid, Footstep* closing,
+                            int* action, double* cost_out, double* length_out) {
+  for (int a : table_->closingActions(support.side)) {
+    const Footstep c = checker_->landing(support, a);
+    const Pose2D m = midpoint(support, c);
+    if (!goal_->accepts(m)) continue;
+    const double l = length + std::hypot(m.x - mid.x, m.y - mid.y);
+    const double cost = (steps + 1) + params_.length_weight * l;
+    if (have_solution_ && cost >= best_cost_ * params_.min_improvement) return false;
+    ++stats_.step_checks;
+    if (!checker_->checkStep(support, a).valid()) continue;
+    *closing = c;
+    *action = a;
+    *cost_out = cost;
+    *length_out = l;
+    return true;
+  }
+  return false;
+}
+
+bool FootstepRrt::smoothBest(double lookahead) {
+  if (!have_solution_) return false;
+  const double sep = table_->separation();
+  // Waypoints: the stance centres of the best plan, ending at the goal.
+  std::vector<Pose2D> waypoints;
+  for (const auto& st : best_steps_) waypoints.push_back(stanceCentre(st.first, sep));
+  waypoints.back() = goal_->goal();
+  Footstep support = roots_[best_root_];
+  Pose2D mid = midpoint(support, other_feet_[best_root_]);
+  double length = 0.0;
+  std::vector<std::pair<Footstep, int>> steps;
+  size_t k = 0;
+  const size_t max_steps = best_steps_.size();
+  while (steps.size() + 1 < max_steps) {
+    const Pose2D centre = stanceCentre(support, sep);
+    if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02) {
+      Footstep closing;
+      int a = -1;
+      double cost = 0.0, l = 0.0;
+      if (closeFrom(support, static_cast<int>(steps.size()), length, mid, &closing, &a, &cost, &l)) {
+        steps.emplace_back(closing, a);
+        storeSolution(best_root_, steps, cost, l);
+        return true;
+      }
+    }
+    while (k + 1 < waypoints.size() && std::hypot(waypoints[k].x - centre.x, waypoints[k].y - centre.y) < lookahead) {
+      ++k;
+    }
+    const int64_t checks_before = sampler_.checks();
+    const int a = sampler_.bestValidAction(support, travelTarget(centre, waypoints[k]), nullptr, nullptr);
+    stats_.step_checks += sampler_.checks() - checks_before;
+    if (a < 0) return false;
+    const Footstep next = checker_->landing(support, a);
+    const Pose2D m = midpoint(support, next);
+    length += std::hypot(m.x - mid.x, m.y - mid.y);
+    mid = m;
+    support = next;
+    steps.emplace_back(next, a);
+  }
+  return false;
+}
+
+bool FootstepRrt::tryClose(int motion_index) {
+  const Motion& m = tree_[motion_index];
+  Footstep closing;
+  int a = -1;
+  double cost = 0.0, length = 0.0;
+  if (!closeFrom(m.support, m.steps, m.length, m.mid, &closing, &a, &cost, &length)) return false;
+  recordSolution(motion_index, closing, a, cost, length);
+  // Pursue the new plan's own waypoints: straightens the RRT's detours while keeping its way around obstacles.
+  for (double lookahead : {1.0, 0.6, 0.3}) smoothBest(lookahead);
+  return true;
+}
+
+bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* stop) {
+  tree_.clear();
+  grid_.clear();
+  const double sep = table_->separation();
+  for (size_t i = 0; i < roots_.size(); ++i) {
+    Motion root;
+    root.support = roots_[i];
+    root.mid = midpoint(roots_[i], other_feet_[i]);
+    tree_.push_back(root);
+    grid_.add(stanceCentre(roots_[i], sep), static_cast<int>(tree_.size()) - 1);
+  }
+  for (size_t i = 0; i < roots_.size(); ++i) {
+    if (tryClose(static_cast<int>(i))) return true;
+  }
+  while (true) {
+    if (ptc()) {
+      *stop = true;
+      return false;
+    }
+    if (params_.max_iterations > 0 && stats_.iterations >= params_.max_iterations) {
+      *stop = true;
+      return false;
+    }
+    if (have_solution_ && elapsed() - stats_.first_solution_s >= params_.improvement_time) {
+      *stop = true;
+      return false;
+    }
+    ++stats_.iterations;
+    Pose2D target;
+    const bool towards_goal = rng_.uniform01() < params_.goal_bias;
+    if (towards_goal) {
+      target = goal_->goal();
+    } else {
+      const Eigen::AlignedBox2d& box = rng_.uniform01() < params_.global_sampling ? floor_ : box_;
+      target = Pose2D(rng_.uniformReal(box.min().x(), box.max().x()), rng_.uniformReal(box.min().y(), box.max().y()),
+                      rng_.uniformReal(-M_PI, M_PI));
+    }
+    const int near = grid_.nearest(target, nullptr);
+    if (!towards_goal && rng_.uniform01() < kHeadingTowardsTarget) {
+      const Pose2D c = stanceCentre(tree_[near].support, sep);
+      if (std::hypot(target.x - c.x, target.y - c.y) > 1e-6) target.yaw = std::atan2(target.y - c.y, target.x - c.x);
+    }
+    // Towards the goal the tree connects (keeps stepping while it gets closer); elsewhere it takes one step.
+    int from = near;
+    const int max_steps = towards_goal ? kMaxConnectSteps : 1;
+    for (int k = 0; k < max_steps; ++k) {
+      const int next = extend(from, target);
+      if (next == kSolved) {
+        if (params_.improvement_time <= 0.0 || best_steps_.size() <= lower_bound_steps_) *stop = true;
+        return true;
+      }
+      if (next < 0) break;
+      from = next;
+    }
+  }
+}
+
+int FootstepRrt::extend(int from_index, const Pose2D& target) {
+  const double sep = table_->separation();
+  const int64_t checks_before = sampler_.checks();
+  const Pose2D aim = travelTarget(stanceCentre(tree_[from_index].support, sep), target);
+  const int a = sampler_.bestValidAction(tree_[from_index].support, aim, &tree_[from_index].used, nullptr);
+  stats_.step_checks += sampler_.checks() - checks_before;
+  if (a < 0) return kFailed;
+  const Motion& from = tree_[from_index];
+
+  Motion m;
+  m.support = checker_->landing(from.support, a);
+  m.parent = from_index;
+  m.action = a;
+  const Pose2D centre = stanceCentre(m.support, sep);
+  double d_known = 0.0;
+  const int known = grid_.nearest(centre, &d_known);
+  if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == m.support.side) {
+    return kFailed;
+  }
+  m.mid = midpoint(from.support, m.support);
+  m.steps = from.steps + 1;
+  m.length = from.length + std::hypot(m.mid.x - from.mid.x, m.mid.y - from.mid.y);
+  m.cost = m.steps + params_.length_weight * m.length;
+  if (have_solution_ && m.cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement) return kFailed;
+  // A connect that stops getting closer to its target is going nowhere.
+  const Pose2D from_centre = stanceCentre(from.support, sep);
+  const bool closer = grid_.distance(centre, target) < grid_.distance(from_centre, target);
+  tree_.push_back(std::move(m));
+  const int id = static_cast<int>(tree_.size()) - 1;
+  grid_.add(centre, id);
+  stats_.tree_size = std::max(stats_.tree_size, tree_.size());
+  if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02 &&
+      tryClose(id)) {
+    return kSolved;
+  }
+  return closer ? id : kStalled;
+}
+
+ob::PlannerStatus FootstepRrt::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  goal_ = dynamic_cast<const FootstepGoal*>(pdef_->getGoal().get());
+  if (!goal_) return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  roots_.clear();
+  while (const ob::State* st = pis_.nextStart()) roots_.push_back(stateToFootstep(st));
+  if (roots_.empty() || roots_.size() != other_feet_.size()) return ob::PlannerStatus::INVALID_START;
+
+  start_time_ = ompl::time::now();
+  rng_.setLocalSeed(params_.seed);
+  stats_ = FootstepRrtStats();
+  best_steps_.clear();
+  have_solution_ = false;
+  lower_bound_steps_ = 1e9;
+  for (const Footstep& r : roots_) {
+    lower_bound_steps_ = std::min(lower_bound_steps_, heuristicSteps(stanceCentre(r, table_->separation())));
+  }
+  bool stop = false;
+  while (!stop) {
+    const bool improved = growTree(ptc, &stop);
+    if (improved && !stop) ++stats_.restarts;
+  }
+  if (!have_solution_) return ob::PlannerStatus::TIMEOUT;
+  return ob::PlannerStatus::EXACT_SOLUTION;
+}
+
+}  // namespace replan

@@ -1,0 +1,70 @@
+#include "replan_core/planner/stance_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace replan {
+
+void StanceGrid::clear() {
+  cells_.clear();
+  points_.clear();
+  min_ix_ = min_iy_ = 0;
+  max_ix_ = max_iy_ = -1;
+}
+
+double StanceGrid::distance(const Pose2D& a, const Pose2D& b) const {
+  return std::hypot(a.x - b.x, a.y - b.y) + yaw_weight_ * std::abs(wrapAngle(a.yaw - b.yaw));
+}
+
+void StanceGrid::add(const Pose2D& centre, int id) {
+  const int64_t ix = static_cast<int64_t>(std::floor(centre.x / cell_));
+  const int64_t iy = static_cast<int64_t>(std::floor(centre.y / cell_));
+  if (points_.empty()) {
+    min_ix_ = max_ix_ = ix;
+    min_iy_ = max_iy_ = iy;
+  } else {
+    min_ix_ = std::min(min_ix_, ix);
+    max_ix_ = std::max(max_ix_, ix);
+    min_iy_ = std::min(min_iy_, iy);
+    max_iy_ = std::max(max_iy_, iy);
+  }
+  if (static_cast<size_t>(id) >= points_.size()) points_.resize(id + 1);
+  points_[id] = centre;
+  cells_[key(ix, iy)].push_back(id);
+}
+
+int StanceGrid::nearest(const Pose2D& centre, double* distance_out) const {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  if (points_.empty()) {
+    if (distance_out) *distance_out = best_d;
+    return -1;
+  }
+  const int64_t cx = static_cast<int64_t>(std::floor(centre.x / cell_));
+  const int64_t cy = static_cast<int64_t>(std::floor(centre.y / cell_));
+  // Rings of cells around the query; everything in ring r is at least (r - 1) cells away.
+  const int64_t max_r =
+      std::max({std::abs(cx - min_ix_), std::abs(cx - max_ix_), std::abs(cy - min_iy_), std::abs(cy - max_iy_)});
+  for (int64_t r = 0; r <= max_r; ++r) {
+    if (best >= 0 && best_d <= (r - 1) * cell_) break;
+    for (int64_t ix = cx - r; ix <= cx + r; ++ix) {
+      for (int64_t iy = cy - r; iy <= cy + r; ++iy) {
+        if (std::max(std::abs(ix - cx), std::abs(iy - cy)) != r) continue;  // ring only
+        auto it = cells_.find(key(ix, iy));
+        if (it == cells_.end()) continue;
+        for (int id : it->second) {
+          const double d = distance(centre, points_[id]);
+          if (d < best_d || (d == best_d && id < best)) {
+            best_d = d;
+            best = id;
+          }
+        }
+      }
+    }
+  }
+  if (distance_out) *distance_out = best_d;
+  return best;
+}
+
+}  // namespace replan
