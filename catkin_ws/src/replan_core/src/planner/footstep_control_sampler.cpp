@@ -19,8 +19,8 @@ FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInforma
   ranked_.reserve(table_->size());
 }
 
-int FootstepControlSampler::bestValidAction(const Footstep& source, const Pose2D& target_centre,
-                                            std::vector<bool>* used, StepCheck* last_failure) {
+int FootstepControlSampler::bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre,
+                                            std::vector<bool>* used, StepValidity* last_failure) {
   // Rank in the support foot's frame: the table holds each action's stance centre there.
   const Pose2D t = source.pose.relative(target_centre);
   const int n = table_->size();
@@ -40,7 +40,7 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, const Pose2D
     --end;
     const int a = end->second;
     ++checks_;
-    const StepCheck c = checker_->checkStep(source, a);
+    const StepValidity c = checker_->checkStep(source, previous_action, a);
     if (used) {
       if (used->empty()) used->assign(n, false);
       (*used)[a] = true;  // taken now, or invalid: never again from this source
@@ -53,19 +53,29 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, const Pose2D
 
 unsigned int FootstepControlSampler::sampleTo(ompl::control::Control* control, const ompl::base::State* source,
                                               ompl::base::State* dest) {
+  return sampleFrom(control, -1, source, dest);
+}
+
+unsigned int FootstepControlSampler::sampleTo(ompl::control::Control* control, const ompl::control::Control* previous,
+                                              const ompl::base::State* source, ompl::base::State* dest) {
+  return sampleFrom(control, previous ? controlToAction(previous) : -1, source, dest);
+}
+
+unsigned int FootstepControlSampler::sampleFrom(ompl::control::Control* control, int previous_action,
+                                                const ompl::base::State* source, ompl::base::State* dest) {
   const Footstep from = stateToFootstep(source);
   const Footstep target = stateToFootstep(dest);
-  const int a = bestValidAction(from, stanceCentre(target, table_->separation()), nullptr, nullptr);
+  if (previous_action < 0) {
+    Footstep other;
+    other.side = otherSide(from.side);
+    other.pose = from.pose.compose(Pose2D(0.0, sideSign(other.side) * table_->separation(), 0.0));
+    previous_action = checker_->stanceAction(from, other);
+  }
+  const int a = bestValidAction(from, previous_action, stanceCentre(target, table_->separation()), nullptr, nullptr);
   if (a < 0) return 0;
   actionToControl(a, control);
   footstepToState(checker_->landing(from, a), dest);
   return 1;
-}
-
-unsigned int FootstepControlSampler::sampleTo(ompl::control::Control* control,
-                                              const ompl::control::Control* /*previous*/,
-                                              const ompl::base::State* source, ompl::base::State* dest) {
-  return sampleTo(control, source, dest);
 }
 
 }  // namespace replan

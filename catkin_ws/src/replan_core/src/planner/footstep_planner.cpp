@@ -194,7 +194,11 @@ PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTe
   auto si = makeFootstepSpaceInformation(checker_, floor);
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   std::vector<Footstep> others;
+  std::vector<int> root_actions;
   auto addStart = [&](const Footstep& support, const Footstep& other) {
+    const bool given = request.first_swing != PlanRequest::FirstSwing::kAny && request.support_action >= 0 &&
+                       request.support_action < checker_->actionCount();
+    root_actions.push_back(given ? request.support_action : checker_->stanceAction(support, other));
     ob::State* s = si->allocState();
     footstepToState(support, s);
     pdef->addStartState(s);
@@ -206,7 +210,7 @@ PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTe
   if (request.first_swing != PlanRequest::FirstSwing::kRight) addStart(request.right, request.left);
   pdef->setGoal(std::make_shared<FootstepGoal>(si, request.goal, request.tolerance_xy, request.tolerance_yaw, sep));
 
-  FootstepRrt rrt(si, checker_, table_, params_, box, floor, others);
+  FootstepRrt rrt(si, checker_, table_, params_, box, floor, others, root_actions);
   rrt.setProblemDefinition(pdef);
   rrt.setup();
   const auto budget = ob::timedPlannerTerminationCondition(params_.time_budget);

@@ -46,7 +46,7 @@ Pose2D travelTarget(const Pose2D& from, const Pose2D& target) {
 FootstepRrt::FootstepRrt(const oc::SpaceInformationPtr& si, std::shared_ptr<const StepChecker> checker,
                          std::shared_ptr<const ActionTable> table, const PlannerParameters& params,
                          const Eigen::AlignedBox2d& sampling_box, const Eigen::AlignedBox2d& floor,
-                         std::vector<Footstep> other_feet)
+                         std::vector<Footstep> other_feet, std::vector<int> root_actions)
     : ob::Planner(si, "FootstepRRT"),
       csi_(si.get()),
       checker_(checker),
@@ -55,6 +55,7 @@ FootstepRrt::FootstepRrt(const oc::SpaceInformationPtr& si, std::shared_ptr<cons
       box_(sampling_box),
       floor_(floor),
       other_feet_(std::move(other_feet)),
+      root_actions_(std::move(root_actions)),
       sampler_(si.get(), checker, table, params.yaw_weight, params.checks_per_extension),
       rng_(params.seed),
       grid_(kGridCell, params.yaw_weight) {
@@ -120,8 +121,8 @@ void FootstepRrt::storeSolution(int root, const std::vector<std::pair<Footstep, 
   have_solution_ = true;
 }
 
-bool FootstepRrt::closeFrom(const Footstep& support, int steps, double length, const Pose2D& mid, Footstep* closing,
-                            int* action, double* cost_out, double* length_out) {
+bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, int steps, double length, const Pose2D& mid,
+                            Footstep* closing, int* action, double* cost_out, double* length_out) {
   for (int a : table_->closingActions(support.side)) {
     const Footstep c = checker_->landing(support, a);
     const Pose2D m = midpoint(support, c);
@@ -130,7 +131,7 @@ bool FootstepRrt::closeFrom(const Footstep& support, int steps, double length, c
     const double cost = (steps + 1) + params_.length_weight * l;
     if (have_solution_ && cost >= best_cost_ * params_.min_improvement) return false;
     ++stats_.step_checks;
-    if (!checker_->checkStep(support, a).valid()) continue;
+    if (!checker_->checkStep(support, previous_action, a).valid()) continue;
     *closing = c;
     *action = a;
     *cost_out = cost;
@@ -148,6 +149,7 @@ bool FootstepRrt::smoothBest(double lookahead) {
   for (const auto& st : best_steps_) waypoints.push_back(stanceCentre(st.first, sep));
   waypoints.back() = goal_->goal();
   Footstep support = roots_[best_root_];
+  int previous = root_actions_[best_root_];
   Pose2D mid = midpoint(support, other_feet_[best_root_]);
   double length = 0.0;
   std::vector<std::pair<Footstep, int>> steps;
@@ -159,7 +161,7 @@ bool FootstepRrt::smoothBest(double lookahead) {
       Footstep closing;
       int a = -1;
       double cost = 0.0, l = 0.0;
-      if (closeFrom(support, static_cast<int>(steps.size()), length, mid, &closing, &a, &cost, &l)) {
+      if (closeFrom(support, previous, static_cast<int>(steps.size()), length, mid, &closing, &a, &cost, &l)) {
         steps.emplace_back(closing, a);
         storeSolution(best_root_, steps, cost, l);
         return true;
@@ -169,7 +171,7 @@ bool FootstepRrt::smoothBest(double lookahead) {
       ++k;
     }
     const int64_t checks_before = sampler_.checks();
-    const int a = sampler_.bestValidAction(support, travelTarget(centre, waypoints[k]), nullptr, nullptr);
+    const int a = sampler_.bestValidAction(support, previous, travelTarget(centre, waypoints[k]), nullptr, nullptr);
     stats_.step_checks += sampler_.checks() - checks_before;
     if (a < 0) return false;
     const Footstep next = checker_->landing(support, a);
@@ -177,6 +179,7 @@ bool FootstepRrt::smoothBest(double lookahead) {
     length += std::hypot(m.x - mid.x, m.y - mid.y);
     mid = m;
     support = next;
+    previous = a;
     steps.emplace_back(next, a);
   }
   return false;
@@ -187,7 +190,7 @@ bool FootstepRrt::tryClose(int motion_index) {
   Footstep closing;
   int a = -1;
   double cost = 0.0, length = 0.0;
-  if (!closeFrom(m.support, m.steps, m.length, m.mid, &closing, &a, &cost, &length)) return false;
+  if (!closeFrom(m.support, m.action, m.steps, m.length, m.mid, &closing, &a, &cost, &length)) return false;
   recordSolution(motion_index, closing, a, cost, length);
   // Pursue the new plan's own waypoints: straightens the RRT's detours while keeping its way around obstacles.
   for (double lookahead : {1.0, 0.6, 0.3}) smoothBest(lookahead);
@@ -202,6 +205,7 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
     Motion root;
     root.support = roots_[i];
     root.mid = midpoint(roots_[i], other_feet_[i]);
+    root.action = root_actions_[i];
     tree_.push_back(root);
     grid_.add(stanceCentre(roots_[i], sep), static_cast<int>(tree_.size()) - 1);
   }
@@ -255,7 +259,8 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const double sep = table_->separation();
   const int64_t checks_before = sampler_.checks();
   const Pose2D aim = travelTarget(stanceCentre(tree_[from_index].support, sep), target);
-  const int a = sampler_.bestValidAction(tree_[from_index].support, aim, &tree_[from_index].used, nullptr);
+  const int a = sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim,
+                                         &tree_[from_index].used, nullptr);
   stats_.step_checks += sampler_.checks() - checks_before;
   if (a < 0) return kFailed;
   const Motion& from = tree_[from_index];
@@ -295,7 +300,8 @@ ob::PlannerStatus FootstepRrt::solve(const ob::PlannerTerminationCondition& ptc)
   if (!goal_) return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
   roots_.clear();
   while (const ob::State* st = pis_.nextStart()) roots_.push_back(stateToFootstep(st));
-  if (roots_.empty() || roots_.size() != other_feet_.size()) return ob::PlannerStatus::INVALID_START;
+  if (roots_.empty() || roots_.size() != other_feet_.size() || roots_.size() != root_actions_.size())
+    return ob::PlannerStatus::INVALID_START;
 
   start_time_ = ompl::time::now();
   rng_.setLocalSeed(params_.seed);

@@ -41,10 +41,11 @@ class GridStepChecker : public StepChecker {
     f.apex_height = act.apex;
     return f;
   }
-  StepCheck checkStep(const Footstep& support, int a) const override {
+  int stanceAction(const Footstep&, const Footstep&) const override { return 0; }
+  StepValidity checkStep(const Footstep& support, int /*previous*/, int a) const override {
     ++checks;
     const Footstep l = landing(support, a);
-    StepCheck c = placement(l);
+    StepValidity c = placement(l);
     if (!c.valid()) return c;
     // The swing foot travels from where the previous step left it; this checker only knows the support, so it
     // checks the segment from the support's stance partner position to the landing (good enough for tests).
@@ -59,14 +60,14 @@ class GridStepChecker : public StepChecker {
     }
     return {};
   }
-  StepCheck checkStance(const Footstep& left, const Footstep& right) const override {
-    StepCheck c = placement(left);
+  StepValidity checkStance(const Footstep& left, const Footstep& right) const override {
+    StepValidity c = placement(left);
     return c.valid() ? placement(right) : c;
   }
   Eigen::AlignedBox2d floorBounds() const override { return floor_; }
   double feetSeparation() const override { return 0.19; }
 
-  StepCheck placement(const Footstep& f) const {
+  StepValidity placement(const Footstep& f) const {
     if (!f.pose.isFinite()) return {StepStatus::kNonFinite, -1};
     for (int i = -2; i <= 2; ++i) {
       for (int j = -1; j <= 1; ++j) {

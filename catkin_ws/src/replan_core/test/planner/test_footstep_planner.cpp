@@ -34,6 +34,7 @@ void expectConsistentPlan(const GridStepChecker& checker, const PlanRequest& req
   ASSERT_EQ(res.status, PlanStatus::kSolved) << res.message;
   ASSERT_GE(res.steps.size(), 1u);
   Footstep support = res.steps.front().foot.side == Side::kLeft ? req.right : req.left;
+  int previous = 0;
   for (size_t i = 0; i < res.steps.size(); ++i) {
     const PlannedStep& s = res.steps[i];
     ASSERT_GE(s.action, 0);
@@ -41,8 +42,9 @@ void expectConsistentPlan(const GridStepChecker& checker, const PlanRequest& req
     const Footstep expected = checker.landing(support, s.action);
     EXPECT_NEAR(expected.pose.x, s.foot.pose.x, 1e-9);
     EXPECT_NEAR(expected.pose.y, s.foot.pose.y, 1e-9);
-    EXPECT_TRUE(checker.checkStep(support, s.action).valid()) << "step " << i;
+    EXPECT_TRUE(checker.checkStep(support, previous, s.action).valid()) << "step " << i;
     support = s.foot;
+    previous = s.action;
   }
   const Footstep& last = res.steps.back().foot;
   const Footstep& before =

@@ -19,7 +19,8 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
                          std::shared_ptr<const ActionTable> table, double yaw_weight, int checks_per_extension);
 
   /// OMPL interface: `dest` holds the target on entry and the reached state on success. Returns 1 (one step) on
-  /// success, 0 when none of the best-ranked actions is valid.
+  /// success, 0 when none of the best-ranked actions is valid. The step's volume depends on the previous control;
+  /// without it the source is taken as a standing stance.
   unsigned int sampleTo(ompl::control::Control* control, const ompl::base::State* source,
                         ompl::base::State* dest) override;
   unsigned int sampleTo(ompl::control::Control* control, const ompl::control::Control* previous,
@@ -27,12 +28,15 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
 
   /// The planner's entry point: like sampleTo, but skips the actions marked in `used` (already expanded or known
   /// invalid from this source; empty = none) and marks every action it checks. Returns the chosen action or -1.
-  int bestValidAction(const Footstep& source, const Pose2D& target_centre, std::vector<bool>* used,
-                      StepCheck* last_failure);
+  int bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre, std::vector<bool>* used,
+                      StepValidity* last_failure);
 
   int64_t checks() const { return checks_; }
 
  private:
+  unsigned int sampleFrom(ompl::control::Control* control, int previous_action, const ompl::base::State* source,
+                          ompl::base::State* dest);
+
   std::shared_ptr<const StepChecker> checker_;
   std::shared_ptr<const ActionTable> table_;
   double yaw_weight_;

@@ -43,6 +43,9 @@ struct PlanRequest {
   /// The foot that swings first; kAny lets the planner choose (from standing). When replanning mid-walk the swing foot
   /// is fixed by the committed steps.
   enum class FirstSwing { kAny, kLeft, kRight } first_swing = FirstSwing::kAny;
+  /// With a fixed first swing: the action that landed the support foot (the previous action of the first step's
+  /// swept volume); -1 derives it from the stance.
+  int support_action = -1;
   Pose2D goal;  ///< feet centre
   double tolerance_xy = 0.10;
   double tolerance_yaw = 0.15;
@@ -62,8 +65,8 @@ struct PlanResult {
   int solutions = 0;  ///< improving solutions found
   int restarts = 0;
   size_t tree_size = 0;
-  StepCheck start_check;  ///< why the start was rejected (kStartInvalid)
-  StepCheck goal_check;   ///< why the goal was rejected (kGoalInvalid, kGoalOutsideMap)
+  StepValidity start_check;  ///< why the start was rejected (kStartInvalid)
+  StepValidity goal_check;   ///< why the goal was rejected (kGoalInvalid, kGoalOutsideMap)
 };
 
 /// Feet-centre path length of a stance followed by steps (m): the polyline through the midpoints of consecutive soles.

@@ -39,11 +39,12 @@ struct FootstepRrtStats {
 
 class FootstepRrt : public ompl::base::Planner {
  public:
-  /// `other_feet[i]`: the non-support sole of start state i (the stance the first step swings from).
+  /// `other_feet[i]`: the non-support sole of start state i (the stance the first step swings from);
+  /// `root_actions[i]`: the action that left the feet in that stance (the first step's previous action).
   FootstepRrt(const ompl::control::SpaceInformationPtr& si, std::shared_ptr<const StepChecker> checker,
               std::shared_ptr<const ActionTable> table, const PlannerParameters& params,
               const Eigen::AlignedBox2d& sampling_box, const Eigen::AlignedBox2d& floor,
-              std::vector<Footstep> other_feet);
+              std::vector<Footstep> other_feet, std::vector<int> root_actions);
 
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
@@ -57,7 +58,7 @@ class FootstepRrt : public ompl::base::Planner {
     Footstep support;
     Pose2D mid;  ///< midpoint of the two soles after this step (path length bookkeeping)
     int parent = -1;
-    int action = -1;  ///< action from the parent
+    int action = -1;  ///< action from the parent (roots: the action that left the start stance)
     int steps = 0;
     double length = 0.0;
     double cost = 0.0;
@@ -70,8 +71,8 @@ class FootstepRrt : public ompl::base::Planner {
   void recordSolution(int motion_index, const Footstep& closing, int closing_action, double cost, double length);
   void storeSolution(int root, const std::vector<std::pair<Footstep, int>>& steps, double cost, double length);
   /// The cheapest valid closing step from `support` that lands within the goal tolerance and beats the best plan.
-  bool closeFrom(const Footstep& support, int steps, double length, const Pose2D& mid, Footstep* closing, int* action,
-                 double* cost, double* length_out);
+  bool closeFrom(const Footstep& support, int previous_action, int steps, double length, const Pose2D& mid,
+                 Footstep* closing, int* action, double* cost, double* length_out);
   /// Re-steers the best plan by pursuing its stance centres `lookahead` m ahead; keeps the result if it is cheaper.
   bool smoothBest(double lookahead);
   double elapsed() const;
@@ -85,6 +86,7 @@ class FootstepRrt : public ompl::base::Planner {
   Eigen::AlignedBox2d box_;
   Eigen::AlignedBox2d floor_;
   std::vector<Footstep> other_feet_;
+  std::vector<int> root_actions_;
   FootstepControlSampler sampler_;
   ompl::RNG rng_;
   std::vector<Motion> tree_;

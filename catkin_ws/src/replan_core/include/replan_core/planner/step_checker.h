@@ -23,7 +23,7 @@ enum class StepStatus {
 };
 const char* toString(StepStatus s);
 
-struct StepCheck {
+struct StepValidity {
   StepStatus status = StepStatus::kValid;
   int piece = -1;  ///< first colliding piece of the swept volume on kCollision (for markers and status), else -1
   bool valid() const { return status == StepStatus::kValid; }
@@ -40,10 +40,14 @@ class StepChecker {
   /// Where the swing foot lands (side = the other foot, pose, apex height) when `action` is taken from `support`.
   /// Real-time safe: no allocation.
   virtual Footstep landing(const Footstep& support, int action) const = 0;
-  /// Is the whole step (swing of the other foot, then landing) allowed when `action` is taken from `support`?
-  virtual StepCheck checkStep(const Footstep& support, int action) const = 0;
+  /// Is the whole step (swing of the other foot, then landing) allowed when `action` is taken from `support`, the
+  /// feet standing as `previous_action` (the action that landed `support`) left them?
+  virtual StepValidity checkStep(const Footstep& support, int previous_action, int action) const = 0;
+  /// The action that best describes a stance: `support` having landed next to `other` (for the first step of a walk
+  /// or a replan from a stance that no planned action produced).
+  virtual int stanceAction(const Footstep& support, const Footstep& other) const = 0;
   /// Can the robot stand with its soles at `left` and `right` (placement and standing legs)?
-  virtual StepCheck checkStance(const Footstep& left, const Footstep& right) const = 0;
+  virtual StepValidity checkStance(const Footstep& left, const Footstep& right) const = 0;
   /// The region of the floor the map covers (map frame); footsteps outside it are never valid.
   virtual Eigen::AlignedBox2d floorBounds() const = 0;
   /// Lateral distance between sole centres when standing with parallel feet (m).

@@ -1,0 +1,149 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "replan_core/action_set/action_set.h"
+#include "replan_core/planner/environment_step_checker.h"
+#include "replan_core/planner/footstep_planner.h"
+
+namespace replan {
+namespace {
+
+// Volumes for the test, not from the gait: up(pose) is a box over the standing swing foot, down(a) a box over the
+// landing, both up to the apex. Enough to tell the adapter's plumbing (frames, mirroring, placement) apart.
+std::shared_ptr<SweptVolumeSet> boxVolumes(const RobotConfig& config) {
+  const ActionSet actions = ActionSet::enumerate(config, ActionSetParameters::forRobot(config));
+  auto set = std::make_shared<SweptVolumeSet>();
+  set->reset(actions, SweptVolumeParameters(), 0, {"foot"});
+  auto piece = [](const Pose2D& p, double height, StepPhase phase) {
+    VolumePiece v;
+    v.set(Eigen::Vector3d(p.x, p.y, 0.5 * height + 0.01),
+          Eigen::Quaterniond(Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ())),
+          Eigen::Vector3d(0.13, 0.08, 0.5 * height));
+    v.phase = phase;
+    v.link = 0;
+    return v;
+  };
+  for (size_t i = 0; i < actions.poses().size(); ++i) {
+    set->setUpVolume(static_cast<int>(i), set->addVolume({piece(actions.poses()[i], 0.1, StepPhase::kUp)}));
+  }
+  for (size_t a = 0; a < actions.size(); ++a) {
+    const FootstepAction& act = actions.action(static_cast<int>(a));
+    set->setDownVolume(static_cast<int>(a), set->addVolume({piece(act.landing, act.apex_height, StepPhase::kDown)}));
+  }
+  return set;
+}
+
+class EnvironmentStepCheckerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string error;
+    ASSERT_EQ(loadRobot("hrp2c", &robot_, &error), ConfigStatus::kOk) << error;
+    map_ = std::make_shared<OccupancyMap>();
+    zones_ = std::make_shared<FloorZones>();
+    checker_ =
+        std::make_shared<EnvironmentStepChecker>(boxVolumes(robot_.config), map_, zones_, robot_.config,
+                                                 Eigen::AlignedBox2d(Eigen::Vector2d(-3, -3), Eigen::Vector2d(3, 3)));
+    support_.side = Side::kRight;
+    support_.pose = Pose2D(0.0, -0.095, 0.0);
+    standing_ = checker_->actions().standingAction(robot_.config.feet_separation);
+    forward_ = checker_->actions().nearest(Pose2D(0.24, 0.19, 0.0), 0.05);
+  }
+  Robot robot_;
+  std::shared_ptr<OccupancyMap> map_;
+  std::shared_ptr<FloorZones> zones_;
+  std::shared_ptr<EnvironmentStepChecker> checker_;
+  Footstep support_;
+  int standing_ = -1, forward_ = -1;
+};
+
+TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLandingBlocksTheStepUntilItMoves) {
+  const Footstep l = checker_->landing(support_, forward_);
+  EXPECT_EQ(l.side, Side::kLeft);
+  EXPECT_NEAR(l.pose.x, 0.24, 1e-9);
+  EXPECT_NEAR(l.pose.y, 0.095, 1e-9);
+  EXPECT_TRUE(checker_->checkStep(support_, standing_, forward_).valid());
+  ASSERT_EQ(
+      map_->setObstacle("box", ObstacleShape::box(0.1, 0.1, 0.1), ObstaclePose::fromXyzRpy(0.24, 0.1, 0.05, 0, 0, 0)),
+      MapStatus::kOk);
+  EXPECT_EQ(checker_->checkStep(support_, standing_, forward_).status, StepStatus::kCollision);
+  PieceHit hit;
+  ASSERT_TRUE(checker_->collidingPiece(support_, standing_, forward_, &hit));
+  EXPECT_EQ(hit.phase, StepPhase::kDown);
+  // The mirrored step (left support, right swing) lands on the other side, clear of the box.
+  Footstep left = support_;
+  left.side = Side::kLeft;
+  left.pose = Pose2D(0.0, 0.5, 0.0);
+  EXPECT_EQ(checker_->landing(left, forward_).pose.y, 0.5 - 0.19);
+  ASSERT_EQ(map_->moveObstacle("box", ObstaclePose::fromXyzRpy(1.5, 1.5, 0.05, 0, 0, 0)), MapStatus::kOk);
+  EXPECT_TRUE(checker_->checkStep(support_, standing_, forward_).valid());
+}
+
+TEST_F(EnvironmentStepCheckerTest, PlacementRespectsFloorZonesAndBounds) {
+  FloorZone z;
+  z.id = "wet";
+  z.polygon = {{0.2, 0.0}, {0.4, 0.0}, {0.4, 0.3}, {0.2, 0.3}};
+  ASSERT_EQ(zones_->setZone(z), MapStatus::kOk);
+  EXPECT_EQ(checker_->checkStep(support_, standing_, forward_).status, StepStatus::kFloorZone);
+  Footstep edge = support_;
+  edge.pose = Pose2D(2.85, 0.0, 0.0);
+  EXPECT_EQ(checker_->checkStep(edge, standing_, forward_).status, StepStatus::kOffFloor);
+  Footstep nan = support_;
+  nan.pose.x = NAN;
+  EXPECT_EQ(checker_->checkStep(nan, standing_, forward_).status, StepStatus::kNonFinite);
+  EXPECT_EQ(checker_->checkStep(support_, standing_, -1).status, StepStatus::kUnreachable);
+}
+
+TEST_F(EnvironmentStepCheckerTest, StanceActionRecoversTheActionThatLandedAFoot) {
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    Footstep s = support_;
+    s.side = side;
+    s.pose = Pose2D(0.3, -0.2, 0.7);
+    for (int a = 0; a < checker_->actionCount(); a += 97) {
+      const Footstep l = checker_->landing(s, a);
+      const int back = checker_->stanceAction(l, s);
+      const Pose2D want = checker_->actions().action(a).landing;
+      const Pose2D got = checker_->actions().action(back).landing;
+      EXPECT_NEAR(got.x, want.x, 1e-9);
+      EXPECT_NEAR(got.y, want.y, 1e-9);
+      EXPECT_NEAR(got.yaw, want.yaw, 1e-9);
+    }
+  }
+}
+
+TEST_F(EnvironmentStepCheckerTest, StanceInsideAnObstacleIsRejected) {
+  Footstep left, right;
+  stanceAround(Pose2D(1.0, 0.0, 0.0), robot_.config.feet_separation, &left, &right);
+  EXPECT_TRUE(checker_->checkStance(left, right).valid());
+  ASSERT_EQ(
+      map_->setObstacle("table", ObstacleShape::box(0.4, 0.4, 0.05), ObstaclePose::fromXyzRpy(1.0, 0.1, 0.5, 0, 0, 0)),
+      MapStatus::kOk);
+  EXPECT_EQ(checker_->checkStance(left, right).status, StepStatus::kCollision);
+}
+
+TEST_F(EnvironmentStepCheckerTest, PlannerWalksAroundAWallWithTheEnvironmentChecker) {
+  ASSERT_EQ(
+      map_->setObstacle("wall", ObstacleShape::box(0.1, 1.6, 1.0), ObstaclePose::fromXyzRpy(0.8, 0.0, 0.5, 0, 0, 0)),
+      MapStatus::kOk);
+  PlannerParameters p;
+  p.time_budget = 10.0;
+  p.improvement_time = 0.0;
+  FootstepPlanner planner(checker_, p);
+  PlanRequest req;
+  stanceAround(Pose2D(0, 0, 0), robot_.config.feet_separation, &req.left, &req.right);
+  req.goal = Pose2D(1.6, 0.0, 0.0);
+  const PlanResult res = planner.plan(req);
+  ASSERT_EQ(res.status, PlanStatus::kSolved) << res.message;
+  Footstep support = res.steps.front().foot.side == Side::kLeft ? req.right : req.left;
+  int previous = checker_->stanceAction(support, res.steps.front().foot.side == Side::kLeft ? req.left : req.right);
+  for (const PlannedStep& s : res.steps) {
+    EXPECT_TRUE(checker_->checkStep(support, previous, s.action).valid());
+    EXPECT_FALSE(std::abs(s.foot.pose.x - 0.8) < 0.2 && std::abs(s.foot.pose.y) < 0.9) << "a sole inside the wall";
+    support = s.foot;
+    previous = s.action;
+  }
+}
+
+}  // namespace
+}  // namespace replan
