@@ -135,42 +135,40 @@ PlanResult FootstepPlanner::plan(const PlanRequest& request) const {
   return plan(request, ob::PlannerTerminationCondition([] { return false; }));
 }
 
-PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTerminationCondition& ptc) const {
-  const auto t0 = ompl::time::now();
-  PlanResult result;
-  auto finish = [&](PlanStatus status, const std::string& message) {
-    result.status = status;
-    result.message = message;
-    result.planning_time_ms = 1e3 * ompl::time::seconds(ompl::time::now() - t0);
-    return result;
+bool screenRequest(const StepChecker& checker, const PlanRequest& request, PlanResult* result) {
+  auto reject = [](PlanResult* r, PlanStatus status, const std::string& message) {
+    r->status = status;
+    r->message = message;
+    return false;
   };
   if (!request.left.pose.isFinite() || !request.right.pose.isFinite() || !request.goal.isFinite()) {
-    return finish(PlanStatus::kInvalidInput, "non-finite start or goal pose");
+    return reject(result, PlanStatus::kInvalidInput, "non-finite start or goal pose");
   }
   if (request.left.side != Side::kLeft || request.right.side != Side::kRight) {
-    return finish(PlanStatus::kInvalidInput, "start stance: left and right soles swapped");
+    return reject(result, PlanStatus::kInvalidInput, "start stance: left and right soles swapped");
   }
   if (!(request.tolerance_xy > 0.0) || !(request.tolerance_yaw > 0.0) || !std::isfinite(request.tolerance_xy) ||
       !std::isfinite(request.tolerance_yaw)) {
-    return finish(PlanStatus::kInvalidInput, "goal tolerance must be positive and finite");
+    return reject(result, PlanStatus::kInvalidInput, "goal tolerance must be positive and finite");
   }
-  if (table_->size() == 0) return finish(PlanStatus::kInvalidInput, "empty action set");
-  const double sep = checker_->feetSeparation();
-  const Eigen::AlignedBox2d floor = checker_->floorBounds();
+  if (checker.actionCount() == 0) return reject(result, PlanStatus::kInvalidInput, "empty action set");
+  const double sep = checker.feetSeparation();
+  const Eigen::AlignedBox2d floor = checker.floorBounds();
 
   Footstep goal_left, goal_right;
   stanceAround(request.goal, sep, &goal_left, &goal_right);
   if (!soleInside(floor, goal_left) || !soleInside(floor, goal_right)) {
-    result.goal_check.status = StepStatus::kOffFloor;
-    return finish(PlanStatus::kGoalOutsideMap, "goal stance outside the map");
+    result->goal_check.status = StepStatus::kOffFloor;
+    return reject(result, PlanStatus::kGoalOutsideMap, "goal stance outside the map");
   }
-  result.goal_check = checker_->checkStance(goal_left, goal_right);
-  if (!result.goal_check.valid()) {
-    return finish(PlanStatus::kGoalInvalid, std::string("goal stance: ") + toString(result.goal_check.status));
+  result->goal_check = checker.checkStance(goal_left, goal_right);
+  if (!result->goal_check.valid()) {
+    return reject(result, PlanStatus::kGoalInvalid, std::string("goal stance: ") + toString(result->goal_check.status));
   }
-  result.start_check = checker_->checkStance(request.left, request.right);
-  if (!result.start_check.valid()) {
-    return finish(PlanStatus::kStartInvalid, std::string("start stance: ") + toString(result.start_check.status));
+  result->start_check = checker.checkStance(request.left, request.right);
+  if (!result->start_check.valid()) {
+    return reject(result, PlanStatus::kStartInvalid,
+                  std::string("start stance: ") + toString(result->start_check.status));
   }
   const Pose2D start_centre = feetCentre(request.left, request.right);
   Footstep parallel_left, parallel_right;
@@ -181,8 +179,38 @@ PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTe
   if (parallel && request.first_swing == PlanRequest::FirstSwing::kAny &&
       std::hypot(start_centre.x - request.goal.x, start_centre.y - request.goal.y) <= request.tolerance_xy &&
       std::abs(wrapAngle(start_centre.yaw - request.goal.yaw)) <= request.tolerance_yaw) {
-    return finish(PlanStatus::kAlreadyAtGoal, "start stance within the goal tolerance");
+    return reject(result, PlanStatus::kAlreadyAtGoal, "start stance within the goal tolerance");
   }
+
+  return true;
+}
+
+std::vector<PlanStart> planStarts(const StepChecker& checker, const PlanRequest& request) {
+  std::vector<PlanStart> starts;
+  auto add = [&](const Footstep& support, const Footstep& other) {
+    const bool given = request.first_swing != PlanRequest::FirstSwing::kAny && request.support_action >= 0 &&
+                       request.support_action < checker.actionCount();
+    starts.push_back({support, other, given ? request.support_action : checker.stanceAction(support, other)});
+  };
+  // The support foot is the one that does not swing first.
+  if (request.first_swing != PlanRequest::FirstSwing::kLeft) add(request.left, request.right);
+  if (request.first_swing != PlanRequest::FirstSwing::kRight) add(request.right, request.left);
+  return starts;
+}
+
+PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTerminationCondition& ptc) const {
+  const auto t0 = ompl::time::now();
+  PlanResult result;
+  auto finish = [&](PlanStatus status, const std::string& message) {
+    result.status = status;
+    result.message = message;
+    result.planning_time_ms = 1e3 * ompl::time::seconds(ompl::time::now() - t0);
+    return result;
+  };
+  if (!screenRequest(*checker_, request, &result)) return finish(result.status, result.message);
+  const double sep = checker_->feetSeparation();
+  const Eigen::AlignedBox2d floor = checker_->floorBounds();
+  const Pose2D start_centre = feetCentre(request.left, request.right);
 
   Eigen::AlignedBox2d box;
   box.extend(start_centre.position());
@@ -195,19 +223,14 @@ PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTe
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   std::vector<Footstep> others;
   std::vector<int> root_actions;
-  auto addStart = [&](const Footstep& support, const Footstep& other) {
-    const bool given = request.first_swing != PlanRequest::FirstSwing::kAny && request.support_action >= 0 &&
-                       request.support_action < checker_->actionCount();
-    root_actions.push_back(given ? request.support_action : checker_->stanceAction(support, other));
-    ob::State* s = si->allocState();
-    footstepToState(support, s);
-    pdef->addStartState(s);
-    si->freeState(s);
-    others.push_back(other);
-  };
-  // The support foot is the one that does not swing first.
-  if (request.first_swing != PlanRequest::FirstSwing::kLeft) addStart(request.left, request.right);
-  if (request.first_swing != PlanRequest::FirstSwing::kRight) addStart(request.right, request.left);
+  for (const PlanStart& st : planStarts(*checker_, request)) {
+    ob::State* state = si->allocState();
+    footstepToState(st.support, state);
+    pdef->addStartState(state);
+    si->freeState(state);
+    others.push_back(st.other);
+    root_actions.push_back(st.previous_action);
+  }
   pdef->setGoal(std::make_shared<FootstepGoal>(si, request.goal, request.tolerance_xy, request.tolerance_yaw, sep));
 
   FootstepRrt rrt(si, checker_, table_, params_, box, floor, others, root_actions);

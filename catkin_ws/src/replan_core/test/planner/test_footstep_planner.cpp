@@ -5,6 +5,7 @@
 
 #include "grid_step_checker.h"
 #include "replan_core/planner/action_table.h"
+#include "replan_core/planner/astar_footstep_planner.h"
 #include "replan_core/planner/footstep_planner.h"
 #include "replan_core/planner/stance_grid.h"
 
@@ -251,6 +252,29 @@ TEST(FootstepPlanner, ReplanFromAMidWalkStanceSwingsTheRequestedFoot) {
   const PlanResult res = planner.plan(req);
   expectConsistentPlan(*checker, req, res);
   EXPECT_EQ(res.steps.front().foot.side, Side::kRight);
+}
+
+TEST(AstarFootstepPlanner, FindsAPlanNoLongerThanTheRrts) {
+  auto checker = std::make_shared<GridStepChecker>();
+  checker->boxes.push_back(block(0.4, -0.6, 0.8, 0.6));
+  const PlanRequest req = requestFrom(Pose2D(-0.5, 0, 0), Pose2D(1.6, 0, 0));
+  AstarParameters ap;
+  ap.time_budget = 60.0;
+  ap.heuristic_weight = 1.5;
+  ap.lattice_xy = 0.1;  // coarse: the fine default lattice takes minutes here
+  ap.lattice_yaw = 0.3;
+  const PlanResult astar = AstarFootstepPlanner(checker, ap).plan(req);
+  expectConsistentPlan(*checker, req, astar);
+  const PlanResult rrt = FootstepPlanner(checker, fastParameters()).plan(req);
+  ASSERT_EQ(rrt.status, PlanStatus::kSolved);
+  EXPECT_LE(astar.steps.size(), rrt.steps.size());
+  // Exhausts a closed pen instead of searching forever.
+  auto closed =
+      std::make_shared<GridStepChecker>(Eigen::AlignedBox2d(Eigen::Vector2d(-0.9, -0.5), Eigen::Vector2d(1, 0.5)));
+  closed->boxes.push_back(block(0.0, -1.0, 0.1, 1.0));
+  const PlanResult none = AstarFootstepPlanner(closed, ap).plan(requestFrom(Pose2D(-0.5, 0, 0), Pose2D(0.6, 0, 0)));
+  EXPECT_EQ(none.status, PlanStatus::kTimeout);
+  EXPECT_TRUE(none.steps.empty());
 }
 
 TEST(PlannerParameters, RejectsOutOfRangeValues) {

@@ -69,6 +69,19 @@ struct PlanResult {
   StepValidity goal_check;   ///< why the goal was rejected (kGoalInvalid, kGoalOutsideMap)
 };
 
+/// Checks a request before planning: finite poses, sane tolerances, goal inside the map and valid, start valid, not
+/// already at the goal. Returns false with `result->status` and `message` set when there is nothing to plan.
+bool screenRequest(const StepChecker& checker, const PlanRequest& request, PlanResult* result);
+
+/// A root of the search: the support foot, the other foot, and the action that left them so.
+struct PlanStart {
+  Footstep support;
+  Footstep other;
+  int previous_action = -1;
+};
+/// The roots a request allows (both feet from standing; one when the first swing is fixed).
+std::vector<PlanStart> planStarts(const StepChecker& checker, const PlanRequest& request);
+
 /// Feet-centre path length of a stance followed by steps (m): the polyline through the midpoints of consecutive soles.
 double footstepPathLength(const Footstep& left, const Footstep& right, const std::vector<PlannedStep>& steps);
 

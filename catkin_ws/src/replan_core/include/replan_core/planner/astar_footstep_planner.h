@@ -1,0 +1,34 @@
+/// @file
+/// Baseline (c) of the planner benchmark: A* over the same dense action set and the same StepChecker, as classic
+/// footstep planners do (humanoid_navigation's footstep_planner uses ARA*/AD* over a small set). Every expansion
+/// generates all actions; steps are checked lazily, when their node is expanded. States are merged on a lattice of
+/// the stance centre (position and heading) and the support side.
+#pragma once
+
+#include <memory>
+
+#include "replan_core/planner/footstep_planner.h"
+
+namespace replan {
+
+struct AstarParameters {
+  double time_budget = 1.0;       ///< s
+  double heuristic_weight = 2.0;  ///< 1 = A* (optimal on the lattice, far too slow here); > 1 = weighted A*
+  double length_weight = 0.5;     ///< same cost as the RRT: steps + length_weight * path length
+  double lattice_xy = 0.05;       ///< m, stance-centre cells for duplicate detection
+  double lattice_yaw = 0.10;      ///< rad
+  bool validate(std::string* error) const;
+};
+
+class AstarFootstepPlanner {
+ public:
+  AstarFootstepPlanner(std::shared_ptr<const StepChecker> checker, const AstarParameters& params);
+  PlanResult plan(const PlanRequest& request) const;
+
+ private:
+  std::shared_ptr<const StepChecker> checker_;
+  std::shared_ptr<const class ActionTable> table_;
+  AstarParameters params_;
+};
+
+}  // namespace replan

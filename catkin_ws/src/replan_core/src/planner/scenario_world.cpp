@@ -1,0 +1,70 @@
+#include "replan_core/planner/scenario_world.h"
+
+namespace replan {
+
+MapStatus scenarioObstacleShape(const ScenarioObstacle& o, ObstacleShape* shape, std::string* error) {
+  switch (o.shape) {
+    case ScenarioObstacle::Shape::kBox:
+      *shape = ObstacleShape::box(o.size.at(0), o.size.at(1), o.size.at(2));
+      return MapStatus::kOk;
+    case ScenarioObstacle::Shape::kCylinder:
+      *shape = ObstacleShape::cylinder(o.size.at(0), o.size.at(1));
+      return MapStatus::kOk;
+    case ScenarioObstacle::Shape::kSphere:
+      *shape = ObstacleShape::sphere(o.size.at(0));
+      return MapStatus::kOk;
+    case ScenarioObstacle::Shape::kMesh:
+      return loadMeshShape(o.mesh_file, o.scale, shape, error);
+  }
+  return MapStatus::kDegenerateShape;
+}
+
+Eigen::AlignedBox2d scenarioFloorBounds(const Scenario& s, double margin) {
+  Eigen::AlignedBox2d box;
+  box.extend(s.start.position());
+  box.extend(s.goal.position());
+  for (const GoalChange& g : s.goal_changes) box.extend(g.goal.position());
+  for (const ScenarioObstacle& o : s.obstacles) {
+    ObstacleShape shape;
+    std::string ignored;
+    if (scenarioObstacleShape(o, &shape, &ignored) != MapStatus::kOk) continue;
+    const double r = shape.localHalfExtents().norm();  // any orientation
+    std::vector<Eigen::Isometry3d> poses = {o.pose.toIsometry()};
+    for (const ObstacleWaypoint& w : o.trajectory) poses.push_back(w.pose.toIsometry());
+    for (const Eigen::Isometry3d& p : poses) {
+      box.extend(p.translation().head<2>() + Eigen::Vector2d(r, r));
+      box.extend(p.translation().head<2>() - Eigen::Vector2d(r, r));
+    }
+  }
+  box.min().array() -= margin;
+  box.max().array() += margin;
+  return box;
+}
+
+MapStatus buildScenarioWorld(const Scenario& s, double t, const OccupancyMapParameters& map_params, double floor_margin,
+                             ScenarioWorld* world, std::string* error) {
+  ScenarioWorld w;
+  w.map = std::make_shared<OccupancyMap>(map_params);
+  w.zones = std::make_shared<FloorZones>();
+  for (const ScenarioObstacle& o : s.obstacles) {
+    ObstacleShape shape;
+    MapStatus st = scenarioObstacleShape(o, &shape, error);
+    if (st != MapStatus::kOk) return st;
+    const Eigen::Isometry3d pose = o.poseAt(t);
+    st = w.map->setObstacle(o.id, shape, ObstaclePose(pose.translation(), Eigen::Quaterniond(pose.linear())), nullptr,
+                            error);
+    if (st != MapStatus::kOk) {
+      if (error) *error = "obstacle '" + o.id + "': " + *error;
+      return st;
+    }
+  }
+  for (const FloorZoneSpec& z : s.floor_zones) {
+    const MapStatus st = w.zones->setZone(FloorZone{z.id, z.polygon}, error);
+    if (st != MapStatus::kOk) return st;
+  }
+  w.floor = scenarioFloorBounds(s, floor_margin);
+  *world = std::move(w);
+  return MapStatus::kOk;
+}
+
+}  // namespace replan
