@@ -67,12 +67,18 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--json") json_path = value("--json");
-      else if (a == "--seed") params.seed = static_cast<uint32_t>(std::stoul(value("--seed")));
-      else if (a == "--budget") params.time_budget = std::stod(value("--budget"));
-      else if (a == "--improve") params.improvement_time = std::stod(value("--improve"));
-      else if (a == "--cache") cache = value("--cache");
-      else if (a == "--no-motion-check") motion_check = false;
+      if (a == "--json")
+        json_path = value("--json");
+      else if (a == "--seed")
+        params.seed = static_cast<uint32_t>(std::stoul(value("--seed")));
+      else if (a == "--budget")
+        params.time_budget = std::stod(value("--budget"));
+      else if (a == "--improve")
+        params.improvement_time = std::stod(value("--improve"));
+      else if (a == "--cache")
+        cache = value("--cache");
+      else if (a == "--no-motion-check")
+        motion_check = false;
       else if (a == "-h" || a == "--help") {
         usage();
         return 0;
@@ -115,8 +121,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "replan_plan: %s: %s\n", scene.c_str(), error.c_str());
     return 1;
   }
-  auto checker = std::make_shared<EnvironmentStepChecker>(setup.volumes, world.map, world.zones, setup.robot->config,
-                                                          world.floor);
+  auto checker =
+      std::make_shared<EnvironmentStepChecker>(setup.volumes, world.map, world.zones, setup.robot->config, world.floor);
   FootstepPlanner planner(checker, params);
   PlanRequest request;
   stanceAround(scenario.start, setup.robot->config.feet_separation, &request.left, &request.right);
@@ -170,8 +176,9 @@ int main(int argc, char** argv) {
   out << buf << ", \"footsteps\": [";
   for (size_t i = 0; i < result.steps.size(); ++i) {
     const Footstep& f = result.steps[i].foot;
-    std::snprintf(buf, sizeof(buf), "%s{\"side\": \"%s\", \"x\": %.4f, \"y\": %.4f, \"yaw\": %.4f, \"apex_height\": %.3f}",
-                  i ? ", " : "", sideName(f.side), f.pose.x, f.pose.y, f.pose.yaw, f.apex_height);
+    std::snprintf(buf, sizeof(buf),
+                  "%s{\"side\": \"%s\", \"x\": %.4f, \"y\": %.4f, \"yaw\": %.4f, \"apex_height\": %.3f}", i ? ", " : "",
+                  sideName(f.side), f.pose.x, f.pose.y, f.pose.yaw, f.apex_height);
     out << buf;
   }
   out << "]}\n";

@@ -27,8 +27,8 @@ void verifySteps(const StepChecker& checker, const PlanRequest& request, const s
 }
 
 bool trajectoryCollides(const LowerBodyTrajectory& trajectory, std::shared_ptr<const RobotBodies> bodies,
-                        const OccupancyMap& map, double double_support, size_t first_step, double period,
-                        double* t_hit, std::string* body) {
+                        const OccupancyMap& map, double double_support, size_t first_step, double period, double* t_hit,
+                        std::string* body) {
   const SampledMotionChecker checker(std::move(bodies), map.fclTree());
   // Step by step: the per-body prefilter box then spans one step, not the whole walk.
   for (size_t i = first_step; i < trajectory.timing.size(); ++i) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "replan_core/action_set/action_set.h"
 #include "replan_core/planner/step_checker.h"
 
 namespace replan {
@@ -20,12 +21,17 @@ struct FloorBox {
 class GridStepChecker : public StepChecker {
  public:
   explicit GridStepChecker(const Eigen::AlignedBox2d& floor = Eigen::AlignedBox2d(Eigen::Vector2d(-5, -5),
-                                                                                  Eigen::Vector2d(5, 5)))
+                                                                                  Eigen::Vector2d(5, 5)),
+                           double max_dx = 0.25, double max_dth = 0.30)
       : floor_(floor) {
-    for (double dx = -0.10; dx <= 0.2501; dx += 0.05)
+    for (double dx = -0.10; dx <= max_dx + 1e-6; dx += 0.05)
       for (double dy = 0.17; dy <= 0.3101; dy += 0.02)
-        for (double dth = -0.30; dth <= 0.3001; dth += 0.10)
-          for (double apex : {0.05, 0.25}) actions_.push_back({dx, dy, dth, apex});
+        for (double dth = -max_dth; dth <= max_dth + 1e-6; dth += 0.10)
+          for (double apex : {0.05, 0.25}) {
+            // hrp2c's soles (0.24 x 0.14 m) keep 2 cm apart, as the environment's action set requires.
+            if (!solesClear(Pose2D(dx, dy, dth), 0.24, 0.14, 0.02)) continue;
+            actions_.push_back({dx, dy, std::abs(dth) < 1e-9 ? 0.0 : dth, apex});
+          }
   }
 
   std::vector<FloorBox> boxes;

@@ -15,7 +15,7 @@
 namespace replan {
 
 struct PlanVerification {
-  bool steps_valid = true;   ///< every step passes the step checker used for verification
+  bool steps_valid = true;  ///< every step passes the step checker used for verification
   int first_invalid_step = -1;
   StepStatus first_invalid_status = StepStatus::kValid;
   bool motion_checked = false;  ///< the gait produced a trajectory and it was sampled
@@ -32,13 +32,12 @@ void verifySteps(const StepChecker& checker, const PlanRequest& request, const s
                  PlanVerification* out);
 /// Samples an existing trajectory's steps from step index `first_step` on (see verifyMotion).
 bool trajectoryCollides(const LowerBodyTrajectory& trajectory, std::shared_ptr<const RobotBodies> bodies,
-                        const OccupancyMap& map, double double_support, size_t first_step, double period,
-                        double* t_hit, std::string* body);
+                        const OccupancyMap& map, double double_support, size_t first_step, double period, double* t_hit,
+                        std::string* body);
 /// Generates the walk of `steps` from a standing stance (the request's feet) and samples its link geometry every
 /// `period` s over each step's span against `map`.
 void verifyMotion(const WalkingPatternGenerator& generator, std::shared_ptr<const RobotBodies> bodies,
-                  const OccupancyMap& map, const PlanRequest& request,
-                  const std::vector<PlannedStep>& steps, double period, PlanVerification* out,
-                  LowerBodyTrajectory* trajectory = nullptr);
+                  const OccupancyMap& map, const PlanRequest& request, const std::vector<PlannedStep>& steps,
+                  double period, PlanVerification* out, LowerBodyTrajectory* trajectory = nullptr);
 
 }  // namespace replan

@@ -1,0 +1,128 @@
+/// @file
+/// The real-time replanner (ROS-free): holds the current plan Ψᴺ and its trajectory φⁿ, revalidates the steps that
+/// may still change whenever the world or the goal changes, replans from the first uncommitted step within the time
+/// the commit horizon leaves, splices the new steps into φⁿ through the gait module and emits φⁿ⁺¹.
+///
+/// Commit horizon (DESIGN.md): the step being executed and the next one are committed; replanning starts at the
+/// first uncommitted step u, and the splice index k0 lies between the lift-off of step u − 1 and that of step u.
+/// No plan in time (or an invalid goal) gives a stop: feet together after the committed steps, before the first
+/// invalid one. A trajectory whose steps fail the replanner's own step check is never emitted.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "replan_core/gait/walking_pattern_generator.h"
+#include "replan_core/planner/footstep_planner.h"
+
+namespace replan {
+
+struct ReplannerParameters {
+  int committed_steps = 2;           ///< the step being executed and the next one
+  double shorter_plan_ratio = 0.8;   ///< take a new plan when its remaining cost is at most this times the current one
+  double server_margin = 0.10;       ///< s between the emission of a trajectory and its first sample (k0)
+  double generation_reserve = 0.06;  ///< s kept from the budget for splicing, checking and sending
+  double max_budget = 1.0;           ///< s, planning budget cap (also from standing)
+  double improvement_budget = 0.05;  ///< s, budget of a search for a shorter plan while the current one is valid
+  double improvement_period = 1.0;   ///< s between two searches for a shorter plan
+  bool validate(std::string* error) const;
+};
+
+/// Matches replan_msgs/PlannerStatus states.
+enum class ReplannerState : uint8_t {
+  kIdle = 0,
+  kPlanning = 1,
+  kExecuting = 2,
+  kStopping = 3,
+  kGoalReached = 4,
+  kFailed = 5
+};
+const char* toString(ReplannerState s);
+
+/// What one update() did.
+struct ReplanOutcome {
+  bool replanned = false;  ///< a planning query ran
+  bool emitted = false;    ///< `trajectory` is new and must be sent
+  bool stop = false;       ///< the emitted trajectory is a stop
+  uint32_t id = 0;         ///< of the emitted trajectory
+  std::string reason;      ///< why a replan happened ("goal changed", "obstacle moved: step 5 collides", ...)
+  std::string message;     ///< failures
+  PlanStatus plan_status = PlanStatus::kTimeout;
+  double planning_ms = 0.0;
+  double total_ms = 0.0;  ///< whole update: revalidation, planning, splicing, checks
+  double budget_ms = 0.0;
+  int first_uncommitted = -1;  ///< trajectory step index where replanning started
+  int invalid_step = -1;       ///< first uncommitted step found invalid, -1 if none
+};
+
+class Replanner {
+ public:
+  using Clock = std::function<double()>;  ///< seconds, monotonic
+
+  Replanner(std::shared_ptr<const StepChecker> checker, std::shared_ptr<const WalkingPatternGenerator> generator,
+            const PlannerParameters& planner_params, const ReplannerParameters& params, Clock clock = nullptr);
+
+  /// Where the robot stands before its first trajectory (or after a reset).
+  void setStance(const Footstep& left, const Footstep& right);
+  /// A new goal (feet centre); the next update() plans towards it.
+  void setGoal(const Pose2D& goal, double tolerance_xy, double tolerance_yaw);
+  void clearGoal();
+  /// Revalidates, replans if needed, and emits. `k_now`: the controller's current cycle (an estimate).
+  ReplanOutcome update(int64_t k_now, const std::string& trigger);
+  /// The server rejected trajectory `id`: the controller still plays the one before; fall back to it.
+  void rejected(uint32_t id);
+
+  ReplannerState state() const { return state_; }
+  bool hasTrajectory() const { return current_.has_value(); }
+  const LowerBodyTrajectory& trajectory() const { return *current_; }
+  /// Action of each step of the current trajectory (footsteps[i + 2]).
+  const std::vector<int>& actions() const { return actions_; }
+  uint32_t trajectoryId() const { return id_; }
+  /// First step of the current trajectory that replanning may change at cycle k.
+  int firstUncommitted(int64_t k) const;
+  /// Index of the first step of the current trajectory whose swing has not ended at cycle k.
+  int stepInProgress(int64_t k) const;
+  const StepChecker& checker() const { return *checker_; }
+  uint64_t replans() const { return replans_; }
+  uint64_t failures() const { return failures_; }
+  uint64_t ownCheckRejections() const { return own_check_rejections_; }
+
+ private:
+  struct Stance {
+    Footstep left, right;
+    Side last_landed = Side::kLeft;  ///< the foot that landed last (the support for the next step)
+    int last_action = -1;            ///< the action of that landing, -1 for the start stance
+  };
+  Stance stanceBefore(int step) const;
+  PlanRequest requestFrom(const Stance& s, bool fixed_swing) const;
+  /// The steps of the current trajectory from `first` on, checked; the first failing index or -1.
+  int firstInvalid(int first, StepStatus* status) const;
+  bool stepsValid(const Stance& from, const std::vector<PlannedStep>& steps) const;
+  double remainingCost(int first) const;
+  double elapsed(double t0) const { return clock_() - t0; }
+  bool emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, bool stop, ReplanOutcome* out);
+  void stopOrKeep(int64_t k_now, double t0, int u, ReplanOutcome* out);
+
+  std::shared_ptr<const StepChecker> checker_;
+  std::shared_ptr<const WalkingPatternGenerator> generator_;
+  PlannerParameters planner_params_;
+  ReplannerParameters params_;
+  Clock clock_;
+  Footstep stance_left_, stance_right_;
+  std::optional<Pose2D> goal_;
+  double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15;
+  uint64_t goal_version_ = 0, plan_goal_version_ = 0;
+  std::optional<LowerBodyTrajectory> current_, previous_;
+  std::vector<int> actions_, previous_actions_;
+  uint32_t id_ = 0, previous_id_ = 0;
+  ReplannerState state_ = ReplannerState::kIdle;
+  bool current_is_stop_ = false;
+  double last_improvement_ = -1e9;
+  uint64_t replans_ = 0, failures_ = 0, own_check_rejections_ = 0;
+};
+
+}  // namespace replan

@@ -1,0 +1,444 @@
+#include "replan_core/replanner/replanner.h"
+
+#include <ompl/base/PlannerTerminationCondition.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "replan_core/common/logger.h"
+
+namespace replan {
+
+namespace {
+const Logger kLog("replan.replanner");
+// Below this budget a query cannot find anything useful: treat it as no time left.
+constexpr double kMinBudget = 0.005;  // s
+
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+const char* toString(ReplannerState s) {
+  switch (s) {
+    case ReplannerState::kIdle:
+      return "idle";
+    case ReplannerState::kPlanning:
+      return "planning";
+    case ReplannerState::kExecuting:
+      return "executing";
+    case ReplannerState::kStopping:
+      return "stopping";
+    case ReplannerState::kGoalReached:
+      return "goal reached";
+    case ReplannerState::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+bool ReplannerParameters::validate(std::string* error) const {
+  std::ostringstream e;
+  if (committed_steps < 1 || committed_steps > 10)
+    e << "committed_steps " << committed_steps << " not in [1, 10]";
+  else if (!(shorter_plan_ratio > 0.0 && shorter_plan_ratio <= 1.0))
+    e << "shorter_plan_ratio not in (0, 1]";
+  else if (!(server_margin >= 0.0 && server_margin <= 2.0))
+    e << "server_margin not in [0, 2] s";
+  else if (!(generation_reserve >= 0.0 && generation_reserve <= 1.0))
+    e << "generation_reserve not in [0, 1] s";
+  else if (!(max_budget > 0.0 && max_budget <= 60.0))
+    e << "max_budget not in (0, 60] s";
+  else if (!(improvement_budget >= 0.0 && improvement_budget <= 10.0))
+    e << "improvement_budget not in [0, 10] s";
+  else if (!(improvement_period > 0.0 && improvement_period <= 600.0))
+    e << "improvement_period not in (0, 600] s";
+  if (e.tellp() == 0) return true;
+  if (error) *error = "replanner parameter " + e.str();
+  return false;
+}
+
+Replanner::Replanner(std::shared_ptr<const StepChecker> checker,
+                     std::shared_ptr<const WalkingPatternGenerator> generator, const PlannerParameters& planner_params,
+                     const ReplannerParameters& params, Clock clock)
+    : checker_(std::move(checker)),
+      generator_(std::move(generator)),
+      planner_params_(planner_params),
+      params_(params),
+      clock_(clock ? std::move(clock) : Clock(steadySeconds)) {
+  stanceAround(Pose2D(), checker_->feetSeparation(), &stance_left_, &stance_right_);
+}
+
+void Replanner::setStance(const Footstep& left, const Footstep& right) {
+  stance_left_ = left;
+  stance_right_ = right;
+  current_.reset();
+  previous_.reset();
+  actions_.clear();
+  current_is_stop_ = false;
+}
+
+void Replanner::setGoal(const Pose2D& goal, double tolerance_xy, double tolerance_yaw) {
+  goal_ = goal;
+  tolerance_xy_ = tolerance_xy;
+  tolerance_yaw_ = tolerance_yaw;
+  ++goal_version_;
+}
+
+void Replanner::clearGoal() {
+  goal_.reset();
+  ++goal_version_;
+}
+
+int Replanner::stepInProgress(int64_t k) const {
+  if (!current_) return 0;
+  const auto& timing = current_->timing;
+  int i = 0;
+  while (i < static_cast<int>(timing.size()) && timing[i].swing_end <= k) ++i;
+  return i;
+}
+
+int Replanner::firstUncommitted(int64_t k) const {
+  if (!current_) return 0;
+  return std::min(stepInProgress(k) + params_.committed_steps, static_cast<int>(current_->timing.size()));
+}
+
+Replanner::Stance Replanner::stanceBefore(int step) const {
+  Stance s;
+  const auto& f = current_->footsteps;
+  s.left = f[0];
+  s.right = f[1];
+  for (int j = 0; j < step; ++j) {
+    const Footstep& l = f[static_cast<size_t>(j) + 2];
+    (l.side == Side::kLeft ? s.left : s.right) = l;
+    s.last_landed = l.side;
+    s.last_action = actions_[static_cast<size_t>(j)];
+  }
+  return s;
+}
+
+PlanRequest Replanner::requestFrom(const Stance& s, bool fixed_swing) const {
+  PlanRequest r;
+  r.left = s.left;
+  r.right = s.right;
+  r.left.side = Side::kLeft;
+  r.right.side = Side::kRight;
+  if (fixed_swing && s.last_action >= 0) {
+    r.first_swing = s.last_landed == Side::kLeft ? PlanRequest::FirstSwing::kRight : PlanRequest::FirstSwing::kLeft;
+    r.support_action = s.last_action;
+  }
+  r.goal = *goal_;
+  r.tolerance_xy = tolerance_xy_;
+  r.tolerance_yaw = tolerance_yaw_;
+  return r;
+}
+
+int Replanner::firstInvalid(int first, StepStatus* status) const {
+  const int n = static_cast<int>(current_->timing.size());
+  if (first >= n) return -1;
+  Stance s = stanceBefore(first);
+  for (int j = first; j < n; ++j) {
+    const Footstep& step = current_->footsteps[static_cast<size_t>(j) + 2];
+    const Footstep& support = step.side == Side::kLeft ? s.right : s.left;
+    const Footstep& other = step.side == Side::kLeft ? s.left : s.right;
+    const int previous =
+        s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
+    const StepValidity v = checker_->checkStep(support, previous, actions_[static_cast<size_t>(j)]);
+    if (!v.valid()) {
+      if (status) *status = v.status;
+      return j;
+    }
+    (step.side == Side::kLeft ? s.left : s.right) = step;
+    s.last_landed = step.side;
+    s.last_action = actions_[static_cast<size_t>(j)];
+  }
+  return -1;
+}
+
+bool Replanner::stepsValid(const Stance& from, const std::vector<PlannedStep>& steps) const {
+  Stance s = from;
+  for (const PlannedStep& p : steps) {
+    const Footstep& support = p.foot.side == Side::kLeft ? s.right : s.left;
+    const Footstep& other = p.foot.side == Side::kLeft ? s.left : s.right;
+    const int previous =
+        s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
+    if (p.action < 0 || !checker_->checkStep(support, previous, p.action).valid()) return false;
+    (p.foot.side == Side::kLeft ? s.left : s.right) = p.foot;
+    s.last_landed = p.foot.side;
+    s.last_action = p.action;
+  }
+  return true;
+}
+
+double Replanner::remainingCost(int first) const {
+  const int n = static_cast<int>(current_->timing.size());
+  const Stance s = stanceBefore(first);
+  std::vector<PlannedStep> rest;
+  for (int j = first; j < n; ++j) rest.push_back({current_->footsteps[static_cast<size_t>(j) + 2], actions_[j]});
+  return (n - first) + planner_params_.length_weight * footstepPathLength(s.left, s.right, rest);
+}
+
+bool Replanner::emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, bool stop, ReplanOutcome* out) {
+  previous_ = std::move(current_);
+  previous_actions_ = std::move(actions_);
+  previous_id_ = id_;
+  current_ = std::move(t);
+  actions_ = std::move(actions);
+  ++id_;
+  current_is_stop_ = stop;
+  out->emitted = true;
+  out->stop = stop;
+  out->id = id_;
+  return true;
+}
+
+void Replanner::rejected(uint32_t id) {
+  if (id != id_ || !previous_) return;
+  // The controller still plays the previous trajectory: make it ours again. Ids keep increasing.
+  current_ = std::move(previous_);
+  actions_ = std::move(previous_actions_);
+  previous_.reset();
+  current_is_stop_ = false;
+  if (state_ == ReplannerState::kExecuting) plan_goal_version_ = 0;  // whatever we planned did not happen: retry
+}
+
+void Replanner::stopOrKeep(int64_t k_now, double t0, int u, ReplanOutcome* out) {
+  const double dt = current_->dt;
+  const int n = static_cast<int>(current_->timing.size());
+  if (current_is_stop_ || u >= n) {
+    // Already stopping (or nothing left to walk): the current trajectory ends at rest by itself.
+    state_ = ReplannerState::kStopping;
+    return;
+  }
+  const auto& timing = current_->timing;
+  const int64_t k_emit = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / dt));
+  int64_t k0 = std::max(k_emit, u > 0 ? timing[u - 1].swing_begin + 1 : current_->start_index);
+  if (k0 > timing[u].swing_begin) {
+    out->message += "; too late for a stop before step " + std::to_string(u);
+    state_ = ReplannerState::kStopping;
+    return;
+  }
+  LowerBodyTrajectory stop;
+  std::string error;
+  const GaitStatus g = generator_->splice(*current_, k0, {}, &stop, &error);
+  if (g != GaitStatus::kOk) {
+    out->message += "; stop failed: " + error;
+    state_ = ReplannerState::kStopping;
+    return;
+  }
+  std::vector<int> actions(actions_.begin(), actions_.begin() + u);
+  std::vector<PlannedStep> closing;
+  const Stance s = stanceBefore(u);
+  for (size_t j = static_cast<size_t>(u); j < stop.timing.size(); ++j) {
+    const Footstep& f = stop.footsteps[j + 2];
+    const Footstep& support = f.side == Side::kLeft ? s.right : s.left;
+    closing.push_back({f, checker_->stanceAction(f, support)});
+    actions.push_back(closing.back().action);
+  }
+  if (!stepsValid(s, closing)) {
+    ++own_check_rejections_;
+    out->message += "; the stop's closing step collides: not sent";
+    state_ = ReplannerState::kStopping;
+    return;
+  }
+  emit(std::move(stop), std::move(actions), true, out);
+  state_ = ReplannerState::kStopping;
+}
+
+ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
+  const double t0 = clock_();
+  ReplanOutcome out;
+  auto finish = [&]() {
+    out.total_ms = 1e3 * elapsed(t0);
+    return out;
+  };
+  if (!goal_) {
+    if (!current_) state_ = ReplannerState::kIdle;
+    return finish();
+  }
+  const double dt = generator_->parameters().dt;
+  const bool goal_changed = goal_version_ != plan_goal_version_;
+
+  // A finished walk: the robot stands (or settles) at the final stance.
+  if (current_ && stepInProgress(k_now) >= static_cast<int>(current_->timing.size()) &&
+      k_now + static_cast<int64_t>(std::ceil(params_.server_margin / dt)) >= current_->endIndex() - 1) {
+    const Stance s = stanceBefore(static_cast<int>(current_->timing.size()));
+    const bool was_stop = current_is_stop_;
+    setStance(s.left, s.right);
+    if (!goal_changed && !was_stop) {
+      const Pose2D c = feetCentre(s.left, s.right);
+      if (std::hypot(c.x - goal_->x, c.y - goal_->y) <= tolerance_xy_ &&
+          std::abs(wrapAngle(c.yaw - goal_->yaw)) <= tolerance_yaw_) {
+        state_ = ReplannerState::kGoalReached;
+        return finish();
+      }
+    }
+  }
+  if (!current_) {
+    if (!goal_changed && (state_ == ReplannerState::kGoalReached)) return finish();
+    // From standing: the whole budget is ours, the robot waits.
+    PlanRequest req;
+    req.left = stance_left_;
+    req.right = stance_right_;
+    req.goal = *goal_;
+    req.tolerance_xy = tolerance_xy_;
+    req.tolerance_yaw = tolerance_yaw_;
+    PlannerParameters pp = planner_params_;
+    pp.time_budget = std::min(pp.time_budget, params_.max_budget);
+    out.budget_ms = 1e3 * pp.time_budget;
+    out.reason = trigger.empty() ? "new goal" : trigger;
+    out.first_uncommitted = 0;
+    const PlanResult plan = FootstepPlanner(checker_, pp).plan(req);
+    out.replanned = true;
+    ++replans_;
+    out.plan_status = plan.status;
+    out.planning_ms = plan.planning_time_ms;
+    plan_goal_version_ = goal_version_;
+    if (plan.status == PlanStatus::kAlreadyAtGoal) {
+      state_ = ReplannerState::kGoalReached;
+      return finish();
+    }
+    if (plan.status != PlanStatus::kSolved) {
+      ++failures_;
+      out.message = std::string(toString(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
+      state_ = ReplannerState::kFailed;
+      plan_goal_version_ = goal_version_ - 1;  // keep trying on later updates
+      return finish();
+    }
+    Stance s;
+    s.left = stance_left_;
+    s.right = stance_right_;
+    if (!stepsValid(s, plan.steps)) {
+      ++own_check_rejections_;
+      out.message = "own check: a planned step collides; not sent";
+      state_ = ReplannerState::kFailed;
+      plan_goal_version_ = goal_version_ - 1;
+      return finish();
+    }
+    WalkState initial = generator_->standingState(feetCentre(stance_left_, stance_right_));
+    initial.feet[0] = stance_left_.pose;
+    initial.feet[1] = stance_right_.pose;
+    std::vector<Footstep> steps;
+    std::vector<int> actions;
+    for (const PlannedStep& p : plan.steps) {
+      steps.push_back(p.foot);
+      actions.push_back(p.action);
+    }
+    const int64_t k0 = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / dt));
+    LowerBodyTrajectory t;
+    std::string error;
+    const GaitStatus g = generator_->generate(initial, steps, k0, &t, &error);
+    if (g != GaitStatus::kOk) {
+      ++failures_;
+      out.message = "gait: " + error;
+      state_ = ReplannerState::kFailed;
+      plan_goal_version_ = goal_version_ - 1;
+      return finish();
+    }
+    emit(std::move(t), std::move(actions), false, &out);
+    state_ = ReplannerState::kExecuting;
+    return finish();
+  }
+
+  // Walking: revalidate what may still change.
+  const int n = static_cast<int>(current_->timing.size());
+  const int u = firstUncommitted(k_now);
+  out.first_uncommitted = u;
+  StepStatus why = StepStatus::kValid;
+  const int invalid = firstInvalid(u, &why);
+  out.invalid_step = invalid;
+  const bool retry = state_ == ReplannerState::kStopping || state_ == ReplannerState::kFailed;
+  const bool need = invalid >= 0 || goal_changed || retry;
+  const bool improve =
+      !need && u < n && clock_() - last_improvement_ >= params_.improvement_period && params_.improvement_budget > 0.0;
+  if (!need && !improve) return finish();
+  if (invalid >= 0) {
+    out.reason = "step " + std::to_string(invalid) + " now " + toString(why);
+    if (!trigger.empty()) out.reason = trigger + ": " + out.reason;
+  } else if (goal_changed) {
+    out.reason = "goal changed";
+  } else if (retry) {
+    out.reason = "retry after failure";
+  } else {
+    out.reason = "looking for a shorter plan";
+  }
+
+  const auto& timing = current_->timing;
+  const int64_t k_limit = u < n ? timing[u].swing_begin : current_->endIndex() - 1;
+  double budget = (k_limit - k_now) * dt - params_.server_margin - params_.generation_reserve - elapsed(t0);
+  budget = std::min({budget, params_.max_budget, improve ? params_.improvement_budget : 1e9});
+  out.budget_ms = 1e3 * budget;
+  const Stance stance = stanceBefore(u);
+  if (budget < kMinBudget) {
+    out.message = "no time left before step " + std::to_string(u);
+    if (need) {
+      ++failures_;
+      stopOrKeep(k_now, t0, u, &out);
+    }
+    return finish();
+  }
+  PlannerParameters pp = planner_params_;
+  pp.time_budget = budget;
+  pp.improvement_time = improve ? budget : std::min(pp.improvement_time, budget);
+  if (improve) last_improvement_ = clock_();
+  const PlanResult plan = FootstepPlanner(checker_, pp).plan(requestFrom(stance, u > 0));
+  out.replanned = true;
+  ++replans_;
+  out.plan_status = plan.status;
+  out.planning_ms = plan.planning_time_ms;
+  if (improve) {
+    if (plan.status != PlanStatus::kSolved || plan.cost > params_.shorter_plan_ratio * remainingCost(u)) {
+      out.reason.clear();  // nothing better: nothing happened
+      return finish();
+    }
+    out.reason = "shorter plan found";
+  }
+  if (plan.status != PlanStatus::kSolved) {
+    ++failures_;
+    out.message = std::string(toString(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
+    if (goal_changed) plan_goal_version_ = goal_version_;
+    stopOrKeep(k_now, t0, u, &out);
+    if (plan.status == PlanStatus::kGoalInvalid || plan.status == PlanStatus::kGoalOutsideMap ||
+        plan.status == PlanStatus::kInvalidInput) {
+      state_ = ReplannerState::kFailed;
+    }
+    return finish();
+  }
+  if (!stepsValid(stance, plan.steps)) {
+    ++own_check_rejections_;
+    out.message = "own check: a planned step collides; not sent";
+    stopOrKeep(k_now, t0, u, &out);
+    return finish();
+  }
+  const int64_t k_emit = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / dt));
+  const int64_t k0 = std::max(k_emit, u > 0 ? timing[u - 1].swing_begin + 1 : current_->start_index);
+  if (k0 > k_limit || !current_->contains(k0)) {
+    ++failures_;
+    out.message = "plan found too late for step " + std::to_string(u);
+    stopOrKeep(k_now, t0, u, &out);
+    return finish();
+  }
+  std::vector<Footstep> steps;
+  std::vector<int> actions(actions_.begin(), actions_.begin() + u);
+  for (const PlannedStep& p : plan.steps) {
+    steps.push_back(p.foot);
+    actions.push_back(p.action);
+  }
+  LowerBodyTrajectory t;
+  std::string error;
+  const GaitStatus g = generator_->splice(*current_, k0, steps, &t, &error);
+  if (g != GaitStatus::kOk || t.timing.size() != actions.size()) {
+    ++failures_;
+    out.message = g != GaitStatus::kOk ? "gait: " + error : "splice kept an unexpected number of steps";
+    stopOrKeep(k_now, t0, u, &out);
+    return finish();
+  }
+  plan_goal_version_ = goal_version_;
+  emit(std::move(t), std::move(actions), false, &out);
+  state_ = ReplannerState::kExecuting;
+  return finish();
+}
+
+}  // namespace replan
