@@ -8,6 +8,9 @@ namespace replan {
 
 namespace {
 constexpr double kMaxActionYaw = 0.20;  // rad
+constexpr double kActionXMin = -0.09;   // m
+constexpr double kActionXMax = 0.21;    // m
+constexpr double kActionYMax = 0.28;    // m
 }  // namespace
 
 bool loadPlanningSetup(const std::string& robot_name, const std::string& cache_dir, PlanningSetup* setup,
@@ -21,8 +24,13 @@ bool loadPlanningSetup(const std::string& robot_name, const std::string& cache_d
   if (!RobotBodies::fromRobot(s.robot, bodies.get(), error)) return false;
   s.bodies = bodies;
   s.action_params = ActionSetParameters::forRobot(s.robot->config);
-  // With the full default heading range (+-0.30 rad) the builder finds no walkable corner in one octant of the set
-  // (forward, wide and toe-in together) and gives up; +-0.20 rad builds.
+  // The builder keeps an action only if the gait walks it between the extreme corners of the set. With the default
+  // ranges it finds no walkable corner in one octant (forward, wide and toe-in) and gives up; with the heading range
+  // cut to +-0.20 rad it builds but keeps no forward step at all (every context walk from the backmost to the
+  // foremost corner fails). A narrower set keeps forward steps.
+  s.action_params.x_min = std::max(s.action_params.x_min, kActionXMin);
+  s.action_params.x_max = std::min(s.action_params.x_max, kActionXMax);
+  s.action_params.y_max = std::min(s.action_params.y_max, kActionYMax);
   s.action_params.yaw_min = std::max(s.action_params.yaw_min, -kMaxActionYaw);
   s.action_params.yaw_max = std::min(s.action_params.yaw_max, kMaxActionYaw);
   // The builder's view of the gait (swept_volume_builder.h declares motionSourceFor() but does not define it yet).

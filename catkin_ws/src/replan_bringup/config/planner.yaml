@@ -1,0 +1,24 @@
+# replan_core/planner: footstep RRT + replanner. Defaults live in PlannerParameters / ReplannerParameters; the node
+# checks every range at start-up and logs each resolved value once.
+robot: hrp2c
+cache_dir: ""                    # swept-volume cache; "" = $REPLAN_CACHE_DIR or ~/.cache/replan
+frame_id: map                    # every input must be in this frame
+floor_bounds: [-10.0, -10.0, 10.0, 10.0]   # m, xmin ymin xmax ymax: soles outside are never valid
+start: [0.0, 0.0, 0.0]           # feet centre (x, y, yaw) where the robot stands at start
+resolution: 0.02                 # m, OctoMap cell, [0.005, 0.2]
+update_rate: 5.0                 # Hz, periodic revalidation (and retries), [0.5, 100]
+marker_rate: 2.0                 # Hz, occupied-cell markers at most this often, [0.1, 30]
+max_cloud_rate: 5.0              # Hz, point clouds integrated at most this often (the rest dropped), [0.1, 100]
+teleport_distance: 1.0           # m, an obstacle moving farther in one update is reported, [0.05, 100]
+goal_tolerance_xy: 0.10          # m, when a goal says 0, [0.01, 2]
+goal_tolerance_yaw: 0.15         # rad, when a goal says 0, [0.01, pi]
+time_budget: 1.0                 # s, one planning query at most, [0.01, 60]
+improvement_time: 0.0            # s improving after the first solution of a forced replan, [0, 60]
+goal_bias: 0.2                   # [0, 1]
+seed: 1                          # RNG seed, [0, 2^30]
+committed_steps: 2               # the step being executed and the next one, [1, 10]
+server_margin: 0.10              # s between sending a trajectory and its first sample, [0, 2]
+max_budget: 1.0                  # s, planning budget cap, [0.01, 60]
+improvement_budget: 0.05         # s per search for a shorter plan, [0, 10]
+improvement_period: 1.0          # s between searches for a shorter plan, [0.1, 600]
+shorter_plan_ratio: 0.8          # take a new plan when it costs <= this times the rest of the current one, (0, 1]

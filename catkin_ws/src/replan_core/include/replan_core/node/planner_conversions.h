@@ -1,0 +1,43 @@
+/// @file
+/// Message conversions and input validation of the planner node (ROS types: part of replan_core_ros). Every
+/// function that reads a message says why it rejects it; nothing here throws.
+#pragma once
+
+#include <geometry_msgs/Pose.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <replan_msgs/FloorZones.h>
+#include <replan_msgs/Footsteps.h>
+#include <replan_msgs/Goal.h>
+#include <replan_msgs/LowerBodyTrajectory.h>
+#include <replan_msgs/Obstacle3D.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <string>
+#include <vector>
+
+#include "replan_core/environment/floor_zones.h"
+#include "replan_core/environment/obstacle_shape.h"
+#include "replan_core/gait/lower_body_trajectory.h"
+
+namespace replan {
+
+/// Frame and stamp checks of a message header: the frame must be `frame_id`, the stamp must not go backwards
+/// from `last` (updated on success).
+bool checkHeader(const std_msgs::Header& h, const std::string& frame_id, ros::Time* last, std::string* why);
+/// A finite pose with a unit quaternion (within kQuaternionNormTolerance).
+bool poseFromMsg(const geometry_msgs::Pose& p, ObstaclePose* out, std::string* why);
+bool obstacleFromMsg(const replan_msgs::Obstacle3D& o, ObstacleShape* shape, ObstaclePose* pose, std::string* why);
+/// The floor pose (x, y, yaw) of a goal; the orientation must be a finite unit quaternion about z (tilt < 0.1 rad).
+bool goalFromPoseMsg(const geometry_msgs::Pose& p, Pose2D* goal, std::string* why);
+bool goalFromMsg(const replan_msgs::Goal& g, Pose2D* goal, std::string* why);
+bool floorZonesFromMsg(const replan_msgs::FloorZones& z, std::vector<FloorZone>* zones, std::string* why);
+/// The x y z fields of a cloud (float32); non-finite points are kept for the map to count and drop.
+bool pointsFromCloud(const sensor_msgs::PointCloud2& c, std::vector<Eigen::Vector3d>* points, std::string* why);
+
+void trajectoryToMsg(const LowerBodyTrajectory& t, uint32_t id, const std::vector<std::string>& joint_names,
+                     const std::string& frame_id, const ros::Time& stamp, replan_msgs::LowerBodyTrajectory* msg);
+/// Ψᴺ from the current support foot at step `from` on.
+void footstepsToMsg(const LowerBodyTrajectory& t, int from, int first_uncommitted, uint32_t id,
+                    const std::string& frame_id, const ros::Time& stamp, replan_msgs::Footsteps* msg);
+
+}  // namespace replan

@@ -1,0 +1,424 @@
+// The planner node (thin): parameters, message conversion and validation, and the core's OccupancyMap, floor
+// zones, footstep planner and replanner. See replan_bringup/launch/planner.launch for the topics.
+#include <geometry_msgs/PoseStamped.h>
+#include <replan_msgs/ControllerState.h>
+#include <replan_msgs/FloorZones.h>
+#include <replan_msgs/Footsteps.h>
+#include <replan_msgs/Goal.h>
+#include <replan_msgs/LowerBodyTrajectory.h>
+#include <replan_msgs/Obstacles3D.h>
+#include <replan_msgs/PlannerStatus.h>
+#include <replan_msgs/ServerStatus.h>
+#include <replan_msgs/StartSignal.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <chrono>
+#include <set>
+
+#include "replan_core/common/logger.h"
+#include "replan_core/node/environment_markers.h"
+#include "replan_core/node/planner_conversions.h"
+#include "replan_core/planner/environment_step_checker.h"
+#include "replan_core/planner/planning_setup.h"
+#include "replan_core/replanner/replanner.h"
+
+namespace replan {
+namespace {
+
+double wallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+class PlannerNode {
+ public:
+  bool init() {
+    setLogSink([](LogLevel level, const std::string& logger, const std::string& message) {
+      switch (level) {
+        case LogLevel::kDebug:
+          ROS_DEBUG_NAMED(logger, "%s", message.c_str());
+          break;
+        case LogLevel::kInfo:
+          ROS_INFO_NAMED(logger, "%s", message.c_str());
+          break;
+        case LogLevel::kWarn:
+          ROS_WARN_NAMED(logger, "%s", message.c_str());
+          break;
+        case LogLevel::kError:
+          ROS_ERROR_NAMED(logger, "%s", message.c_str());
+          break;
+      }
+    });
+    if (!readParameters()) return false;
+    std::string error;
+    if (!loadPlanningSetup(robot_name_, cache_dir_, &setup_, &error)) {
+      ROS_FATAL("planner: %s", error.c_str());
+      return false;
+    }
+    OccupancyMapParameters mp;
+    mp.resolution = resolution_;
+    if (!mp.validate(&error)) {
+      ROS_FATAL("planner: %s", error.c_str());
+      return false;
+    }
+    map_ = std::make_shared<OccupancyMap>(mp);
+    zones_ = std::make_shared<FloorZones>();
+    checker_ = std::make_shared<EnvironmentStepChecker>(setup_.volumes, map_, zones_, setup_.robot->config, floor_);
+    replanner_ = std::make_unique<Replanner>(checker_, setup_.generator, planner_params_, replanner_params_);
+    Footstep l, r;
+    stanceAround(start_, setup_.robot->config.feet_separation, &l, &r);
+    replanner_->setStance(l, r);
+    joint_names_ = setup_.robot->legJointNames();
+
+    trajectory_pub_ = nh_.advertise<replan_msgs::LowerBodyTrajectory>("planner/trajectory", 2);
+    footsteps_pub_ = nh_.advertise<replan_msgs::Footsteps>("footsteps", 1, true);
+    status_pub_ = nh_.advertise<replan_msgs::PlannerStatus>("planner/status", 10, true);
+    volumes_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/swept_volumes", 1, true);
+    cells_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/occupied_cells", 1, true);
+    subs_.push_back(nh_.subscribe("obstacles_3d", 5, &PlannerNode::onObstacles, this));
+    subs_.push_back(nh_.subscribe("points", 1, &PlannerNode::onCloud, this));
+    subs_.push_back(nh_.subscribe("goal", 5, &PlannerNode::onGoal, this));
+    subs_.push_back(ros::NodeHandle().subscribe("/move_base_simple/goal", 5, &PlannerNode::onNavGoal, this));
+    subs_.push_back(nh_.subscribe("start", 5, &PlannerNode::onStart, this));
+    subs_.push_back(nh_.subscribe("controller/state", 5, &PlannerNode::onControllerState, this));
+    subs_.push_back(nh_.subscribe("server/status", 10, &PlannerNode::onServerStatus, this));
+    subs_.push_back(nh_.subscribe("obstacles_2d", 5, &PlannerNode::onFloorZones, this));
+    timer_ = nh_.createTimer(ros::Duration(1.0 / update_rate_), [this](const ros::TimerEvent&) { tick("periodic"); });
+    cells_timer_ =
+        nh_.createTimer(ros::Duration(1.0 / marker_rate_), [this](const ros::TimerEvent&) { publishCells(); });
+    publishStatus();
+    ROS_INFO("planner: ready, %d actions, floor [%.1f, %.1f] x [%.1f, %.1f]", checker_->actionCount(), floor_.min().x(),
+             floor_.max().x(), floor_.min().y(), floor_.max().y());
+    return true;
+  }
+
+ private:
+  template <typename T>
+  bool param(const char* name, T* value, T lo, T hi) {
+    pnh_.param(name, *value, *value);
+    if (!(*value >= lo && *value <= hi)) {
+      ROS_FATAL_STREAM("planner: parameter ~" << name << " = " << *value << " out of range [" << lo << ", " << hi
+                                              << "]");
+      return false;
+    }
+    ROS_INFO_STREAM("planner: ~" << name << " = " << *value);
+    return true;
+  }
+
+  bool readParameters() {
+    pnh_.param<std::string>("robot", robot_name_, "hrp2c");
+    pnh_.param<std::string>("cache_dir", cache_dir_, "");
+    pnh_.param<std::string>("frame_id", frame_id_, "map");
+    ROS_INFO("planner: ~robot = %s, ~cache_dir = '%s', ~frame_id = %s", robot_name_.c_str(), cache_dir_.c_str(),
+             frame_id_.c_str());
+    std::vector<double> floor = {-10.0, -10.0, 10.0, 10.0}, start = {0.0, 0.0, 0.0};
+    pnh_.param("floor_bounds", floor, floor);
+    pnh_.param("start", start, start);
+    if (floor.size() != 4 || !(floor[0] < floor[2]) || !(floor[1] < floor[3]) || start.size() != 3 ||
+        !std::isfinite(start[0]) || !std::isfinite(start[1]) || !std::isfinite(start[2])) {
+      ROS_FATAL("planner: ~floor_bounds must be [xmin, ymin, xmax, ymax] with min < max, ~start [x, y, yaw] finite");
+      return false;
+    }
+    floor_ = Eigen::AlignedBox2d(Eigen::Vector2d(floor[0], floor[1]), Eigen::Vector2d(floor[2], floor[3]));
+    start_ = Pose2D(start[0], start[1], start[2]);
+    ROS_INFO("planner: ~floor_bounds = [%.2f, %.2f, %.2f, %.2f], ~start = [%.2f, %.2f, %.2f]", floor[0], floor[1],
+             floor[2], floor[3], start[0], start[1], start[2]);
+    int seed = static_cast<int>(planner_params_.seed);
+    int committed = replanner_params_.committed_steps;
+    bool ok = param("resolution", &resolution_, 0.005, 0.2) && param("update_rate", &update_rate_, 0.5, 100.0) &&
+              param("marker_rate", &marker_rate_, 0.1, 30.0) && param("max_cloud_rate", &max_cloud_rate_, 0.1, 100.0) &&
+              param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
+              param("goal_tolerance_xy", &tolerance_xy_, 0.01, 2.0) &&
+              param("goal_tolerance_yaw", &tolerance_yaw_, 0.01, M_PI) &&
+              param("time_budget", &planner_params_.time_budget, 0.01, 60.0) &&
+              param("improvement_time", &planner_params_.improvement_time, 0.0, 60.0) &&
+              param("goal_bias", &planner_params_.goal_bias, 0.0, 1.0) && param("seed", &seed, 0, 1 << 30) &&
+              param("committed_steps", &committed, 1, 10) &&
+              param("server_margin", &replanner_params_.server_margin, 0.0, 2.0) &&
+              param("max_budget", &replanner_params_.max_budget, 0.01, 60.0) &&
+              param("improvement_budget", &replanner_params_.improvement_budget, 0.0, 10.0) &&
+              param("improvement_period", &replanner_params_.improvement_period, 0.1, 600.0) &&
+              param("shorter_plan_ratio", &replanner_params_.shorter_plan_ratio, 0.01, 1.0);
+    if (!ok) return false;
+    planner_params_.seed = static_cast<uint32_t>(seed);
+    replanner_params_.committed_steps = committed;
+    std::string error;
+    if (!planner_params_.validate(&error) || !replanner_params_.validate(&error)) {
+      ROS_FATAL("planner: %s", error.c_str());
+      return false;
+    }
+    return true;
+  }
+
+  void reject(const std::string& topic, const std::string& why) {
+    ++rejected_inputs_;
+    last_message_ = topic + ": rejected: " + why;
+    ROS_WARN_THROTTLE(1.0, "planner: %s (%lu rejected so far)", last_message_.c_str(),
+                      static_cast<unsigned long>(rejected_inputs_));
+    publishStatus();
+  }
+
+  /// The controller's cycle now, extrapolated from its last state.
+  int64_t currentCycle() const {
+    if (!have_state_) return 0;
+    if (state_mode_ == replan_msgs::ControllerState::MODE_IDLE) return state_cycle_;
+    return state_cycle_ + static_cast<int64_t>((wallSeconds() - state_wall_) / state_dt_);
+  }
+
+  void onObstacles(const replan_msgs::Obstacles3D::ConstPtr& msg) {
+    const double t_received = wallSeconds();
+    std::string why;
+    if (!checkHeader(msg->header, frame_id_, &last_obstacles_stamp_, &why)) return reject("obstacles_3d", why);
+    std::set<std::string> seen;
+    bool changed = false, teleported = false;
+    for (const auto& o : msg->obstacles) {
+      ObstacleShape shape;
+      ObstaclePose pose;
+      if (!obstacleFromMsg(o, &shape, &pose, &why)) {
+        reject("obstacles_3d", why);
+        continue;
+      }
+      seen.insert(o.id);
+      auto it = last_positions_.find(o.id);
+      if (it != last_positions_.end() && (it->second - pose.position).norm() < 1e-6 && map_->hasObstacle(o.id)) {
+        continue;  // unchanged: nothing to do
+      }
+      if (it != last_positions_.end() && (it->second - pose.position).norm() > teleport_distance_) {
+        teleported = true;
+        ++teleports_;
+        ROS_WARN_THROTTLE(1.0, "planner: obstacle '%s' jumped %.2f m in one update", o.id.c_str(),
+                          (it->second - pose.position).norm());
+      }
+      ObstacleUpdate update;
+      if (map_->setObstacle(o.id, shape, pose, &update, &why) != MapStatus::kOk) {
+        reject("obstacles_3d", "'" + o.id + "': " + why);
+        continue;
+      }
+      last_positions_[o.id] = pose.position;
+      changed = true;
+    }
+    for (const std::string& id : map_->obstacleIds()) {
+      if (seen.count(id)) continue;
+      map_->removeObstacle(id);
+      last_positions_.erase(id);
+      changed = true;
+    }
+    if (changed) tick(teleported ? "obstacle teleported" : "obstacles moved", t_received);
+  }
+
+  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    const double t_received = wallSeconds();
+    std::string why;
+    if (!checkHeader(msg->header, frame_id_, &last_cloud_stamp_, &why)) return reject("points", why);
+    // A flood of clouds must not starve planning: integrate at most max_cloud_rate per second.
+    if (t_received - last_cloud_wall_ < 1.0 / max_cloud_rate_) {
+      ++clouds_dropped_;
+      return;
+    }
+    last_cloud_wall_ = t_received;
+    std::vector<Eigen::Vector3d> points;
+    if (!pointsFromCloud(*msg, &points, &why)) return reject("points", why);
+    // The cloud is in the map frame; without a sensor origin in the message, rays start above the robot.
+    const Eigen::Vector3d origin(start_.x, start_.y, 1.5);
+    CloudInsertion ins;
+    if (map_->insertPointCloud(points, origin, &ins, &why) != MapStatus::kOk) return reject("points", why);
+    if (ins.points_rejected > 0) ++rejected_inputs_;
+    if (ins.cells_changed > 0) tick("point cloud", t_received);
+  }
+
+  void setGoal(const Pose2D& goal, double tol_xy, double tol_yaw) {
+    replanner_->setGoal(goal, tol_xy > 0.0 ? tol_xy : tolerance_xy_, tol_yaw > 0.0 ? tol_yaw : tolerance_yaw_);
+    ROS_INFO("planner: new goal (%.2f, %.2f, %.2f)", goal.x, goal.y, goal.yaw);
+    tick("goal changed", wallSeconds());
+  }
+
+  void onGoal(const replan_msgs::Goal::ConstPtr& msg) {
+    std::string why;
+    Pose2D goal;
+    if (!checkHeader(msg->header, frame_id_, &last_goal_stamp_, &why) || !goalFromMsg(*msg, &goal, &why)) {
+      return reject("goal", why);
+    }
+    setGoal(goal, msg->tolerance_xy, msg->tolerance_yaw);
+  }
+
+  void onNavGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+    std::string why;
+    Pose2D goal;
+    if (!checkHeader(msg->header, frame_id_, nullptr, &why) || !goalFromPoseMsg(msg->pose, &goal, &why)) {
+      return reject("move_base_simple/goal", why);
+    }
+    setGoal(goal, 0.0, 0.0);
+  }
+
+  void onStart(const replan_msgs::StartSignal::ConstPtr& msg) {
+    if (msg->command == replan_msgs::StartSignal::START) {
+      started_ = true;
+      tick("start", wallSeconds());
+    } else if (msg->command == replan_msgs::StartSignal::STOP) {
+      replanner_->clearGoal();
+      publishStatus();
+    } else {
+      reject("start", "unknown command " + std::to_string(msg->command));
+    }
+  }
+
+  void onControllerState(const replan_msgs::ControllerState::ConstPtr& msg) {
+    if (!(msg->dt > 0.0) || !std::isfinite(msg->dt) || msg->cycle < 0 || (have_state_ && msg->cycle < state_cycle_)) {
+      return reject("controller/state", "bad dt or cycle going backwards");
+    }
+    have_state_ = true;
+    state_cycle_ = msg->cycle;
+    state_dt_ = msg->dt;
+    state_mode_ = msg->mode;
+    state_wall_ = wallSeconds();
+    if (msg->mode != replan_msgs::ControllerState::MODE_IDLE) started_ = true;
+  }
+
+  void onServerStatus(const replan_msgs::ServerStatus::ConstPtr& msg) {
+    if (msg->verdict == replan_msgs::ServerStatus::ACCEPTED || msg->trajectory_id != replanner_->trajectoryId()) return;
+    ++server_rejections_;
+    last_message_ = "server rejected trajectory " + std::to_string(msg->trajectory_id) + ": " + msg->reason;
+    ROS_WARN("planner: %s", last_message_.c_str());
+    replanner_->rejected(msg->trajectory_id);
+    tick("server rejected the last trajectory", wallSeconds());
+  }
+
+  void onFloorZones(const replan_msgs::FloorZones::ConstPtr& msg) {
+    std::string why;
+    std::vector<FloorZone> zones;
+    if (!checkHeader(msg->header, frame_id_, &last_zones_stamp_, &why) || !floorZonesFromMsg(*msg, &zones, &why)) {
+      return reject("obstacles_2d", why);
+    }
+    FloorZones next;
+    for (const FloorZone& z : zones) {
+      if (next.setZone(z, &why) != MapStatus::kOk) return reject("obstacles_2d", "'" + z.id + "': " + why);
+    }
+    *zones_ = next;
+    tick("floor zones changed", wallSeconds());
+  }
+
+  /// Revalidates and replans; publishes what the replanner emits.
+  void tick(const std::string& trigger, double t_received = -1.0) {
+    if (!started_) {
+      publishStatus();
+      return;
+    }
+    const ReplanOutcome o = replanner_->update(currentCycle(), trigger);
+    if (o.replanned) {
+      last_planning_ms_ = o.planning_ms;
+      if (!o.reason.empty()) last_reason_ = o.reason;
+    }
+    if (!o.message.empty()) last_message_ = o.message;
+    if (o.emitted) {
+      replan_msgs::LowerBodyTrajectory msg;
+      const ros::Time stamp = ros::Time::now();
+      trajectoryToMsg(replanner_->trajectory(), o.id, joint_names_, frame_id_, stamp, &msg);
+      trajectory_pub_.publish(msg);
+      if (t_received > 0.0) last_latency_ms_ = 1e3 * (wallSeconds() - t_received);
+      publishFootsteps();
+      publishVolumes();
+    }
+    publishStatus();
+  }
+
+  void publishFootsteps() {
+    if (!replanner_->hasTrajectory()) return;
+    replan_msgs::Footsteps msg;
+    const int64_t k = currentCycle();
+    footstepsToMsg(replanner_->trajectory(), replanner_->stepInProgress(k), replanner_->firstUncommitted(k),
+                   replanner_->trajectoryId(), frame_id_, ros::Time::now(), &msg);
+    footsteps_pub_.publish(msg);
+  }
+
+  void publishVolumes() {
+    if (!replanner_->hasTrajectory() || volumes_pub_.getNumSubscribers() == 0) return;
+    const LowerBodyTrajectory& t = replanner_->trajectory();
+    const auto& actions = replanner_->actions();
+    visualization_msgs::MarkerArray arr;
+    const ros::Time stamp = ros::Time::now();
+    const int from = replanner_->stepInProgress(currentCycle());
+    Footstep last[2] = {t.footsteps[0], t.footsteps[1]};
+    int previous = -1;
+    for (size_t j = 0; j < t.timing.size(); ++j) {
+      const Footstep& f = t.footsteps[j + 2];
+      const Footstep& support = last[static_cast<int>(otherSide(f.side))];
+      if (static_cast<int>(j) >= from && static_cast<int>(j) < from + kVolumeMarkers) {
+        const int prev = previous >= 0 ? previous : checker_->stanceAction(support, last[static_cast<int>(f.side)]);
+        std::vector<PieceHit> pieces;
+        checker_->volumeChecker().stepPieces(support.pose, support.side, prev, actions[j], &pieces);
+        arr.markers.push_back(sweptVolumeMarker(pieces, frame_id_, stamp, "swept_volumes", static_cast<int>(j) - from));
+      }
+      last[static_cast<int>(f.side)] = f;
+      previous = actions[j];
+    }
+    volumes_pub_.publish(arr);
+  }
+
+  void publishCells() {
+    if (cells_pub_.getNumSubscribers() == 0 || map_->revision() == cells_revision_) return;
+    cells_revision_ = map_->revision();
+    cells_pub_.publish(occupiedCellMarkers(map_->octree(), frame_id_, ros::Time::now()));
+  }
+
+  void publishStatus() {
+    replan_msgs::PlannerStatus s;
+    s.header.stamp = ros::Time::now();
+    s.header.frame_id = frame_id_;
+    s.state = started_ ? static_cast<uint8_t>(replanner_->state())
+                       : static_cast<uint8_t>(replan_msgs::PlannerStatus::STATE_IDLE);
+    s.plan_id = replanner_->trajectoryId();
+    s.replan_reason = last_reason_;
+    s.message = last_message_;
+    s.planning_time_ms = last_planning_ms_;
+    s.replan_latency_ms = last_latency_ms_;
+    s.replans = static_cast<uint32_t>(replanner_->replans());
+    s.failures = static_cast<uint32_t>(replanner_->failures());
+    s.rejected_inputs = rejected_inputs_;
+    s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
+                                                          replanner_->stepInProgress(currentCycle())
+                                                    : 0;
+    status_pub_.publish(s);
+  }
+
+  static constexpr int kVolumeMarkers = 4;  // swept volumes shown for the next steps
+
+  ros::NodeHandle nh_, pnh_{"~"};
+  std::vector<ros::Subscriber> subs_;
+  ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_;
+  ros::Timer timer_, cells_timer_;
+  std::string robot_name_, cache_dir_, frame_id_;
+  double resolution_ = 0.02, update_rate_ = 5.0, marker_rate_ = 2.0, max_cloud_rate_ = 5.0, teleport_distance_ = 1.0;
+  double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15;
+  Eigen::AlignedBox2d floor_;
+  Pose2D start_;
+  PlannerParameters planner_params_;
+  ReplannerParameters replanner_params_;
+  PlanningSetup setup_;
+  std::shared_ptr<OccupancyMap> map_;
+  std::shared_ptr<FloorZones> zones_;
+  std::shared_ptr<EnvironmentStepChecker> checker_;
+  std::unique_ptr<Replanner> replanner_;
+  std::vector<std::string> joint_names_;
+  std::map<std::string, Eigen::Vector3d> last_positions_;
+  ros::Time last_obstacles_stamp_, last_cloud_stamp_, last_goal_stamp_, last_zones_stamp_;
+  double last_cloud_wall_ = -1e9;
+  bool started_ = false, have_state_ = false;
+  int64_t state_cycle_ = 0;
+  double state_dt_ = 0.005, state_wall_ = 0.0;
+  uint8_t state_mode_ = 0;
+  uint64_t rejected_inputs_ = 0, teleports_ = 0, clouds_dropped_ = 0, server_rejections_ = 0, cells_revision_ = ~0ULL;
+  std::string last_reason_, last_message_;
+  double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0;
+};
+
+}  // namespace
+}  // namespace replan
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "planner");
+  replan::PlannerNode node;
+  if (!node.init()) return 1;
+  ros::spin();
+  return 0;
+}
