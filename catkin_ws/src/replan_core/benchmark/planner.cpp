@@ -1,0 +1,239 @@
+// bench_planner: the footstep planner on the scene suite, against three baselines on the same code, in one process.
+//
+//   bench_planner [--scenes DIR] [--seeds N] [--baseline-seeds N] [--budget S] [--json OUT] [--markdown OUT]
+//                 [--only NAME]
+//
+// Methods: rrt (swept volumes, this planner), footprint (baseline a: soles on a 2D projection of the map, the
+// humanoid_navigation footstep_planner model), legbox (baseline b: one box around the legs per step), astar
+// (baseline c: weighted A* over the same action set with the swept-volume check). Every method's first plan per
+// scene is walked by the gait and its link geometry checked against the map every 1 ms (the exact check).
+// Replanning latency: an obstacle dropped on an uncommitted step of a walk in progress, update() timed.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "replan_core/common/logger.h"
+#include "replan_core/planner/astar_footstep_planner.h"
+#include "replan_core/planner/environment_step_checker.h"
+#include "replan_core/planner/footprint_step_checker.h"
+#include "replan_core/planner/leg_box_step_checker.h"
+#include "replan_core/planner/plan_verification.h"
+#include "replan_core/planner/planning_setup.h"
+#include "replan_core/planner/scenario_world.h"
+#include "replan_core/replanner/replanner.h"
+
+using namespace replan;
+
+namespace {
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return -1.0;
+  std::sort(v.begin(), v.end());
+  const double i = p * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(i);
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (i - lo) * (v[hi] - v[lo]);
+}
+
+struct MethodStats {
+  int runs = 0, solved = 0;
+  std::vector<double> times_ms, steps;
+  int verified = 0, verified_colliding = 0;  // exact 1 ms check of the first plan(s)
+  std::string first_failure;
+};
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof(b), f, v);
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenes_dir = std::string(REPLAN_DESCRIPTION_DIR) + "/../../../tests/scenarios";
+  std::string json_path, md_path, only;
+  int seeds = 20, baseline_seeds = 5;
+  double budget = 1.0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--scenes")
+      scenes_dir = v;
+    else if (a == "--seeds")
+      seeds = std::stoi(v);
+    else if (a == "--baseline-seeds")
+      baseline_seeds = std::stoi(v);
+    else if (a == "--budget")
+      budget = std::stod(v);
+    else if (a == "--json")
+      json_path = v;
+    else if (a == "--markdown")
+      md_path = v;
+    else if (a == "--only")
+      only = v;
+    else {
+      std::fprintf(stderr, "unknown option %s\n", a.c_str());
+      return 1;
+    }
+  }
+  setMinLogLevel(LogLevel::kWarn);
+  std::string error;
+  PlanningSetup setup;
+  if (!loadPlanningSetup("hrp2c", "", &setup, &error)) {
+    std::fprintf(stderr, "bench_planner: %s\n", error.c_str());
+    return 1;
+  }
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(scenes_dir)) {
+    if (e.path().extension() == ".yaml" && (only.empty() || e.path().stem() == only)) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  const std::vector<std::string> methods = {"rrt", "footprint", "legbox", "astar"};
+  std::ostringstream json, md;
+  json << "{\"budget_s\": " << budget << ", \"seeds\": " << seeds << ", \"baseline_seeds\": " << baseline_seeds
+       << ", \"actions\": " << setup.volumes->actions().size() << ", \"scenes\": [";
+  md << "| scene | method | success | median ms | p95 ms | median steps | exact check (colliding/checked) |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (size_t si = 0; si < files.size(); ++si) {
+    Scenario sc;
+    if (loadScenario(files[si], &sc, &error) != ScenarioStatus::kOk) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return 1;
+    }
+    ScenarioWorld w;
+    if (buildScenarioWorld(sc, 0.0, OccupancyMapParameters(), 1.0, &w, &error) != MapStatus::kOk) {
+      std::fprintf(stderr, "%s: %s\n", sc.name.c_str(), error.c_str());
+      return 1;
+    }
+    std::shared_ptr<const ActionSet> actions(setup.volumes, &setup.volumes->actions());
+    auto exact = std::make_shared<EnvironmentStepChecker>(setup.volumes, w.map, w.zones, setup.robot->config, w.floor);
+    std::map<std::string, std::shared_ptr<StepChecker>> checkers = {
+        {"rrt", exact},
+        {"footprint", std::make_shared<FootprintStepChecker>(actions, w.map, w.zones, setup.robot->config, w.floor)},
+        {"legbox", std::make_shared<LegBoxStepChecker>(actions, w.map, w.zones, setup.robot->config, w.floor)},
+        {"astar", exact}};
+    PlanRequest req;
+    stanceAround(sc.start, setup.robot->config.feet_separation, &req.left, &req.right);
+    req.goal = sc.goal;
+    req.tolerance_xy = sc.goal_tolerance_xy;
+    req.tolerance_yaw = sc.goal_tolerance_yaw;
+    json << (si ? ", " : "") << "{\"scene\": \"" << sc.name << "\", \"methods\": {";
+    for (size_t mi = 0; mi < methods.size(); ++mi) {
+      const std::string& m = methods[mi];
+      MethodStats st;
+      const int n = m == "rrt" ? seeds : (m == "astar" ? 1 : baseline_seeds);
+      for (int seed = 1; seed <= n; ++seed) {
+        PlanResult r;
+        if (m == "astar") {
+          AstarParameters ap;
+          ap.time_budget = budget;
+          r = AstarFootstepPlanner(checkers[m], ap).plan(req);
+        } else {
+          PlannerParameters pp;
+          pp.time_budget = budget;
+          pp.improvement_time = 0.0;
+          pp.seed = static_cast<uint32_t>(seed);
+          r = FootstepPlanner(checkers[m], pp).plan(req);
+        }
+        ++st.runs;
+        if (r.status != PlanStatus::kSolved) {
+          if (st.first_failure.empty()) st.first_failure = toString(r.status);
+          continue;
+        }
+        ++st.solved;
+        st.times_ms.push_back(r.planning_time_ms);
+        st.steps.push_back(static_cast<double>(r.steps.size()));
+        if (st.verified < 1) {  // the exact 1 ms check of the real motion, on the first plan
+          PlanVerification v;
+          verifySteps(*exact, req, r.steps, &v);
+          verifyMotion(*setup.generator, setup.bodies, *w.map, req, r.steps, 0.001, &v);
+          ++st.verified;
+          if (!v.motion_checked || !v.motion_free) ++st.verified_colliding;
+          if (!v.motion_checked)
+            st.first_failure = "gait: " + v.gait_error;
+          else if (!v.motion_free)
+            st.first_failure = "collides at t=" + fmt("%.2f", v.motion_hit_t) + " s (" + v.motion_hit_body + ")";
+        }
+      }
+      const double rate = st.runs ? double(st.solved) / st.runs : 0.0;
+      json << (mi ? ", " : "") << "\"" << m << "\": {\"runs\": " << st.runs << ", \"solved\": " << st.solved
+           << ", \"success_rate\": " << rate << ", \"median_ms\": " << percentile(st.times_ms, 0.5)
+           << ", \"p95_ms\": " << percentile(st.times_ms, 0.95) << ", \"median_steps\": " << percentile(st.steps, 0.5)
+           << ", \"exact_checked\": " << st.verified << ", \"exact_colliding\": " << st.verified_colliding
+           << ", \"note\": \"" << st.first_failure << "\"}";
+      md << "| " << sc.name << " | " << m << " | " << st.solved << "/" << st.runs << " | "
+         << (st.solved ? fmt("%.0f", percentile(st.times_ms, 0.5)) : "-") << " | "
+         << (st.solved ? fmt("%.0f", percentile(st.times_ms, 0.95)) : "-") << " | "
+         << (st.solved ? fmt("%.0f", percentile(st.steps, 0.5)) : "-") << " | " << st.verified_colliding << "/"
+         << st.verified << (st.first_failure.empty() ? "" : " " + st.first_failure) << " |\n";
+      std::fprintf(stderr, "%s %s: %d/%d solved, median %.0f ms %s\n", sc.name.c_str(), m.c_str(), st.solved, st.runs,
+                   percentile(st.times_ms, 0.5), st.first_failure.c_str());
+    }
+    json << "}}";
+  }
+  json << "]";
+
+  // Replanning latency: walk open floor, drop a block on the landing of the 5th uncommitted step.
+  {
+    Scenario sc;
+    const std::string open = scenes_dir + "/open_floor_4m.yaml";
+    std::vector<double> latency;
+    int emitted = 0, stops = 0, trials = 0;
+    if (loadScenario(open, &sc, &error) == ScenarioStatus::kOk) {
+      for (int trial = 0; trial < 20; ++trial) {
+        ScenarioWorld w;
+        buildScenarioWorld(sc, 0.0, OccupancyMapParameters(), 1.0, &w, &error);
+        auto checker =
+            std::make_shared<EnvironmentStepChecker>(setup.volumes, w.map, w.zones, setup.robot->config, w.floor);
+        PlannerParameters pp;
+        pp.time_budget = budget;
+        pp.improvement_time = 0.0;
+        pp.seed = static_cast<uint32_t>(trial + 1);
+        ReplannerParameters rp;
+        rp.improvement_budget = 0.0;
+        Replanner rep(checker, setup.generator, pp, rp);
+        Footstep l, r;
+        stanceAround(sc.start, setup.robot->config.feet_separation, &l, &r);
+        rep.setStance(l, r);
+        rep.setGoal(sc.goal, sc.goal_tolerance_xy, sc.goal_tolerance_yaw);
+        if (!rep.update(0, "").emitted) continue;
+        const LowerBodyTrajectory& t = rep.trajectory();
+        const int step = 4 + trial % 8;
+        if (step + 8 >= static_cast<int>(t.timing.size())) continue;
+        const int64_t k = t.timing[static_cast<size_t>(step)].swing_begin + 20;
+        const int u = rep.firstUncommitted(k);
+        // Four steps past the first uncommitted one: clear of the committed stance even with short steps.
+        const Footstep target = t.footsteps[static_cast<size_t>(u) + 6];
+        w.map->setObstacle("block", ObstacleShape::box(0.15, 0.15, 0.3),
+                           ObstaclePose::fromXyzRpy(target.pose.x, target.pose.y, 0.15, 0, 0, 0));
+        const ReplanOutcome o = rep.update(k, "obstacle moved");
+        ++trials;
+        if (o.emitted) {
+          ++emitted;
+          stops += o.stop;
+          latency.push_back(o.total_ms);
+        }
+      }
+    }
+    json << ", \"replanning\": {\"trials\": " << trials << ", \"emitted\": " << emitted << ", \"stops\": " << stops
+         << ", \"latency_ms_p50\": " << percentile(latency, 0.5)
+         << ", \"latency_ms_p95\": " << percentile(latency, 0.95)
+         << ", \"latency_ms_max\": " << percentile(latency, 1.0) << "}";
+    md << "\nReplanning (open_floor_4m, a block dropped on the 5th uncommitted step mid-walk, update() timed): "
+       << trials << " trials, " << emitted << " trajectories emitted (" << stops << " stops), latency p50 "
+       << fmt("%.1f", percentile(latency, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(latency, 0.95)) << " ms, max "
+       << fmt("%.1f", percentile(latency, 1.0)) << " ms\n";
+  }
+  json << "}\n";
+  std::printf("%s", json.str().c_str());
+  if (!json_path.empty()) std::ofstream(json_path) << json.str();
+  if (!md_path.empty()) std::ofstream(md_path) << md.str();
+  std::fprintf(stderr, "\n%s", md.str().c_str());
+  return 0;
+}
