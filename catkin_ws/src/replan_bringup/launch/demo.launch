@@ -8,8 +8,8 @@
 <launch>
   <arg name="scenario" default="$(find replan_bringup)/scenarios/demo.yaml"/>
   <arg name="robot" default="hrp2c"/>
-  <arg name="rviz" default="false"/>
-  <arg name="headless" default="true"/>          <!-- false: rviz (implies a display) -->
+  <arg name="headless" default="true"/>          <!-- false: a display is there; rviz starts unless rviz:=false -->
+  <arg name="rviz" default="$(eval str(headless).lower() in ('false', '0'))"/>
   <arg name="record" default="false"/>
   <arg name="bag" default="$(env HOME)/.ros/replan_demo.bag"/>
   <arg name="result" default=""/>                <!-- run result JSON written by the simulator at the end -->
@@ -46,15 +46,22 @@
     <arg name="start_yaw" value="$(arg start_yaw)"/>
   </include>
 
-  <include file="$(find replan_bringup)/launch/planner.launch">
-    <arg name="ns" value="$(arg ns)"/>
-    <arg name="robot" value="$(arg robot)"/>
-    <arg name="scenario" value="$(arg scenario)"/>
-  </include>
+  <!-- The planner reads the floor zones the simulator publishes and the head camera's cloud. -->
+  <group>
+    <remap from="/$(arg ns)/obstacles_2d" to="/$(arg ns)/floor_zones"/>
+    <remap from="/$(arg ns)/points" to="/$(arg ns)/sim/depth_points"/>
+    <include file="$(find replan_bringup)/launch/planner.launch">
+      <arg name="ns" value="$(arg ns)"/>
+      <arg name="robot" value="$(arg robot)"/>
+    </include>
+  </group>
 
   <group ns="$(arg ns)">
     <node if="$(arg auto_start)" pkg="replan_bringup" type="send_start.py" name="starter" output="screen">
       <param name="delay" value="$(arg start_delay)"/>
+    </node>
+    <node pkg="replan_bringup" type="monitor_markers.py" name="monitor_markers">
+      <param name="robot_config" value="$(find replan_description)/config/$(arg robot).yaml"/>
     </node>
   </group>
 
