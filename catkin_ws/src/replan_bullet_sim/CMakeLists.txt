@@ -47,6 +47,15 @@ if(NODE_SOURCES)
   install(TARGETS bullet_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
+# ---- Benchmarks: benchmark/<name>.cpp -> bench_<name>, print JSON. Not tests. ----
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/*.cpp)
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bench_${name} ${src})
+  target_link_libraries(bench_${name} replan_bullet_sim)
+  target_compile_options(bench_${name} PRIVATE ${REPLAN_WARNINGS})
+endforeach()
+
 install(TARGETS replan_bullet_sim LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/replan_bullet_sim/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 

@@ -313,7 +313,8 @@ void BulletSimNode::onCommand(const replan_msgs::JointCommand::ConstPtr& msg) {
   q_ = cmd_q_;  // candidates: a rejected message leaves the current command untouched
   qd_ = cmd_qd_;
   bool ok = n > 0 && msg->position.size() == n && (msg->velocity.empty() || msg->velocity.size() == n);
-  if (ok && last_cycle_ >= 0 && msg->cycle < last_cycle_) ok = false;  // time runs forward
+  // Time runs forward; only a restarted controller (cycle back to -1 or 0) may go back.
+  if (ok && last_cycle_ >= 0 && msg->cycle < last_cycle_ && msg->cycle > 0) ok = false;
   for (size_t i = 0; ok && i < n; ++i) {
     auto it = joint_index_.find(msg->name[i]);
     const double v = msg->velocity.empty() ? 0.0 : msg->velocity[i];
