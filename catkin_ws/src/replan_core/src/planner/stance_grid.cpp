@@ -46,21 +46,29 @@ int StanceGrid::nearest(const Pose2D& centre, double* distance_out) const {
   // Rings of cells around the query; everything in ring r is at least (r - 1) cells away.
   const int64_t max_r =
       std::max({std::abs(cx - min_ix_), std::abs(cx - max_ix_), std::abs(cy - min_iy_), std::abs(cy - max_iy_)});
-  for (int64_t r = 0; r <= max_r; ++r) {
+  // Rings closer than the occupied cells' bounding box hold nothing.
+  const int64_t r0 = std::max<int64_t>({0, min_ix_ - cx, cx - max_ix_, min_iy_ - cy, cy - max_iy_});
+  for (int64_t r = r0; r <= max_r; ++r) {
     if (best >= 0 && best_d <= (r - 1) * cell_) break;
-    for (int64_t ix = cx - r; ix <= cx + r; ++ix) {
-      for (int64_t iy = cy - r; iy <= cy + r; ++iy) {
-        if (std::max(std::abs(ix - cx), std::abs(iy - cy)) != r) continue;  // ring only
-        auto it = cells_.find(key(ix, iy));
-        if (it == cells_.end()) continue;
-        for (int id : it->second) {
-          const double d = distance(centre, points_[id]);
-          if (d < best_d || (d == best_d && id < best)) {
-            best_d = d;
-            best = id;
-          }
+    // The ring's perimeter only: its top and bottom rows, then the two side columns between them.
+    auto visit = [&](int64_t ix, int64_t iy) {
+      auto it = cells_.find(key(ix, iy));
+      if (it == cells_.end()) return;
+      for (int id : it->second) {
+        const double d = distance(centre, points_[id]);
+        if (d < best_d || (d == best_d && id < best)) {
+          best_d = d;
+          best = id;
         }
       }
+    };
+    for (int64_t ix = cx - r; ix <= cx + r; ++ix) {
+      visit(ix, cy - r);
+      if (r > 0) visit(ix, cy + r);
+    }
+    for (int64_t iy = cy - r + 1; iy <= cy + r - 1; ++iy) {
+      visit(cx - r, iy);
+      visit(cx + r, iy);
     }
   }
   if (distance_out) *distance_out = best_d;

@@ -13,7 +13,7 @@ struct PlannerParameters {
   int64_t max_iterations = 0;      ///< tree extensions per query, 0 = unlimited (limits make runs reproducible)
   double goal_bias = 0.2;          ///< probability of extending towards the goal
   double yaw_weight = 0.25;        ///< m per rad in the distance between stances
-  int checks_per_extension = 8;    ///< best-ranked actions checked before an extension gives up
+  int checks_per_extension = 3;    ///< best-ranked actions checked before an extension gives up
   double length_weight = 0.5;      ///< plan cost = steps + length_weight * path length (m)
   double min_improvement = 0.999;  ///< an anytime solution must cost less than this times the best so far
   double sampling_margin = 1.0;    ///< m around the start and goal added to the local sampling box (clipped to the map)
