@@ -94,12 +94,15 @@ void RobotBodies::linkPosesAt(const LowerBodyTrajectory& traj, double t, std::ve
   const double s = f - static_cast<double>(i);
   const LowerBodySample& a = traj.samples[i];
   const LowerBodySample& b = traj.samples[j];
-  Vector6d ql, qr;
-  for (int k = 0; k < 6; ++k) {
-    ql[k] = (1.0 - s) * a.q[static_cast<size_t>(k)] + s * b.q[static_cast<size_t>(k)];
-    qr[k] = (1.0 - s) * a.q[static_cast<size_t>(k + 6)] + s * b.q[static_cast<size_t>(k + 6)];
+  // The upper body stays at its posture: compose once, then only the twelve leg joints change.
+  if (q->size() != robot_->model.numActuated()) *q = robot_->composeConfiguration(Vector6d::Zero(), Vector6d::Zero());
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<int>& idx = robot_->legs[side].qIndices();
+    for (int k = 0; k < 6; ++k) {
+      const size_t j = static_cast<size_t>(6 * side + k);
+      (*q)[idx[static_cast<size_t>(k)]] = (1.0 - s) * a.q[j] + s * b.q[j];
+    }
   }
-  *q = robot_->composeConfiguration(ql, qr);
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.translation() = (1.0 - s) * a.base.translation() + s * b.base.translation();
   base.linear() = Eigen::Quaterniond(a.base.linear()).slerp(s, Eigen::Quaterniond(b.base.linear())).toRotationMatrix();

@@ -29,14 +29,19 @@ bool SampledMotionChecker::collides(const LowerBodyTrajectory& traj, double t0, 
   Eigen::VectorXd q;
   fcl::CollisionRequest<double> request;
   std::vector<bool> active(bodies.size(), true);
+  // With the prefilter, the poses of the first pass are kept for the second.
+  std::vector<std::vector<Eigen::Isometry3d>> stored;
   if (prefilter) {
     // World box of each body over the whole span: a free box clears the body at every instant.
     std::vector<Eigen::AlignedBox3d> span(bodies.size());
+    stored.resize(static_cast<size_t>(n + 1));
     for (int k = 0; k <= n; ++k) {
       bodies_->linkPosesAt(traj, t0 + k * period, &poses, &q);
       for (size_t b = 0; b < bodies.size(); ++b)
         for (const auto& c : bodies[b].corners) span[b].extend(poses[static_cast<size_t>(bodies[b].link)] * c);
+      stored[static_cast<size_t>(k)].swap(poses);
     }
+    bool any = false;
     for (size_t b = 0; b < bodies.size(); ++b) {
       const fcl::Box<double> box(span[b].sizes());
       fcl::Transform3d tf = fcl::Transform3d::Identity();
@@ -44,11 +49,17 @@ bool SampledMotionChecker::collides(const LowerBodyTrajectory& traj, double t0, 
       fcl::CollisionResult<double> result;
       fcl::collide(&box, tf, tree_.get(), fcl::Transform3d::Identity(), request, result);
       active[b] = result.isCollision();
+      any = any || active[b];
     }
+    if (!any) return false;
   }
   for (int k = 0; k <= n; ++k) {
     const double t = t0 + k * period;
-    bodies_->linkPosesAt(traj, t, &poses, &q);
+    if (prefilter) {
+      poses.swap(stored[static_cast<size_t>(k)]);
+    } else {
+      bodies_->linkPosesAt(traj, t, &poses, &q);
+    }
     for (size_t b = 0; b < bodies.size(); ++b) {
       if (!active[b]) continue;
       const RobotBody& body = bodies[b];

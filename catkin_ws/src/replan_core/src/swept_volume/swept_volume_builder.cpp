@@ -170,13 +170,15 @@ void accumulate(const RobotBodies& rb, const HalfSampler& sampler, const HalfSam
   }
 }
 
-std::vector<VolumePiece> finalize(const VolumeAccum& acc, StepPhase phase, double margin, double* allowance) {
+std::vector<VolumePiece> finalize(const RobotBodies& rb, const VolumeAccum& acc, StepPhase phase,
+                                  const SweptVolumeParameters& params, double* allowance) {
   std::vector<VolumePiece> out;
   for (size_t b = 0; b < acc.bodies.size(); ++b)
     for (const PieceAccum& p : acc.bodies[b]) {
       if (p.lo.x() > p.hi.x()) continue;
       *allowance = std::max(*allowance, p.max_step);
       // Margin, the sampling allowance, and 10 µm for the float storage.
+      const double margin = rb.bodies()[b].lower_body ? params.margin : params.upper_body_margin;
       const Eigen::Vector3d half = 0.5 * (p.hi - p.lo) + Eigen::Vector3d::Constant(margin + p.max_step + 1e-5);
       VolumePiece v;
       v.set(p.axes * (0.5 * (p.lo + p.hi)), Eigen::Quaterniond(p.axes), half);
@@ -225,7 +227,7 @@ bool walkSequence(const MotionSource& motion, Side first, const std::vector<std:
   std::string detail;
   const GaitStatus st = motion.generate(start, steps, &w->traj, &detail);
   if (st != GaitStatus::kOk) {
-    if (why) *why = "gait status " + std::to_string(static_cast<int>(st)) + ": " + detail;
+    if (why) *why = std::string(toString(st)) + ": " + detail;
     return false;
   }
   if (w->traj.checks.joint_limit_violations > 0 || w->traj.timing.size() != rel.size()) {
@@ -235,10 +237,12 @@ bool walkSequence(const MotionSource& motion, Side first, const std::vector<std:
   return true;
 }
 
-/// (p, x@h, n): p a right step from the left foot, x a left step from the right foot, n a right step.
+/// (x, p, x@h, n, x): p a right step from the left foot, x a left step from the right foot, n a right step.
 bool walk(const MotionSource& motion, const Pose2D& p, const Pose2D& x, double h, const Pose2D& n, double n_apex,
           Walk* w, std::string* why) {
-  return walkSequence(motion, Side::kRight, {{p, std::min(0.05, n_apex)}, {x, h}, {n, n_apex}}, w, why);
+  // One more step on each side: the CoM during x and during n's first half then moves as in a walk that goes on
+  // (the preview window sees 1.6 s ahead), not as in one that starts from rest or stops right after.
+  return walkSequence(motion, Side::kLeft, {{x, 0.05}, {p, 0.05}, {x, h}, {n, n_apex}, {x, 0.05}}, w, why);
 }
 
 struct PoseResult {
@@ -285,19 +289,19 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
         r->last_failure = why;
         break;
       }
-      const StepTiming& tx = w.traj.timing[1];
+      const StepTiming& tx = w.traj.timing[2];
       const double lift = seconds(w.traj, tx.swing_begin);
       const double mid = 0.5 * (lift + seconds(w.traj, tx.swing_end));
-      const double next_lift = seconds(w.traj, w.traj.timing[2].swing_begin);
-      sampler.sample(w.traj, mid, next_lift, params.sample_period, w.supports[1].toIsometry(), false, lift, &samples);
+      const double next_lift = seconds(w.traj, w.traj.timing[3].swing_begin);
+      sampler.sample(w.traj, mid, next_lift, params.sample_period, w.supports[2].toIsometry(), false, lift, &samples);
       accumulate(rb, sampler, samples, params.piece_travel, &down);
-      addUp(ni, 2);
+      addUp(ni, 3);
     }
     // x as the first step of a walk, from rest, followed by a next step at the first corner.
     if (ok) {
       ++r->runs;
       std::string why;
-      if (walkSequence(motion, Side::kLeft, {{x, a.apex_height}, corners.next[0]}, &w, &why)) {
+      if (walkSequence(motion, Side::kLeft, {{x, a.apex_height}, corners.next[0], {x, 0.05}}, &w, &why)) {
         const double lift = seconds(w.traj, w.traj.timing[0].swing_begin);
         const double mid = 0.5 * (lift + seconds(w.traj, w.traj.timing[0].swing_end));
         sampler.sample(w.traj, mid, seconds(w.traj, w.traj.timing[1].swing_begin), params.sample_period,
@@ -312,7 +316,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
     if (!ok) continue;
     surviving_level = ids[li];
     r->kept_actions.push_back(ids[li]);
-    r->down.push_back(finalize(down, StepPhase::kDown, params.margin, &r->allowance));
+    r->down.push_back(finalize(rb, down, StepPhase::kDown, params, &r->allowance));
   }
   if (surviving_level < 0) return;
   // Next-step corners whose walk failed with another apex of x: walk them with a surviving one.
@@ -329,7 +333,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
       r->down.clear();
       return;
     }
-    addUp(ni, 2);
+    addUp(ni, 3);
   }
   // The standing stance is also where every walk starts: its up volume covers first steps from rest.
   const WalkState rest = motion.standing(Pose2D());
@@ -339,7 +343,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
     for (const auto& n : corners.next) {
       ++r->runs;
       std::string why;
-      if (!walkSequence(motion, Side::kRight, {n}, &w, &why)) {
+      if (!walkSequence(motion, Side::kRight, {n, {x, 0.05}, n}, &w, &why)) {
         ++r->failures;
         r->last_failure = why;
         continue;  // a first step the gait cannot walk from rest is not a context to cover
@@ -347,7 +351,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
       addUp(corners.next.size(), 0);
     }
   }
-  r->up = finalize(up, StepPhase::kUp, params.margin, &r->allowance);
+  r->up = finalize(rb, up, StepPhase::kUp, params, &r->allowance);
   r->up_ok = true;
 }
 
@@ -409,7 +413,8 @@ uint64_t sweptVolumeContentHash(const Robot& robot, const GaitParameters& g, con
     h.number(v);
   for (double v : a.apex_levels) h.number(v);
   // Not the thread count: it does not change the result.
-  for (double v : {p.margin, p.sample_period, p.piece_travel, static_cast<double>(p.leaf_pieces)}) h.number(v);
+  for (double v : {p.margin, p.upper_body_margin, p.sample_period, p.piece_travel, static_cast<double>(p.leaf_pieces)})
+    h.number(v);
   return h.h;
 }
 

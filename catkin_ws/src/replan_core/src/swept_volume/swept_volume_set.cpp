@@ -40,6 +40,7 @@ bool SweptVolumeParameters::validate(std::string* error) const {
     return false;
   };
   if (!(margin >= 0.0 && margin <= 0.2)) return fail("swept volume margin must lie in [0, 0.2] m");
+  if (!(upper_body_margin >= 0.0 && upper_body_margin <= 0.2)) return fail("upper_body_margin must lie in [0, 0.2] m");
   if (!(sample_period >= 1e-4 && sample_period <= 0.005)) return fail("sample_period must lie in [0.1, 5] ms");
   if (!(piece_travel >= 0.005 && piece_travel <= 1.0)) return fail("piece_travel must lie in [0.005, 1] m");
   if (leaf_pieces < 1 || leaf_pieces > 64) return fail("leaf_pieces must lie in [1, 64]");

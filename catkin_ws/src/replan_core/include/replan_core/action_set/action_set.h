@@ -24,9 +24,9 @@ struct FootstepAction {
 };
 
 struct ActionSetParameters {
-  double x_min = -0.15, x_max = 0.27, x_step = 0.03;           ///< m, forward
-  double y_min = 0.16, y_max = 0.34, y_step = 0.03;            ///< m, lateral towards the swing side
-  double yaw_min = -0.30, yaw_max = 0.30, yaw_step = 0.10;     ///< rad
+  double x_min = -0.15, x_max = 0.24, x_step = 0.03;  ///< m, forward
+  double y_min = 0.16, y_max = 0.28, y_step = 0.03;   ///< m, lateral towards the swing side (hrp2c reaches ~0.28)
+  double yaw_min = -0.30, yaw_max = 0.30, yaw_step = 0.075;    ///< rad
   std::vector<double> apex_levels = {0.05, 0.10, 0.17, 0.25};  ///< m
   double sole_clearance = 0.02;                                ///< m, minimal gap between the two soles at landing
   /// The defaults scaled to a robot: ranges in proportion to its feet separation (hrp2c: 0.19 m).

@@ -21,11 +21,16 @@
 namespace replan {
 
 struct SweptVolumeParameters {
-  double margin = 0.015;         ///< m added around every piece, on top of the measured sampling allowance
-  double sample_period = 0.001;  ///< s, fine sampling of the gait's motion when building
-  double piece_travel = 0.05;    ///< m, a new piece starts when a link point has moved this far
-  int leaf_pieces = 2;           ///< pieces per AABB-tree leaf
-  int threads = 2;               ///< precompute workers
+  double margin = 0.015;  ///< m added around every piece, on top of the measured sampling allowance
+  /// m, margin of the upper-body links instead: they ride on the waist, whose position depends on the steps
+  /// around (the preview sees 1.6 s ahead) more than the context walks span, and the hands sit far out
+  double upper_body_margin = 0.04;
+  /// s, sampling of the gait's motion when building; the largest point travel between two samples is added to
+  /// every piece, so a coarser period stays conservative and only costs tightness
+  double sample_period = 0.0025;
+  double piece_travel = 0.05;  ///< m, a new piece starts when a link point has moved this far
+  int leaf_pieces = 2;         ///< pieces per AABB-tree leaf
+  int threads = 2;             ///< precompute workers
   bool validate(std::string* error) const;
 };
 
@@ -43,7 +48,7 @@ const char* toString(SweptVolumeStatus s);
 class SweptVolumeSet {
  public:
   /// Bumped whenever the layout or the way volumes are computed changes.
-  static constexpr uint32_t kFormatVersion = 1;
+  static constexpr uint32_t kFormatVersion = 2;
 
   const ActionSet& actions() const { return actions_; }
   const SweptVolumeParameters& parameters() const { return params_; }

@@ -1,0 +1,295 @@
+// Swept volumes computed from the gait's real motion, checked against the real link geometry.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <thread>
+
+#include "replan_core/common/logger.h"
+#include "replan_core/environment/occupancy_map.h"
+#include "replan_core/swept_volume/sampled_motion_checker.h"
+#include "replan_core/swept_volume/swept_volume_builder.h"
+#include "replan_core/swept_volume/swept_volume_checker.h"
+
+using namespace replan;
+
+namespace {
+
+/// One small action set for the whole file (4 x 2 x 3 poses, 2 apex levels), built once and cached on disk.
+struct Volumes {
+  std::shared_ptr<const Robot> robot;
+  GaitParameters gait;
+  std::shared_ptr<WalkingPatternGenerator> generator;
+  std::shared_ptr<RobotBodies> bodies;
+  std::shared_ptr<SweptVolumeSet> set;
+  BuildReport report;
+  std::string error;
+
+  static const Volumes& get() {
+    static Volumes v;
+    static bool built = false;
+    if (!built) {
+      built = true;
+      v.build();
+    }
+    return v;
+  }
+
+  void build() {
+    robot = loadRobotShared("hrp2c", &error);
+    if (!robot || !GaitParameters::forRobot(*robot, &gait, &error)) return;
+    generator = std::make_shared<WalkingPatternGenerator>(robot, gait);
+    bodies = std::make_shared<RobotBodies>();
+    if (!RobotBodies::fromRobot(robot, bodies.get(), &error)) return;
+    ActionSetParameters ap;
+    ap.x_min = -0.10;
+    ap.x_max = 0.20;
+    ap.x_step = 0.10;
+    ap.y_min = robot->config.feet_separation;
+    ap.y_max = robot->config.feet_separation + 0.10;
+    ap.y_step = 0.10;
+    ap.yaw_min = -0.2;
+    ap.yaw_max = 0.2;
+    ap.yaw_step = 0.2;
+    ap.apex_levels = {0.05, 0.20};
+    SweptVolumeParameters sp;
+    sp.threads = 2;
+    set = std::make_shared<SweptVolumeSet>();
+    const SweptVolumeStatus st =
+        loadOrBuildSweptVolumes(bodies, gait, ap, motionSourceFor(generator), sp,
+                                ::testing::TempDir() + "/replan_sv_test_cache", nullptr, set.get(), &report, &error);
+    if (st != SweptVolumeStatus::kOk) set.reset();
+  }
+};
+
+/// A walk of actions from the standing stance at the origin, the first swing left.
+struct Walk {
+  std::vector<int> actions;
+  std::vector<Pose2D> supports;
+  std::vector<Side> support_sides;
+  LowerBodyTrajectory traj;
+};
+
+bool walkActions(const Volumes& v, const std::vector<int>& actions, Walk* w) {
+  const ActionSet& set = v.set->actions();
+  const WalkState start = v.generator->standingState(Pose2D());
+  Pose2D feet[2] = {start.feet[0], start.feet[1]};
+  Side support = Side::kRight;
+  std::vector<Footstep> steps;
+  w->actions = actions;
+  w->supports.clear();
+  w->support_sides.clear();
+  for (int a : actions) {
+    const Footstep f = set.apply(feet[static_cast<int>(support)], support, a);
+    w->supports.push_back(feet[static_cast<int>(support)]);
+    w->support_sides.push_back(support);
+    steps.push_back(f);
+    feet[static_cast<int>(f.side)] = f.pose;
+    support = f.side;
+  }
+  std::string error;
+  return v.generator->generate(start, steps, 0, &w->traj, &error) == GaitStatus::kOk &&
+         w->traj.checks.joint_limit_violations == 0;
+}
+
+/// How far the body's box corners at time t stick out of the nearest piece of the step's volume holding that body.
+std::string outside(const Volumes& v, const Walk& w, size_t step, double t, const std::string& body) {
+  std::vector<Eigen::Isometry3d> poses;
+  Eigen::VectorXd q;
+  v.bodies->linkPosesAt(w.traj, t, &poses, &q);
+  const bool mirror = w.support_sides[step] == Side::kLeft;
+  const Eigen::Isometry3d inv = w.supports[step].toIsometry().inverse();
+  const ActionSet& set = v.set->actions();
+  const int prev = step == 0 ? set.standingAction(v.robot->config.feet_separation) : w.actions[step - 1];
+  int b = -1;
+  for (size_t i = 0; i < v.bodies->bodies().size(); ++i)
+    if (v.bodies->bodies()[i].name == body) b = static_cast<int>(i);
+  const int slot = mirror ? v.bodies->mirrorBody(b) : b;
+  double worst = 0.0;
+  for (const auto& c : v.bodies->bodies()[static_cast<size_t>(b)].corners) {
+    Eigen::Vector3d p = inv * (poses[static_cast<size_t>(v.bodies->bodies()[static_cast<size_t>(b)].link)] * c);
+    if (mirror) p.y() = -p.y();
+    double best = 1e9;
+    for (const VolumeRange* r : {&v.set->upVolume(set.action(prev).pose_index), &v.set->downVolume(w.actions[step])})
+      for (uint32_t k = 0; k < r->piece_count; ++k) {
+        const VolumePiece& piece = v.set->pieces()[r->first_piece + k];
+        if (piece.link != slot) continue;
+        const Eigen::Vector3d l = piece.rotation().transpose() * (p - piece.centre());
+        best = std::min(best, (l.cwiseAbs() - piece.halfExtents()).cwiseMax(0.0).norm());
+      }
+    worst = std::max(worst, best);
+  }
+  return "; its corners stick out of its pieces by up to " + std::to_string(worst) + " m (support " +
+         sideName(w.support_sides[step]) + ", previous action " + std::to_string(prev) + ")";
+}
+
+}  // namespace
+
+TEST(SweptVolumes, BuiltFromTheGaitWithinTheRobotsBounds) {
+  const Volumes& v = Volumes::get();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSet& set = v.set->actions();
+  EXPECT_GT(set.size(), 20u);
+  // The standing stance is in the set: it is the previous action of a first step.
+  const int stand = set.standingAction(v.robot->config.feet_separation);
+  EXPECT_NEAR(set.action(stand).landing.y, v.robot->config.feet_separation, 1e-9);
+  for (int a = 0; a < static_cast<int>(set.size()); ++a) {
+    EXPECT_TRUE(solesClear(set.action(a).landing, v.robot->config.sole_length, v.robot->config.sole_width, 0.0));
+    EXPECT_GT(v.set->downVolume(a).piece_count, 10u);
+  }
+  // Every kept action walks without joint-limit violation after the standing stance.
+  for (int a = 0; a < static_cast<int>(set.size()); ++a) {
+    Walk w;
+    EXPECT_TRUE(walkActions(v, {a, stand}, &w)) << "action " << a;
+  }
+}
+
+// Zero false-free over >= 10,000 random steps: random action sequences among random obstacles, the real
+// generated trajectory, every link's exact geometry checked every 1 ms.
+TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
+  const Volumes& v = Volumes::get();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSet& set = v.set->actions();
+  const int stand = set.standingAction(v.robot->config.feet_separation);
+  // Two workers with their own random streams, maps and checkers: the generator and the set are shared read-only.
+  struct Tally {
+    int trials = 0, exact_collisions = 0, sv_collisions = 0, false_free = 0, false_collision = 0, walks_failed = 0;
+    std::string first_false_free;
+  };
+  auto work = [&](unsigned seed, int quota, Tally* t) {
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<int> pick(0, static_cast<int>(set.size()) - 1);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    while (t->trials < quota) {
+      std::vector<int> actions;
+      for (int i = 0; i < 10; ++i) actions.push_back(pick(rng));
+      Walk w;
+      if (!walkActions(v, actions, &w)) {
+        ++t->walks_failed;
+        continue;
+      }
+      OccupancyMap map;
+      // Obstacles scattered around the footsteps: thin bars, boxes, spheres and cylinders, from the floor up
+      // to the waist, so that steps collide, graze and pass.
+      for (int k = 0; k < 4; ++k) {
+        const Pose2D& near = w.supports[static_cast<size_t>(rng() % w.supports.size())];
+        const double x = near.x + (u(rng) - 0.5) * 1.2, y = near.y + (u(rng) - 0.5) * 1.2, z = u(rng) * 0.6;
+        const double yaw = u(rng) * M_PI;
+        ObstacleShape shape;
+        switch (rng() % 4) {
+          case 0:
+            shape = ObstacleShape::box(0.01, 0.2 + 0.4 * u(rng), 0.01);
+            break;
+          case 1:
+            shape = ObstacleShape::box(0.02 + 0.08 * u(rng), 0.02 + 0.08 * u(rng), 0.02 + 0.08 * u(rng));
+            break;
+          case 2:
+            shape = ObstacleShape::sphere(0.01 + 0.04 * u(rng));
+            break;
+          default:
+            shape = ObstacleShape::cylinder(0.005 + 0.02 * u(rng), 0.05 + 0.15 * u(rng));
+            break;
+        }
+        map.setObstacle("o" + std::to_string(k), shape, ObstaclePose::fromXyzRpy(x, y, z, 0, 0, yaw));
+      }
+      SweptVolumeChecker checker(v.set, map.fclTree());
+      SampledMotionChecker exact(v.bodies, map.fclTree());
+      for (size_t i = 0; i < actions.size() && t->trials < quota; ++i, ++t->trials) {
+        double t0, t1;
+        stepSpan(w.traj, i, v.gait.double_support, &t0, &t1);
+        double t_hit = 0.0;
+        std::string body;
+        const bool hit = exact.collides(w.traj, t0, t1, 0.001, true, &t_hit, &body);
+        const bool sv = checker.check(w.supports[i], w.support_sides[i], i == 0 ? stand : actions[i - 1], actions[i]) ==
+                        StepCheck::kCollision;
+        t->exact_collisions += hit;
+        t->sv_collisions += sv;
+        t->false_collision += sv && !hit;
+        if (hit && !sv && t->false_free++ == 0) {
+          t->first_false_free = "step " + std::to_string(i) + " action " + std::to_string(actions[i]) + " body " +
+                                body + " at t - lift-off = " + std::to_string(t_hit - t0) +
+                                outside(v, w, i, t_hit, body);
+        }
+      }
+    }
+  };
+  Tally a, b;
+  std::thread second(work, 20261215u, 5000, &b);
+  work(20261214u, 5000, &a);
+  second.join();
+  const int trials = a.trials + b.trials, exact_collisions = a.exact_collisions + b.exact_collisions;
+  const int sv_collisions = a.sv_collisions + b.sv_collisions, false_free = a.false_free + b.false_free;
+  const int false_collision = a.false_collision + b.false_collision, walks_failed = a.walks_failed + b.walks_failed;
+  const std::string first_false_free = a.first_false_free + " " + b.first_false_free;
+  RecordProperty("exact_collisions", exact_collisions);
+  RecordProperty("false_collisions", false_collision);
+  std::printf(
+      "trials %d, exact collisions %d, swept-volume collisions %d, false free %d, false collisions %d, "
+      "walks the gait refused %d\n",
+      trials, exact_collisions, sv_collisions, false_free, false_collision, walks_failed);
+  EXPECT_EQ(false_free, 0) << first_false_free;
+  // The obstacles make a real mix, or the test would prove nothing.
+  EXPECT_GT(exact_collisions, 1000);
+  EXPECT_GT(trials - sv_collisions, 1000);
+}
+
+// A 1 cm bar that the legs touch only between two 15 ms samples: the sampled check misses it, the swept
+// volume does not.
+TEST(SweptVolumes, ThinBarBetweenTwoSamplesIsCaught) {
+  const Volumes& v = Volumes::get();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSet& set = v.set->actions();
+  const int stand = set.standingAction(v.robot->config.feet_separation);
+  const int a = set.nearest({0.20, v.robot->config.feet_separation, 0.0}, 0.20);  // long, high, straight step
+  Walk w;
+  ASSERT_TRUE(walkActions(v, {a, stand}, &w));
+  double t0, t1;
+  stepSpan(w.traj, 0, v.gait.double_support, &t0, &t1);
+  const double res = 0.02, bar = 0.01;
+  const Pose2D& s = w.supports[0];  // right sole, yaw 0 at the origin
+  ASSERT_NEAR(s.yaw, 0.0, 1e-9);
+  // World boxes of every body at every 1 ms instant: they preselect bar positions that only a short
+  // interval of the motion can touch; the real checks below decide.
+  const int n = static_cast<int>(std::floor((t1 - t0) / 0.001 + 1e-9));
+  std::vector<std::vector<Eigen::AlignedBox3d>> boxes(static_cast<size_t>(n + 1));
+  std::vector<Eigen::Isometry3d> poses;
+  Eigen::VectorXd q;
+  for (int k = 0; k <= n; ++k) {
+    v.bodies->linkPosesAt(w.traj, t0 + 0.001 * k, &poses, &q);
+    for (const auto& b : v.bodies->bodies()) {
+      Eigen::AlignedBox3d box;
+      for (const auto& c : b.corners) box.extend(poses[static_cast<size_t>(b.link)] * c);
+      boxes[static_cast<size_t>(k)].push_back(box);
+    }
+  }
+  const double y_lo = s.y + 0.10, y_hi = s.y + 0.40;  // across the swing foot's path, clear of the support leg
+  int candidates = 0, missed_by_15ms = 0, caught = 0;
+  for (double xc = std::floor((s.x - 0.3) / res) * res + 0.5 * res; xc < s.x + 0.5; xc += res)
+    for (double zc = 0.5 * res; zc < 0.45; zc += res) {
+      const Eigen::AlignedBox3d cell(Eigen::Vector3d(xc - 0.5 * res, y_lo, zc - 0.5 * res),
+                                     Eigen::Vector3d(xc + 0.5 * res, y_hi, zc + 0.5 * res));
+      bool touched = false, touched_at_15ms = false;
+      for (int k = 0; k <= n; ++k)
+        for (const auto& b : boxes[static_cast<size_t>(k)])
+          if (b.intersects(cell)) {
+            touched = true;
+            if (k % 15 == 0) touched_at_15ms = true;
+          }
+      if (!touched || touched_at_15ms) continue;
+      ++candidates;
+      OccupancyMap map;
+      ASSERT_EQ(map.setObstacle("bar", ObstacleShape::box(bar, y_hi - y_lo - res, bar),
+                                ObstaclePose::fromXyzRpy(xc, 0.5 * (y_lo + y_hi), zc, 0, 0, 0)),
+                MapStatus::kOk);
+      SampledMotionChecker sampled(v.bodies, map.fclTree());
+      if (!sampled.collides(w.traj, t0, t1, 0.001, true)) continue;  // the boxes touched, the shapes did not
+      if (sampled.collides(w.traj, t0, t1, 0.015, false)) continue;
+      ++missed_by_15ms;
+      SweptVolumeChecker checker(v.set, map.fclTree());
+      PieceHit hit;
+      if (checker.check(s, Side::kRight, stand, a, &hit) == StepCheck::kCollision) ++caught;
+    }
+  std::printf("bar positions touched only between 15 ms samples: %d candidates, %d confirmed missed, %d caught\n",
+              candidates, missed_by_15ms, caught);
+  ASSERT_GE(missed_by_15ms, 1) << "no bar position found between two 15 ms samples";
+  EXPECT_EQ(caught, missed_by_15ms);
+}
