@@ -286,7 +286,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
   }
   traj.samples.resize(static_cast<size_t>(n));
   GaitChecks& checks = traj.checks;
-  checks.min_zmp_margin = checks.min_cart_table_zmp_margin = 1e9;
+  checks.min_zmp_margin = checks.min_cart_table_zmp_margin = checks.min_multibody_zmp_margin = 1e9;
 
   // ---- ZMP reference over the samples and the preview window beyond them.
   const int64_t total = n + horizon + 1;
@@ -362,9 +362,14 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
   Vector6d q[2] = {standing_q[0], standing_q[1]};
   Eigen::Vector2d offset = standing_offset;
   int poly_key = -2;
-  std::vector<Eigen::Vector2d> polygon;
+  std::vector<Eigen::Vector2d> polygon, previous_polygon;  // of samples i and, across a phase change, i - 1
+  int64_t polygon_changed_at = -1;
   const double zc_g = zc / kGravity;
   const LegChain* legs[2] = {&robot.legs[0], &robot.legs[1]};
+  double velocity_limit[2][LegChain::kNumJoints];  // URDF, rad/s; 0 = none
+  for (int a = 0; a < 2; ++a)
+    for (int j = 0; j < LegChain::kNumJoints; ++j)
+      velocity_limit[a][j] = robot.model.joints()[robot.model.jointIndex(legs[a]->jointNames()[j])].velocity;
   std::string first_limit_error;
   bool limit_in_new_step = false;
   int64_t prev_valid = -1;
@@ -418,12 +423,14 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     const double yaw = meanYaw(yaws[0], yaws[1]);
     const LowerBodySample* prev = prev_valid >= 0 ? &traj.samples[prev_valid] : nullptr;
     const bool at_rest = k >= tl.rest_begin;
+    Eigen::Vector3d wb;
     s.base = basePose(s.com.head<2>(), yaw, offset, waist_height);
     if (prev && at_rest && sameIsometry(prev->base, s.base) && sameIsometry(prev->feet[0], feet[0]) &&
         sameIsometry(prev->feet[1], feet[1])) {
       // Held still: the same inputs give the same joints, bit for bit.
       s.q = prev->q;
       std::copy(&ring[((i - 1) % 3) * m], &ring[((i - 1) % 3) * m] + m, coms);
+      wb = masses.centerOfMass(coms);
     } else {
       // The first sample of a fresh walk has no previous offset: iterate the waist placement to a fixed point.
       const int rounds = (i == 0) ? 4 : 1;
@@ -448,7 +455,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
           }
         }
         masses.linkComs(s.base, link_poses[0], link_poses[1], coms);
-        const Eigen::Vector3d wb = masses.centerOfMass(coms);
+        wb = masses.centerOfMass(coms);
         // Lagging by one sample (5 ms) keeps one IK per leg and sample; the error is the offset's change per cycle.
         if (!at_rest) offset = Eigen::Rotation2Dd(-yaw).toRotationMatrix() * (wb - s.base.translation()).head<2>();
       }
@@ -465,10 +472,24 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
                       static_cast<long long>(k), in_swing ? "swing" : "double support", step_index - 2);
             }
           }
+          if (prev && velocity_limit[a][j] > 0.0) {
+            const double ratio = std::abs(q[a][j] - prev->q[6 * a + j]) / (dt * velocity_limit[a][j]);
+            checks.max_joint_speed_ratio = std::max(checks.max_joint_speed_ratio, ratio);
+            if (ratio > 1.0) {
+              ++checks.joint_velocity_violations;
+              if (first_limit_error.empty()) {
+                limit_in_new_step = step_index - 2 >= tl.kept_steps;
+                first_limit_error =
+                    fmt("joint '%s' moves at %.2f rad/s, above its %.2f rad/s, at cycle %lld (%s of "
+                        "step %d)",
+                        legs[a]->jointNames()[j].c_str(), ratio * velocity_limit[a][j], velocity_limit[a][j],
+                        static_cast<long long>(k), in_swing ? "swing" : "double support", step_index - 2);
+              }
+            }
+          }
         }
       }
     }
-    const Eigen::Vector3d wb = masses.centerOfMass(coms);
     checks.max_com_tracking_error = std::max(checks.max_com_tracking_error, (wb - s.com).head<2>().norm());
     prev_valid = i;
 
@@ -476,6 +497,8 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     const int key = in_swing ? 2 * cursor + 1 : 2 * cursor;
     if (key != poly_key) {
       const double l = robot.config.sole_length, w = robot.config.sole_width;
+      previous_polygon.swap(polygon);
+      polygon_changed_at = i;
       polygon = in_swing ? supportPolygon(landed[1 - swing_side], l, w) : supportPolygon(landed[0], landed[1], l, w);
       poly_key = key;
     }
@@ -490,10 +513,14 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
       const LowerBodySample& sc = traj.samples[c];
       const Eigen::Vector2d ct = sc.com.head<2>() - zc_g * sc.com_acceleration.head<2>();
       checks.max_multibody_zmp_deviation = std::max(checks.max_multibody_zmp_deviation, (mb - ct).norm());
+      const std::vector<Eigen::Vector2d>& poly_c = polygon_changed_at == i ? previous_polygon : polygon;
+      checks.min_multibody_zmp_margin = std::min(checks.min_multibody_zmp_margin, polygonMargin(poly_c, mb));
     }
   }
-  if (checks.joint_limit_violations > 0) {
-    *error = fmt("%d joint-limit violations; the first: ", checks.joint_limit_violations) + first_limit_error;
+  if (checks.joint_limit_violations > 0 || checks.joint_velocity_violations > 0) {
+    *error = fmt("%d joint-limit and %d joint-velocity violations; the first: ", checks.joint_limit_violations,
+                 checks.joint_velocity_violations) +
+             first_limit_error;
     out->checks = checks;
     out->samples.clear();
     return limit_in_new_step ? GaitStatus::kUnreachableStep : GaitStatus::kJointLimits;
@@ -546,47 +573,50 @@ GaitStatus WalkingPatternGenerator::splice(const LowerBodyTrajectory& current, i
   std::string local;
   if (!error) error = &local;
   const Impl& im = *impl_;
-  // `out` may alias `current`: nothing is written to it before the end.
-  if (!im.error.empty()) {
-    *error = im.error;
-    return GaitStatus::kBadParameters;
-  }
-  if (std::abs(current.dt - params_.dt) > 1e-12) {
-    *error = fmt("splice: the trajectory's dt %.4f s is not the generator's %.4f s", current.dt, params_.dt);
-    return GaitStatus::kBadParameters;
-  }
-  std::vector<Footstep> new_steps = new_steps_in;
-  for (size_t j = 0; j < new_steps.size(); ++j) {
-    if (!new_steps[j].pose.isFinite() || !std::isfinite(new_steps[j].apex_height)) {
-      *error = fmt("splice: new step %zu has a non-finite pose or apex height", j);
-      return GaitStatus::kNonFinite;
+  LowerBodyTrajectory result;
+  // Everything goes to `result`, so that `out` may alias `current`.
+  auto run = [&]() -> GaitStatus {
+    if (!im.error.empty()) {
+      *error = im.error;
+      return GaitStatus::kBadParameters;
     }
-  }
-  WalkTimeline probe;
-  if (!scheduleSplice(current, k0, {}, im.durations, robot_->config.feet_separation, params_.default_apex_height,
-                      &probe, error))
-    return GaitStatus::kBadSpliceIndex;
-  const GaitStatus valid =
-      im.validateSteps(*robot_, params_, probe.feet_before_new, &new_steps, probe.kept_steps, error);
-  if (valid != GaitStatus::kOk) return valid;
-  WalkTimeline tl;
-  if (new_steps.empty()) {
-    tl = std::move(probe);
-    if (tl.closing_step) {
-      std::vector<Footstep> closing(tl.footsteps.begin() + 2 + tl.kept_steps, tl.footsteps.end());
-      const GaitStatus ok = im.validateSteps(*robot_, params_, tl.feet_before_new, &closing, tl.kept_steps, error);
-      if (ok != GaitStatus::kOk) {
-        *error = "splice: the closing step that brings the feet together fails: " + *error;
-        return ok;
+    if (std::abs(current.dt - params_.dt) > 1e-12) {
+      *error = fmt("splice: the trajectory's dt %.4f s is not the generator's %.4f s", current.dt, params_.dt);
+      return GaitStatus::kBadParameters;
+    }
+    std::vector<Footstep> new_steps = new_steps_in;
+    for (size_t j = 0; j < new_steps.size(); ++j) {
+      if (!new_steps[j].pose.isFinite() || !std::isfinite(new_steps[j].apex_height)) {
+        *error = fmt("splice: new step %zu has a non-finite pose or apex height", j);
+        return GaitStatus::kNonFinite;
       }
     }
-  } else if (!scheduleSplice(current, k0, new_steps, im.durations, robot_->config.feet_separation,
-                             params_.default_apex_height, &tl, error)) {
-    return GaitStatus::kBadSpliceIndex;
-  }
-  LowerBodyTrajectory result;
-  const GaitStatus status = im.synthesize(*robot_, params_, tl, nullptr, &current, &result, error);
-  *out = std::move(result);
+    WalkTimeline probe;
+    if (!scheduleSplice(current, k0, {}, im.durations, robot_->config.feet_separation, params_.default_apex_height,
+                        &probe, error))
+      return GaitStatus::kBadSpliceIndex;
+    const GaitStatus valid =
+        im.validateSteps(*robot_, params_, probe.feet_before_new, &new_steps, probe.kept_steps, error);
+    if (valid != GaitStatus::kOk) return valid;
+    WalkTimeline tl;
+    if (new_steps.empty()) {
+      tl = std::move(probe);
+      if (tl.closing_step) {
+        std::vector<Footstep> closing(tl.footsteps.begin() + 2 + tl.kept_steps, tl.footsteps.end());
+        const GaitStatus ok = im.validateSteps(*robot_, params_, tl.feet_before_new, &closing, tl.kept_steps, error);
+        if (ok != GaitStatus::kOk) {
+          *error = "splice: the closing step that brings the feet together fails: " + *error;
+          return ok;
+        }
+      }
+    } else if (!scheduleSplice(current, k0, new_steps, im.durations, robot_->config.feet_separation,
+                               params_.default_apex_height, &tl, error)) {
+      return GaitStatus::kBadSpliceIndex;
+    }
+    return im.synthesize(*robot_, params_, tl, nullptr, &current, &result, error);
+  };
+  const GaitStatus status = run();
+  if (status == GaitStatus::kOk || out != &current) *out = std::move(result);
   return status;
 }
 
