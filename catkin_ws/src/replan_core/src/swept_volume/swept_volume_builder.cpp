@@ -237,12 +237,16 @@ bool walkSequence(const MotionSource& motion, Side first, const std::vector<std:
   return true;
 }
 
-/// (x, p, x@h, n, x): p a right step from the left foot, x a left step from the right foot, n a right step.
+/// (x, p, x@h, n, stance): p a right step from the left foot, x a left step from the right foot, n a right step.
 bool walk(const MotionSource& motion, const Pose2D& p, const Pose2D& x, double h, const Pose2D& n, double n_apex,
           Walk* w, std::string* why) {
   // One more step on each side: the CoM during x and during n's first half then moves as in a walk that goes on
   // (the preview window sees 1.6 s ahead), not as in one that starts from rest or stops right after.
-  return walkSequence(motion, Side::kLeft, {{x, 0.05}, {p, 0.05}, {x, h}, {n, n_apex}, {x, 0.05}}, w, why);
+  // The step after n places the feet side by side: the walk goes on without a stretch of its own that the gait
+  // could refuse (that would drop x for a reason that is not x's).
+  const WalkState rest = motion.standing(Pose2D());
+  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
+  return walkSequence(motion, Side::kLeft, {{x, 0.05}, {p, 0.05}, {x, h}, {n, n_apex}, {stance, 0.05}}, w, why);
 }
 
 struct PoseResult {
@@ -250,10 +254,32 @@ struct PoseResult {
   std::vector<int> kept_actions;               ///< candidate action ids
   std::vector<std::vector<VolumePiece>> down;  ///< parallel to kept_actions
   std::vector<VolumePiece> up;
-  size_t runs = 0, failures = 0;
+  size_t runs = 0, failures = 0, pulled = 0;
   double allowance = 0.0;
   std::string last_failure;
 };
+
+Pose2D lerp(const Pose2D& a, const Pose2D& b, double f) {
+  return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.yaw + f * (b.yaw - a.yaw)};
+}
+
+/// The context walk (p, x@h, n); when the gait refuses it, the same with p and n pulled halfway towards the
+/// stance, then at the stance. A context the gait cannot walk is one the robot never executes; the pulled one
+/// keeps the union as wide as the gait allows. Counts the runs, the failures and the pulled contexts.
+bool walkPulled(const MotionSource& motion, const Pose2D& p, const Pose2D& x, double h,
+                const std::pair<Pose2D, double>& n, const Pose2D& stance, Walk* w, PoseResult* r) {
+  for (double f : {1.0, 0.5, 0.0}) {
+    ++r->runs;
+    std::string why;
+    if (walk(motion, lerp(stance, p, f), x, h, lerp(stance, n.first, f), n.second, w, &why)) {
+      if (f < 1.0) ++r->pulled;
+      return true;
+    }
+    ++r->failures;
+    r->last_failure = why;
+  }
+  return false;
+}
 
 double seconds(const LowerBodyTrajectory& t, int64_t k) { return static_cast<double>(k - t.start_index) * t.dt; }
 
@@ -273,6 +299,8 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
     accumulate(rb, sampler, samples, params.piece_travel, &up);
     if (ni < n_covered.size()) n_covered[ni] = true;
   };
+  const WalkState rest = motion.standing(Pose2D());
+  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
   int surviving_level = -1;
   for (size_t li = 0; li < ids.size(); ++li) {
     const FootstepAction& a = cand.action(ids[li]);
@@ -280,13 +308,8 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
     bool ok = true;
     for (size_t pi = 0; pi < corners.previous.size() && ok; ++pi) {
       const size_t ni = (static_cast<size_t>(a.apex_level) * corners.previous.size() + pi) % corners.next.size();
-      ++r->runs;
-      std::string why;
-      if (!walk(motion, corners.previous[pi], x, a.apex_height, corners.next[ni].first, corners.next[ni].second, &w,
-                &why)) {
+      if (!walkPulled(motion, corners.previous[pi], x, a.apex_height, corners.next[ni], stance, &w, r)) {
         ok = false;
-        ++r->failures;
-        r->last_failure = why;
         break;
       }
       const StepTiming& tx = w.traj.timing[2];
@@ -301,7 +324,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
     if (ok) {
       ++r->runs;
       std::string why;
-      if (walkSequence(motion, Side::kLeft, {{x, a.apex_height}, corners.next[0], {x, 0.05}}, &w, &why)) {
+      if (walkSequence(motion, Side::kLeft, {{x, a.apex_height}, corners.next[0], {stance, 0.05}}, &w, &why)) {
         const double lift = seconds(w.traj, w.traj.timing[0].swing_begin);
         const double mid = 0.5 * (lift + seconds(w.traj, w.traj.timing[0].swing_end));
         sampler.sample(w.traj, mid, seconds(w.traj, w.traj.timing[1].swing_begin), params.sample_period,
@@ -323,12 +346,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
   const FootstepAction& a = cand.action(surviving_level);
   for (size_t ni = 0; ni < corners.next.size(); ++ni) {
     if (n_covered[ni]) continue;
-    ++r->runs;
-    std::string why;
-    if (!walk(motion, corners.previous[0], x, a.apex_height, corners.next[ni].first, corners.next[ni].second, &w,
-              &why)) {
-      ++r->failures;
-      r->last_failure = why;
+    if (!walkPulled(motion, corners.previous[0], x, a.apex_height, corners.next[ni], stance, &w, r)) {
       r->kept_actions.clear();  // the up volume of this pose cannot be certified
       r->down.clear();
       return;
@@ -336,8 +354,6 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
     addUp(ni, 3);
   }
   // The standing stance is also where every walk starts: its up volume covers first steps from rest.
-  const WalkState rest = motion.standing(Pose2D());
-  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
   if (std::abs(stance.x - x.x) < 1e-6 && std::abs(stance.y - x.y) < 1e-6 &&
       std::abs(wrapAngle(stance.yaw - x.yaw)) < 1e-6) {
     for (const auto& n : corners.next) {
@@ -469,6 +485,7 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
     const PoseResult& r = results[i];
     report->gait_runs += r.runs;
     report->gait_failures += r.failures;
+    report->pulled_contexts += r.pulled;
     report->sampling_allowance = std::max(report->sampling_allowance, r.allowance);
     if (!r.last_failure.empty()) last_failure = r.last_failure;
     if (!r.up_ok || r.kept_actions.empty()) continue;
@@ -495,8 +512,11 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
   report->kept_poses = poses.size();
   report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (report->gait_failures > 0)
-    kLog.info("%zu of %zu context walks failed (last: %s); their actions were dropped", report->gait_failures,
-              report->gait_runs, last_failure.c_str());
+    kLog.info(
+        "%zu of %zu context walks refused by the gait (last: %s); %zu contexts pulled towards the stance, %zu of "
+        "%zu actions dropped",
+        report->gait_failures, report->gait_runs, last_failure.c_str(), report->pulled_contexts,
+        report->candidate_actions - report->kept_actions, report->candidate_actions);
   return SweptVolumeStatus::kOk;
 }
 

@@ -143,6 +143,45 @@ TEST(SweptVolumes, BuiltFromTheGaitWithinTheRobotsBounds) {
   }
 }
 
+TEST(SweptVolumes, CacheIsKeyedByContent) {
+  const Volumes& v = Volumes::get();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSetParameters ap = ActionSetParameters::forRobot(v.robot->config);
+  SweptVolumeParameters sp;
+  const uint64_t h = sweptVolumeContentHash(*v.robot, v.gait, ap, sp);
+  sp.threads = 1;  // not part of the content
+  EXPECT_EQ(sweptVolumeContentHash(*v.robot, v.gait, ap, sp), h);
+  sp.margin += 0.001;
+  EXPECT_NE(sweptVolumeContentHash(*v.robot, v.gait, ap, sp), h);
+  GaitParameters g = v.gait;
+  g.single_support += 0.05;
+  EXPECT_NE(sweptVolumeContentHash(*v.robot, g, ap, SweptVolumeParameters()), h);
+  // The set the fixture built is found again in the cache: nothing is walked the second time.
+  SweptVolumeSet again;
+  BuildReport report;
+  std::string error;
+  ActionSetParameters small;
+  small.x_min = -0.10;
+  small.x_max = 0.20;
+  small.x_step = 0.10;
+  small.y_min = v.robot->config.feet_separation;
+  small.y_max = v.robot->config.feet_separation + 0.10;
+  small.y_step = 0.10;
+  small.yaw_min = -0.2;
+  small.yaw_max = 0.2;
+  small.yaw_step = 0.2;
+  small.apex_levels = {0.05, 0.20};
+  SweptVolumeParameters two;
+  two.threads = 2;
+  ASSERT_EQ(loadOrBuildSweptVolumes(v.bodies, v.gait, small, motionSourceFor(v.generator), two,
+                                    ::testing::TempDir() + "/replan_sv_test_cache", nullptr, &again, &report, &error),
+            SweptVolumeStatus::kOk)
+      << error;
+  EXPECT_EQ(report.gait_runs, 0u);
+  EXPECT_EQ(again.contentHash(), v.set->contentHash());
+  EXPECT_EQ(again.pieces().size(), v.set->pieces().size());
+}
+
 // Zero false-free over >= 10,000 random steps: random action sequences among random obstacles, the real
 // generated trajectory, every link's exact geometry checked every 1 ms.
 TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {

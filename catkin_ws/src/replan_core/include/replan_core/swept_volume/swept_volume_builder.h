@@ -5,8 +5,9 @@
 /// sequences (p, x@h, n): p and n run over the extreme poses of the action set (8 corners of its x/y/θ
 /// range; n also over the lowest and highest apex). The volumes take the union over those contexts; the
 /// foot trajectory is an interpolation between its end poses, so a step whose neighbours lie inside the
-/// action set sweeps (up to the margin) inside that union. Actions for which a context walk fails
-/// (IK, joint limits, unreachable) are dropped: every kept action is walkable by the gait.
+/// action set sweeps (up to the margin) inside that union. A corner context the gait refuses
+/// (IK, joint limits) is retried with its steps pulled halfway to the stance, then at the stance; an action
+/// the gait cannot walk even then is dropped: every kept action is walkable by the gait.
 #pragma once
 
 #include <functional>
@@ -40,6 +41,7 @@ using BuildProgressCallback = std::function<void(const BuildProgress&)>;
 struct BuildReport {
   size_t candidate_actions = 0, kept_actions = 0, kept_poses = 0;
   size_t gait_runs = 0, gait_failures = 0;
+  size_t pulled_contexts = 0;       ///< corner contexts the gait refused, walked pulled towards the stance instead
   double sampling_allowance = 0.0;  ///< m, largest point travel between two fine samples (added to every piece)
   double seconds = 0.0;
   int threads = 1;
