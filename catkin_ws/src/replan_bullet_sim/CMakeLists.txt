@@ -13,6 +13,7 @@ find_package(Eigen3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Debian's BulletConfig.cmake has a broken relative include dir; its pkg-config file is right. Double precision:
 # contact forces and the CoP are read back from the solver and single precision makes them noisy.
+find_package(Bullet REQUIRED)  # presence and version; the libraries and flags come from pkg-config below
 pkg_check_modules(BULLET REQUIRED bullet-float64)
 find_package(assimp REQUIRED)
 

@@ -93,6 +93,7 @@ install(DIRECTORY include/replan_core/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DEST
 
 # ---- Tests: test/<module>/test_*.cpp -> one plain gtest executable each (no ROS). ----
 if(CATKIN_ENABLE_TESTING)
+  find_package(GTest REQUIRED)
   file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
