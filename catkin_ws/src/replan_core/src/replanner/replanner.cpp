@@ -195,7 +195,15 @@ bool Replanner::emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, bool s
 }
 
 void Replanner::rejected(uint32_t id) {
-  if (id != id_ || !previous_) return;
+  if (id != id_) return;
+  if (!previous_) {
+    // The first trajectory of a walk was refused: the robot still stands at the stance. Plan again from there.
+    current_.reset();
+    actions_.clear();
+    current_is_stop_ = false;
+    plan_goal_version_ = 0;
+    return;
+  }
   // The controller still plays the previous trajectory: make it ours again. Ids keep increasing.
   current_ = std::move(previous_);
   actions_ = std::move(previous_actions_);

@@ -167,5 +167,23 @@ TEST(ReplannerParameters, RejectsOutOfRangeValues) {
   EXPECT_NE(error.find("committed_steps"), std::string::npos);
 }
 
+TEST_F(ReplannerTest, ARefusedFirstTrajectoryIsPlannedAgainFromStanding) {
+  replanner_->setGoal(Pose2D(2.0, 0.0, 0.0), 0.1, 0.15);
+  const ReplanOutcome first = replanner_->update(0, "");
+  ASSERT_TRUE(first.emitted) << first.message;
+  const LowerBodySample standing = replanner_->trajectory().samples.front();
+  // The server refused it (say, too late): the robot never moved, so the retry must start from standing again,
+  // later, and not splice into the refused walk.
+  replanner_->rejected(first.id);
+  const int64_t k_retry = 400;  // 2 s later: the refused walk would be in its second step by now
+  const ReplanOutcome retry = replanner_->update(k_retry, "server rejected");
+  ASSERT_TRUE(retry.emitted) << retry.message;
+  EXPECT_GT(retry.id, first.id);
+  const LowerBodyTrajectory& t = replanner_->trajectory();
+  EXPECT_GE(t.start_index, k_retry);
+  for (int i = 0; i < 12; ++i) EXPECT_NEAR(t.samples.front().q[i], standing.q[i], 1e-9) << i;
+  EXPECT_NEAR((t.samples.front().base.translation() - standing.base.translation()).norm(), 0.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace replan
