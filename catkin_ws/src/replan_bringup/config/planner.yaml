@@ -17,7 +17,8 @@ improvement_time: 0.0            # s improving after the first solution of a for
 goal_bias: 0.2                   # [0, 1]
 seed: 1                          # RNG seed, [0, 2^30]
 committed_steps: 2               # the step being executed and the next one, [1, 10]
-server_margin: 0.10              # s between sending a trajectory and its first sample, [0, 2]
+server_margin: 0.30              # s between sending a trajectory and its first sample, [0, 2]; covers generation,
+                                  # transport and validation of a long trajectory on a loaded machine
 max_budget: 1.0                  # s, planning budget cap, [0.01, 60]
 improvement_budget: 0.05         # s per search for a shorter plan, [0, 10]
 improvement_period: 1.0          # s between searches for a shorter plan, [0.1, 600]

@@ -271,12 +271,19 @@ class PlannerNode {
     state_cycle_ = msg->cycle;
     state_dt_ = msg->dt;
     state_mode_ = msg->mode;
-    state_wall_ = wallSeconds();
+    // Age the state by its stamp, not by when this callback ran: while a planning query holds the node's only
+    // thread, states queue up, and dating them at processing time would put k_now behind the controller.
+    const double age = msg->header.stamp.isZero() ? 0.0 : (ros::Time::now() - msg->header.stamp).toSec();
+    state_wall_ = wallSeconds() - std::min(std::max(age, 0.0), 2.0);
     if (msg->mode != replan_msgs::ControllerState::MODE_IDLE) started_ = true;
   }
 
   void onServerStatus(const replan_msgs::ServerStatus::ConstPtr& msg) {
-    if (msg->verdict == replan_msgs::ServerStatus::ACCEPTED || msg->trajectory_id != replanner_->trajectoryId()) return;
+    if (msg->verdict == replan_msgs::ServerStatus::ACCEPTED) {
+      replanner_->accepted(msg->trajectory_id);
+      return;
+    }
+    if (msg->trajectory_id != replanner_->trajectoryId()) return;
     ++server_rejections_;
     last_message_ = "server rejected trajectory " + std::to_string(msg->trajectory_id) + ": " + msg->reason;
     ROS_WARN("planner: %s", last_message_.c_str());

@@ -76,6 +76,7 @@ void Replanner::setStance(const Footstep& left, const Footstep& right) {
   stance_right_ = right;
   current_.reset();
   previous_.reset();
+  accepted_.reset();
   actions_.clear();
   current_is_stop_ = false;
 }
@@ -194,22 +195,33 @@ bool Replanner::emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, bool s
   return true;
 }
 
+void Replanner::accepted(uint32_t id) {
+  if (id == id_ && current_) {
+    accepted_ = current_;
+    accepted_actions_ = actions_;
+    accepted_is_stop_ = current_is_stop_;
+  } else if (id == previous_id_ && previous_) {
+    accepted_ = previous_;
+    accepted_actions_ = previous_actions_;
+    accepted_is_stop_ = false;
+  }
+}
+
 void Replanner::rejected(uint32_t id) {
   if (id != id_) return;
-  if (!previous_) {
-    // The first trajectory of a walk was refused: the robot still stands at the stance. Plan again from there.
+  if (accepted_) {
+    // The controller still plays the last accepted trajectory: make it ours again. Ids keep increasing.
+    current_ = accepted_;
+    actions_ = accepted_actions_;
+    current_is_stop_ = accepted_is_stop_;
+  } else {
+    // Nothing of this walk was accepted: the robot still stands at the stance. Plan again from there.
     current_.reset();
     actions_.clear();
     current_is_stop_ = false;
-    plan_goal_version_ = 0;
-    return;
   }
-  // The controller still plays the previous trajectory: make it ours again. Ids keep increasing.
-  current_ = std::move(previous_);
-  actions_ = std::move(previous_actions_);
   previous_.reset();
-  current_is_stop_ = false;
-  if (state_ == ReplannerState::kExecuting) plan_goal_version_ = 0;  // whatever we planned did not happen: retry
+  plan_goal_version_ = 0;  // whatever we planned did not happen: retry
 }
 
 void Replanner::stopOrKeep(int64_t k_now, double t0, int u, ReplanOutcome* out) {

@@ -141,6 +141,7 @@ TEST_F(ReplannerTest, AGoalChangeMidWalkIsSplicedInAndARejectionRollsBack) {
   EXPECT_LE(std::hypot(c.x - 1.5, c.y - 1.0), 0.1);
   EXPECT_LE(std::abs(wrapAngle(c.yaw - 1.2)), 0.15);
   // The server refused trajectory 2: the controller still plays 1, and so does the replanner, which tries again.
+  replanner_->accepted(1);
   replanner_->rejected(2);
   EXPECT_EQ(replanner_->trajectory().samples.size(), first.samples.size());
   const ReplanOutcome retry = replanner_->update(k + 4, "server rejected");
@@ -183,6 +184,32 @@ TEST_F(ReplannerTest, ARefusedFirstTrajectoryIsPlannedAgainFromStanding) {
   EXPECT_GE(t.start_index, k_retry);
   for (int i = 0; i < 12; ++i) EXPECT_NEAR(t.samples.front().q[i], standing.q[i], 1e-9) << i;
   EXPECT_NEAR((t.samples.front().base.translation() - standing.base.translation()).norm(), 0.0, 1e-9);
+}
+
+TEST_F(ReplannerTest, RefusalsFallBackToTheLastAcceptedTrajectoryNotToAPendingOne) {
+  replanner_->setGoal(Pose2D(2.5, 0.0, 0.0), 0.1, 0.15);
+  const ReplanOutcome a = replanner_->update(0, "");
+  ASSERT_TRUE(a.emitted) << a.message;
+  replanner_->accepted(a.id);
+  const LowerBodyTrajectory played = replanner_->trajectory();
+  const int64_t k = played.timing[0].swing_begin + 5;
+  replanner_->setGoal(Pose2D(1.5, 1.0, 1.2), 0.1, 0.15);
+  const ReplanOutcome b = replanner_->update(k, "");
+  ASSERT_TRUE(b.emitted) << b.message;
+  // A third one goes out before the server has answered the second; then both are refused.
+  replanner_->setGoal(Pose2D(2.0, -0.5, 0.0), 0.1, 0.15);
+  const ReplanOutcome c = replanner_->update(k + 2, "");
+  ASSERT_TRUE(c.emitted) << c.message;
+  replanner_->rejected(b.id);  // no longer the current one: ignored
+  replanner_->rejected(c.id);
+  ASSERT_TRUE(replanner_->hasTrajectory());
+  EXPECT_EQ(replanner_->trajectory().start_index, played.start_index);
+  EXPECT_EQ(replanner_->trajectory().samples.size(), played.samples.size());
+  // The retry splices into what the controller plays: its first sample is the played one at its k0.
+  const ReplanOutcome retry = replanner_->update(k + 4, "server rejected");
+  ASSERT_TRUE(retry.emitted) << retry.message;
+  const LowerBodyTrajectory& t = replanner_->trajectory();
+  for (int i = 0; i < 12; ++i) EXPECT_NEAR(t.samples.front().q[i], played.at(t.start_index).q[i], 1e-9) << i;
 }
 
 }  // namespace

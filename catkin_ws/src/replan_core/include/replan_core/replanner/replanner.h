@@ -73,7 +73,10 @@ class Replanner {
   void clearGoal();
   /// Revalidates, replans if needed, and emits. `k_now`: the controller's current cycle (an estimate).
   ReplanOutcome update(int64_t k_now, const std::string& trigger);
-  /// The server rejected trajectory `id`: the controller still plays the one before; fall back to it.
+  /// The server accepted trajectory `id`: the controller now plays it. Rejections fall back to the last one accepted.
+  void accepted(uint32_t id);
+  /// The server rejected trajectory `id`: the controller still plays the last accepted trajectory (or stands, if
+  /// none was accepted since the stance was set); fall back to it and replan from there.
   void rejected(uint32_t id);
 
   ReplannerState state() const { return state_; }
@@ -117,6 +120,10 @@ class Replanner {
   double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15;
   uint64_t goal_version_ = 0, plan_goal_version_ = 0;
   std::optional<LowerBodyTrajectory> current_, previous_;
+  // What the controller really plays: trajectories emitted after it may still be refused.
+  std::optional<LowerBodyTrajectory> accepted_;
+  std::vector<int> accepted_actions_;
+  bool accepted_is_stop_ = false;
   std::vector<int> actions_, previous_actions_;
   uint32_t id_ = 0, previous_id_ = 0;
   ReplannerState state_ = ReplannerState::kIdle;
