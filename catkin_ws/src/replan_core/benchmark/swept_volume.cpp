@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::uniform_int_distribution<int> pick(0, static_cast<int>(actions.size()) - 1);
 
-  std::vector<double> sv_us, base_us, exact_us;
+  std::vector<double> sv_us, base_us, exact_us, sv_free_us, sv_hit_us;
   int steps = 0, exact_hits = 0, sv_hits = 0, base_hits = 0;
   int sv_false_free = 0, sv_false_collision = 0, base_false_free = 0, base_false_collision = 0, refused = 0;
   while (steps < target_steps) {
@@ -166,6 +166,7 @@ int main(int argc, char** argv) {
       base_us.push_back(micros(a1, a2));
       exact_us.push_back(micros(a2, a3));
       const bool sv = c == StepCheck::kCollision;
+      (sv ? sv_hit_us : sv_free_us).push_back(sv_us.back());
       exact_hits += exact;
       sv_hits += sv;
       base_hits += base;
@@ -213,9 +214,10 @@ int main(int argc, char** argv) {
               exact_hits);
   std::printf(
       "  \"swept_volume_check\": {\"median_us\": %.2f, \"p95_us\": %.2f, \"max_us\": %.2f, \"checks_per_s\": %.0f,"
-      " \"collisions\": %d, \"false_free\": %d, \"false_collision\": %d},\n",
-      sv_median, percentile(sv_us, 0.95), percentile(sv_us, 1.0), 1e6 * sv_us.size() / sv_total, sv_hits, sv_false_free,
-      sv_false_collision);
+      " \"median_free_us\": %.2f, \"median_collision_us\": %.2f, \"collisions\": %d, \"false_free\": %d,"
+      " \"false_collision\": %d},\n",
+      sv_median, percentile(sv_us, 0.95), percentile(sv_us, 1.0), 1e6 * sv_us.size() / sv_total,
+      percentile(sv_free_us, 0.5), percentile(sv_hit_us, 0.5), sv_hits, sv_false_free, sv_false_collision);
   std::printf(
       "  \"sampled_15ms_check\": {\"median_us\": %.2f, \"p95_us\": %.2f, \"collisions\": %d, \"false_free\": %d,"
       " \"false_collision\": %d},\n",

@@ -32,13 +32,71 @@ Eigen::Matrix3d mirrored(const Eigen::Matrix3d& r, bool mirror) {
   return m * r * m;
 }
 
+/// An oriented box prepared for separating-axis tests against axis-aligned octree nodes.
+struct QueryBox {
+  Eigen::Vector3d c, h, ext;  ///< centre, half extents (box axes), half extents of its world AABB
+  Eigen::Matrix3d r, abs_r;   ///< box axes as columns
+};
+
+/// Exact separating-axis test (15 axes) of the box against the node [lo, hi], inflated by 1 µm so that
+/// rounding can only make it report an overlap, never hide one.
+bool overlaps(const QueryBox& b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  constexpr double kEps = 1e-6;
+  const Eigen::Vector3d e = 0.5 * (hi - lo) + Eigen::Vector3d::Constant(kEps);
+  const Eigen::Vector3d t = b.c - 0.5 * (lo + hi);
+  if (((t.cwiseAbs() - e - b.ext).array() > 0.0).any()) return false;  // world axes
+  const Eigen::Vector3d tl = b.r.transpose() * t;                      // box axes
+  for (int j = 0; j < 3; ++j)
+    if (std::abs(tl[j]) > b.h[j] + e.dot(b.abs_r.col(j))) return false;
+  for (int i = 0; i < 3; ++i)  // world axis i x box axis j
+    for (int j = 0; j < 3; ++j) {
+      const int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = e[i1] * b.abs_r(i2, j) + e[i2] * b.abs_r(i1, j);
+      const double rb = b.h[j1] * b.abs_r(i, j2) + b.h[j2] * b.abs_r(i, j1);
+      if (std::abs(t[i2] * b.r(i1, j) - t[i1] * b.r(i2, j)) > ra + rb + kEps) return false;
+    }
+  return true;
+}
+
+/// True when the box may touch an occupied cell: walks the octree like FCL's shape query (free branches
+/// skipped, occupied leaves tested) with cheaper tests. Only a `true` is passed on to fcl::collide.
+bool mayTouchOccupied(const fcl::OcTree<double>& tree, const fcl::OcTree<double>::OcTreeNode* node,
+                      const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const QueryBox& b) {
+  if (tree.isNodeFree(node) || !overlaps(b, lo, hi)) return false;
+  if (!tree.nodeHasChildren(node)) return tree.isNodeOccupied(node);
+  const Eigen::Vector3d mid = 0.5 * (lo + hi);
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!tree.nodeChildExists(node, i)) continue;
+    Eigen::Vector3d clo = lo, chi = mid;
+    for (int d = 0; d < 3; ++d)
+      if (i & (1u << d)) {
+        clo[d] = mid[d];
+        chi[d] = hi[d];
+      }
+    if (mayTouchOccupied(tree, tree.getNodeChild(node, i), clo, chi, b)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 SweptVolumeChecker::SweptVolumeChecker(std::shared_ptr<const SweptVolumeSet> set,
                                        std::shared_ptr<const fcl::OcTree<double>> tree)
     : set_(std::move(set)), tree_(std::move(tree)) {}
 
-bool SweptVolumeChecker::boxCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) const {
+bool SweptVolumeChecker::boxCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half, bool exact) const {
+  const auto* root = tree_->getRoot();
+  if (!root) return false;
+  QueryBox b;
+  b.c = pose.translation();
+  b.h = half;
+  b.r = pose.linear();
+  b.abs_r = b.r.cwiseAbs();
+  b.ext = b.abs_r * half;
+  const fcl::AABB<double> bv = tree_->getRootBV();
+  if (!mayTouchOccupied(*tree_, root, bv.min_, bv.max_, b)) return false;
+  // Tree nodes only steer the search: the separating-axis walk suffices. A piece's answer is FCL's.
+  if (!exact) return true;
   ++counters_.fcl_queries;
   const fcl::Box<double> box(2.0 * half);
   fcl::CollisionRequest<double> request;  // one contact, no cost, no contact points: the fastest query
@@ -62,7 +120,7 @@ bool SweptVolumeChecker::volumeCollides(const VolumeRange& range, const Eigen::I
     if (n.t_min >= best_t) continue;  // cannot hold an earlier collision than the one found
     Eigen::Isometry3d pose = support;
     pose.translation() = support * mirrored(n.centre(), mirror);
-    if (!boxCollides(pose, n.halfExtents())) continue;
+    if (!boxCollides(pose, n.halfExtents(), false)) continue;
     if (n.left < 0) {
       for (int i = n.first_piece; i < n.first_piece + n.piece_count; ++i) {
         const VolumePiece& p = pieces[i];
@@ -70,9 +128,10 @@ bool SweptVolumeChecker::volumeCollides(const VolumeRange& range, const Eigen::I
         Eigen::Isometry3d pp = Eigen::Isometry3d::Identity();
         pp.linear() = support.linear() * mirrored(p.rotation(), mirror);
         pp.translation() = support * mirrored(p.centre(), mirror);
-        if (boxCollides(pp, p.halfExtents())) {
+        if (boxCollides(pp, p.halfExtents(), true)) {
           best = i;
           best_t = p.t_begin;
+          if (!piece) return true;  // the caller only asks whether: the first collision found answers
         }
       }
     } else if (top + 2 <= 64) {
@@ -109,13 +168,14 @@ StepCheck SweptVolumeChecker::check(const Pose2D& support, Side support_side, in
   const VolumeRange& up = set_->upVolume(actions.action(previous_action).pose_index);
   const VolumeRange& down = set_->downVolume(action);
   int piece = -1;
+  int* want = hit ? &piece : nullptr;  // without `hit`, stop at the first colliding piece rather than the earliest
   // The up half comes first in time: a collision there is the earliest.
-  if (volumeCollides(up, s, mirror, &piece)) {
+  if (volumeCollides(up, s, mirror, want)) {
     ++counters_.collisions;
     if (hit) *hit = worldPiece(set_->pieces()[up.first_piece + static_cast<uint32_t>(piece)], s, mirror);
     return StepCheck::kCollision;
   }
-  if (volumeCollides(down, s, mirror, &piece)) {
+  if (volumeCollides(down, s, mirror, want)) {
     ++counters_.collisions;
     if (hit) *hit = worldPiece(set_->pieces()[down.first_piece + static_cast<uint32_t>(piece)], s, mirror);
     return StepCheck::kCollision;
