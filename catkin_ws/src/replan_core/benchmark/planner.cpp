@@ -8,6 +8,8 @@
 // (baseline c: weighted A* over the same action set with the swept-volume check). Every method's first plan per
 // scene is walked by the gait and its link geometry checked against the map every 1 ms (the exact check).
 // Replanning latency: an obstacle dropped on an uncommitted step of a walk in progress, update() timed.
+#include <stdlib.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -96,7 +98,9 @@ int main(int argc, char** argv) {
   std::sort(files.begin(), files.end());
   const std::vector<std::string> methods = {"rrt", "footprint", "legbox", "astar"};
   std::ostringstream json, md;
-  json << "{\"budget_s\": " << budget << ", \"seeds\": " << seeds << ", \"baseline_seeds\": " << baseline_seeds
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) < 0) load[0] = -1;
+  json << "{\"load_average_1min_at_start\": " << load[0] << ", \"budget_s\": " << budget << ", \"seeds\": " << seeds << ", \"baseline_seeds\": " << baseline_seeds
        << ", \"actions\": " << setup.volumes->actions().size() << ", \"scenes\": [";
   md << "| scene | method | success | median ms | p95 ms | median steps | exact check (colliding/checked) |\n"
      << "|---|---|---|---|---|---|---|\n";
