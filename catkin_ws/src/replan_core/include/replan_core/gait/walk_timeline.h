@@ -20,6 +20,11 @@ struct TimelineDurations {
   /// of a high step-over about those of a normal step. 0 disables.
   double slow_swing_apex = 0.125;
   int64_t double_support = 20;
+  /// m; steps with a higher apex are obstacle steps (0: none): their swing lasts at least
+  /// obstacle_single_support, the double supports before and after them at least obstacle_double_support.
+  double obstacle_apex = 0.10;
+  int64_t obstacle_single_support = 240;
+  int64_t obstacle_double_support = 60;
   int64_t initial_double_support = 120;
   int64_t final_settle = 240;
   /// Starting from rest, the ZMP stays put this long before the first weight shift: the CoM has to start moving
@@ -63,6 +68,10 @@ SpliceStance spliceStance(const LowerBodyTrajectory& t, int64_t k0);
 
 /// Swing duration (cycles) of a step with this apex.
 int64_t swingCycles(const TimelineDurations& d, double apex_height);
+/// Whether a step with this apex steps over an obstacle (longer phases, SwingShape::kLiftTraverseLower).
+bool isObstacleStep(const TimelineDurations& d, double apex_height);
+/// Double support (cycles) between a step with apex `previous_apex` and the next one with `next_apex`.
+int64_t doubleSupportCycles(const TimelineDurations& d, double previous_apex, double next_apex);
 
 /// Midpoint of two sole centres.
 Eigen::Vector2d feetCentre(const Pose2D& a, const Pose2D& b);
