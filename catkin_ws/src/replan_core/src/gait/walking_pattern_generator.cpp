@@ -81,9 +81,9 @@ Eigen::Isometry3d basePose(const Eigen::Vector2d& com_xy, double yaw, const Eige
 }
 
 // A trailing foot lifted vertically far behind the stance foot, its sole flat, runs the ankle pitch into its
-// limit (hrp2c: from about 0.15 m behind at a 0.15 m apex): such a swing keeps the bump, which stays low while the
+// limit (hrp2c: from 0.10 m behind at a 0.20 m apex): such a swing keeps the bump, which stays low while the
 // foot is behind. Lifting it with the sole pitched would lift this restriction.
-constexpr double kMaxLiftBehindStance = 0.10;  // m
+constexpr double kMaxLiftBehindStance = 0.05;  // m
 
 SwingShape swingShape(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start, double apex) {
   if (!isObstacleStep(d, apex)) return SwingShape::kBump;
