@@ -13,11 +13,14 @@ int sideIndex(Side s) { return static_cast<int>(s); }
 void addSteps(WalkTimeline* tl, Pose2D feet[2], const std::vector<Footstep>& steps, int64_t ds_begin,
               int64_t first_swing_begin, const TimelineDurations& d) {
   int64_t k_ds = ds_begin, k_sb = first_swing_begin;
+  bool previous_lifts = false;
   for (size_t j = 0; j < steps.size(); ++j) {
     const Footstep& s = steps[j];
-    if (j > 0) k_sb = k_ds + doubleSupportCycles(d, steps[j - 1].apex_height, s.apex_height);
     const int side = sideIndex(s.side);
-    const int64_t k_se = k_sb + swingCycles(d, s.apex_height);
+    const bool lifts = liftsTraversesLowers(d, feet[1 - side], feet[side], s.apex_height);
+    if (j > 0) k_sb = k_ds + doubleSupportCycles(d, previous_lifts, lifts);
+    previous_lifts = lifts;
+    const int64_t k_se = k_sb + swingCycles(d, s.apex_height, lifts);
     tl->timing.push_back({k_ds, k_sb, k_se});
     tl->swing_start.push_back(feet[side]);
     tl->support.push_back(feet[1 - side]);
@@ -75,13 +78,13 @@ SpliceStance spliceStance(const LowerBodyTrajectory& t, int64_t k0) {
   return st;
 }
 
-int64_t swingCycles(const TimelineDurations& d, double apex_height) {
+int64_t swingCycles(const TimelineDurations& d, double apex_height, bool lift_traverse_lower) {
   int64_t n = d.single_support;
   // The foot's average vertical speed stays that of a slow_swing_apex step.
   if (d.slow_swing_apex > 0.0 && apex_height > d.slow_swing_apex)
     n = static_cast<int64_t>(std::llround(static_cast<double>(d.single_support) * apex_height / d.slow_swing_apex));
-  // An obstacle step moves its foot up, forward and down one after the other: it needs the time.
-  if (isObstacleStep(d, apex_height)) n = std::max(n, d.obstacle_single_support);
+  // It moves its foot up, forward and down one after the other: it needs the time.
+  if (lift_traverse_lower) n = std::max(n, d.obstacle_single_support);
   return n;
 }
 
@@ -89,10 +92,13 @@ bool isObstacleStep(const TimelineDurations& d, double apex_height) {
   return d.obstacle_apex > 0.0 && apex_height > d.obstacle_apex;
 }
 
-int64_t doubleSupportCycles(const TimelineDurations& d, double previous_apex, double next_apex) {
-  if (isObstacleStep(d, previous_apex) || isObstacleStep(d, next_apex))
-    return std::max(d.double_support, d.obstacle_double_support);
-  return d.double_support;
+bool liftsTraversesLowers(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start,
+                          double apex_height) {
+  return isObstacleStep(d, apex_height) && stance.relative(swing_start).x >= -kMaxLiftBehindStance;
+}
+
+int64_t doubleSupportCycles(const TimelineDurations& d, bool previous_lifts, bool next_lifts) {
+  return previous_lifts || next_lifts ? std::max(d.double_support, d.obstacle_double_support) : d.double_support;
 }
 
 Eigen::Vector2d feetCentre(const Pose2D& a, const Pose2D& b) { return 0.5 * (a.position() + b.position()); }
@@ -174,9 +180,13 @@ bool scheduleSplice(const LowerBodyTrajectory& current, int64_t k0, const std::v
     const Eigen::Vector2d held = tl.support[m - 1].position();
     tl.zmp_copy_end = touchdown;
     const double kept_apex = current.footsteps[m + 1].apex_height;
-    addSteps(&tl, feet, steps, touchdown,
-             touchdown + (steps.empty() ? d.double_support : doubleSupportCycles(d, kept_apex, steps[0].apex_height)),
-             d);
+    const bool kept_lifts = liftsTraversesLowers(d, tl.support[m - 1], tl.swing_start[m - 1], kept_apex);
+    bool next_lifts = false;
+    if (!steps.empty()) {
+      const int side = sideIndex(steps[0].side);
+      next_lifts = liftsTraversesLowers(d, feet[1 - side], feet[side], steps[0].apex_height);
+    }
+    addSteps(&tl, feet, steps, touchdown, touchdown + doubleSupportCycles(d, kept_lifts, next_lifts), d);
     const Eigen::Vector2d last = addStepZmp(&tl, static_cast<int>(m), touchdown, held);
     const int64_t settle = tl.numSteps() > static_cast<int>(m) ? tl.timing.back().swing_end : touchdown;
     finish(&tl, feet, settle, settle, last, d);

@@ -80,14 +80,8 @@ Eigen::Isometry3d basePose(const Eigen::Vector2d& com_xy, double yaw, const Eige
   return b;
 }
 
-// A trailing foot lifted vertically far behind the stance foot, its sole flat, runs the ankle pitch into its
-// limit (hrp2c: from 0.10 m behind at a 0.20 m apex): such a swing keeps the bump, which stays low while the
-// foot is behind. Lifting it with the sole pitched would lift this restriction.
-constexpr double kMaxLiftBehindStance = 0.05;  // m
-
 SwingShape swingShape(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start, double apex) {
-  if (!isObstacleStep(d, apex)) return SwingShape::kBump;
-  return stance.relative(swing_start).x >= -kMaxLiftBehindStance ? SwingShape::kLiftTraverseLower : SwingShape::kBump;
+  return liftsTraversesLowers(d, stance, swing_start, apex) ? SwingShape::kLiftTraverseLower : SwingShape::kBump;
 }
 
 bool sameIsometry(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) { return a.matrix() == b.matrix(); }
@@ -364,10 +358,10 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     }
   }
 
-  // ---- Waist lowered around obstacle steps: each one's window rises over the ramp before lift-off, holds during
-  // the swing and falls over the ramp after touch-down (quintic, so C2); overlapping windows combine as
-  // 1 − Π(1 − w). A splice fades the difference to the spliced trajectory's waist height (and its rate) at k0 out
-  // over the ramp. The CoM follows the waist down; the final rest is the standing posture.
+  // ---- Waist lowered around lift-traverse-lower steps: each one's window rises over the ramp before lift-off, holds
+  // during the swing and falls over the ramp after touch-down (quintic, so C2); overlapping windows combine as 1 − Π(1
+  // − w). A splice fades the difference to the spliced trajectory's waist height (and its rate) at k0 out over the
+  // ramp. The CoM follows the waist down; the final rest is the standing posture.
   std::vector<double> drop(static_cast<size_t>(n), 0.0), drop_rate(static_cast<size_t>(n), 0.0),
       drop_accel(static_cast<size_t>(n), 0.0);
   if (params.obstacle_waist_drop > 0.0) {
@@ -377,7 +371,11 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
       const double t = static_cast<double>(tl.begin + i) * dt;
       double p = 1.0, p1 = 0.0, p2 = 0.0;  // Π(1 − w_j) and its first two time derivatives
       for (int j = 0; j < tl.numSteps(); ++j) {
-        if (!isObstacleStep(durations, tl.footsteps[j + 2].apex_height)) continue;
+        // Only a lift-traverse-lower step needs the reach; a trailing foot far behind (the bump) would run its
+        // ankle pitch into the limit with the knees bent further.
+        if (swingShape(durations, tl.support[j], tl.swing_start[j], tl.footsteps[j + 2].apex_height) !=
+            SwingShape::kLiftTraverseLower)
+          continue;
         const double sb = static_cast<double>(tl.timing[j].swing_begin) * dt;
         const double se = static_cast<double>(tl.timing[j].swing_end) * dt;
         double w = 1.0, w1 = 0.0, w2 = 0.0;

@@ -147,12 +147,16 @@ TEST(StepOverBar, ObstacleStepsAreSlowerAndNormalStepsUnchanged) {
   d.double_support = 20;
   d.obstacle_double_support = 60;
   EXPECT_EQ(swingCycles(d, 0.05), 140);
-  EXPECT_EQ(swingCycles(d, 0.10), 140);
-  EXPECT_EQ(swingCycles(d, 0.15), 240);
-  EXPECT_EQ(swingCycles(d, 0.25), 280);  // slow_swing_apex rule: 140 · 0.25 / 0.125
-  EXPECT_EQ(doubleSupportCycles(d, 0.05, 0.05), 20);
-  EXPECT_EQ(doubleSupportCycles(d, 0.05, 0.20), 60);
-  EXPECT_EQ(doubleSupportCycles(d, 0.20, 0.05), 60);
+  EXPECT_EQ(swingCycles(d, 0.15), 168);        // slow_swing_apex rule: 140 · 0.15 / 0.125
+  EXPECT_EQ(swingCycles(d, 0.15, true), 240);  // lift-traverse-lower
+  EXPECT_EQ(swingCycles(d, 0.25, true), 280);
+  EXPECT_EQ(doubleSupportCycles(d, false, false), 20);
+  EXPECT_EQ(doubleSupportCycles(d, false, true), 60);
+  EXPECT_EQ(doubleSupportCycles(d, true, false), 60);
+  // Which obstacle steps lift, traverse and lower: from beside or ahead, not a trailing foot far behind.
+  EXPECT_TRUE(liftsTraversesLowers(d, Pose2D(), Pose2D(0.0, 0.19, 0.0), 0.2));
+  EXPECT_FALSE(liftsTraversesLowers(d, Pose2D(), Pose2D(-0.2, 0.19, 0.0), 0.2));
+  EXPECT_FALSE(liftsTraversesLowers(d, Pose2D(), Pose2D(0.0, 0.19, 0.0), 0.08));
 }
 
 TEST(StepOverBar, WaistLoweringIsSmooth) {

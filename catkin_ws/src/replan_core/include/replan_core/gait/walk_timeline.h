@@ -66,12 +66,20 @@ struct SpliceStance {
 };
 SpliceStance spliceStance(const LowerBodyTrajectory& t, int64_t k0);
 
-/// Swing duration (cycles) of a step with this apex.
-int64_t swingCycles(const TimelineDurations& d, double apex_height);
-/// Whether a step with this apex steps over an obstacle (longer phases, SwingShape::kLiftTraverseLower).
+/// Swing duration (cycles) of a step with this apex (the slow_swing_apex rule; a lift-traverse-lower step lasts
+/// at least obstacle_single_support).
+int64_t swingCycles(const TimelineDurations& d, double apex_height, bool lift_traverse_lower = false);
+/// Whether a step with this apex steps over an obstacle (apex above obstacle_apex).
 bool isObstacleStep(const TimelineDurations& d, double apex_height);
-/// Double support (cycles) between a step with apex `previous_apex` and the next one with `next_apex`.
-int64_t doubleSupportCycles(const TimelineDurations& d, double previous_apex, double next_apex);
+/// Whether the swing of an obstacle step lifts, traverses and lowers (SwingShape::kLiftTraverseLower): its foot
+/// starts at most kMaxLiftBehindStance behind the stance foot. A trailing foot lifted vertically far behind the
+/// stance foot, its sole flat, runs the ankle pitch into its limit (hrp2c: from 0.10 m behind at a 0.20 m apex):
+/// such a swing keeps the bump, which stays low while the foot is behind, and the normal timing and waist.
+bool liftsTraversesLowers(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start,
+                          double apex_height);
+constexpr double kMaxLiftBehindStance = 0.05;  ///< m
+/// Double support (cycles) between two steps, longer next to a lift-traverse-lower one.
+int64_t doubleSupportCycles(const TimelineDurations& d, bool previous_lifts, bool next_lifts);
 
 /// Midpoint of two sole centres.
 Eigen::Vector2d feetCentre(const Pose2D& a, const Pose2D& b);
