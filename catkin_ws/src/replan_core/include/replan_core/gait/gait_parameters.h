@@ -21,9 +21,11 @@ struct GaitParameters {
   /// m; a swing with a higher apex lasts single_support·apex / slow_swing_apex, so that a 0.25 m
   /// step-over keeps the joint speeds of a normal step (within the URDF velocity limits). 0 disables.
   double slow_swing_apex = 0.125;
-  /// m; a step with a higher apex steps over an obstacle: its foot rises vertically, traverses at height and
-  /// descends vertically (SwingShape::kLiftTraverseLower), its swing lasts at least obstacle_single_support and
-  /// the double supports before and after it at least obstacle_double_support. 0 disables.
+  /// m; a step with a higher apex steps over an obstacle. When its foot starts at most kMaxLiftBehindStance
+  /// (walk_timeline.h) behind the stance foot, the foot rises vertically, traverses at height and descends
+  /// vertically (SwingShape::kLiftTraverseLower), its swing lasts at least obstacle_single_support, the double
+  /// supports before and after it at least obstacle_double_support, and the waist is lowered around it. A
+  /// trailing foot further behind keeps the normal swing. 0 disables.
   double obstacle_apex = 0.10;
   double obstacle_single_support = 1.20;  ///< s, least swing duration of an obstacle step
   double obstacle_double_support = 0.30;  ///< s, least double support before and after an obstacle step
