@@ -205,13 +205,17 @@ double barHeight() {
   return std::getenv("REPLAN_SIM_BAR_HEIGHT") ? std::atof(std::getenv("REPLAN_SIM_BAR_HEIGHT")) : kBarHeight;
 }
 
+constexpr double kBarNearFace = 0.5 + 0.12 + 0.005;  // m: 5 mm past the toes of the feet standing at x = 0.5
+
 std::vector<Footstep> twentySteps(double sep) {
   StepBuilder b(Pose2D(), sep);
-  // Straight on: the right foot ends at x = 0.6 with its toe 5 mm short of the bar (near face at 0.725).
-  for (int i = 0; i < 6; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, 0.1, 0, 0);
-  // Over it: the left foot lands as far as the legs reach (0.27 m ahead of the right), heel 5 mm past the far face;
-  // the right foot follows beside it.
-  b.step(Side::kLeft, 0.27, 0, 0, 0.2).step(Side::kRight, 0.0, 0, 0, 0.2);
+  // Straight on, then the right foot closes beside the left at x = 0.5, its toe 5 mm short of the bar (near face
+  // at 0.625): the step over the bar starts from beside the stance foot, where the legs reach furthest.
+  for (int i = 0; i < 5; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, 0.1, 0, 0);
+  b.step(Side::kRight, 0.0, 0, 0);
+  // Over it: the left foot lands 0.27 m ahead, heel 5 mm past the far face; the right foot follows beside it with a
+  // low swing (a high one from behind exceeds the knee speed limit).
+  b.step(Side::kLeft, 0.27, 0, 0, 0.25).step(Side::kRight, 0.0, 0, 0, 0.06);
   // A left turn, side steps to the left, a right turn, feet together at the end.
   for (int i = 0; i < 4; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, 0.1, 0, 0.2);
   b.step(Side::kLeft, 0, 0.1, 0).step(Side::kRight, 0, 0.0, 0).step(Side::kLeft, 0, 0.1, 0).step(Side::kRight, 0, 0, 0);
@@ -223,7 +227,7 @@ std::vector<Footstep> twentySteps(double sep) {
 TEST_F(WalkingInPhysics, WalksTwentyStepsWithTurnsSideStepsAndABar) {
   const std::vector<Footstep> steps = twentySteps(robot_->config.feet_separation);
   ASSERT_EQ(steps.size(), 20u);
-  addBar(0.6 + 0.12 + 0.005 + 0.5 * kBarDepth, barHeight());
+  addBar(kBarNearFace + 0.5 * kBarDepth, barHeight());
   LowerBodyTrajectory walk;
   std::string error;
   ASSERT_EQ(gait_->generate(gait_->standingState(Pose2D()), steps, 0, &walk, &error), GaitStatus::kOk) << error;
@@ -238,7 +242,7 @@ TEST_F(WalkingInPhysics, WalksTwentyStepsWithTurnsSideStepsAndABar) {
 
 TEST_F(WalkingInPhysics, TripsOverABarTheSwingDoesNotClear) {
   // The same walk with a 3 cm bar: the landing heel catches it, the contact is counted and the robot falls.
-  addBar(0.6 + 0.12 + 0.005 + 0.5 * kBarDepth, 0.03);
+  addBar(kBarNearFace + 0.5 * kBarDepth, 0.03);
   LowerBodyTrajectory walk;
   std::string error;
   ASSERT_EQ(
