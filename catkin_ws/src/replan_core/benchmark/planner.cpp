@@ -100,8 +100,9 @@ int main(int argc, char** argv) {
   std::ostringstream json, md;
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) < 0) load[0] = -1;
-  json << "{\"load_average_1min_at_start\": " << load[0] << ", \"budget_s\": " << budget << ", \"seeds\": " << seeds << ", \"baseline_seeds\": " << baseline_seeds
-       << ", \"actions\": " << setup.volumes->actions().size() << ", \"scenes\": [";
+  json << "{\"load_average_1min_at_start\": " << load[0] << ", \"budget_s\": " << budget << ", \"seeds\": " << seeds
+       << ", \"baseline_seeds\": " << baseline_seeds << ", \"actions\": " << setup.volumes->actions().size()
+       << ", \"scenes\": [";
   md << "| scene | method | success | median ms | p95 ms | median steps | exact check (colliding/checked) |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (size_t si = 0; si < files.size(); ++si) {

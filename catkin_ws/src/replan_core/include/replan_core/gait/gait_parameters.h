@@ -9,15 +9,15 @@
 namespace replan {
 
 struct GaitParameters {
-  double dt = 0.005;                   ///< s, sample period (the controller period)
-  double single_support = 0.70;        ///< s, swing duration
-  double double_support = 0.10;        ///< s, between two swings
+  double dt = 0.005;                     ///< s, sample period (the controller period)
+  double single_support = 0.70;          ///< s, swing duration
+  double double_support = 0.10;          ///< s, between two swings
   double initial_double_support = 0.60;  ///< s, shifting the CoM before the first lift-off
-  double final_settle = 1.20;          ///< s, double support after the last step, CoM settling at rest
-  double preview_horizon = 1.60;       ///< s, Kajita preview window (>= 1.6)
-  double com_height = 0.0;             ///< m above the soles; 0 = derived from the robot's standing posture
-  double default_apex_height = 0.05;   ///< m, swing apex when a step does not say
-  double max_apex_height = 0.30;       ///< m
+  double final_settle = 1.20;            ///< s, double support after the last step, CoM settling at rest
+  double preview_horizon = 1.60;         ///< s, Kajita preview window (>= 1.6)
+  double com_height = 0.0;               ///< m above the soles; 0 = derived from the robot's standing posture
+  double default_apex_height = 0.05;     ///< m, swing apex when a step does not say
+  double max_apex_height = 0.30;         ///< m
   /// m; a swing with a higher apex lasts single_support·apex / slow_swing_apex, so that a 0.25 m
   /// step-over keeps the joint speeds of a normal step (within the URDF velocity limits). 0 disables.
   double slow_swing_apex = 0.125;

@@ -24,7 +24,8 @@ struct LowerBodySample {
   Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d com_acceleration = Eigen::Vector3d::Zero();
   Eigen::Vector3d zmp = Eigen::Vector3d::Zero();  ///< cart-table ZMP reference (z = floor)
-  std::array<Eigen::Isometry3d, 2> feet{{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()}};  ///< sole frames, by Side
+  std::array<Eigen::Isometry3d, 2> feet{
+      {Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()}};  ///< sole frames, by Side
   SupportPhase support = SupportPhase::kDouble;
   int step_index = -1;  ///< index into LowerBodyTrajectory::footsteps of the step in progress; -1 standing
 };
@@ -38,11 +39,11 @@ struct StepTiming {
 
 /// Quality checks returned with every trajectory.
 struct GaitChecks {
-  double min_zmp_margin = 0.0;            ///< m; smallest distance of the ZMP reference inside the support polygon
-  int joint_limit_violations = 0;         ///< samples × joints outside the URDF limits
-  int joint_velocity_violations = 0;      ///< samples × joints moving faster than their URDF velocity limit
-  double max_joint_speed_ratio = 0.0;     ///< largest joint speed / its URDF velocity limit (1 = at the limit)
-  double max_ik_residual = 0.0;           ///< m (position) / rad (orientation), the larger
+  double min_zmp_margin = 0.0;               ///< m; smallest distance of the ZMP reference inside the support polygon
+  int joint_limit_violations = 0;            ///< samples × joints outside the URDF limits
+  int joint_velocity_violations = 0;         ///< samples × joints moving faster than their URDF velocity limit
+  double max_joint_speed_ratio = 0.0;        ///< largest joint speed / its URDF velocity limit (1 = at the limit)
+  double max_ik_residual = 0.0;              ///< m (position) / rad (orientation), the larger
   double max_multibody_zmp_deviation = 0.0;  ///< m; cart-table ZMP vs. the ZMP of all link masses
   /// m; smallest distance of that multibody ZMP inside the support polygon: what the robot itself would do.
   double min_multibody_zmp_margin = 0.0;
