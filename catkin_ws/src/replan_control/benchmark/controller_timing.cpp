@@ -2,10 +2,14 @@
 // commands drained by a consumer thread as the ROS publisher would) while CPU hogs keep every core busy.
 // Prints one JSON object. Usage:
 //   bench_controller_timing [--duration S=600] [--hogs N=#cores] [--hogs-in-process false] [--priority P=80]
-//                           [--cpu C=1] [--reference true] [--robot hrp2c]
+//                           [--cpu C=1] [--reference true] [--robot hrp2c] [--load-cpu C=-1] [--load CMD]...
+// --load CMD (repeatable) runs the shell command CMD over and over in the load process, e.g. the planner and
+// physics benchmarks, so the load is the real planner and simulator; --load-cpu pins the whole load (hogs and
+// commands) to one CPU, "the other core" of the issue, instead of letting it spread over both.
 // Exit status 0 when no cycle woke more than 2.5 ms late. "late_cycles_without_reference_stall" counts the late
 // cycles during which an idle reference sleeper on the same CPU was not stalled too (the loop's own share).
 // The hogs run in a child process (bench_controller_timing --hog-only true) unless --hogs-in-process true.
+#include <sched.h>
 #include <signal.h>
 #include <sys/utsname.h>
 #include <sys/wait.h>
@@ -131,6 +135,64 @@ struct ReferenceSleeper {
   }
 };
 
+volatile sig_atomic_t g_stop_load = 0;
+
+std::vector<std::string> args(int argc, char** argv, const char* name) {
+  std::vector<std::string> values;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::strcmp(argv[i], name) == 0) values.push_back(argv[++i]);
+  return values;
+}
+
+/// Pins the calling process or thread to `cpu` (no-op for a negative cpu).
+void pinSelf(int cpu) {
+  if (cpu < 0) return;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  sched_setaffinity(0, sizeof(set), &set);
+}
+
+/// Runs `command` through /bin/sh (pinned to `cpu`) again and again until `quit`, output discarded. Counts the runs
+/// and stops at the first failing one, so that a broken command is reported instead of spinning fork().
+void repeatCommand(const std::string& command, int cpu, const std::atomic<bool>* quit, std::atomic<int>* runs,
+                   std::atomic<int>* failures) {
+  while (!quit->load()) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      setpgid(0, 0);  // its own group, so that the shell and everything it started can be killed together
+      pinSelf(cpu);
+      if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) _exit(126);
+      execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    if (pid < 0) return;
+    int status = 0;
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+      if (quit->load()) {
+        kill(-pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    runs->fetch_add(1);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      failures->fetch_add(1);
+      return;
+    }
+  }
+}
+
+std::string jsonEscape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string arg(int argc, char** argv, const char* name, const std::string& fallback) {
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], name) == 0) return argv[i + 1];
@@ -150,15 +212,26 @@ int main(int argc, char** argv) {
   config.cpu = std::atoi(arg(argc, argv, "--cpu", reference ? "1" : "-1").c_str());
   if (reference && config.cpu < 0) config.cpu = 0;
   const bool hogs_in_process = arg(argc, argv, "--hogs-in-process", "false") == "true";
+  const int load_cpu = std::atoi(arg(argc, argv, "--load-cpu", "-1").c_str());
+  const std::vector<std::string> load_commands = args(argc, argv, "--load");
   std::string error;
   if (arg(argc, argv, "--hog-only", "false") == "true") {
-    // Load generator alone (a separate process, so the controller process's mlockall does not cover it).
+    // Load generator alone: a separate process, so that neither the controller process's mlockall nor its fork()s
+    // (which would stall every thread of a locked process while the page tables are copied) affect the loop.
+    pinSelf(load_cpu);
+    signal(SIGTERM, [](int) { g_stop_load = 1; });
     std::atomic<bool> quit{false};
+    std::atomic<int> runs{0}, failures{0};
     std::vector<std::thread> threads;
     for (int i = 0; i < hogs; ++i) threads.emplace_back(hog, &quit, 17u + static_cast<unsigned>(i));
-    std::this_thread::sleep_for(std::chrono::duration<double>(duration));
+    for (const std::string& command : load_commands)
+      threads.emplace_back(repeatCommand, command, load_cpu, &quit, &runs, &failures);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
+    while (!g_stop_load && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     quit = true;
     for (auto& t : threads) t.join();
+    std::printf("%d %d\n", runs.load(), failures.load());
     return 0;
   }
   if (!(duration > 0.0) || hogs < 0 || !config.validate(&error)) {
@@ -180,16 +253,27 @@ int main(int argc, char** argv) {
   std::atomic<bool> quit_hogs{false};
   std::vector<std::thread> hog_threads;
   pid_t hog_pid = -1;
+  int load_pipe[2] = {-1, -1};
   if (hogs_in_process) {
     for (int i = 0; i < hogs; ++i) hog_threads.emplace_back(hog, &quit_hogs, 17u + static_cast<unsigned>(i));
-  } else if (hogs > 0) {
+  } else if (hogs > 0 || !load_commands.empty()) {
+    if (pipe(load_pipe) != 0) load_pipe[0] = load_pipe[1] = -1;
     hog_pid = fork();
     if (hog_pid == 0) {
+      if (load_pipe[1] >= 0) dup2(load_pipe[1], STDOUT_FILENO);
       const std::string n = std::to_string(hogs), d = std::to_string(duration + 30.0);
-      execl("/proc/self/exe", argv[0], "--hog-only", "true", "--hogs", n.c_str(), "--duration", d.c_str(),
-            static_cast<char*>(nullptr));
+      const std::string c = std::to_string(load_cpu);
+      std::vector<const char*> child_argv = {argv[0],      "--hog-only", "true",       "--hogs", n.c_str(),
+                                             "--duration", d.c_str(),    "--load-cpu", c.c_str()};
+      for (const std::string& command : load_commands) {
+        child_argv.push_back("--load");
+        child_argv.push_back(command.c_str());
+      }
+      child_argv.push_back(nullptr);
+      execv("/proc/self/exe", const_cast<char* const*>(child_argv.data()));
       _exit(127);
     }
+    if (load_pipe[1] >= 0) close(load_pipe[1]);
   }
 
   ReferenceSleeper sleeper;
@@ -226,9 +310,13 @@ int main(int argc, char** argv) {
   if (reference_thread.joinable()) reference_thread.join();
   quit_hogs = true;
   for (auto& t : hog_threads) t.join();
+  int load_runs = 0, load_failures = 0;
   if (hog_pid > 0) {
     kill(hog_pid, SIGTERM);
     waitpid(hog_pid, nullptr, 0);
+    char counts[64] = {0};
+    if (load_pipe[0] >= 0 && read(load_pipe[0], counts, sizeof(counts) - 1) > 0)
+      std::sscanf(counts, "%d %d", &load_runs, &load_failures);
   }
 
   const LatenessSnapshot s = loop.statistics().snapshot();
@@ -258,6 +346,10 @@ int main(int argc, char** argv) {
   if (s.late_cycles > s.late_events.size()) unexplained += s.late_cycles - s.late_events.size();
   const int reference_stalls = sleeper.count.load();
   const double steal_total = steal_samples.back().second - steal_samples.front().second;
+  std::string load_json = "[";
+  for (size_t i = 0; i < load_commands.size(); ++i)
+    load_json += (i ? ", \"" : "\"") + jsonEscape(load_commands[i]) + "\"";
+  load_json += "]";
   utsname u{};
   uname(&u);
   std::printf(
@@ -269,7 +361,8 @@ int main(int argc, char** argv) {
       "\"histogram_bin_us\": %.0f, \"trajectories_applied\": %llu, \"trajectories_refused\": %llu, "
       "\"submits_rejected\": %llu, \"commands_dropped\": %llu, \"steal_ms\": %.0f, "
       "\"reference\": %s, \"reference_stalls_over_0_5ms\": %d, \"late_cycles_without_reference_stall\": %llu, "
-      "\"cpu\": %d, \"late_events\": %s}\n",
+      "\"cpu\": %d, \"load_cpu\": %d, \"load\": %s, \"load_runs\": %d, \"load_failures\": %d, "
+      "\"late_events\": %s}\n",
       robot_name.c_str(), duration, config.dt * 1e3, hogs, hogs_in_process ? "true" : "false",
       std::thread::hardware_concurrency(), u.release, rt.realtime_scheduling ? "true" : "false",
       rt.memory_locked ? "true" : "false", static_cast<unsigned long long>(s.cycles),
@@ -277,6 +370,7 @@ int main(int argc, char** argv) {
       s.p999_us, s.max_us, s.mean_us, s.histogram_bin_us, static_cast<unsigned long long>(st.trajectories_applied),
       static_cast<unsigned long long>(st.trajectories_refused), static_cast<unsigned long long>(rejected),
       static_cast<unsigned long long>(interface.dropped()), steal_total, reference ? "true" : "false", reference_stalls,
-      static_cast<unsigned long long>(unexplained), config.cpu, events.c_str());
+      static_cast<unsigned long long>(unexplained), config.cpu, load_cpu, load_json.c_str(), load_runs, load_failures,
+      events.c_str());
   return s.late_cycles == 0 ? 0 : 1;
 }

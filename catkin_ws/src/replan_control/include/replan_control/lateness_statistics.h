@@ -37,7 +37,8 @@ class LatenessStatistics {
 
   explicit LatenessStatistics(double late_threshold_us = 2500.0) : late_threshold_us_(late_threshold_us) {}
 
-  static constexpr int kLateEvents = 64;
+  /// Enough to attribute every late cycle of a long run: one 100 ms host stall alone makes 20 of them.
+  static constexpr int kLateEvents = 1024;
 
   /// One cycle woke `lateness_ns` after its CLOCK_MONOTONIC `deadline_ns`. Real-time safe (lock-free atomics).
   void recordCycle(int64_t lateness_ns, bool overrun, int64_t deadline_ns = 0);
