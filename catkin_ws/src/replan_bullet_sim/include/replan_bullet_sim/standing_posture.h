@@ -1,6 +1,6 @@
 /// @file
 /// The posture the simulated robot starts in before any command: soles flat on the floor at the config's stance,
-/// base_link at the config's waist height, upper body at the config's posture (leg IK by damped Newton).
+/// base_link at the config's waist height over the CoM, upper body at the config's posture.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -11,11 +11,8 @@
 namespace replan {
 namespace sim {
 
-/// Leg joints putting the sole at `sole_in_base` (base frame), from the middle of the joint limits. False if the
-/// residual stays above 1e-6 m / rad or the solution leaves the limits.
-bool solveLegIk(const LegChain& leg, const Eigen::Isometry3d& sole_in_base, Vector6d* q, std::string* error);
-
-/// Full actuated-joint posture and base pose for standing with the feet centre at `centre`.
+/// Full actuated-joint posture (upper body at the config posture) and base pose of replan_core's standing
+/// posture (solveStandingPosture) with the feet centre at `centre`: the same posture the controller holds.
 bool standingPosture(const Robot& robot, const Pose2D& centre, Eigen::Isometry3d* base, Eigen::VectorXd* q,
                      std::string* error);
 

@@ -7,7 +7,7 @@
 
 using namespace replan;
 
-TEST(StandingPosture, MatchesTheFirstSampleOfAGeneratedWalk) {
+TEST(StandingSample, MatchesTheFirstSampleOfAGeneratedWalk) {
   for (const std::string name : {"hrp2c", "mini_biped"}) {
     std::string error;
     auto robot = loadRobotShared(name, &error);
