@@ -20,7 +20,7 @@ find_package(Threads REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES replan_core
+  LIBRARIES replan_core replan_core_ros
   CATKIN_DEPENDS replan_msgs
   DEPENDS EIGEN3 OMPL OCTOMAP
 )

@@ -33,6 +33,7 @@
 #include "replan_bullet_sim/scene_loader.h"
 #include "replan_bullet_sim/standing_posture.h"
 #include "replan_core/common/logger.h"
+#include "replan_core/node/ros_log_sink.h"
 #include "ros_conversions.h"
 
 namespace replan {
@@ -58,25 +59,6 @@ Eigen::Isometry3d xyzRpy(const std::vector<double>& v) {
                 Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX()))
                    .toRotationMatrix();
   return t;
-}
-
-void installRosLogSink() {
-  setLogSink([](LogLevel level, const std::string& logger, const std::string& message) {
-    switch (level) {
-      case LogLevel::kDebug:
-        ROS_DEBUG("[%s] %s", logger.c_str(), message.c_str());
-        break;
-      case LogLevel::kInfo:
-        ROS_INFO("[%s] %s", logger.c_str(), message.c_str());
-        break;
-      case LogLevel::kWarn:
-        ROS_WARN("[%s] %s", logger.c_str(), message.c_str());
-        break;
-      case LogLevel::kError:
-        ROS_ERROR("[%s] %s", logger.c_str(), message.c_str());
-        break;
-    }
-  });
 }
 
 class BulletSimNode {
@@ -677,7 +659,7 @@ void BulletSimNode::run() {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "bullet_sim");
-  replan::sim::installRosLogSink();
+  replan::installRosLogSink();
   replan::sim::BulletSimNode node;
   std::string error;
   if (!node.init(&error)) {

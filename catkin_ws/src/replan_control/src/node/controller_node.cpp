@@ -14,6 +14,7 @@
 #include "replan_control/ros/parameters.h"
 #include "replan_control/ros/topic_robot_interface.h"
 #include "replan_control/standing_posture.h"
+#include "replan_core/node/ros_log_sink.h"
 
 using namespace replan;
 using namespace replan::control;

@@ -80,24 +80,5 @@ void addDiagnosticValue(diagnostic_msgs::DiagnosticStatus* status, const std::st
   status->values.push_back(kv);
 }
 
-void installRosLogSink() {
-  setLogSink([](LogLevel level, const std::string& logger, const std::string& message) {
-    switch (level) {
-      case LogLevel::kDebug:
-        ROS_DEBUG("[%s] %s", logger.c_str(), message.c_str());
-        break;
-      case LogLevel::kInfo:
-        ROS_INFO("[%s] %s", logger.c_str(), message.c_str());
-        break;
-      case LogLevel::kWarn:
-        ROS_WARN("[%s] %s", logger.c_str(), message.c_str());
-        break;
-      case LogLevel::kError:
-        ROS_ERROR("[%s] %s", logger.c_str(), message.c_str());
-        break;
-    }
-  });
-}
-
 }  // namespace control
 }  // namespace replan

@@ -20,6 +20,7 @@
 #include "replan_core/common/logger.h"
 #include "replan_core/node/environment_markers.h"
 #include "replan_core/node/planner_conversions.h"
+#include "replan_core/node/ros_log_sink.h"
 #include "replan_core/planner/environment_step_checker.h"
 #include "replan_core/planner/planning_setup.h"
 #include "replan_core/replanner/replanner.h"
@@ -34,22 +35,7 @@ double wallSeconds() {
 class PlannerNode {
  public:
   bool init() {
-    setLogSink([](LogLevel level, const std::string& logger, const std::string& message) {
-      switch (level) {
-        case LogLevel::kDebug:
-          ROS_DEBUG_NAMED(logger, "%s", message.c_str());
-          break;
-        case LogLevel::kInfo:
-          ROS_INFO_NAMED(logger, "%s", message.c_str());
-          break;
-        case LogLevel::kWarn:
-          ROS_WARN_NAMED(logger, "%s", message.c_str());
-          break;
-        case LogLevel::kError:
-          ROS_ERROR_NAMED(logger, "%s", message.c_str());
-          break;
-      }
-    });
+    installRosLogSink();
     if (!readParameters()) return false;
     std::string error;
     if (!loadPlanningSetup(robot_name_, cache_dir_, &setup_, &error)) {

@@ -18,6 +18,7 @@
 
 #include "replan_control/ros/conversions.h"
 #include "replan_control/ros/parameters.h"
+#include "replan_core/node/ros_log_sink.h"
 #include "replan_server/trajectory_gate.h"
 
 using namespace replan;
@@ -34,7 +35,7 @@ bool unitQuaternion(const geometry_msgs::Quaternion& q) {
 class ServerNode {
  public:
   bool init() {
-    control::installRosLogSink();
+    installRosLogSink();
     control::ParameterReader p(pnh_);
     const std::string robot_name = p.text("robot", "hrp2c");
     ValidatorConfig c;

@@ -32,8 +32,6 @@ class ParameterReader {
 /// Appends key = value to a diagnostic status.
 void addDiagnosticValue(diagnostic_msgs::DiagnosticStatus* status, const std::string& key, const std::string& value);
 
-/// Routes replan::Logger (the ROS-free libraries' logs) to rosconsole, under the logger's name.
-void installRosLogSink();
 
 }  // namespace control
 }  // namespace replan
