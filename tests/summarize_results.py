@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Sums the JUnit XML files that catkin's run_tests writes and prints one closing line.
 
-Exit status 1 when any test failed or errored, or when no test ran at all.
+Exit status 1 when any test failed or errored, when a suite holds no test case, or when no test ran at all.
 """
 import glob
 import os
@@ -31,9 +31,11 @@ def main():
                     skipped += 1
                 else:
                     passed += 1
-            if not suite.findall("testcase") and int(suite.get("errors", 0) or 0) + int(suite.get("failures", 0) or 0):
+            if not suite.findall("testcase"):
+                # A rostest whose launch ended before its test node reported (a required node exiting, say)
+                # leaves a suite without test cases: that is a test that did not run, not a pass.
                 failed += 1
-                failures.append("%s: suite failed without test cases" % os.path.relpath(path, root))
+                failures.append("%s: suite without test cases (the test did not run)" % os.path.relpath(path, root))
     for f in failures:
         print("FAILED: " + f)
     print("tests: %d passed, %d failed, %d skipped" % (passed, failed, skipped))
