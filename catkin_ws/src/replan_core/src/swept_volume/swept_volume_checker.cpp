@@ -36,12 +36,29 @@ Eigen::Matrix3d mirrored(const Eigen::Matrix3d& r, bool mirror) {
 struct QueryBox {
   Eigen::Vector3d c, h, ext;  ///< centre, half extents (box axes), half extents of its world AABB
   Eigen::Matrix3d r, abs_r;   ///< box axes as columns
+  Eigen::Vector3d lo, hi;     ///< world AABB, inflated by kEps
 };
 
-/// Exact separating-axis test (15 axes) of the box against the node [lo, hi], inflated by 1 µm so that
+/// Rounding allowance (m): every test below errs towards an overlap by this much, never towards a miss.
+constexpr double kEps = 1e-6;
+
+QueryBox queryBox(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) {
+  QueryBox b;
+  b.c = pose.translation();
+  b.h = half;
+  b.r = pose.linear();
+  b.abs_r = b.r.cwiseAbs();
+  b.ext = b.abs_r * half;
+  b.lo = b.c - b.ext - Eigen::Vector3d::Constant(kEps);
+  b.hi = b.c + b.ext + Eigen::Vector3d::Constant(kEps);
+  return b;
+}
+
+/// Exact separating-axis test (15 axes) of the box against the node [lo, hi], inflated by kEps so that
 /// rounding can only make it report an overlap, never hide one.
 bool overlaps(const QueryBox& b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  constexpr double kEps = 1e-6;
+  // A node holding the box centre overlaps it: the test that decides the large nodes near the root.
+  if ((b.c.array() >= lo.array()).all() && (b.c.array() <= hi.array()).all()) return true;
   const Eigen::Vector3d e = 0.5 * (hi - lo) + Eigen::Vector3d::Constant(kEps);
   const Eigen::Vector3d t = b.c - 0.5 * (lo + hi);
   if (((t.cwiseAbs() - e - b.ext).array() > 0.0).any()) return false;  // world axes
@@ -58,22 +75,107 @@ bool overlaps(const QueryBox& b, const Eigen::Vector3d& lo, const Eigen::Vector3
   return true;
 }
 
-/// True when the box may touch an occupied cell: walks the octree like FCL's shape query (free branches
-/// skipped, occupied leaves tested) with cheaper tests. Only a `true` is passed on to fcl::collide.
-bool mayTouchOccupied(const fcl::OcTree<double>& tree, const fcl::OcTree<double>::OcTreeNode* node,
-                      const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const QueryBox& b) {
-  if (tree.isNodeFree(node) || !overlaps(b, lo, hi)) return false;
+/// Bit d of the result is set when the box's AABB reaches below (`upper` false) or above (`upper` true) the
+/// node's mid plane on axis d.
+unsigned reachMask(const QueryBox& b, const Eigen::Vector3d& mid, bool upper) {
+  unsigned m = 0;
+  for (int d = 0; d < 3; ++d)
+    if (upper ? b.hi[d] >= mid[d] : b.lo[d] <= mid[d]) m |= 1u << d;
+  return m;
+}
+
+/// True when the box may touch an occupied cell below the inner node [lo, hi]: walks the octree like FCL's shape
+/// query (free branches skipped, occupied leaves tested) with cheaper tests, entering only the children the box's
+/// AABB reaches. Only a `true` is passed on to fcl::collide.
+bool walk(const fcl::OcTree<double>& tree, const fcl::OcTree<double>::OcTreeNode* node, const Eigen::Vector3d& lo,
+          const Eigen::Vector3d& hi, const QueryBox& b) {
   if (!tree.nodeHasChildren(node)) return tree.isNodeOccupied(node);
   const Eigen::Vector3d mid = 0.5 * (lo + hi);
+  const unsigned below = reachMask(b, mid, false), above = reachMask(b, mid, true);
   for (unsigned i = 0; i < 8; ++i) {
+    // Child i lies above the mid plane on the axes whose bit is set in i.
+    if (((i & above) | (~i & 7u & below)) != 7u) continue;
     if (!tree.nodeChildExists(node, i)) continue;
+    const auto* child = tree.getNodeChild(node, i);
+    if (tree.isNodeFree(child)) continue;
     Eigen::Vector3d clo = lo, chi = mid;
     for (int d = 0; d < 3; ++d)
       if (i & (1u << d)) {
         clo[d] = mid[d];
         chi[d] = hi[d];
       }
-    if (mayTouchOccupied(tree, tree.getNodeChild(node, i), clo, chi, b)) return true;
+    if (overlaps(b, clo, chi) && walk(tree, child, clo, chi, b)) return true;
+  }
+  return false;
+}
+
+/// A non-free octree node with its bounds.
+struct Cell {
+  const fcl::OcTree<double>::OcTreeNode* node;
+  Eigen::Vector3d lo, hi;
+};
+
+/// At most this many disjoint octree nodes at least as large as a box's AABB can meet it: each holds one of its
+/// corners. Such a set of nodes (a cover) stands in for the octree root in the searches of that box and of the
+/// smaller boxes inside it.
+constexpr int kMaxCover = 8;
+
+bool reaches(const QueryBox& b, const Cell& c) {
+  return (b.lo.array() <= c.hi.array()).all() && (b.hi.array() >= c.lo.array()).all();
+}
+
+/// Refines `from` (a cover of every occupied cell in the AABB of a box holding this one) into a cover of the
+/// occupied cells in this box's AABB: nodes it does not reach are dropped, and nodes twice its size or more are
+/// replaced by their non-free children that it reaches. Returns the number of nodes in `to`; 0 when nothing
+/// occupied lies in the AABB.
+int cover(const fcl::OcTree<double>& tree, const Cell* from, int n_from, const QueryBox& b, Cell* to) {
+  int n = 0;
+  for (int i = 0; i < n_from; ++i)
+    if (reaches(b, from[i])) to[n++] = from[i];
+  const double split_size = 4.0 * b.ext.maxCoeff();
+  for (int j = 0; j < n;) {
+    const Cell c = to[j];
+    if (c.hi.x() - c.lo.x() < split_size || !tree.nodeHasChildren(c.node)) {
+      ++j;
+      continue;
+    }
+    Cell children[8];
+    int k = 0;
+    const Eigen::Vector3d mid = 0.5 * (c.lo + c.hi);
+    for (unsigned i = 0; i < 8; ++i) {
+      if (!tree.nodeChildExists(c.node, i)) continue;
+      const auto* child = tree.getNodeChild(c.node, i);
+      if (tree.isNodeFree(child)) continue;
+      Cell cc{child, c.lo, mid};
+      for (int d = 0; d < 3; ++d)
+        if (i & (1u << d)) {
+          cc.lo[d] = mid[d];
+          cc.hi[d] = c.hi[d];
+        }
+      if (reaches(b, cc)) children[k++] = cc;
+    }
+    if (n - 1 + k > kMaxCover) {  // only on ties at node boundaries: keep the node itself
+      ++j;
+      continue;
+    }
+    // The children replace the node; they are examined in turn (j stays).
+    to[j] = to[n - 1];
+    --n;
+    for (int i = 0; i < k; ++i) to[n++] = children[i];
+  }
+  return n;
+}
+
+/// True when the box may touch an occupied cell. `from` covers every occupied cell in the box's AABB, and so does
+/// `to` on return (`n_to` nodes): the searches of smaller boxes inside this one start there.
+bool mayTouchOccupied(const fcl::OcTree<double>& tree, const Cell* from, int n_from, const QueryBox& b, Cell* to,
+                      int* n_to) {
+  *n_to = cover(tree, from, n_from, b, to);
+  for (int i = 0; i < *n_to; ++i) {
+    const Cell& c = to[i];
+    if (tree.nodeHasChildren(c.node) ? walk(tree, c.node, c.lo, c.hi, b)
+                                     : tree.isNodeOccupied(c.node) && overlaps(b, c.lo, c.hi))
+      return true;
   }
   return false;
 }
@@ -84,19 +186,7 @@ SweptVolumeChecker::SweptVolumeChecker(std::shared_ptr<const SweptVolumeSet> set
                                        std::shared_ptr<const fcl::OcTree<double>> tree)
     : set_(std::move(set)), tree_(std::move(tree)) {}
 
-bool SweptVolumeChecker::boxCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half, bool exact) const {
-  const auto* root = tree_->getRoot();
-  if (!root) return false;
-  QueryBox b;
-  b.c = pose.translation();
-  b.h = half;
-  b.r = pose.linear();
-  b.abs_r = b.r.cwiseAbs();
-  b.ext = b.abs_r * half;
-  const fcl::AABB<double> bv = tree_->getRootBV();
-  if (!mayTouchOccupied(*tree_, root, bv.min_, bv.max_, b)) return false;
-  // Tree nodes only steer the search: the separating-axis walk suffices. A piece's answer is FCL's.
-  if (!exact) return true;
+bool SweptVolumeChecker::pieceCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) const {
   ++counters_.fcl_queries;
   const fcl::Box<double> box(2.0 * half);
   fcl::CollisionRequest<double> request;  // one contact, no cost, no contact points: the fastest query
@@ -108,19 +198,37 @@ bool SweptVolumeChecker::boxCollides(const Eigen::Isometry3d& pose, const Eigen:
 bool SweptVolumeChecker::volumeCollides(const VolumeRange& range, const Eigen::Isometry3d& support, bool mirror,
                                         int* piece) const {
   if (range.node_count == 0) return false;
+  const auto* root = tree_->getRoot();
+  if (!root || tree_->isNodeFree(root)) return false;
+  const fcl::AABB<double> bv = tree_->getRootBV();
   const VolumeNode* nodes = set_->nodes().data() + range.first_node;
   const VolumePiece* pieces = set_->pieces().data() + range.first_piece;
-  int stack[64];
+  // Depth-first over the volume's tree. Each entry refers to the cover of its parent's box in `covers`, where the
+  // cover of a popped entry's box goes right after its parent's: the covers of finished subtrees are overwritten.
+  // The stack never holds more than depth + 1 entries, and the covers of the boxes on the way down to a leaf plus
+  // one piece's fill depth + 2 slots of kMaxCover (the root's cover is a single node).
+  constexpr int kDepth = SweptVolumeSet::kMaxTreeDepth;
+  struct Entry {
+    int node, first_cell, cells;
+  };
+  Entry stack[kDepth + 2];
+  Cell covers[(kDepth + 3) * kMaxCover];
+  covers[0] = Cell{root, bv.min_, bv.max_};
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, 0, 1};
   int best = -1;
   float best_t = 1e30f;
   while (top > 0) {
-    const VolumeNode& n = nodes[stack[--top]];
+    const Entry e = stack[--top];
+    const VolumeNode& n = nodes[e.node];
     if (n.t_min >= best_t) continue;  // cannot hold an earlier collision than the one found
     Eigen::Isometry3d pose = support;
     pose.translation() = support * mirrored(n.centre(), mirror);
-    if (!boxCollides(pose, n.halfExtents(), false)) continue;
+    // Tree nodes only steer the search: the separating-axis walk suffices. A piece's answer is FCL's.
+    Cell* cells = covers + e.first_cell + e.cells;
+    int n_cells = 0;
+    if (!mayTouchOccupied(*tree_, covers + e.first_cell, e.cells, queryBox(pose, n.halfExtents()), cells, &n_cells))
+      continue;
     if (n.left < 0) {
       for (int i = n.first_piece; i < n.first_piece + n.piece_count; ++i) {
         const VolumePiece& p = pieces[i];
@@ -128,17 +236,20 @@ bool SweptVolumeChecker::volumeCollides(const VolumeRange& range, const Eigen::I
         Eigen::Isometry3d pp = Eigen::Isometry3d::Identity();
         pp.linear() = support.linear() * mirrored(p.rotation(), mirror);
         pp.translation() = support * mirrored(p.centre(), mirror);
-        if (boxCollides(pp, p.halfExtents(), true)) {
+        int n_piece_cells = 0;
+        if (mayTouchOccupied(*tree_, cells, n_cells, queryBox(pp, p.halfExtents()), cells + n_cells, &n_piece_cells) &&
+            pieceCollides(pp, p.halfExtents())) {
           best = i;
           best_t = p.t_begin;
           if (!piece) return true;  // the caller only asks whether: the first collision found answers
         }
       }
-    } else if (top + 2 <= 64) {
+    } else {
       // Earlier subtree on top, so that the first collision found tends to be the earliest.
       const bool left_first = nodes[n.left].t_min <= nodes[n.right].t_min;
-      stack[top++] = left_first ? n.right : n.left;
-      stack[top++] = left_first ? n.left : n.right;
+      const int first = e.first_cell + e.cells;
+      stack[top++] = {left_first ? n.right : n.left, first, n_cells};
+      stack[top++] = {left_first ? n.left : n.right, first, n_cells};
     }
   }
   if (best >= 0 && piece) *piece = best;

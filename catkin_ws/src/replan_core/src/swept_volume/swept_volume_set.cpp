@@ -160,6 +160,27 @@ bool getVector(std::ifstream& in, std::vector<T>* v, uint64_t max_size) {
          static_cast<bool>(in.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(n * sizeof(T))));
 }
 
+/// A volume's tree as addVolume() lays it out: children after their parent, leaves holding pieces of the volume,
+/// no leaf deeper than kMaxTreeDepth.
+bool validTree(const VolumeNode* nodes, int node_count, int piece_count) {
+  std::vector<int> depth(static_cast<size_t>(node_count), -1);
+  if (node_count > 0) depth[0] = 0;
+  for (int i = 0; i < node_count; ++i) {
+    const VolumeNode& n = nodes[i];
+    if (depth[static_cast<size_t>(i)] < 0) return false;  // not reached from the root
+    if (n.left < 0 && n.right < 0) {
+      if (n.first_piece < 0 || n.piece_count < 0 || n.first_piece > piece_count - n.piece_count) return false;
+      continue;
+    }
+    if (depth[static_cast<size_t>(i)] >= SweptVolumeSet::kMaxTreeDepth) return false;
+    for (const int c : {n.left, n.right}) {
+      if (c <= i || c >= node_count || depth[static_cast<size_t>(c)] >= 0) return false;
+      depth[static_cast<size_t>(c)] = depth[static_cast<size_t>(i)] + 1;
+    }
+  }
+  return true;
+}
+
 struct StoredAction {
   int32_t pose_index, apex_level;
 };
@@ -258,10 +279,14 @@ SweptVolumeStatus SweptVolumeSet::load(const std::string& path, uint64_t expecte
     return corrupt("truncated volumes");
   if (s.up_.size() != poses.size() || s.down_.size() != acts.size()) return corrupt("volume count mismatch");
   for (const auto* ranges : {&s.up_, &s.down_})
-    for (const auto& r : *ranges)
+    for (const auto& r : *ranges) {
       if (r.first_node + static_cast<uint64_t>(r.node_count) > s.nodes_.size() ||
           r.first_piece + static_cast<uint64_t>(r.piece_count) > s.pieces_.size())
         return corrupt("volume range out of bounds");
+      if ((r.node_count == 0) != (r.piece_count == 0) ||
+          !validTree(s.nodes_.data() + r.first_node, static_cast<int>(r.node_count), static_cast<int>(r.piece_count)))
+        return corrupt("malformed volume tree");
+    }
   *set = std::move(s);
   return SweptVolumeStatus::kOk;
 }

@@ -137,5 +137,17 @@ TEST(SweptVolumeSet, CacheRoundTripAndRejection) {
   std::ofstream(path, std::ios::binary | std::ios::trunc)
       .write(bytes.data(), static_cast<std::streamsize>(bytes.size() - 9));
   EXPECT_EQ(SweptVolumeSet::load(path, 42, &loaded, &error), SweptVolumeStatus::kCacheCorrupt);
+  // A tree whose root names itself as its child (a cycle) is rejected: the checker's search relies on the shape.
+  const VolumeNode& root = set->nodes()[set->downVolume(1).first_node];
+  ASSERT_GE(root.left, 0);
+  const size_t at = bytes.find(std::string(reinterpret_cast<const char*>(&root), sizeof(root)));
+  ASSERT_NE(at, std::string::npos);
+  VolumeNode cyclic = root;
+  cyclic.left = 0;
+  bytes.replace(at, sizeof(cyclic), std::string(reinterpret_cast<const char*>(&cyclic), sizeof(cyclic)));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  EXPECT_EQ(SweptVolumeSet::load(path, 42, &loaded, &error), SweptVolumeStatus::kCacheCorrupt);
+  EXPECT_NE(error.find("tree"), std::string::npos) << error;
   std::remove(path.c_str());
 }

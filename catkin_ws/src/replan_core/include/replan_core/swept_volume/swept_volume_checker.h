@@ -57,8 +57,8 @@ class SweptVolumeChecker {
 
  private:
   bool volumeCollides(const VolumeRange& range, const Eigen::Isometry3d& support, bool mirror, int* piece) const;
-  /// `exact`: FCL decides (pieces); otherwise the separating-axis walk of the octree alone (tree nodes).
-  bool boxCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents, bool exact) const;
+  /// FCL's answer for one piece (world pose).
+  bool pieceCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents) const;
   PieceHit worldPiece(const VolumePiece& p, const Eigen::Isometry3d& support, bool mirror) const;
 
   std::shared_ptr<const SweptVolumeSet> set_;

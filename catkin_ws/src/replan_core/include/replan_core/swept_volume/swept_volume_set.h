@@ -49,6 +49,9 @@ class SweptVolumeSet {
  public:
   /// Bumped whenever the layout or the way volumes are computed changes.
   static constexpr uint32_t kFormatVersion = 3;
+  /// Deepest leaf of a volume's tree (the root at depth 0). addVolume() builds balanced trees, far shallower;
+  /// load() rejects deeper ones, so that the checker's fixed-size search stack always suffices.
+  static constexpr int kMaxTreeDepth = 40;
 
   const ActionSet& actions() const { return actions_; }
   const SweptVolumeParameters& parameters() const { return params_; }
