@@ -54,9 +54,10 @@ QueryBox queryBox(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) {
   return b;
 }
 
-/// Exact separating-axis test (15 axes) of the box against the node [lo, hi], inflated by kEps so that
-/// rounding can only make it report an overlap, never hide one.
-bool overlaps(const QueryBox& b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+/// Separating-axis test of the box against the node [lo, hi], inflated by kEps so that rounding can only make it
+/// report an overlap, never hide one. `exact`: all 15 axes; otherwise the 6 face axes, which may report an overlap
+/// where an edge axis separates (enough to steer the search through inner nodes, whose leaves are tested exactly).
+bool overlaps(const QueryBox& b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, bool exact = true) {
   // A node holding the box centre overlaps it: the test that decides the large nodes near the root.
   if ((b.c.array() >= lo.array()).all() && (b.c.array() <= hi.array()).all()) return true;
   const Eigen::Vector3d e = 0.5 * (hi - lo) + Eigen::Vector3d::Constant(kEps);
@@ -65,6 +66,7 @@ bool overlaps(const QueryBox& b, const Eigen::Vector3d& lo, const Eigen::Vector3
   const Eigen::Vector3d tl = b.r.transpose() * t;                      // box axes
   for (int j = 0; j < 3; ++j)
     if (std::abs(tl[j]) > b.h[j] + e.dot(b.abs_r.col(j))) return false;
+  if (!exact) return true;
   for (int i = 0; i < 3; ++i)  // world axis i x box axis j
     for (int j = 0; j < 3; ++j) {
       const int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
@@ -89,7 +91,6 @@ unsigned reachMask(const QueryBox& b, const Eigen::Vector3d& mid, bool upper) {
 /// AABB reaches. Only a `true` is passed on to fcl::collide.
 bool walk(const fcl::OcTree<double>& tree, const fcl::OcTree<double>::OcTreeNode* node, const Eigen::Vector3d& lo,
           const Eigen::Vector3d& hi, const QueryBox& b) {
-  if (!tree.nodeHasChildren(node)) return tree.isNodeOccupied(node);
   const Eigen::Vector3d mid = 0.5 * (lo + hi);
   const unsigned below = reachMask(b, mid, false), above = reachMask(b, mid, true);
   for (unsigned i = 0; i < 8; ++i) {
@@ -104,7 +105,9 @@ bool walk(const fcl::OcTree<double>& tree, const fcl::OcTree<double>::OcTreeNode
         clo[d] = mid[d];
         chi[d] = hi[d];
       }
-    if (overlaps(b, clo, chi) && walk(tree, child, clo, chi, b)) return true;
+    if (tree.nodeHasChildren(child) ? overlaps(b, clo, chi, false) && walk(tree, child, clo, chi, b)
+                                    : tree.isNodeOccupied(child) && overlaps(b, clo, chi))
+      return true;
   }
   return false;
 }
