@@ -7,7 +7,8 @@
 // humanoid_navigation footstep_planner model), legbox (baseline b: one box around the legs per step), astar
 // (baseline c: weighted A* over the same action set with the swept-volume check). Every method's first plan per
 // scene is walked by the gait and its link geometry checked against the map every 1 ms (the exact check).
-// Replanning latency: an obstacle dropped on an uncommitted step of a walk in progress, update() timed.
+// Replanning latency: an obstacle dropped on the 5th uncommitted step of a walk in progress (periodic updates every
+// 0.2 s before it, as in the node), update() timed.
 #include <stdlib.h>
 
 #include <algorithm>
@@ -188,7 +189,7 @@ int main(int argc, char** argv) {
   {
     Scenario sc;
     const std::string open = scenes_dir + "/open_floor_4m.yaml";
-    std::vector<double> latency;
+    std::vector<double> latency, planning, splicing;
     int emitted = 0, stops = 0, trials = 0;
     if (loadScenario(open, &sc, &error) == ScenarioStatus::kOk) {
       for (int trial = 0; trial < 20; ++trial) {
@@ -208,13 +209,24 @@ int main(int argc, char** argv) {
         rep.setStance(l, r);
         rep.setGoal(sc.goal, sc.goal_tolerance_xy, sc.goal_tolerance_yaw);
         if (!rep.update(0, "").emitted) continue;
-        const LowerBodyTrajectory& t = rep.trajectory();
-        const int step = 4 + trial % 8;
-        if (step + 8 >= static_cast<int>(t.timing.size())) continue;
-        const int64_t k = t.timing[static_cast<size_t>(step)].swing_begin + 20;
+        // Walk to the swing of step 2..9, ticking every 0.2 s like the node (the gait horizon is spliced on).
+        const int step = 2 + trial % 8;
+        int64_t k = 0;
+        bool reached = false;
+        while (!reached && k < 200 * 60) {
+          rep.update(k, "periodic");
+          const LowerBodyTrajectory& t = rep.trajectory();
+          if (step < static_cast<int>(t.timing.size()) && k >= t.timing[static_cast<size_t>(step)].swing_begin) {
+            k = t.timing[static_cast<size_t>(step)].swing_begin + 20;
+            reached = true;
+          } else {
+            k += 40;
+          }
+        }
         const int u = rep.firstUncommitted(k);
-        // Four steps past the first uncommitted one: clear of the committed stance even with short steps.
-        const Footstep target = t.footsteps[static_cast<size_t>(u) + 6];
+        if (!reached || u + 4 >= rep.plannedStepCount()) continue;
+        // The landing of the 5th uncommitted step: clear of the committed stance even with short steps.
+        const Footstep target = rep.plannedStep(u + 4).foot;
         w.map->setObstacle("block", ObstacleShape::box(0.15, 0.15, 0.3),
                            ObstaclePose::fromXyzRpy(target.pose.x, target.pose.y, 0.15, 0, 0, 0));
         const ReplanOutcome o = rep.update(k, "obstacle moved");
@@ -223,17 +235,25 @@ int main(int argc, char** argv) {
           ++emitted;
           stops += o.stop;
           latency.push_back(o.total_ms);
+          planning.push_back(o.planning_ms);
+          splicing.push_back(o.splice_ms);
         }
       }
     }
     json << ", \"replanning\": {\"trials\": " << trials << ", \"emitted\": " << emitted << ", \"stops\": " << stops
          << ", \"latency_ms_p50\": " << percentile(latency, 0.5)
          << ", \"latency_ms_p95\": " << percentile(latency, 0.95)
-         << ", \"latency_ms_max\": " << percentile(latency, 1.0) << "}";
+         << ", \"latency_ms_max\": " << percentile(latency, 1.0)
+         << ", \"planning_ms_p50\": " << percentile(planning, 0.5)
+         << ", \"planning_ms_p95\": " << percentile(planning, 0.95)
+         << ", \"splice_ms_p50\": " << percentile(splicing, 0.5)
+         << ", \"splice_ms_p95\": " << percentile(splicing, 0.95) << "}";
     md << "\nReplanning (open_floor_4m, a block dropped on the 5th uncommitted step mid-walk, update() timed): "
        << trials << " trials, " << emitted << " trajectories emitted (" << stops << " stops), latency p50 "
        << fmt("%.1f", percentile(latency, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(latency, 0.95)) << " ms, max "
-       << fmt("%.1f", percentile(latency, 1.0)) << " ms\n";
+       << fmt("%.1f", percentile(latency, 1.0)) << " ms (planning p50 " << fmt("%.1f", percentile(planning, 0.5))
+       << " / p95 " << fmt("%.1f", percentile(planning, 0.95)) << " ms, gait splice p50 "
+       << fmt("%.1f", percentile(splicing, 0.5)) << " / p95 " << fmt("%.1f", percentile(splicing, 0.95)) << " ms)\n";
   }
   json << "}\n";
   std::printf("%s", json.str().c_str());

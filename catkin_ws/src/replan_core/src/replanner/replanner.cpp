@@ -15,6 +15,8 @@ namespace {
 const Logger kLog("replan.replanner");
 // Below this budget a query cannot find anything useful: treat it as no time left.
 constexpr double kMinBudget = 0.005;  // s
+// Extra steps walked when the gait refuses a walk cut at the horizon (see walkHorizon).
+constexpr int kHorizonRetryExtra = 2;
 
 double steadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -55,6 +57,12 @@ bool ReplannerParameters::validate(std::string* error) const {
     e << "improvement_budget not in [0, 10] s";
   else if (!(improvement_period > 0.0 && improvement_period <= 600.0))
     e << "improvement_period not in (0, 600] s";
+  else if (horizon_steps < 0 || horizon_steps > 1000)
+    e << "horizon_steps " << horizon_steps << " not in [0, 1000]";
+  else if (extend_below < 1 || extend_below > 100)
+    e << "extend_below " << extend_below << " not in [1, 100]";
+  else if (horizon_steps > 0 && extend_below > horizon_steps)
+    e << "extend_below " << extend_below << " above horizon_steps " << horizon_steps;
   if (e.tellp() == 0) return true;
   if (error) *error = "replanner parameter " + e.str();
   return false;
@@ -78,6 +86,7 @@ void Replanner::setStance(const Footstep& left, const Footstep& right) {
   previous_.reset();
   accepted_.reset();
   actions_.clear();
+  pending_.clear();
   current_is_stop_ = false;
 }
 
@@ -106,16 +115,26 @@ int Replanner::firstUncommitted(int64_t k) const {
   return std::min(stepInProgress(k) + params_.committed_steps, static_cast<int>(current_->timing.size()));
 }
 
+int Replanner::plannedStepCount() const {
+  return current_ ? static_cast<int>(current_->timing.size() + pending_.size()) : 0;
+}
+
+PlannedStep Replanner::plannedStep(int j) const {
+  const int n = static_cast<int>(current_->timing.size());
+  if (j < n) return {current_->footsteps[static_cast<size_t>(j) + 2], actions_[static_cast<size_t>(j)]};
+  return pending_[static_cast<size_t>(j - n)];
+}
+
 Replanner::Stance Replanner::stanceBefore(int step) const {
   Stance s;
   const auto& f = current_->footsteps;
   s.left = f[0];
   s.right = f[1];
   for (int j = 0; j < step; ++j) {
-    const Footstep& l = f[static_cast<size_t>(j) + 2];
-    (l.side == Side::kLeft ? s.left : s.right) = l;
-    s.last_landed = l.side;
-    s.last_action = actions_[static_cast<size_t>(j)];
+    const PlannedStep p = plannedStep(j);
+    (p.foot.side == Side::kLeft ? s.left : s.right) = p.foot;
+    s.last_landed = p.foot.side;
+    s.last_action = p.action;
   }
   return s;
 }
@@ -137,23 +156,24 @@ PlanRequest Replanner::requestFrom(const Stance& s, bool fixed_swing) const {
 }
 
 int Replanner::firstInvalid(int first, StepStatus* status) const {
-  const int n = static_cast<int>(current_->timing.size());
+  const int n = plannedStepCount();
   if (first >= n) return -1;
   Stance s = stanceBefore(first);
   for (int j = first; j < n; ++j) {
-    const Footstep& step = current_->footsteps[static_cast<size_t>(j) + 2];
+    const PlannedStep p = plannedStep(j);
+    const Footstep& step = p.foot;
     const Footstep& support = step.side == Side::kLeft ? s.right : s.left;
     const Footstep& other = step.side == Side::kLeft ? s.left : s.right;
     const int previous =
         s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
-    const StepValidity v = checker_->checkStep(support, previous, actions_[static_cast<size_t>(j)]);
+    const StepValidity v = checker_->checkStep(support, previous, p.action);
     if (!v.valid()) {
       if (status) *status = v.status;
       return j;
     }
     (step.side == Side::kLeft ? s.left : s.right) = step;
     s.last_landed = step.side;
-    s.last_action = actions_[static_cast<size_t>(j)];
+    s.last_action = p.action;
   }
   return -1;
 }
@@ -174,19 +194,49 @@ bool Replanner::stepsValid(const Stance& from, const std::vector<PlannedStep>& s
 }
 
 double Replanner::remainingCost(int first) const {
-  const int n = static_cast<int>(current_->timing.size());
+  const int n = plannedStepCount();
   const Stance s = stanceBefore(first);
   std::vector<PlannedStep> rest;
-  for (int j = first; j < n; ++j) rest.push_back({current_->footsteps[static_cast<size_t>(j) + 2], actions_[j]});
+  for (int j = first; j < n; ++j) rest.push_back(plannedStep(j));
   return (n - first) + planner_params_.length_weight * footstepPathLength(s.left, s.right, rest);
 }
 
-bool Replanner::emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, bool stop, ReplanOutcome* out) {
+GaitStatus Replanner::walkHorizon(const std::vector<PlannedStep>& steps, const GaitCall& gait, LowerBodyTrajectory* t,
+                                  std::vector<int>* actions, std::vector<PlannedStep>* pending,
+                                  std::string* error) const {
+  const int all = static_cast<int>(steps.size());
+  const int h = params_.horizon_steps > 0 ? std::min(params_.horizon_steps, all) : all;
+  // A walk that ends at rest right after a sharp step can ask more of the joints than one walking on through it:
+  // when the cut walk fails, cut later, and at last walk the whole plan.
+  GaitStatus g = GaitStatus::kOk;
+  int tried = -1;
+  for (int count : {h, std::min(h + kHorizonRetryExtra, all), all}) {
+    if (count == tried) continue;
+    tried = count;
+    std::vector<Footstep> feet;
+    actions->clear();
+    for (int j = 0; j < count; ++j) {
+      feet.push_back(steps[static_cast<size_t>(j)].foot);
+      actions->push_back(steps[static_cast<size_t>(j)].action);
+    }
+    g = gait(feet, t, error);
+    if (g == GaitStatus::kOk) {
+      pending->assign(steps.begin() + count, steps.end());
+      return g;
+    }
+  }
+  return g;
+}
+
+bool Replanner::emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, std::vector<PlannedStep>&& pending, bool stop,
+                     ReplanOutcome* out) {
   previous_ = std::move(current_);
   previous_actions_ = std::move(actions_);
+  previous_pending_ = std::move(pending_);
   previous_id_ = id_;
   current_ = std::move(t);
   actions_ = std::move(actions);
+  pending_ = std::move(pending);
   ++id_;
   current_is_stop_ = stop;
   out->emitted = true;
@@ -199,10 +249,12 @@ void Replanner::accepted(uint32_t id) {
   if (id == id_ && current_) {
     accepted_ = current_;
     accepted_actions_ = actions_;
+    accepted_pending_ = pending_;
     accepted_is_stop_ = current_is_stop_;
   } else if (id == previous_id_ && previous_) {
     accepted_ = previous_;
     accepted_actions_ = previous_actions_;
+    accepted_pending_ = previous_pending_;
     accepted_is_stop_ = false;
   }
 }
@@ -213,11 +265,13 @@ void Replanner::rejected(uint32_t id) {
     // The controller still plays the last accepted trajectory: make it ours again. Ids keep increasing.
     current_ = accepted_;
     actions_ = accepted_actions_;
+    pending_ = accepted_pending_;
     current_is_stop_ = accepted_is_stop_;
   } else {
     // Nothing of this walk was accepted: the robot still stands at the stance. Plan again from there.
     current_.reset();
     actions_.clear();
+    pending_.clear();
     current_is_stop_ = false;
   }
   previous_.reset();
@@ -228,7 +282,9 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, ReplanOutcome* out) 
   const double dt = current_->dt;
   const int n = static_cast<int>(current_->timing.size());
   if (current_is_stop_ || u >= n) {
-    // Already stopping (or nothing left to walk): the current trajectory ends at rest by itself.
+    // Already stopping (or nothing left to walk): the current trajectory ends at rest by itself. Steps beyond it
+    // are not walked.
+    pending_.clear();
     state_ = ReplannerState::kStopping;
     return;
   }
@@ -263,7 +319,7 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, ReplanOutcome* out) 
     state_ = ReplannerState::kStopping;
     return;
   }
-  emit(std::move(stop), std::move(actions), true, out);
+  emit(std::move(stop), std::move(actions), {}, true, out);
   state_ = ReplannerState::kStopping;
 }
 
@@ -340,16 +396,19 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     WalkState initial = generator_->standingState(feetCentre(stance_left_, stance_right_));
     initial.feet[0] = stance_left_.pose;
     initial.feet[1] = stance_right_.pose;
-    std::vector<Footstep> steps;
     std::vector<int> actions;
-    for (const PlannedStep& p : plan.steps) {
-      steps.push_back(p.foot);
-      actions.push_back(p.action);
-    }
+    std::vector<PlannedStep> pending;
     const int64_t k0 = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / dt));
     LowerBodyTrajectory t;
     std::string error;
-    const GaitStatus g = generator_->generate(initial, steps, k0, &t, &error);
+    const double t_gait = clock_();
+    const GaitStatus g = walkHorizon(
+        plan.steps,
+        [&](const std::vector<Footstep>& feet, LowerBodyTrajectory* out_t, std::string* e) {
+          return generator_->generate(initial, feet, k0, out_t, e);
+        },
+        &t, &actions, &pending, &error);
+    out.splice_ms = 1e3 * elapsed(t_gait);
     if (g != GaitStatus::kOk) {
       ++failures_;
       out.message = "gait: " + error;
@@ -357,7 +416,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
       plan_goal_version_ = goal_version_ - 1;
       return finish();
     }
-    emit(std::move(t), std::move(actions), false, &out);
+    emit(std::move(t), std::move(actions), std::move(pending), false, &out);
     state_ = ReplannerState::kExecuting;
     return finish();
   }
@@ -371,9 +430,18 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   out.invalid_step = invalid;
   const bool retry = state_ == ReplannerState::kStopping || state_ == ReplannerState::kFailed;
   const bool need = invalid >= 0 || goal_changed || retry;
-  const bool improve =
-      !need && u < n && clock_() - last_improvement_ >= params_.improvement_period && params_.improvement_budget > 0.0;
-  if (!need && !improve) return finish();
+  // The gait horizon runs short: walk on into the pending steps (no planning, they were just revalidated).
+  const bool extend = !need && !pending_.empty() && !current_is_stop_ && n - u < params_.extend_below;
+  const bool improve = !need && !extend && u < n && clock_() - last_improvement_ >= params_.improvement_period &&
+                       params_.improvement_budget > 0.0;
+  if (!need && !improve && !extend) return finish();
+  if (extend) {
+    out.reason = "walking on: " + std::to_string(pending_.size()) + " pending steps";
+    std::vector<PlannedStep> rest;
+    for (int j = u; j < plannedStepCount(); ++j) rest.push_back(plannedStep(j));
+    spliceFrom(k_now, t0, u, std::move(rest), false, &out);
+    return finish();
+  }
   if (invalid >= 0) {
     out.reason = "step " + std::to_string(invalid) + " now " + toString(why);
     if (!trigger.empty()) out.reason = trigger + ": " + out.reason;
@@ -432,33 +500,55 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     stopOrKeep(k_now, t0, u, &out);
     return finish();
   }
+  if (spliceFrom(k_now, t0, u, plan.steps, true, &out)) plan_goal_version_ = goal_version_;
+  return finish();
+}
+
+bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedStep> steps, bool stop_on_failure,
+                           ReplanOutcome* out) {
+  const double dt = current_->dt;
+  const auto& timing = current_->timing;
+  const int n = static_cast<int>(timing.size());
+  const int64_t k_limit = u < n ? timing[u].swing_begin : current_->endIndex() - 1;
   const int64_t k_emit = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / dt));
   const int64_t k0 = std::max(k_emit, u > 0 ? timing[u - 1].swing_begin + 1 : current_->start_index);
   if (k0 > k_limit || !current_->contains(k0)) {
+    out->message = "plan found too late for step " + std::to_string(u);
+    // Walking on can wait for the next step: the trajectory ends at rest by itself.
+    if (!stop_on_failure) return false;
     ++failures_;
-    out.message = "plan found too late for step " + std::to_string(u);
-    stopOrKeep(k_now, t0, u, &out);
-    return finish();
+    stopOrKeep(k_now, t0, u, out);
+    return false;
   }
-  std::vector<Footstep> steps;
-  std::vector<int> actions(actions_.begin(), actions_.begin() + u);
-  for (const PlannedStep& p : plan.steps) {
-    steps.push_back(p.foot);
-    actions.push_back(p.action);
-  }
+  std::vector<PlannedStep> pending;
+  std::vector<int> walked;
   LowerBodyTrajectory t;
   std::string error;
-  const GaitStatus g = generator_->splice(*current_, k0, steps, &t, &error);
+  const double t_gait = clock_();
+  const GaitStatus g = walkHorizon(
+      steps,
+      [&](const std::vector<Footstep>& feet, LowerBodyTrajectory* out_t, std::string* e) {
+        return generator_->splice(*current_, k0, feet, out_t, e);
+      },
+      &t, &walked, &pending, &error);
+  out->splice_ms = 1e3 * elapsed(t_gait);
+  std::vector<int> actions(actions_.begin(), actions_.begin() + u);
+  actions.insert(actions.end(), walked.begin(), walked.end());
   if (g != GaitStatus::kOk || t.timing.size() != actions.size()) {
     ++failures_;
-    out.message = g != GaitStatus::kOk ? "gait: " + error : "splice kept an unexpected number of steps";
-    stopOrKeep(k_now, t0, u, &out);
-    return finish();
+    out->message = g != GaitStatus::kOk ? "gait: " + error : "splice kept an unexpected number of steps";
+    if (stop_on_failure) {
+      stopOrKeep(k_now, t0, u, out);
+    } else {
+      // The pending steps cannot be walked from here: stop at the trajectory's end and plan again.
+      pending_.clear();
+      state_ = ReplannerState::kStopping;
+    }
+    return false;
   }
-  plan_goal_version_ = goal_version_;
-  emit(std::move(t), std::move(actions), false, &out);
+  emit(std::move(t), std::move(actions), std::move(pending), false, out);
   state_ = ReplannerState::kExecuting;
-  return finish();
+  return true;
 }
 
 }  // namespace replan

@@ -34,10 +34,14 @@ class ReplannerTest : public ::testing::Test {
   }
   // The landing of trajectory step j.
   const Footstep& step(int j) const { return replanner_->trajectory().footsteps[static_cast<size_t>(j) + 2]; }
+  // Feet centre after the whole plan: the trajectory's steps, then the pending ones beyond the gait horizon.
   Pose2D finalCentre() const {
     const auto& f = replanner_->trajectory().footsteps;
     Footstep last[2] = {f[0], f[1]};
-    for (size_t i = 2; i < f.size(); ++i) last[static_cast<int>(f[i].side)] = f[i];
+    for (int j = 0; j < replanner_->plannedStepCount(); ++j) {
+      const Footstep s = replanner_->plannedStep(j).foot;
+      last[static_cast<int>(s.side)] = s;
+    }
     return feetCentre(last[0], last[1]);
   }
 
@@ -89,8 +93,8 @@ TEST_F(ReplannerTest, AnObstacleOnAnUncommittedStepIsAvoidedAndCommittedStepsAre
   EXPECT_GT(after.start_index, k);
   for (int q = 0; q < 12; ++q) EXPECT_NEAR(after.samples[0].q[q], before.at(after.start_index).q[q], 1e-9);
   // Every step from u on avoids the block, and the walk still ends at the goal.
-  for (size_t j = static_cast<size_t>(u); j < after.timing.size(); ++j) {
-    EXPECT_TRUE(checker_->placement(after.footsteps[j + 2]).valid()) << "step " << j;
+  for (int j = u; j < replanner_->plannedStepCount(); ++j) {
+    EXPECT_TRUE(checker_->placement(replanner_->plannedStep(j).foot).valid()) << "step " << j;
   }
   const Pose2D c = finalCentre();
   EXPECT_LE(std::hypot(c.x - 3.0, c.y), 0.1);
@@ -166,6 +170,69 @@ TEST(ReplannerParameters, RejectsOutOfRangeValues) {
   p.committed_steps = 0;
   EXPECT_FALSE(p.validate(&error));
   EXPECT_NE(error.find("committed_steps"), std::string::npos);
+  p = ReplannerParameters();
+  p.horizon_steps = 3;
+  p.extend_below = 4;
+  EXPECT_FALSE(p.validate(&error));
+  EXPECT_NE(error.find("extend_below"), std::string::npos);
+}
+
+TEST_F(ReplannerTest, TheGaitWalksABoundedHorizonAndWalksOnIntoThePendingSteps) {
+  const int horizon = ReplannerParameters().horizon_steps;
+  replanner_->setGoal(Pose2D(4.0, 0.0, 0.0), 0.1, 0.15);  // about 20 steps of at most 0.2 m
+  const ReplanOutcome first = replanner_->update(0, "");
+  ASSERT_TRUE(first.emitted) << first.message;
+  ASSERT_EQ(static_cast<int>(replanner_->trajectory().timing.size()), horizon);
+  ASSERT_FALSE(replanner_->pending().empty());
+  const int planned = replanner_->plannedStepCount();
+  const Pose2D goal_centre = finalCentre();
+  EXPECT_LE(std::hypot(goal_centre.x - 4.0, goal_centre.y), 0.1);
+  // The trajectory ends at rest after its last step, whatever follows: the CoM settles between the feet.
+  const LowerBodyTrajectory& t0 = replanner_->trajectory();
+  EXPECT_LT(t0.samples.back().com_velocity.norm(), 1e-3);
+  // Periodic updates while walking: before the horizon runs short nothing happens; then the pending steps are
+  // spliced on, continuously, the footsteps unchanged, until the whole plan is in the trajectory.
+  int walked_on = 0;
+  uint32_t id = first.id;
+  for (int64_t k = 0; k < 200 * 40 && !replanner_->pending().empty(); k += 40) {
+    const LowerBodyTrajectory before = replanner_->trajectory();
+    const ReplanOutcome o = replanner_->update(k, "periodic");
+    EXPECT_FALSE(o.stop);
+    EXPECT_FALSE(o.replanned) << o.reason;  // walking on needs no planning
+    if (!o.emitted) continue;
+    ++walked_on;
+    EXPECT_EQ(o.id, ++id);
+    EXPECT_NE(o.reason.find("walking on"), std::string::npos) << o.reason;
+    const LowerBodyTrajectory& after = replanner_->trajectory();
+    EXPECT_LE(static_cast<int>(after.timing.size()), o.first_uncommitted + horizon);
+    ASSERT_TRUE(before.contains(after.start_index));
+    for (int q = 0; q < 12; ++q) EXPECT_NEAR(after.samples[0].q[q], before.at(after.start_index).q[q], 1e-9);
+    EXPECT_EQ(replanner_->plannedStepCount(), planned);
+  }
+  EXPECT_GE(walked_on, 1);
+  EXPECT_TRUE(replanner_->pending().empty());
+  const Pose2D c = finalCentre();
+  EXPECT_NEAR(c.x, goal_centre.x, 1e-9);
+  EXPECT_NEAR(c.y, goal_centre.y, 1e-9);
+}
+
+TEST_F(ReplannerTest, AnObstacleOnAPendingStepIsAvoidedBeforeTheGaitReachesIt) {
+  replanner_->setGoal(Pose2D(4.0, 0.0, 0.0), 0.1, 0.15);
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  ASSERT_GE(replanner_->pending().size(), 2u);
+  const int n = static_cast<int>(replanner_->trajectory().timing.size());
+  const Footstep target = replanner_->pending()[0].foot;
+  checker_->boxes.push_back(block(target.pose.x - 0.1, target.pose.y - 0.1, target.pose.x + 0.1, target.pose.y + 0.1));
+  const int64_t k = replanner_->trajectory().timing[1].swing_begin + 10;
+  const ReplanOutcome o = replanner_->update(k, "obstacle moved");
+  ASSERT_TRUE(o.emitted) << o.message;
+  EXPECT_FALSE(o.stop) << o.message << " / " << o.reason << " / " << toString(o.plan_status);
+  EXPECT_EQ(o.invalid_step, n);
+  for (int j = o.first_uncommitted; j < replanner_->plannedStepCount(); ++j) {
+    EXPECT_TRUE(checker_->placement(replanner_->plannedStep(j).foot).valid()) << "step " << j;
+  }
+  const Pose2D c = finalCentre();
+  EXPECT_LE(std::hypot(c.x - 4.0, c.y), 0.1);
 }
 
 TEST_F(ReplannerTest, ARefusedFirstTrajectoryIsPlannedAgainFromStanding) {

@@ -7,6 +7,11 @@
 /// first uncommitted step u, and the splice index k0 lies between the lift-off of step u − 1 and that of step u.
 /// No plan in time (or an invalid goal) gives a stop: feet together after the committed steps, before the first
 /// invalid one. A trajectory whose steps fail the replanner's own step check is never emitted.
+///
+/// Gait horizon: the gait walks at most `horizon_steps` uncommitted steps of the plan, so that a splice costs the
+/// same on a 2 m and on a 20 m walk. The trajectory then ends at rest after its last step (safe if nothing follows);
+/// the rest of the plan is pending and is spliced on, step chunk by step chunk, while the robot walks. Revalidation
+/// covers the trajectory's uncommitted steps and the pending ones.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +34,10 @@ struct ReplannerParameters {
   double max_budget = 1.0;           ///< s, planning budget cap (also from standing)
   double improvement_budget = 0.05;  ///< s, budget of a search for a shorter plan while the current one is valid
   double improvement_period = 1.0;   ///< s between two searches for a shorter plan
+  /// Uncommitted plan steps walked by one generated trajectory (0: the whole plan). The rest waits as pending steps.
+  int horizon_steps = 8;
+  /// Pending steps are spliced on once fewer than this many uncommitted steps remain in the trajectory.
+  int extend_below = 4;
   bool validate(std::string* error) const;
 };
 
@@ -53,7 +62,8 @@ struct ReplanOutcome {
   std::string message;     ///< failures
   PlanStatus plan_status = PlanStatus::kTimeout;
   double planning_ms = 0.0;
-  double total_ms = 0.0;  ///< whole update: revalidation, planning, splicing, checks
+  double splice_ms = 0.0;  ///< the gait's generate or splice of the emitted trajectory
+  double total_ms = 0.0;   ///< whole update: revalidation, planning, splicing, checks
   double budget_ms = 0.0;
   int first_uncommitted = -1;  ///< trajectory step index where replanning started
   int invalid_step = -1;       ///< first uncommitted step found invalid, -1 if none
@@ -84,6 +94,12 @@ class Replanner {
   const LowerBodyTrajectory& trajectory() const { return *current_; }
   /// Action of each step of the current trajectory (footsteps[i + 2]).
   const std::vector<int>& actions() const { return actions_; }
+  /// The planned steps after the current trajectory's last one (beyond the gait horizon), in order.
+  const std::vector<PlannedStep>& pending() const { return pending_; }
+  /// Number of steps of the whole plan: the trajectory's and the pending ones.
+  int plannedStepCount() const;
+  /// Step j of the whole plan (trajectory steps first, then pending ones); j < plannedStepCount().
+  PlannedStep plannedStep(int j) const;
   uint32_t trajectoryId() const { return id_; }
   /// First step of the current trajectory that replanning may change at cycle k.
   int firstUncommitted(int64_t k) const;
@@ -107,8 +123,20 @@ class Replanner {
   bool stepsValid(const Stance& from, const std::vector<PlannedStep>& steps) const;
   double remainingCost(int first) const;
   double elapsed(double t0) const { return clock_() - t0; }
-  bool emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, bool stop, ReplanOutcome* out);
+  bool emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, std::vector<PlannedStep>&& pending, bool stop,
+            ReplanOutcome* out);
+  using GaitCall =
+      std::function<GaitStatus(const std::vector<Footstep>& steps, LowerBodyTrajectory* out, std::string* error)>;
+  /// Walks the plan `steps` up to the gait horizon through `gait` (a generate or a splice); the steps walked go to
+  /// `actions`, the rest to `pending`. Refused at the horizon, it tries a later cut, then the whole plan.
+  GaitStatus walkHorizon(const std::vector<PlannedStep>& steps, const GaitCall& gait, LowerBodyTrajectory* t,
+                         std::vector<int>* actions, std::vector<PlannedStep>* pending, std::string* error) const;
   void stopOrKeep(int64_t k_now, double t0, int u, ReplanOutcome* out);
+  /// Splices `steps` (the plan from step u on) into the trajectory from the first uncommitted step u, up to the gait
+  /// horizon, and emits the result. On failure returns false and, with `stop_on_failure`, emits a stop (or keeps the
+  /// trajectory); without it the trajectory is kept (it ends at rest by itself).
+  bool spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedStep> steps, bool stop_on_failure,
+                  ReplanOutcome* out);
 
   std::shared_ptr<const StepChecker> checker_;
   std::shared_ptr<const WalkingPatternGenerator> generator_;
@@ -123,8 +151,10 @@ class Replanner {
   // What the controller really plays: trajectories emitted after it may still be refused.
   std::optional<LowerBodyTrajectory> accepted_;
   std::vector<int> accepted_actions_;
+  std::vector<PlannedStep> accepted_pending_;
   bool accepted_is_stop_ = false;
   std::vector<int> actions_, previous_actions_;
+  std::vector<PlannedStep> pending_, previous_pending_;
   uint32_t id_ = 0, previous_id_ = 0;
   ReplannerState state_ = ReplannerState::kIdle;
   bool current_is_stop_ = false;
