@@ -1,7 +1,7 @@
 // bench_planner: the footstep planner on the scene suite, against three baselines on the same code, in one process.
 //
 //   bench_planner [--scenes DIR] [--seeds N] [--baseline-seeds N] [--budget S] [--json OUT] [--markdown OUT]
-//                 [--only NAME]
+//                 [--only NAME] [--methods rrt,footprint,legbox,astar]
 //
 // Methods: rrt (swept volumes, this planner), footprint (baseline a: soles on a 2D projection of the map, the
 // humanoid_navigation footstep_planner model), legbox (baseline b: one box around the legs per step), astar
@@ -10,6 +10,7 @@
 // Replanning latency: an obstacle dropped on the 5th uncommitted step of a walk in progress (periodic updates every
 // 0.2 s before it, as in the node), update() timed.
 #include <stdlib.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -61,7 +62,7 @@ std::string fmt(const char* f, double v) {
 
 int main(int argc, char** argv) {
   std::string scenes_dir = std::string(REPLAN_DESCRIPTION_DIR) + "/../../../tests/scenarios";
-  std::string json_path, md_path, only;
+  std::string json_path, md_path, only, methods_arg = "rrt,footprint,legbox,astar";
   int seeds = 20, baseline_seeds = 5;
   double budget = 1.0;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -80,6 +81,8 @@ int main(int argc, char** argv) {
       md_path = v;
     else if (a == "--only")
       only = v;
+    else if (a == "--methods")
+      methods_arg = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -97,7 +100,17 @@ int main(int argc, char** argv) {
     if (e.path().extension() == ".yaml" && (only.empty() || e.path().stem() == only)) files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
-  const std::vector<std::string> methods = {"rrt", "footprint", "legbox", "astar"};
+  std::vector<std::string> methods;
+  {
+    std::stringstream ss(methods_arg);
+    for (std::string m; std::getline(ss, m, ',');) {
+      if (m != "rrt" && m != "footprint" && m != "legbox" && m != "astar") {
+        std::fprintf(stderr, "unknown method %s\n", m.c_str());
+        return 1;
+      }
+      methods.push_back(m);
+    }
+  }
   std::ostringstream json, md;
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) < 0) load[0] = -1;
@@ -189,7 +202,7 @@ int main(int argc, char** argv) {
   {
     Scenario sc;
     const std::string open = scenes_dir + "/open_floor_4m.yaml";
-    std::vector<double> latency, planning, splicing;
+    std::vector<double> latency, planning, splicing, cpu;
     int emitted = 0, stops = 0, trials = 0;
     if (loadScenario(open, &sc, &error) == ScenarioStatus::kOk) {
       for (int trial = 0; trial < 20; ++trial) {
@@ -229,7 +242,18 @@ int main(int argc, char** argv) {
         const Footstep target = rep.plannedStep(u + 4).foot;
         w.map->setObstacle("block", ObstacleShape::box(0.15, 0.15, 0.3),
                            ObstaclePose::fromXyzRpy(target.pose.x, target.pose.y, 0.15, 0, 0, 0));
+        timespec c0, c1;
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
         const ReplanOutcome o = rep.update(k, "obstacle moved");
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+        cpu.push_back(1e3 * (c1.tv_sec - c0.tv_sec) + 1e-6 * (c1.tv_nsec - c0.tv_nsec));
+        if (getenv("BENCH_VERBOSE")) {
+          std::fprintf(stderr,
+                       "trial %d u %d: %.1f ms (cpu %.1f), planning %.1f ms, %ld iterations, %ld checks, "
+                       "splice %.1f ms, stop %d %s\n",
+                       trial, u, o.total_ms, cpu.back(), o.planning_ms, static_cast<long>(o.plan_iterations),
+                       static_cast<long>(o.plan_step_checks), o.splice_ms, o.stop, o.message.c_str());
+        }
         ++trials;
         if (o.emitted) {
           ++emitted;
@@ -243,17 +267,19 @@ int main(int argc, char** argv) {
     json << ", \"replanning\": {\"trials\": " << trials << ", \"emitted\": " << emitted << ", \"stops\": " << stops
          << ", \"latency_ms_p50\": " << percentile(latency, 0.5)
          << ", \"latency_ms_p95\": " << percentile(latency, 0.95)
-         << ", \"latency_ms_max\": " << percentile(latency, 1.0)
-         << ", \"planning_ms_p50\": " << percentile(planning, 0.5)
+         << ", \"latency_ms_max\": " << percentile(latency, 1.0) << ", \"cpu_ms_p50\": " << percentile(cpu, 0.5)
+         << ", \"cpu_ms_p95\": " << percentile(cpu, 0.95) << ", \"planning_ms_p50\": " << percentile(planning, 0.5)
          << ", \"planning_ms_p95\": " << percentile(planning, 0.95)
          << ", \"splice_ms_p50\": " << percentile(splicing, 0.5)
          << ", \"splice_ms_p95\": " << percentile(splicing, 0.95) << "}";
     md << "\nReplanning (open_floor_4m, a block dropped on the 5th uncommitted step mid-walk, update() timed): "
        << trials << " trials, " << emitted << " trajectories emitted (" << stops << " stops), latency p50 "
        << fmt("%.1f", percentile(latency, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(latency, 0.95)) << " ms, max "
-       << fmt("%.1f", percentile(latency, 1.0)) << " ms (planning p50 " << fmt("%.1f", percentile(planning, 0.5))
-       << " / p95 " << fmt("%.1f", percentile(planning, 0.95)) << " ms, gait splice p50 "
-       << fmt("%.1f", percentile(splicing, 0.5)) << " / p95 " << fmt("%.1f", percentile(splicing, 0.95)) << " ms)\n";
+       << fmt("%.1f", percentile(latency, 1.0)) << " ms; CPU time of update() p50 " << fmt("%.1f", percentile(cpu, 0.5))
+       << " / p95 " << fmt("%.1f", percentile(cpu, 0.95)) << " ms (planning p50 "
+       << fmt("%.1f", percentile(planning, 0.5)) << " / p95 " << fmt("%.1f", percentile(planning, 0.95))
+       << " ms, gait splice p50 " << fmt("%.1f", percentile(splicing, 0.5)) << " / p95 "
+       << fmt("%.1f", percentile(splicing, 0.95)) << " ms)\n";
   }
   json << "}\n";
   std::printf("%s", json.str().c_str());

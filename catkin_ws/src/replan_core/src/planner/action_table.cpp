@@ -40,6 +40,7 @@ ActionTable::ActionTable(const StepChecker& checker, double separation) : separa
         closing.emplace_back(apex[a] + 1e-3 * error, a);
       }
     }
+    apex_ = apex;
     std::sort(closing.begin(), closing.end());
     for (const auto& c : closing) closing_[idx(s)].push_back(c.second);
   }

@@ -7,6 +7,12 @@
 
 namespace replan {
 
+namespace {
+// m of ranking distance per m of swing apex: the next apex level (5 to 8 cm higher) ranks behind landings 3 to 4 cm
+// further from the target.
+constexpr double kApexWeight = 0.5;
+}  // namespace
+
 FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInformation* si,
                                                std::shared_ptr<const StepChecker> checker,
                                                std::shared_ptr<const ActionTable> table, double yaw_weight,
@@ -28,7 +34,10 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
   for (int a = 0; a < n; ++a) {
     if (used && !used->empty() && (*used)[a]) continue;
     const Pose2D& c = table_->relativeCentre(source.side, a);
-    const double d = std::hypot(c.x - t.x, c.y - t.y) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw));
+    // Higher swings rank behind the neighbouring landings: otherwise the apex variants of one landing, which mostly
+    // fail together (an obstacle on the landing), would take all the checks of an extension.
+    const double d = std::hypot(c.x - t.x, c.y - t.y) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) +
+                     kApexWeight * table_->apex(a);
     ranked_.emplace_back(d, a);
   }
   // Only the head of the ranking is ever checked: a min-heap pops it in order without sorting the rest.

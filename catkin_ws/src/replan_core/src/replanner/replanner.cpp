@@ -371,6 +371,8 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     ++replans_;
     out.plan_status = plan.status;
     out.planning_ms = plan.planning_time_ms;
+    out.plan_iterations = plan.iterations;
+    out.plan_step_checks = plan.step_checks;
     plan_goal_version_ = goal_version_;
     if (plan.status == PlanStatus::kAlreadyAtGoal) {
       state_ = ReplannerState::kGoalReached;
@@ -476,6 +478,8 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   ++replans_;
   out.plan_status = plan.status;
   out.planning_ms = plan.planning_time_ms;
+  out.plan_iterations = plan.iterations;
+  out.plan_step_checks = plan.step_checks;
   if (improve) {
     if (plan.status != PlanStatus::kSolved || plan.cost > params_.shorter_plan_ratio * remainingCost(u)) {
       out.reason.clear();  // nothing better: nothing happened

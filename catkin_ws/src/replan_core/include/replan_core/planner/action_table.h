@@ -23,6 +23,8 @@ class ActionTable {
   const Pose2D& relativeLanding(Side support, int action) const { return landing_[idx(support)][action]; }
   /// Stance centre after `action`, in the frame of a support foot on side `support`.
   const Pose2D& relativeCentre(Side support, int action) const { return centre_[idx(support)][action]; }
+  /// Swing apex height of `action` (m).
+  double apex(int action) const { return apex_[action]; }
   /// Actions that put the swing foot parallel beside the support foot, lowest apex first (may be empty).
   const std::vector<int>& closingActions(Side support) const { return closing_[idx(support)]; }
   /// Largest stance-centre displacement of one step (m): steps to go >= distance / this.
@@ -34,6 +36,7 @@ class ActionTable {
   std::vector<Pose2D> landing_[2];
   std::vector<Pose2D> centre_[2];
   std::vector<int> closing_[2];
+  std::vector<double> apex_;
   double max_advance_ = 0.0;
 };
 

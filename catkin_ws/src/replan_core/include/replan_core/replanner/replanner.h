@@ -62,8 +62,10 @@ struct ReplanOutcome {
   std::string message;     ///< failures
   PlanStatus plan_status = PlanStatus::kTimeout;
   double planning_ms = 0.0;
-  double splice_ms = 0.0;  ///< the gait's generate or splice of the emitted trajectory
-  double total_ms = 0.0;   ///< whole update: revalidation, planning, splicing, checks
+  int64_t plan_iterations = 0;   ///< tree extensions of the planning query
+  int64_t plan_step_checks = 0;  ///< step checks of the planning query
+  double splice_ms = 0.0;        ///< the gait's generate or splice of the emitted trajectory
+  double total_ms = 0.0;         ///< whole update: revalidation, planning, splicing, checks
   double budget_ms = 0.0;
   int first_uncommitted = -1;  ///< trajectory step index where replanning started
   int invalid_step = -1;       ///< first uncommitted step found invalid, -1 if none
