@@ -122,6 +122,16 @@ class PlannerNodeBadInput(unittest.TestCase):
         self.assertTrue(self.wait_for(lambda s: "outside the map" in s.message, 10.0), "goal outside map not reported")
         self.assertEqual(len(self.trajectories), 0)
 
+        # A start in collision: a box where the robot stands. FAILED with a reason, nothing sent.
+        self.obstacles_pub.publish(self.obstacles(self.box("crate", 2.0, 0.0, 0.3), self.box("on_feet", 0.0, 0.0, 0.3)))
+        time.sleep(0.3)
+        self.goal_pub.publish(self.goal(1.0, 0.5, 0.0))
+        self.assertTrue(self.wait_for(lambda s: s.state == PlannerStatus.STATE_FAILED and "start" in s.message, 10.0),
+                        "start in collision not reported: %s" % self.status.message)
+        self.assertEqual(len(self.trajectories), 0)
+        self.obstacles_pub.publish(self.obstacles(self.box("crate", 2.0, 0.0, 0.3)))
+        time.sleep(0.3)
+
         # A flood of point clouds: the node drops most and keeps answering.
         cloud = PointCloud2()
         cloud.header.frame_id = "map"
@@ -146,10 +156,14 @@ class PlannerNodeBadInput(unittest.TestCase):
         self.assertGreater(len(t.samples), 100)
         self.assertTrue(all(math.isfinite(v) for s in t.samples[:50] for v in s.leg_positions))
 
-        # The crate teleports 1.5 m in one update: the node keeps running and still reports.
-        n_status = self.status.header.stamp
-        self.obstacles_pub.publish(self.obstacles(self.box("crate", 2.0, 1.5, 0.3)))
-        self.assertTrue(self.wait_for(lambda s: s.header.stamp > n_status, 10.0), "no status after a teleport")
+        # The crate teleports 1.5 m in one update, onto the goal: the node says so, and sends nothing but a stop.
+        n_sent = len(self.trajectories)
+        self.obstacles_pub.publish(self.obstacles(self.box("crate", 1.0, 0.5, 0.3)))
+        self.assertTrue(self.wait_for(lambda s: "teleported" in s.replan_reason, 10.0),
+                        "teleport not in the replan reason: %s" % self.status.replan_reason)
+        self.assertTrue(self.wait_for(lambda s: s.state in (PlannerStatus.STATE_STOPPING, PlannerStatus.STATE_FAILED),
+                                      10.0), "walking on towards a goal in collision: %s" % self.status.message)
+        self.assertLessEqual(len(self.trajectories), n_sent + 1, "more than one stop after the teleport")
 
 
 if __name__ == "__main__":

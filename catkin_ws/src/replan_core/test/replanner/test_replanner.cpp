@@ -279,5 +279,52 @@ TEST_F(ReplannerTest, RefusalsFallBackToTheLastAcceptedTrajectoryNotToAPendingOn
   for (int i = 0; i < 12; ++i) EXPECT_NEAR(t.samples.front().q[i], played.at(t.start_index).q[i], 1e-9) << i;
 }
 
+// Bad input mid-walk (item 7): a clear status, nothing unsafe emitted: the current trajectory kept or a stop.
+TEST_F(ReplannerTest, ANonFiniteOrCollidingGoalMidWalkStopsWithAReason) {
+  replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  const int64_t k = replanner_->trajectory().timing[1].swing_begin + 10;
+  const int u = replanner_->firstUncommitted(k);
+  replanner_->setGoal(Pose2D(NAN, 0.0, 0.0), 0.1, 0.15);
+  const ReplanOutcome nan_goal = replanner_->update(k, "goal");
+  EXPECT_EQ(nan_goal.plan_status, PlanStatus::kInvalidInput);
+  EXPECT_FALSE(nan_goal.message.empty());
+  EXPECT_EQ(replanner_->state(), ReplannerState::kFailed);
+  ASSERT_TRUE(nan_goal.emitted);  // towards no valid goal: stop before the first uncommitted step
+  EXPECT_TRUE(nan_goal.stop);
+  EXPECT_LE(replanner_->trajectory().timing.size(), static_cast<size_t>(u) + 1);
+  EXPECT_TRUE(replanner_->pending().empty());
+  // Then a goal inside an obstacle: still failed, with the reason, and no new walk.
+  checker_->boxes.push_back(block(1.9, -0.3, 2.1, 0.3));
+  replanner_->setGoal(Pose2D(2.0, 0.0, 0.0), 0.1, 0.15);
+  const ReplanOutcome blocked = replanner_->update(k + 4, "goal");
+  EXPECT_EQ(blocked.plan_status, PlanStatus::kGoalInvalid);
+  EXPECT_NE(blocked.message.find("goal"), std::string::npos) << blocked.message;
+  EXPECT_FALSE(blocked.emitted && !blocked.stop);
+  EXPECT_EQ(replanner_->state(), ReplannerState::kFailed);
+}
+
+TEST_F(ReplannerTest, AnObstacleTeleportingOntoTheCommittedStanceStopsBeforeTheNextStep) {
+  replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  const int64_t k = replanner_->trajectory().timing[1].swing_begin + 10;
+  const int u = replanner_->firstUncommitted(k);
+  // An obstacle jumps onto the landing of the last committed step: the stance replanning starts from collides.
+  const Footstep stance = replanner_->plannedStep(u - 1).foot;
+  checker_->boxes.push_back(
+      block(stance.pose.x - 0.05, stance.pose.y - 0.05, stance.pose.x + 0.05, stance.pose.y + 0.05));
+  const ReplanOutcome o = replanner_->update(k, "obstacle teleported");
+  EXPECT_TRUE(o.replanned);
+  EXPECT_EQ(o.plan_status, PlanStatus::kStartInvalid);
+  EXPECT_NE(o.message.find("start"), std::string::npos) << o.message;
+  EXPECT_NE(o.reason.find("obstacle teleported"), std::string::npos) << o.reason;
+  // Nothing that walks on past the committed steps is emitted: a stop, or the trajectory as it was.
+  EXPECT_FALSE(o.emitted && !o.stop);
+  if (o.emitted) {
+    EXPECT_LE(replanner_->trajectory().timing.size(), static_cast<size_t>(u) + 1);
+    EXPECT_TRUE(replanner_->pending().empty());
+  }
+}
+
 }  // namespace
 }  // namespace replan
