@@ -17,6 +17,8 @@ improvement_time: 0.0            # s improving after the first solution of a for
 goal_bias: 0.2                   # [0, 1]
 seed: 1                          # RNG seed, [0, 2^30]
 committed_steps: 2               # the step being executed and the next one, [1, 10]
+horizon_steps: 8                 # uncommitted steps one generated trajectory walks (0: the whole plan), [0, 1000]
+extend_below: 4                  # pending steps are spliced on below this many uncommitted steps, [1, 100]
 server_margin: 0.30              # s between sending a trajectory and its first sample, [0, 2]; covers generation,
                                   # transport and validation of a long trajectory on a loaded machine
 max_budget: 1.0                  # s, planning budget cap, [0.01, 60]

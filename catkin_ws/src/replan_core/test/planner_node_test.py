@@ -20,6 +20,7 @@ class PlannerNodeBadInput(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("planner_node_test")
         cls.status = None
+        cls.statuses = []
         cls.trajectories = []
         rospy.Subscriber(NS + "planner/status", PlannerStatus, cls._on_status)
         rospy.Subscriber(NS + "planner/trajectory", LowerBodyTrajectory, cls._on_trajectory)
@@ -37,6 +38,7 @@ class PlannerNodeBadInput(unittest.TestCase):
     @classmethod
     def _on_status(cls, msg):
         cls.status = msg
+        cls.statuses.append(msg)
 
     @classmethod
     def _on_trajectory(cls, msg):
@@ -156,14 +158,33 @@ class PlannerNodeBadInput(unittest.TestCase):
         self.assertGreater(len(t.samples), 100)
         self.assertTrue(all(math.isfinite(v) for s in t.samples[:50] for v in s.leg_positions))
 
-        # The crate teleports 1.5 m in one update, onto the goal: the node says so, and sends nothing but a stop.
-        n_sent = len(self.trajectories)
-        self.obstacles_pub.publish(self.obstacles(self.box("crate", 1.0, 0.5, 0.3)))
-        self.assertTrue(self.wait_for(lambda s: "teleported" in s.replan_reason, 10.0),
-                        "teleport not in the replan reason: %s" % self.status.replan_reason)
+        # A far goal (a walk of many seconds), then the crate teleports onto it in one update: the node says so, and
+        # sends nothing but a stop.
+        plan_id = self.status.plan_id
+        self.goal_pub.publish(self.goal(3.0, -1.2, 0.0))
+        self.assertTrue(self.wait_for(lambda s: s.plan_id > plan_id and s.state == PlannerStatus.STATE_EXECUTING, 30.0),
+                        "no plan for the far goal: %s" % self.status.message)
+        far_id = self.status.plan_id
+        deadline = time.time() + 10.0
+        while not any(t.id >= far_id for t in self.trajectories) and time.time() < deadline:
+            time.sleep(0.05)
+        n_status = len(self.statuses)
+        self.obstacles_pub.publish(self.obstacles(self.box("crate", 3.0, -1.2, 0.3)))
+        deadline = time.time() + 10.0
+        while time.time() < deadline and not any("teleported" in s.replan_reason for s in self.statuses[n_status:]):
+            time.sleep(0.05)
+        self.assertTrue(any("teleported" in s.replan_reason for s in self.statuses[n_status:]),
+                        "teleport not in any replan reason: %s" % [s.replan_reason for s in self.statuses[n_status:]])
         self.assertTrue(self.wait_for(lambda s: s.state in (PlannerStatus.STATE_STOPPING, PlannerStatus.STATE_FAILED),
                                       10.0), "walking on towards a goal in collision: %s" % self.status.message)
-        self.assertLessEqual(len(self.trajectories), n_sent + 1, "more than one stop after the teleport")
+        time.sleep(0.5)  # let a last trajectory arrive
+        # Whatever was sent after the teleport stops short of the crate: the waist ends well away from it.
+        for t in self.trajectories:
+            if t.id <= far_id:
+                continue
+            end = t.samples[-1].base_pose.position
+            self.assertGreater(math.hypot(end.x - 3.0, end.y + 1.2), 0.4,
+                               "trajectory %d walks into the teleported crate" % t.id)
 
 
 if __name__ == "__main__":

@@ -198,7 +198,8 @@ void trajectoryToMsg(const LowerBodyTrajectory& t, uint32_t id, const std::vecto
 }
 
 void footstepsToMsg(const LowerBodyTrajectory& t, int from, int first_uncommitted, uint32_t id,
-                    const std::string& frame_id, const ros::Time& stamp, replan_msgs::Footsteps* msg) {
+                    const std::string& frame_id, const ros::Time& stamp, replan_msgs::Footsteps* msg,
+                    const std::vector<Footstep>& pending) {
   msg->header.frame_id = frame_id;
   msg->header.stamp = stamp;
   msg->plan_id = id;
@@ -224,6 +225,7 @@ void footstepsToMsg(const LowerBodyTrajectory& t, int from, int first_uncommitte
   };
   add(support);
   for (size_t j = static_cast<size_t>(std::max(0, from)); j + 2 < t.footsteps.size(); ++j) add(t.footsteps[j + 2]);
+  for (const Footstep& f : pending) add(f);
   msg->first_uncommitted = first_uncommitted - from + 1;
 }
 

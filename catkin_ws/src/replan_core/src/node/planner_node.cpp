@@ -126,6 +126,7 @@ class PlannerNode {
              floor[2], floor[3], start[0], start[1], start[2]);
     int seed = static_cast<int>(planner_params_.seed);
     int committed = replanner_params_.committed_steps;
+    int horizon = replanner_params_.horizon_steps, extend_below = replanner_params_.extend_below;
     bool ok = param("resolution", &resolution_, 0.005, 0.2) && param("update_rate", &update_rate_, 0.5, 100.0) &&
               param("marker_rate", &marker_rate_, 0.1, 30.0) && param("max_cloud_rate", &max_cloud_rate_, 0.1, 100.0) &&
               param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
@@ -134,7 +135,8 @@ class PlannerNode {
               param("time_budget", &planner_params_.time_budget, 0.01, 60.0) &&
               param("improvement_time", &planner_params_.improvement_time, 0.0, 60.0) &&
               param("goal_bias", &planner_params_.goal_bias, 0.0, 1.0) && param("seed", &seed, 0, 1 << 30) &&
-              param("committed_steps", &committed, 1, 10) &&
+              param("committed_steps", &committed, 1, 10) && param("horizon_steps", &horizon, 0, 1000) &&
+              param("extend_below", &extend_below, 1, 100) &&
               param("server_margin", &replanner_params_.server_margin, 0.0, 2.0) &&
               param("max_budget", &replanner_params_.max_budget, 0.01, 60.0) &&
               param("improvement_budget", &replanner_params_.improvement_budget, 0.0, 10.0) &&
@@ -143,6 +145,8 @@ class PlannerNode {
     if (!ok) return false;
     planner_params_.seed = static_cast<uint32_t>(seed);
     replanner_params_.committed_steps = committed;
+    replanner_params_.horizon_steps = horizon;
+    replanner_params_.extend_below = extend_below;
     std::string error;
     if (!planner_params_.validate(&error) || !replanner_params_.validate(&error)) {
       ROS_FATAL("planner: %s", error.c_str());
@@ -333,8 +337,10 @@ class PlannerNode {
     if (!replanner_->hasTrajectory()) return;
     replan_msgs::Footsteps msg;
     const int64_t k = currentCycle();
+    std::vector<Footstep> pending;
+    for (const PlannedStep& p : replanner_->pending()) pending.push_back(p.foot);
     footstepsToMsg(replanner_->trajectory(), replanner_->stepInProgress(k), replanner_->firstUncommitted(k),
-                   replanner_->trajectoryId(), frame_id_, ros::Time::now(), &msg);
+                   replanner_->trajectoryId(), frame_id_, ros::Time::now(), &msg, pending);
     footsteps_pub_.publish(msg);
   }
 

@@ -36,8 +36,10 @@ bool pointsFromCloud(const sensor_msgs::PointCloud2& c, std::vector<Eigen::Vecto
 
 void trajectoryToMsg(const LowerBodyTrajectory& t, uint32_t id, const std::vector<std::string>& joint_names,
                      const std::string& frame_id, const ros::Time& stamp, replan_msgs::LowerBodyTrajectory* msg);
-/// Ψᴺ from the current support foot at step `from` on.
+/// Ψᴺ from the current support foot at step `from` on: the trajectory's steps, then `pending` (the planned steps
+/// beyond the gait horizon).
 void footstepsToMsg(const LowerBodyTrajectory& t, int from, int first_uncommitted, uint32_t id,
-                    const std::string& frame_id, const ros::Time& stamp, replan_msgs::Footsteps* msg);
+                    const std::string& frame_id, const ros::Time& stamp, replan_msgs::Footsteps* msg,
+                    const std::vector<Footstep>& pending = {});
 
 }  // namespace replan
