@@ -20,6 +20,10 @@
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
   <arg name="ns" default="replan"/>
+  <arg name="lockstep" default="false"/>         <!-- simulated time (/clock) paced by the controller's commands -->
+  <arg name="lockstep_speed" default="1.0"/>     <!-- lockstep at most this times real time (0 = unpaced) -->
+  <arg name="shutdown_on_end" default="true"/>   <!-- the simulator exits 1 s after the run ends -->
+  <arg name="planner_required" default="true"/>  <!-- false: the rest keeps running when the planner dies -->
 
   <include file="$(find replan_bringup)/launch/sim.launch">
     <arg name="ns" value="$(arg ns)"/>
@@ -27,6 +31,9 @@
     <arg name="robot" value="$(arg robot)"/>
     <arg name="camera" value="$(arg camera)"/>
     <arg name="result" value="$(arg result)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="lockstep_speed" value="$(arg lockstep_speed)"/>
+    <arg name="shutdown_on_end" value="$(arg shutdown_on_end)"/>
   </include>
 
   <!-- The simulator's motion capture is the localization that the server relays to the planner. -->
@@ -53,6 +60,7 @@
     <include file="$(find replan_bringup)/launch/planner.launch">
       <arg name="ns" value="$(arg ns)"/>
       <arg name="robot" value="$(arg robot)"/>
+      <arg name="required" value="$(arg planner_required)"/>
     </include>
   </group>
 

@@ -9,8 +9,9 @@
   <arg name="ns" default="replan"/>
   <arg name="config" default="$(find replan_bringup)/config/planner.yaml"/>
   <arg name="robot" default="hrp2c"/>
+  <arg name="required" default="true"/>       <!-- false: the stack survives the planner's death (tests) -->
   <group ns="$(arg ns)">
-    <node pkg="replan_core" type="planner" name="planner" output="screen" required="true">
+    <node pkg="replan_core" type="planner" name="planner" output="screen" required="$(arg required)">
       <rosparam command="load" file="$(arg config)"/>
       <param name="robot" value="$(arg robot)"/>
     </node>

@@ -14,7 +14,9 @@
   <arg name="robot_override" default=""/>     <!-- non-empty: simulate this robot instead of the scenario's -->
   <arg name="config" default="$(find replan_bringup)/config/sim.yaml"/>
   <arg name="camera" default=""/>              <!-- "", "true" or "false": override the scenario's depth camera -->
-  <arg name="lockstep" default="false"/>
+  <arg name="lockstep" default="false"/>         <!-- true: /clock and use_sim_time; the controller follows it -->
+  <arg name="lockstep_speed" default="1.0"/>     <!-- lockstep at most this times real time (0 = unpaced) -->
+  <arg name="shutdown_on_end" default="true"/>   <!-- exit 1 s after the run ends (false: keep simulating) -->
   <arg name="wait_for_start" default="true"/>  <!-- false: scenario time starts with the node, not the start signal -->
   <arg name="result" default=""/>              <!-- path of the run result JSON -->
   <arg name="robot_state_publisher" default="true"/>
@@ -27,6 +29,8 @@
       <param name="robot" value="$(arg robot_override)" type="str"/>
       <param name="camera/enabled" value="$(arg camera)" type="str"/>
       <param name="lockstep" value="$(arg lockstep)"/>
+      <param name="lockstep_speed" value="$(arg lockstep_speed)"/>
+      <param name="shutdown_on_end" value="$(arg shutdown_on_end)"/>
       <param name="wait_for_start" value="$(arg wait_for_start)"/>
       <param name="result_path" value="$(arg result)"/>
     </node>

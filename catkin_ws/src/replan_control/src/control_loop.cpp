@@ -1,8 +1,5 @@
 #include "replan_control/control_loop.h"
 
-#include <time.h>
-
-#include <cerrno>
 #include <cmath>
 #include <future>
 #include <stdexcept>
@@ -10,21 +7,6 @@
 namespace replan {
 namespace control {
 namespace {
-
-constexpr int64_t kNsPerS = 1000000000;
-
-int64_t toNs(const timespec& t) { return static_cast<int64_t>(t.tv_sec) * kNsPerS + t.tv_nsec; }
-timespec fromNs(int64_t ns) {
-  timespec t;
-  t.tv_sec = static_cast<time_t>(ns / kNsPerS);
-  t.tv_nsec = static_cast<long>(ns % kNsPerS);
-  return t;
-}
-int64_t monotonicNs() {
-  timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return toNs(t);
-}
 
 bool finite(const ControlSample& s) {
   for (double q : s.q)
@@ -145,17 +127,16 @@ void ControlLoop::shutdown() {
 
 void ControlLoop::threadMain() {
   const int64_t period = static_cast<int64_t>(std::llround(config_.dt * 1e9));
-  int64_t deadline = monotonicNs();
+  int64_t deadline = clock_->firstDeadline(period);
   while (!quit_.load(std::memory_order_relaxed)) {
-    deadline += period;
-    const timespec wake = fromNs(deadline);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR) {
-    }
-    const int64_t woke = monotonicNs();
+    while (!quit_.load(std::memory_order_relaxed) && clock_->nowNs() < deadline) clock_->sleepUntil(deadline);
+    if (quit_.load(std::memory_order_relaxed)) break;
+    const int64_t woke = clock_->nowNs();
     step();
-    const int64_t done = monotonicNs();
+    const int64_t done = clock_->nowNs();
     // A late cycle is never skipped: the next deadlines stay on the grid and the loop catches up.
     statistics_.recordCycle(woke - deadline, done > deadline + period, deadline);
+    deadline += period;
   }
 }
 

@@ -40,6 +40,10 @@ struct RunResult {
   double sim_time_s = 0.0;
   double max_contact_depth_m = 0.0;
   double real_time_factor = 0.0;
+  /// "wall": simulation and controller each on the wall clock; "lockstep": the controller follows the simulator's
+  /// /clock, so controller lateness is measured in simulated time (late only when the simulator went on without it).
+  std::string clock = "wall";
+  uint64_t lockstep_timeouts = 0;  ///< 5 ms boundaries passed without the controller's command (lockstep only)
   std::vector<std::string> floor_zone_log;
 };
 

@@ -118,6 +118,8 @@ class BulletSimNode {
 
   bool lockstep_ = false;
   double lockstep_timeout_ = 1.0;
+  double lockstep_speed_ = 1.0;  // at most this times real time; 0 = as fast as the controller answers
+  ros::Time last_command_stamp_;
   bool wait_for_start_ = true;
   bool publish_goal_ = true;
   bool publish_floor_zones_ = true;
@@ -132,7 +134,7 @@ class BulletSimNode {
   std::unordered_map<std::string, int> joint_index_;
   Eigen::VectorXd cmd_q_, cmd_qd_, q_, qd_, state_q_, state_qd_;
   int64_t last_cycle_ = -1;
-  uint64_t commands_ = 0, rejected_commands_ = 0;
+  uint64_t commands_ = 0, rejected_commands_ = 0, rejected_states_ = 0, lockstep_timeouts_ = 0;
 
   RunResult status_;  // the fields read from the planner, server and controller
   uint32_t last_plan_id_ = 0;
@@ -240,6 +242,15 @@ bool BulletSimNode::init(std::string* error) {
 
   lockstep_ = param(pnh_, "lockstep", false);
   lockstep_timeout_ = param(pnh_, "lockstep_timeout", lockstep_timeout_);
+  lockstep_speed_ = param(pnh_, "lockstep_speed", lockstep_speed_);
+  if (!(lockstep_timeout_ > 0.0 && lockstep_timeout_ <= 60.0)) {
+    *error = "~lockstep_timeout must be in (0, 60] s";
+    return false;
+  }
+  if (!(lockstep_speed_ >= 0.0 && lockstep_speed_ <= 100.0)) {
+    *error = "~lockstep_speed must be in [0, 100] (0 = unpaced)";
+    return false;
+  }
   wait_for_start_ = param(pnh_, "wait_for_start", wait_for_start_);
   publish_goal_ = param(pnh_, "publish_goal", publish_goal_);
   publish_floor_zones_ = param(pnh_, "publish_floor_zones", publish_floor_zones_);
@@ -335,6 +346,7 @@ void BulletSimNode::onCommand(const replan_msgs::JointCommand::ConstPtr& msg) {
   cmd_q_ = q_;
   cmd_qd_ = qd_;
   last_cycle_ = msg->cycle;
+  last_command_stamp_ = std::max(last_command_stamp_, msg->header.stamp);
   ++commands_;
   world_.motors().setTargets(cmd_q_, cmd_qd_);
   if (start_time_ < 0.0 && !wait_for_start_) start_time_ = world_.time();
@@ -364,6 +376,16 @@ void BulletSimNode::onServer(const replan_msgs::ServerStatus::ConstPtr& msg) {
 }
 
 void BulletSimNode::onController(const replan_msgs::ControllerState::ConstPtr& msg) {
+  // The run result reports these figures: a malformed or stale state must not overwrite them.
+  const bool ok = msg->mode <= replan_msgs::ControllerState::MODE_STOPPING && msg->cycle >= 0 &&
+                  std::isfinite(msg->dt) && msg->dt > 0.0 && std::isfinite(msg->late_threshold_us) &&
+                  std::isfinite(msg->histogram_bin_us) && std::isfinite(msg->lateness_max_us);
+  if (!ok || (status_.controller.received && static_cast<uint64_t>(msg->cycle) < status_.controller.cycles)) {
+    ++rejected_states_;
+    ROS_WARN_THROTTLE(5.0, "bullet_sim: rejected a controller state (bad field or cycle going back); %lu so far",
+                      static_cast<unsigned long>(rejected_states_));
+    return;
+  }
   ControllerSummary& c = status_.controller;
   c.received = true;
   c.cycles = static_cast<uint64_t>(std::max<int64_t>(0, msg->cycle));
@@ -569,6 +591,8 @@ void BulletSimNode::finish(const std::string& reason) {
   r.end_reason = reason;
   const double wall = (ros::WallTime::now() - wall_start_).toSec();
   r.real_time_factor = wall > 0.0 ? world_.time() / wall : 0.0;
+  r.clock = lockstep_ ? "lockstep" : "wall";
+  r.lockstep_timeouts = lockstep_timeouts_;
   ROS_INFO(
       "bullet_sim: run ended (%s): reached_goal=%d fell=%d contacts=%lu zone_violations=%d steps=%d "
       "final error %.3f m / %.3f rad; %lu commands, %lu rejected",
@@ -606,12 +630,18 @@ void BulletSimNode::run() {
     const int64_t k = world_.steps();
     if (k % control_steps == 0) {
       ros::spinOnce();
-      // Lockstep: once the controller runs, do not advance past a 5 ms slot without its command.
-      if (lockstep_ && start_time_ >= 0.0 && last_cycle_ >= 0) {
-        const int64_t expected = static_cast<int64_t>(std::floor(runTime() / 0.005 + 1e-6));
+      // Lockstep: once a controller answers on this clock, do not advance past a 5 ms boundary before it has sent
+      // the command of that cycle (stamped at the boundary by a controller following /clock).
+      if (lockstep_ && commands_ > 0) {
+        const ros::Time boundary = stamp();
         const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(lockstep_timeout_);
-        while (ros::ok() && last_cycle_ < expected && ros::WallTime::now() < give_up) {
-          ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0005));
+        while (ros::ok() && last_command_stamp_ < boundary && ros::WallTime::now() < give_up) {
+          ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0002));
+        }
+        if (last_command_stamp_ < boundary) {
+          ++lockstep_timeouts_;
+          ROS_WARN_THROTTLE(5.0, "bullet_sim: no controller command for t=%.3f s within %.1f s; advancing (%lu times)",
+                            boundary.toSec(), lockstep_timeout_, static_cast<unsigned long>(lockstep_timeouts_));
         }
       }
     }
@@ -628,7 +658,8 @@ void BulletSimNode::run() {
     }
     world_.step();
     const RunState state = monitor_->update(world_, runTime());
-    if (lockstep_) {
+    // /clock at the control boundaries only (200 Hz): every node of the stack receives it, rospy ones included.
+    if (lockstep_ && world_.steps() % control_steps == 0) {
       rosgraph_msgs::Clock c;
       c.clock = stamp();
       clock_pub_.publish(c);
@@ -649,8 +680,10 @@ void BulletSimNode::run() {
       end_at = world_.time() + 1.0;
     }
     if (end_at >= 0.0 && world_.time() >= end_at && shutdown_on_end_) break;
-    if (!lockstep_) {
-      next.tv_nsec += static_cast<long>(dt * 1e9);
+    // Pacing: real time, or in lockstep at most lockstep_speed times real time.
+    const double period = lockstep_ ? (lockstep_speed_ > 0.0 ? dt / lockstep_speed_ : 0.0) : dt;
+    if (period > 0.0) {
+      next.tv_nsec += static_cast<long>(period * 1e9);
       while (next.tv_nsec >= 1000000000L) {
         next.tv_nsec -= 1000000000L;
         ++next.tv_sec;
@@ -661,8 +694,9 @@ void BulletSimNode::run() {
       if (behind > 0.05) {  // more than 50 ms behind: drop the debt instead of running fast to catch up
         next = now;
         ++overruns;
-        ROS_WARN_THROTTLE(5.0, "bullet_sim: physics behind real time (%lu resyncs)",
-                          static_cast<unsigned long>(overruns));
+        if (!lockstep_)
+          ROS_WARN_THROTTLE(5.0, "bullet_sim: physics behind real time (%lu resyncs)",
+                            static_cast<unsigned long>(overruns));
       } else {
         clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
       }

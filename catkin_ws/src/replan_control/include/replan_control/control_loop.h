@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "replan_control/control_sample.h"
+#include "replan_control/cycle_clock.h"
 #include "replan_control/lateness_statistics.h"
 #include "replan_control/realtime_setup.h"
 #include "replan_control/robot_interface.h"
@@ -81,8 +82,13 @@ class ControlLoop {
   /// The posture held until the first trajectory (and the initial timeline). Call before start().
   void setInitialPosture(const ControlSample& hold);
 
+  /// The loop's time base (default CLOCK_MONOTONIC); `clock` must outlive the loop. Call before start().
+  void setClock(CycleClock* clock) { clock_ = clock ? clock : &monotonic_clock_; }
+  const CycleClock& clock() const { return *clock_; }
+
   /// Starts the real-time thread: SCHED_FIFO, mlockall and CPU pinning as configured, then the cycle at
-  /// absolute deadlines (clock_nanosleep, CLOCK_MONOTONIC, TIMER_ABSTIME). Returns what the system granted.
+  /// absolute deadlines of the clock (clock_nanosleep, CLOCK_MONOTONIC, TIMER_ABSTIME by default). Returns what
+  /// the system granted.
   RealtimeSetup start();
   /// Stops and joins the thread.
   void shutdown();
@@ -124,6 +130,8 @@ class ControlLoop {
   RobotInterface* robot_;
   NoStabilizer no_stabilizer_;
   Stabilizer* stabilizer_;
+  MonotonicCycleClock monotonic_clock_;
+  CycleClock* clock_ = &monotonic_clock_;
   CommandLayout layout_;
   std::vector<double> posture_template_;  ///< every actuated joint; legs overwritten each cycle
   TrajectoryHandoff handoff_;

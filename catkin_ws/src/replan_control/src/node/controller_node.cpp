@@ -12,6 +12,7 @@
 #include "replan_control/control_loop.h"
 #include "replan_control/ros/conversions.h"
 #include "replan_control/ros/parameters.h"
+#include "replan_control/ros/ros_cycle_clock.h"
 #include "replan_control/ros/topic_robot_interface.h"
 #include "replan_control/standing_posture.h"
 
@@ -59,6 +60,9 @@ class ControllerNode {
     robot_interface_ = std::make_unique<TopicRobotInterface>(nh_, "joint_command", "measured_state", names, frame_id_);
     loop_ = std::make_unique<ControlLoop>(*robot_, c, robot_interface_.get(), nullptr);
     loop_->setInitialPosture(initial);
+    // Under use_sim_time (a lockstep simulator) the loop follows /clock instead of CLOCK_MONOTONIC.
+    if (ros::Time::isSimTime()) loop_->setClock(&ros_clock_);
+    ROS_INFO("controller: cycle clock %s", loop_->clock().name());
 
     state_pub_ = nh_.advertise<replan_msgs::ControllerState>("controller/state", 5, true);
     diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
@@ -94,7 +98,9 @@ class ControllerNode {
   void onTrajectory(const replan_msgs::LowerBodyTrajectory::ConstPtr& msg) {
     std::string reason;
     SubmitStatus status = SubmitStatus::kMalformed;
-    if (msg->joint_names != leg_names_) {
+    if (msg->start_index < 0) {
+      reason = "negative start index " + std::to_string(msg->start_index);
+    } else if (msg->joint_names != leg_names_) {
       reason = "joint names do not match the robot's leg joints";
     } else if (!(std::abs(msg->dt - loop_->config().dt) < 1e-9)) {
       reason = "dt " + std::to_string(msg->dt) + " is not the controller period";
@@ -187,6 +193,7 @@ class ControllerNode {
   std::shared_ptr<const Robot> robot_;
   std::vector<std::string> leg_names_;
   std::unique_ptr<TopicRobotInterface> robot_interface_;
+  RosCycleClock ros_clock_;
   std::unique_ptr<ControlLoop> loop_;
   std::vector<ControlSample> samples_;
   ros::Publisher state_pub_, diagnostics_pub_;

@@ -12,7 +12,7 @@ constexpr double kMaxGoalTilt = 0.1;  // rad: a goal orientation must be (nearly
 bool finite(double v) { return std::isfinite(v); }
 }  // namespace
 
-bool checkHeader(const std_msgs::Header& h, const std::string& frame_id, ros::Time* last, std::string* why) {
+bool checkHeader(const std_msgs::Header& h, const std::string& frame_id, const ros::Time* last, std::string* why) {
   if (h.frame_id != frame_id) {
     *why = "frame_id '" + h.frame_id + "' is not '" + frame_id + "'";
     return false;
@@ -21,7 +21,11 @@ bool checkHeader(const std_msgs::Header& h, const std::string& frame_id, ros::Ti
     *why = "stamp goes backwards (" + std::to_string((*last - h.stamp).toSec()) + " s)";
     return false;
   }
-  if (last) *last = h.stamp;
+  const ros::Time now = ros::Time::now();
+  if (!now.isZero() && h.stamp > now + ros::Duration(kMaxStampFuture)) {
+    *why = "stamp " + std::to_string((h.stamp - now).toSec()) + " s in the future";
+    return false;
+  }
   return true;
 }
 

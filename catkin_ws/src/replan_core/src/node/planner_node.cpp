@@ -163,23 +163,29 @@ class PlannerNode {
   int64_t currentCycle() const {
     if (!have_state_) return 0;
     if (state_mode_ == replan_msgs::ControllerState::MODE_IDLE) return state_cycle_;
-    return state_cycle_ + static_cast<int64_t>((wallSeconds() - state_wall_) / state_dt_);
+    // ROS time, not wall time: under use_sim_time the controller follows the simulator's clock.
+    return state_cycle_ + static_cast<int64_t>((ros::Time::now().toSec() - state_time_) / state_dt_);
   }
 
   void onObstacles(const replan_msgs::Obstacles3D::ConstPtr& msg) {
     const double t_received = wallSeconds();
     std::string why;
     if (!checkHeader(msg->header, frame_id_, &last_obstacles_stamp_, &why)) return reject("obstacles_3d", why);
+    // All or nothing: an obstacle missing from a frame is removed, so a frame with one bad entry is dropped whole
+    // rather than taken as "every other obstacle left".
+    std::vector<std::pair<ObstacleShape, ObstaclePose>> parsed(msg->obstacles.size());
     std::set<std::string> seen;
+    for (size_t i = 0; i < msg->obstacles.size(); ++i) {
+      const auto& o = msg->obstacles[i];
+      if (!obstacleFromMsg(o, &parsed[i].first, &parsed[i].second, &why)) return reject("obstacles_3d", why);
+      if (!seen.insert(o.id).second) return reject("obstacles_3d", "obstacle id '" + o.id + "' appears twice");
+    }
+    last_obstacles_stamp_ = msg->header.stamp;
     bool changed = false, teleported = false;
-    for (const auto& o : msg->obstacles) {
-      ObstacleShape shape;
-      ObstaclePose pose;
-      if (!obstacleFromMsg(o, &shape, &pose, &why)) {
-        reject("obstacles_3d", why);
-        continue;
-      }
-      seen.insert(o.id);
+    for (size_t i = 0; i < msg->obstacles.size(); ++i) {
+      const auto& o = msg->obstacles[i];
+      const ObstacleShape& shape = parsed[i].first;
+      const ObstaclePose& pose = parsed[i].second;
       auto it = last_positions_.find(o.id);
       if (it != last_positions_.end() && (it->second - pose.position).norm() < 1e-6 && map_->hasObstacle(o.id)) {
         continue;  // unchanged: nothing to do
@@ -219,6 +225,7 @@ class PlannerNode {
     last_cloud_wall_ = t_received;
     std::vector<Eigen::Vector3d> points;
     if (!pointsFromCloud(*msg, &points, &why)) return reject("points", why);
+    last_cloud_stamp_ = msg->header.stamp;
     // The cloud is in the map frame; without a sensor origin in the message, rays start above the robot.
     const Eigen::Vector3d origin(start_.x, start_.y, 1.5);
     CloudInsertion ins;
@@ -239,6 +246,7 @@ class PlannerNode {
     if (!checkHeader(msg->header, frame_id_, &last_goal_stamp_, &why) || !goalFromMsg(*msg, &goal, &why)) {
       return reject("goal", why);
     }
+    last_goal_stamp_ = msg->header.stamp;
     setGoal(goal, msg->tolerance_xy, msg->tolerance_yaw);
   }
 
@@ -253,8 +261,10 @@ class PlannerNode {
 
   void onStart(const replan_msgs::StartSignal::ConstPtr& msg) {
     if (msg->command == replan_msgs::StartSignal::START) {
-      started_ = true;
-      tick("start", wallSeconds());
+      // Planning starts when the controller reports that it runs (onControllerState): before that the server
+      // rejects every trajectory ("the controller has not started") and each rejection would trigger a replan.
+      ROS_INFO("planner: start signal; planning once the controller runs");
+      publishStatus();
     } else if (msg->command == replan_msgs::StartSignal::STOP) {
       replanner_->clearGoal();
       publishStatus();
@@ -274,8 +284,11 @@ class PlannerNode {
     // Age the state by its stamp, not by when this callback ran: while a planning query holds the node's only
     // thread, states queue up, and dating them at processing time would put k_now behind the controller.
     const double age = msg->header.stamp.isZero() ? 0.0 : (ros::Time::now() - msg->header.stamp).toSec();
-    state_wall_ = wallSeconds() - std::min(std::max(age, 0.0), 2.0);
-    if (msg->mode != replan_msgs::ControllerState::MODE_IDLE) started_ = true;
+    state_time_ = ros::Time::now().toSec() - std::min(std::max(age, 0.0), 2.0);
+    if (!started_ && msg->mode != replan_msgs::ControllerState::MODE_IDLE) {
+      started_ = true;
+      tick("start", wallSeconds());
+    }
   }
 
   void onServerStatus(const replan_msgs::ServerStatus::ConstPtr& msg) {
@@ -302,6 +315,7 @@ class PlannerNode {
       if (next.setZone(z, &why) != MapStatus::kOk) return reject("obstacles_2d", "'" + z.id + "': " + why);
     }
     *zones_ = next;
+    last_zones_stamp_ = msg->header.stamp;
     tick("floor zones changed", wallSeconds());
   }
 
@@ -412,7 +426,7 @@ class PlannerNode {
   double last_cloud_wall_ = -1e9;
   bool started_ = false, have_state_ = false;
   int64_t state_cycle_ = 0;
-  double state_dt_ = 0.005, state_wall_ = 0.0;
+  double state_dt_ = 0.005, state_time_ = 0.0;  // ROS time (s) at which the last controller state was current
   uint8_t state_mode_ = 0;
   uint64_t rejected_inputs_ = 0, teleports_ = 0, clouds_dropped_ = 0, server_rejections_ = 0, cells_revision_ = ~0ULL;
   std::string last_reason_, last_message_;

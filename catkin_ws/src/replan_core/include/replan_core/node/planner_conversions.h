@@ -22,8 +22,11 @@
 namespace replan {
 
 /// Frame and stamp checks of a message header: the frame must be `frame_id`, the stamp must not go backwards
-/// from `last` (updated on success).
-bool checkHeader(const std_msgs::Header& h, const std::string& frame_id, ros::Time* last, std::string* why);
+/// from `last` nor lie more than kMaxStampFuture ahead of now. `last` is not updated: the caller stores the stamp
+/// once the whole message is valid, so that a rejected message cannot make later valid ones look old.
+bool checkHeader(const std_msgs::Header& h, const std::string& frame_id, const ros::Time* last, std::string* why);
+/// s: a stamp further ahead than this is garbage (it would make every later message "go backwards").
+constexpr double kMaxStampFuture = 5.0;
 /// A finite pose with a unit quaternion (within kQuaternionNormTolerance).
 bool poseFromMsg(const geometry_msgs::Pose& p, ObstaclePose* out, std::string* why);
 bool obstacleFromMsg(const replan_msgs::Obstacle3D& o, ObstacleShape* shape, ObstaclePose* pose, std::string* why);

@@ -1,0 +1,171 @@
+#!/usr/bin/python3
+"""End-to-end checks of the whole stack (simulator, server, controller, planner), as a rostest node.
+
+~check selects what is asserted:
+  reach           the simulator's run result (~result_path, written when the run ends): goal reached, no fall,
+                  no robot-obstacle contact, no floor-zone violation, and at most ~max_late_cycles controller
+                  cycles later than 2.5 ms.
+  unreachable     the planner reports STATE_FAILED with a reason; the robot stays standing where it started.
+  planner_killed  once the robot walks, the planner node (~planner_node) is killed; the robot comes to rest in
+                  double support, standing, and the controller holds.
+Other parameters: ~timeout (s of ROS time for the whole check), ~rest_time (s the robot must stay still).
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+import unittest
+
+import rospy
+import rostest
+from replan_msgs.msg import ControllerState, MeasuredState, PlannerStatus
+
+PKG = "replan_bringup"
+
+
+def tilt_of(q):
+    """Angle between the waist's z axis and the vertical (rad)."""
+    zz = 1.0 - 2.0 * (q.x * q.x + q.y * q.y)
+    return math.acos(max(-1.0, min(1.0, zz)))
+
+
+class Observer:
+    """The latest controller state, planner status and measured state, plus the worst posture seen."""
+
+    def __init__(self):
+        self.controller = None
+        self.planner = None
+        self.measured = None
+        self.start_z = None
+        self.max_tilt = 0.0
+        self.min_z_ratio = 1.0
+        rospy.Subscriber("controller/state", ControllerState, self._on_controller, queue_size=5)
+        rospy.Subscriber("planner/status", PlannerStatus, self._on_planner, queue_size=20)
+        rospy.Subscriber("measured_state", MeasuredState, self._on_measured, queue_size=5)
+
+    def _on_controller(self, m):
+        self.controller = m
+
+    def _on_planner(self, m):
+        self.planner = m
+
+    def _on_measured(self, m):
+        p, q = m.base_pose.position, m.base_pose.orientation
+        if not all(math.isfinite(v) for v in (p.x, p.y, p.z, q.x, q.y, q.z, q.w)):
+            return
+        if self.start_z is None:
+            self.start_z = p.z
+        self.max_tilt = max(self.max_tilt, tilt_of(q))
+        self.min_z_ratio = min(self.min_z_ratio, p.z / self.start_z)
+        self.measured = m
+
+    def speed(self):
+        v = self.measured.base_twist.linear
+        return math.sqrt(v.x * v.x + v.y * v.y + v.z * v.z)
+
+    def xy(self):
+        p = self.measured.base_pose.position
+        return p.x, p.y
+
+
+def wait_for(predicate, timeout, what):
+    """Waits (ROS time, which is simulated time in lockstep) until predicate() holds; fails the test otherwise."""
+    deadline = rospy.Time.now() + rospy.Duration(timeout)
+    wall_deadline = time.time() + 4.0 * timeout + 60.0  # a stalled /clock must not hang the test
+    while not rospy.is_shutdown() and rospy.Time.now() < deadline and time.time() < wall_deadline:
+        if predicate():
+            return True
+        time.sleep(0.05)
+    raise AssertionError("timed out after %.0f s waiting for %s" % (timeout, what))
+
+
+class EndToEnd(unittest.TestCase):
+    def setUp(self):
+        self.check = rospy.get_param("~check", "reach")
+        self.timeout = float(rospy.get_param("~timeout", 120.0))
+        self.obs = Observer()
+
+    def test_run(self):
+        getattr(self, "_check_" + self.check)()
+
+    # ---- reach: the simulator's run result ----
+    def _check_reach(self):
+        path = rospy.get_param("~result_path")
+        max_late = int(rospy.get_param("~max_late_cycles", 0))
+        wait_for(lambda: os.path.exists(path) and os.path.getsize(path) > 0, self.timeout, "the run result " + path)
+        time.sleep(0.2)  # the simulator writes the file in one go; let it close
+        with open(path) as f:
+            r = json.load(f)
+        rospy.loginfo("check_run: result %s", json.dumps(r, sort_keys=True))
+        ctl = r.get("controller", {})
+        summary = "%s: reached_goal=%s fell=%s contacts=%s zones=%s late=%s final_error=%s end=%s" % (
+            r.get("scenario"), r.get("reached_goal"), r.get("fell"), r.get("robot_obstacle_contacts"),
+            r.get("floor_zone_violations"), ctl.get("late_cycles_over_2_5ms"), r.get("final_pose_error"),
+            r.get("end_reason"))
+        print("check_run: " + summary)
+        self.assertFalse(r["fell"], summary)
+        self.assertTrue(r["reached_goal"], summary)
+        self.assertEqual(r["robot_obstacle_contacts"], 0, summary)
+        self.assertEqual(r["floor_zone_violations"], 0, summary)
+        self.assertGreater(ctl.get("cycles", 0), 0, "the controller never reported: " + summary)
+        self.assertLessEqual(ctl["late_cycles_over_2_5ms"], max_late, summary)
+
+    # ---- unreachable goal: the planner says why, the robot stays standing ----
+    def _check_unreachable(self):
+        o = self.obs
+        wait_for(lambda: o.planner is not None and o.planner.state == PlannerStatus.STATE_FAILED, self.timeout,
+                 "the planner to report STATE_FAILED")
+        reason = o.planner.message
+        print("check_run: planner failed: '%s' (failures %d)" % (reason, o.planner.failures))
+        self.assertTrue(reason.strip(), "the planner failed without saying why")
+        wait_for(lambda: o.measured is not None and o.controller is not None, 10.0, "measured and controller state")
+        rospy.sleep(float(rospy.get_param("~rest_time", 3.0)))
+        x, y = o.xy()
+        print("check_run: robot at (%.3f, %.3f), speed %.4f m/s, max tilt %.3f rad, min height ratio %.3f, "
+              "controller mode %d" % (x, y, o.speed(), o.max_tilt, o.min_z_ratio, o.controller.mode))
+        self.assertEqual(o.planner.state, PlannerStatus.STATE_FAILED)
+        self.assertLess(math.hypot(x, y), 0.05, "the robot moved without a plan")
+        self.assertNotEqual(o.controller.mode, ControllerState.MODE_RUNNING, "the controller still plays steps")
+        self.assert_standing()
+
+    # ---- planner killed mid-walk: the robot comes to rest ----
+    def _check_planner_killed(self):
+        o = self.obs
+        node = rospy.get_param("~planner_node", "/replan/planner")
+        walked = float(rospy.get_param("~walk_before_kill", 0.4))
+        wait_for(lambda: o.measured is not None and math.hypot(*o.xy()) > walked, self.timeout,
+                 "the robot to walk %.2f m" % walked)
+        x0, y0 = o.xy()
+        print("check_run: killing %s at (%.3f, %.3f)" % (node, x0, y0))
+        subprocess.call(["rosnode", "kill", node])
+        rest = float(rospy.get_param("~rest_time", 2.0))
+        still_since = [None]
+
+        def at_rest():
+            c = o.controller
+            if c is None or c.mode != ControllerState.MODE_HOLDING or o.speed() > 0.01:
+                still_since[0] = None
+                return False
+            now = rospy.Time.now()
+            if still_since[0] is None:
+                still_since[0] = now
+            return (now - still_since[0]).to_sec() >= rest
+
+        wait_for(at_rest, 30.0, "the robot to come to rest with the controller holding")
+        x, y = o.xy()
+        print("check_run: at rest at (%.3f, %.3f) after %.3f m more; max tilt %.3f rad, min height ratio %.3f" %
+              (x, y, math.hypot(x - x0, y - y0), o.max_tilt, o.min_z_ratio))
+        self.assertEqual(o.controller.last_sample.support, 0, "not in double support")
+        self.assert_standing()
+
+    def assert_standing(self):
+        o = self.obs
+        self.assertLess(o.max_tilt, 0.3, "the waist tilted %.3f rad" % o.max_tilt)
+        self.assertGreater(o.min_z_ratio, 0.85, "the waist dropped to %.3f of its height" % o.min_z_ratio)
+
+
+if __name__ == "__main__":
+    rospy.init_node("check_run")
+    rostest.rosrun(PKG, "check_run", EndToEnd, sys.argv)
