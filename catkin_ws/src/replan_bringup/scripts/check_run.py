@@ -4,7 +4,8 @@
 ~check selects what is asserted:
   reach           the simulator's run result (~result_path, written when the run ends): goal reached, no fall,
                   no robot-obstacle contact, no floor-zone violation, and at most ~max_late_cycles controller
-                  cycles later than 2.5 ms.
+                  cycles later than 2.5 ms. In lockstep the controller's lateness is on the simulated clock, and
+                  the simulator must never have advanced without the controller's command.
   unreachable     the planner reports STATE_FAILED with a reason; the robot stays standing where it started.
   planner_killed  once the robot walks, the planner node (~planner_node) is killed; the robot comes to rest in
                   double support, standing, and the controller holds.
@@ -111,6 +112,9 @@ class EndToEnd(unittest.TestCase):
         self.assertEqual(r["floor_zone_violations"], 0, summary)
         self.assertGreater(ctl.get("cycles", 0), 0, "the controller never reported: " + summary)
         self.assertLessEqual(ctl["late_cycles_over_2_5ms"], max_late, summary)
+        if r.get("clock") == "lockstep":
+            # On the simulated clock a cycle is late only when the simulator went on without its command.
+            self.assertEqual(r.get("lockstep_timeouts"), 0, "the simulator advanced without the controller")
 
     # ---- unreachable goal: the planner says why, the robot stays standing ----
     def _check_unreachable(self):
