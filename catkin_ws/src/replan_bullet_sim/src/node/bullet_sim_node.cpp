@@ -138,7 +138,6 @@ class BulletSimNode {
 
   RunResult status_;  // the fields read from the planner, server and controller
   uint32_t last_plan_id_ = 0;
-  uint32_t last_replans_ = 0;
 
   ros::Subscriber command_sub_, start_sub_, planner_sub_, server_sub_, controller_sub_;
   ros::Publisher zones_pub_, joint_state_pub_, measured_pub_, contacts_pub_, mocap_pub_, goal_pub_, markers_pub_,
@@ -361,11 +360,11 @@ void BulletSimNode::onStart(const replan_msgs::StartSignal::ConstPtr& msg) {
 }
 
 void BulletSimNode::onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg) {
-  // A new latency sample each time the planner reports a new replan.
-  if (msg->replans != last_replans_ || msg->plan_id != last_plan_id_) {
+  // A latency sample per new trajectory that answered an update (the planner reports 0 for periodic ones); a
+  // replan that sent nothing leaves the previous latency in the status, which must not be counted again.
+  if (msg->plan_id != last_plan_id_) {
     if (msg->replan_latency_ms > 0.0 && std::isfinite(msg->replan_latency_ms))
       status_.replan_latencies_ms.push_back(msg->replan_latency_ms);
-    last_replans_ = msg->replans;
     last_plan_id_ = msg->plan_id;
   }
   status_.replans = msg->replans;

@@ -336,7 +336,9 @@ class PlannerNode {
       const ros::Time stamp = ros::Time::now();
       trajectoryToMsg(replanner_->trajectory(), o.id, joint_names_, frame_id_, stamp, &msg);
       trajectory_pub_.publish(msg);
-      if (t_received > 0.0) last_latency_ms_ = 1e3 * (wallSeconds() - t_received);
+      // A trajectory from a periodic tick (revalidation, shorter plan) answers no update: report no latency rather
+      // than the previous one again, which the run statistics would count once per replan.
+      last_latency_ms_ = t_received > 0.0 ? 1e3 * (wallSeconds() - t_received) : 0.0;
       publishFootsteps();
       publishVolumes();
     }
