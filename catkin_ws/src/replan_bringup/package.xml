@@ -11,5 +11,8 @@
   <depend>replan_control</depend>
   <depend>replan_bullet_sim</depend>
   <depend>replan_description</depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>interactive_markers</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <test_depend>rostest</test_depend>
 </package>

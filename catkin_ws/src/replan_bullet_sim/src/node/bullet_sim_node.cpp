@@ -29,6 +29,7 @@
 
 #include "replan_bullet_sim/depth_camera.h"
 #include "replan_bullet_sim/mocap_emulator.h"
+#include "replan_bullet_sim/obstacle_overrides.h"
 #include "replan_bullet_sim/run_monitor.h"
 #include "replan_bullet_sim/scene_loader.h"
 #include "replan_bullet_sim/standing_posture.h"
@@ -92,6 +93,7 @@ class BulletSimNode {
   void onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg);
   void onServer(const replan_msgs::ServerStatus::ConstPtr& msg);
   void onController(const replan_msgs::ControllerState::ConstPtr& msg);
+  void onOverride(const replan_msgs::Obstacles3D::ConstPtr& msg);
   ros::Time stamp() const { return lockstep_ ? ros::Time(kClockOffset + world_.time()) : ros::Time::now(); }
   double runTime() const { return start_time_ < 0.0 ? -1.0 : world_.time() - start_time_; }
   void publishGoal(const Pose2D& goal);
@@ -111,6 +113,7 @@ class BulletSimNode {
   SimulatedWorld world_;
   std::unique_ptr<RunMonitor> monitor_;
   std::unique_ptr<MocapEmulator> mocap_;
+  std::unique_ptr<ObstacleOverrides> overrides_;
   std::unique_ptr<DepthCamera> camera_;
   int camera_link_ = -1;
   Eigen::Isometry3d camera_offset_ = Eigen::Isometry3d::Identity();
@@ -138,7 +141,7 @@ class BulletSimNode {
   uint32_t last_plan_id_ = 0;
   uint32_t last_replans_ = 0;
 
-  ros::Subscriber command_sub_, start_sub_, planner_sub_, server_sub_, controller_sub_;
+  ros::Subscriber command_sub_, start_sub_, planner_sub_, server_sub_, controller_sub_, override_sub_;
   ros::Publisher zones_pub_, joint_state_pub_, measured_pub_, contacts_pub_, mocap_pub_, goal_pub_, markers_pub_,
       camera_pub_, clock_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
@@ -186,6 +189,9 @@ bool BulletSimNode::init(std::string* error) {
   mo.seed = static_cast<uint32_t>(param(pnh_, "mocap/seed", static_cast<int>(mo.seed)));
   if (!mo.validate(error)) return false;
   mocap_ = std::make_unique<MocapEmulator>(mo);
+  std::vector<std::string> obstacle_ids;
+  for (const SceneObstacle& o : scene_.obstacles) obstacle_ids.push_back(o.body.id);
+  overrides_ = std::make_unique<ObstacleOverrides>(obstacle_ids);
 
   // The camera: the scenario may ask for it; the launch argument (a string "", "true" or "false") overrides.
   // Given on the command line (_camera/enabled:=true) it arrives as a bool, from the launch file as a string.
@@ -270,6 +276,7 @@ bool BulletSimNode::init(std::string* error) {
   planner_sub_ = nh_.subscribe("planner/status", 50, &BulletSimNode::onPlanner, this);
   server_sub_ = nh_.subscribe("server/status", 50, &BulletSimNode::onServer, this);
   controller_sub_ = nh_.subscribe("controller/state", 10, &BulletSimNode::onController, this);
+  override_sub_ = nh_.subscribe("sim/obstacle_override", 10, &BulletSimNode::onOverride, this);
 
   std::vector<geometry_msgs::TransformStamped> statics(1);
   statics[0].header.stamp = stamp();
@@ -380,6 +387,20 @@ void BulletSimNode::onController(const replan_msgs::ControllerState::ConstPtr& m
   c.lateness_p99_us = msg->lateness_p99_us;
   c.lateness_p999_us = msg->lateness_p999_us;
   c.lateness_max_us = msg->lateness_max_us;
+}
+
+void BulletSimNode::onOverride(const replan_msgs::Obstacles3D::ConstPtr& msg) {
+  // Only the ids and poses count; the shapes are the scenario's.
+  for (const replan_msgs::Obstacle3D& o : msg->obstacles) {
+    const geometry_msgs::Pose& p = o.pose;
+    const OverrideStatus s =
+        overrides_->set(msg->header.frame_id, o.id, Eigen::Vector3d(p.position.x, p.position.y, p.position.z),
+                        Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z));
+    if (s != OverrideStatus::kOk) {
+      ROS_WARN_THROTTLE(1.0, "bullet_sim: obstacle override of '%s' rejected: %s (%lu rejected so far)", o.id.c_str(),
+                        toString(s), static_cast<unsigned long>(overrides_->rejected()));
+    }
+  }
 }
 
 void BulletSimNode::publishGoal(const Pose2D& goal) {
@@ -571,10 +592,11 @@ void BulletSimNode::finish(const std::string& reason) {
   r.real_time_factor = wall > 0.0 ? world_.time() / wall : 0.0;
   ROS_INFO(
       "bullet_sim: run ended (%s): reached_goal=%d fell=%d contacts=%lu zone_violations=%d steps=%d "
-      "final error %.3f m / %.3f rad; %lu commands, %lu rejected",
+      "final error %.3f m / %.3f rad; %lu commands, %lu rejected; %lu obstacle overrides, %lu rejected",
       reason.c_str(), r.reached_goal, r.fell, static_cast<unsigned long>(r.robot_obstacle_contacts),
       r.floor_zone_violations, r.steps_executed, r.final_xy_error, r.final_yaw_error,
-      static_cast<unsigned long>(commands_), static_cast<unsigned long>(rejected_commands_));
+      static_cast<unsigned long>(commands_), static_cast<unsigned long>(rejected_commands_),
+      static_cast<unsigned long>(overrides_->accepted()), static_cast<unsigned long>(overrides_->rejected()));
   if (!result_path_.empty()) {
     std::string error;
     if (writeRunResult(r, result_path_, &error)) {
@@ -617,8 +639,11 @@ void BulletSimNode::run() {
     }
     const double rt = runTime();
     for (int i = 0; i < world_.numObstacles(); ++i) {
-      if (scene_.obstacles[i].motion.moves())
+      if (const Eigen::Isometry3d* held = overrides_->pose(i)) {
+        world_.setObstaclePose(i, *held);
+      } else if (scene_.obstacles[i].motion.moves()) {
         world_.setObstaclePose(i, scene_.obstacles[i].motion.poseAt(std::max(0.0, rt)));
+      }
     }
     while (rt >= 0.0 && next_goal_change_ < scene_.goal_changes.size() &&
            rt >= scene_.goal_changes[next_goal_change_].t) {
