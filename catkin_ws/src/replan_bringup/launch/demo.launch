@@ -20,6 +20,9 @@
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
   <arg name="ns" default="replan"/>
+  <arg name="planner_config" default=""/>        <!-- a YAML of planner parameters over config/planner.yaml -->
+  <arg name="planner_prefix" default=""/>        <!-- launch-prefix of the planner (another host, a netns) -->
+  <arg name="interactive" default="true"/>       <!-- interactive markers that drag the obstacles in rviz -->
 
   <include file="$(find replan_bringup)/launch/sim.launch">
     <arg name="ns" value="$(arg ns)"/>
@@ -53,6 +56,8 @@
     <include file="$(find replan_bringup)/launch/planner.launch">
       <arg name="ns" value="$(arg ns)"/>
       <arg name="robot" value="$(arg robot)"/>
+      <arg name="launch_prefix" value="$(arg planner_prefix)"/>
+      <arg name="extra_config" value="$(arg planner_config)"/>
     </include>
   </group>
 
@@ -63,6 +68,8 @@
     <node pkg="replan_bringup" type="monitor_markers.py" name="monitor_markers">
       <param name="robot_config" value="$(find replan_description)/config/$(arg robot).yaml"/>
     </node>
+    <!-- Dragging an obstacle in rviz overrides its pose in the simulator; the planner replans on it. -->
+    <node if="$(arg interactive)" pkg="replan_bringup" type="obstacle_markers.py" name="obstacle_markers"/>
   </group>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find replan_bringup)/../../../rviz_configs/demo.rviz"/>

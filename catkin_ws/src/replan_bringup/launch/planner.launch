@@ -9,9 +9,13 @@
   <arg name="ns" default="replan"/>
   <arg name="config" default="$(find replan_bringup)/config/planner.yaml"/>
   <arg name="robot" default="hrp2c"/>
+  <arg name="extra_config" default=""/>   <!-- a YAML loaded after config: a scene's overrides -->
+  <arg name="launch_prefix" default=""/>  <!-- e.g. run it on another host or network namespace -->
   <group ns="$(arg ns)">
-    <node pkg="replan_core" type="planner" name="planner" output="screen" required="true">
+    <node pkg="replan_core" type="planner" name="planner" output="screen" required="true"
+          launch-prefix="$(arg launch_prefix)">
       <rosparam command="load" file="$(arg config)"/>
+      <rosparam if="$(eval extra_config != '')" command="load" file="$(arg extra_config)"/>
       <param name="robot" value="$(arg robot)"/>
     </node>
   </group>
