@@ -67,6 +67,10 @@
     </node>
     <node pkg="replan_bringup" type="monitor_markers.py" name="monitor_markers">
       <param name="robot_config" value="$(find replan_description)/config/$(arg robot).yaml"/>
+      <!-- the status text floats at the top left of demo.rviz's view, clear of the walk -->
+      <param name="text_x" value="5.5"/>
+      <param name="text_y" value="3.0"/>
+      <param name="text_z" value="1.5"/>
     </node>
     <!-- Dragging an obstacle in rviz overrides its pose in the simulator; the planner replans on it. -->
     <node if="$(arg interactive)" pkg="replan_bringup" type="obstacle_markers.py" name="obstacle_markers"/>

@@ -1,0 +1,230 @@
+#!/usr/bin/python3
+"""rviz with rviz_configs/demo.rviz on the running stack, under Xvfb.
+
+- every enabled display's topic in the config is published;
+- a screenshot shows the robot where the view puts it and the footsteps in their left and right colours;
+- dragging an obstacle (interactive-marker feedback, as rviz sends it) onto a planned footstep moves it in the
+  simulator and the planner replans.
+
+The robot's expected place in the image is computed from the config's orbit view (focal point, distance, yaw,
+pitch, field of view) and the robot's pose from tf, so a wrong view, a robot that is not drawn or footsteps that are
+not drawn all fail the test. Parameters: ~config (the .rviz file), ~screenshot (where the PNG goes), ~walk_time
+(s of walking before the screenshot).
+"""
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+import tf2_ros
+import yaml
+from PIL import Image
+from geometry_msgs.msg import Pose
+from replan_msgs.msg import Footsteps, Obstacles3D, PlannerStatus
+from visualization_msgs.msg import InteractiveMarkerFeedback
+
+
+def display_topics(displays):
+    """(display name, topic) of every enabled display, nested groups included."""
+    out = []
+    for d in displays or []:
+        if not d.get("Enabled", False):
+            continue
+        for key, value in d.items():
+            if key.endswith("Topic") and isinstance(value, str) and value:
+                out.append((d.get("Name", d.get("Class")), value))
+        out += display_topics(d.get("Displays"))
+    return out
+
+
+def orbit_projection(view, width, height):
+    """Projects a map-frame point to pixel coordinates of the render panel for rviz's orbit view."""
+    f = np.array([view["Focal Point"]["X"], view["Focal Point"]["Y"], view["Focal Point"]["Z"]], dtype=float)
+    yaw, pitch, dist = float(view["Yaw"]), float(view["Pitch"]), float(view["Distance"])
+    eye = f + dist * np.array([math.cos(yaw) * math.cos(pitch), math.sin(yaw) * math.cos(pitch), math.sin(pitch)])
+    forward = (f - eye) / np.linalg.norm(f - eye)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    fov = float(view.get("Field of View", 0.785398))  # vertical
+    focal = 0.5 * height / math.tan(0.5 * fov)
+
+    def project(p):
+        d = np.asarray(p, dtype=float) - eye
+        z = d.dot(forward)
+        return (0.5 * width + focal * d.dot(right) / z, 0.5 * height - focal * d.dot(up) / z)
+
+    return project, focal / dist
+
+
+def longest_run(flags):
+    """[begin, end) of the longest run of True."""
+    best, start = (0, 0), None
+    for i, f in enumerate(list(flags) + [False]):
+        if f and start is None:
+            start = i
+        elif not f and start is not None:
+            best = max(best, (start, i), key=lambda r: r[1] - r[0])
+            start = None
+    return best
+
+
+def render_area(img, background, tol=6):
+    """(x0, y0, x1, y1) of the render panel: the longest runs of columns and rows that are mostly of the background
+    colour (what is drawn covers part of it, the other panels have none of it)."""
+    mask = np.all(np.abs(img.astype(int) - np.array(background)) <= tol, axis=2)
+    x0, x1 = longest_run(mask.mean(axis=0) > 0.25)
+    y0, y1 = longest_run(mask[:, x0:x1].mean(axis=1) > 0.25)
+    if x1 - x0 < 100 or y1 - y0 < 100:
+        return None
+    return x0, y0, x1, y1
+
+
+class RvizView(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_rviz_view")
+        cls.config_path = rospy.get_param("~config")
+        cls.shot = rospy.get_param("~screenshot", "/tmp/replan_rviz_view.png")
+        cls.walk_time = rospy.get_param("~walk_time", 12.0)
+        with open(cls.config_path) as f:
+            cls.config = yaml.safe_load(f)
+        cls.tmp = tempfile.mkdtemp(prefix="replan_rviz_")
+        cls.procs = []
+        display = None
+        for n in range(90, 140):  # a display nobody uses
+            if not os.path.exists("/tmp/.X11-unix/X%d" % n) and not os.path.exists("/tmp/.X%d-lock" % n):
+                display = ":%d" % n
+                break
+        assert display, "no free X display number"
+        geometry = cls.config["Window Geometry"]
+        screen = "%dx%dx24" % (int(geometry["Width"]) + 40, int(geometry["Height"]) + 40)
+        cls.procs.append(subprocess.Popen(["Xvfb", display, "-screen", "0", screen, "-nolisten", "tcp"],
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        cls.env = dict(os.environ, DISPLAY=display)
+        for _ in range(50):
+            if subprocess.call(["xdpyinfo"], env=cls.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) == 0:
+                break
+            time.sleep(0.2)
+        else:
+            raise AssertionError("Xvfb did not come up on " + display)
+        cls.rviz_log = open(os.path.join(cls.tmp, "rviz.log"), "w")
+        cls.procs.append(subprocess.Popen(["rosrun", "rviz", "rviz", "-d", cls.config_path, "__name:=rviz_under_test"],
+                                          env=cls.env, stdout=cls.rviz_log, stderr=subprocess.STDOUT))
+
+    @classmethod
+    def tearDownClass(cls):
+        for p in reversed(cls.procs):
+            p.terminate()
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def rviz_said(self):
+        self.rviz_log.flush()
+        with open(self.rviz_log.name) as f:
+            return f.read()[-2000:]
+
+    def test_1_every_display_topic_is_published(self):
+        topics = display_topics(self.config["Visualization Manager"]["Displays"])
+        self.assertGreaterEqual(len(topics), 6, "the config lost its displays: %s" % topics)
+        seen = {}
+        subs = [rospy.Subscriber(t, rospy.AnyMsg, lambda m, t=t: seen.__setitem__(t, True)) for _, t in topics]
+        deadline = time.time() + 60.0
+        while time.time() < deadline and len(seen) < len(set(t for _, t in topics)):
+            time.sleep(0.2)
+        for s in subs:
+            s.unregister()
+        missing = ["%s (%s)" % (n, t) for n, t in topics if t not in seen]
+        self.assertFalse(missing, "displays whose topic is not published: %s" % ", ".join(missing))
+
+    def test_2_screenshot_shows_robot_and_footsteps(self):
+        footsteps = rospy.wait_for_message("/replan/footsteps", Footsteps, timeout=60)
+        self.assertGreater(len(footsteps.steps), 2)
+        time.sleep(self.walk_time)  # walking: the footsteps are drawn, the robot is between them
+        self.assertIsNone(self.procs[-1].poll(), "rviz exited; see its log")
+        buf = tf2_ros.Buffer()
+        tf2_ros.TransformListener(buf)
+        base = buf.lookup_transform("map", "base_link", rospy.Time(0), rospy.Duration(10.0)).transform.translation
+        subprocess.check_call(["import", "-window", "root", self.shot], env=self.env)
+        img = np.asarray(Image.open(self.shot).convert("RGB"))
+        self.assertGreater(img.std(), 10.0, "blank screenshot; rviz said: %s" % self.rviz_said())
+        options = self.config["Visualization Manager"]["Global Options"]
+        background = [int(v) for v in str(options["Background Color"]).split(";")]
+        area = render_area(img, background)
+        self.assertIsNotNone(area, "no render panel of the background colour %s in the screenshot" % background)
+        x0, y0, x1, y1 = area
+        panel = img[y0:y1, x0:x1].astype(int)
+        r, g, b = panel[..., 0], panel[..., 1], panel[..., 2]
+        # Footsteps: shaded left (0.1, 0.8, 0.2) green and right (0.9, 0.2, 0.2) red cubes.
+        green = (g > 90) & (g > 1.6 * r) & (g > 1.6 * b)
+        red = (r > 110) & (r > 2.0 * g) & (r > 2.0 * b)
+        self.assertGreater(int(green.sum()), 30, "no left (green) footsteps in the screenshot")
+        self.assertGreater(int(red.sum()), 30, "no right (red) footsteps in the screenshot")
+        # The robot: white, grey and dark links, around where the view projects the base.
+        project, px_per_m = orbit_projection(self.config["Visualization Manager"]["Views"]["Current"], x1 - x0, y1 - y0)
+        u, v = project([base.x, base.y, base.z])
+        u_feet, v_feet = project([base.x, base.y, 0.0])
+        half = max(8, int(0.6 * px_per_m))  # the robot's reach around its base, standing or fallen
+        self.assertTrue(0 <= u < x1 - x0 and 0 <= v < y1 - y0, "the view does not show the robot at %.2f %.2f (%d %d)"
+                        % (base.x, base.y, u, v))
+        top, bottom = int(min(v, v_feet) - half), int(max(v, v_feet) + half)
+        box = panel[max(0, top):bottom, max(0, int(u - half)):int(u + half)]
+        # The robot's white and grey links: bright neutral pixels. The grid lines are darker, the swept volumes
+        # blue, the occupied cells coloured; an empty floor of this size has almost none (measured: 2 in 40000).
+        neutral = (np.abs(box[..., 0] - box[..., 2]) < 25) & (np.abs(box[..., 1] - box[..., 2]) < 25)
+        robot_pixels = int((neutral & (box.mean(axis=2) > 125)).sum())
+        self.assertGreater(robot_pixels, 150, "no robot where the view projects its base (%d, %d): %d bright grey "
+                           "pixels in %s" % (u, v, robot_pixels, box.shape[:2]))
+        rospy.loginfo("rviz view: render panel %s, robot at (%d, %d) with %d grey pixels, %d green and %d red "
+                      "footstep pixels, screenshot %s", area, u, v, robot_pixels, green.sum(), red.sum(), self.shot)
+
+    def test_3_dragging_an_obstacle_onto_the_path_makes_the_planner_replan(self):
+        footsteps = rospy.wait_for_message("/replan/footsteps", Footsteps, timeout=30)
+        free = [s for i, s in enumerate(footsteps.steps) if i >= max(2, footsteps.first_uncommitted)]
+        self.assertTrue(free, "no uncommitted step left to block")
+        target = free[len(free) // 2]  # far enough ahead to stay uncommitted while the test runs
+        pub = rospy.Publisher("/replan/obstacle_markers/feedback", InteractiveMarkerFeedback, queue_size=10)
+        deadline = time.time() + 10
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.1)
+        p = Pose()
+        p.position.x, p.position.y, p.position.z = target.x, target.y, 0.3
+        p.orientation.w = 1.0
+        for event in (InteractiveMarkerFeedback.MOUSE_DOWN, InteractiveMarkerFeedback.POSE_UPDATE,
+                      InteractiveMarkerFeedback.MOUSE_UP):
+            fb = InteractiveMarkerFeedback(client_id="test_rviz_view", marker_name="box", control_name="drag_xy",
+                                           event_type=event, pose=p)
+            fb.header.frame_id = "map"
+            fb.header.stamp = rospy.Time.now()
+            pub.publish(fb)
+            time.sleep(0.2)
+        deadline = time.time() + 20
+        moved = avoided = False
+        while time.time() < deadline and not (moved and avoided):
+            mocap = rospy.wait_for_message("/replan/mocap/obstacles_3d", Obstacles3D, timeout=5)
+            box = [o for o in mocap.obstacles if o.id == "box"][0].pose.position
+            moved = moved or math.hypot(box.x - target.x, box.y - target.y) < 1e-3
+            latest = rospy.wait_for_message("/replan/footsteps", Footsteps, timeout=5)
+            # A new plan whose feet keep off the box (0.3 m square): the planner replanned around it.
+            avoided = latest.plan_id != footsteps.plan_id and all(
+                max(abs(s.x - target.x), abs(s.y - target.y)) > 0.15 for s in latest.steps)
+        status = rospy.wait_for_message("/replan/planner/status", PlannerStatus, timeout=5)
+        self.assertTrue(moved, "the dragged box is not where it was dropped (%.2f %.2f)" % (target.x, target.y))
+        self.assertTrue(avoided, "no new plan around the box dropped on step (%.2f %.2f) of plan %d (%d steps, first "
+                        "uncommitted %d); latest plan %d; planner: state %d, %d replans, %s %s"
+                        % (target.x, target.y, footsteps.plan_id, len(footsteps.steps), footsteps.first_uncommitted,
+                           latest.plan_id, status.state, status.replans, status.replan_reason, status.message))
+        rospy.loginfo("rviz view: box dropped on (%.2f, %.2f); plan %d -> %d; planner: %s", target.x, target.y,
+                      footsteps.plan_id, latest.plan_id, status.replan_reason or status.message)
+
+if __name__ == "__main__":
+    rostest.rosrun("replan_bringup", "test_rviz_view", RvizView)
