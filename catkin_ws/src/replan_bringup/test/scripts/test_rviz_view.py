@@ -146,7 +146,7 @@ class RvizView(unittest.TestCase):
         missing = ["%s (%s)" % (n, t) for n, t in topics if t not in seen]
         self.assertFalse(missing, "displays whose topic is not published: %s" % ", ".join(missing))
 
-    def test_2_screenshot_shows_robot_and_footsteps(self):
+    def test_3_screenshot_shows_robot_and_footsteps(self):
         footsteps = rospy.wait_for_message("/replan/footsteps", Footsteps, timeout=60)
         self.assertGreater(len(footsteps.steps), 2)
         time.sleep(self.walk_time)  # walking: the footsteps are drawn, the robot is between them
@@ -187,7 +187,15 @@ class RvizView(unittest.TestCase):
         rospy.loginfo("rviz view: render panel %s, robot at (%d, %d) with %d grey pixels, %d green and %d red "
                       "footstep pixels, screenshot %s", area, u, v, robot_pixels, green.sum(), red.sum(), self.shot)
 
-    def test_3_dragging_an_obstacle_onto_the_path_makes_the_planner_replan(self):
+    def test_2_dragging_an_obstacle_onto_the_path_makes_the_planner_replan(self):
+        # While the robot walks a plan with steps to go (the footsteps are latched: they may be of a finished walk).
+        deadline = time.time() + 60
+        while time.time() < deadline:
+            status = rospy.wait_for_message("/replan/planner/status", PlannerStatus, timeout=10)
+            if status.state == PlannerStatus.STATE_EXECUTING and status.steps_remaining >= 5:
+                break
+            time.sleep(0.2)
+        self.assertEqual(status.state, PlannerStatus.STATE_EXECUTING, "the planner is not walking a plan")
         footsteps = rospy.wait_for_message("/replan/footsteps", Footsteps, timeout=30)
         free = [s for i, s in enumerate(footsteps.steps) if i >= max(2, footsteps.first_uncommitted)]
         self.assertTrue(free, "no uncommitted step left to block")
