@@ -10,9 +10,13 @@
   <arg name="config" default="$(find replan_bringup)/config/planner.yaml"/>
   <arg name="robot" default="hrp2c"/>
   <arg name="required" default="true"/>       <!-- false: the stack survives the planner's death (tests) -->
+  <arg name="extra_config" default=""/>   <!-- a YAML loaded after config: a scene's overrides -->
+  <arg name="launch_prefix" default=""/>  <!-- e.g. run it on another host or network namespace -->
   <group ns="$(arg ns)">
-    <node pkg="replan_core" type="planner" name="planner" output="screen" required="$(arg required)">
+    <node pkg="replan_core" type="planner" name="planner" output="screen" required="$(arg required)"
+          launch-prefix="$(arg launch_prefix)">
       <rosparam command="load" file="$(arg config)"/>
+      <rosparam if="$(eval extra_config != '')" command="load" file="$(arg extra_config)"/>
       <param name="robot" value="$(arg robot)"/>
     </node>
   </group>
