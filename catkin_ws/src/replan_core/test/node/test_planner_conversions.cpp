@@ -34,6 +34,7 @@ replan_msgs::Obstacle3D box(double x, double y, double z) {
 }  // namespace
 
 TEST(PlannerConversions, UnknownFrameAndStampsGoingBackwardsAreRejected) {
+  ros::Time::init();  // the far-future check reads ros::Time::now(); no node in this test
   std_msgs::Header h;
   h.frame_id = "odom";
   h.stamp = ros::Time(10.0);
