@@ -45,7 +45,8 @@ TEST(PlannerConversions, UnknownFrameAndStampsGoingBackwardsAreRejected) {
   EXPECT_TRUE(last.isZero());  // a rejected message does not move the clock
   h.frame_id = "map";
   EXPECT_TRUE(checkHeader(h, "map", &last, &why));
-  EXPECT_EQ(last, ros::Time(10.0));
+  EXPECT_TRUE(last.isZero());  // the node stores the stamp itself, once the whole message is valid
+  last = h.stamp;
   h.stamp = ros::Time(9.0);
   EXPECT_FALSE(checkHeader(h, "map", &last, &why));
   EXPECT_NE(why.find("backwards"), std::string::npos) << why;
