@@ -129,9 +129,12 @@ void ControlLoop::threadMain() {
   const int64_t period = static_cast<int64_t>(std::llround(config_.dt * 1e9));
   int64_t deadline = clock_->firstDeadline(period);
   while (!quit_.load(std::memory_order_relaxed)) {
-    while (!quit_.load(std::memory_order_relaxed) && clock_->nowNs() < deadline) clock_->sleepUntil(deadline);
+    int64_t woke = clock_->nowNs();
+    while (woke < deadline && !quit_.load(std::memory_order_relaxed)) {
+      clock_->sleepUntil(deadline);
+      woke = clock_->nowNs();
+    }
     if (quit_.load(std::memory_order_relaxed)) break;
-    const int64_t woke = clock_->nowNs();
     step();
     const int64_t done = clock_->nowNs();
     // A late cycle is never skipped: the next deadlines stay on the grid and the loop catches up.

@@ -32,6 +32,5 @@ class ParameterReader {
 /// Appends key = value to a diagnostic status.
 void addDiagnosticValue(diagnostic_msgs::DiagnosticStatus* status, const std::string& key, const std::string& value);
 
-
 }  // namespace control
 }  // namespace replan
