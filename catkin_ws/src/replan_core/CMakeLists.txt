@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 # ROS packages: used by the planner node and tools only, never by the core library.
-find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs geometry_msgs sensor_msgs visualization_msgs std_msgs tf2_ros)
+find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs geometry_msgs sensor_msgs visualization_msgs std_msgs tf2 tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(ompl REQUIRED)
 find_package(fcl REQUIRED)

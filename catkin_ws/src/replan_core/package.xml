@@ -16,6 +16,7 @@
   <depend>sensor_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>std_msgs</depend>
+  <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>eigen</depend>
   <depend>ompl</depend>

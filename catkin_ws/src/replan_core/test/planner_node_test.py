@@ -7,10 +7,12 @@ import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import PoseStamped
+import tf2_ros
+from geometry_msgs.msg import PoseStamped, TransformStamped
 from replan_msgs.msg import (ControllerState, Goal, LowerBodyTrajectory, Obstacle3D, Obstacles3D, PlannerStatus,
                              StartSignal)
 from sensor_msgs.msg import PointCloud2, PointField
+from visualization_msgs.msg import MarkerArray
 
 NS = "/replan/"
 
@@ -22,8 +24,11 @@ class PlannerNodeBadInput(unittest.TestCase):
         cls.status = None
         cls.statuses = []
         cls.trajectories = []
+        cls.cells = None
         rospy.Subscriber(NS + "planner/status", PlannerStatus, cls._on_status)
         rospy.Subscriber(NS + "planner/trajectory", LowerBodyTrajectory, cls._on_trajectory)
+        rospy.Subscriber(NS + "planner/occupied_cells", MarkerArray, cls._on_cells)
+        cls.static_tf = tf2_ros.StaticTransformBroadcaster()
         cls.goal_pub = rospy.Publisher(NS + "goal", Goal, queue_size=10)
         cls.nav_pub = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=10)
         cls.obstacles_pub = rospy.Publisher(NS + "obstacles_3d", Obstacles3D, queue_size=10)
@@ -43,6 +48,25 @@ class PlannerNodeBadInput(unittest.TestCase):
     @classmethod
     def _on_trajectory(cls, msg):
         cls.trajectories.append(msg)
+
+    @classmethod
+    def _on_cells(cls, msg):
+        cls.cells = [p for m in msg.markers for p in m.points]
+
+    def occupied_near(self, x, y, z, tolerance=0.03):
+        return any(abs(p.x - x) <= tolerance and abs(p.y - y) <= tolerance and abs(p.z - z) <= tolerance
+                   for p in (self.cells or []))
+
+    @staticmethod
+    def cloud(frame, points):
+        c = PointCloud2()
+        c.header.frame_id = frame
+        c.header.stamp = rospy.Time.now()
+        c.height, c.width = 1, len(points)
+        c.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate("xyz")]
+        c.point_step, c.row_step = 12, 12 * len(points)
+        c.data = b"".join(struct.pack("fff", *p) for p in points)
+        return c
 
     def wait_for(self, predicate, timeout=10.0):
         deadline = time.time() + timeout
@@ -134,16 +158,42 @@ class PlannerNodeBadInput(unittest.TestCase):
         self.obstacles_pub.publish(self.obstacles(self.box("crate", 2.0, 0.0, 0.3)))
         time.sleep(0.3)
 
-        # A flood of point clouds: the node drops most and keeps answering.
-        cloud = PointCloud2()
-        cloud.header.frame_id = "map"
-        cloud.height, cloud.width = 1, 100
-        cloud.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate("xyz")]
-        cloud.point_step, cloud.row_step = 12, 1200
-        cloud.data = b"".join(struct.pack("fff", 3.5, -1.5 + 0.01 * i, 0.5) for i in range(100))
-        for _ in range(300):
-            cloud.header.stamp = rospy.Time.now()
-            self.cloud_pub.publish(cloud)
+        # A cloud from a camera frame: tf puts it in the map. The camera stands at (3.0, 2.5, 1.0) looking along -y, so
+        # its points 1 m ahead and 0.5 m up (a short row along its y) land at y = 1.5, z = 1.5, x = 2.9 .. 3.1. Taken in
+        # the map frame, they would lie around (1.0, 0.0, 0.5).
+        t = TransformStamped()
+        t.header.stamp = rospy.Time.now()
+        t.header.frame_id = "map"
+        t.child_frame_id = "test_camera"
+        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = 3.0, 2.5, 1.0
+        t.transform.rotation.z, t.transform.rotation.w = -math.sin(math.pi / 4), math.cos(math.pi / 4)
+        self.static_tf.sendTransform(t)
+        time.sleep(1.0)  # the planner's listener receives the latched static transform
+        nan = float("nan")
+        row = [(1.0, -0.1 + 0.01 * i, 0.5) for i in range(21)] + [(nan, 0.0, 0.0), (1.0, nan, 0.0)]
+        rejected = self.rejected()
+        self.cloud_pub.publish(self.cloud("test_camera", row))
+        deadline = time.time() + 10.0
+        while time.time() < deadline and not self.occupied_near(3.0, 1.5, 1.5):
+            time.sleep(0.1)
+        self.assertTrue(self.occupied_near(3.0, 1.5, 1.5), "camera cloud not at (3.0, 1.5, 1.5) in the map")
+        self.assertTrue(self.occupied_near(2.9, 1.5, 1.5) and self.occupied_near(3.1, 1.5, 1.5),
+                        "camera cloud's row not along x in the map")
+        self.assertFalse(self.occupied_near(1.0, 0.0, 0.5, 0.15), "camera cloud taken in the map frame")
+        self.assertEqual(self.rejected(), rejected, "a camera cloud with NaN points counted as rejected: %s" %
+                         self.status.message)
+
+        # A cloud in a frame tf does not know: rejected with the frame's name, counted.
+        time.sleep(0.5)  # past ~max_cloud_rate's interval, so that this cloud is not just dropped
+        self.cloud_pub.publish(self.cloud("nowhere_camera", row))
+        self.assertTrue(self.wait_for(lambda s: s.rejected_inputs >= rejected + 1), "unknown cloud frame not rejected")
+        self.assertIn("points", self.status.message)
+        self.assertIn("nowhere_camera", self.status.message)
+
+        # A flood of point clouds, in the map and in the camera frame: the node drops most and keeps answering.
+        wall = [(3.5, -1.5 + 0.01 * i, 0.5) for i in range(100)]
+        for i in range(300):
+            self.cloud_pub.publish(self.cloud("map", wall) if i % 2 else self.cloud("test_camera", row))
 
         # A valid goal: a trajectory comes out.
         self.goal_pub.publish(self.goal(1.0, 0.5, 0.0))

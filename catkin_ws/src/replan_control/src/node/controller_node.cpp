@@ -22,6 +22,10 @@ using namespace replan::control;
 
 namespace {
 
+// s: a rejected input is logged at most once per period and call site, with the running count, so that a flood of
+// garbage does not flood the log; every rejection is counted (diagnostics: inputs_rejected).
+constexpr double kRejectionLogPeriod = 5.0;
+
 class ControllerNode {
  public:
   bool init() {
@@ -92,7 +96,10 @@ class ControllerNode {
       loop_->requestStop();
     } else {
       ++rejected_inputs_;
-      ROS_WARN("controller: ignored a start signal with unknown command %u", msg->command);
+      ROS_WARN_THROTTLE(kRejectionLogPeriod,
+                        "controller: ignored a start signal with unknown command %u (%lu inputs "
+                        "rejected so far)",
+                        msg->command, static_cast<unsigned long>(rejected_inputs_));
     }
   }
 
@@ -117,7 +124,8 @@ class ControllerNode {
                static_cast<long>(msg->start_index));
     } else {
       ++rejected_inputs_;
-      ROS_WARN("controller: trajectory %u refused (%s): %s", msg->id, toString(status), reason.c_str());
+      ROS_WARN_THROTTLE(kRejectionLogPeriod, "controller: trajectory %u refused (%s): %s (%lu inputs rejected so far)",
+                        msg->id, toString(status), reason.c_str(), static_cast<unsigned long>(rejected_inputs_));
     }
   }
 

@@ -50,8 +50,10 @@ void TopicRobotInterface::onMeasured(const replan_msgs::MeasuredState::ConstPtr&
   const double qn = m.base_orientation.norm();
   if (!m.base_position.allFinite() || !m.zmp.allFinite() || !std::isfinite(qn) || std::abs(qn - 1.0) > 1e-3 ||
       !std::isfinite(m.left_normal_force) || !std::isfinite(m.right_normal_force)) {
-    measured_rejected_.fetch_add(1, std::memory_order_relaxed);
-    ROS_WARN_THROTTLE(5.0, "controller: rejected a measured state (non-finite value or quaternion norm %.4f)", qn);
+    const uint64_t n = measured_rejected_.fetch_add(1, std::memory_order_relaxed) + 1;
+    ROS_WARN_THROTTLE(5.0,
+                      "controller: rejected a measured state (non-finite value or quaternion norm %.4f; %lu so far)",
+                      qn, static_cast<unsigned long>(n));
     return;
   }
   timespec t;

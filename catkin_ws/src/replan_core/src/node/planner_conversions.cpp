@@ -17,6 +17,10 @@ bool checkHeader(const std_msgs::Header& h, const std::string& frame_id, const r
     *why = "frame_id '" + h.frame_id + "' is not '" + frame_id + "'";
     return false;
   }
+  return checkStamp(h, last, why);
+}
+
+bool checkStamp(const std_msgs::Header& h, const ros::Time* last, std::string* why) {
   if (last && !last->isZero() && h.stamp < *last) {
     *why = "stamp goes backwards (" + std::to_string((*last - h.stamp).toSec()) + " s)";
     return false;

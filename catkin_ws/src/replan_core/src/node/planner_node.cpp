@@ -12,12 +12,16 @@
 #include <replan_msgs/StartSignal.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <chrono>
 #include <set>
 
 #include "replan_core/common/logger.h"
+#include "replan_core/node/cloud_transform.h"
 #include "replan_core/node/environment_markers.h"
 #include "replan_core/node/planner_conversions.h"
 #include "replan_core/node/ros_log_sink.h"
@@ -63,6 +67,17 @@ class PlannerNode {
     volumes_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/swept_volumes", 1, true);
     cells_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/occupied_cells", 1, true);
     subs_.push_back(nh_.subscribe("obstacles_3d", 5, &PlannerNode::onObstacles, this));
+    // Clouds in a sensor frame go to the map frame through tf. The listener spins its own thread, so tf keeps
+    // arriving while a planning query holds this one. A cloud whose transform has not arrived yet waits in the
+    // message filter (its callback then runs on this thread) rather than blocking replanning in a lookup.
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_, nh_, true);
+    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(tf_buffer_, frame_id_,
+                                                                                       kCloudsWaitingForTf, nh_);
+    cloud_filter_->registerCallback(&PlannerNode::onCloudTransformable, this);
+    cloud_filter_->registerFailureCallback(
+        [this](const sensor_msgs::PointCloud2::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason r) {
+          onCloudTransformFailed(msg, r);
+        });
     subs_.push_back(nh_.subscribe("points", 1, &PlannerNode::onCloud, this));
     subs_.push_back(nh_.subscribe("goal", 5, &PlannerNode::onGoal, this));
     subs_.push_back(ros::NodeHandle().subscribe("/move_base_simple/goal", 5, &PlannerNode::onNavGoal, this));
@@ -206,21 +221,68 @@ class PlannerNode {
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     const double t_received = wallSeconds();
     std::string why;
-    if (!checkHeader(msg->header, frame_id_, &last_cloud_stamp_, &why)) return reject("points", why);
+    if (!checkStamp(msg->header, &last_cloud_stamp_, &why)) return reject("points", why);
     // A flood of clouds must not starve planning: integrate at most max_cloud_rate per second.
     if (t_received - last_cloud_wall_ < 1.0 / max_cloud_rate_) {
       ++clouds_dropped_;
       return;
     }
     last_cloud_wall_ = t_received;
+    Eigen::Isometry3d map_from_sensor;
+    const CloudFrameStatus f = lookupSensorPose(tf_buffer_, frame_id_, msg->header, &map_from_sensor, &why);
+    if (f == CloudFrameStatus::kWait) {
+      ++clouds_waited_;
+      cloud_filter_->add(msg);
+      return;
+    }
+    if (f != CloudFrameStatus::kOk) return reject("points", std::string(toString(f)) + ": " + why);
+    integrateCloud(*msg, map_from_sensor, t_received);
+  }
+
+  void onCloudTransformable(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    std::string why;
+    Eigen::Isometry3d map_from_sensor;
+    const CloudFrameStatus f = lookupSensorPose(tf_buffer_, frame_id_, msg->header, &map_from_sensor, &why);
+    if (f != CloudFrameStatus::kOk) return reject("points", std::string(toString(f)) + ": " + why);
+    integrateCloud(*msg, map_from_sensor, wallSeconds());
+  }
+
+  void onCloudTransformFailed(const sensor_msgs::PointCloud2::ConstPtr& msg,
+                              tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+    const std::string frame =
+        "'" + msg->header.frame_id + "' to '" + frame_id_ + "' at " + std::to_string(msg->header.stamp.toSec()) + " s";
+    reject("points", reason == tf2_ros::filter_failure_reasons::OutTheBack
+                         ? "no transform from " + frame + ": older than tf's buffer"
+                         : "no transform from " + frame + " before newer clouds replaced it");
+  }
+
+  void integrateCloud(const sensor_msgs::PointCloud2& msg, const Eigen::Isometry3d& map_from_sensor,
+                      double t_received) {
+    std::string why;
+    // A cloud that waited for tf may be overtaken by one in the map frame: never integrate the past over the present.
+    if (!last_cloud_stamp_.isZero() && msg.header.stamp < last_cloud_stamp_) {
+      return reject("points", "stamp older than the last integrated cloud");
+    }
     std::vector<Eigen::Vector3d> points;
-    if (!pointsFromCloud(*msg, &points, &why)) return reject("points", why);
-    last_cloud_stamp_ = msg->header.stamp;
-    // The cloud is in the map frame; without a sensor origin in the message, rays start above the robot.
-    const Eigen::Vector3d origin(start_.x, start_.y, 1.5);
+    size_t non_finite = 0;
+    if (!cloudPointsInMap(msg, map_from_sensor, &points, &non_finite, &why)) return reject("points", why);
+    last_cloud_stamp_ = msg.header.stamp;
+    // Rays start at the sensor. A cloud given in the map frame carries no sensor origin: its rays start above the
+    // robot's start.
+    const bool in_map = msg.header.frame_id == frame_id_ || msg.header.frame_id == "/" + frame_id_;
+    const Eigen::Vector3d origin = in_map ? Eigen::Vector3d(start_.x, start_.y, 1.5) : map_from_sensor.translation();
     CloudInsertion ins;
     if (map_->insertPointCloud(points, origin, &ins, &why) != MapStatus::kOk) return reject("points", why);
-    if (ins.points_rejected > 0) ++rejected_inputs_;
+    ++clouds_integrated_;
+    cloud_points_used_ += ins.points_used;
+    cloud_points_non_finite_ += non_finite;
+    ROS_INFO_THROTTLE(10.0,
+                      "planner: clouds: %lu integrated (last: %zu points, %zu used, %zu non-finite dropped, %zu cells "
+                      "changed), %lu waited for tf, %lu over ~max_cloud_rate dropped, %lu non-finite points in all",
+                      static_cast<unsigned long>(clouds_integrated_), ins.points_in + non_finite, ins.points_used,
+                      non_finite, ins.cells_changed, static_cast<unsigned long>(clouds_waited_),
+                      static_cast<unsigned long>(clouds_dropped_),
+                      static_cast<unsigned long>(cloud_points_non_finite_));
     if (ins.cells_changed > 0) tick("point cloud", t_received);
   }
 
@@ -397,11 +459,16 @@ class PlannerNode {
   }
 
   static constexpr int kVolumeMarkers = 4;  // swept volumes shown for the next steps
+  // Clouds waiting for their transform: the newest matter, an older one is dropped (and counted) when a third comes.
+  static constexpr uint32_t kCloudsWaitingForTf = 2;
 
   ros::NodeHandle nh_, pnh_{"~"};
   std::vector<ros::Subscriber> subs_;
   ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_;
   ros::Timer timer_, cells_timer_;
+  tf2_ros::Buffer tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
   std::string robot_name_, cache_dir_, frame_id_;
   double resolution_ = 0.02, update_rate_ = 5.0, marker_rate_ = 2.0, max_cloud_rate_ = 5.0, teleport_distance_ = 1.0;
   double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15;
@@ -423,6 +490,7 @@ class PlannerNode {
   double state_dt_ = 0.005, state_time_ = 0.0;  // ROS time (s) at which the last controller state was current
   uint8_t state_mode_ = 0;
   uint64_t rejected_inputs_ = 0, teleports_ = 0, clouds_dropped_ = 0, server_rejections_ = 0, cells_revision_ = ~0ULL;
+  uint64_t clouds_integrated_ = 0, clouds_waited_ = 0, cloud_points_used_ = 0, cloud_points_non_finite_ = 0;
   std::string last_reason_, last_message_;
   double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0;
 };

@@ -18,6 +18,13 @@ constexpr double kMinBudget = 0.005;  // s
 // Extra steps walked when the gait refuses a walk cut at the horizon (see walkHorizon).
 constexpr int kHorizonRetryExtra = 2;
 
+// The status text of a failed query (e.g. "goal stance invalid: ..." for an unreachable goal): one wording for the
+// query from standing and the replan while walking.
+std::string planFailure(const PlanResult& plan) {
+  return std::string(toString(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
+}
+constexpr const char* kOwnCheckCollides = "own check: a planned step collides; not sent";
+
 double steadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -380,7 +387,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     }
     if (plan.status != PlanStatus::kSolved) {
       ++failures_;
-      out.message = std::string(toString(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
+      out.message = planFailure(plan);
       state_ = ReplannerState::kFailed;
       plan_goal_version_ = goal_version_ - 1;  // keep trying on later updates
       return finish();
@@ -390,7 +397,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     s.right = stance_right_;
     if (!stepsValid(s, plan.steps)) {
       ++own_check_rejections_;
-      out.message = "own check: a planned step collides; not sent";
+      out.message = kOwnCheckCollides;
       state_ = ReplannerState::kFailed;
       plan_goal_version_ = goal_version_ - 1;
       return finish();
@@ -489,7 +496,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   }
   if (plan.status != PlanStatus::kSolved) {
     ++failures_;
-    out.message = std::string(toString(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
+    out.message = planFailure(plan);
     if (goal_changed) plan_goal_version_ = goal_version_;
     stopOrKeep(k_now, t0, u, &out);
     if (plan.status == PlanStatus::kGoalInvalid || plan.status == PlanStatus::kGoalOutsideMap ||
@@ -500,7 +507,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   }
   if (!stepsValid(stance, plan.steps)) {
     ++own_check_rejections_;
-    out.message = "own check: a planned step collides; not sent";
+    out.message = kOwnCheckCollides;
     stopOrKeep(k_now, t0, u, &out);
     return finish();
   }

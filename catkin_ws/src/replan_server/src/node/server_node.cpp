@@ -26,6 +26,10 @@ using namespace replan::server;
 
 namespace {
 
+// s: a rejected input is logged at most once per period and call site, with the running count, so that a flood of
+// garbage does not flood the log; every rejection is counted (server status, diagnostics).
+constexpr double kRejectionLogPeriod = 5.0;
+
 bool finite(const geometry_msgs::Point& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 bool unitQuaternion(const geometry_msgs::Quaternion& q) {
   const double n = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
@@ -115,7 +119,8 @@ class ServerNode {
       ROS_INFO("server: trajectory %u accepted (%zu samples from cycle %ld, controller at ~%ld)", msg->id,
                msg->samples.size(), static_cast<long>(msg->start_index), static_cast<long>(now));
     } else {
-      ROS_WARN("server: trajectory %u rejected (%s): %s", msg->id, toString(r.verdict), r.reason.c_str());
+      ROS_WARN_THROTTLE(kRejectionLogPeriod, "server: trajectory %u rejected (%s): %s (%lu rejected so far)", msg->id,
+                        toString(r.verdict), r.reason.c_str(), static_cast<unsigned long>(gate_->rejected()));
     }
     replan_msgs::ServerStatus status;
     status.header.stamp = ros::Time::now();
@@ -142,7 +147,9 @@ class ServerNode {
     if (msg->mode > replan_msgs::ControllerState::MODE_STOPPING || msg->cycle < 0 || msg->buffer_end < 0 ||
         !control::fromMessage(msg->last_sample, &t.held, &error) || !unitQuaternion(q)) {
       ++rejected_inputs_["controller/state"];
-      ROS_WARN_THROTTLE(5.0, "server: rejected a controller state (%s)", error.empty() ? "bad field" : error.c_str());
+      ROS_WARN_THROTTLE(kRejectionLogPeriod, "server: rejected a controller state (%s; %lu so far)",
+                        error.empty() ? "bad field" : error.c_str(),
+                        static_cast<unsigned long>(rejected_inputs_["controller/state"]));
       return;
     }
     for (double v : t.held.q)
@@ -174,7 +181,8 @@ class ServerNode {
     }
     if (why) {
       ++rejected_inputs_["obstacles_3d"];
-      ROS_WARN_THROTTLE(5.0, "server: rejected obstacles_3d: %s", why);
+      ROS_WARN_THROTTLE(kRejectionLogPeriod, "server: rejected obstacles_3d: %s (%lu so far)", why,
+                        static_cast<unsigned long>(rejected_inputs_["obstacles_3d"]));
       return;
     }
     obstacles_pub_.publish(msg);
@@ -183,7 +191,8 @@ class ServerNode {
   void onStartRequest(const replan_msgs::StartSignal::ConstPtr& msg) {
     if (msg->command != msg->START && msg->command != msg->STOP) {
       ++rejected_inputs_["start_request"];
-      ROS_WARN("server: rejected a start signal with unknown command %u", msg->command);
+      ROS_WARN_THROTTLE(kRejectionLogPeriod, "server: rejected a start signal with unknown command %u (%lu so far)",
+                        msg->command, static_cast<unsigned long>(rejected_inputs_["start_request"]));
       return;
     }
     gate_->startSignal(msg->command == msg->START);
@@ -229,7 +238,9 @@ class ServerNode {
       for (const auto& p : zone.polygon.points) ok = ok && std::isfinite(p.x) && std::isfinite(p.y);
       if (!ok) {
         ++rejected_inputs_["floor_zones"];
-        ROS_WARN_THROTTLE(5.0, "server: rejected floor zones: zone '%s' is not a finite polygon", zone.id.c_str());
+        ROS_WARN_THROTTLE(kRejectionLogPeriod,
+                          "server: rejected floor zones: zone '%s' is not a finite polygon (%lu so far)",
+                          zone.id.c_str(), static_cast<unsigned long>(rejected_inputs_["floor_zones"]));
         return;
       }
       visualization_msgs::Marker m =
@@ -253,7 +264,8 @@ class ServerNode {
   void onGoal(const replan_msgs::Goal::ConstPtr& msg) {
     if (!std::isfinite(msg->x) || !std::isfinite(msg->y) || !std::isfinite(msg->yaw)) {
       ++rejected_inputs_["goal"];
-      ROS_WARN_THROTTLE(5.0, "server: rejected a non-finite goal");
+      ROS_WARN_THROTTLE(kRejectionLogPeriod, "server: rejected a non-finite goal (%lu so far)",
+                        static_cast<unsigned long>(rejected_inputs_["goal"]));
       return;
     }
     visualization_msgs::Marker m = marker("goal", 0, visualization_msgs::Marker::ARROW);
@@ -277,7 +289,9 @@ class ServerNode {
       const auto& s = msg->steps[i];
       if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.yaw) || s.side > s.RIGHT) {
         ++rejected_inputs_["footsteps"];
-        ROS_WARN_THROTTLE(5.0, "server: rejected footsteps: step %zu is not finite or has no side", i);
+        ROS_WARN_THROTTLE(kRejectionLogPeriod,
+                          "server: rejected footsteps: step %zu is not finite or has no side (%lu so far)", i,
+                          static_cast<unsigned long>(rejected_inputs_["footsteps"]));
         return;
       }
       visualization_msgs::Marker m = marker("footsteps", static_cast<int>(i), visualization_msgs::Marker::CUBE);

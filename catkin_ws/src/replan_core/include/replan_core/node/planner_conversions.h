@@ -25,6 +25,8 @@ namespace replan {
 /// from `last` nor lie more than kMaxStampFuture ahead of now. `last` is not updated: the caller stores the stamp
 /// once the whole message is valid, so that a rejected message cannot make later valid ones look old.
 bool checkHeader(const std_msgs::Header& h, const std::string& frame_id, const ros::Time* last, std::string* why);
+/// The stamp checks of checkHeader alone, for messages whose frame is resolved through tf (point clouds).
+bool checkStamp(const std_msgs::Header& h, const ros::Time* last, std::string* why);
 /// s: a stamp further ahead than this is garbage (it would make every later message "go backwards").
 constexpr double kMaxStampFuture = 5.0;
 /// A finite pose with a unit quaternion (within kQuaternionNormTolerance).
