@@ -2,7 +2,7 @@
 # checks every range at start-up and logs each resolved value once.
 robot: hrp2c
 cache_dir: ""                    # swept-volume cache; "" = $REPLAN_CACHE_DIR or ~/.cache/replan
-frame_id: map                    # every input must be in this frame
+frame_id: map                    # every input must be in this frame; point clouds: or in one tf connects to it
 floor_bounds: [-10.0, -10.0, 10.0, 10.0]   # m, xmin ymin xmax ymax: soles outside are never valid
 start: [0.0, 0.0, 0.0]           # feet centre (x, y, yaw) where the robot stands at start
 resolution: 0.02                 # m, OctoMap cell, [0.005, 0.2]
@@ -12,6 +12,8 @@ max_cloud_rate: 5.0              # Hz, point clouds integrated at most this ofte
 teleport_distance: 1.0           # m, an obstacle moving farther in one update is reported, [0.05, 100]
 goal_tolerance_xy: 0.10          # m, when a goal says 0, [0.01, 2]
 goal_tolerance_yaw: 0.15         # rad, when a goal says 0, [0.01, pi]
+plan_tolerance_ratio: 0.5        # the plan's final stance aims within this fraction of the goal's tolerance, leaving
+                                 # the rest for tracking error, [0.1, 1]
 time_budget: 1.0                 # s, one planning query at most, [0.01, 60]
 improvement_time: 0.0            # s improving after the first solution of a forced replan, [0, 60]
 goal_bias: 0.2                   # [0, 1]

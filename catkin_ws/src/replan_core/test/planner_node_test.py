@@ -143,7 +143,7 @@ class PlannerNodeBadInput(unittest.TestCase):
         time.sleep(0.3)
         self.goal_pub.publish(self.goal(2.0, 0.0, 0.0))
         self.assertTrue(self.wait_for(lambda s: s.state == PlannerStatus.STATE_FAILED and "goal" in s.message, 10.0),
-                        "goal in collision not reported")
+                        "goal in collision not reported: state %d, %s" % (self.status.state, self.status.message))
         self.goal_pub.publish(self.goal(10.0, 0.0, 0.0))
         self.assertTrue(self.wait_for(lambda s: "outside the map" in s.message, 10.0), "goal outside map not reported")
         self.assertEqual(len(self.trajectories), 0)

@@ -133,6 +133,7 @@ class PlannerNode {
               param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
               param("goal_tolerance_xy", &tolerance_xy_, 0.01, 2.0) &&
               param("goal_tolerance_yaw", &tolerance_yaw_, 0.01, M_PI) &&
+              param("plan_tolerance_ratio", &plan_tolerance_ratio_, 0.1, 1.0) &&
               param("time_budget", &planner_params_.time_budget, 0.01, 60.0) &&
               param("improvement_time", &planner_params_.improvement_time, 0.0, 60.0) &&
               param("goal_bias", &planner_params_.goal_bias, 0.0, 1.0) && param("seed", &seed, 0, 1 << 30) &&
@@ -232,6 +233,7 @@ class PlannerNode {
     const CloudFrameStatus f = lookupSensorPose(tf_buffer_, frame_id_, msg->header, &map_from_sensor, &why);
     if (f == CloudFrameStatus::kWait) {
       ++clouds_waited_;
+      waiting_since_[msg.get()] = t_received;
       cloud_filter_->add(msg);
       return;
     }
@@ -239,16 +241,29 @@ class PlannerNode {
     integrateCloud(*msg, map_from_sensor, t_received);
   }
 
+  /// When a cloud that waited for tf arrived (its latency counts from then), and forgets it.
+  double waitedSince(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    const double now = wallSeconds();
+    auto it = waiting_since_.find(msg.get());
+    if (it == waiting_since_.end()) return now;
+    const double t = it->second;
+    waiting_since_.erase(it);
+    max_tf_wait_ms_ = std::max(max_tf_wait_ms_, 1e3 * (now - t));
+    return t;
+  }
+
   void onCloudTransformable(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    const double t_received = waitedSince(msg);
     std::string why;
     Eigen::Isometry3d map_from_sensor;
     const CloudFrameStatus f = lookupSensorPose(tf_buffer_, frame_id_, msg->header, &map_from_sensor, &why);
     if (f != CloudFrameStatus::kOk) return reject("points", std::string(toString(f)) + ": " + why);
-    integrateCloud(*msg, map_from_sensor, wallSeconds());
+    integrateCloud(*msg, map_from_sensor, t_received);
   }
 
   void onCloudTransformFailed(const sensor_msgs::PointCloud2::ConstPtr& msg,
                               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+    waitedSince(msg);
     const std::string frame =
         "'" + msg->header.frame_id + "' to '" + frame_id_ + "' at " + std::to_string(msg->header.stamp.toSec()) + " s";
     reject("points", reason == tf2_ros::filter_failure_reasons::OutTheBack
@@ -278,16 +293,20 @@ class PlannerNode {
     cloud_points_non_finite_ += non_finite;
     ROS_INFO_THROTTLE(10.0,
                       "planner: clouds: %lu integrated (last: %zu points, %zu used, %zu non-finite dropped, %zu cells "
-                      "changed), %lu waited for tf, %lu over ~max_cloud_rate dropped, %lu non-finite points in all",
+                      "changed; %lu points used in all, %lu non-finite dropped), %lu waited for tf (at most %.1f ms), "
+                      "%lu over ~max_cloud_rate dropped",
                       static_cast<unsigned long>(clouds_integrated_), ins.points_in + non_finite, ins.points_used,
-                      non_finite, ins.cells_changed, static_cast<unsigned long>(clouds_waited_),
-                      static_cast<unsigned long>(clouds_dropped_),
-                      static_cast<unsigned long>(cloud_points_non_finite_));
+                      non_finite, ins.cells_changed, static_cast<unsigned long>(cloud_points_used_),
+                      static_cast<unsigned long>(cloud_points_non_finite_), static_cast<unsigned long>(clouds_waited_),
+                      max_tf_wait_ms_, static_cast<unsigned long>(clouds_dropped_));
     if (ins.cells_changed > 0) tick("point cloud", t_received);
   }
 
   void setGoal(const Pose2D& goal, double tol_xy, double tol_yaw) {
-    replanner_->setGoal(goal, tol_xy > 0.0 ? tol_xy : tolerance_xy_, tol_yaw > 0.0 ? tol_yaw : tolerance_yaw_);
+    // The goal's tolerance judges where the robot ends up; the plan aims inside a fraction of it, so that tracking
+    // error on the last steps does not carry a stance planned at the tolerance's edge outside it.
+    replanner_->setGoal(goal, plan_tolerance_ratio_ * (tol_xy > 0.0 ? tol_xy : tolerance_xy_),
+                        plan_tolerance_ratio_ * (tol_yaw > 0.0 ? tol_yaw : tolerance_yaw_));
     ROS_INFO("planner: new goal (%.2f, %.2f, %.2f)", goal.x, goal.y, goal.yaw);
     tick("goal changed", wallSeconds());
   }
@@ -471,7 +490,7 @@ class PlannerNode {
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
   std::string robot_name_, cache_dir_, frame_id_;
   double resolution_ = 0.02, update_rate_ = 5.0, marker_rate_ = 2.0, max_cloud_rate_ = 5.0, teleport_distance_ = 1.0;
-  double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15;
+  double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15, plan_tolerance_ratio_ = 0.5;
   Eigen::AlignedBox2d floor_;
   Pose2D start_;
   PlannerParameters planner_params_;
@@ -491,6 +510,8 @@ class PlannerNode {
   uint8_t state_mode_ = 0;
   uint64_t rejected_inputs_ = 0, teleports_ = 0, clouds_dropped_ = 0, server_rejections_ = 0, cells_revision_ = ~0ULL;
   uint64_t clouds_integrated_ = 0, clouds_waited_ = 0, cloud_points_used_ = 0, cloud_points_non_finite_ = 0;
+  std::map<const sensor_msgs::PointCloud2*, double> waiting_since_;  // wall time each cloud waiting for tf arrived
+  double max_tf_wait_ms_ = 0.0;
   std::string last_reason_, last_message_;
   double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0;
 };
