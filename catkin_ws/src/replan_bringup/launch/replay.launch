@@ -5,8 +5,9 @@
 
      mode:=planner (default): the planner alone, on the bag's clock (/use_sim_time). The bag plays what the planner
        read in the run: obstacles_3d, goal, start, floor zones, the controller's timeline (controller/state), rviz
-       goals (/move_base_simple/goal) and the depth camera's cloud if it was recorded. The planner must start where
-       the run started (planner.yaml's start).
+       goals (/move_base_simple/goal), and the depth camera's cloud with /tf and /tf_static (the planner puts the
+       cloud in the map through them) if they were recorded. The planner must start where the run started
+       (planner.yaml's start).
      mode:=stack: the whole stack of demo.launch in real time, on the run's scenario. The bag plays the start
        request, rviz goals, and the motion-capture poses of the obstacles as pose overrides of the simulator
        (sim/obstacle_override), so obstacles move as they did in the run, dragged ones included. The goal and
@@ -40,7 +41,7 @@
     <node pkg="rosbag" type="play" name="player" output="screen" required="false"
           args="--clock -d $(arg delay) -r $(arg rate) $(arg bag) --topics /$(arg ns)/obstacles_3d /$(arg ns)/goal
                 /$(arg ns)/start /$(arg ns)/floor_zones /$(arg ns)/controller/state /$(arg ns)/sim/depth_points
-                /move_base_simple/goal"/>
+                /tf /tf_static /move_base_simple/goal"/>
   </group>
 
   <group if="$(arg stack)">
