@@ -184,7 +184,9 @@ class PlannerNodeBadInput(unittest.TestCase):
                          self.status.message)
 
         # A cloud in a frame tf does not know: rejected with the frame's name, counted.
-        time.sleep(0.5)  # past ~max_cloud_rate's interval, so that this cloud is not just dropped
+        # Past ~max_cloud_rate's interval (or the cloud is just dropped) and the node's 1 s warm-up after it began
+        # listening to tf (in which an unknown frame is waited for).
+        time.sleep(1.5)
         self.cloud_pub.publish(self.cloud("nowhere_camera", row))
         self.assertTrue(self.wait_for(lambda s: s.rejected_inputs >= rejected + 1), "unknown cloud frame not rejected")
         self.assertIn("points", self.status.message)

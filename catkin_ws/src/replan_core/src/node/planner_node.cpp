@@ -67,17 +67,6 @@ class PlannerNode {
     volumes_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/swept_volumes", 1, true);
     cells_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/occupied_cells", 1, true);
     subs_.push_back(nh_.subscribe("obstacles_3d", 5, &PlannerNode::onObstacles, this));
-    // Clouds in a sensor frame go to the map frame through tf. The listener spins its own thread, so tf keeps
-    // arriving while a planning query holds this one. A cloud whose transform has not arrived yet waits in the
-    // message filter (its callback then runs on this thread) rather than blocking replanning in a lookup.
-    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_, nh_, true);
-    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(tf_buffer_, frame_id_,
-                                                                                       kCloudsWaitingForTf, nh_);
-    cloud_filter_->registerCallback(&PlannerNode::onCloudTransformable, this);
-    cloud_filter_->registerFailureCallback(
-        [this](const sensor_msgs::PointCloud2::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason r) {
-          onCloudTransformFailed(msg, r);
-        });
     subs_.push_back(nh_.subscribe("points", 1, &PlannerNode::onCloud, this));
     subs_.push_back(nh_.subscribe("goal", 5, &PlannerNode::onGoal, this));
     subs_.push_back(ros::NodeHandle().subscribe("/move_base_simple/goal", 5, &PlannerNode::onNavGoal, this));
@@ -219,6 +208,25 @@ class PlannerNode {
     if (changed) tick(teleported ? "obstacle teleported" : "obstacles moved", t_received);
   }
 
+  /// Clouds in a sensor frame go to the map frame through tf. The node subscribes to tf only once such a cloud
+  /// comes (a stack without one pays nothing for tf's traffic, which across a slow link is not nothing); for
+  /// kTfWarmUp after that, a frame tf does not know yet is waited for rather than rejected. The listener spins its own
+  /// thread, so tf keeps arriving while a planning query holds this one. A cloud whose transform has not arrived yet
+  /// waits in the message filter (its callback then runs on this thread) rather than blocking replanning in a lookup.
+  void listenToTf() {
+    if (tf_listener_) return;
+    ROS_INFO("planner: a cloud in a sensor frame: listening to tf");
+    tf_listening_since_ = wallSeconds();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_, nh_, true);
+    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(tf_buffer_, frame_id_,
+                                                                                       kCloudsWaitingForTf, nh_);
+    cloud_filter_->registerCallback(&PlannerNode::onCloudTransformable, this);
+    cloud_filter_->registerFailureCallback(
+        [this](const sensor_msgs::PointCloud2::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason r) {
+          onCloudTransformFailed(msg, r);
+        });
+  }
+
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     const double t_received = wallSeconds();
     std::string why;
@@ -229,8 +237,11 @@ class PlannerNode {
       return;
     }
     last_cloud_wall_ = t_received;
+    if (!inMapFrame(msg->header)) listenToTf();
     Eigen::Isometry3d map_from_sensor;
-    const CloudFrameStatus f = lookupSensorPose(tf_buffer_, frame_id_, msg->header, &map_from_sensor, &why);
+    CloudFrameStatus f = lookupSensorPose(tf_buffer_, frame_id_, msg->header, &map_from_sensor, &why);
+    if (f == CloudFrameStatus::kUnknownFrame && t_received - tf_listening_since_ < kTfWarmUp)
+      f = CloudFrameStatus::kWait;
     if (f == CloudFrameStatus::kWait) {
       ++clouds_waited_;
       waiting_since_[msg.get()] = t_received;
@@ -240,6 +251,8 @@ class PlannerNode {
     if (f != CloudFrameStatus::kOk) return reject("points", std::string(toString(f)) + ": " + why);
     integrateCloud(*msg, map_from_sensor, t_received);
   }
+
+  bool inMapFrame(const std_msgs::Header& h) const { return h.frame_id == frame_id_ || h.frame_id == "/" + frame_id_; }
 
   /// When a cloud that waited for tf arrived (its latency counts from then), and forgets it.
   double waitedSince(const sensor_msgs::PointCloud2::ConstPtr& msg) {
@@ -284,8 +297,8 @@ class PlannerNode {
     last_cloud_stamp_ = msg.header.stamp;
     // Rays start at the sensor. A cloud given in the map frame carries no sensor origin: its rays start above the
     // robot's start.
-    const bool in_map = msg.header.frame_id == frame_id_ || msg.header.frame_id == "/" + frame_id_;
-    const Eigen::Vector3d origin = in_map ? Eigen::Vector3d(start_.x, start_.y, 1.5) : map_from_sensor.translation();
+    const Eigen::Vector3d origin =
+        inMapFrame(msg.header) ? Eigen::Vector3d(start_.x, start_.y, 1.5) : map_from_sensor.translation();
     CloudInsertion ins;
     if (map_->insertPointCloud(points, origin, &ins, &why) != MapStatus::kOk) return reject("points", why);
     ++clouds_integrated_;
@@ -480,6 +493,7 @@ class PlannerNode {
   static constexpr int kVolumeMarkers = 4;  // swept volumes shown for the next steps
   // Clouds waiting for their transform: the newest matter, an older one is dropped (and counted) when a third comes.
   static constexpr uint32_t kCloudsWaitingForTf = 2;
+  static constexpr double kTfWarmUp = 1.0;  // s after subscribing to tf: /tf_static and the first /tf arrive
 
   ros::NodeHandle nh_, pnh_{"~"};
   std::vector<ros::Subscriber> subs_;
@@ -511,7 +525,7 @@ class PlannerNode {
   uint64_t rejected_inputs_ = 0, teleports_ = 0, clouds_dropped_ = 0, server_rejections_ = 0, cells_revision_ = ~0ULL;
   uint64_t clouds_integrated_ = 0, clouds_waited_ = 0, cloud_points_used_ = 0, cloud_points_non_finite_ = 0;
   std::map<const sensor_msgs::PointCloud2*, double> waiting_since_;  // wall time each cloud waiting for tf arrived
-  double max_tf_wait_ms_ = 0.0;
+  double max_tf_wait_ms_ = 0.0, tf_listening_since_ = 0.0;
   std::string last_reason_, last_message_;
   double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0;
 };
