@@ -9,7 +9,9 @@
   unreachable     the planner reports STATE_FAILED with a reason; the robot stays standing where it started.
   planner_killed  once the robot walks, the planner node (~planner_node) is killed; the robot comes to rest in
                   double support, standing, and the controller holds.
-Other parameters: ~timeout (s of ROS time for the whole check), ~rest_time (s the robot must stay still).
+Other parameters: ~timeout (s of ROS time for the check, counted from the start signal for reach),
+~startup_timeout (s of ROS time for the start signal to come: on a cold swept-volume cache the planner first
+precomputes its volumes, minutes on a loaded machine), ~rest_time (s the robot must stay still).
 """
 import json
 import math
@@ -21,7 +23,7 @@ import unittest
 
 import rospy
 import rostest
-from replan_msgs.msg import ControllerState, MeasuredState, PlannerStatus
+from replan_msgs.msg import ControllerState, MeasuredState, PlannerStatus, StartSignal
 
 PKG = "replan_bringup"
 
@@ -42,9 +44,15 @@ class Observer:
         self.start_z = None
         self.max_tilt = 0.0
         self.min_z_ratio = 1.0
+        self.started = False
+        rospy.Subscriber("start", StartSignal, self._on_start, queue_size=5)
         rospy.Subscriber("controller/state", ControllerState, self._on_controller, queue_size=5)
         rospy.Subscriber("planner/status", PlannerStatus, self._on_planner, queue_size=20)
         rospy.Subscriber("measured_state", MeasuredState, self._on_measured, queue_size=5)
+
+    def _on_start(self, m):
+        if m.command == StartSignal.START:
+            self.started = True
 
     def _on_controller(self, m):
         self.controller = m
@@ -86,6 +94,7 @@ class EndToEnd(unittest.TestCase):
     def setUp(self):
         self.check = rospy.get_param("~check", "reach")
         self.timeout = float(rospy.get_param("~timeout", 120.0))
+        self.startup_timeout = float(rospy.get_param("~startup_timeout", 400.0))
         self.obs = Observer()
 
     def test_run(self):
@@ -95,6 +104,7 @@ class EndToEnd(unittest.TestCase):
     def _check_reach(self):
         path = rospy.get_param("~result_path")
         max_late = int(rospy.get_param("~max_late_cycles", 0))
+        wait_for(lambda: self.obs.started, self.startup_timeout, "the start signal")
         wait_for(lambda: os.path.exists(path) and os.path.getsize(path) > 0, self.timeout, "the run result " + path)
         time.sleep(0.2)  # the simulator writes the file in one go; let it close
         with open(path) as f:

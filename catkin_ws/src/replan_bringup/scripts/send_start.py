@@ -2,6 +2,8 @@
 """Sends the start signal once the stack is up: the controller reports its state and the planner its status.
 
 Parameters: ~delay (s, minimum wait after start-up), ~timeout (s, give up waiting for the nodes and start anyway).
+The planner reports only once its swept volumes are loaded; on a cold cache it precomputes them first, which takes
+one to several minutes, so the timeout is long: starting before the planner is ready eats the run's time limit.
 Publishes replan_msgs/StartSignal START on start_request (the server relays it on start).
 """
 import rospy
@@ -11,7 +13,7 @@ from replan_msgs.msg import ControllerState, PlannerStatus, StartSignal
 def main():
     rospy.init_node("starter")
     delay = rospy.get_param("~delay", 4.0)
-    timeout = rospy.get_param("~timeout", 60.0)
+    timeout = rospy.get_param("~timeout", 900.0)
     if not (0.0 <= delay <= 600.0 and 0.0 < timeout <= 3600.0):
         rospy.logfatal("starter: ~delay must be in [0, 600] s and ~timeout in (0, 3600] s")
         return 1
