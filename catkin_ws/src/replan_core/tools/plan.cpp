@@ -154,9 +154,10 @@ int main(int argc, char** argv) {
   out << ", \"status\": " << jsonString(toString(result.status)) << ", \"message\": " << jsonString(result.message);
   std::snprintf(buf, sizeof(buf),
                 ", \"first_solution_ms\": %.2f, \"best_solution_ms\": %.2f, \"iterations\": %lld, \"step_checks\": %lld"
-                ", \"solutions\": %d, \"seed\": %u, \"actions\": %d",
+                ", \"solutions\": %d, \"seed\": %u, \"actions\": %d, \"tree_size\": %zu, \"dead_ends\": %lld",
                 result.first_solution_ms, result.best_solution_ms, static_cast<long long>(result.iterations),
-                static_cast<long long>(result.step_checks), result.solutions, params.seed, checker->actionCount());
+                static_cast<long long>(result.step_checks), result.solutions, params.seed, checker->actionCount(),
+                result.tree_size, static_cast<long long>(result.dead_ends));
   out << buf;
   out << ", \"motion_check\": {\"performed\": " << (verification.motion_checked ? "true" : "false")
       << ", \"period_s\": 0.001, \"collision_free\": " << (verification.motion_free ? "true" : "false");

@@ -7,6 +7,20 @@ namespace {
 std::shared_ptr<const ActionSet> actionsOf(const std::shared_ptr<const SweptVolumeSet>& volumes) {
   return std::shared_ptr<const ActionSet>(volumes, &volumes->actions());
 }
+
+StepValidity validityOf(StepCheck check) {
+  switch (check) {
+    case StepCheck::kFree:
+      return {};
+    case StepCheck::kCollision:
+      return {StepStatus::kCollision, -1};
+    case StepCheck::kUnknownAction:
+      return {StepStatus::kUnreachable, -1};
+    case StepCheck::kNonFinitePose:
+      return {StepStatus::kNonFinite, -1};
+  }
+  return {StepStatus::kUnreachable, -1};
+}
 }  // namespace
 
 EnvironmentStepChecker::EnvironmentStepChecker(std::shared_ptr<const SweptVolumeSet> volumes,
@@ -20,17 +34,11 @@ EnvironmentStepChecker::EnvironmentStepChecker(std::shared_ptr<const SweptVolume
 StepValidity EnvironmentStepChecker::checkStep(const Footstep& support, int previous_action, int action) const {
   const StepValidity pre = checkStepPreconditions(support, previous_action, action);
   if (!pre.valid()) return pre;
-  switch (checker_.check(support.pose, support.side, previous_action, action)) {
-    case StepCheck::kFree:
-      return {};
-    case StepCheck::kCollision:
-      return {StepStatus::kCollision, -1};
-    case StepCheck::kUnknownAction:
-      return {StepStatus::kUnreachable, -1};
-    case StepCheck::kNonFinitePose:
-      return {StepStatus::kNonFinite, -1};
-  }
-  return {StepStatus::kUnreachable, -1};
+  return validityOf(checker_.check(support.pose, support.side, previous_action, action));
+}
+
+StepValidity EnvironmentStepChecker::checkLiftOff(const Footstep& support, int previous_action) const {
+  return validityOf(checker_.checkLiftOff(support.pose, support.side, previous_action));
 }
 
 bool EnvironmentStepChecker::collidingPiece(const Footstep& support, int previous_action, int action,

@@ -36,8 +36,11 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
     const Pose2D& c = table_->relativeCentre(source.side, a);
     // Higher swings rank behind the neighbouring landings: otherwise the apex variants of one landing, which mostly
     // fail together (an obstacle on the landing), would take all the checks of an extension.
-    const double d = std::hypot(c.x - t.x, c.y - t.y) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) +
-                     kApexWeight * table_->apex(a);
+    // sqrt, not std::hypot: this loop runs over the whole action set at every extension, and hypot's overflow care
+    // made it the planner's largest single cost.
+    const double dx = c.x - t.x, dy = c.y - t.y;
+    const double d =
+        std::sqrt(dx * dx + dy * dy) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) + kApexWeight * table_->apex(a);
     ranked_.emplace_back(d, a);
   }
   // Only the head of the ranking is ever checked: a min-heap pops it in order without sorting the rest.

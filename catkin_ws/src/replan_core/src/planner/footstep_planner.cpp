@@ -89,6 +89,8 @@ bool PlannerParameters::validate(std::string* error) const {
   ok &= check(global_sampling >= 0.0 && global_sampling <= 1.0, "global_sampling", global_sampling, "[0, 1]");
   ok &= check(std::isfinite(duplicate_distance) && duplicate_distance >= 0.0 && duplicate_distance <= 0.5,
               "duplicate_distance", duplicate_distance, "[0, 0.5] m");
+  ok &= check(std::isfinite(dynamic_domain) && dynamic_domain >= 0.0 && dynamic_domain <= 100.0, "dynamic_domain",
+              dynamic_domain, "[0, 100] m");
   if (!ok && error) *error = e.str();
   return ok;
 }
@@ -244,6 +246,7 @@ PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTe
   result.solutions = st.solutions;
   result.restarts = st.restarts;
   result.tree_size = st.tree_size;
+  result.dead_ends = st.dead_ends;
   result.first_solution_ms = st.first_solution_s >= 0.0 ? 1e3 * st.first_solution_s : -1.0;
   result.best_solution_ms = st.best_solution_s >= 0.0 ? 1e3 * st.best_solution_s : -1.0;
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {

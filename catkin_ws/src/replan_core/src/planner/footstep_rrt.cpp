@@ -23,6 +23,7 @@ constexpr int kMaxConnectSteps = 100;
 constexpr int kFailed = -1;
 constexpr int kStalled = -2;
 constexpr int kSolved = -3;
+constexpr int kBlocked = -4;  // no valid action among those checked, or the landing is a dead end
 
 Pose2D midpoint(const Footstep& a, const Footstep& b) {
   return Pose2D(0.5 * (a.pose.x + b.pose.x), 0.5 * (a.pose.y + b.pose.y),
@@ -68,6 +69,7 @@ void FootstepRrt::clear() {
   ob::Planner::clear();
   tree_.clear();
   grid_.clear();
+  goal_tried_.clear();
   best_steps_.clear();
   have_solution_ = false;
   stats_ = FootstepRrtStats();
@@ -200,6 +202,7 @@ bool FootstepRrt::tryClose(int motion_index) {
 bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* stop) {
   tree_.clear();
   grid_.clear();
+  goal_tried_.clear();
   const double sep = table_->separation();
   for (size_t i = 0; i < roots_.size(); ++i) {
     Motion root;
@@ -225,7 +228,6 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
       *stop = true;
       return false;
     }
-    ++stats_.iterations;
     Pose2D target;
     const bool towards_goal = rng_.uniform01() < params_.goal_bias;
     if (towards_goal) {
@@ -235,7 +237,21 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
       target = Pose2D(rng_.uniformReal(box.min().x(), box.max().x()), rng_.uniformReal(box.min().y(), box.max().y()),
                       rng_.uniformReal(-M_PI, M_PI));
     }
-    const int near = grid_.nearest(target, nullptr);
+    int near = grid_.nearest(target, nullptr, towards_goal ? &goal_tried_ : nullptr);
+    if (near < 0 && towards_goal) {
+      std::fill(goal_tried_.begin(), goal_tried_.end(), 0);
+      near = grid_.nearest(target, nullptr);
+    }
+    // The domain speeds up the first solution in narrow spaces; the anytime search after it looks for shortcuts
+    // through the whole space, where bounded stances would hold it back.
+    if (!towards_goal && !have_solution_ && tree_[near].bounded && params_.dynamic_domain > 0.0) {
+      const Pose2D c = stanceCentre(tree_[near].support, sep);
+      if (std::hypot(target.x - c.x, target.y - c.y) > params_.dynamic_domain) {
+        ++stats_.outside_domain;  // not an iteration: nothing was tried (the goal-biased ones always are)
+        continue;
+      }
+    }
+    ++stats_.iterations;
     if (!towards_goal && rng_.uniform01() < kHeadingTowardsTarget) {
       const Pose2D c = stanceCentre(tree_[near].support, sep);
       if (std::hypot(target.x - c.x, target.y - c.y) > 1e-6) target.yaw = std::atan2(target.y - c.y, target.x - c.x);
@@ -249,7 +265,16 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
         if (params_.improvement_time <= 0.0 || best_steps_.size() <= lower_bound_steps_) *stop = true;
         return true;
       }
-      if (next < 0) break;
+      if (next < 0) {
+        // Only the world blocks a stance; duplicates and the anytime bound say nothing about its surroundings.
+        if (next == kBlocked) tree_[static_cast<size_t>(from)].bounded = true;
+        if (towards_goal && (next == kBlocked || next == kFailed) && k == 0) {
+          if (goal_tried_.size() < tree_.size()) goal_tried_.resize(tree_.size(), 0);
+          goal_tried_[static_cast<size_t>(from)] = 1;
+          ++stats_.goal_exhausted;
+        }
+        break;
+      }
       from = next;
     }
   }
@@ -262,7 +287,7 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const int a = sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim,
                                          &tree_[from_index].used, nullptr);
   stats_.step_checks += sampler_.checks() - checks_before;
-  if (a < 0) return kFailed;
+  if (a < 0) return kBlocked;
   const Motion& from = tree_[from_index];
 
   Motion m;
@@ -274,6 +299,12 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const int known = grid_.nearest(centre, &d_known);
   if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == m.support.side) {
     return kFailed;
+  }
+  // A landing no step can leave would be the nearest stance of many later targets, each extension from it failing.
+  ++stats_.step_checks;
+  if (!checker_->checkLiftOff(m.support, a).valid()) {
+    ++stats_.dead_ends;
+    return kBlocked;
   }
   m.mid = midpoint(from.support, m.support);
   m.steps = from.steps + 1;

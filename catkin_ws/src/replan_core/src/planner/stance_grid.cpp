@@ -14,7 +14,8 @@ void StanceGrid::clear() {
 }
 
 double StanceGrid::distance(const Pose2D& a, const Pose2D& b) const {
-  return std::hypot(a.x - b.x, a.y - b.y) + yaw_weight_ * std::abs(wrapAngle(a.yaw - b.yaw));
+  const double dx = a.x - b.x, dy = a.y - b.y;  // sqrt rather than std::hypot: called for every stance visited
+  return std::sqrt(dx * dx + dy * dy) + yaw_weight_ * std::abs(wrapAngle(a.yaw - b.yaw));
 }
 
 void StanceGrid::add(const Pose2D& centre, int id) {
@@ -34,7 +35,7 @@ void StanceGrid::add(const Pose2D& centre, int id) {
   cells_[key(ix, iy)].push_back(id);
 }
 
-int StanceGrid::nearest(const Pose2D& centre, double* distance_out) const {
+int StanceGrid::nearest(const Pose2D& centre, double* distance_out, const std::vector<char>* skip) const {
   int best = -1;
   double best_d = std::numeric_limits<double>::infinity();
   if (points_.empty()) {
@@ -55,6 +56,7 @@ int StanceGrid::nearest(const Pose2D& centre, double* distance_out) const {
       auto it = cells_.find(key(ix, iy));
       if (it == cells_.end()) return;
       for (int id : it->second) {
+        if (skip && static_cast<size_t>(id) < skip->size() && (*skip)[static_cast<size_t>(id)]) continue;
         const double d = distance(centre, points_[id]);
         if (d < best_d || (d == best_d && id < best)) {
           best_d = d;

@@ -297,6 +297,17 @@ StepCheck SweptVolumeChecker::check(const Pose2D& support, Side support_side, in
   return StepCheck::kFree;
 }
 
+StepCheck SweptVolumeChecker::checkLiftOff(const Pose2D& support, Side support_side, int previous_action) const {
+  const ActionSet& actions = set_->actions();
+  if (!actions.valid(previous_action)) return StepCheck::kUnknownAction;
+  if (!support.isFinite()) return StepCheck::kNonFinitePose;
+  ++counters_.checks;
+  const VolumeRange& up = set_->upVolume(actions.action(previous_action).pose_index);
+  if (!volumeCollides(up, support.toIsometry(0.0), support_side == Side::kLeft, nullptr)) return StepCheck::kFree;
+  ++counters_.collisions;
+  return StepCheck::kCollision;
+}
+
 void SweptVolumeChecker::stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
                                     std::vector<PieceHit>* out) const {
   out->clear();

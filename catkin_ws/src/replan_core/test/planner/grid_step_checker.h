@@ -35,7 +35,23 @@ class GridStepChecker : public StepChecker {
   }
 
   std::vector<FloorBox> boxes;
+  /// m: a support sole this close to a block cannot lift its other foot (the arms' sweep of the real volumes);
+  /// every step from there then fails, as with the up half-volume. 0: no such rule.
+  double liftoff_clearance = 0.0;
   mutable long checks = 0;
+  mutable long liftoff_checks = 0;
+
+  StepValidity checkLiftOff(const Footstep& support, int /*previous*/) const override {
+    ++liftoff_checks;
+    return liftOffBlocked(support) ? StepValidity{StepStatus::kCollision, 0} : StepValidity{};
+  }
+  bool liftOffBlocked(const Footstep& support) const {
+    if (liftoff_clearance <= 0.0) return false;
+    for (const FloorBox& b : boxes) {
+      if (!b.zone && b.box.exteriorDistance(support.pose.position()) < liftoff_clearance) return true;
+    }
+    return false;
+  }
 
   int actionCount() const override { return static_cast<int>(actions_.size()); }
   Footstep landing(const Footstep& support, int a) const override {
@@ -50,6 +66,7 @@ class GridStepChecker : public StepChecker {
   int stanceAction(const Footstep&, const Footstep&) const override { return 0; }
   StepValidity checkStep(const Footstep& support, int /*previous*/, int a) const override {
     ++checks;
+    if (liftOffBlocked(support)) return {StepStatus::kCollision, 0};
     const Footstep l = landing(support, a);
     StepValidity c = placement(l);
     if (!c.valid()) return c;

@@ -80,6 +80,30 @@ TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLandingBlocksTheStepUntilItMov
   EXPECT_TRUE(checker_->checkStep(support_, standing_, forward_).valid());
 }
 
+// An obstacle over the standing swing foot's lift-off (the up half-volume) blocks every step from the stance, and
+// checkLiftOff() says so without naming a next action.
+TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLiftOffBlocksEveryStep) {
+  EXPECT_TRUE(checker_->checkLiftOff(support_, standing_).valid());
+  ASSERT_EQ(
+      map_->setObstacle("box", ObstacleShape::box(0.1, 0.1, 0.1), ObstaclePose::fromXyzRpy(0.0, 0.1, 0.05, 0, 0, 0)),
+      MapStatus::kOk);
+  EXPECT_EQ(checker_->checkLiftOff(support_, standing_).status, StepStatus::kCollision);
+  PieceHit hit;
+  ASSERT_TRUE(checker_->collidingPiece(support_, standing_, forward_, &hit));
+  EXPECT_EQ(hit.phase, StepPhase::kUp);
+  for (int a = 0; a < checker_->actionCount(); a += 97) {
+    EXPECT_EQ(checker_->checkStep(support_, standing_, a).status, StepStatus::kCollision) << "action " << a;
+  }
+  // From a left support the right foot stands on the support's right: the lift-off is mirrored, clear of the box.
+  Footstep left = support_;
+  left.side = Side::kLeft;
+  left.pose = Pose2D(0.0, -0.2, 0.0);
+  EXPECT_TRUE(checker_->checkLiftOff(left, standing_).valid());
+  ASSERT_EQ(map_->moveObstacle("box", ObstaclePose::fromXyzRpy(1.5, 1.5, 0.05, 0, 0, 0)), MapStatus::kOk);
+  EXPECT_TRUE(checker_->checkLiftOff(support_, standing_).valid());
+  EXPECT_EQ(checker_->checkLiftOff(support_, -1).status, StepStatus::kUnreachable);
+}
+
 TEST_F(EnvironmentStepCheckerTest, PlacementRespectsFloorZonesAndBounds) {
   FloorZone z;
   z.id = "wet";

@@ -78,6 +78,32 @@ TEST(StanceGrid, NearestMatchesBruteForce) {
   }
 }
 
+TEST(StanceGrid, NearestPassesOverSkippedStances) {
+  StanceGrid grid(0.25, 0.3);
+  std::vector<Pose2D> pts;
+  for (int i = 0; i < 100; ++i) {
+    pts.emplace_back(std::sin(i * 1.7) * 2.0, std::cos(i * 0.37) * 2.0, 0.0);
+    grid.add(pts.back(), i);
+  }
+  std::vector<char> skip(60, 0);  // shorter than the grid: ids beyond it are never skipped
+  for (int i = 0; i < 60; i += 2) skip[i] = 1;
+  for (int q = 0; q < 50; ++q) {
+    const Pose2D p(std::sin(q * 2.3) * 3.0, std::cos(q * 1.1) * 3.0, 0.0);
+    double best = 1e9;
+    int best_id = -1;
+    for (int i = 0; i < 100; ++i) {
+      if (i < 60 && skip[i]) continue;
+      const double d = grid.distance(p, pts[i]);
+      if (d < best) best = d, best_id = i;
+    }
+    double d = 0.0;
+    EXPECT_EQ(grid.nearest(p, &d, &skip), best_id);
+    EXPECT_NEAR(d, best, 1e-12);
+  }
+  std::vector<char> all(100, 1);
+  EXPECT_EQ(grid.nearest(Pose2D(0, 0, 0), nullptr, &all), -1);
+}
+
 TEST(ActionTable, FindsTheClosingActionsAndTheLargestAdvance) {
   GridStepChecker checker;
   ActionTable table(checker, 0.19);
@@ -136,6 +162,30 @@ TEST(FootstepPlanner, GoesThroughTheGapInAWall) {
   bool through_gap = false;
   for (const auto& s : res.steps) through_gap |= (s.foot.pose.x > 0.2 && std::abs(s.foot.pose.y) < 0.6);
   EXPECT_TRUE(through_gap);
+}
+
+// A corridor whose walls leave the support soles a 0.2 m wide band (the arms' sweep of the real volumes): a stance
+// that drifts out of it is a dead end that no step can leave. The RRT drops such landings instead of growing from
+// them; every seed walks the corridor within the same iteration limit.
+TEST(FootstepPlanner, DropsDeadEndStancesAndWalksANarrowCorridor) {
+  auto checker = std::make_shared<GridStepChecker>();
+  checker->boxes.push_back(block(-0.5, 0.6, 4.0, 0.7, 1.5));
+  checker->boxes.push_back(block(-0.5, -0.7, 4.0, -0.6, 1.5));
+  checker->boxes.push_back(block(-0.7, -0.7, -0.5, 0.7, 1.5));
+  checker->liftoff_clearance = 0.4;  // support soles at |y| < 0.2 only
+  int64_t dead_ends = 0;
+  for (uint32_t seed = 1; seed <= 5; ++seed) {
+    PlannerParameters p = fastParameters(seed);
+    p.time_budget = 60.0;
+    p.max_iterations = 4000;
+    FootstepPlanner planner(checker, p);
+    const PlanRequest req = requestFrom(Pose2D(0, 0, 0), Pose2D(3.0, 0, 0));
+    const PlanResult res = planner.plan(req);
+    expectConsistentPlan(*checker, req, res);
+    dead_ends += res.dead_ends;
+    for (const auto& s : res.steps) EXPECT_LT(std::abs(s.foot.pose.y), 0.2 + 1e-9) << "seed " << seed;
+  }
+  EXPECT_GT(dead_ends, 0);  // the search did land outside the band, and dropped those stances
 }
 
 TEST(FootstepPlanner, StepsOverALowBarWithAHighApex) {

@@ -65,6 +65,7 @@ struct PlanResult {
   int solutions = 0;  ///< improving solutions found
   int restarts = 0;
   size_t tree_size = 0;
+  int64_t dead_ends = 0;     ///< landings dropped because no step could leave them (FootstepRrtStats::dead_ends)
   StepValidity start_check;  ///< why the start was rejected (kStartInvalid)
   StepValidity goal_check;   ///< why the goal was rejected (kGoalInvalid, kGoalOutsideMap)
 };

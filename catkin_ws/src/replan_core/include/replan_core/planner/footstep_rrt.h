@@ -31,6 +31,9 @@ struct FootstepRrtStats {
   int solutions = 0;
   int restarts = 0;
   size_t tree_size = 0;
+  int64_t dead_ends = 0;       ///< landings dropped because no step can leave them (the lift-off collides)
+  int64_t goal_exhausted = 0;  ///< goal-directed connects that failed at once from their nearest stance
+  int64_t outside_domain = 0;  ///< random targets skipped: beyond the dynamic domain of their nearest stance
   double first_solution_s = -1.0;
   double best_solution_s = -1.0;
   double best_cost = 0.0;
@@ -63,6 +66,7 @@ class FootstepRrt : public ompl::base::Planner {
     double length = 0.0;
     double cost = 0.0;
     std::vector<bool> used;  ///< by action: already expanded from here or found invalid (empty = none)
+    bool bounded = false;    ///< an extension from here failed: its dynamic domain applies
   };
   double heuristicSteps(const Pose2D& centre) const;
   bool tryClose(int motion_index);
@@ -76,7 +80,7 @@ class FootstepRrt : public ompl::base::Planner {
   /// Re-steers the best plan by pursuing its stance centres `lookahead` m ahead; keeps the result if it is cheaper.
   bool smoothBest(double lookahead);
   double elapsed() const;
-  /// One step from tree_[from] towards `target`: the new motion's index, or kFailed / kStalled / kSolved.
+  /// One step from tree_[from] towards `target`: the new motion's index, or kFailed / kBlocked / kStalled / kSolved.
   int extend(int from, const Pose2D& target);
 
   ompl::control::SpaceInformation* csi_;
@@ -91,6 +95,9 @@ class FootstepRrt : public ompl::base::Planner {
   ompl::RNG rng_;
   std::vector<Motion> tree_;
   StanceGrid grid_;
+  /// By motion: a goal-directed connect already failed from there. The next connect starts from the nearest stance
+  /// not marked, instead of retrying the same dead end (cleared when every stance is marked).
+  std::vector<char> goal_tried_;
   FootstepRrtStats stats_;
   std::vector<std::pair<Footstep, int>> best_steps_;
   double best_cost_ = 0.0;

@@ -19,7 +19,11 @@ struct PlannerParameters {
   double sampling_margin = 1.0;    ///< m around the start and goal added to the local sampling box (clipped to the map)
   double global_sampling = 0.3;    ///< probability of sampling the whole floor instead of the local box (detours)
   double duplicate_distance = 0.01;  ///< m (and rad / yaw_weight): a new stance this close to a known one is dropped
-  uint32_t seed = 1;                 ///< RNG seed: the same seed and limits give the same plan
+  /// m, dynamic domain (Yershova et al. 2005): once an extension from a stance has failed, random targets farther
+  /// than this from it, when it is their nearest stance, are skipped. Stances along walls otherwise draw most
+  /// samples and fail them all. Until the first solution only. 0: off.
+  double dynamic_domain = 0.5;
+  uint32_t seed = 1;  ///< RNG seed: the same seed and limits give the same plan
 
   /// Checks every range; the error names the parameter.
   bool validate(std::string* error) const;

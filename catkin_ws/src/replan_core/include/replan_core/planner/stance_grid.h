@@ -19,7 +19,8 @@ class StanceGrid {
   void clear();
   void add(const Pose2D& centre, int id);
   /// Id of the stance nearest to `centre` (ties: the lowest id), -1 when empty; `distance` receives the distance.
-  int nearest(const Pose2D& centre, double* distance) const;
+  /// Ids with a non-zero entry in `skip` (indexed by id, may be shorter than the grid) are passed over.
+  int nearest(const Pose2D& centre, double* distance, const std::vector<char>* skip = nullptr) const;
   double distance(const Pose2D& a, const Pose2D& b) const;
   size_t size() const { return points_.size(); }
 

@@ -43,6 +43,14 @@ class StepChecker {
   /// Is the whole step (swing of the other foot, then landing) allowed when `action` is taken from `support`, the
   /// feet standing as `previous_action` (the action that landed `support`) left them?
   virtual StepValidity checkStep(const Footstep& support, int previous_action, int action) const = 0;
+  /// Can any step at all leave `support` (feet placed by `previous_action`)? Checks what every next step shares,
+  /// so that the planner drops dead-end stances when it lands on them instead of failing every extension from
+  /// them. The default answers yes: the full check of each step still decides.
+  virtual StepValidity checkLiftOff(const Footstep& support, int previous_action) const {
+    (void)support;
+    (void)previous_action;
+    return {};
+  }
   /// The action that best describes a stance: `support` having landed next to `other` (for the first step of a walk
   /// or a replan from a stance that no planned action produced).
   virtual int stanceAction(const Footstep& support, const Footstep& other) const = 0;

@@ -49,6 +49,11 @@ class SweptVolumeChecker {
   StepCheck check(const Pose2D& support, Side support_side, int previous_action, int action,
                   PieceHit* hit = nullptr) const;
 
+  /// Checks the first half of any step from `support`, lift-off to apex, the feet placed by `previous_action`:
+  /// the half-volume that does not depend on the next action. kCollision means that no step at all can leave this
+  /// stance. Same allocation and threading contract as check().
+  StepCheck checkLiftOff(const Pose2D& support, Side support_side, int previous_action) const;
+
   /// The world boxes of a step's volume (both halves), for visualization.
   void stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
                   std::vector<PieceHit>* pieces) const;
