@@ -18,6 +18,11 @@ FootstepGoal::FootstepGoal(const ompl::base::SpaceInformationPtr& si, const Pose
   setThreshold(tolerance_xy);
 }
 
+double FootstepGoal::error(const Pose2D& centre) const {
+  return std::hypot(centre.x - goal_.x, centre.y - goal_.y) / tolerance_xy_ +
+         std::abs(wrapAngle(centre.yaw - goal_.yaw)) / tolerance_yaw_;
+}
+
 bool FootstepGoal::accepts(const Pose2D& centre) const {
   return std::hypot(centre.x - goal_.x, centre.y - goal_.y) <= tolerance_xy_ &&
          std::abs(wrapAngle(centre.yaw - goal_.yaw)) <= tolerance_yaw_;

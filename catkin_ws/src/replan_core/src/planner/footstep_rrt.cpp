@@ -125,13 +125,21 @@ void FootstepRrt::storeSolution(int root, const std::vector<std::pair<Footstep, 
 
 bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, int steps, double length, const Pose2D& mid,
                             Footstep* closing, int* action, double* cost_out, double* length_out) {
+  // The closing steps that land within tolerance, the most accurate first: the robot ends a few mm and a few
+  // hundredths of a radian off its plan, which must not take a plan at the edge of the tolerance out of it.
+  closing_candidates_.clear();
   for (int a : table_->closingActions(support.side)) {
+    const Pose2D m = midpoint(support, checker_->landing(support, a));
+    if (goal_->accepts(m)) closing_candidates_.emplace_back(goal_->error(m), a);
+  }
+  std::sort(closing_candidates_.begin(), closing_candidates_.end());
+  for (const auto& candidate : closing_candidates_) {
+    const int a = candidate.second;
     const Footstep c = checker_->landing(support, a);
     const Pose2D m = midpoint(support, c);
-    if (!goal_->accepts(m)) continue;
     const double l = length + std::hypot(m.x - mid.x, m.y - mid.y);
     const double cost = (steps + 1) + params_.length_weight * l;
-    if (have_solution_ && cost >= best_cost_ * params_.min_improvement) return false;
+    if (have_solution_ && cost >= best_cost_ * params_.min_improvement) continue;
     ++stats_.step_checks;
     if (!checker_->checkStep(support, previous_action, a).valid()) continue;
     *closing = c;

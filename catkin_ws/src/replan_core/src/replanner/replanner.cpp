@@ -63,6 +63,10 @@ bool ReplannerParameters::validate(std::string* error) const {
     e << "extend_below " << extend_below << " not in [1, 100]";
   else if (horizon_steps > 0 && extend_below > horizon_steps)
     e << "extend_below " << extend_below << " above horizon_steps " << horizon_steps;
+  else if (!(goal_allowance_xy >= 0.0 && goal_allowance_xy <= 0.5))
+    e << "goal_allowance_xy not in [0, 0.5] m";
+  else if (!(goal_allowance_yaw >= 0.0 && goal_allowance_yaw <= 0.5))
+    e << "goal_allowance_yaw not in [0, 0.5] rad";
   if (e.tellp() == 0) return true;
   if (error) *error = "replanner parameter " + e.str();
   return false;
@@ -95,6 +99,11 @@ void Replanner::setGoal(const Pose2D& goal, double tolerance_xy, double toleranc
   tolerance_xy_ = tolerance_xy;
   tolerance_yaw_ = tolerance_yaw;
   ++goal_version_;
+}
+
+void Replanner::plannedTolerance(PlanRequest* request) const {
+  request->tolerance_xy = tolerance_xy_ - std::min(params_.goal_allowance_xy, 0.5 * tolerance_xy_);
+  request->tolerance_yaw = tolerance_yaw_ - std::min(params_.goal_allowance_yaw, 0.5 * tolerance_yaw_);
 }
 
 void Replanner::clearGoal() {
@@ -150,8 +159,7 @@ PlanRequest Replanner::requestFrom(const Stance& s, bool fixed_swing) const {
     r.support_action = s.last_action;
   }
   r.goal = *goal_;
-  r.tolerance_xy = tolerance_xy_;
-  r.tolerance_yaw = tolerance_yaw_;
+  plannedTolerance(&r);
   return r;
 }
 
@@ -359,8 +367,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     req.left = stance_left_;
     req.right = stance_right_;
     req.goal = *goal_;
-    req.tolerance_xy = tolerance_xy_;
-    req.tolerance_yaw = tolerance_yaw_;
+    plannedTolerance(&req);
     PlannerParameters pp = planner_params_;
     pp.time_budget = std::min(pp.time_budget, params_.max_budget);
     out.budget_ms = 1e3 * pp.time_budget;

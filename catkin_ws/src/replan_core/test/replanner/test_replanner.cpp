@@ -69,6 +69,22 @@ TEST_F(ReplannerTest, PlansFromStandingAndEmitsATrajectoryToTheGoal) {
   EXPECT_FALSE(replanner_->update(10, "periodic").replanned);
 }
 
+// The planner plans to the goal tolerance less the allowance, so that the robot, which ends a little off its planned
+// stance, is still inside the full tolerance. A goal 0.14 rad off the start heading is within the 0.15 rad tolerance
+// of a straight walk, but not within the planned 0.12 rad.
+TEST_F(ReplannerTest, PlansInsideTheToleranceByTheAllowance) {
+  replanner_->setGoal(Pose2D(2.0, 0.05, 0.14), 0.1, 0.15);
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  const Pose2D c = finalCentre();
+  EXPECT_LE(std::hypot(c.x - 2.0, c.y - 0.05), 0.1 - 0.02 + 1e-9);
+  EXPECT_LE(std::abs(wrapAngle(c.yaw - 0.14)), 0.15 - 0.03 + 1e-9);
+  ReplannerParameters bad = params_;
+  bad.goal_allowance_yaw = -0.01;
+  std::string error;
+  EXPECT_FALSE(bad.validate(&error));
+  EXPECT_NE(error.find("goal_allowance_yaw"), std::string::npos) << error;
+}
+
 TEST_F(ReplannerTest, AnObstacleOnAnUncommittedStepIsAvoidedAndCommittedStepsAreKept) {
   replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
   ASSERT_TRUE(replanner_->update(0, "").emitted);

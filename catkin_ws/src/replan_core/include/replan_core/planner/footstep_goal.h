@@ -16,6 +16,9 @@ class FootstepGoal : public ompl::base::GoalSampleableRegion {
   const Pose2D& goal() const { return goal_; }
   double toleranceXy() const { return tolerance_xy_; }
   double toleranceYaw() const { return tolerance_yaw_; }
+  /// How far a feet centre is from the goal, as a fraction of the tolerances (position and heading summed):
+  /// below 1 in both terms means accepted.
+  double error(const Pose2D& centre) const;
   /// Is a feet centre within tolerance of the goal?
   bool accepts(const Pose2D& centre) const;
 

@@ -98,6 +98,7 @@ class FootstepRrt : public ompl::base::Planner {
   /// By motion: a goal-directed connect already failed from there. The next connect starts from the nearest stance
   /// not marked, instead of retrying the same dead end (cleared when every stance is marked).
   std::vector<char> goal_tried_;
+  std::vector<std::pair<double, int>> closing_candidates_;  ///< closeFrom()'s scratch: (goal error, action)
   FootstepRrtStats stats_;
   std::vector<std::pair<Footstep, int>> best_steps_;
   double best_cost_ = 0.0;

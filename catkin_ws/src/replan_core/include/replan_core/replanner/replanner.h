@@ -38,6 +38,11 @@ struct ReplannerParameters {
   int horizon_steps = 8;
   /// Pending steps are spliced on once fewer than this many uncommitted steps remain in the trajectory.
   int extend_below = 4;
+  /// m and rad kept from the goal tolerance when planning: the robot ends a little off its planned stance (the
+  /// controller's tracking, the last step's settling), and the goal counts as reached with the full tolerance. A
+  /// plan at the edge of the tolerance would otherwise miss it. At most half the tolerance is kept.
+  double goal_allowance_xy = 0.02;
+  double goal_allowance_yaw = 0.03;
   bool validate(std::string* error) const;
 };
 
@@ -120,6 +125,8 @@ class Replanner {
   };
   Stance stanceBefore(int step) const;
   PlanRequest requestFrom(const Stance& s, bool fixed_swing) const;
+  /// The goal tolerance the planner gets: the goal's, less the allowance for where the robot really ends.
+  void plannedTolerance(PlanRequest* request) const;
   /// The steps of the current trajectory from `first` on, checked; the first failing index or -1.
   int firstInvalid(int first, StepStatus* status) const;
   bool stepsValid(const Stance& from, const std::vector<PlannedStep>& steps) const;
