@@ -106,6 +106,15 @@ void Replanner::plannedTolerance(PlanRequest* request) const {
   request->tolerance_yaw = tolerance_yaw_ - std::min(params_.goal_allowance_yaw, 0.5 * tolerance_yaw_);
 }
 
+PlannerParameters Replanner::queryParameters(double budget, ReplanOutcome* out) const {
+  PlannerParameters pp = planner_params_;
+  pp.time_budget = budget;
+  constexpr uint64_t kSeeds = uint64_t{1} << 30;  // PlannerParameters' seed range
+  pp.seed = static_cast<uint32_t>((uint64_t{planner_params_.seed} + replans_) % kSeeds);
+  out->plan_seed = pp.seed;
+  return pp;
+}
+
 void Replanner::clearGoal() {
   goal_.reset();
   ++goal_version_;
@@ -368,8 +377,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     req.right = stance_right_;
     req.goal = *goal_;
     plannedTolerance(&req);
-    PlannerParameters pp = planner_params_;
-    pp.time_budget = std::min(pp.time_budget, params_.max_budget);
+    const PlannerParameters pp = queryParameters(std::min(planner_params_.time_budget, params_.max_budget), &out);
     out.budget_ms = 1e3 * pp.time_budget;
     out.reason = trigger.empty() ? "new goal" : trigger;
     out.first_uncommitted = 0;
@@ -476,8 +484,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     }
     return finish();
   }
-  PlannerParameters pp = planner_params_;
-  pp.time_budget = budget;
+  PlannerParameters pp = queryParameters(budget, &out);
   pp.improvement_time = improve ? budget : std::min(pp.improvement_time, budget);
   if (improve) last_improvement_ = clock_();
   const PlanResult plan = FootstepPlanner(checker_, pp).plan(requestFrom(stance, u > 0));

@@ -85,6 +85,30 @@ TEST_F(ReplannerTest, PlansInsideTheToleranceByTheAllowance) {
   EXPECT_NE(error.find("goal_allowance_yaw"), std::string::npos) << error;
 }
 
+// A retry on an unchanged world must search anew: each query takes the next seed. The same sequence of updates
+// draws the same seeds (a replayed run plans the same).
+TEST_F(ReplannerTest, EachQueryTakesTheNextSeed) {
+  checker_->boxes.push_back(block(1.0, -3.0, 1.1, 3.0, 2.0));  // a wall across the floor: every query fails
+  planner_.max_iterations = 300;
+  planner_.seed = 7;
+  std::vector<uint32_t> seeds[2];
+  for (auto& run : seeds) {
+    Replanner r(checker_, generator_, planner_, params_, [this] { return clock_; });
+    Footstep l, rt;
+    stanceAround(Pose2D(0, 0, 0), 0.19, &l, &rt);
+    r.setStance(l, rt);
+    r.setGoal(Pose2D(2.0, 0.0, 0.0), 0.1, 0.15);
+    for (int i = 0; i < 3; ++i) {
+      const ReplanOutcome o = r.update(0, "retry");
+      ASSERT_TRUE(o.replanned);
+      EXPECT_FALSE(o.emitted);
+      run.push_back(o.plan_seed);
+    }
+  }
+  EXPECT_EQ(seeds[0], (std::vector<uint32_t>{7, 8, 9}));
+  EXPECT_EQ(seeds[0], seeds[1]);
+}
+
 TEST_F(ReplannerTest, AnObstacleOnAnUncommittedStepIsAvoidedAndCommittedStepsAreKept) {
   replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
   ASSERT_TRUE(replanner_->update(0, "").emitted);

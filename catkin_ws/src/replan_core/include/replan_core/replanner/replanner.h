@@ -68,6 +68,7 @@ struct ReplanOutcome {
   PlanStatus plan_status = PlanStatus::kTimeout;
   double planning_ms = 0.0;
   int64_t plan_iterations = 0;   ///< tree extensions of the planning query
+  uint32_t plan_seed = 0;        ///< the query's RNG seed: the planner's seed plus the number of earlier queries
   int64_t plan_step_checks = 0;  ///< step checks of the planning query
   double splice_ms = 0.0;        ///< the gait's generate or splice of the emitted trajectory
   double total_ms = 0.0;         ///< whole update: revalidation, planning, splicing, checks
@@ -127,6 +128,9 @@ class Replanner {
   PlanRequest requestFrom(const Stance& s, bool fixed_swing) const;
   /// The goal tolerance the planner gets: the goal's, less the allowance for where the robot really ends.
   void plannedTolerance(PlanRequest* request) const;
+  /// The planner parameters of the next query with `budget`: each query takes the next seed, so that a retry on an
+  /// unchanged world searches anew instead of repeating the failure, and a replayed run draws the same seeds.
+  PlannerParameters queryParameters(double budget, ReplanOutcome* out) const;
   /// The steps of the current trajectory from `first` on, checked; the first failing index or -1.
   int firstInvalid(int first, StepStatus* status) const;
   bool stepsValid(const Stance& from, const std::vector<PlannedStep>& steps) const;
