@@ -9,6 +9,9 @@
   <arg name="lockstep" default="true"/>
   <arg name="lockstep_speed" default="1.0"/>
   <arg name="planner_required" default="true"/>
+  <arg name="start_x" default="0.0"/>  <!-- the scenario's start -->
+  <arg name="start_y" default="0.0"/>
+  <arg name="start_yaw" default="0.0"/>
   <include file="$(find replan_bringup)/launch/demo.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="result" value="$(arg result)"/>
@@ -20,5 +23,8 @@
     <arg name="shutdown_on_end" value="false"/>
     <arg name="planner_required" value="$(arg planner_required)"/>
     <arg name="start_delay" value="2.0"/>
+    <arg name="start_x" value="$(arg start_x)"/>
+    <arg name="start_y" value="$(arg start_y)"/>
+    <arg name="start_yaw" value="$(arg start_yaw)"/>
   </include>
 </launch>

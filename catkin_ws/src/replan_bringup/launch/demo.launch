@@ -16,6 +16,8 @@
   <arg name="camera" default=""/>                <!-- "", "true", "false": override the scenario's depth camera -->
   <arg name="auto_start" default="true"/>        <!-- send the start signal once everything is up -->
   <arg name="start_delay" default="4.0"/>        <!-- s after launch -->
+  <!-- The scenario's start (feet centre, map frame), for the controller and the planner; the simulator places the
+       robot there from the scenario itself. ./replan run and demo pass it. -->
   <arg name="start_x" default="0.0"/>
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
@@ -66,6 +68,9 @@
       <arg name="required" value="$(arg planner_required)"/>
       <arg name="launch_prefix" value="$(arg planner_prefix)"/>
       <arg name="extra_config" value="$(arg planner_config)"/>
+      <arg name="start_x" value="$(arg start_x)"/>
+      <arg name="start_y" value="$(arg start_y)"/>
+      <arg name="start_yaw" value="$(arg start_yaw)"/>
     </include>
   </group>
 
