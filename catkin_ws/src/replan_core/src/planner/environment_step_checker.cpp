@@ -41,6 +41,13 @@ StepValidity EnvironmentStepChecker::checkLiftOff(const Footstep& support, int p
   return validityOf(checker_.checkLiftOff(support.pose, support.side, previous_action));
 }
 
+StepValidity EnvironmentStepChecker::checkStepAfterLiftOff(const Footstep& support, int previous_action,
+                                                           int action) const {
+  const StepValidity pre = checkStepPreconditions(support, previous_action, action);
+  if (!pre.valid()) return pre;
+  return validityOf(checker_.checkLanding(support.pose, support.side, action));
+}
+
 bool EnvironmentStepChecker::collidingPiece(const Footstep& support, int previous_action, int action,
                                             PieceHit* hit) const {
   return checker_.check(support.pose, support.side, previous_action, action, hit) == StepCheck::kCollision;

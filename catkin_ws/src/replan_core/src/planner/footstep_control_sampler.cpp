@@ -26,7 +26,7 @@ FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInforma
 }
 
 int FootstepControlSampler::bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre,
-                                            std::vector<bool>* used, StepValidity* last_failure) {
+                                            std::vector<bool>* used, StepValidity* last_failure, bool lift_off_free) {
   // Rank in the support foot's frame: the table holds each action's stance centre there.
   const Pose2D t = source.pose.relative(target_centre);
   const int n = table_->size();
@@ -52,7 +52,8 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
     --end;
     const int a = end->second;
     ++checks_;
-    const StepValidity c = checker_->checkStep(source, previous_action, a);
+    const StepValidity c = lift_off_free ? checker_->checkStepAfterLiftOff(source, previous_action, a)
+                                         : checker_->checkStep(source, previous_action, a);
     if (used) {
       if (used->empty()) used->assign(n, false);
       (*used)[a] = true;  // taken now, or invalid: never again from this source

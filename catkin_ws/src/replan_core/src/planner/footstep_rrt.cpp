@@ -217,6 +217,8 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
     root.support = roots_[i];
     root.mid = midpoint(roots_[i], other_feet_[i]);
     root.action = root_actions_[i];
+    ++stats_.step_checks;
+    root.lift_off_free = checker_->checkLiftOff(roots_[i], root.action).valid();
     tree_.push_back(root);
     grid_.add(stanceCentre(roots_[i], sep), static_cast<int>(tree_.size()) - 1);
   }
@@ -293,7 +295,7 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const int64_t checks_before = sampler_.checks();
   const Pose2D aim = travelTarget(stanceCentre(tree_[from_index].support, sep), target);
   const int a = sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim,
-                                         &tree_[from_index].used, nullptr);
+                                         &tree_[from_index].used, nullptr, tree_[from_index].lift_off_free);
   stats_.step_checks += sampler_.checks() - checks_before;
   if (a < 0) return kBlocked;
   const Motion& from = tree_[from_index];
@@ -314,6 +316,7 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
     ++stats_.dead_ends;
     return kBlocked;
   }
+  m.lift_off_free = true;
   m.mid = midpoint(from.support, m.support);
   m.steps = from.steps + 1;
   m.length = from.length + std::hypot(m.mid.x - from.mid.x, m.mid.y - from.mid.y);

@@ -308,6 +308,17 @@ StepCheck SweptVolumeChecker::checkLiftOff(const Pose2D& support, Side support_s
   return StepCheck::kCollision;
 }
 
+StepCheck SweptVolumeChecker::checkLanding(const Pose2D& support, Side support_side, int action) const {
+  const ActionSet& actions = set_->actions();
+  if (!actions.valid(action)) return StepCheck::kUnknownAction;
+  if (!support.isFinite()) return StepCheck::kNonFinitePose;
+  ++counters_.checks;
+  const VolumeRange& down = set_->downVolume(action);
+  if (!volumeCollides(down, support.toIsometry(0.0), support_side == Side::kLeft, nullptr)) return StepCheck::kFree;
+  ++counters_.collisions;
+  return StepCheck::kCollision;
+}
+
 void SweptVolumeChecker::stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
                                     std::vector<PieceHit>* out) const {
   out->clear();

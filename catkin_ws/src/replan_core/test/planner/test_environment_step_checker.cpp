@@ -71,6 +71,7 @@ TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLandingBlocksTheStepUntilItMov
   PieceHit hit;
   ASSERT_TRUE(checker_->collidingPiece(support_, standing_, forward_, &hit));
   EXPECT_EQ(hit.phase, StepPhase::kDown);
+  EXPECT_EQ(checker_->checkStepAfterLiftOff(support_, standing_, forward_).status, StepStatus::kCollision);
   // The mirrored step (left support, right swing) lands on the other side, clear of the box.
   Footstep left = support_;
   left.side = Side::kLeft;
@@ -94,6 +95,8 @@ TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLiftOffBlocksEveryStep) {
   for (int a = 0; a < checker_->actionCount(); a += 97) {
     EXPECT_EQ(checker_->checkStep(support_, standing_, a).status, StepStatus::kCollision) << "action " << a;
   }
+  // The check that trusts an earlier lift-off check sees only the landing, which is clear.
+  EXPECT_TRUE(checker_->checkStepAfterLiftOff(support_, standing_, forward_).valid());
   // From a left support the right foot stands on the support's right: the lift-off is mirrored, clear of the box.
   Footstep left = support_;
   left.side = Side::kLeft;

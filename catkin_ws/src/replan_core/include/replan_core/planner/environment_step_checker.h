@@ -19,6 +19,8 @@ class EnvironmentStepChecker : public ActionSetStepChecker {
   StepValidity checkStep(const Footstep& support, int previous_action, int action) const override;
   /// The lift-off half-volume (SweptVolumeChecker::checkLiftOff).
   StepValidity checkLiftOff(const Footstep& support, int previous_action) const override;
+  /// Placement and the landing half-volume only (SweptVolumeChecker::checkLanding).
+  StepValidity checkStepAfterLiftOff(const Footstep& support, int previous_action, int action) const override;
 
   const SweptVolumeChecker& volumeChecker() const { return checker_; }
   /// The earliest colliding piece of a step (world frame), for markers and status; false if the step is free.

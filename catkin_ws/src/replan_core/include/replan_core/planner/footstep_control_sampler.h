@@ -28,8 +28,9 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
 
   /// The planner's entry point: like sampleTo, but skips the actions marked in `used` (already expanded or known
   /// invalid from this source; empty = none) and marks every action it checks. Returns the chosen action or -1.
+  /// `lift_off_free`: the source's checkLiftOff() is known valid, so each step is checked without it.
   int bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre, std::vector<bool>* used,
-                      StepValidity* last_failure);
+                      StepValidity* last_failure, bool lift_off_free = false);
 
   int64_t checks() const { return checks_; }
 

@@ -65,8 +65,9 @@ class FootstepRrt : public ompl::base::Planner {
     int steps = 0;
     double length = 0.0;
     double cost = 0.0;
-    std::vector<bool> used;  ///< by action: already expanded from here or found invalid (empty = none)
-    bool bounded = false;    ///< an extension from here failed: its dynamic domain applies
+    std::vector<bool> used;      ///< by action: already expanded from here or found invalid (empty = none)
+    bool bounded = false;        ///< an extension from here failed: its dynamic domain applies
+    bool lift_off_free = false;  ///< checkLiftOff() found valid (every landing the tree keeps; roots when checked)
   };
   double heuristicSteps(const Pose2D& centre) const;
   bool tryClose(int motion_index);

@@ -51,6 +51,11 @@ class StepChecker {
     (void)previous_action;
     return {};
   }
+  /// checkStep() for a support whose checkLiftOff() was valid on the current world: an implementation may skip
+  /// what every step from there shares. The planner checks each stance's lift-off once, when it lands there.
+  virtual StepValidity checkStepAfterLiftOff(const Footstep& support, int previous_action, int action) const {
+    return checkStep(support, previous_action, action);
+  }
   /// The action that best describes a stance: `support` having landed next to `other` (for the first step of a walk
   /// or a replan from a stance that no planned action produced).
   virtual int stanceAction(const Footstep& support, const Footstep& other) const = 0;

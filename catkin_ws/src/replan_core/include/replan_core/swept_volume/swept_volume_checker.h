@@ -54,6 +54,10 @@ class SweptVolumeChecker {
   /// stance. Same allocation and threading contract as check().
   StepCheck checkLiftOff(const Pose2D& support, Side support_side, int previous_action) const;
 
+  /// Checks the second half only, apex to touch-down and the double support after: check() for a stance whose
+  /// checkLiftOff() was free on the current map. Same allocation and threading contract as check().
+  StepCheck checkLanding(const Pose2D& support, Side support_side, int action) const;
+
   /// The world boxes of a step's volume (both halves), for visualization.
   void stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
                   std::vector<PieceHit>* pieces) const;
