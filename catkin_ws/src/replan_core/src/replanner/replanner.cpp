@@ -70,6 +70,10 @@ bool ReplannerParameters::validate(std::string* error) const {
     e << "extend_below " << extend_below << " not in [1, 100]";
   else if (horizon_steps > 0 && extend_below > horizon_steps)
     e << "extend_below " << extend_below << " above horizon_steps " << horizon_steps;
+  else if (!(goal_allowance_xy >= 0.0 && goal_allowance_xy <= 0.5))
+    e << "goal_allowance_xy not in [0, 0.5] m";
+  else if (!(goal_allowance_yaw >= 0.0 && goal_allowance_yaw <= 0.5))
+    e << "goal_allowance_yaw not in [0, 0.5] rad";
   if (e.tellp() == 0) return true;
   if (error) *error = "replanner parameter " + e.str();
   return false;
@@ -102,6 +106,20 @@ void Replanner::setGoal(const Pose2D& goal, double tolerance_xy, double toleranc
   tolerance_xy_ = tolerance_xy;
   tolerance_yaw_ = tolerance_yaw;
   ++goal_version_;
+}
+
+void Replanner::plannedTolerance(PlanRequest* request) const {
+  request->tolerance_xy = tolerance_xy_ - std::min(params_.goal_allowance_xy, 0.5 * tolerance_xy_);
+  request->tolerance_yaw = tolerance_yaw_ - std::min(params_.goal_allowance_yaw, 0.5 * tolerance_yaw_);
+}
+
+PlannerParameters Replanner::queryParameters(double budget, ReplanOutcome* out) const {
+  PlannerParameters pp = planner_params_;
+  pp.time_budget = budget;
+  constexpr uint64_t kSeeds = uint64_t{1} << 30;  // PlannerParameters' seed range
+  pp.seed = static_cast<uint32_t>((uint64_t{planner_params_.seed} + replans_) % kSeeds);
+  out->plan_seed = pp.seed;
+  return pp;
 }
 
 void Replanner::clearGoal() {
@@ -157,8 +175,7 @@ PlanRequest Replanner::requestFrom(const Stance& s, bool fixed_swing) const {
     r.support_action = s.last_action;
   }
   r.goal = *goal_;
-  r.tolerance_xy = tolerance_xy_;
-  r.tolerance_yaw = tolerance_yaw_;
+  plannedTolerance(&r);
   return r;
 }
 
@@ -366,10 +383,8 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     req.left = stance_left_;
     req.right = stance_right_;
     req.goal = *goal_;
-    req.tolerance_xy = tolerance_xy_;
-    req.tolerance_yaw = tolerance_yaw_;
-    PlannerParameters pp = planner_params_;
-    pp.time_budget = std::min(pp.time_budget, params_.max_budget);
+    plannedTolerance(&req);
+    const PlannerParameters pp = queryParameters(std::min(planner_params_.time_budget, params_.max_budget), &out);
     out.budget_ms = 1e3 * pp.time_budget;
     out.reason = trigger.empty() ? "new goal" : trigger;
     out.first_uncommitted = 0;
@@ -476,8 +491,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     }
     return finish();
   }
-  PlannerParameters pp = planner_params_;
-  pp.time_budget = budget;
+  PlannerParameters pp = queryParameters(budget, &out);
   pp.improvement_time = improve ? budget : std::min(pp.improvement_time, budget);
   if (improve) last_improvement_ = clock_();
   const PlanResult plan = FootstepPlanner(checker_, pp).plan(requestFrom(stance, u > 0));
