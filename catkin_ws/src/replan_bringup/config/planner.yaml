@@ -12,8 +12,9 @@ max_cloud_rate: 5.0              # Hz, point clouds integrated at most this ofte
 teleport_distance: 1.0           # m, an obstacle moving farther in one update is reported, [0.05, 100]
 goal_tolerance_xy: 0.10          # m, when a goal says 0, [0.01, 2]
 goal_tolerance_yaw: 0.15         # rad, when a goal says 0, [0.01, pi]
-plan_tolerance_ratio: 0.5        # the plan's final stance aims within this fraction of the goal's tolerance, leaving
-                                 # the rest for tracking error, [0.1, 1]
+goal_allowance_xy: 0.02          # m the plan keeps inside the goal's position tolerance (tracking error), [0, 0.5];
+                                 # at most half the tolerance is kept
+goal_allowance_yaw: 0.03         # rad the plan keeps inside the goal's heading tolerance, [0, 0.5]
 time_budget: 1.0                 # s, one planning query at most, [0.01, 60]
 improvement_time: 0.0            # s improving after the first solution of a forced replan, [0, 60]
 goal_bias: 0.2                   # [0, 1]

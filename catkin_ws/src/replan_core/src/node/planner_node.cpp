@@ -122,7 +122,8 @@ class PlannerNode {
               param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
               param("goal_tolerance_xy", &tolerance_xy_, 0.01, 2.0) &&
               param("goal_tolerance_yaw", &tolerance_yaw_, 0.01, M_PI) &&
-              param("plan_tolerance_ratio", &plan_tolerance_ratio_, 0.1, 1.0) &&
+              param("goal_allowance_xy", &replanner_params_.goal_allowance_xy, 0.0, 0.5) &&
+              param("goal_allowance_yaw", &replanner_params_.goal_allowance_yaw, 0.0, 0.5) &&
               param("time_budget", &planner_params_.time_budget, 0.01, 60.0) &&
               param("improvement_time", &planner_params_.improvement_time, 0.0, 60.0) &&
               param("goal_bias", &planner_params_.goal_bias, 0.0, 1.0) && param("seed", &seed, 0, 1 << 30) &&
@@ -316,10 +317,9 @@ class PlannerNode {
   }
 
   void setGoal(const Pose2D& goal, double tol_xy, double tol_yaw) {
-    // The goal's tolerance judges where the robot ends up; the plan aims inside a fraction of it, so that tracking
-    // error on the last steps does not carry a stance planned at the tolerance's edge outside it.
-    replanner_->setGoal(goal, plan_tolerance_ratio_ * (tol_xy > 0.0 ? tol_xy : tolerance_xy_),
-                        plan_tolerance_ratio_ * (tol_yaw > 0.0 ? tol_yaw : tolerance_yaw_));
+    // The replanner plans inside the tolerance by ~goal_allowance_xy/yaw, so that tracking error on the last steps
+    // does not carry a stance planned at the tolerance's edge outside it.
+    replanner_->setGoal(goal, tol_xy > 0.0 ? tol_xy : tolerance_xy_, tol_yaw > 0.0 ? tol_yaw : tolerance_yaw_);
     ROS_INFO("planner: new goal (%.2f, %.2f, %.2f)", goal.x, goal.y, goal.yaw);
     tick("goal changed", wallSeconds());
   }
@@ -504,7 +504,7 @@ class PlannerNode {
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
   std::string robot_name_, cache_dir_, frame_id_;
   double resolution_ = 0.02, update_rate_ = 5.0, marker_rate_ = 2.0, max_cloud_rate_ = 5.0, teleport_distance_ = 1.0;
-  double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15, plan_tolerance_ratio_ = 0.5;
+  double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15;
   Eigen::AlignedBox2d floor_;
   Pose2D start_;
   PlannerParameters planner_params_;
