@@ -10,6 +10,10 @@ test fails and says why; it never passes without having run the planner in the n
 This test runs its own master and roslaunch (the stack of demo.launch), not the rostest master: the far end must
 reach the master at an address of the link. Parameters: ~scenario, ~planner_config (planner parameters over
 config/planner.yaml), ~delay (s, one way), ~timeout (s).
+
+The stack runs in lockstep (simulated time on /clock, paced at real time; the far planner follows it over the
+link): on wall clock, a loaded machine let the physics lag the controller and the robot fell, which says nothing
+about the link. The link's delay is real time, and the simulated clock keeps pace with it while the machine keeps up.
 """
 import json
 import os
@@ -126,7 +130,7 @@ class PlannerInNetns(unittest.TestCase):
         log = open(os.path.join(self.tmp, "launch.log"), "w")
         self.launch = subprocess.Popen(
             ["roslaunch", "-p", str(port), "replan_bringup", "demo.launch", "scenario:=" + self.scenario,
-             "record:=true", "bag:=" + bag, "result:=" + result, "rviz:=false", "interactive:=false",
+             "record:=true", "bag:=" + bag, "result:=" + result, "rviz:=false", "interactive:=false", "lockstep:=true",
              "planner_prefix:=" + prefix, "planner_config:=" + self.planner_config], env=env, stdout=log, stderr=subprocess.STDOUT)
         proxy = xmlrpc.client.ServerProxy(master)
         deadline = time.time() + 60
