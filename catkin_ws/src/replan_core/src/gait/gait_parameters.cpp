@@ -24,6 +24,11 @@ const Field kFields[] = {
     {"default_apex_height", &GaitParameters::default_apex_height, 0.005, 1.0, false},
     {"max_apex_height", &GaitParameters::max_apex_height, 0.01, 1.0, false},
     {"slow_swing_apex", &GaitParameters::slow_swing_apex, 0.01, 1.0, true},
+    {"obstacle_apex", &GaitParameters::obstacle_apex, 0.01, 1.0, true},
+    {"obstacle_single_support", &GaitParameters::obstacle_single_support, 0.2, 5.0, false},
+    {"obstacle_double_support", &GaitParameters::obstacle_double_support, 0.01, 5.0, false},
+    {"obstacle_waist_drop", &GaitParameters::obstacle_waist_drop, 0.0, 0.3, true},
+    {"obstacle_waist_ramp", &GaitParameters::obstacle_waist_ramp, 0.1, 5.0, false},
 };
 
 std::string str(double v) {
@@ -49,7 +54,8 @@ bool GaitParameters::validate(std::string* error) const {
   for (const Field& f : kFields) {
     if (f.member == &GaitParameters::dt || f.member == &GaitParameters::com_height ||
         f.member == &GaitParameters::default_apex_height || f.member == &GaitParameters::max_apex_height ||
-        f.member == &GaitParameters::slow_swing_apex)
+        f.member == &GaitParameters::slow_swing_apex || f.member == &GaitParameters::obstacle_apex ||
+        f.member == &GaitParameters::obstacle_waist_drop)
       continue;
     const double cycles = (this->*f.member) / dt;
     if (std::abs(cycles - std::round(cycles)) > 1e-6) {

@@ -6,23 +6,35 @@
 
 namespace replan {
 
-SwingTrajectory::SwingTrajectory(const Pose2D& start, const Pose2D& end, double apex_height, double duration)
+SwingTrajectory::SwingTrajectory(const Pose2D& start, const Pose2D& end, double apex_height, double duration,
+                                 SwingShape shape)
     : start_(start),
       end_(end),
       delta_yaw_(wrapAngle(end.yaw - start.yaw)),
       apex_(std::max(0.0, apex_height)),
       clearance_(std::min(kClearance, 0.5 * std::max(0.0, apex_height))),
-      duration_(duration > 0.0 ? duration : 1.0) {}
+      duration_(duration > 0.0 ? duration : 1.0),
+      shape_(shape) {
+  if (shape_ == SwingShape::kLiftTraverseLower) clearance_ = apex_;
+}
 
 double SwingTrajectory::horizontalPhase(double t, double* rate) const {
-  const double t0 = kLiftFraction * duration_, t1 = (1.0 - kLiftFraction) * duration_;
+  const double f = shape_ == SwingShape::kLiftTraverseLower ? kTraverseFraction : kLiftFraction;
+  const double t0 = f * duration_, t1 = (1.0 - f) * duration_;
   const double tau = (t - t0) / (t1 - t0);
   if (rate) *rate = quinticStepRate(tau) / (t1 - t0);
   return quinticStep(tau);
 }
 
 double SwingTrajectory::height(double t, double* rate) const {
-  // Lift: up over [0, 2 t0], held, down over [T − 2 t0, T].
+  // Lift: up over [0, t_lift], held, down over [T − t_lift, T]. The obstacle shape lifts to the apex itself.
+  if (shape_ == SwingShape::kLiftTraverseLower) {
+    const double t_rise = kRiseFraction * duration_;
+    const double u = t < 0.5 * duration_ ? t / t_rise : (duration_ - t) / t_rise;
+    const double sign = t < 0.5 * duration_ ? 1.0 : -1.0;
+    if (rate) *rate = sign * apex_ * quinticStepRate(u) / t_rise;
+    return apex_ * quinticStep(u);
+  }
   const double t_lift = 2.0 * kLiftFraction * duration_;
   double lift = clearance_, lift_rate = 0.0;
   if (t < t_lift) {

@@ -9,20 +9,24 @@ namespace {
 int sideIndex(Side s) { return static_cast<int>(s); }
 
 // Appends `steps` to the schedule: the first double support runs [ds_begin, first_swing_begin), later ones last
-// d.double_support. `feet` follows the landings.
+// doubleSupportCycles(). `feet` follows the landings.
 void addSteps(WalkTimeline* tl, Pose2D feet[2], const std::vector<Footstep>& steps, int64_t ds_begin,
               int64_t first_swing_begin, const TimelineDurations& d) {
   int64_t k_ds = ds_begin, k_sb = first_swing_begin;
-  for (const Footstep& s : steps) {
+  bool previous_lifts = false;
+  for (size_t j = 0; j < steps.size(); ++j) {
+    const Footstep& s = steps[j];
     const int side = sideIndex(s.side);
-    const int64_t k_se = k_sb + swingCycles(d, s.apex_height);
+    const bool lifts = liftsTraversesLowers(d, feet[1 - side], feet[side], s.apex_height);
+    if (j > 0) k_sb = k_ds + doubleSupportCycles(d, previous_lifts, lifts);
+    previous_lifts = lifts;
+    const int64_t k_se = k_sb + swingCycles(d, s.apex_height, lifts);
     tl->timing.push_back({k_ds, k_sb, k_se});
     tl->swing_start.push_back(feet[side]);
     tl->support.push_back(feet[1 - side]);
     tl->footsteps.push_back(s);
     feet[side] = s.pose;
     k_ds = k_se;
-    k_sb = k_ds + d.double_support;
   }
 }
 
@@ -74,10 +78,27 @@ SpliceStance spliceStance(const LowerBodyTrajectory& t, int64_t k0) {
   return st;
 }
 
-int64_t swingCycles(const TimelineDurations& d, double apex_height) {
-  if (!(d.slow_swing_apex > 0.0) || !(apex_height > d.slow_swing_apex)) return d.single_support;
+int64_t swingCycles(const TimelineDurations& d, double apex_height, bool lift_traverse_lower) {
+  int64_t n = d.single_support;
   // The foot's average vertical speed stays that of a slow_swing_apex step.
-  return static_cast<int64_t>(std::llround(static_cast<double>(d.single_support) * apex_height / d.slow_swing_apex));
+  if (d.slow_swing_apex > 0.0 && apex_height > d.slow_swing_apex)
+    n = static_cast<int64_t>(std::llround(static_cast<double>(d.single_support) * apex_height / d.slow_swing_apex));
+  // It moves its foot up, forward and down one after the other: it needs the time.
+  if (lift_traverse_lower) n = std::max(n, d.obstacle_single_support);
+  return n;
+}
+
+bool isObstacleStep(const TimelineDurations& d, double apex_height) {
+  return d.obstacle_apex > 0.0 && apex_height > d.obstacle_apex;
+}
+
+bool liftsTraversesLowers(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start,
+                          double apex_height) {
+  return isObstacleStep(d, apex_height) && stance.relative(swing_start).x >= -kMaxLiftBehindStance;
+}
+
+int64_t doubleSupportCycles(const TimelineDurations& d, bool previous_lifts, bool next_lifts) {
+  return previous_lifts || next_lifts ? std::max(d.double_support, d.obstacle_double_support) : d.double_support;
 }
 
 Eigen::Vector2d feetCentre(const Pose2D& a, const Pose2D& b) { return 0.5 * (a.position() + b.position()); }
@@ -158,7 +179,14 @@ bool scheduleSplice(const LowerBodyTrajectory& current, int64_t k0, const std::v
     const int64_t touchdown = current.timing[m - 1].swing_end;
     const Eigen::Vector2d held = tl.support[m - 1].position();
     tl.zmp_copy_end = touchdown;
-    addSteps(&tl, feet, steps, touchdown, touchdown + d.double_support, d);
+    const double kept_apex = current.footsteps[m + 1].apex_height;
+    const bool kept_lifts = liftsTraversesLowers(d, tl.support[m - 1], tl.swing_start[m - 1], kept_apex);
+    bool next_lifts = false;
+    if (!steps.empty()) {
+      const int side = sideIndex(steps[0].side);
+      next_lifts = liftsTraversesLowers(d, feet[1 - side], feet[side], steps[0].apex_height);
+    }
+    addSteps(&tl, feet, steps, touchdown, touchdown + doubleSupportCycles(d, kept_lifts, next_lifts), d);
     const Eigen::Vector2d last = addStepZmp(&tl, static_cast<int>(m), touchdown, held);
     const int64_t settle = tl.numSteps() > static_cast<int>(m) ? tl.timing.back().swing_end : touchdown;
     finish(&tl, feet, settle, settle, last, d);

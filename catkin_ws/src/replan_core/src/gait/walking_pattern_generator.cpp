@@ -80,6 +80,10 @@ Eigen::Isometry3d basePose(const Eigen::Vector2d& com_xy, double yaw, const Eige
   return b;
 }
 
+SwingShape swingShape(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start, double apex) {
+  return liftsTraversesLowers(d, stance, swing_start, apex) ? SwingShape::kLiftTraverseLower : SwingShape::kBump;
+}
+
 bool sameIsometry(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) { return a.matrix() == b.matrix(); }
 
 }  // namespace
@@ -130,6 +134,9 @@ WalkingPatternGenerator::WalkingPatternGenerator(std::shared_ptr<const Robot> ro
   d.single_support = cycles(params_.single_support, dt);
   d.slow_swing_apex = params_.slow_swing_apex;
   d.double_support = cycles(params_.double_support, dt);
+  d.obstacle_apex = params_.obstacle_apex;
+  d.obstacle_single_support = cycles(params_.obstacle_single_support, dt);
+  d.obstacle_double_support = cycles(params_.obstacle_double_support, dt);
   d.initial_double_support = cycles(params_.initial_double_support, dt);
   d.final_settle = cycles(params_.final_settle, dt);
   d.initial_zmp_hold = d.initial_double_support / 2;
@@ -351,6 +358,73 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     }
   }
 
+  // ---- Waist lowered around lift-traverse-lower steps: each one's window rises over the ramp before lift-off, holds
+  // during the swing and falls over the ramp after touch-down (quintic, so C2); overlapping windows combine as 1 − Π(1
+  // − w). A splice fades the difference to the spliced trajectory's waist height (and its rate) at k0 out over the
+  // ramp. The CoM follows the waist down; the final rest is the standing posture.
+  std::vector<double> drop(static_cast<size_t>(n), 0.0), drop_rate(static_cast<size_t>(n), 0.0),
+      drop_accel(static_cast<size_t>(n), 0.0);
+  if (params.obstacle_waist_drop > 0.0) {
+    const double ramp = static_cast<double>(cycles(params.obstacle_waist_ramp, dt)) * dt;
+    const double depth = params.obstacle_waist_drop;
+    for (int64_t i = 0; i < n; ++i) {
+      const double t = static_cast<double>(tl.begin + i) * dt;
+      double p = 1.0, p1 = 0.0, p2 = 0.0;  // Π(1 − w_j) and its first two time derivatives
+      for (int j = 0; j < tl.numSteps(); ++j) {
+        // Only a lift-traverse-lower step needs the reach; a trailing foot far behind (the bump) would run its
+        // ankle pitch into the limit with the knees bent further.
+        if (swingShape(durations, tl.support[j], tl.swing_start[j], tl.footsteps[j + 2].apex_height) !=
+            SwingShape::kLiftTraverseLower)
+          continue;
+        const double sb = static_cast<double>(tl.timing[j].swing_begin) * dt;
+        const double se = static_cast<double>(tl.timing[j].swing_end) * dt;
+        double w = 1.0, w1 = 0.0, w2 = 0.0;
+        if (t < sb) {
+          const double u = (t - (sb - ramp)) / ramp;
+          w = quinticStep(u), w1 = quinticStepRate(u) / ramp, w2 = quinticStepAccel(u) / (ramp * ramp);
+        } else if (t > se) {
+          const double u = (se + ramp - t) / ramp;
+          w = quinticStep(u), w1 = -quinticStepRate(u) / ramp, w2 = quinticStepAccel(u) / (ramp * ramp);
+        }
+        const double q = 1.0 - w;
+        const double np = p * q, np1 = p1 * q - p * w1, np2 = p2 * q - 2.0 * p1 * w1 - p * w2;
+        p = np, p1 = np1, p2 = np2;
+      }
+      drop[i] = depth * (1.0 - p);
+      drop_rate[i] = -depth * p1;
+      drop_accel[i] = -depth * p2;
+    }
+  }
+  if (copy_first && params.obstacle_waist_drop > 0.0) {
+    // Continuity at k0 with whatever the spliced trajectory's waist was doing.
+    const double ramp = static_cast<double>(cycles(params.obstacle_waist_ramp, dt)) * dt;
+    const int64_t k0 = tl.begin;
+    const int64_t kp = current->contains(k0 - 1) ? k0 - 1 : k0, kn = current->contains(k0 + 1) ? k0 + 1 : k0;
+    const double e0 = (waist_height - current->at(k0).base.translation().z()) - drop[0];
+    double e1 = 0.0;
+    if (kn > kp) {
+      const double dz = current->at(kn).base.translation().z() - current->at(kp).base.translation().z();
+      e1 = -dz / (static_cast<double>(kn - kp) * dt) - drop_rate[0];
+    }
+    for (int64_t i = 0; i < n; ++i) {
+      const double t = static_cast<double>(i) * dt;
+      if (t >= ramp) break;
+      const double u = t / ramp;
+      const double f = 1.0 - quinticStep(u), f1 = -quinticStepRate(u) / ramp;
+      const double f2 = -quinticStepAccel(u) / (ramp * ramp);
+      const double g = e0 + e1 * t;
+      drop[i] += g * f;
+      drop_rate[i] += e1 * f + g * f1;
+      drop_accel[i] += 2.0 * e1 * f1 + g * f2;
+    }
+  }
+  for (int64_t i = (copy_first ? 1 : 0); i < n; ++i) {
+    LowerBodySample& s = traj.samples[i];
+    s.com.z() = zc - drop[i];
+    s.com_velocity.z() = -drop_rate[i];
+    s.com_acceleration.z() = -drop_accel[i];
+  }
+
   // ---- Feet, waist, IK, whole-body CoM, multibody ZMP and checks, sample by sample.
   const int n_steps = tl.numSteps();
   const int m = masses.size();
@@ -396,7 +470,8 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
         const Footstep& f = tl.footsteps[cursor + 2];
         if (swing_of != cursor) {
           swing = SwingTrajectory(tl.swing_start[cursor], f.pose, f.apex_height,
-                                  static_cast<double>(t.swing_end - t.swing_begin) * dt);
+                                  static_cast<double>(t.swing_end - t.swing_begin) * dt,
+                                  swingShape(durations, tl.support[cursor], tl.swing_start[cursor], f.apex_height));
           swing_of = cursor;
         }
         swing_side = static_cast<int>(f.side);
@@ -424,7 +499,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     const LowerBodySample* prev = prev_valid >= 0 ? &traj.samples[prev_valid] : nullptr;
     const bool at_rest = k >= tl.rest_begin;
     Eigen::Vector3d wb;
-    s.base = basePose(s.com.head<2>(), yaw, offset, waist_height);
+    s.base = basePose(s.com.head<2>(), yaw, offset, waist_height - drop[i]);
     if (prev && at_rest && sameIsometry(prev->base, s.base) && sameIsometry(prev->feet[0], feet[0]) &&
         sameIsometry(prev->feet[1], feet[1])) {
       // Held still: the same inputs give the same joints, bit for bit.
@@ -435,7 +510,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
       // The first sample of a fresh walk has no previous offset: iterate the waist placement to a fixed point.
       const int rounds = (i == 0) ? 4 : 1;
       for (int round = 0; round < rounds; ++round) {
-        s.base = basePose(s.com.head<2>(), yaw, offset, waist_height);
+        s.base = basePose(s.com.head<2>(), yaw, offset, waist_height - drop[i]);
         const Eigen::Isometry3d base_inv = s.base.inverse();
         Eigen::Isometry3d link_poses[2][LegChain::kNumJoints];
         for (int a = 0; a < 2; ++a) {

@@ -107,9 +107,16 @@ void expectSound(const WalkingPatternGenerator& gen, const LowerBodyTrajectory& 
     EXPECT_LT((last.feet[side].translation().head<2>() - feet[side].position()).norm(), 1e-9);
     EXPECT_NEAR(wrapAngle(yawOf(last.feet[side]) - feet[side].yaw), 0.0, 1e-9);
   }
-  // Waist: its height, and the heading halfway between the feet.
+  // Waist: its height (lowered by at most obstacle_waist_drop around obstacle steps, standing at the end), and
+  // the heading halfway between the feet.
+  bool obstacle = false;
+  for (size_t i = 2; i < t.footsteps.size(); ++i)
+    obstacle = obstacle || t.footsteps[i].apex_height > gen.parameters().obstacle_apex;
+  const double lowest = r.config.standing_waist_height - (obstacle ? gen.parameters().obstacle_waist_drop : 0.0);
+  EXPECT_NEAR(last.base.translation().z(), r.config.standing_waist_height, 1e-12);
   for (const LowerBodySample& s : t.samples) {
-    EXPECT_NEAR(s.base.translation().z(), r.config.standing_waist_height, 1e-12);
+    EXPECT_LE(s.base.translation().z(), r.config.standing_waist_height + 1e-12);
+    EXPECT_GE(s.base.translation().z(), lowest - 1e-12);
     const double a = yawOf(s.feet[0]), b = yawOf(s.feet[1]);
     EXPECT_NEAR(wrapAngle(yawOf(s.base) - (a + 0.5 * wrapAngle(b - a))), 0.0, 1e-9);
   }

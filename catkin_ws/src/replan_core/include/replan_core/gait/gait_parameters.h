@@ -21,6 +21,18 @@ struct GaitParameters {
   /// m; a swing with a higher apex lasts single_support·apex / slow_swing_apex, so that a 0.25 m
   /// step-over keeps the joint speeds of a normal step (within the URDF velocity limits). 0 disables.
   double slow_swing_apex = 0.125;
+  /// m; a step with a higher apex steps over an obstacle. When its foot starts at most kMaxLiftBehindStance
+  /// (walk_timeline.h) behind the stance foot, the foot rises vertically, traverses at height and descends
+  /// vertically (SwingShape::kLiftTraverseLower), its swing lasts at least obstacle_single_support, the double
+  /// supports before and after it at least obstacle_double_support, and the waist is lowered around it. A
+  /// trailing foot further behind keeps the normal swing. 0 disables.
+  double obstacle_apex = 0.10;
+  double obstacle_single_support = 1.20;  ///< s, least swing duration of an obstacle step
+  double obstacle_double_support = 0.30;  ///< s, least double support before and after an obstacle step
+  /// m; the waist is lowered by this around obstacle steps (a long step needs the reach), smoothly over
+  /// obstacle_waist_ramp before lift-off and after touch-down. 0: never lowered.
+  double obstacle_waist_drop = 0.08;
+  double obstacle_waist_ramp = 0.60;  ///< s
   /// Use the closed-form leg IK when the leg has the HRP-2 geometry (the generic Newton solver otherwise, and as
   /// its fallback). Tests and benchmarks turn it off to exercise the generic solver.
   bool closed_form_ik = true;

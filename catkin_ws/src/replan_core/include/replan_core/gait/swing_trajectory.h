@@ -8,6 +8,11 @@
 /// highest halfway between the two poses, where an obstacle between them is, and low while the foot is still
 /// behind the body: that keeps a 0.25 m apex within the ankle's range. Position, velocity and acceleration are
 /// continuous and zero at both ends.
+///
+/// Stepping over an obstacle (SwingShape::kLiftTraverseLower) the foot instead rises vertically to most of the
+/// apex before it moves forward, traverses at the apex height and descends vertically: the height is a quintic
+/// rise over the first kRiseFraction of the swing, held, and a quintic descent over the last kRiseFraction; the
+/// horizontal phase runs over [kTraverseFraction, 1 − kTraverseFraction]. Continuous up to the acceleration.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -16,6 +21,12 @@
 
 namespace replan {
 
+/// Height profile of a swing.
+enum class SwingShape {
+  kBump,               ///< low lift, then a bump over the horizontal phase, highest halfway (normal steps)
+  kLiftTraverseLower,  ///< vertical rise to the apex, horizontal traverse at height, vertical descent (obstacles)
+};
+
 class SwingTrajectory {
  public:
   /// Fraction of the swing before the horizontal motion starts (and after it ends): the foot moves vertically.
@@ -23,8 +34,16 @@ class SwingTrajectory {
   /// m; height of the lift part (capped at half the apex); the foot is at half of it when it starts moving.
   static constexpr double kClearance = 0.02;
 
+  /// kLiftTraverseLower: fraction of the swing before the horizontal motion starts (and after it ends).
+  static constexpr double kTraverseFraction = 0.20;
+  /// kLiftTraverseLower: fraction of the swing over which the foot rises to the apex (and descends from it).
+  static constexpr double kRiseFraction = 0.35;
+
   SwingTrajectory() = default;
-  SwingTrajectory(const Pose2D& start, const Pose2D& end, double apex_height, double duration);
+  SwingTrajectory(const Pose2D& start, const Pose2D& end, double apex_height, double duration,
+                  SwingShape shape = SwingShape::kBump);
+
+  SwingShape shape() const { return shape_; }
 
   double duration() const { return duration_; }
   double apexHeight() const { return apex_; }
@@ -46,6 +65,7 @@ class SwingTrajectory {
   double apex_ = 0.0;
   double clearance_ = 0.0;
   double duration_ = 1.0;
+  SwingShape shape_ = SwingShape::kBump;
 };
 
 }  // namespace replan

@@ -20,6 +20,11 @@ struct TimelineDurations {
   /// of a high step-over about those of a normal step. 0 disables.
   double slow_swing_apex = 0.125;
   int64_t double_support = 20;
+  /// m; steps with a higher apex are obstacle steps (0: none): their swing lasts at least
+  /// obstacle_single_support, the double supports before and after them at least obstacle_double_support.
+  double obstacle_apex = 0.10;
+  int64_t obstacle_single_support = 240;
+  int64_t obstacle_double_support = 60;
   int64_t initial_double_support = 120;
   int64_t final_settle = 240;
   /// Starting from rest, the ZMP stays put this long before the first weight shift: the CoM has to start moving
@@ -61,8 +66,20 @@ struct SpliceStance {
 };
 SpliceStance spliceStance(const LowerBodyTrajectory& t, int64_t k0);
 
-/// Swing duration (cycles) of a step with this apex.
-int64_t swingCycles(const TimelineDurations& d, double apex_height);
+/// Swing duration (cycles) of a step with this apex (the slow_swing_apex rule; a lift-traverse-lower step lasts
+/// at least obstacle_single_support).
+int64_t swingCycles(const TimelineDurations& d, double apex_height, bool lift_traverse_lower = false);
+/// Whether a step with this apex steps over an obstacle (apex above obstacle_apex).
+bool isObstacleStep(const TimelineDurations& d, double apex_height);
+/// Whether the swing of an obstacle step lifts, traverses and lowers (SwingShape::kLiftTraverseLower): its foot
+/// starts at most kMaxLiftBehindStance behind the stance foot. A trailing foot lifted vertically far behind the
+/// stance foot, its sole flat, runs the ankle pitch into its limit (hrp2c: from 0.10 m behind at a 0.20 m apex):
+/// such a swing keeps the bump, which stays low while the foot is behind, and the normal timing and waist.
+bool liftsTraversesLowers(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start,
+                          double apex_height);
+constexpr double kMaxLiftBehindStance = 0.05;  ///< m
+/// Double support (cycles) between two steps, longer next to a lift-traverse-lower one.
+int64_t doubleSupportCycles(const TimelineDurations& d, bool previous_lifts, bool next_lifts);
 
 /// Midpoint of two sole centres.
 Eigen::Vector2d feetCentre(const Pose2D& a, const Pose2D& b);
