@@ -195,10 +195,10 @@ TEST_F(WalkingInPhysics, StandsForSixtySeconds) {
   EXPECT_EQ(t.steps, 0);
 }
 
-// The generator reaches at most ~0.27 m ahead of the stance foot (hrp2c, waist at 0.70 m) and hrp2c's soles are
-// 0.24 m long, so a bar is crossed with the trailing toe and the landing heel within ~1.5 cm of it, at the very
-// start and end of the swings where the foot is still low: the 0.15 m bar of the issue cannot be stepped over by
-// this gait (see the report). The bar here is the highest that the swing clears.
+// The leading foot clears a 0.15 m bar with the gait's obstacle steps (test_step_over_bar), but the trailing foot,
+// which starts far behind the stance foot, still swings low: hrp2c's ankle pitch and knee speed forbid lifting it
+// flat from there, so a full crossing of a tall bar is not possible yet (see docs and the closing note). The bar
+// here is the highest that the trailing swing clears.
 constexpr double kBarHeight = 0.01;
 // REPLAN_SIM_BAR_HEIGHT=0.03 reproduces the trip over a taller bar.
 double barHeight() {
@@ -213,9 +213,9 @@ std::vector<Footstep> twentySteps(double sep) {
   // at 0.625): the step over the bar starts from beside the stance foot, where the legs reach furthest.
   for (int i = 0; i < 5; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, 0.1, 0, 0);
   b.step(Side::kRight, 0.0, 0, 0);
-  // Over it: the left foot lands 0.27 m ahead, heel 5 mm past the far face; the right foot follows beside it with a
-  // low swing (a high one from behind exceeds the knee speed limit).
-  b.step(Side::kLeft, 0.27, 0, 0, 0.25).step(Side::kRight, 0.0, 0, 0, 0.06);
+  // Over it: the left foot lands 0.27 m ahead, heel 5 mm past the far face (an obstacle step, lifted and lowered
+  // vertically); the right foot follows beside it with a low swing (a high one from behind exceeds the knee speed).
+  b.step(Side::kLeft, 0.27, 0, 0, 0.2).step(Side::kRight, 0.0, 0, 0, 0.06);
   // A left turn, side steps to the left, a right turn, feet together at the end.
   for (int i = 0; i < 4; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, 0.1, 0, 0.2);
   b.step(Side::kLeft, 0, 0.1, 0).step(Side::kRight, 0, 0.0, 0).step(Side::kLeft, 0, 0.1, 0).step(Side::kRight, 0, 0, 0);

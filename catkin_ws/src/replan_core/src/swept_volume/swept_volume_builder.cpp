@@ -421,8 +421,10 @@ uint64_t sweptVolumeContentHash(const Robot& robot, const GaitParameters& g, con
   h.number(static_cast<double>(sizeof(VolumePiece)));
   h.file(robot.config.urdf_path);
   h.file(robot.config.source_path);
-  for (double v : {g.dt, g.single_support, g.double_support, g.initial_double_support, g.final_settle,
-                   g.preview_horizon, g.com_height, g.default_apex_height, g.max_apex_height})
+  for (double v :
+       {g.dt, g.single_support, g.double_support, g.initial_double_support, g.final_settle, g.preview_horizon,
+        g.com_height, g.default_apex_height, g.max_apex_height, g.obstacle_apex, g.obstacle_single_support,
+        g.obstacle_double_support, g.obstacle_waist_drop, g.obstacle_waist_ramp, g.slow_swing_apex})
     h.number(v);
   for (double v :
        {a.x_min, a.x_max, a.x_step, a.y_min, a.y_max, a.y_step, a.yaw_min, a.yaw_max, a.yaw_step, a.sole_clearance})

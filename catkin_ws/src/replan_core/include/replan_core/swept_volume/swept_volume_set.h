@@ -48,7 +48,7 @@ const char* toString(SweptVolumeStatus s);
 class SweptVolumeSet {
  public:
   /// Bumped whenever the layout or the way volumes are computed changes.
-  static constexpr uint32_t kFormatVersion = 3;
+  static constexpr uint32_t kFormatVersion = 4;  // 4: the gait's obstacle steps (lift-traverse-lower)
 
   const ActionSet& actions() const { return actions_; }
   const SweptVolumeParameters& parameters() const { return params_; }
