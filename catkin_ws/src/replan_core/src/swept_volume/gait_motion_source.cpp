@@ -1,3 +1,4 @@
+#include "replan_core/gait/walk_timeline.h"
 #include "replan_core/swept_volume/swept_volume_builder.h"
 
 namespace replan {
@@ -8,6 +9,11 @@ MotionSource motionSourceFor(std::shared_ptr<const WalkingPatternGenerator> gene
   m.generate = [generator](const WalkState& initial, const std::vector<Footstep>& steps, LowerBodyTrajectory* out,
                            std::string* error) { return generator->generate(initial, steps, 0, out, error); };
   m.double_support = generator->parameters().double_support;
+  TimelineDurations d;  // the shape rule reads only the obstacle apex
+  d.obstacle_apex = generator->parameters().obstacle_apex;
+  m.shape = [d](const Pose2D& stance, const Pose2D& swing_start, double apex) {
+    return liftsTraversesLowers(d, stance, swing_start, apex) ? SwingShape::kLiftTraverseLower : SwingShape::kBump;
+  };
   return m;
 }
 

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -48,7 +49,9 @@ struct PieceAccum {
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< box axes in the support frame
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30), hi = Eigen::Vector3d::Constant(-1e30);
   double max_step = 0.0;  ///< largest travel of a point between two fine samples in this window
-  int k_begin = 0, k_end = 0;
+  /// The window, as a phase of the half-step (HalfSamples::phases): context walks of other durations (obstacle
+  /// steps and their neighbours last longer) map into it by phase, so that none of their instants is left out.
+  double phase_begin = 0.0, phase_end = 0.0;
   float t_begin = 0.0f, t_end = 0.0f;
 };
 
@@ -63,6 +66,9 @@ struct HalfSamples {
   std::vector<std::vector<Eigen::Vector3d>> points;  ///< [instant][slot-major corners]: body b at offset[b]
   std::vector<Eigen::Matrix3d> rotations;            ///< [instant * nbodies + slot]
   std::vector<double> times;
+  /// Non-decreasing phase of each instant: [0, 1] over [t0, t_break] and [1, 2] over [t_break, t1] (the swing
+  /// and the double support after it have their own scales), or [0, 1] over [t0, t1] without a break.
+  std::vector<double> phases;
 };
 
 class HalfSampler {
@@ -75,20 +81,26 @@ class HalfSampler {
     }
   }
   /// Samples [t0, t1] of `traj`; points are put in `support`'s frame, mirrored when `mirror` (then body b is
-  /// stored in the slot of its mirror body). `t_ref` is subtracted from the stored times.
+  /// stored in the slot of its mirror body). `t_ref` is subtracted from the stored times. `t_break` in (t0, t1)
+  /// splits the phase scale (see HalfSamples::phases); outside it, none.
   void sample(const LowerBodyTrajectory& traj, double t0, double t1, double period, const Eigen::Isometry3d& support,
-              bool mirror, double t_ref, HalfSamples* out) {
+              bool mirror, double t_ref, double t_break, HalfSamples* out) {
     const auto& bodies = bodies_.bodies();
     const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / period - 1e-9)));
     out->instants = n + 1;
     out->points.assign(static_cast<size_t>(n + 1), {});
     out->rotations.assign(static_cast<size_t>(n + 1) * bodies.size(), Eigen::Matrix3d::Identity());
     out->times.assign(static_cast<size_t>(n + 1), 0.0);
+    out->phases.assign(static_cast<size_t>(n + 1), 0.0);
+    const bool split = t_break > t0 && t_break < t1;
     const Eigen::Isometry3d inv = support.inverse();
     const Eigen::Matrix3d m = Eigen::Vector3d(1, -1, 1).asDiagonal();
     for (int k = 0; k <= n; ++k) {
       const double t = t0 + (t1 - t0) * k / n;
       out->times[static_cast<size_t>(k)] = t - t_ref;
+      out->phases[static_cast<size_t>(k)] = !split         ? (t - t0) / (t1 - t0)
+                                            : t <= t_break ? (t - t0) / (t_break - t0)
+                                                           : 1.0 + (t - t_break) / (t1 - t_break);
       bodies_.linkPosesAt(traj, t, &poses_, &q_);
       auto& pts = out->points[static_cast<size_t>(k)];
       pts.resize(offsets_.empty() ? 0 : offsets_.back() + bodies.back().corners.size());
@@ -124,6 +136,17 @@ double stepLength(const HalfSamples& s, size_t first, size_t count, int k) {
   return d;
 }
 
+// The instants [*k_lo, *k_hi] of `s` that window [phase_begin, phase_end] covers: those inside it and the nearest
+// one on each side, so that every pair of consecutive instants lies in one window (the sampling allowance then
+// covers the motion between them).
+void windowInstants(const HalfSamples& s, double phase_begin, double phase_end, int* k_lo, int* k_hi) {
+  const auto& ph = s.phases;
+  *k_lo = static_cast<int>(std::upper_bound(ph.begin(), ph.end(), phase_begin) - ph.begin()) - 1;
+  *k_hi = static_cast<int>(std::lower_bound(ph.begin(), ph.end(), phase_end) - ph.begin());
+  *k_lo = std::clamp(*k_lo, 0, s.instants - 1);
+  *k_hi = std::clamp(*k_hi, *k_lo, s.instants - 1);
+}
+
 void accumulate(const RobotBodies& rb, const HalfSampler& sampler, const HalfSamples& s, double piece_travel,
                 VolumeAccum* acc) {
   const auto& bodies = rb.bodies();
@@ -143,12 +166,13 @@ void accumulate(const RobotBodies& rb, const HalfSampler& sampler, const HalfSam
       cuts.push_back(s.instants - 1);
       for (size_t w = 0; w + 1 < cuts.size(); ++w) {
         PieceAccum p;
-        p.k_begin = cuts[w];
-        p.k_end = cuts[w + 1];
-        const int mid = (p.k_begin + p.k_end) / 2;
+        const int mid = (cuts[w] + cuts[w + 1]) / 2;
         p.axes = s.rotations[static_cast<size_t>(mid) * bodies.size() + b];
-        p.t_begin = static_cast<float>(s.times[static_cast<size_t>(p.k_begin)]);
-        p.t_end = static_cast<float>(s.times[static_cast<size_t>(p.k_end)]);
+        // The first and last windows reach past the phase range: every instant of every walk falls in a window.
+        p.phase_begin = w == 0 ? -1.0 : s.phases[static_cast<size_t>(cuts[w])];
+        p.phase_end = w + 2 == cuts.size() ? 3.0 : s.phases[static_cast<size_t>(cuts[w + 1])];
+        p.t_begin = std::numeric_limits<float>::max();
+        p.t_end = std::numeric_limits<float>::lowest();
         acc->bodies[b].push_back(p);
       }
     }
@@ -157,14 +181,18 @@ void accumulate(const RobotBodies& rb, const HalfSampler& sampler, const HalfSam
   for (size_t b = 0; b < bodies.size(); ++b) {
     const size_t first = sampler.offset(b), count = bodies[b].corners.size();
     for (PieceAccum& p : acc->bodies[b]) {
+      int k_lo = 0, k_hi = 0;
+      windowInstants(s, p.phase_begin, p.phase_end, &k_lo, &k_hi);
+      p.t_begin = std::min(p.t_begin, static_cast<float>(s.times[static_cast<size_t>(k_lo)]));
+      p.t_end = std::max(p.t_end, static_cast<float>(s.times[static_cast<size_t>(k_hi)]));
       const Eigen::Matrix3d at = p.axes.transpose();
-      for (int k = p.k_begin; k <= std::min(p.k_end, s.instants - 1); ++k) {
+      for (int k = k_lo; k <= k_hi; ++k) {
         for (size_t c = 0; c < count; ++c) {
           const Eigen::Vector3d l = at * s.points[static_cast<size_t>(k)][first + c];
           p.lo = p.lo.cwiseMin(l);
           p.hi = p.hi.cwiseMax(l);
         }
-        if (k > p.k_begin) p.max_step = std::max(p.max_step, stepLength(s, first, count, k));
+        if (k > k_lo) p.max_step = std::max(p.max_step, stepLength(s, first, count, k));
       }
     }
   }
@@ -195,6 +223,11 @@ std::vector<VolumePiece> finalize(const RobotBodies& rb, const VolumeAccum& acc,
 struct Corners {
   std::vector<Pose2D> previous;                 ///< 8 landing poses for the previous step p
   std::vector<std::pair<Pose2D, double>> next;  ///< 16: 8 poses x {lowest, highest apex} for the next step n
+  /// Per apex level of x: more previous steps, on both sides of where x's swing changes shape. An obstacle step
+  /// lifts, traverses and lowers when its foot starts near the stance foot and keeps the bump (with other
+  /// timing) when it starts far behind: the swing is then not an interpolation between the corner contexts, so
+  /// the last pose on each side of the switch joins them (pairs on the segment from the stance to a corner).
+  std::vector<std::vector<Pose2D>> previous_extra;
 };
 
 Pose2D mirrorPose(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
@@ -295,7 +328,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
   auto addUp = [&](size_t ni, size_t step) {
     const StepTiming& tn = w.traj.timing[step];
     const double lift = seconds(w.traj, tn.swing_begin), mid = 0.5 * (lift + seconds(w.traj, tn.swing_end));
-    sampler.sample(w.traj, lift, mid, params.sample_period, w.supports[step].toIsometry(), true, lift, &samples);
+    sampler.sample(w.traj, lift, mid, params.sample_period, w.supports[step].toIsometry(), true, lift, -1.0, &samples);
     accumulate(rb, sampler, samples, params.piece_travel, &up);
     if (ni < n_covered.size()) n_covered[ni] = true;
   };
@@ -306,9 +339,12 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
     const FootstepAction& a = cand.action(ids[li]);
     VolumeAccum down;
     bool ok = true;
-    for (size_t pi = 0; pi < corners.previous.size() && ok; ++pi) {
+    std::vector<Pose2D> previous = corners.previous;
+    const auto& extra = corners.previous_extra[static_cast<size_t>(a.apex_level)];
+    previous.insert(previous.end(), extra.begin(), extra.end());
+    for (size_t pi = 0; pi < previous.size() && ok; ++pi) {
       const size_t ni = (static_cast<size_t>(a.apex_level) * corners.previous.size() + pi) % corners.next.size();
-      if (!walkPulled(motion, corners.previous[pi], x, a.apex_height, corners.next[ni], stance, &w, r)) {
+      if (!walkPulled(motion, previous[pi], x, a.apex_height, corners.next[ni], stance, &w, r)) {
         ok = false;
         break;
       }
@@ -316,7 +352,8 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
       const double lift = seconds(w.traj, tx.swing_begin);
       const double mid = 0.5 * (lift + seconds(w.traj, tx.swing_end));
       const double next_lift = seconds(w.traj, w.traj.timing[3].swing_begin);
-      sampler.sample(w.traj, mid, next_lift, params.sample_period, w.supports[2].toIsometry(), false, lift, &samples);
+      sampler.sample(w.traj, mid, next_lift, params.sample_period, w.supports[2].toIsometry(), false, lift,
+                     seconds(w.traj, tx.swing_end), &samples);
       accumulate(rb, sampler, samples, params.piece_travel, &down);
       addUp(ni, 3);
     }
@@ -328,7 +365,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
         const double lift = seconds(w.traj, w.traj.timing[0].swing_begin);
         const double mid = 0.5 * (lift + seconds(w.traj, w.traj.timing[0].swing_end));
         sampler.sample(w.traj, mid, seconds(w.traj, w.traj.timing[1].swing_begin), params.sample_period,
-                       w.supports[0].toIsometry(), false, lift, &samples);
+                       w.supports[0].toIsometry(), false, lift, seconds(w.traj, w.traj.timing[0].swing_end), &samples);
         accumulate(rb, sampler, samples, params.piece_travel, &down);
       } else {
         ok = false;
@@ -407,6 +444,29 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
     if (!found) {
       if (error) *error = "no walkable corner pose in octant " + std::to_string(o) + " of the action set";
       return false;
+    }
+  }
+  // Where x's swing shape switches along the segment from the stance to each corner previous step: bisection
+  // to 0.1 mm of the segment, both sides kept.
+  const WalkState rest = motion.standing(Pose2D());
+  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
+  auto shapeAfter = [&](const Pose2D& p, double h) {
+    // x (a left swing) starts at the left sole; its stance is the right sole that p placed.
+    return motion.shape ? motion.shape(Pose2D().compose(mirrorPose(p)), Pose2D(), h) : SwingShape::kBump;
+  };
+  corners->previous_extra.assign(cand.apexLevels().size(), {});
+  for (size_t l = 0; l < cand.apexLevels().size(); ++l) {
+    const double h = cand.apexLevels()[l];
+    for (const Pose2D& c : corners->previous) {
+      const SwingShape at_stance = shapeAfter(stance, h);
+      if (shapeAfter(c, h) == at_stance) continue;
+      double f_same = 0.0, f_other = 1.0;
+      while (f_other - f_same > 1e-4) {
+        const double f = 0.5 * (f_same + f_other);
+        (shapeAfter(lerp(stance, c, f), h) == at_stance ? f_same : f_other) = f;
+      }
+      corners->previous_extra[l].push_back(lerp(stance, c, f_same));
+      corners->previous_extra[l].push_back(lerp(stance, c, f_other));
     }
   }
   return true;

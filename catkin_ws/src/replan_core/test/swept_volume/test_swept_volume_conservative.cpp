@@ -272,61 +272,64 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
 }
 
 // A 1 cm bar that the legs touch only between two 15 ms samples: the sampled check misses it, the swept
-// volume does not.
+// volume does not. A long straight step at both apex levels: the normal step moves fast, the obstacle step (lift,
+// traverse, lower) slowly, so that most of the bar positions missed at 15 ms come from the normal one.
 TEST(SweptVolumes, ThinBarBetweenTwoSamplesIsCaught) {
   const Volumes& v = Volumes::get();
   ASSERT_TRUE(v.set) << v.error;
   const ActionSet& set = v.set->actions();
   const int stand = set.standingAction(v.robot->config.feet_separation);
-  const int a = set.nearest({0.20, v.robot->config.feet_separation, 0.0}, 0.20);  // long, high, straight step
-  Walk w;
-  ASSERT_TRUE(walkActions(v, {a, stand}, &w));
-  double t0, t1;
-  stepSpan(w.traj, 0, v.gait.double_support, &t0, &t1);
-  const double res = 0.02, bar = 0.01;
-  const Pose2D& s = w.supports[0];  // right sole, yaw 0 at the origin
-  ASSERT_NEAR(s.yaw, 0.0, 1e-9);
-  // World boxes of every body at every 1 ms instant: they preselect bar positions that only a short
-  // interval of the motion can touch; the real checks below decide.
-  const int n = static_cast<int>(std::floor((t1 - t0) / 0.001 + 1e-9));
-  std::vector<std::vector<Eigen::AlignedBox3d>> boxes(static_cast<size_t>(n + 1));
-  std::vector<Eigen::Isometry3d> poses;
-  Eigen::VectorXd q;
-  for (int k = 0; k <= n; ++k) {
-    v.bodies->linkPosesAt(w.traj, t0 + 0.001 * k, &poses, &q);
-    for (const auto& b : v.bodies->bodies()) {
-      Eigen::AlignedBox3d box;
-      for (const auto& c : b.corners) box.extend(poses[static_cast<size_t>(b.link)] * c);
-      boxes[static_cast<size_t>(k)].push_back(box);
-    }
-  }
-  const double y_lo = s.y + 0.10, y_hi = s.y + 0.40;  // across the swing foot's path, clear of the support leg
   int candidates = 0, missed_by_15ms = 0, caught = 0;
-  for (double xc = std::floor((s.x - 0.3) / res) * res + 0.5 * res; xc < s.x + 0.5; xc += res)
-    for (double zc = 0.5 * res; zc < 0.45; zc += res) {
-      const Eigen::AlignedBox3d cell(Eigen::Vector3d(xc - 0.5 * res, y_lo, zc - 0.5 * res),
-                                     Eigen::Vector3d(xc + 0.5 * res, y_hi, zc + 0.5 * res));
-      bool touched = false, touched_at_15ms = false;
-      for (int k = 0; k <= n; ++k)
-        for (const auto& b : boxes[static_cast<size_t>(k)])
-          if (b.intersects(cell)) {
-            touched = true;
-            if (k % 15 == 0) touched_at_15ms = true;
-          }
-      if (!touched || touched_at_15ms) continue;
-      ++candidates;
-      OccupancyMap map;
-      ASSERT_EQ(map.setObstacle("bar", ObstacleShape::box(bar, y_hi - y_lo - res, bar),
-                                ObstaclePose::fromXyzRpy(xc, 0.5 * (y_lo + y_hi), zc, 0, 0, 0)),
-                MapStatus::kOk);
-      SampledMotionChecker sampled(v.bodies, map.fclTree());
-      if (!sampled.collides(w.traj, t0, t1, 0.001, true)) continue;  // the boxes touched, the shapes did not
-      if (sampled.collides(w.traj, t0, t1, 0.015, false)) continue;
-      ++missed_by_15ms;
-      SweptVolumeChecker checker(v.set, map.fclTree());
-      PieceHit hit;
-      if (checker.check(s, Side::kRight, stand, a, &hit) == StepCheck::kCollision) ++caught;
+  for (double apex : {0.05, 0.20}) {
+    const int a = set.nearest({0.20, v.robot->config.feet_separation, 0.0}, apex);
+    Walk w;
+    ASSERT_TRUE(walkActions(v, {a, stand}, &w));
+    double t0, t1;
+    stepSpan(w.traj, 0, v.gait.double_support, &t0, &t1);
+    const double res = 0.02, bar = 0.01;
+    const Pose2D& s = w.supports[0];  // right sole, yaw 0 at the origin
+    ASSERT_NEAR(s.yaw, 0.0, 1e-9);
+    // World boxes of every body at every 1 ms instant: they preselect bar positions that only a short
+    // interval of the motion can touch; the real checks below decide.
+    const int n = static_cast<int>(std::floor((t1 - t0) / 0.001 + 1e-9));
+    std::vector<std::vector<Eigen::AlignedBox3d>> boxes(static_cast<size_t>(n + 1));
+    std::vector<Eigen::Isometry3d> poses;
+    Eigen::VectorXd q;
+    for (int k = 0; k <= n; ++k) {
+      v.bodies->linkPosesAt(w.traj, t0 + 0.001 * k, &poses, &q);
+      for (const auto& b : v.bodies->bodies()) {
+        Eigen::AlignedBox3d box;
+        for (const auto& c : b.corners) box.extend(poses[static_cast<size_t>(b.link)] * c);
+        boxes[static_cast<size_t>(k)].push_back(box);
+      }
     }
+    const double y_lo = s.y + 0.10, y_hi = s.y + 0.40;  // across the swing foot's path, clear of the support leg
+    for (double xc = std::floor((s.x - 0.3) / res) * res + 0.5 * res; xc < s.x + 0.5; xc += res)
+      for (double zc = 0.5 * res; zc < 0.45; zc += res) {
+        const Eigen::AlignedBox3d cell(Eigen::Vector3d(xc - 0.5 * res, y_lo, zc - 0.5 * res),
+                                       Eigen::Vector3d(xc + 0.5 * res, y_hi, zc + 0.5 * res));
+        bool touched = false, touched_at_15ms = false;
+        for (int k = 0; k <= n; ++k)
+          for (const auto& b : boxes[static_cast<size_t>(k)])
+            if (b.intersects(cell)) {
+              touched = true;
+              if (k % 15 == 0) touched_at_15ms = true;
+            }
+        if (!touched || touched_at_15ms) continue;
+        ++candidates;
+        OccupancyMap map;
+        ASSERT_EQ(map.setObstacle("bar", ObstacleShape::box(bar, y_hi - y_lo - res, bar),
+                                  ObstaclePose::fromXyzRpy(xc, 0.5 * (y_lo + y_hi), zc, 0, 0, 0)),
+                  MapStatus::kOk);
+        SampledMotionChecker sampled(v.bodies, map.fclTree());
+        if (!sampled.collides(w.traj, t0, t1, 0.001, true)) continue;  // the boxes touched, the shapes did not
+        if (sampled.collides(w.traj, t0, t1, 0.015, false)) continue;
+        ++missed_by_15ms;
+        SweptVolumeChecker checker(v.set, map.fclTree());
+        PieceHit hit;
+        if (checker.check(s, Side::kRight, stand, a, &hit) == StepCheck::kCollision) ++caught;
+      }
+  }
   std::printf("bar positions touched only between 15 ms samples: %d candidates, %d confirmed missed, %d caught\n",
               candidates, missed_by_15ms, caught);
   ASSERT_GE(missed_by_15ms, 1) << "no bar position found between two 15 ms samples";
