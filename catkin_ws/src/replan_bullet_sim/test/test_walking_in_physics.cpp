@@ -195,27 +195,27 @@ TEST_F(WalkingInPhysics, StandsForSixtySeconds) {
   EXPECT_EQ(t.steps, 0);
 }
 
-// The leading foot clears a 0.15 m bar with the gait's obstacle steps (test_step_over_bar), but the trailing foot,
-// which starts far behind the stance foot, still swings low: hrp2c's ankle pitch and knee speed forbid lifting it
-// flat from there, so a full crossing of a tall bar is not possible yet (see docs and the closing note). The bar
-// here is the highest that the trailing swing clears.
-constexpr double kBarHeight = 0.01;
-// REPLAN_SIM_BAR_HEIGHT=0.03 reproduces the trip over a taller bar.
+// The bar of the issue: 0.15 m high, 2 cm deep. Both feet step over it with the gait's obstacle steps: the leading
+// foot lifts, traverses and lowers with the waist lowered; the trailing foot, starting far behind the stance foot,
+// lifts with its sole pitched toe-down (test_step_over_bar checks both clearances by forward kinematics).
+constexpr double kBarHeight = 0.15;
+constexpr double kObstacleApex = 0.20;  // m, both steps over the bar
 double barHeight() {
   return std::getenv("REPLAN_SIM_BAR_HEIGHT") ? std::atof(std::getenv("REPLAN_SIM_BAR_HEIGHT")) : kBarHeight;
 }
 
-constexpr double kBarNearFace = 0.5 + 0.12 + 0.005;  // m: 5 mm past the toes of the feet standing at x = 0.5
+constexpr double kBarNearFace = 0.5 + 0.12 + 0.04;  // m: 4 cm past the toes of the feet standing at x = 0.5
 
-std::vector<Footstep> twentySteps(double sep) {
+// `trailing_apex`: the swing apex of the trailing foot following over the bar.
+std::vector<Footstep> twentySteps(double sep, double trailing_apex = kObstacleApex) {
   StepBuilder b(Pose2D(), sep);
-  // Straight on, then the right foot closes beside the left at x = 0.5, its toe 5 mm short of the bar (near face
-  // at 0.625): the step over the bar starts from beside the stance foot, where the legs reach furthest.
+  // Straight on, then the right foot closes beside the left at x = 0.5, its toe 4 cm short of the bar (near face
+  // at 0.66): the step over the bar starts from beside the stance foot, where the legs reach furthest.
   for (int i = 0; i < 5; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, 0.1, 0, 0);
   b.step(Side::kRight, 0.0, 0, 0);
-  // Over it: the left foot lands 0.27 m ahead, heel 5 mm past the far face (an obstacle step, lifted and lowered
-  // vertically); the right foot follows beside it with a low swing (a high one from behind exceeds the knee speed).
-  b.step(Side::kLeft, 0.27, 0, 0, 0.2).step(Side::kRight, 0.0, 0, 0, 0.06);
+  // Over it: the left foot lands 0.33 m ahead, heel 3 cm past the far face; the right foot follows from 0.33 m
+  // behind to beside it.
+  b.step(Side::kLeft, 0.33, 0, 0, kObstacleApex).step(Side::kRight, 0.0, 0, 0, trailing_apex);
   // A left turn, side steps to the left, a right turn, feet together at the end.
   for (int i = 0; i < 4; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, 0.1, 0, 0.2);
   b.step(Side::kLeft, 0, 0.1, 0).step(Side::kRight, 0, 0.0, 0).step(Side::kLeft, 0, 0.1, 0).step(Side::kRight, 0, 0, 0);
@@ -241,16 +241,17 @@ TEST_F(WalkingInPhysics, WalksTwentyStepsWithTurnsSideStepsAndABar) {
 }
 
 TEST_F(WalkingInPhysics, TripsOverABarTheSwingDoesNotClear) {
-  // The same walk with a 3 cm bar: the landing heel catches it, the contact is counted and the robot falls.
-  addBar(kBarNearFace + 0.5 * kBarDepth, 0.03);
+  // The same walk with the trailing foot on a normal 6 cm swing: its toe catches the bar, the contact is counted
+  // and the robot falls.
+  addBar(kBarNearFace + 0.5 * kBarDepth, kBarHeight);
   LowerBodyTrajectory walk;
   std::string error;
-  ASSERT_EQ(
-      gait_->generate(gait_->standingState(Pose2D()), twentySteps(robot_->config.feet_separation), 0, &walk, &error),
-      GaitStatus::kOk)
+  ASSERT_EQ(gait_->generate(gait_->standingState(Pose2D()), twentySteps(robot_->config.feet_separation, 0.06), 0, &walk,
+                            &error),
+            GaitStatus::kOk)
       << error;
   const Tracking t = play(walk);
-  print("walk_into_3cm_bar", t);
+  print("walk_trailing_foot_low_swing", t);
   EXPECT_GE(t.obstacle_contacts, 1u);
   EXPECT_TRUE(t.fell);
 }

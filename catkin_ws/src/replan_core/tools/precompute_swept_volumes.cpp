@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   }
   auto generator = std::make_shared<WalkingPatternGenerator>(robot, gait);
   const ActionSetParameters action_params = ActionSetParameters::forRobot(robot->config);
-  if (force) {
+  if (force && std::filesystem::is_directory(cache)) {  // nothing to remove from a cache not created yet
     const uint64_t hash = sweptVolumeContentHash(*robot, gait, action_params, params);
     for (const auto& e :
          std::filesystem::directory_iterator(cache, std::filesystem::directory_options::skip_permission_denied)) {

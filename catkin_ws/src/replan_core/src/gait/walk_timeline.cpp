@@ -92,9 +92,20 @@ bool isObstacleStep(const TimelineDurations& d, double apex_height) {
   return d.obstacle_apex > 0.0 && apex_height > d.obstacle_apex;
 }
 
-bool liftsTraversesLowers(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start,
+bool liftsTraversesLowers(const TimelineDurations& d, const Pose2D& /*stance*/, const Pose2D& /*swing_start*/,
                           double apex_height) {
+  return isObstacleStep(d, apex_height);
+}
+
+bool lowersWaist(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start, double apex_height) {
   return isObstacleStep(d, apex_height) && stance.relative(swing_start).x >= -kMaxLiftBehindStance;
+}
+
+double toePitch(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start, double apex_height) {
+  if (!isObstacleStep(d, apex_height) || !(d.obstacle_toe_pitch > 0.0)) return 0.0;
+  const double behind = -stance.relative(swing_start).x;
+  const double f = (behind - kMaxLiftBehindStance) / (kToePitchFullBehind - kMaxLiftBehindStance);
+  return d.obstacle_toe_pitch * std::clamp(f, 0.0, 1.0);
 }
 
 int64_t doubleSupportCycles(const TimelineDurations& d, bool previous_lifts, bool next_lifts) {

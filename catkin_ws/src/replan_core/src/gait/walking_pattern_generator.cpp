@@ -137,6 +137,7 @@ WalkingPatternGenerator::WalkingPatternGenerator(std::shared_ptr<const Robot> ro
   d.obstacle_apex = params_.obstacle_apex;
   d.obstacle_single_support = cycles(params_.obstacle_single_support, dt);
   d.obstacle_double_support = cycles(params_.obstacle_double_support, dt);
+  d.obstacle_toe_pitch = params_.obstacle_toe_pitch;
   d.initial_double_support = cycles(params_.initial_double_support, dt);
   d.final_settle = cycles(params_.final_settle, dt);
   d.initial_zmp_hold = d.initial_double_support / 2;
@@ -373,9 +374,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
       for (int j = 0; j < tl.numSteps(); ++j) {
         // Only a lift-traverse-lower step needs the reach; a trailing foot far behind (the bump) would run its
         // ankle pitch into the limit with the knees bent further.
-        if (swingShape(durations, tl.support[j], tl.swing_start[j], tl.footsteps[j + 2].apex_height) !=
-            SwingShape::kLiftTraverseLower)
-          continue;
+        if (!lowersWaist(durations, tl.support[j], tl.swing_start[j], tl.footsteps[j + 2].apex_height)) continue;
         const double sb = static_cast<double>(tl.timing[j].swing_begin) * dt;
         const double se = static_cast<double>(tl.timing[j].swing_end) * dt;
         double w = 1.0, w1 = 0.0, w2 = 0.0;
@@ -471,7 +470,9 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
         if (swing_of != cursor) {
           swing = SwingTrajectory(tl.swing_start[cursor], f.pose, f.apex_height,
                                   static_cast<double>(t.swing_end - t.swing_begin) * dt,
-                                  swingShape(durations, tl.support[cursor], tl.swing_start[cursor], f.apex_height));
+                                  swingShape(durations, tl.support[cursor], tl.swing_start[cursor], f.apex_height),
+                                  toePitch(durations, tl.support[cursor], tl.swing_start[cursor], f.apex_height),
+                                  0.5 * robot.config.sole_length);
           swing_of = cursor;
         }
         swing_side = static_cast<int>(f.side);

@@ -9,11 +9,12 @@ MotionSource motionSourceFor(std::shared_ptr<const WalkingPatternGenerator> gene
   m.generate = [generator](const WalkState& initial, const std::vector<Footstep>& steps, LowerBodyTrajectory* out,
                            std::string* error) { return generator->generate(initial, steps, 0, out, error); };
   m.double_support = generator->parameters().double_support;
-  TimelineDurations d;  // the shape rule reads only the obstacle apex
+  TimelineDurations d;  // the rule reads only the obstacle apex
   d.obstacle_apex = generator->parameters().obstacle_apex;
-  m.shape = [d](const Pose2D& stance, const Pose2D& swing_start, double apex) {
-    return liftsTraversesLowers(d, stance, swing_start, apex) ? SwingShape::kLiftTraverseLower : SwingShape::kBump;
-  };
+  if (generator->parameters().obstacle_waist_drop > 0.0)
+    m.lowers_waist = [d](const Pose2D& stance, const Pose2D& swing_start, double apex) {
+      return lowersWaist(d, stance, swing_start, apex);
+    };
   return m;
 }
 

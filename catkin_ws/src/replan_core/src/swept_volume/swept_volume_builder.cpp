@@ -223,10 +223,10 @@ std::vector<VolumePiece> finalize(const RobotBodies& rb, const VolumeAccum& acc,
 struct Corners {
   std::vector<Pose2D> previous;                 ///< 8 landing poses for the previous step p
   std::vector<std::pair<Pose2D, double>> next;  ///< 16: 8 poses x {lowest, highest apex} for the next step n
-  /// Per apex level of x: more previous steps, on both sides of where x's swing changes shape. An obstacle step
-  /// lifts, traverses and lowers when its foot starts near the stance foot and keeps the bump (with other
-  /// timing) when it starts far behind: the swing is then not an interpolation between the corner contexts, so
-  /// the last pose on each side of the switch joins them (pairs on the segment from the stance to a corner).
+  /// Per apex level of x: more previous steps, on both sides of where x's motion switches. The gait lowers the
+  /// waist around an obstacle step whose foot starts near the stance foot, not around one that starts far behind:
+  /// the motion is then not an interpolation between the corner contexts, so the last pose on each side of the
+  /// switch joins them (pairs on the segment from the stance to a corner).
   std::vector<std::vector<Pose2D>> previous_extra;
 };
 
@@ -420,6 +420,8 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
   }
   const Eigen::Vector3d mid = 0.5 * (lo + hi), range = (hi - lo).cwiseMax(1e-9);
   const double h_lo = cand.apexLevels().front(), h_hi = cand.apexLevels().back();
+  const WalkState rest = motion.standing(Pose2D());
+  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
   for (int o = 0; o < 8; ++o) {
     const Eigen::Vector3d d(o & 1 ? 1 : -1, o & 2 ? 1 : -1, o & 4 ? 1 : -1);
     std::vector<std::pair<double, int>> order;
@@ -431,39 +433,45 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
     bool found = false;
     for (size_t k = 0; k < order.size() && k < 40 && !found; ++k) {
       const Pose2D& c = poses[static_cast<size_t>(order[k].second)];
-      // The corner must be walkable as previous step and as next step at both apex extremes.
+      // The corner must be walkable as previous step and as next step at the lowest apex; as a next step at the
+      // highest apex it is pulled towards the stance until the gait walks it (an obstacle step far backwards or
+      // wide and turned is beyond the legs: no context needs it).
       Walk w;
       std::string why;
-      ++*runs;
-      if (!walk(motion, c, c, h_lo, c, h_hi, &w, &why)) continue;
+      Pose2D high = c;
+      bool walked = false;
+      for (double f : {1.0, 0.5, 0.0}) {
+        ++*runs;
+        high = lerp(stance, c, f);
+        if ((walked = walk(motion, c, c, h_lo, high, h_hi, &w, &why))) break;
+      }
+      if (!walked) continue;
       found = true;
       corners->previous.push_back(c);
       corners->next.emplace_back(c, h_lo);
-      corners->next.emplace_back(c, h_hi);
+      corners->next.emplace_back(high, h_hi);
     }
     if (!found) {
       if (error) *error = "no walkable corner pose in octant " + std::to_string(o) + " of the action set";
       return false;
     }
   }
-  // Where x's swing shape switches along the segment from the stance to each corner previous step: bisection
-  // to 0.1 mm of the segment, both sides kept.
-  const WalkState rest = motion.standing(Pose2D());
-  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
-  auto shapeAfter = [&](const Pose2D& p, double h) {
+  // Where x's motion switches along the segment from the stance to each corner previous step: bisection to
+  // 1e-4 of the segment, both sides kept.
+  auto variantAfter = [&](const Pose2D& p, double h) {
     // x (a left swing) starts at the left sole; its stance is the right sole that p placed.
-    return motion.shape ? motion.shape(Pose2D().compose(mirrorPose(p)), Pose2D(), h) : SwingShape::kBump;
+    return motion.lowers_waist && motion.lowers_waist(Pose2D().compose(mirrorPose(p)), Pose2D(), h);
   };
   corners->previous_extra.assign(cand.apexLevels().size(), {});
   for (size_t l = 0; l < cand.apexLevels().size(); ++l) {
     const double h = cand.apexLevels()[l];
     for (const Pose2D& c : corners->previous) {
-      const SwingShape at_stance = shapeAfter(stance, h);
-      if (shapeAfter(c, h) == at_stance) continue;
+      const bool at_stance = variantAfter(stance, h);
+      if (variantAfter(c, h) == at_stance) continue;
       double f_same = 0.0, f_other = 1.0;
       while (f_other - f_same > 1e-4) {
         const double f = 0.5 * (f_same + f_other);
-        (shapeAfter(lerp(stance, c, f), h) == at_stance ? f_same : f_other) = f;
+        (variantAfter(lerp(stance, c, f), h) == at_stance ? f_same : f_other) = f;
       }
       corners->previous_extra[l].push_back(lerp(stance, c, f_same));
       corners->previous_extra[l].push_back(lerp(stance, c, f_other));
@@ -481,10 +489,10 @@ uint64_t sweptVolumeContentHash(const Robot& robot, const GaitParameters& g, con
   h.number(static_cast<double>(sizeof(VolumePiece)));
   h.file(robot.config.urdf_path);
   h.file(robot.config.source_path);
-  for (double v :
-       {g.dt, g.single_support, g.double_support, g.initial_double_support, g.final_settle, g.preview_horizon,
-        g.com_height, g.default_apex_height, g.max_apex_height, g.obstacle_apex, g.obstacle_single_support,
-        g.obstacle_double_support, g.obstacle_waist_drop, g.obstacle_waist_ramp, g.slow_swing_apex})
+  for (double v : {g.dt, g.single_support, g.double_support, g.initial_double_support, g.final_settle,
+                   g.preview_horizon, g.com_height, g.default_apex_height, g.max_apex_height, g.obstacle_apex,
+                   g.obstacle_single_support, g.obstacle_double_support, g.obstacle_waist_drop, g.obstacle_waist_ramp,
+                   g.slow_swing_apex, g.obstacle_toe_pitch})
     h.number(v);
   for (double v :
        {a.x_min, a.x_max, a.x_step, a.y_min, a.y_max, a.y_step, a.yaw_min, a.yaw_max, a.yaw_step, a.sole_clearance})

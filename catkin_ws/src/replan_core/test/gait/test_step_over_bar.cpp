@@ -2,6 +2,7 @@
 // a bar placed midway between the stance toe and the landing heel, within joint position and velocity limits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "replan_core/gait/walk_timeline.h"
@@ -55,13 +56,13 @@ struct Bar {
   double x_min, x_max, height;
 };
 
-// Smallest distance (outside, m) of the swing leg's shapes to the bar over the swing of step 0; a negative value
+// Smallest distance (outside, m) of the swing leg's shapes to the bar over the swing of `step`; a negative value
 // means a point inside. The bar spans the whole width.
-double clearanceOverBar(const Robot& r, const LowerBodyTrajectory& t, int side, const Bar& bar) {
+double clearanceOverBar(const Robot& r, const LowerBodyTrajectory& t, int side, const Bar& bar, size_t step = 0) {
   std::vector<std::vector<Eigen::Vector3d>> pts;
   for (const Shape& s : kLegShapes) pts.push_back(surfacePoints(s, 0.005));
   double worst = 1e9;
-  for (int64_t k = t.timing[0].swing_begin; k <= t.timing[0].swing_end; ++k) {
+  for (int64_t k = t.timing[step].swing_begin; k <= t.timing[step].swing_end; ++k) {
     const LowerBodySample& smp = t.at(k);
     const Vector6d q = Eigen::Map<const Vector6d>(smp.q.data() + 6 * side);
     Eigen::Isometry3d links[LegChain::kNumJoints];
@@ -93,20 +94,36 @@ const WalkingPatternGenerator& generator1ms() {
   return *g;
 }
 
-void stepOver(double stride, double apex, double bar_height, double margin) {
+// One step of the left foot over a bar from standing; with `follow`, the right foot follows over it and lands
+// beside. The bar is `depth` deep, its near face `toe_gap` ahead of the stance toe (default: midway between the
+// stance toe and the landing heel).
+void stepOver(double stride, double apex, double bar_height, double margin, bool follow = false, double depth = 0.05,
+              double toe_gap = -1.0) {
   const auto& gen = generator1ms();
   const Robot& r = gen.robot();
   const double sep = r.config.feet_separation, half_length = 0.5 * r.config.sole_length;
-  const std::vector<Footstep> steps = {{Side::kLeft, Pose2D(stride, 0.5 * sep, 0.0), apex}};
+  std::vector<Footstep> steps = {{Side::kLeft, Pose2D(stride, 0.5 * sep, 0.0), apex}};
+  if (follow) steps.push_back({Side::kRight, Pose2D(stride, -0.5 * sep, 0.0), apex});
   LowerBodyTrajectory t;
   std::string error;
   ASSERT_EQ(gen.generate(gen.standingState(Pose2D()), steps, 0, &t, &error), GaitStatus::kOk) << error;
-  // 5 cm deep, midway between the stance toe and the landing heel.
-  const double mid = 0.5 * (half_length + stride - half_length);
-  const Bar bar{mid - 0.025, mid + 0.025, bar_height};
+  const double near = toe_gap >= 0.0 ? half_length + toe_gap : 0.5 * (half_length + stride - half_length) - 0.5 * depth;
+  ASSERT_LT(near + depth, stride - half_length) << "the bar is under the landing sole";
+  const Bar bar{near, near + depth, bar_height};
   const double clearance = clearanceOverBar(r, t, 0, bar);
   testing::Test::RecordProperty("clearance_mm", static_cast<int>(std::floor(clearance * 1000.0)));
   EXPECT_GT(clearance, margin);
+  if (follow) {
+    // The trailing foot starts `stride` behind the stance foot: it lifts with its sole toe-down.
+    const double trailing = clearanceOverBar(r, t, 1, bar, 1);
+    testing::Test::RecordProperty("trailing_clearance_mm", static_cast<int>(std::floor(trailing * 1000.0)));
+    EXPECT_GT(trailing, margin);
+    double pitch = 0.0;
+    for (int64_t k = t.timing[1].swing_begin; k <= t.timing[1].swing_end; ++k)
+      pitch = std::max(pitch, -std::asin(std::clamp(t.at(k).feet[1].linear()(2, 0), -1.0, 1.0)));
+    EXPECT_GT(pitch, 0.1);                                                 // toe down
+    EXPECT_LT(t.at(t.timing[1].swing_end).feet[1].linear()(2, 0), 1e-12);  // flat at touch-down
+  }
   // Joint position and velocity limits, from the samples themselves (1 ms apart).
   double worst_speed = 0.0;
   for (size_t i = 0; i < t.samples.size(); ++i)
@@ -139,6 +156,10 @@ TEST(StepOverBar, A38cmStepClearsA15cmBarByAtLeast1cm) { stepOver(0.38, 0.20, 0.
 
 TEST(StepOverBar, A25cmApexClearsA20cmBarByAtLeast1cm) { stepOver(0.38, 0.25, 0.20, 0.01); }
 
+// Both feet over a 0.15 m bar 2 cm deep, 4 cm ahead of the toes: the leading foot 0.33 m ahead (heel 3 cm past
+// the bar), then the trailing foot from 0.33 m behind the stance foot to beside it, its sole pitched toe-down.
+TEST(StepOverBar, BothFeetClearA15cmBarByAtLeast1cm) { stepOver(0.33, 0.20, 0.15, 0.01, true, 0.02, 0.04); }
+
 TEST(StepOverBar, ObstacleStepsAreSlowerAndNormalStepsUnchanged) {
   TimelineDurations d;
   d.single_support = 140;
@@ -153,10 +174,19 @@ TEST(StepOverBar, ObstacleStepsAreSlowerAndNormalStepsUnchanged) {
   EXPECT_EQ(doubleSupportCycles(d, false, false), 20);
   EXPECT_EQ(doubleSupportCycles(d, false, true), 60);
   EXPECT_EQ(doubleSupportCycles(d, true, false), 60);
-  // Which obstacle steps lift, traverse and lower: from beside or ahead, not a trailing foot far behind.
+  // Every obstacle step lifts, traverses and lowers; the waist is lowered for a leading foot (from beside or
+  // ahead), not for a trailing foot far behind, which pitches its sole toe-down instead.
   EXPECT_TRUE(liftsTraversesLowers(d, Pose2D(), Pose2D(0.0, 0.19, 0.0), 0.2));
-  EXPECT_FALSE(liftsTraversesLowers(d, Pose2D(), Pose2D(-0.2, 0.19, 0.0), 0.2));
+  EXPECT_TRUE(liftsTraversesLowers(d, Pose2D(), Pose2D(-0.2, 0.19, 0.0), 0.2));
   EXPECT_FALSE(liftsTraversesLowers(d, Pose2D(), Pose2D(0.0, 0.19, 0.0), 0.08));
+  EXPECT_TRUE(lowersWaist(d, Pose2D(), Pose2D(0.0, 0.19, 0.0), 0.2));
+  EXPECT_FALSE(lowersWaist(d, Pose2D(), Pose2D(-0.2, 0.19, 0.0), 0.2));
+  EXPECT_FALSE(lowersWaist(d, Pose2D(), Pose2D(0.0, 0.19, 0.0), 0.08));
+  d.obstacle_toe_pitch = 0.6;
+  EXPECT_EQ(toePitch(d, Pose2D(), Pose2D(0.0, 0.19, 0.0), 0.2), 0.0);
+  EXPECT_NEAR(toePitch(d, Pose2D(), Pose2D(-0.15, 0.19, 0.0), 0.2), 0.3, 1e-12);
+  EXPECT_NEAR(toePitch(d, Pose2D(), Pose2D(-0.40, 0.19, 0.0), 0.2), 0.6, 1e-12);
+  EXPECT_EQ(toePitch(d, Pose2D(), Pose2D(-0.40, 0.19, 0.0), 0.08), 0.0);
 }
 
 TEST(StepOverBar, WaistLoweringIsSmooth) {

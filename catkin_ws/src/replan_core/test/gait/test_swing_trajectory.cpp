@@ -52,3 +52,43 @@ TEST(SwingTrajectory, PositionAndVelocityAreContinuous) {
     prev_v = v;
   }
 }
+
+TEST(SwingTrajectory, ToePitchPivotsAboutTheToeAndIsFlatAtBothEnds) {
+  const double l = 0.12, phi = 0.6, T = 1.2;
+  const SwingTrajectory flat(Pose2D(-0.3, 0.1, 0.1), Pose2D(0.0, 0.1, 0.1), 0.2, T, SwingShape::kLiftTraverseLower);
+  const SwingTrajectory toe(Pose2D(-0.3, 0.1, 0.1), Pose2D(0.0, 0.1, 0.1), 0.2, T, SwingShape::kLiftTraverseLower, phi,
+                            l);
+  EXPECT_TRUE(toe.pose(0.0).isApprox(flat.pose(0.0), 1e-12));
+  EXPECT_TRUE(toe.pose(T).isApprox(flat.pose(T), 1e-12));
+  double top = 0.0, prev = 0.0;
+  const double h = 1e-6;
+  for (int i = 0; i <= 1200; ++i) {
+    const double t = i * 0.001;
+    // The toe edge follows the flat sole's toe edge: the rest of the sole is higher.
+    const Eigen::Vector3d toe_edge = toe.pose(t) * Eigen::Vector3d(l, 0, 0);
+    EXPECT_LT((toe_edge - flat.pose(t) * Eigen::Vector3d(l, 0, 0)).norm(), 1e-12) << t;
+    EXPECT_GE((toe.pose(t) * Eigen::Vector3d(-l, 0, 0)).z(), toe_edge.z() - 1e-12) << t;
+    const double p = toe.pitch(t);
+    top = std::max(top, p);
+    // Flat over the last kTraverseFraction, continuous (bounded rate) elsewhere.
+    if (t >= (1.0 - SwingTrajectory::kTraverseFraction) * T) {
+      EXPECT_NEAR(p, 0.0, 1e-12) << t;
+    }
+    if (i > 0) {
+      EXPECT_LT(std::abs(p - prev), 0.01) << t;
+    }
+    prev = p;
+    if (i > 0 && i < 1200) {
+      const Eigen::Vector3d numeric = (toe.pose(t + h).translation() - toe.pose(t - h).translation()) / (2 * h);
+      EXPECT_LT((toe.velocity(t) - numeric).norm(), 1e-5) << t;
+    }
+  }
+  EXPECT_NEAR(top, phi, 1e-9);
+  // Toe down: the heel is above the toe at the top of the lift.
+  const Eigen::Isometry3d at_top = toe.pose(SwingTrajectory::kRiseFraction * T);
+  EXPECT_NEAR((at_top * Eigen::Vector3d(-l, 0, 0)).z() - (at_top * Eigen::Vector3d(l, 0, 0)).z(), 2 * l * std::sin(phi),
+              1e-9);
+  // The bump ignores a pitch.
+  const SwingTrajectory bump(Pose2D(-0.3, 0.1, 0.1), Pose2D(0.0, 0.1, 0.1), 0.05, 0.7, SwingShape::kBump, phi, l);
+  EXPECT_EQ(bump.toePitch(), 0.0);
+}

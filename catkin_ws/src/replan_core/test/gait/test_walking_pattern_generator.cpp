@@ -248,18 +248,27 @@ TEST(WalkingPatternGenerator, StepOverWithA25cmApex) {
   for (size_t i = 0; i < 3; ++i) {
     const StepTiming& st = t.timing[i];
     const int side = static_cast<int>(t.footsteps[i + 2].side);
+    // The apex is the height of the sole's lowest point (a trailing foot's sole pitches toe-down about its toe).
+    const double l = 0.5 * gen.robot().config.sole_length, hw = 0.5 * gen.robot().config.sole_width;
     double top = 0.0;
-    for (int64_t k = st.swing_begin; k < st.swing_end; ++k) top = std::max(top, t.at(k).feet[side].translation().z());
+    for (int64_t k = st.swing_begin; k < st.swing_end; ++k) {
+      double lowest = 1e9;
+      for (double cx : {-l, l})
+        for (double cy : {-hw, hw}) lowest = std::min(lowest, (t.at(k).feet[side] * Eigen::Vector3d(cx, cy, 0)).z());
+      top = std::max(top, lowest);
+    }
     EXPECT_NEAR(top, 0.25, 1e-4) << "step " << i;
     // A high step takes longer: 0.25 / 0.125 times the 0.7 s swing.
     EXPECT_EQ(st.swing_end - st.swing_begin, 280);
-    // Vertical lift-off and touch-down: below 1 cm the sole moves straight up or down.
-    const Eigen::Vector2d lift = t.at(st.swing_begin).feet[side].translation().head<2>();
-    const Eigen::Vector2d land = t.at(st.swing_end).feet[side].translation().head<2>();
+    // Vertical lift-off and touch-down: below 1 cm the toe edge (the pivot of a pitched sole, else moving with
+    // the whole sole) moves straight up or down.
+    const Eigen::Vector3d toe(l, 0.0, 0.0);
+    const Eigen::Vector2d lift = (t.at(st.swing_begin).feet[side] * toe).head<2>();
+    const Eigen::Vector2d land = (t.at(st.swing_end).feet[side] * toe).head<2>();
     const int64_t n = st.swing_end - st.swing_begin;
     int vertical = 0;
     for (int64_t k = st.swing_begin; k < st.swing_end; ++k) {
-      const Eigen::Vector3d p = t.at(k).feet[side].translation();
+      const Eigen::Vector3d p = t.at(k).feet[side] * toe;
       if (p.z() >= 0.01 - 1e-9) continue;
       ++vertical;
       EXPECT_LT((p.head<2>() - (k - st.swing_begin < n / 2 ? lift : land)).norm(), 1e-9) << k;

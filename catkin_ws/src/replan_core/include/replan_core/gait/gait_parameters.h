@@ -33,6 +33,10 @@ struct GaitParameters {
   /// obstacle_waist_ramp before lift-off and after touch-down. 0: never lowered.
   double obstacle_waist_drop = 0.08;
   double obstacle_waist_ramp = 0.60;  ///< s
+  /// rad; toe-down pitch of the sole of an obstacle step whose foot starts far behind the stance foot (the
+  /// trailing foot following over an obstacle), pivoting about the toe edge: scaled from 0 at
+  /// kMaxLiftBehindStance behind to this at kToePitchFullBehind behind (walk_timeline.h). 0: soles stay flat.
+  double obstacle_toe_pitch = 0.60;
   /// Use the closed-form leg IK when the leg has the HRP-2 geometry (the generic Newton solver otherwise, and as
   /// its fallback). Tests and benchmarks turn it off to exercise the generic solver.
   bool closed_form_ik = true;

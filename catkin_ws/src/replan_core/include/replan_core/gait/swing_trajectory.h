@@ -13,6 +13,10 @@
 /// apex before it moves forward, traverses at the apex height and descends vertically: the height is a quintic
 /// rise over the first kRiseFraction of the swing, held, and a quintic descent over the last kRiseFraction; the
 /// horizontal phase runs over [kTraverseFraction, 1 − kTraverseFraction]. Continuous up to the acceleration.
+/// Such a swing can also pitch its sole toe-down about the toe edge (the toe keeps the path above, the heel rises):
+/// the pitch rises with the height over the first kRiseFraction, holds, and returns to flat over
+/// [kRiseFraction, 1 − kTraverseFraction] (quintic, C2), so that the sole is flat for the last part of the descent
+/// and at touch-down.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -40,10 +44,15 @@ class SwingTrajectory {
   static constexpr double kRiseFraction = 0.35;
 
   SwingTrajectory() = default;
+  /// `toe_pitch` (rad, toe down; kLiftTraverseLower only) about the toe edge, `toe_offset` (m) ahead of the sole
+  /// centre.
   SwingTrajectory(const Pose2D& start, const Pose2D& end, double apex_height, double duration,
-                  SwingShape shape = SwingShape::kBump);
+                  SwingShape shape = SwingShape::kBump, double toe_pitch = 0.0, double toe_offset = 0.0);
 
   SwingShape shape() const { return shape_; }
+  double toePitch() const { return toe_pitch_; }
+  /// Sole pitch (rad, toe down) at time t. Real-time safe.
+  double pitch(double t, double* rate = nullptr) const;
 
   double duration() const { return duration_; }
   double apexHeight() const { return apex_; }
@@ -66,6 +75,7 @@ class SwingTrajectory {
   double clearance_ = 0.0;
   double duration_ = 1.0;
   SwingShape shape_ = SwingShape::kBump;
+  double toe_pitch_ = 0.0, toe_offset_ = 0.0;
 };
 
 }  // namespace replan

@@ -25,6 +25,9 @@ struct TimelineDurations {
   double obstacle_apex = 0.10;
   int64_t obstacle_single_support = 240;
   int64_t obstacle_double_support = 60;
+  /// rad; largest toe-down pitch of an obstacle step's sole whose foot starts far behind the stance foot (see
+  /// toePitch()). 0: the sole stays flat.
+  double obstacle_toe_pitch = 0.0;
   int64_t initial_double_support = 120;
   int64_t final_settle = 240;
   /// Starting from rest, the ZMP stays put this long before the first weight shift: the CoM has to start moving
@@ -71,13 +74,21 @@ SpliceStance spliceStance(const LowerBodyTrajectory& t, int64_t k0);
 int64_t swingCycles(const TimelineDurations& d, double apex_height, bool lift_traverse_lower = false);
 /// Whether a step with this apex steps over an obstacle (apex above obstacle_apex).
 bool isObstacleStep(const TimelineDurations& d, double apex_height);
-/// Whether the swing of an obstacle step lifts, traverses and lowers (SwingShape::kLiftTraverseLower): its foot
-/// starts at most kMaxLiftBehindStance behind the stance foot. A trailing foot lifted vertically far behind the
-/// stance foot, its sole flat, runs the ankle pitch into its limit (hrp2c: from 0.10 m behind at a 0.20 m apex):
-/// such a swing keeps the bump, which stays low while the foot is behind, and the normal timing and waist.
+/// Whether the swing of a step lifts, traverses and lowers (SwingShape::kLiftTraverseLower): every obstacle
+/// step does, wherever its foot starts (a trailing foot far behind the stance foot pitches its sole toe-down,
+/// see toePitch()).
 bool liftsTraversesLowers(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start,
                           double apex_height);
+/// Whether the waist is lowered around an obstacle step: its foot starts at most kMaxLiftBehindStance behind the
+/// stance foot, a leading foot that needs the reach. A trailing foot far behind gains nothing from it, and with
+/// the knees bent further its ankle pitch runs into the limit.
+bool lowersWaist(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start, double apex_height);
 constexpr double kMaxLiftBehindStance = 0.05;  ///< m
+/// rad; the toe-down pitch of an obstacle step's sole at the top of its lift: 0 from kMaxLiftBehindStance behind
+/// the stance foot forward, growing linearly to obstacle_toe_pitch at kToePitchFullBehind behind. A trailing foot
+/// lifted flat far behind the body runs the ankle pitch into its limit (hrp2c: from 0.10 m behind at a 0.20 m apex).
+double toePitch(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start, double apex_height);
+constexpr double kToePitchFullBehind = 0.25;  ///< m
 /// Double support (cycles) between two steps, longer next to a lift-traverse-lower one.
 int64_t doubleSupportCycles(const TimelineDurations& d, bool previous_lifts, bool next_lifts);
 

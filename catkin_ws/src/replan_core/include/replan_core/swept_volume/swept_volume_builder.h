@@ -13,7 +13,6 @@
 #include <functional>
 #include <string>
 
-#include "replan_core/gait/swing_trajectory.h"
 #include "replan_core/gait/walking_pattern_generator.h"
 #include "replan_core/swept_volume/robot_bodies.h"
 #include "replan_core/swept_volume/swept_volume_set.h"
@@ -28,9 +27,10 @@ struct MotionSource {
                            std::string* error)>
       generate;
   double double_support = 0.1;  ///< s, the gait's double support between swings
-  /// The swing shape the gait gives a step of this apex from `swing_start` with the stance sole at `stance`
-  /// (the builder covers both sides of where it switches). Empty: always the bump.
-  std::function<SwingShape(const Pose2D& stance, const Pose2D& swing_start, double apex_height)> shape;
+  /// Whether the gait lowers the waist around a step of this apex from `swing_start` with the stance sole at
+  /// `stance`: the one switch in the gait's motion that depends on where the swing foot starts (the builder covers
+  /// both sides of it). Empty: never.
+  std::function<bool(const Pose2D& stance, const Pose2D& swing_start, double apex_height)> lowers_waist;
 };
 
 /// Binds a walking pattern generator.
