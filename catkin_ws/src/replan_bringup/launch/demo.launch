@@ -20,6 +20,13 @@
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
   <arg name="ns" default="replan"/>
+  <arg name="lockstep" default="false"/>         <!-- simulated time (/clock) paced by the controller's commands -->
+  <arg name="lockstep_speed" default="1.0"/>     <!-- lockstep at most this times real time (0 = unpaced) -->
+  <arg name="shutdown_on_end" default="true"/>   <!-- the simulator exits 1 s after the run ends -->
+  <arg name="planner_required" default="true"/>  <!-- false: the rest keeps running when the planner dies -->
+  <arg name="planner_config" default=""/>        <!-- a YAML of planner parameters over config/planner.yaml -->
+  <arg name="planner_prefix" default=""/>        <!-- launch-prefix of the planner (another host, a netns) -->
+  <arg name="interactive" default="true"/>       <!-- interactive markers that drag the obstacles in rviz -->
 
   <include file="$(find replan_bringup)/launch/sim.launch">
     <arg name="ns" value="$(arg ns)"/>
@@ -27,6 +34,9 @@
     <arg name="robot" value="$(arg robot)"/>
     <arg name="camera" value="$(arg camera)"/>
     <arg name="result" value="$(arg result)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="lockstep_speed" value="$(arg lockstep_speed)"/>
+    <arg name="shutdown_on_end" value="$(arg shutdown_on_end)"/>
   </include>
 
   <!-- The simulator's motion capture is the localization that the server relays to the planner. -->
@@ -53,6 +63,9 @@
     <include file="$(find replan_bringup)/launch/planner.launch">
       <arg name="ns" value="$(arg ns)"/>
       <arg name="robot" value="$(arg robot)"/>
+      <arg name="required" value="$(arg planner_required)"/>
+      <arg name="launch_prefix" value="$(arg planner_prefix)"/>
+      <arg name="extra_config" value="$(arg planner_config)"/>
     </include>
   </group>
 
@@ -62,7 +75,13 @@
     </node>
     <node pkg="replan_bringup" type="monitor_markers.py" name="monitor_markers">
       <param name="robot_config" value="$(find replan_description)/config/$(arg robot).yaml"/>
+      <!-- the status text floats at the top left of demo.rviz's view, clear of the walk -->
+      <param name="text_x" value="5.5"/>
+      <param name="text_y" value="3.0"/>
+      <param name="text_z" value="1.5"/>
     </node>
+    <!-- Dragging an obstacle in rviz overrides its pose in the simulator; the planner replans on it. -->
+    <node if="$(arg interactive)" pkg="replan_bringup" type="obstacle_markers.py" name="obstacle_markers"/>
   </group>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find replan_bringup)/../../../rviz_configs/demo.rviz"/>

@@ -29,10 +29,12 @@
 
 #include "replan_bullet_sim/depth_camera.h"
 #include "replan_bullet_sim/mocap_emulator.h"
+#include "replan_bullet_sim/obstacle_overrides.h"
 #include "replan_bullet_sim/run_monitor.h"
 #include "replan_bullet_sim/scene_loader.h"
 #include "replan_bullet_sim/standing_posture.h"
 #include "replan_core/common/logger.h"
+#include "replan_core/node/ros_log_sink.h"
 #include "ros_conversions.h"
 
 namespace replan {
@@ -60,25 +62,6 @@ Eigen::Isometry3d xyzRpy(const std::vector<double>& v) {
   return t;
 }
 
-void installRosLogSink() {
-  setLogSink([](LogLevel level, const std::string& logger, const std::string& message) {
-    switch (level) {
-      case LogLevel::kDebug:
-        ROS_DEBUG("[%s] %s", logger.c_str(), message.c_str());
-        break;
-      case LogLevel::kInfo:
-        ROS_INFO("[%s] %s", logger.c_str(), message.c_str());
-        break;
-      case LogLevel::kWarn:
-        ROS_WARN("[%s] %s", logger.c_str(), message.c_str());
-        break;
-      case LogLevel::kError:
-        ROS_ERROR("[%s] %s", logger.c_str(), message.c_str());
-        break;
-    }
-  });
-}
-
 class BulletSimNode {
  public:
   BulletSimNode() : nh_(), pnh_("~") {}
@@ -92,6 +75,7 @@ class BulletSimNode {
   void onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg);
   void onServer(const replan_msgs::ServerStatus::ConstPtr& msg);
   void onController(const replan_msgs::ControllerState::ConstPtr& msg);
+  void onOverride(const replan_msgs::Obstacles3D::ConstPtr& msg);
   ros::Time stamp() const { return lockstep_ ? ros::Time(kClockOffset + world_.time()) : ros::Time::now(); }
   double runTime() const { return start_time_ < 0.0 ? -1.0 : world_.time() - start_time_; }
   void publishGoal(const Pose2D& goal);
@@ -111,6 +95,7 @@ class BulletSimNode {
   SimulatedWorld world_;
   std::unique_ptr<RunMonitor> monitor_;
   std::unique_ptr<MocapEmulator> mocap_;
+  std::unique_ptr<ObstacleOverrides> overrides_;
   std::unique_ptr<DepthCamera> camera_;
   int camera_link_ = -1;
   Eigen::Isometry3d camera_offset_ = Eigen::Isometry3d::Identity();
@@ -118,6 +103,8 @@ class BulletSimNode {
 
   bool lockstep_ = false;
   double lockstep_timeout_ = 1.0;
+  double lockstep_speed_ = 1.0;  // at most this times real time; 0 = as fast as the controller answers
+  ros::Time last_command_stamp_;
   bool wait_for_start_ = true;
   bool publish_goal_ = true;
   bool publish_floor_zones_ = true;
@@ -132,13 +119,12 @@ class BulletSimNode {
   std::unordered_map<std::string, int> joint_index_;
   Eigen::VectorXd cmd_q_, cmd_qd_, q_, qd_, state_q_, state_qd_;
   int64_t last_cycle_ = -1;
-  uint64_t commands_ = 0, rejected_commands_ = 0;
+  uint64_t commands_ = 0, rejected_commands_ = 0, rejected_states_ = 0, lockstep_timeouts_ = 0;
 
   RunResult status_;  // the fields read from the planner, server and controller
   uint32_t last_plan_id_ = 0;
-  uint32_t last_replans_ = 0;
 
-  ros::Subscriber command_sub_, start_sub_, planner_sub_, server_sub_, controller_sub_;
+  ros::Subscriber command_sub_, start_sub_, planner_sub_, server_sub_, controller_sub_, override_sub_;
   ros::Publisher zones_pub_, joint_state_pub_, measured_pub_, contacts_pub_, mocap_pub_, goal_pub_, markers_pub_,
       camera_pub_, clock_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
@@ -186,6 +172,9 @@ bool BulletSimNode::init(std::string* error) {
   mo.seed = static_cast<uint32_t>(param(pnh_, "mocap/seed", static_cast<int>(mo.seed)));
   if (!mo.validate(error)) return false;
   mocap_ = std::make_unique<MocapEmulator>(mo);
+  std::vector<std::string> obstacle_ids;
+  for (const SceneObstacle& o : scene_.obstacles) obstacle_ids.push_back(o.body.id);
+  overrides_ = std::make_unique<ObstacleOverrides>(obstacle_ids);
 
   // The camera: the scenario may ask for it; the launch argument (a string "", "true" or "false") overrides.
   // Given on the command line (_camera/enabled:=true) it arrives as a bool, from the launch file as a string.
@@ -240,6 +229,15 @@ bool BulletSimNode::init(std::string* error) {
 
   lockstep_ = param(pnh_, "lockstep", false);
   lockstep_timeout_ = param(pnh_, "lockstep_timeout", lockstep_timeout_);
+  lockstep_speed_ = param(pnh_, "lockstep_speed", lockstep_speed_);
+  if (!(lockstep_timeout_ > 0.0 && lockstep_timeout_ <= 60.0)) {
+    *error = "~lockstep_timeout must be in (0, 60] s";
+    return false;
+  }
+  if (!(lockstep_speed_ >= 0.0 && lockstep_speed_ <= 100.0)) {
+    *error = "~lockstep_speed must be in [0, 100] (0 = unpaced)";
+    return false;
+  }
   wait_for_start_ = param(pnh_, "wait_for_start", wait_for_start_);
   publish_goal_ = param(pnh_, "publish_goal", publish_goal_);
   publish_floor_zones_ = param(pnh_, "publish_floor_zones", publish_floor_zones_);
@@ -270,6 +268,7 @@ bool BulletSimNode::init(std::string* error) {
   planner_sub_ = nh_.subscribe("planner/status", 50, &BulletSimNode::onPlanner, this);
   server_sub_ = nh_.subscribe("server/status", 50, &BulletSimNode::onServer, this);
   controller_sub_ = nh_.subscribe("controller/state", 10, &BulletSimNode::onController, this);
+  override_sub_ = nh_.subscribe("sim/obstacle_override", 10, &BulletSimNode::onOverride, this);
 
   std::vector<geometry_msgs::TransformStamped> statics(1);
   statics[0].header.stamp = stamp();
@@ -335,6 +334,7 @@ void BulletSimNode::onCommand(const replan_msgs::JointCommand::ConstPtr& msg) {
   cmd_q_ = q_;
   cmd_qd_ = qd_;
   last_cycle_ = msg->cycle;
+  last_command_stamp_ = std::max(last_command_stamp_, msg->header.stamp);
   ++commands_;
   world_.motors().setTargets(cmd_q_, cmd_qd_);
   if (start_time_ < 0.0 && !wait_for_start_) start_time_ = world_.time();
@@ -349,11 +349,11 @@ void BulletSimNode::onStart(const replan_msgs::StartSignal::ConstPtr& msg) {
 }
 
 void BulletSimNode::onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg) {
-  // A new latency sample each time the planner reports a new replan.
-  if (msg->replans != last_replans_ || msg->plan_id != last_plan_id_) {
+  // A latency sample per new trajectory that answered an update (the planner reports 0 for periodic ones); a
+  // replan that sent nothing leaves the previous latency in the status, which must not be counted again.
+  if (msg->plan_id != last_plan_id_) {
     if (msg->replan_latency_ms > 0.0 && std::isfinite(msg->replan_latency_ms))
       status_.replan_latencies_ms.push_back(msg->replan_latency_ms);
-    last_replans_ = msg->replans;
     last_plan_id_ = msg->plan_id;
   }
   status_.replans = msg->replans;
@@ -364,6 +364,16 @@ void BulletSimNode::onServer(const replan_msgs::ServerStatus::ConstPtr& msg) {
 }
 
 void BulletSimNode::onController(const replan_msgs::ControllerState::ConstPtr& msg) {
+  // The run result reports these figures: a malformed or stale state must not overwrite them.
+  const bool ok = msg->mode <= replan_msgs::ControllerState::MODE_STOPPING && msg->cycle >= 0 &&
+                  std::isfinite(msg->dt) && msg->dt > 0.0 && std::isfinite(msg->late_threshold_us) &&
+                  std::isfinite(msg->histogram_bin_us) && std::isfinite(msg->lateness_max_us);
+  if (!ok || (status_.controller.received && static_cast<uint64_t>(msg->cycle) < status_.controller.cycles)) {
+    ++rejected_states_;
+    ROS_WARN_THROTTLE(5.0, "bullet_sim: rejected a controller state (bad field or cycle going back); %lu so far",
+                      static_cast<unsigned long>(rejected_states_));
+    return;
+  }
   ControllerSummary& c = status_.controller;
   c.received = true;
   c.cycles = static_cast<uint64_t>(std::max<int64_t>(0, msg->cycle));
@@ -380,6 +390,20 @@ void BulletSimNode::onController(const replan_msgs::ControllerState::ConstPtr& m
   c.lateness_p99_us = msg->lateness_p99_us;
   c.lateness_p999_us = msg->lateness_p999_us;
   c.lateness_max_us = msg->lateness_max_us;
+}
+
+void BulletSimNode::onOverride(const replan_msgs::Obstacles3D::ConstPtr& msg) {
+  // Only the ids and poses count; the shapes are the scenario's.
+  for (const replan_msgs::Obstacle3D& o : msg->obstacles) {
+    const geometry_msgs::Pose& p = o.pose;
+    const OverrideStatus s =
+        overrides_->set(msg->header.frame_id, o.id, Eigen::Vector3d(p.position.x, p.position.y, p.position.z),
+                        Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z));
+    if (s != OverrideStatus::kOk) {
+      ROS_WARN_THROTTLE(1.0, "bullet_sim: obstacle override of '%s' rejected: %s (%lu rejected so far)", o.id.c_str(),
+                        toString(s), static_cast<unsigned long>(overrides_->rejected()));
+    }
+  }
 }
 
 void BulletSimNode::publishGoal(const Pose2D& goal) {
@@ -569,12 +593,15 @@ void BulletSimNode::finish(const std::string& reason) {
   r.end_reason = reason;
   const double wall = (ros::WallTime::now() - wall_start_).toSec();
   r.real_time_factor = wall > 0.0 ? world_.time() / wall : 0.0;
+  r.clock = lockstep_ ? "lockstep" : "wall";
+  r.lockstep_timeouts = lockstep_timeouts_;
   ROS_INFO(
       "bullet_sim: run ended (%s): reached_goal=%d fell=%d contacts=%lu zone_violations=%d steps=%d "
-      "final error %.3f m / %.3f rad; %lu commands, %lu rejected",
+      "final error %.3f m / %.3f rad; %lu commands, %lu rejected; %lu obstacle overrides, %lu rejected",
       reason.c_str(), r.reached_goal, r.fell, static_cast<unsigned long>(r.robot_obstacle_contacts),
       r.floor_zone_violations, r.steps_executed, r.final_xy_error, r.final_yaw_error,
-      static_cast<unsigned long>(commands_), static_cast<unsigned long>(rejected_commands_));
+      static_cast<unsigned long>(commands_), static_cast<unsigned long>(rejected_commands_),
+      static_cast<unsigned long>(overrides_->accepted()), static_cast<unsigned long>(overrides_->rejected()));
   if (!result_path_.empty()) {
     std::string error;
     if (writeRunResult(r, result_path_, &error)) {
@@ -606,19 +633,28 @@ void BulletSimNode::run() {
     const int64_t k = world_.steps();
     if (k % control_steps == 0) {
       ros::spinOnce();
-      // Lockstep: once the controller runs, do not advance past a 5 ms slot without its command.
-      if (lockstep_ && start_time_ >= 0.0 && last_cycle_ >= 0) {
-        const int64_t expected = static_cast<int64_t>(std::floor(runTime() / 0.005 + 1e-6));
+      // Lockstep: once a controller answers on this clock, do not advance past a 5 ms boundary before it has sent
+      // the command of that cycle (stamped at the boundary by a controller following /clock).
+      if (lockstep_ && commands_ > 0) {
+        const ros::Time boundary = stamp();
         const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(lockstep_timeout_);
-        while (ros::ok() && last_cycle_ < expected && ros::WallTime::now() < give_up) {
-          ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0005));
+        while (ros::ok() && last_command_stamp_ < boundary && ros::WallTime::now() < give_up) {
+          ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0002));
+        }
+        if (last_command_stamp_ < boundary) {
+          ++lockstep_timeouts_;
+          ROS_WARN_THROTTLE(5.0, "bullet_sim: no controller command for t=%.3f s within %.1f s; advancing (%lu times)",
+                            boundary.toSec(), lockstep_timeout_, static_cast<unsigned long>(lockstep_timeouts_));
         }
       }
     }
     const double rt = runTime();
     for (int i = 0; i < world_.numObstacles(); ++i) {
-      if (scene_.obstacles[i].motion.moves())
+      if (const Eigen::Isometry3d* held = overrides_->pose(i)) {
+        world_.setObstaclePose(i, *held);
+      } else if (scene_.obstacles[i].motion.moves()) {
         world_.setObstaclePose(i, scene_.obstacles[i].motion.poseAt(std::max(0.0, rt)));
+      }
     }
     while (rt >= 0.0 && next_goal_change_ < scene_.goal_changes.size() &&
            rt >= scene_.goal_changes[next_goal_change_].t) {
@@ -628,7 +664,8 @@ void BulletSimNode::run() {
     }
     world_.step();
     const RunState state = monitor_->update(world_, runTime());
-    if (lockstep_) {
+    // /clock at the control boundaries only (200 Hz): every node of the stack receives it, rospy ones included.
+    if (lockstep_ && world_.steps() % control_steps == 0) {
       rosgraph_msgs::Clock c;
       c.clock = stamp();
       clock_pub_.publish(c);
@@ -649,8 +686,10 @@ void BulletSimNode::run() {
       end_at = world_.time() + 1.0;
     }
     if (end_at >= 0.0 && world_.time() >= end_at && shutdown_on_end_) break;
-    if (!lockstep_) {
-      next.tv_nsec += static_cast<long>(dt * 1e9);
+    // Pacing: real time, or in lockstep at most lockstep_speed times real time.
+    const double period = lockstep_ ? (lockstep_speed_ > 0.0 ? dt / lockstep_speed_ : 0.0) : dt;
+    if (period > 0.0) {
+      next.tv_nsec += static_cast<long>(period * 1e9);
       while (next.tv_nsec >= 1000000000L) {
         next.tv_nsec -= 1000000000L;
         ++next.tv_sec;
@@ -661,8 +700,9 @@ void BulletSimNode::run() {
       if (behind > 0.05) {  // more than 50 ms behind: drop the debt instead of running fast to catch up
         next = now;
         ++overruns;
-        ROS_WARN_THROTTLE(5.0, "bullet_sim: physics behind real time (%lu resyncs)",
-                          static_cast<unsigned long>(overruns));
+        if (!lockstep_)
+          ROS_WARN_THROTTLE(5.0, "bullet_sim: physics behind real time (%lu resyncs)",
+                            static_cast<unsigned long>(overruns));
       } else {
         clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
       }
@@ -677,7 +717,7 @@ void BulletSimNode::run() {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "bullet_sim");
-  replan::sim::installRosLogSink();
+  replan::installRosLogSink();
   replan::sim::BulletSimNode node;
   std::string error;
   if (!node.init(&error)) {

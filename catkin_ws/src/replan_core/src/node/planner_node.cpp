@@ -20,6 +20,7 @@
 #include "replan_core/common/logger.h"
 #include "replan_core/node/environment_markers.h"
 #include "replan_core/node/planner_conversions.h"
+#include "replan_core/node/ros_log_sink.h"
 #include "replan_core/planner/environment_step_checker.h"
 #include "replan_core/planner/planning_setup.h"
 #include "replan_core/replanner/replanner.h"
@@ -34,22 +35,7 @@ double wallSeconds() {
 class PlannerNode {
  public:
   bool init() {
-    setLogSink([](LogLevel level, const std::string& logger, const std::string& message) {
-      switch (level) {
-        case LogLevel::kDebug:
-          ROS_DEBUG_NAMED(logger, "%s", message.c_str());
-          break;
-        case LogLevel::kInfo:
-          ROS_INFO_NAMED(logger, "%s", message.c_str());
-          break;
-        case LogLevel::kWarn:
-          ROS_WARN_NAMED(logger, "%s", message.c_str());
-          break;
-        case LogLevel::kError:
-          ROS_ERROR_NAMED(logger, "%s", message.c_str());
-          break;
-      }
-    });
+    installRosLogSink();
     if (!readParameters()) return false;
     std::string error;
     if (!loadPlanningSetup(robot_name_, cache_dir_, &setup_, &error)) {
@@ -126,6 +112,7 @@ class PlannerNode {
              floor[2], floor[3], start[0], start[1], start[2]);
     int seed = static_cast<int>(planner_params_.seed);
     int committed = replanner_params_.committed_steps;
+    int horizon = replanner_params_.horizon_steps, extend_below = replanner_params_.extend_below;
     bool ok = param("resolution", &resolution_, 0.005, 0.2) && param("update_rate", &update_rate_, 0.5, 100.0) &&
               param("marker_rate", &marker_rate_, 0.1, 30.0) && param("max_cloud_rate", &max_cloud_rate_, 0.1, 100.0) &&
               param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
@@ -134,7 +121,8 @@ class PlannerNode {
               param("time_budget", &planner_params_.time_budget, 0.01, 60.0) &&
               param("improvement_time", &planner_params_.improvement_time, 0.0, 60.0) &&
               param("goal_bias", &planner_params_.goal_bias, 0.0, 1.0) && param("seed", &seed, 0, 1 << 30) &&
-              param("committed_steps", &committed, 1, 10) &&
+              param("committed_steps", &committed, 1, 10) && param("horizon_steps", &horizon, 0, 1000) &&
+              param("extend_below", &extend_below, 1, 100) &&
               param("server_margin", &replanner_params_.server_margin, 0.0, 2.0) &&
               param("max_budget", &replanner_params_.max_budget, 0.01, 60.0) &&
               param("improvement_budget", &replanner_params_.improvement_budget, 0.0, 10.0) &&
@@ -143,6 +131,8 @@ class PlannerNode {
     if (!ok) return false;
     planner_params_.seed = static_cast<uint32_t>(seed);
     replanner_params_.committed_steps = committed;
+    replanner_params_.horizon_steps = horizon;
+    replanner_params_.extend_below = extend_below;
     std::string error;
     if (!planner_params_.validate(&error) || !replanner_params_.validate(&error)) {
       ROS_FATAL("planner: %s", error.c_str());
@@ -163,23 +153,29 @@ class PlannerNode {
   int64_t currentCycle() const {
     if (!have_state_) return 0;
     if (state_mode_ == replan_msgs::ControllerState::MODE_IDLE) return state_cycle_;
-    return state_cycle_ + static_cast<int64_t>((wallSeconds() - state_wall_) / state_dt_);
+    // ROS time, not wall time: under use_sim_time the controller follows the simulator's clock.
+    return state_cycle_ + static_cast<int64_t>((ros::Time::now().toSec() - state_time_) / state_dt_);
   }
 
   void onObstacles(const replan_msgs::Obstacles3D::ConstPtr& msg) {
     const double t_received = wallSeconds();
     std::string why;
     if (!checkHeader(msg->header, frame_id_, &last_obstacles_stamp_, &why)) return reject("obstacles_3d", why);
+    // All or nothing: an obstacle missing from a frame is removed, so a frame with one bad entry is dropped whole
+    // rather than taken as "every other obstacle left".
+    std::vector<std::pair<ObstacleShape, ObstaclePose>> parsed(msg->obstacles.size());
     std::set<std::string> seen;
+    for (size_t i = 0; i < msg->obstacles.size(); ++i) {
+      const auto& o = msg->obstacles[i];
+      if (!obstacleFromMsg(o, &parsed[i].first, &parsed[i].second, &why)) return reject("obstacles_3d", why);
+      if (!seen.insert(o.id).second) return reject("obstacles_3d", "obstacle id '" + o.id + "' appears twice");
+    }
+    last_obstacles_stamp_ = msg->header.stamp;
     bool changed = false, teleported = false;
-    for (const auto& o : msg->obstacles) {
-      ObstacleShape shape;
-      ObstaclePose pose;
-      if (!obstacleFromMsg(o, &shape, &pose, &why)) {
-        reject("obstacles_3d", why);
-        continue;
-      }
-      seen.insert(o.id);
+    for (size_t i = 0; i < msg->obstacles.size(); ++i) {
+      const auto& o = msg->obstacles[i];
+      const ObstacleShape& shape = parsed[i].first;
+      const ObstaclePose& pose = parsed[i].second;
       auto it = last_positions_.find(o.id);
       if (it != last_positions_.end() && (it->second - pose.position).norm() < 1e-6 && map_->hasObstacle(o.id)) {
         continue;  // unchanged: nothing to do
@@ -219,6 +215,7 @@ class PlannerNode {
     last_cloud_wall_ = t_received;
     std::vector<Eigen::Vector3d> points;
     if (!pointsFromCloud(*msg, &points, &why)) return reject("points", why);
+    last_cloud_stamp_ = msg->header.stamp;
     // The cloud is in the map frame; without a sensor origin in the message, rays start above the robot.
     const Eigen::Vector3d origin(start_.x, start_.y, 1.5);
     CloudInsertion ins;
@@ -239,6 +236,7 @@ class PlannerNode {
     if (!checkHeader(msg->header, frame_id_, &last_goal_stamp_, &why) || !goalFromMsg(*msg, &goal, &why)) {
       return reject("goal", why);
     }
+    last_goal_stamp_ = msg->header.stamp;
     setGoal(goal, msg->tolerance_xy, msg->tolerance_yaw);
   }
 
@@ -253,8 +251,10 @@ class PlannerNode {
 
   void onStart(const replan_msgs::StartSignal::ConstPtr& msg) {
     if (msg->command == replan_msgs::StartSignal::START) {
-      started_ = true;
-      tick("start", wallSeconds());
+      // Planning starts when the controller reports that it runs (onControllerState): before that the server
+      // rejects every trajectory ("the controller has not started") and each rejection would trigger a replan.
+      ROS_INFO("planner: start signal; planning once the controller runs");
+      publishStatus();
     } else if (msg->command == replan_msgs::StartSignal::STOP) {
       replanner_->clearGoal();
       publishStatus();
@@ -274,8 +274,11 @@ class PlannerNode {
     // Age the state by its stamp, not by when this callback ran: while a planning query holds the node's only
     // thread, states queue up, and dating them at processing time would put k_now behind the controller.
     const double age = msg->header.stamp.isZero() ? 0.0 : (ros::Time::now() - msg->header.stamp).toSec();
-    state_wall_ = wallSeconds() - std::min(std::max(age, 0.0), 2.0);
-    if (msg->mode != replan_msgs::ControllerState::MODE_IDLE) started_ = true;
+    state_time_ = ros::Time::now().toSec() - std::min(std::max(age, 0.0), 2.0);
+    if (!started_ && msg->mode != replan_msgs::ControllerState::MODE_IDLE) {
+      started_ = true;
+      tick("start", wallSeconds());
+    }
   }
 
   void onServerStatus(const replan_msgs::ServerStatus::ConstPtr& msg) {
@@ -302,6 +305,7 @@ class PlannerNode {
       if (next.setZone(z, &why) != MapStatus::kOk) return reject("obstacles_2d", "'" + z.id + "': " + why);
     }
     *zones_ = next;
+    last_zones_stamp_ = msg->header.stamp;
     tick("floor zones changed", wallSeconds());
   }
 
@@ -322,7 +326,9 @@ class PlannerNode {
       const ros::Time stamp = ros::Time::now();
       trajectoryToMsg(replanner_->trajectory(), o.id, joint_names_, frame_id_, stamp, &msg);
       trajectory_pub_.publish(msg);
-      if (t_received > 0.0) last_latency_ms_ = 1e3 * (wallSeconds() - t_received);
+      // A trajectory from a periodic tick (revalidation, shorter plan) answers no update: report no latency rather
+      // than the previous one again, which the run statistics would count once per replan.
+      last_latency_ms_ = t_received > 0.0 ? 1e3 * (wallSeconds() - t_received) : 0.0;
       publishFootsteps();
       publishVolumes();
     }
@@ -333,8 +339,10 @@ class PlannerNode {
     if (!replanner_->hasTrajectory()) return;
     replan_msgs::Footsteps msg;
     const int64_t k = currentCycle();
+    std::vector<Footstep> pending;
+    for (const PlannedStep& p : replanner_->pending()) pending.push_back(p.foot);
     footstepsToMsg(replanner_->trajectory(), replanner_->stepInProgress(k), replanner_->firstUncommitted(k),
-                   replanner_->trajectoryId(), frame_id_, ros::Time::now(), &msg);
+                   replanner_->trajectoryId(), frame_id_, ros::Time::now(), &msg, pending);
     footsteps_pub_.publish(msg);
   }
 
@@ -412,7 +420,7 @@ class PlannerNode {
   double last_cloud_wall_ = -1e9;
   bool started_ = false, have_state_ = false;
   int64_t state_cycle_ = 0;
-  double state_dt_ = 0.005, state_wall_ = 0.0;
+  double state_dt_ = 0.005, state_time_ = 0.0;  // ROS time (s) at which the last controller state was current
   uint8_t state_mode_ = 0;
   uint64_t rejected_inputs_ = 0, teleports_ = 0, clouds_dropped_ = 0, server_rejections_ = 0, cells_revision_ = ~0ULL;
   std::string last_reason_, last_message_;
