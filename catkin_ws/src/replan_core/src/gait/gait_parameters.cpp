@@ -30,6 +30,7 @@ const Field kFields[] = {
     {"obstacle_waist_drop", &GaitParameters::obstacle_waist_drop, 0.0, 0.3, true},
     {"obstacle_waist_ramp", &GaitParameters::obstacle_waist_ramp, 0.1, 5.0, false},
     {"obstacle_toe_pitch", &GaitParameters::obstacle_toe_pitch, 0.0, 1.0, true},
+    {"max_swing_slowdown", &GaitParameters::max_swing_slowdown, 1.0, 3.0, false},
 };
 
 std::string str(double v) {
@@ -56,7 +57,8 @@ bool GaitParameters::validate(std::string* error) const {
     if (f.member == &GaitParameters::dt || f.member == &GaitParameters::com_height ||
         f.member == &GaitParameters::default_apex_height || f.member == &GaitParameters::max_apex_height ||
         f.member == &GaitParameters::slow_swing_apex || f.member == &GaitParameters::obstacle_apex ||
-        f.member == &GaitParameters::obstacle_waist_drop || f.member == &GaitParameters::obstacle_toe_pitch)
+        f.member == &GaitParameters::obstacle_waist_drop || f.member == &GaitParameters::obstacle_toe_pitch ||
+        f.member == &GaitParameters::max_swing_slowdown)
       continue;
     const double cycles = (this->*f.member) / dt;
     if (std::abs(cycles - std::round(cycles)) > 1e-6) {

@@ -9,9 +9,9 @@ namespace {
 int sideIndex(Side s) { return static_cast<int>(s); }
 
 // Appends `steps` to the schedule: the first double support runs [ds_begin, first_swing_begin), later ones last
-// doubleSupportCycles(). `feet` follows the landings.
+// doubleSupportCycles(). Step j's swing is stretched by swing_scale[j] when there is one. `feet` follows the landings.
 void addSteps(WalkTimeline* tl, Pose2D feet[2], const std::vector<Footstep>& steps, int64_t ds_begin,
-              int64_t first_swing_begin, const TimelineDurations& d) {
+              int64_t first_swing_begin, const TimelineDurations& d, const std::vector<double>& swing_scale) {
   int64_t k_ds = ds_begin, k_sb = first_swing_begin;
   bool previous_lifts = false;
   for (size_t j = 0; j < steps.size(); ++j) {
@@ -20,7 +20,8 @@ void addSteps(WalkTimeline* tl, Pose2D feet[2], const std::vector<Footstep>& ste
     const bool lifts = liftsTraversesLowers(d, feet[1 - side], feet[side], s.apex_height);
     if (j > 0) k_sb = k_ds + doubleSupportCycles(d, previous_lifts, lifts);
     previous_lifts = lifts;
-    const int64_t k_se = k_sb + swingCycles(d, s.apex_height, lifts);
+    const int64_t k_se =
+        k_sb + scaledCycles(swingCycles(d, s.apex_height, lifts), j < swing_scale.size() ? swing_scale[j] : 1.0);
     tl->timing.push_back({k_ds, k_sb, k_se});
     tl->swing_start.push_back(feet[side]);
     tl->support.push_back(feet[1 - side]);
@@ -88,6 +89,12 @@ int64_t swingCycles(const TimelineDurations& d, double apex_height, bool lift_tr
   return n;
 }
 
+int64_t scaledCycles(int64_t cycles, double scale) {
+  if (!(scale > 1.0)) return cycles;
+  // Rounded up, so that a swing stretched to cut a joint's speed by a factor is stretched at least that much.
+  return static_cast<int64_t>(std::ceil(static_cast<double>(cycles) * scale - 1e-9));
+}
+
 bool isObstacleStep(const TimelineDurations& d, double apex_height) {
   return d.obstacle_apex > 0.0 && apex_height > d.obstacle_apex;
 }
@@ -115,7 +122,8 @@ int64_t doubleSupportCycles(const TimelineDurations& d, bool previous_lifts, boo
 Eigen::Vector2d feetCentre(const Pose2D& a, const Pose2D& b) { return 0.5 * (a.position() + b.position()); }
 
 void scheduleWalk(const Pose2D feet_in[2], const Eigen::Vector2d& initial_zmp, const std::vector<Footstep>& steps,
-                  int64_t start, const TimelineDurations& d, WalkTimeline* out) {
+                  int64_t start, const TimelineDurations& d, const std::vector<double>& swing_scale,
+                  WalkTimeline* out) {
   WalkTimeline tl;
   tl.begin = start;
   tl.zmp_copy_end = start;
@@ -124,7 +132,7 @@ void scheduleWalk(const Pose2D feet_in[2], const Eigen::Vector2d& initial_zmp, c
   tl.footsteps.push_back({Side::kRight, feet[1], 0.0});
   tl.feet_before_new[0] = feet[0];
   tl.feet_before_new[1] = feet[1];
-  addSteps(&tl, feet, steps, start, start + d.initial_double_support, d);
+  addSteps(&tl, feet, steps, start, start + d.initial_double_support, d, swing_scale);
   const Eigen::Vector2d last = addStepZmp(&tl, 0, start + d.initial_zmp_hold, initial_zmp);
   const int64_t touchdown = tl.timing.empty() ? start : tl.timing.back().swing_end;
   finish(&tl, feet, touchdown, touchdown, last, d);
@@ -132,8 +140,8 @@ void scheduleWalk(const Pose2D feet_in[2], const Eigen::Vector2d& initial_zmp, c
 }
 
 bool scheduleSplice(const LowerBodyTrajectory& current, int64_t k0, const std::vector<Footstep>& new_steps_in,
-                    const TimelineDurations& d, double feet_separation, double closing_apex, WalkTimeline* out,
-                    std::string* error) {
+                    const TimelineDurations& d, double feet_separation, double closing_apex,
+                    const std::vector<double>& swing_scale, WalkTimeline* out, std::string* error) {
   const size_t n_cur = current.timing.size();
   if (current.samples.empty() || current.footsteps.size() != n_cur + 2) {
     if (error) *error = "splice: the current trajectory is malformed (no samples, or footsteps and timing disagree)";
@@ -197,7 +205,7 @@ bool scheduleSplice(const LowerBodyTrajectory& current, int64_t k0, const std::v
       const int side = sideIndex(steps[0].side);
       next_lifts = liftsTraversesLowers(d, feet[1 - side], feet[side], steps[0].apex_height);
     }
-    addSteps(&tl, feet, steps, touchdown, touchdown + doubleSupportCycles(d, kept_lifts, next_lifts), d);
+    addSteps(&tl, feet, steps, touchdown, touchdown + doubleSupportCycles(d, kept_lifts, next_lifts), d, swing_scale);
     const Eigen::Vector2d last = addStepZmp(&tl, static_cast<int>(m), touchdown, held);
     const int64_t settle = tl.numSteps() > static_cast<int>(m) ? tl.timing.back().swing_end : touchdown;
     finish(&tl, feet, settle, settle, last, d);
@@ -233,7 +241,7 @@ bool scheduleSplice(const LowerBodyTrajectory& current, int64_t k0, const std::v
     // The support foot does not change: keep the weight shift already under way, and its timing.
     const int64_t sb = current.timing[m].swing_begin;
     tl.zmp_copy_end = sb;
-    addSteps(&tl, feet, steps, ds_begin, sb, d);
+    addSteps(&tl, feet, steps, ds_begin, sb, d, swing_scale);
     const Eigen::Vector2d last = addStepZmp(&tl, static_cast<int>(m), sb, new_target);
     finish(&tl, feet, tl.timing.back().swing_end, tl.timing.back().swing_end, last, d);
   } else {
@@ -244,7 +252,7 @@ bool scheduleSplice(const LowerBodyTrajectory& current, int64_t k0, const std::v
     const int64_t shift_from = replaced ? current.timing[m].swing_begin : k0;
     const Eigen::Vector2d from = replaced ? old_target : zmp_k0;
     tl.zmp_copy_end = shift_from;
-    addSteps(&tl, feet, steps, replaced ? ds_begin : k0, shift_from + d.initial_double_support, d);
+    addSteps(&tl, feet, steps, replaced ? ds_begin : k0, shift_from + d.initial_double_support, d, swing_scale);
     const Eigen::Vector2d last = addStepZmp(&tl, static_cast<int>(m), shift_from + d.initial_zmp_hold, from);
     finish(&tl, feet, tl.timing.back().swing_end, tl.timing.back().swing_end, last, d);
   }

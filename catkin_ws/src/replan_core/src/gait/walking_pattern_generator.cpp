@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <functional>
 
 #include "replan_core/common/logger.h"
 #include "replan_core/gait/interpolation.h"
@@ -86,7 +87,21 @@ SwingShape swingShape(const TimelineDurations& d, const Pose2D& stance, const Po
 
 bool sameIsometry(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) { return a.matrix() == b.matrix(); }
 
+// A stretched swing is stretched by the joint's excess speed times this: the base's own motion does not slow down
+// with the swing, so the exact factor would often leave the joint a little too fast.
+constexpr double kSlowdownMargin = 1.02;
+// Rounds of stretching: the joint speeds fall about as the swing lengthens, so one or two rounds settle it.
+constexpr int kMaxSlowdownRounds = 4;
+
 }  // namespace
+
+/// How fast the joints moved in each step's swing, for stretching the swings that were too fast.
+struct SwingSpeeds {
+  std::vector<double> ratio;  ///< per timeline step: largest joint speed / its URDF limit during the swing
+  int kept_steps = 0;         ///< timeline steps before the first new one
+  /// The walk failed on joint speeds alone, each violation in the swing of a new step: stretching can help.
+  bool speed_only = false;
+};
 
 struct WalkingPatternGenerator::Impl {
   std::string error;
@@ -103,7 +118,14 @@ struct WalkingPatternGenerator::Impl {
   /// sample, taken as is; otherwise the walk starts from `initial`.
   GaitStatus synthesize(const Robot& robot, const GaitParameters& params, const WalkTimeline& tl,
                         const WalkState* initial, const LowerBodyTrajectory* current, LowerBodyTrajectory* out,
-                        std::string* error) const;
+                        std::string* error, SwingSpeeds* speeds) const;
+  /// Schedules and synthesizes a walk with the new steps' swings stretched by a factor each.
+  using Attempt = std::function<GaitStatus(const std::vector<double>& swing_scale, LowerBodyTrajectory* out,
+                                           std::string* error, SwingSpeeds* speeds)>;
+  /// Runs `attempt`, and again with the swings stretched where a joint moved faster than its limit, by up to
+  /// max_swing_slowdown; the checks of the result say how much.
+  GaitStatus slowingSwingsDown(const GaitParameters& params, const Attempt& attempt, LowerBodyTrajectory* out,
+                               std::string* error) const;
   /// Static checks of new steps from `feet` on: finite, apex in range, sides, overlap, and reach of the legs in
   /// the double support after each landing. Resolves apex 0 to the default.
   GaitStatus validateSteps(const Robot& robot, const GaitParameters& params, const Pose2D feet_in[2],
@@ -274,10 +296,46 @@ GaitStatus WalkingPatternGenerator::Impl::validateSteps(const Robot& robot, cons
   return GaitStatus::kOk;
 }
 
+GaitStatus WalkingPatternGenerator::Impl::slowingSwingsDown(const GaitParameters& params, const Attempt& attempt,
+                                                            LowerBodyTrajectory* out, std::string* error) const {
+  std::vector<double> scale;
+  const std::string error_before = *error;
+  for (int round = 0;; ++round) {
+    SwingSpeeds speeds;
+    const GaitStatus st = attempt(scale, out, error, &speeds);
+    const size_t kept = std::min(speeds.ratio.size(), static_cast<size_t>(std::max(0, speeds.kept_steps)));
+    const size_t n_new = speeds.ratio.size() - kept;
+    scale.resize(n_new, 1.0);
+    if (st == GaitStatus::kOk) {
+      *error = error_before;  // the refusals of the faster rounds are not this walk's
+      for (double f : scale) {
+        out->checks.max_swing_slowdown = std::max(out->checks.max_swing_slowdown, f);
+        out->checks.slowed_swings += f > 1.0;
+      }
+      return st;
+    }
+    if (!speeds.speed_only || round == kMaxSlowdownRounds) return st;
+    bool stretched = false;
+    for (size_t j = 0; j < n_new; ++j) {
+      const double r = speeds.ratio[kept + j];
+      if (!(r > 1.0)) continue;
+      const double want = std::min(params.max_swing_slowdown, scale[j] * r * kSlowdownMargin);
+      if (want > scale[j] + 1e-9) {
+        scale[j] = want;
+        stretched = true;
+      }
+    }
+    if (!stretched) {
+      *error += fmt(" (with its swing slowed down by up to %.2f times, max_swing_slowdown)", params.max_swing_slowdown);
+      return st;
+    }
+  }
+}
+
 GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const GaitParameters& params,
                                                      const WalkTimeline& tl, const WalkState* initial,
                                                      const LowerBodyTrajectory* current, LowerBodyTrajectory* out,
-                                                     std::string* error) const {
+                                                     std::string* error, SwingSpeeds* speeds) const {
   const double dt = params.dt;
   const int64_t n = tl.end - tl.begin;
   const int horizon = preview.horizon();
@@ -293,6 +351,10 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     return GaitStatus::kBadParameters;
   }
   traj.samples.resize(static_cast<size_t>(n));
+  speeds->ratio.assign(tl.timing.size(), 0.0);
+  speeds->kept_steps = tl.kept_steps;
+  speeds->speed_only = false;
+  bool speed_outside_new_swings = false;
   GaitChecks& checks = traj.checks;
   checks.min_zmp_margin = checks.min_cart_table_zmp_margin = checks.min_multibody_zmp_margin = 1e9;
 
@@ -551,8 +613,10 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
           if (prev && velocity_limit[a][j] > 0.0) {
             const double ratio = std::abs(q[a][j] - prev->q[6 * a + j]) / (dt * velocity_limit[a][j]);
             checks.max_joint_speed_ratio = std::max(checks.max_joint_speed_ratio, ratio);
+            if (in_swing) speeds->ratio[cursor] = std::max(speeds->ratio[cursor], ratio);
             if (ratio > 1.0) {
               ++checks.joint_velocity_violations;
+              if (!in_swing || cursor < tl.kept_steps) speed_outside_new_swings = true;
               if (first_limit_error.empty()) {
                 limit_in_new_step = step_index - 2 >= tl.kept_steps;
                 first_limit_error =
@@ -597,6 +661,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     *error = fmt("%d joint-limit and %d joint-velocity violations; the first: ", checks.joint_limit_violations,
                  checks.joint_velocity_violations) +
              first_limit_error;
+    speeds->speed_only = checks.joint_limit_violations == 0 && !speed_outside_new_swings;
     out->checks = checks;
     out->samples.clear();
     return limit_in_new_step ? GaitStatus::kUnreachableStep : GaitStatus::kJointLimits;
@@ -638,9 +703,14 @@ GaitStatus WalkingPatternGenerator::generate(const WalkState& initial, const std
   const GaitStatus valid = im.validateSteps(robot, params_, initial.feet, &steps, 0, error);
   if (valid != GaitStatus::kOk) return valid;
   const Eigen::Vector2d zmp0 = initial.com.head<2>() - im.com_height / kGravity * initial.com_acceleration.head<2>();
-  WalkTimeline tl;
-  scheduleWalk(initial.feet, zmp0, steps, start_index, im.durations, &tl);
-  return im.synthesize(robot, params_, tl, &initial, nullptr, out, error);
+  return im.slowingSwingsDown(
+      params_,
+      [&](const std::vector<double>& scale, LowerBodyTrajectory* o, std::string* e, SwingSpeeds* speeds) {
+        WalkTimeline tl;
+        scheduleWalk(initial.feet, zmp0, steps, start_index, im.durations, scale, &tl);
+        return im.synthesize(robot, params_, tl, &initial, nullptr, o, e, speeds);
+      },
+      out, error);
 }
 
 GaitStatus WalkingPatternGenerator::splice(const LowerBodyTrajectory& current, int64_t k0,
@@ -668,28 +738,31 @@ GaitStatus WalkingPatternGenerator::splice(const LowerBodyTrajectory& current, i
       }
     }
     WalkTimeline probe;
-    if (!scheduleSplice(current, k0, {}, im.durations, robot_->config.feet_separation, params_.default_apex_height,
+    if (!scheduleSplice(current, k0, {}, im.durations, robot_->config.feet_separation, params_.default_apex_height, {},
                         &probe, error))
       return GaitStatus::kBadSpliceIndex;
     const GaitStatus valid =
         im.validateSteps(*robot_, params_, probe.feet_before_new, &new_steps, probe.kept_steps, error);
     if (valid != GaitStatus::kOk) return valid;
-    WalkTimeline tl;
-    if (new_steps.empty()) {
-      tl = std::move(probe);
-      if (tl.closing_step) {
-        std::vector<Footstep> closing(tl.footsteps.begin() + 2 + tl.kept_steps, tl.footsteps.end());
-        const GaitStatus ok = im.validateSteps(*robot_, params_, tl.feet_before_new, &closing, tl.kept_steps, error);
-        if (ok != GaitStatus::kOk) {
-          *error = "splice: the closing step that brings the feet together fails: " + *error;
-          return ok;
-        }
+    if (new_steps.empty() && probe.closing_step) {
+      std::vector<Footstep> closing(probe.footsteps.begin() + 2 + probe.kept_steps, probe.footsteps.end());
+      const GaitStatus ok =
+          im.validateSteps(*robot_, params_, probe.feet_before_new, &closing, probe.kept_steps, error);
+      if (ok != GaitStatus::kOk) {
+        *error = "splice: the closing step that brings the feet together fails: " + *error;
+        return ok;
       }
-    } else if (!scheduleSplice(current, k0, new_steps, im.durations, robot_->config.feet_separation,
-                               params_.default_apex_height, &tl, error)) {
-      return GaitStatus::kBadSpliceIndex;
     }
-    return im.synthesize(*robot_, params_, tl, nullptr, &current, &result, error);
+    return im.slowingSwingsDown(
+        params_,
+        [&](const std::vector<double>& scale, LowerBodyTrajectory* o, std::string* e, SwingSpeeds* speeds) {
+          WalkTimeline tl;
+          if (!scheduleSplice(current, k0, new_steps, im.durations, robot_->config.feet_separation,
+                              params_.default_apex_height, scale, &tl, e))
+            return GaitStatus::kBadSpliceIndex;
+          return im.synthesize(*robot_, params_, tl, nullptr, &current, o, e, speeds);
+        },
+        &result, error);
   };
   const GaitStatus status = run();
   if (status == GaitStatus::kOk || out != &current) *out = std::move(result);

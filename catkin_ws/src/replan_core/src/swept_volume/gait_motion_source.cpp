@@ -5,6 +5,14 @@ namespace replan {
 
 MotionSource motionSourceFor(std::shared_ptr<const WalkingPatternGenerator> generator) {
   MotionSource m;
+  // The builder certifies an action by walking it in its corner contexts with no swing stretched: a kept action then
+  // leaves the whole max_swing_slowdown to the planned walks, whose other contexts can ask a few percent more of the
+  // joints. Where no swing is stretched both generators give the same motion, bit for bit.
+  if (generator->parameters().max_swing_slowdown > 1.0) {
+    GaitParameters strict = generator->parameters();
+    strict.max_swing_slowdown = 1.0;
+    generator = std::make_shared<const WalkingPatternGenerator>(generator->sharedRobot(), strict);
+  }
   m.standing = [generator](const Pose2D& centre) { return generator->standingState(centre); };
   m.generate = [generator](const WalkState& initial, const std::vector<Footstep>& steps, LowerBodyTrajectory* out,
                            std::string* error) { return generator->generate(initial, steps, 0, out, error); };

@@ -357,6 +357,29 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
       accumulate(rb, sampler, samples, params.piece_travel, &down);
       addUp(ni, 3);
     }
+    // x as the last step of a walk, which then ends at rest: the replanner's gait horizon cuts every walk so. The
+    // CoM slowing down to stop moves the legs otherwise than in a walk that goes on (the waist stays back over the
+    // support). After each previous corner, pulled towards the stance like its walk on; a stop the gait refuses even
+    // at the stance never happens (the replanner then cuts the walk later), so it needs no volume.
+    for (size_t pi = 0; pi < previous.size() && ok; ++pi) {
+      for (double f : {1.0, 0.5, 0.0}) {
+        ++r->runs;
+        std::string why;
+        if (!walkSequence(motion, Side::kLeft, {{x, 0.05}, {lerp(stance, previous[pi], f), 0.05}, {x, a.apex_height}},
+                          &w, &why)) {
+          ++r->failures;
+          r->last_failure = why;
+          continue;
+        }
+        const StepTiming& tx = w.traj.timing[2];
+        const double lift = seconds(w.traj, tx.swing_begin), touchdown = seconds(w.traj, tx.swing_end);
+        // As far as a check of a walk's last step reaches (stepSpan): one double support after the touch-down.
+        sampler.sample(w.traj, 0.5 * (lift + touchdown), touchdown + motion.double_support, params.sample_period,
+                       w.supports[2].toIsometry(), false, lift, touchdown, &samples);
+        accumulate(rb, sampler, samples, params.piece_travel, &down);
+        break;
+      }
+    }
     // x as the first step of a walk, from rest, followed by a next step at the first corner.
     if (ok) {
       ++r->runs;

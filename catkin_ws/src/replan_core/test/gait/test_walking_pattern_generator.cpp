@@ -545,3 +545,63 @@ TEST(WalkingPatternGenerator, SpliceIntoItselfAndFailureLeavesNoTrajectory) {
   expectContinuousAt(gen, original, t, k0);
   expectSound(gen, t);
 }
+
+// The planner's walk towards (1.0, 0.5) on the open floor, long turned steps of its action set. The second swing,
+// right after the first step from rest, would move l_ankle_pitch at 5.03 rad/s (limit 5.00) in the nominal 0.70 s:
+// the generator stretches the swings that need it, just enough, instead of refusing the walk.
+TEST(WalkingPatternGenerator, ASwingTooFastForItsJointsIsStretchedNotRefused) {
+  const auto& gen = generator("hrp2c");
+  const std::vector<Footstep> steps = {
+      {Side::kRight, Pose2D(0.240, -0.065, 0.300), 0.05},      {Side::kLeft, Pose2D(0.386535, 0.273419, 0.525), 0.05},
+      {Side::kRight, Pose2D(0.704480, 0.203339, 0.450), 0.05}, {Side::kLeft, Pose2D(0.824895, 0.505829, 0.150), 0.05},
+      {Side::kRight, Pose2D(1.001604, 0.340378, 0.0), 0.05},   {Side::kLeft, Pose2D(1.001604, 0.530378, 0.0), 0.05}};
+  const WalkState start = gen.standingState(Pose2D());
+  GaitParameters p = gen.parameters();
+  p.max_swing_slowdown = 1.0;
+  const WalkingPatternGenerator never(gen.sharedRobot(), p);
+  LowerBodyTrajectory t;
+  std::string error;
+  EXPECT_EQ(never.generate(start, steps, 0, &t, &error), GaitStatus::kUnreachableStep);
+  EXPECT_NE(error.find("rad/s, above its"), std::string::npos) << error;
+  EXPECT_NE(error.find("swing of step 1"), std::string::npos) << error;
+
+  ASSERT_EQ(gen.generate(start, steps, 0, &t, &error), GaitStatus::kOk) << error;
+  expectSound(gen, t);
+  const int64_t nominal = std::llround(gen.parameters().single_support / gen.parameters().dt);
+  const double cap = gen.parameters().max_swing_slowdown;
+  EXPECT_GT(t.checks.max_swing_slowdown, 1.0);
+  EXPECT_LE(t.checks.max_swing_slowdown, cap);
+  int stretched = 0;
+  for (const StepTiming& s : t.timing) {
+    const int64_t len = s.swing_end - s.swing_begin;
+    EXPECT_GE(len, nominal);
+    EXPECT_LE(len, static_cast<int64_t>(std::ceil(nominal * t.checks.max_swing_slowdown)));
+    stretched += len > nominal;
+  }
+  EXPECT_EQ(stretched, t.checks.slowed_swings);
+  EXPECT_LT(stretched, static_cast<int>(steps.size()));  // only the swings that need it
+  EXPECT_GT(t.timing[1].swing_end - t.timing[1].swing_begin, nominal);
+  // Just enough: the fastest joint still runs close to its limit.
+  EXPECT_GT(t.checks.max_joint_speed_ratio, 0.95);
+
+  // A splice that walks the same steps on from the double support before step 2 keeps the stretched step 1 and
+  // stretches the new ones as a fresh walk does.
+  const int64_t k0 = t.timing[2].double_support_begin + 5;
+  LowerBodyTrajectory s;
+  ASSERT_EQ(gen.splice(t, k0, std::vector<Footstep>(steps.begin() + 2, steps.end()), &s, &error), GaitStatus::kOk)
+      << error;
+  expectContinuousAt(gen, t, s, k0);
+  expectSound(gen, s);
+  ASSERT_EQ(s.timing.size(), t.timing.size());
+  for (size_t j = 0; j < t.timing.size(); ++j) {
+    EXPECT_EQ(s.timing[j].swing_begin, t.timing[j].swing_begin) << j;
+    EXPECT_EQ(s.timing[j].swing_end, t.timing[j].swing_end) << j;
+  }
+
+  // A cap below what the step needs: refused, and the reason says the stretch was not enough.
+  p.max_swing_slowdown = 1.005;
+  const WalkingPatternGenerator capped(gen.sharedRobot(), p);
+  EXPECT_EQ(capped.generate(start, steps, 0, &t, &error), GaitStatus::kUnreachableStep);
+  EXPECT_NE(error.find("max_swing_slowdown"), std::string::npos) << error;
+  EXPECT_TRUE(t.samples.empty());
+}

@@ -5,7 +5,10 @@
 #include <thread>
 
 #include "replan_core/common/logger.h"
+#include "replan_core/environment/floor_zones.h"
 #include "replan_core/environment/occupancy_map.h"
+#include "replan_core/planner/environment_step_checker.h"
+#include "replan_core/replanner/replanner.h"
 #include "replan_core/swept_volume/sampled_motion_checker.h"
 #include "replan_core/swept_volume/swept_volume_builder.h"
 #include "replan_core/swept_volume/swept_volume_checker.h"
@@ -14,7 +17,9 @@ using namespace replan;
 
 namespace {
 
-/// One small action set for the whole file (4 x 2 x 3 poses, 2 apex levels), built once and cached on disk.
+/// One small action set for the whole file (4 x 2 x 3 poses, 2 apex levels), built once and cached on disk; or,
+/// with `long_turned_steps`, forward steps out to the planner's longest, widest and most turned ones (x 0 to 0.24 m,
+/// y 0.16 to 0.28 m, yaw ±0.3 rad: the full set's bounds) at the normal apex.
 struct Volumes {
   std::shared_ptr<const Robot> robot;
   GaitParameters gait;
@@ -24,17 +29,18 @@ struct Volumes {
   BuildReport report;
   std::string error;
 
-  static const Volumes& get() {
-    static Volumes v;
-    static bool built = false;
-    if (!built) {
-      built = true;
-      v.build();
+  static const Volumes& get(bool long_turned_steps = false) {
+    static Volumes v[2];
+    static bool built[2] = {false, false};
+    const int i = long_turned_steps ? 1 : 0;
+    if (!built[i]) {
+      built[i] = true;
+      v[i].build(long_turned_steps);
     }
-    return v;
+    return v[i];
   }
 
-  void build() {
+  void build(bool long_turned_steps) {
     robot = loadRobotShared("hrp2c", &error);
     if (!robot || !GaitParameters::forRobot(*robot, &gait, &error)) return;
     generator = std::make_shared<WalkingPatternGenerator>(robot, gait);
@@ -51,6 +57,18 @@ struct Volumes {
     ap.yaw_max = 0.2;
     ap.yaw_step = 0.2;
     ap.apex_levels = {0.05, 0.20};
+    if (long_turned_steps) {
+      ap.x_min = 0.0;
+      ap.x_max = 0.24;
+      ap.x_step = 0.08;
+      ap.y_min = robot->config.feet_separation - 0.03;  // the stance (feet side by side) closes a walk
+      ap.y_max = 0.28;
+      ap.y_step = 0.03;
+      ap.yaw_min = -0.30;
+      ap.yaw_max = 0.30;
+      ap.yaw_step = 0.15;
+      ap.apex_levels = {0.05};
+    }
     SweptVolumeParameters sp;
     sp.threads = 2;
     set = std::make_shared<SweptVolumeSet>();
@@ -89,6 +107,54 @@ bool walkActions(const Volumes& v, const std::vector<int>& actions, Walk* w) {
   std::string error;
   return v.generator->generate(start, steps, 0, &w->traj, &error) == GaitStatus::kOk &&
          w->traj.checks.joint_limit_violations == 0;
+}
+
+/// How far the box corners of the bodies stick out of the pieces of step `step`'s volumes (the up volume of the
+/// previous action's pose and the down volume of its action) over the span a check of the step covers, every 1 ms;
+/// 0 when the volumes hold them all. Names the worst body and instant.
+double protrusion(const Volumes& v, const LowerBodyTrajectory& traj, const std::vector<int>& actions, size_t step,
+                  std::string* worst_at) {
+  const Footstep& f = traj.footsteps[step + 2];
+  Pose2D feet[2] = {traj.footsteps[0].pose, traj.footsteps[1].pose};
+  for (size_t j = 0; j < step; ++j) feet[static_cast<int>(traj.footsteps[j + 2].side)] = traj.footsteps[j + 2].pose;
+  const Pose2D support = feet[static_cast<int>(otherSide(f.side))];
+  const bool mirror = f.side == Side::kRight;  // volumes are stored for a left swing
+  const ActionSet& set = v.set->actions();
+  const int prev = step == 0 ? set.standingAction(v.robot->config.feet_separation) : actions[step - 1];
+  const auto& bodies = v.bodies->bodies();
+  std::vector<std::vector<const VolumePiece*>> pieces(bodies.size());
+  for (const VolumeRange* r : {&v.set->upVolume(set.action(prev).pose_index), &v.set->downVolume(actions[step])})
+    for (uint32_t k = 0; k < r->piece_count; ++k) {
+      const VolumePiece& piece = v.set->pieces()[r->first_piece + k];
+      pieces[static_cast<size_t>(piece.link)].push_back(&piece);
+    }
+  double t0, t1;
+  stepSpan(traj, step, v.gait.double_support, &t0, &t1);
+  const Eigen::Isometry3d inv = support.toIsometry().inverse();
+  std::vector<Eigen::Isometry3d> poses;
+  Eigen::VectorXd q;
+  double worst = 0.0;
+  for (double t = t0; t <= t1 + 1e-9; t += 0.001) {
+    v.bodies->linkPosesAt(traj, t, &poses, &q);
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const size_t slot = mirror ? static_cast<size_t>(v.bodies->mirrorBody(static_cast<int>(b))) : b;
+      for (const auto& c : bodies[b].corners) {
+        Eigen::Vector3d p = inv * (poses[static_cast<size_t>(bodies[b].link)] * c);
+        if (mirror) p.y() = -p.y();
+        double best = 1e9;
+        for (const VolumePiece* piece : pieces[slot]) {
+          const Eigen::Vector3d l = piece->rotation().transpose() * (p - piece->centre());
+          best = std::min(best, (l.cwiseAbs() - piece->halfExtents()).cwiseMax(0.0).norm());
+          if (best == 0.0) break;
+        }
+        if (best > worst) {
+          worst = best;
+          *worst_at = bodies[b].name + " at " + std::to_string(t - t0) + " s after lift-off";
+        }
+      }
+    }
+  }
+  return worst;
 }
 
 /// How far the body's box corners at time t stick out of the nearest piece of the step's volume holding that body.
@@ -192,6 +258,7 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
   // Two workers with their own random streams, maps and checkers: the generator and the set are shared read-only.
   struct Tally {
     int trials = 0, exact_collisions = 0, sv_collisions = 0, false_free = 0, false_collision = 0, walks_failed = 0;
+    int walks_stretched = 0;  ///< walks in which the gait stretched a swing to keep the joints within their limits
     std::string first_false_free;
   };
   auto work = [&](unsigned seed, int quota, Tally* t) {
@@ -206,6 +273,7 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
         ++t->walks_failed;
         continue;
       }
+      t->walks_stretched += w.traj.checks.slowed_swings > 0;
       OccupancyMap map;
       // Obstacles scattered around the footsteps: thin bars, boxes, spheres and cylinders, from the floor up
       // to the waist, so that steps collide, graze and pass.
@@ -259,12 +327,13 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
   const int sv_collisions = a.sv_collisions + b.sv_collisions, false_free = a.false_free + b.false_free;
   const int false_collision = a.false_collision + b.false_collision, walks_failed = a.walks_failed + b.walks_failed;
   const std::string first_false_free = a.first_false_free + " " + b.first_false_free;
+  const int walks_stretched = a.walks_stretched + b.walks_stretched;
   RecordProperty("exact_collisions", exact_collisions);
   RecordProperty("false_collisions", false_collision);
   std::printf(
       "trials %d, exact collisions %d, swept-volume collisions %d, false free %d, false collisions %d, "
-      "walks the gait refused %d\n",
-      trials, exact_collisions, sv_collisions, false_free, false_collision, walks_failed);
+      "walks the gait refused %d, walks with stretched swings %d\n",
+      trials, exact_collisions, sv_collisions, false_free, false_collision, walks_failed, walks_stretched);
   EXPECT_EQ(false_free, 0) << first_false_free;
   // The obstacles make a real mix, or the test would prove nothing.
   EXPECT_GT(exact_collisions, 1000);
@@ -334,4 +403,66 @@ TEST(SweptVolumes, ThinBarBetweenTwoSamplesIsCaught) {
               candidates, missed_by_15ms, caught);
   ASSERT_GE(missed_by_15ms, 1) << "no bar position found between two 15 ms samples";
   EXPECT_EQ(caught, missed_by_15ms);
+}
+
+// The case the gait used to refuse: the planner's walks over its long turned steps, cut at the replanner's gait
+// horizon, where a swing right after the first step from rest (or next to a sharp turn) asks a few percent more of a
+// joint than the builder's context walks did. The gait stretches those swings; each walk must be accepted as cut,
+// stay within the joint speed limits, and every body must stay inside the precomputed volumes of its steps.
+TEST(SweptVolumes, PlannedBoundedHorizonWalksAreAcceptedAndCoveredByTheVolumes) {
+  const Volumes& v = Volumes::get(true);
+  ASSERT_TRUE(v.set) << v.error;
+  auto map = std::make_shared<OccupancyMap>();
+  auto zones = std::make_shared<FloorZones>();
+  const Eigen::AlignedBox2d floor(Eigen::Vector2d(-3.0, -3.0), Eigen::Vector2d(5.0, 3.0));
+  auto checker = std::make_shared<EnvironmentStepChecker>(v.set, map, zones, v.robot->config, floor);
+  PlannerParameters pp;
+  pp.time_budget = 2.0;
+  pp.improvement_time = 0.0;
+  ReplannerParameters rp;
+  rp.improvement_budget = 0.0;
+  int walks = 0, stretched_walks = 0, steps = 0, later_cuts = 0;
+  double most_stretched = 1.0;
+  for (const Pose2D& goal : {Pose2D(1.0, 0.5, 0.0), Pose2D(2.0, 0.0, 0.0), Pose2D(2.0, -0.5, 0.7),
+                             Pose2D(3.0, 1.0, -0.7), Pose2D(1.5, -1.0, 0.0), Pose2D(3.0, 0.0, 1.5)}) {
+    SCOPED_TRACE("goal " + std::to_string(goal.x) + " " + std::to_string(goal.y) + " " + std::to_string(goal.yaw));
+    double clock = 0.0;
+    Replanner replanner(checker, v.generator, pp, rp, [&clock] { return clock; });
+    Footstep l, r;
+    stanceAround(Pose2D(), v.robot->config.feet_separation, &l, &r);
+    replanner.setStance(l, r);
+    replanner.setGoal(goal, 0.1, 0.15);
+    const ReplanOutcome o = replanner.update(0, "");
+    ASSERT_TRUE(o.emitted) << o.message;
+    ASSERT_FALSE(o.stop) << o.message;
+    const LowerBodyTrajectory& t = replanner.trajectory();
+    // Walked as cut at the horizon. The replanner cuts later only when the walk stopping right after the cut's last
+    // step is out of the legs' reach; never for joint speeds any more.
+    const int cut = std::min(rp.horizon_steps, replanner.plannedStepCount());
+    if (static_cast<int>(t.timing.size()) != cut) {
+      ++later_cuts;
+      std::vector<Footstep> feet;
+      for (int j = 0; j < cut; ++j) feet.push_back(replanner.plannedStep(j).foot);
+      LowerBodyTrajectory c;
+      std::string why;
+      EXPECT_NE(v.generator->generate(v.generator->standingState(Pose2D()), feet, 0, &c, &why), GaitStatus::kOk);
+      EXPECT_EQ(why.find("rad/s"), std::string::npos) << why;
+    }
+    EXPECT_EQ(t.checks.joint_velocity_violations, 0);
+    EXPECT_LE(t.checks.max_joint_speed_ratio, 1.0);
+    EXPECT_LE(t.checks.max_swing_slowdown, v.gait.max_swing_slowdown);
+    ++walks;
+    stretched_walks += t.checks.slowed_swings > 0;
+    most_stretched = std::max(most_stretched, t.checks.max_swing_slowdown);
+    for (size_t i = 0; i < t.timing.size(); ++i, ++steps) {
+      std::string where;
+      EXPECT_EQ(protrusion(v, t, replanner.actions(), i, &where), 0.0) << "step " << i << ": " << where;
+    }
+  }
+  std::printf(
+      "%d planned walks (%d steps), %d with stretched swings, the most by %.3f; %d cut later than the horizon\n", walks,
+      steps, stretched_walks, most_stretched, later_cuts);
+  EXPECT_LT(later_cuts, walks / 2);
+  // The walks include the case that was refused, or this test would prove nothing about it.
+  EXPECT_GE(stretched_walks, 1);
 }

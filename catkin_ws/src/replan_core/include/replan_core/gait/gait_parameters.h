@@ -37,6 +37,11 @@ struct GaitParameters {
   /// trailing foot following over an obstacle), pivoting about the toe edge: scaled from 0 at
   /// kMaxLiftBehindStance behind to this at kToePitchFullBehind behind (walk_timeline.h). 0: soles stay flat.
   double obstacle_toe_pitch = 0.60;
+  /// A swing whose joints would move faster than their URDF velocity limits is stretched in time, by up to this
+  /// factor, until none does (1: never; such a step is refused). The same step moves its joints at different speeds
+  /// in different walks (the CoM comes in at another speed after a start from rest, a turn or a long step), so a
+  /// step that the swept-volume builder walked at the limit can exceed it in a planned walk by a few percent.
+  double max_swing_slowdown = 1.25;
   /// Use the closed-form leg IK when the leg has the HRP-2 geometry (the generic Newton solver otherwise, and as
   /// its fallback). Tests and benchmarks turn it off to exercise the generic solver.
   bool closed_form_ik = true;

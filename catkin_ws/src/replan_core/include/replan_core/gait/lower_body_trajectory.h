@@ -54,6 +54,10 @@ struct GaitChecks {
   double rest_blend_correction = 0.0;
   /// m; largest distance between the whole-body CoM (all link masses, after IK) and the planned CoM.
   double max_com_tracking_error = 0.0;
+  /// Largest factor by which the generator stretched a new step's swing so that no joint moves faster than its URDF
+  /// limit (1: none stretched; at most GaitParameters::max_swing_slowdown), and how many swings it stretched.
+  double max_swing_slowdown = 1.0;
+  int slowed_swings = 0;
 };
 
 struct LowerBodyTrajectory {

@@ -72,6 +72,8 @@ SpliceStance spliceStance(const LowerBodyTrajectory& t, int64_t k0);
 /// Swing duration (cycles) of a step with this apex (the slow_swing_apex rule; a lift-traverse-lower step lasts
 /// at least obstacle_single_support).
 int64_t swingCycles(const TimelineDurations& d, double apex_height, bool lift_traverse_lower = false);
+/// `cycles` stretched by `scale` (>= 1; below 1, or NaN, it is taken as 1), rounded up.
+int64_t scaledCycles(int64_t cycles, double scale);
 /// Whether a step with this apex steps over an obstacle (apex above obstacle_apex).
 bool isObstacleStep(const TimelineDurations& d, double apex_height);
 /// Whether the swing of a step lifts, traverses and lowers (SwingShape::kLiftTraverseLower): every obstacle
@@ -96,14 +98,18 @@ int64_t doubleSupportCycles(const TimelineDurations& d, bool previous_lifts, boo
 Eigen::Vector2d feetCentre(const Pose2D& a, const Pose2D& b);
 
 /// A fresh walk from `feet` (by Side) through `steps`, the ZMP starting at `initial_zmp`, first sample `start`.
+/// The swing of steps[j] lasts swing_scale[j] times swingCycles() (rounded up; 1 where the vector is short): the
+/// generator slows a swing down whose joints would otherwise move faster than their limits.
 void scheduleWalk(const Pose2D feet[2], const Eigen::Vector2d& initial_zmp, const std::vector<Footstep>& steps,
-                  int64_t start, const TimelineDurations& d, WalkTimeline* out);
+                  int64_t start, const TimelineDurations& d, const std::vector<double>& swing_scale, WalkTimeline* out);
 
 /// A splice of `current` at k0 with `new_steps`. When `new_steps` is empty and the feet are not side by side at
 /// `feet_separation` after the kept steps, one closing step (apex `closing_apex`) brings the trailing foot beside
-/// the other. Returns false with a reason when k0 is outside `current` or `current` is malformed.
+/// the other. `swing_scale` stretches the swings of the new steps (the closing step is new step 0), as in
+/// scheduleWalk(); the kept steps keep their timing. Returns false with a reason when k0 is outside `current` or
+/// `current` is malformed.
 bool scheduleSplice(const LowerBodyTrajectory& current, int64_t k0, const std::vector<Footstep>& new_steps,
-                    const TimelineDurations& d, double feet_separation, double closing_apex, WalkTimeline* out,
-                    std::string* error);
+                    const TimelineDurations& d, double feet_separation, double closing_apex,
+                    const std::vector<double>& swing_scale, WalkTimeline* out, std::string* error);
 
 }  // namespace replan

@@ -45,6 +45,7 @@ class WalkingPatternGenerator {
   WalkingPatternGenerator(std::shared_ptr<const Robot> robot, const GaitParameters& params);
 
   const Robot& robot() const { return *robot_; }
+  const std::shared_ptr<const Robot>& sharedRobot() const { return robot_; }
   const GaitParameters& parameters() const { return params_; }
 
   /// A standing state: feet at the config's separation around `centre`, CoM at rest above them.
@@ -74,7 +75,9 @@ class WalkingPatternGenerator {
   /// lands on the floor), ending at rest. The first sample has index `start_index`. A step with apex_height 0
   /// takes default_apex_height. Fails, with a reason and an empty `out` (its checks still filled), on
   /// non-finite input, an empty sequence, a step that crosses or overlaps the stance foot or that the legs
-  /// cannot reach: IK failure, joint position or URDF velocity limits anywhere along it (kUnreachableStep).
+  /// cannot reach: IK failure, joint position or URDF velocity limits anywhere along it (kUnreachableStep). A swing
+  /// whose joints would move faster than their velocity limits is first stretched in time (max_swing_slowdown; the
+  /// checks say by how much), so a walk is refused on joint speeds only when that is not enough.
   /// Not real-time safe (allocates); thread-safe (const). About 2.7 µs of CPU per sample on hrp2c.
   GaitStatus generate(const WalkState& initial, const std::vector<Footstep>& steps, int64_t start_index,
                       LowerBodyTrajectory* out, std::string* error) const;

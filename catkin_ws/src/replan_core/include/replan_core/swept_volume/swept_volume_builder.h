@@ -2,7 +2,8 @@
 /// Offline precomputation of the swept volumes from the gait module's actual motion.
 ///
 /// For every landing pose x of the action set and every apex level h, the gait walks the context
-/// sequences (p, x@h, n): p and n run over the extreme poses of the action set (8 corners of its x/y/θ
+/// sequences (p, x@h, n), and (p, x@h) ending at rest (the last step of a walk cut at the replanner's gait
+/// horizon): p and n run over the extreme poses of the action set (8 corners of its x/y/θ
 /// range; n also over the lowest and highest apex). The volumes take the union over those contexts; the
 /// foot trajectory is an interpolation between its end poses, so a step whose neighbours lie inside the
 /// action set sweeps (up to the margin) inside that union. A corner context the gait refuses
@@ -33,7 +34,8 @@ struct MotionSource {
   std::function<bool(const Pose2D& stance, const Pose2D& swing_start, double apex_height)> lowers_waist;
 };
 
-/// Binds a walking pattern generator.
+/// Binds a walking pattern generator, with its max_swing_slowdown at 1: the context walks never stretch a swing, so
+/// that every kept action walks within the joint speed limits in its corner contexts as it is.
 MotionSource motionSourceFor(std::shared_ptr<const WalkingPatternGenerator> generator);
 
 struct BuildProgress {

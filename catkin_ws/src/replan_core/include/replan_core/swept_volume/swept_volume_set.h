@@ -48,7 +48,8 @@ const char* toString(SweptVolumeStatus s);
 class SweptVolumeSet {
  public:
   /// Bumped whenever the layout or the way volumes are computed changes.
-  static constexpr uint32_t kFormatVersion = 4;  // 4: the gait's obstacle steps (lift-traverse-lower)
+  /// 4: the gait's obstacle steps (lift-traverse-lower); 5: down volumes cover x as the last step before a stop.
+  static constexpr uint32_t kFormatVersion = 5;
   /// Deepest leaf of a volume's tree (the root at depth 0). addVolume() builds balanced trees, far shallower;
   /// load() rejects deeper ones, so that the checker's fixed-size search stack always suffices.
   static constexpr int kMaxTreeDepth = 40;
