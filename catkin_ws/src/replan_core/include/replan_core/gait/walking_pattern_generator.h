@@ -77,7 +77,8 @@ class WalkingPatternGenerator {
   /// non-finite input, an empty sequence, a step that crosses or overlaps the stance foot or that the legs
   /// cannot reach: IK failure, joint position or URDF velocity limits anywhere along it (kUnreachableStep). A swing
   /// whose joints would move faster than their velocity limits is first stretched in time (max_swing_slowdown; the
-  /// checks say by how much), so a walk is refused on joint speeds only when that is not enough.
+  /// checks say by how much), so a walk is refused on joint speeds only when that is not enough. Each stretching
+  /// round generates the walk again (one round for the planned walks measured: about twice the time).
   /// Not real-time safe (allocates); thread-safe (const). About 2.7 µs of CPU per sample on hrp2c.
   GaitStatus generate(const WalkState& initial, const std::vector<Footstep>& steps, int64_t start_index,
                       LowerBodyTrajectory* out, std::string* error) const;
