@@ -84,4 +84,13 @@ bool solesOverlap(const Pose2D& a, const Pose2D& b, double length, double width,
   return true;
 }
 
+bool swingCutsThroughStance(const Pose2D& stance, const Pose2D& from, const Pose2D& to, double length, double width) {
+  for (double s : {0.25, 0.5, 0.75}) {
+    const Pose2D p(from.x + s * (to.x - from.x), from.y + s * (to.y - from.y),
+                   wrapAngle(from.yaw + s * wrapAngle(to.yaw - from.yaw)));
+    if (solesOverlap(stance, p, length, width, 0.0)) return true;
+  }
+  return false;
+}
+
 }  // namespace replan

@@ -276,14 +276,9 @@ GaitStatus WalkingPatternGenerator::Impl::validateSteps(const Robot& robot, cons
       return GaitStatus::kUnreachableStep;
     }
     // The swing passes the stance foot halfway; its floor projection must not cut through the stance sole.
-    const Pose2D& from = feet[side];
-    for (double s : {0.25, 0.5, 0.75}) {
-      const Pose2D p(from.x + s * (st.pose.x - from.x), from.y + s * (st.pose.y - from.y),
-                     wrapAngle(from.yaw + s * wrapAngle(st.pose.yaw - from.yaw)));
-      if (solesOverlap(stance, p, length, width, 0.0)) {
-        *error = name + ": the swing foot would pass through the stance foot";
-        return GaitStatus::kUnreachableStep;
-      }
+    if (swingCutsThroughStance(stance, feet[side], st.pose, length, width)) {
+      *error = name + ": the swing foot would pass through the stance foot";
+      return GaitStatus::kUnreachableStep;
     }
     feet[side] = st.pose;
     Vector6d q[2];

@@ -3,6 +3,8 @@
 #include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/collision.h>
 
+#include "replan_core/gait/support_polygon.h"
+
 namespace replan {
 
 namespace {
@@ -43,7 +45,15 @@ StepValidity ActionSetStepChecker::checkStepPreconditions(const Footstep& suppor
                                                           int action) const {
   if (!support.pose.isFinite()) return {StepStatus::kNonFinite, -1};
   if (!actions_->valid(action) || !actions_->valid(previous_action)) return {StepStatus::kUnreachable, -1};
-  return checkPlacement(landing(support, action));
+  const Footstep to = landing(support, action);
+  // The swing foot starts where `previous_action` landed the support from: the two actions can each be walkable and
+  // still make the swing foot cut through the stance sole on its way (a wide turned landing after a wide turned
+  // support); the gait refuses that pair.
+  const Pose2D from =
+      support.pose.compose(actions_->relativeLanding(otherSide(support.side), previous_action).relative(Pose2D()));
+  if (swingCutsThroughStance(support.pose, from, to.pose, sole_length_, sole_width_))
+    return {StepStatus::kUnreachable, -1};
+  return checkPlacement(to);
 }
 
 bool ActionSetStepChecker::boxCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size) const {

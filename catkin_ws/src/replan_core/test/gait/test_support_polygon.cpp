@@ -33,6 +33,16 @@ TEST(SupportPolygon, OverlapNeedsTheGap) {
   EXPECT_FALSE(solesOverlap(Pose2D(0, 0, M_PI / 4), Pose2D(0.2, 0.2, M_PI / 4), 0.24, 0.14, 0.0));
 }
 
+TEST(SupportPolygon, SwingCutsThroughTheStanceOnlyWhenItsPathCrossesTheStanceSole) {
+  const Pose2D stance(0.0, -0.095, 0.0);
+  // A straight step beside the stance foot passes it; one whose path runs over the stance sole does not.
+  EXPECT_FALSE(swingCutsThroughStance(stance, Pose2D(-0.24, 0.095, 0.0), Pose2D(0.24, 0.095, 0.0), 0.24, 0.14));
+  EXPECT_TRUE(swingCutsThroughStance(stance, Pose2D(-0.30, 0.0, 0.0), Pose2D(0.30, 0.0, 0.0), 0.24, 0.14));
+  // From wide behind to wide ahead, turned both ways: the middle of the path swings its heel over the stance toe.
+  EXPECT_TRUE(swingCutsThroughStance(stance, Pose2D(-0.20, 0.06, -0.6), Pose2D(0.20, 0.06, 0.6), 0.24, 0.14));
+  EXPECT_FALSE(swingCutsThroughStance(stance, Pose2D(-0.20, 0.20, -0.6), Pose2D(0.20, 0.20, 0.6), 0.24, 0.14));
+}
+
 TEST(ZmpReference, MovesSmoothlyBetweenSupportsAndHoldsOutside) {
   ZmpReference z;
   z.add(10, 30, Eigen::Vector2d(0, 0), Eigen::Vector2d(0, -0.1));

@@ -4,6 +4,8 @@
 #include <memory>
 
 #include "replan_core/action_set/action_set.h"
+#include "replan_core/gait/support_polygon.h"
+#include "replan_core/gait/walking_pattern_generator.h"
 #include "replan_core/planner/environment_step_checker.h"
 #include "replan_core/planner/footstep_planner.h"
 
@@ -110,6 +112,42 @@ TEST_F(EnvironmentStepCheckerTest, StanceActionRecoversTheActionThatLandedAFoot)
       EXPECT_NEAR(got.yaw, want.yaw, 1e-9);
     }
   }
+}
+
+// Two actions that are each walkable can still make the swing foot cut through the stance sole: a wide turned
+// support landing followed by a wide landing turned the other way. The checker refuses the pair, as the gait does.
+TEST_F(EnvironmentStepCheckerTest, APairWhoseSwingCutsThroughTheStanceSoleIsUnreachable) {
+  const ActionSet& set = checker_->actions();
+  const double l = robot_.config.sole_length, w = robot_.config.sole_width;
+  int cutting = 0, checked = 0;
+  std::string error;
+  auto shared = std::make_shared<const Robot>(robot_);
+  GaitParameters gp;
+  ASSERT_TRUE(GaitParameters::forRobot(robot_, &gp, &error)) << error;
+  const WalkingPatternGenerator gait(shared, gp);
+  for (int prev = 0; prev < static_cast<int>(set.size()); prev += 7) {
+    // The left foot that `prev` landed the right support from, and every landing of the left foot from there.
+    const Pose2D from = support_.pose.compose(set.relativeLanding(Side::kLeft, prev).relative(Pose2D()));
+    for (int a = 0; a < static_cast<int>(set.size()); a += 11) {
+      const Footstep to = checker_->landing(support_, a);
+      const bool cuts = swingCutsThroughStance(support_.pose, from, to.pose, l, w);
+      ++checked;
+      EXPECT_EQ(checker_->checkStep(support_, prev, a).status == StepStatus::kUnreachable, cuts) << prev << " " << a;
+      if (!cuts || cutting++ > 3 || solesOverlap(from, support_.pose, l, w, 0.0)) continue;
+      // The gait refuses the same step from that stance.
+      WalkState start;
+      start.feet[0] = from;
+      start.feet[1] = support_.pose;
+      const Eigen::Vector2d c = 0.5 * (from.position() + support_.pose.position());
+      start.com = Eigen::Vector3d(c.x(), c.y(), gait.comHeight());
+      LowerBodyTrajectory t;
+      EXPECT_EQ(gait.generate(start, {to}, 0, &t, &error), GaitStatus::kUnreachableStep);
+      EXPECT_NE(error.find("pass through the stance foot"), std::string::npos) << error;
+    }
+  }
+  EXPECT_GT(cutting, 0) << "no cutting pair among " << checked;
+  EXPECT_LT(cutting, checked / 4);
+  EXPECT_TRUE(checker_->checkStep(support_, standing_, forward_).valid());
 }
 
 TEST_F(EnvironmentStepCheckerTest, StanceInsideAnObstacleIsRejected) {

@@ -27,4 +27,9 @@ double polygonMargin(const std::vector<Eigen::Vector2d>& polygon, const Eigen::V
 /// True when the two sole rectangles, each grown by `clearance` on every side, intersect (separating axes).
 bool solesOverlap(const Pose2D& a, const Pose2D& b, double length, double width, double clearance);
 
+/// True when a swing foot moving from `from` to `to` (straight, yaw along the shorter arc, as the gait moves it on the
+/// floor plane) would pass through the `stance` sole: its sole at a quarter, half and three quarters of the way
+/// overlaps the stance sole. The gait refuses such a step; the planner must not propose it.
+bool swingCutsThroughStance(const Pose2D& stance, const Pose2D& from, const Pose2D& to, double length, double width);
+
 }  // namespace replan
