@@ -18,6 +18,9 @@ constexpr double kMinBudget = 0.005;  // s
 // Extra steps walked when the gait refuses a walk cut at the horizon (see walkHorizon).
 constexpr int kHorizonRetryExtra = 2;
 
+// The tolerance a plan aims for: `margin` inside the goal's, never below half of it.
+double planTolerance(double tolerance, double margin) { return std::max(0.5 * tolerance, tolerance - margin); }
+
 double steadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -61,6 +64,10 @@ bool ReplannerParameters::validate(std::string* error) const {
     e << "horizon_steps " << horizon_steps << " not in [0, 1000]";
   else if (extend_below < 1 || extend_below > 100)
     e << "extend_below " << extend_below << " not in [1, 100]";
+  else if (!(goal_margin_xy >= 0.0 && goal_margin_xy <= 0.1))
+    e << "goal_margin_xy not in [0, 0.1] m";
+  else if (!(goal_margin_yaw >= 0.0 && goal_margin_yaw <= 0.2))
+    e << "goal_margin_yaw not in [0, 0.2] rad";
   else if (horizon_steps > 0 && extend_below > horizon_steps)
     e << "extend_below " << extend_below << " above horizon_steps " << horizon_steps;
   if (e.tellp() == 0) return true;
@@ -150,8 +157,8 @@ PlanRequest Replanner::requestFrom(const Stance& s, bool fixed_swing) const {
     r.support_action = s.last_action;
   }
   r.goal = *goal_;
-  r.tolerance_xy = tolerance_xy_;
-  r.tolerance_yaw = tolerance_yaw_;
+  r.tolerance_xy = planTolerance(tolerance_xy_, params_.goal_margin_xy);
+  r.tolerance_yaw = planTolerance(tolerance_yaw_, params_.goal_margin_yaw);
   return r;
 }
 
@@ -359,8 +366,8 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     req.left = stance_left_;
     req.right = stance_right_;
     req.goal = *goal_;
-    req.tolerance_xy = tolerance_xy_;
-    req.tolerance_yaw = tolerance_yaw_;
+    req.tolerance_xy = planTolerance(tolerance_xy_, params_.goal_margin_xy);
+    req.tolerance_yaw = planTolerance(tolerance_yaw_, params_.goal_margin_yaw);
     PlannerParameters pp = planner_params_;
     pp.time_budget = std::min(pp.time_budget, params_.max_budget);
     out.budget_ms = 1e3 * pp.time_budget;

@@ -163,6 +163,23 @@ TEST_F(ReplannerTest, AnInvalidGoalFailsWithAReasonAndSendsNothing) {
   EXPECT_FALSE(o.message.empty());
 }
 
+// A stance planned at the edge of the goal tolerance would be left outside it by the robot's tracking error:
+// plans end the goal margins inside it.
+TEST_F(ReplannerTest, PlansEndInsideTheGoalToleranceByTheGoalMargins) {
+  for (const Pose2D& goal : {Pose2D(2.0, 0.3, 0.4), Pose2D(1.0, -0.5, -0.8)}) {
+    replanner_->setGoal(goal, 0.1, 0.15);
+    const ReplanOutcome o = replanner_->update(0, "");
+    ASSERT_TRUE(o.emitted) << o.message;
+    const Pose2D c = finalCentre();
+    EXPECT_LE(std::hypot(c.x - goal.x, c.y - goal.y), 0.1 - params_.goal_margin_xy + 1e-9);
+    EXPECT_LE(std::abs(wrapAngle(c.yaw - goal.yaw)), 0.15 - params_.goal_margin_yaw + 1e-9);
+    Footstep l, r;
+    stanceAround(Pose2D(), 0.19, &l, &r);
+    replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
+    replanner_->setStance(l, r);
+  }
+}
+
 TEST(ReplannerParameters, RejectsOutOfRangeValues) {
   ReplannerParameters p;
   std::string error;

@@ -38,6 +38,10 @@ struct ReplannerParameters {
   int horizon_steps = 8;
   /// Pending steps are spliced on once fewer than this many uncommitted steps remain in the trajectory.
   int extend_below = 4;
+  /// m, rad: plans end this much inside the goal tolerance (at most half of it), so that the robot's tracking error
+  /// (mm and mrad in the simulator) cannot leave a stance planned at the edge of the tolerance just outside it.
+  double goal_margin_xy = 0.01;
+  double goal_margin_yaw = 0.01;
   bool validate(std::string* error) const;
 };
 
