@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <functional>
 
 #include "replan_core/common/logger.h"
 #include "replan_core/gait/interpolation.h"
@@ -80,9 +81,27 @@ Eigen::Isometry3d basePose(const Eigen::Vector2d& com_xy, double yaw, const Eige
   return b;
 }
 
+SwingShape swingShape(const TimelineDurations& d, const Pose2D& stance, const Pose2D& swing_start, double apex) {
+  return liftsTraversesLowers(d, stance, swing_start, apex) ? SwingShape::kLiftTraverseLower : SwingShape::kBump;
+}
+
 bool sameIsometry(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) { return a.matrix() == b.matrix(); }
 
+// A stretched swing is stretched by the joint's excess speed times this: the base's own motion does not slow down
+// with the swing, so the exact factor would often leave the joint a little too fast.
+constexpr double kSlowdownMargin = 1.02;
+// Rounds of stretching: the joint speeds fall about as the swing lengthens, so one or two rounds settle it.
+constexpr int kMaxSlowdownRounds = 4;
+
 }  // namespace
+
+/// How fast the joints moved in each step's swing, for stretching the swings that were too fast.
+struct SwingSpeeds {
+  std::vector<double> ratio;  ///< per timeline step: largest joint speed / its URDF limit during the swing
+  int kept_steps = 0;         ///< timeline steps before the first new one
+  /// The walk failed on joint speeds alone, each violation in the swing of a new step: stretching can help.
+  bool speed_only = false;
+};
 
 struct WalkingPatternGenerator::Impl {
   std::string error;
@@ -99,7 +118,14 @@ struct WalkingPatternGenerator::Impl {
   /// sample, taken as is; otherwise the walk starts from `initial`.
   GaitStatus synthesize(const Robot& robot, const GaitParameters& params, const WalkTimeline& tl,
                         const WalkState* initial, const LowerBodyTrajectory* current, LowerBodyTrajectory* out,
-                        std::string* error) const;
+                        std::string* error, SwingSpeeds* speeds) const;
+  /// Schedules and synthesizes a walk with the new steps' swings stretched by a factor each.
+  using Attempt = std::function<GaitStatus(const std::vector<double>& swing_scale, LowerBodyTrajectory* out,
+                                           std::string* error, SwingSpeeds* speeds)>;
+  /// Runs `attempt`, and again with the swings stretched where a joint moved faster than its limit, by up to
+  /// max_swing_slowdown; the checks of the result say how much.
+  GaitStatus slowingSwingsDown(const GaitParameters& params, const Attempt& attempt, LowerBodyTrajectory* out,
+                               std::string* error) const;
   /// Static checks of new steps from `feet` on: finite, apex in range, sides, overlap, and reach of the legs in
   /// the double support after each landing. Resolves apex 0 to the default.
   GaitStatus validateSteps(const Robot& robot, const GaitParameters& params, const Pose2D feet_in[2],
@@ -130,6 +156,10 @@ WalkingPatternGenerator::WalkingPatternGenerator(std::shared_ptr<const Robot> ro
   d.single_support = cycles(params_.single_support, dt);
   d.slow_swing_apex = params_.slow_swing_apex;
   d.double_support = cycles(params_.double_support, dt);
+  d.obstacle_apex = params_.obstacle_apex;
+  d.obstacle_single_support = cycles(params_.obstacle_single_support, dt);
+  d.obstacle_double_support = cycles(params_.obstacle_double_support, dt);
+  d.obstacle_toe_pitch = params_.obstacle_toe_pitch;
   d.initial_double_support = cycles(params_.initial_double_support, dt);
   d.final_settle = cycles(params_.final_settle, dt);
   d.initial_zmp_hold = d.initial_double_support / 2;
@@ -246,14 +276,9 @@ GaitStatus WalkingPatternGenerator::Impl::validateSteps(const Robot& robot, cons
       return GaitStatus::kUnreachableStep;
     }
     // The swing passes the stance foot halfway; its floor projection must not cut through the stance sole.
-    const Pose2D& from = feet[side];
-    for (double s : {0.25, 0.5, 0.75}) {
-      const Pose2D p(from.x + s * (st.pose.x - from.x), from.y + s * (st.pose.y - from.y),
-                     wrapAngle(from.yaw + s * wrapAngle(st.pose.yaw - from.yaw)));
-      if (solesOverlap(stance, p, length, width, 0.0)) {
-        *error = name + ": the swing foot would pass through the stance foot";
-        return GaitStatus::kUnreachableStep;
-      }
+    if (swingCutsThroughStance(stance, feet[side], st.pose, length, width)) {
+      *error = name + ": the swing foot would pass through the stance foot";
+      return GaitStatus::kUnreachableStep;
     }
     feet[side] = st.pose;
     Vector6d q[2];
@@ -266,10 +291,46 @@ GaitStatus WalkingPatternGenerator::Impl::validateSteps(const Robot& robot, cons
   return GaitStatus::kOk;
 }
 
+GaitStatus WalkingPatternGenerator::Impl::slowingSwingsDown(const GaitParameters& params, const Attempt& attempt,
+                                                            LowerBodyTrajectory* out, std::string* error) const {
+  std::vector<double> scale;
+  const std::string error_before = *error;
+  for (int round = 0;; ++round) {
+    SwingSpeeds speeds;
+    const GaitStatus st = attempt(scale, out, error, &speeds);
+    const size_t kept = std::min(speeds.ratio.size(), static_cast<size_t>(std::max(0, speeds.kept_steps)));
+    const size_t n_new = speeds.ratio.size() - kept;
+    scale.resize(n_new, 1.0);
+    if (st == GaitStatus::kOk) {
+      *error = error_before;  // the refusals of the faster rounds are not this walk's
+      for (double f : scale) {
+        out->checks.max_swing_slowdown = std::max(out->checks.max_swing_slowdown, f);
+        out->checks.slowed_swings += f > 1.0;
+      }
+      return st;
+    }
+    if (!speeds.speed_only || round == kMaxSlowdownRounds) return st;
+    bool stretched = false;
+    for (size_t j = 0; j < n_new; ++j) {
+      const double r = speeds.ratio[kept + j];
+      if (!(r > 1.0)) continue;
+      const double want = std::min(params.max_swing_slowdown, scale[j] * r * kSlowdownMargin);
+      if (want > scale[j] + 1e-9) {
+        scale[j] = want;
+        stretched = true;
+      }
+    }
+    if (!stretched) {
+      *error += fmt(" (with its swing slowed down by up to %.2f times, max_swing_slowdown)", params.max_swing_slowdown);
+      return st;
+    }
+  }
+}
+
 GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const GaitParameters& params,
                                                      const WalkTimeline& tl, const WalkState* initial,
                                                      const LowerBodyTrajectory* current, LowerBodyTrajectory* out,
-                                                     std::string* error) const {
+                                                     std::string* error, SwingSpeeds* speeds) const {
   const double dt = params.dt;
   const int64_t n = tl.end - tl.begin;
   const int horizon = preview.horizon();
@@ -285,6 +346,10 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     return GaitStatus::kBadParameters;
   }
   traj.samples.resize(static_cast<size_t>(n));
+  speeds->ratio.assign(tl.timing.size(), 0.0);
+  speeds->kept_steps = tl.kept_steps;
+  speeds->speed_only = false;
+  bool speed_outside_new_swings = false;
   GaitChecks& checks = traj.checks;
   checks.min_zmp_margin = checks.min_cart_table_zmp_margin = checks.min_multibody_zmp_margin = 1e9;
 
@@ -351,6 +416,71 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     }
   }
 
+  // ---- Waist lowered around lift-traverse-lower steps: each one's window rises over the ramp before lift-off, holds
+  // during the swing and falls over the ramp after touch-down (quintic, so C2); overlapping windows combine as 1 − Π(1
+  // − w). A splice fades the difference to the spliced trajectory's waist height (and its rate) at k0 out over the
+  // ramp. The CoM follows the waist down; the final rest is the standing posture.
+  std::vector<double> drop(static_cast<size_t>(n), 0.0), drop_rate(static_cast<size_t>(n), 0.0),
+      drop_accel(static_cast<size_t>(n), 0.0);
+  if (params.obstacle_waist_drop > 0.0) {
+    const double ramp = static_cast<double>(cycles(params.obstacle_waist_ramp, dt)) * dt;
+    const double depth = params.obstacle_waist_drop;
+    for (int64_t i = 0; i < n; ++i) {
+      const double t = static_cast<double>(tl.begin + i) * dt;
+      double p = 1.0, p1 = 0.0, p2 = 0.0;  // Π(1 − w_j) and its first two time derivatives
+      for (int j = 0; j < tl.numSteps(); ++j) {
+        // Only a lift-traverse-lower step needs the reach; a trailing foot far behind (the bump) would run its
+        // ankle pitch into the limit with the knees bent further.
+        if (!lowersWaist(durations, tl.support[j], tl.swing_start[j], tl.footsteps[j + 2].apex_height)) continue;
+        const double sb = static_cast<double>(tl.timing[j].swing_begin) * dt;
+        const double se = static_cast<double>(tl.timing[j].swing_end) * dt;
+        double w = 1.0, w1 = 0.0, w2 = 0.0;
+        if (t < sb) {
+          const double u = (t - (sb - ramp)) / ramp;
+          w = quinticStep(u), w1 = quinticStepRate(u) / ramp, w2 = quinticStepAccel(u) / (ramp * ramp);
+        } else if (t > se) {
+          const double u = (se + ramp - t) / ramp;
+          w = quinticStep(u), w1 = -quinticStepRate(u) / ramp, w2 = quinticStepAccel(u) / (ramp * ramp);
+        }
+        const double q = 1.0 - w;
+        const double np = p * q, np1 = p1 * q - p * w1, np2 = p2 * q - 2.0 * p1 * w1 - p * w2;
+        p = np, p1 = np1, p2 = np2;
+      }
+      drop[i] = depth * (1.0 - p);
+      drop_rate[i] = -depth * p1;
+      drop_accel[i] = -depth * p2;
+    }
+  }
+  if (copy_first && params.obstacle_waist_drop > 0.0) {
+    // Continuity at k0 with whatever the spliced trajectory's waist was doing.
+    const double ramp = static_cast<double>(cycles(params.obstacle_waist_ramp, dt)) * dt;
+    const int64_t k0 = tl.begin;
+    const int64_t kp = current->contains(k0 - 1) ? k0 - 1 : k0, kn = current->contains(k0 + 1) ? k0 + 1 : k0;
+    const double e0 = (waist_height - current->at(k0).base.translation().z()) - drop[0];
+    double e1 = 0.0;
+    if (kn > kp) {
+      const double dz = current->at(kn).base.translation().z() - current->at(kp).base.translation().z();
+      e1 = -dz / (static_cast<double>(kn - kp) * dt) - drop_rate[0];
+    }
+    for (int64_t i = 0; i < n; ++i) {
+      const double t = static_cast<double>(i) * dt;
+      if (t >= ramp) break;
+      const double u = t / ramp;
+      const double f = 1.0 - quinticStep(u), f1 = -quinticStepRate(u) / ramp;
+      const double f2 = -quinticStepAccel(u) / (ramp * ramp);
+      const double g = e0 + e1 * t;
+      drop[i] += g * f;
+      drop_rate[i] += e1 * f + g * f1;
+      drop_accel[i] += 2.0 * e1 * f1 + g * f2;
+    }
+  }
+  for (int64_t i = (copy_first ? 1 : 0); i < n; ++i) {
+    LowerBodySample& s = traj.samples[i];
+    s.com.z() = zc - drop[i];
+    s.com_velocity.z() = -drop_rate[i];
+    s.com_acceleration.z() = -drop_accel[i];
+  }
+
   // ---- Feet, waist, IK, whole-body CoM, multibody ZMP and checks, sample by sample.
   const int n_steps = tl.numSteps();
   const int m = masses.size();
@@ -396,7 +526,10 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
         const Footstep& f = tl.footsteps[cursor + 2];
         if (swing_of != cursor) {
           swing = SwingTrajectory(tl.swing_start[cursor], f.pose, f.apex_height,
-                                  static_cast<double>(t.swing_end - t.swing_begin) * dt);
+                                  static_cast<double>(t.swing_end - t.swing_begin) * dt,
+                                  swingShape(durations, tl.support[cursor], tl.swing_start[cursor], f.apex_height),
+                                  toePitch(durations, tl.support[cursor], tl.swing_start[cursor], f.apex_height),
+                                  0.5 * robot.config.sole_length);
           swing_of = cursor;
         }
         swing_side = static_cast<int>(f.side);
@@ -424,7 +557,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     const LowerBodySample* prev = prev_valid >= 0 ? &traj.samples[prev_valid] : nullptr;
     const bool at_rest = k >= tl.rest_begin;
     Eigen::Vector3d wb;
-    s.base = basePose(s.com.head<2>(), yaw, offset, waist_height);
+    s.base = basePose(s.com.head<2>(), yaw, offset, waist_height - drop[i]);
     if (prev && at_rest && sameIsometry(prev->base, s.base) && sameIsometry(prev->feet[0], feet[0]) &&
         sameIsometry(prev->feet[1], feet[1])) {
       // Held still: the same inputs give the same joints, bit for bit.
@@ -435,7 +568,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
       // The first sample of a fresh walk has no previous offset: iterate the waist placement to a fixed point.
       const int rounds = (i == 0) ? 4 : 1;
       for (int round = 0; round < rounds; ++round) {
-        s.base = basePose(s.com.head<2>(), yaw, offset, waist_height);
+        s.base = basePose(s.com.head<2>(), yaw, offset, waist_height - drop[i]);
         const Eigen::Isometry3d base_inv = s.base.inverse();
         Eigen::Isometry3d link_poses[2][LegChain::kNumJoints];
         for (int a = 0; a < 2; ++a) {
@@ -475,8 +608,10 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
           if (prev && velocity_limit[a][j] > 0.0) {
             const double ratio = std::abs(q[a][j] - prev->q[6 * a + j]) / (dt * velocity_limit[a][j]);
             checks.max_joint_speed_ratio = std::max(checks.max_joint_speed_ratio, ratio);
+            if (in_swing) speeds->ratio[cursor] = std::max(speeds->ratio[cursor], ratio);
             if (ratio > 1.0) {
               ++checks.joint_velocity_violations;
+              if (!in_swing || cursor < tl.kept_steps) speed_outside_new_swings = true;
               if (first_limit_error.empty()) {
                 limit_in_new_step = step_index - 2 >= tl.kept_steps;
                 first_limit_error =
@@ -521,6 +656,7 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     *error = fmt("%d joint-limit and %d joint-velocity violations; the first: ", checks.joint_limit_violations,
                  checks.joint_velocity_violations) +
              first_limit_error;
+    speeds->speed_only = checks.joint_limit_violations == 0 && !speed_outside_new_swings;
     out->checks = checks;
     out->samples.clear();
     return limit_in_new_step ? GaitStatus::kUnreachableStep : GaitStatus::kJointLimits;
@@ -562,9 +698,14 @@ GaitStatus WalkingPatternGenerator::generate(const WalkState& initial, const std
   const GaitStatus valid = im.validateSteps(robot, params_, initial.feet, &steps, 0, error);
   if (valid != GaitStatus::kOk) return valid;
   const Eigen::Vector2d zmp0 = initial.com.head<2>() - im.com_height / kGravity * initial.com_acceleration.head<2>();
-  WalkTimeline tl;
-  scheduleWalk(initial.feet, zmp0, steps, start_index, im.durations, &tl);
-  return im.synthesize(robot, params_, tl, &initial, nullptr, out, error);
+  return im.slowingSwingsDown(
+      params_,
+      [&](const std::vector<double>& scale, LowerBodyTrajectory* o, std::string* e, SwingSpeeds* speeds) {
+        WalkTimeline tl;
+        scheduleWalk(initial.feet, zmp0, steps, start_index, im.durations, scale, &tl);
+        return im.synthesize(robot, params_, tl, &initial, nullptr, o, e, speeds);
+      },
+      out, error);
 }
 
 GaitStatus WalkingPatternGenerator::splice(const LowerBodyTrajectory& current, int64_t k0,
@@ -592,28 +733,31 @@ GaitStatus WalkingPatternGenerator::splice(const LowerBodyTrajectory& current, i
       }
     }
     WalkTimeline probe;
-    if (!scheduleSplice(current, k0, {}, im.durations, robot_->config.feet_separation, params_.default_apex_height,
+    if (!scheduleSplice(current, k0, {}, im.durations, robot_->config.feet_separation, params_.default_apex_height, {},
                         &probe, error))
       return GaitStatus::kBadSpliceIndex;
     const GaitStatus valid =
         im.validateSteps(*robot_, params_, probe.feet_before_new, &new_steps, probe.kept_steps, error);
     if (valid != GaitStatus::kOk) return valid;
-    WalkTimeline tl;
-    if (new_steps.empty()) {
-      tl = std::move(probe);
-      if (tl.closing_step) {
-        std::vector<Footstep> closing(tl.footsteps.begin() + 2 + tl.kept_steps, tl.footsteps.end());
-        const GaitStatus ok = im.validateSteps(*robot_, params_, tl.feet_before_new, &closing, tl.kept_steps, error);
-        if (ok != GaitStatus::kOk) {
-          *error = "splice: the closing step that brings the feet together fails: " + *error;
-          return ok;
-        }
+    if (new_steps.empty() && probe.closing_step) {
+      std::vector<Footstep> closing(probe.footsteps.begin() + 2 + probe.kept_steps, probe.footsteps.end());
+      const GaitStatus ok =
+          im.validateSteps(*robot_, params_, probe.feet_before_new, &closing, probe.kept_steps, error);
+      if (ok != GaitStatus::kOk) {
+        *error = "splice: the closing step that brings the feet together fails: " + *error;
+        return ok;
       }
-    } else if (!scheduleSplice(current, k0, new_steps, im.durations, robot_->config.feet_separation,
-                               params_.default_apex_height, &tl, error)) {
-      return GaitStatus::kBadSpliceIndex;
     }
-    return im.synthesize(*robot_, params_, tl, nullptr, &current, &result, error);
+    return im.slowingSwingsDown(
+        params_,
+        [&](const std::vector<double>& scale, LowerBodyTrajectory* o, std::string* e, SwingSpeeds* speeds) {
+          WalkTimeline tl;
+          if (!scheduleSplice(current, k0, new_steps, im.durations, robot_->config.feet_separation,
+                              params_.default_apex_height, scale, &tl, e))
+            return GaitStatus::kBadSpliceIndex;
+          return im.synthesize(*robot_, params_, tl, nullptr, &current, o, e, speeds);
+        },
+        &result, error);
   };
   const GaitStatus status = run();
   if (status == GaitStatus::kOk || out != &current) *out = std::move(result);

@@ -107,9 +107,16 @@ void expectSound(const WalkingPatternGenerator& gen, const LowerBodyTrajectory& 
     EXPECT_LT((last.feet[side].translation().head<2>() - feet[side].position()).norm(), 1e-9);
     EXPECT_NEAR(wrapAngle(yawOf(last.feet[side]) - feet[side].yaw), 0.0, 1e-9);
   }
-  // Waist: its height, and the heading halfway between the feet.
+  // Waist: its height (lowered by at most obstacle_waist_drop around obstacle steps, standing at the end), and
+  // the heading halfway between the feet.
+  bool obstacle = false;
+  for (size_t i = 2; i < t.footsteps.size(); ++i)
+    obstacle = obstacle || t.footsteps[i].apex_height > gen.parameters().obstacle_apex;
+  const double lowest = r.config.standing_waist_height - (obstacle ? gen.parameters().obstacle_waist_drop : 0.0);
+  EXPECT_NEAR(last.base.translation().z(), r.config.standing_waist_height, 1e-12);
   for (const LowerBodySample& s : t.samples) {
-    EXPECT_NEAR(s.base.translation().z(), r.config.standing_waist_height, 1e-12);
+    EXPECT_LE(s.base.translation().z(), r.config.standing_waist_height + 1e-12);
+    EXPECT_GE(s.base.translation().z(), lowest - 1e-12);
     const double a = yawOf(s.feet[0]), b = yawOf(s.feet[1]);
     EXPECT_NEAR(wrapAngle(yawOf(s.base) - (a + 0.5 * wrapAngle(b - a))), 0.0, 1e-9);
   }
@@ -241,18 +248,27 @@ TEST(WalkingPatternGenerator, StepOverWithA25cmApex) {
   for (size_t i = 0; i < 3; ++i) {
     const StepTiming& st = t.timing[i];
     const int side = static_cast<int>(t.footsteps[i + 2].side);
+    // The apex is the height of the sole's lowest point (a trailing foot's sole pitches toe-down about its toe).
+    const double l = 0.5 * gen.robot().config.sole_length, hw = 0.5 * gen.robot().config.sole_width;
     double top = 0.0;
-    for (int64_t k = st.swing_begin; k < st.swing_end; ++k) top = std::max(top, t.at(k).feet[side].translation().z());
+    for (int64_t k = st.swing_begin; k < st.swing_end; ++k) {
+      double lowest = 1e9;
+      for (double cx : {-l, l})
+        for (double cy : {-hw, hw}) lowest = std::min(lowest, (t.at(k).feet[side] * Eigen::Vector3d(cx, cy, 0)).z());
+      top = std::max(top, lowest);
+    }
     EXPECT_NEAR(top, 0.25, 1e-4) << "step " << i;
     // A high step takes longer: 0.25 / 0.125 times the 0.7 s swing.
     EXPECT_EQ(st.swing_end - st.swing_begin, 280);
-    // Vertical lift-off and touch-down: below 1 cm the sole moves straight up or down.
-    const Eigen::Vector2d lift = t.at(st.swing_begin).feet[side].translation().head<2>();
-    const Eigen::Vector2d land = t.at(st.swing_end).feet[side].translation().head<2>();
+    // Vertical lift-off and touch-down: below 1 cm the toe edge (the pivot of a pitched sole, else moving with
+    // the whole sole) moves straight up or down.
+    const Eigen::Vector3d toe(l, 0.0, 0.0);
+    const Eigen::Vector2d lift = (t.at(st.swing_begin).feet[side] * toe).head<2>();
+    const Eigen::Vector2d land = (t.at(st.swing_end).feet[side] * toe).head<2>();
     const int64_t n = st.swing_end - st.swing_begin;
     int vertical = 0;
     for (int64_t k = st.swing_begin; k < st.swing_end; ++k) {
-      const Eigen::Vector3d p = t.at(k).feet[side].translation();
+      const Eigen::Vector3d p = t.at(k).feet[side] * toe;
       if (p.z() >= 0.01 - 1e-9) continue;
       ++vertical;
       EXPECT_LT((p.head<2>() - (k - st.swing_begin < n / 2 ? lift : land)).norm(), 1e-9) << k;
@@ -528,4 +544,64 @@ TEST(WalkingPatternGenerator, SpliceIntoItselfAndFailureLeavesNoTrajectory) {
   EXPECT_EQ(t.start_index, k0);
   expectContinuousAt(gen, original, t, k0);
   expectSound(gen, t);
+}
+
+// The planner's walk towards (1.0, 0.5) on the open floor, long turned steps of its action set. The second swing,
+// right after the first step from rest, would move l_ankle_pitch at 5.03 rad/s (limit 5.00) in the nominal 0.70 s:
+// the generator stretches the swings that need it, just enough, instead of refusing the walk.
+TEST(WalkingPatternGenerator, ASwingTooFastForItsJointsIsStretchedNotRefused) {
+  const auto& gen = generator("hrp2c");
+  const std::vector<Footstep> steps = {
+      {Side::kRight, Pose2D(0.240, -0.065, 0.300), 0.05},      {Side::kLeft, Pose2D(0.386535, 0.273419, 0.525), 0.05},
+      {Side::kRight, Pose2D(0.704480, 0.203339, 0.450), 0.05}, {Side::kLeft, Pose2D(0.824895, 0.505829, 0.150), 0.05},
+      {Side::kRight, Pose2D(1.001604, 0.340378, 0.0), 0.05},   {Side::kLeft, Pose2D(1.001604, 0.530378, 0.0), 0.05}};
+  const WalkState start = gen.standingState(Pose2D());
+  GaitParameters p = gen.parameters();
+  p.max_swing_slowdown = 1.0;
+  const WalkingPatternGenerator never(gen.sharedRobot(), p);
+  LowerBodyTrajectory t;
+  std::string error;
+  EXPECT_EQ(never.generate(start, steps, 0, &t, &error), GaitStatus::kUnreachableStep);
+  EXPECT_NE(error.find("rad/s, above its"), std::string::npos) << error;
+  EXPECT_NE(error.find("swing of step 1"), std::string::npos) << error;
+
+  ASSERT_EQ(gen.generate(start, steps, 0, &t, &error), GaitStatus::kOk) << error;
+  expectSound(gen, t);
+  const int64_t nominal = std::llround(gen.parameters().single_support / gen.parameters().dt);
+  const double cap = gen.parameters().max_swing_slowdown;
+  EXPECT_GT(t.checks.max_swing_slowdown, 1.0);
+  EXPECT_LE(t.checks.max_swing_slowdown, cap);
+  int stretched = 0;
+  for (const StepTiming& s : t.timing) {
+    const int64_t len = s.swing_end - s.swing_begin;
+    EXPECT_GE(len, nominal);
+    EXPECT_LE(len, static_cast<int64_t>(std::ceil(nominal * t.checks.max_swing_slowdown)));
+    stretched += len > nominal;
+  }
+  EXPECT_EQ(stretched, t.checks.slowed_swings);
+  EXPECT_LT(stretched, static_cast<int>(steps.size()));  // only the swings that need it
+  EXPECT_GT(t.timing[1].swing_end - t.timing[1].swing_begin, nominal);
+  // Just enough: the fastest joint still runs close to its limit.
+  EXPECT_GT(t.checks.max_joint_speed_ratio, 0.95);
+
+  // A splice that walks the same steps on from the double support before step 2 keeps the stretched step 1 and
+  // stretches the new ones as a fresh walk does.
+  const int64_t k0 = t.timing[2].double_support_begin + 5;
+  LowerBodyTrajectory s;
+  ASSERT_EQ(gen.splice(t, k0, std::vector<Footstep>(steps.begin() + 2, steps.end()), &s, &error), GaitStatus::kOk)
+      << error;
+  expectContinuousAt(gen, t, s, k0);
+  expectSound(gen, s);
+  ASSERT_EQ(s.timing.size(), t.timing.size());
+  for (size_t j = 0; j < t.timing.size(); ++j) {
+    EXPECT_EQ(s.timing[j].swing_begin, t.timing[j].swing_begin) << j;
+    EXPECT_EQ(s.timing[j].swing_end, t.timing[j].swing_end) << j;
+  }
+
+  // A cap below what the step needs: refused, and the reason says the stretch was not enough.
+  p.max_swing_slowdown = 1.005;
+  const WalkingPatternGenerator capped(gen.sharedRobot(), p);
+  EXPECT_EQ(capped.generate(start, steps, 0, &t, &error), GaitStatus::kUnreachableStep);
+  EXPECT_NE(error.find("max_swing_slowdown"), std::string::npos) << error;
+  EXPECT_TRUE(t.samples.empty());
 }
