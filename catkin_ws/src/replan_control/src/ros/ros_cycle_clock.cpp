@@ -21,7 +21,9 @@ int64_t RosCycleClock::firstDeadline(int64_t period_ns) {
     wallSleepNs(1000000);
     now = nowNs();
   }
-  return (now / period_ns) * period_ns;
+  // The next boundary at or after now, never the one before: a first deadline in the past counted the first cycle
+  // late by up to a period whenever the loop started while the simulator was between two boundaries.
+  return ((now + period_ns - 1) / period_ns) * period_ns;
 }
 
 void RosCycleClock::sleepUntil(int64_t deadline_ns) {

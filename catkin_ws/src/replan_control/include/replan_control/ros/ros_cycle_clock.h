@@ -13,8 +13,9 @@ namespace control {
 class RosCycleClock : public CycleClock {
  public:
   int64_t nowNs() override;
-  /// Waits for the first /clock message (or ROS shutdown), then the grid of multiples of the period from the current
-  /// one on: the simulator's control boundaries are multiples of 5 ms of its clock.
+  /// Waits for the first /clock message (or ROS shutdown), then the grid of multiples of the period from the next
+  /// boundary at or after the first reading on (a deadline in the past would count the first cycle late): the
+  /// simulator's control boundaries are multiples of 5 ms of its clock.
   int64_t firstDeadline(int64_t period_ns) override;
   /// Polls the clock every 50 us of wall time, returning after at most 1 ms so that the caller can quit.
   void sleepUntil(int64_t deadline_ns) override;
