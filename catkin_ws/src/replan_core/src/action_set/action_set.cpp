@@ -18,6 +18,34 @@ Pose2D mirror(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
 
 }  // namespace
 
+const char* toString(ActionKind k) {
+  switch (k) {
+    case ActionKind::kRegular:
+      return "regular";
+    case ActionKind::kCrossingLead:
+      return "crossing_lead";
+    case ActionKind::kCrossingTrail:
+      return "crossing_trail";
+  }
+  return "unknown";
+}
+
+bool CrossingRule::contains(const Pose2D& p) const {
+  return p.x >= from_x_min - 1e-9 && p.x <= from_x_max + 1e-9 && p.y >= y_min - 1e-9 && p.y <= y_max + 1e-9 &&
+         std::abs(p.yaw) <= yaw_max + 1e-9;
+}
+
+CrossingRule ActionSetParameters::crossingRule() const {
+  CrossingRule r;
+  if (!crossing) return r;  // contains() nothing but the exact origin, and no lead action exists
+  r.from_x_min = 0.0;
+  r.from_x_max = cross_from_x;
+  r.y_min = cross_y_min;
+  r.y_max = cross_y_max;
+  r.yaw_max = cross_yaw_max;
+  return r;
+}
+
 ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
   ActionSetParameters p;
   const double k = config.feet_separation > 0.0 ? config.feet_separation / 0.19 : 1.0;
@@ -29,6 +57,10 @@ ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
   p.y_step *= k;
   for (double& h : p.apex_levels) h *= std::min(1.0, k);
   p.sole_clearance *= k;
+  for (double* v : {&p.cross_x_min, &p.cross_x_max, &p.cross_x_step, &p.trail_x_min, &p.trail_x_max, &p.cross_y_min,
+                    &p.cross_y_max, &p.cross_y_step, &p.cross_from_x})
+    *v *= k;
+  p.cross_apex_min *= std::min(1.0, k);
   return p;
 }
 
@@ -47,6 +79,21 @@ bool ActionSetParameters::validate(std::string* error) const {
   for (double h : apex_levels)
     if (!(h > 0.0 && h <= 0.5)) return fail("action set: apex levels must lie in (0, 0.5] m");
   if (sole_clearance < 0.0) return fail("action set: sole_clearance must be >= 0");
+  if (!crossing) return true;
+  const double cross[] = {cross_x_min,  cross_x_max,    cross_x_step,  trail_x_min,  trail_x_max,
+                          cross_y_min,  cross_y_max,    cross_y_step,  cross_yaw_max, cross_yaw_step,
+                          cross_from_x, cross_apex_min};
+  for (double v : cross)
+    if (!std::isfinite(v)) return fail("action set: crossing parameters must be finite");
+  if (cross_x_min > cross_x_max || trail_x_min > trail_x_max || cross_y_min > cross_y_max)
+    return fail("action set: a crossing min exceeds its max");
+  if (cross_x_step <= 0.0 || cross_y_step <= 0.0 || cross_yaw_step <= 0.0 || cross_yaw_max < 0.0)
+    return fail("action set: crossing steps must be > 0 and cross_yaw_max >= 0");
+  if (cross_x_min <= x_max) return fail("action set: cross_x_min must lie beyond x_max (longer than the grid)");
+  if (cross_y_min <= 0.0 || cross_from_x < 0.0) return fail("action set: cross_y_min > 0 and cross_from_x >= 0");
+  bool high = false;
+  for (double h : apex_levels) high = high || h >= cross_apex_min;
+  if (!high) return fail("action set: no apex level reaches cross_apex_min");
   return true;
 }
 
@@ -72,23 +119,46 @@ ActionSet ActionSet::enumerate(const RobotConfig& config, const ActionSetParamet
         const Pose2D p(x, y, std::abs(yaw) < 1e-12 ? 0.0 : yaw);
         if (solesClear(p, config.sole_length, config.sole_width, params.sole_clearance)) poses.push_back(p);
       }
+  std::vector<ActionKind> kinds(poses.size(), ActionKind::kRegular);
+  if (params.crossing) {
+    for (ActionKind kind : {ActionKind::kCrossingLead, ActionKind::kCrossingTrail}) {
+      const bool lead = kind == ActionKind::kCrossingLead;
+      for (double x : gridValues(lead ? params.cross_x_min : params.trail_x_min,
+                                 lead ? params.cross_x_max : params.trail_x_max, params.cross_x_step))
+        for (double y : gridValues(params.cross_y_min, params.cross_y_max, params.cross_y_step))
+          for (double yaw : gridValues(-params.cross_yaw_max, params.cross_yaw_max, params.cross_yaw_step)) {
+            const Pose2D p(x, y, std::abs(yaw) < 1e-12 ? 0.0 : yaw);
+            if (!solesClear(p, config.sole_length, config.sole_width, params.sole_clearance)) continue;
+            poses.push_back(p);
+            kinds.push_back(kind);
+          }
+    }
+  }
   std::vector<std::pair<int, int>> actions;
   for (int i = 0; i < static_cast<int>(poses.size()); ++i)
-    for (int h = 0; h < static_cast<int>(params.apex_levels.size()); ++h) actions.emplace_back(i, h);
-  return fromPoses(poses, params.apex_levels, actions);
+    for (int h = 0; h < static_cast<int>(params.apex_levels.size()); ++h)
+      if (kinds[static_cast<size_t>(i)] == ActionKind::kRegular ||
+          params.apex_levels[static_cast<size_t>(h)] >= params.cross_apex_min - 1e-9)
+        actions.emplace_back(i, h);
+  return fromPoses(poses, params.apex_levels, actions, kinds, params.crossingRule());
 }
 
 ActionSet ActionSet::fromPoses(const std::vector<Pose2D>& poses, const std::vector<double>& apex_levels,
-                               const std::vector<std::pair<int, int>>& actions) {
+                               const std::vector<std::pair<int, int>>& actions,
+                               const std::vector<ActionKind>& pose_kinds, const CrossingRule& rule) {
   ActionSet s;
   s.poses_ = poses;
   s.apex_levels_ = apex_levels;
+  s.pose_kinds_ = pose_kinds;
+  s.pose_kinds_.resize(poses.size(), ActionKind::kRegular);
+  s.rule_ = rule;
   for (const auto& a : actions) {
     FootstepAction fa;
     fa.pose_index = a.first;
     fa.apex_level = a.second;
     fa.landing = poses[static_cast<size_t>(a.first)];
     fa.apex_height = apex_levels[static_cast<size_t>(a.second)];
+    fa.kind = s.pose_kinds_[static_cast<size_t>(a.first)];
     s.actions_.push_back(fa);
   }
   s.index();
@@ -119,6 +189,7 @@ int ActionSet::nearest(const Pose2D& rel, double apex) const {
   double best_d = std::numeric_limits<double>::infinity();
   for (int i = 0; i < static_cast<int>(actions_.size()); ++i) {
     const FootstepAction& a = actions_[static_cast<size_t>(i)];
+    if (a.kind != ActionKind::kRegular) continue;
     const double dyaw = 0.2 * wrapAngle(a.landing.yaw - rel.yaw);
     const double d =
         std::hypot(a.landing.x - rel.x, a.landing.y - rel.y) + std::abs(dyaw) + 1e-3 * std::abs(a.apex_height - apex);
@@ -128,6 +199,14 @@ int ActionSet::nearest(const Pose2D& rel, double apex) const {
     }
   }
   return best;
+}
+
+bool ActionSet::canFollow(int previous, int id) const {
+  const ActionKind k = action(id).kind, pk = action(previous).kind;
+  if (pk == ActionKind::kCrossingLead) return k == ActionKind::kCrossingTrail;
+  if (k == ActionKind::kCrossingTrail) return false;  // only after a lead action (above)
+  if (k == ActionKind::kCrossingLead) return pk == ActionKind::kRegular && rule_.contains(action(previous).landing);
+  return true;
 }
 
 int ActionSet::standingAction(double feet_separation) const { return nearest({0.0, feet_separation, 0.0}, 0.0); }

@@ -45,6 +45,7 @@ StepValidity ActionSetStepChecker::checkStepPreconditions(const Footstep& suppor
                                                           int action) const {
   if (!support.pose.isFinite()) return {StepStatus::kNonFinite, -1};
   if (!actions_->valid(action) || !actions_->valid(previous_action)) return {StepStatus::kUnreachable, -1};
+  if (!actions_->canFollow(previous_action, action)) return {StepStatus::kUnreachable, -1};
   const Footstep to = landing(support, action);
   // The swing foot starts where `previous_action` landed the support from: the two actions can each be walkable and
   // still make the swing foot cut through the stance sole on its way (a wide turned landing after a wide turned
@@ -75,6 +76,18 @@ StepValidity ActionSetStepChecker::checkStance(const Footstep& left, const Foots
     }
   }
   return {};
+}
+
+bool ActionSetStepChecker::follows(int previous_action, int action) const {
+  return actions_->valid(previous_action) && actions_->valid(action) && actions_->canFollow(previous_action, action);
+}
+
+bool ActionSetStepChecker::ownsLiftOff(int action) const {
+  return actions_->valid(action) && actions_->kind(action) == ActionKind::kCrossingLead;
+}
+
+bool ActionSetStepChecker::isCrossing(int action) const {
+  return actions_->valid(action) && actions_->isCrossing(action);
 }
 
 int ActionSetStepChecker::stanceAction(const Footstep& support, const Footstep& other) const {

@@ -15,8 +15,18 @@ Pose2D stanceCentre(const Footstep& support, double separation) {
   return support.pose.compose(Pose2D(0.0, -sideSign(support.side) * 0.5 * separation, 0.0));
 }
 
-ActionTable::ActionTable(const StepChecker& checker, double separation) : separation_(separation) {
+ActionTable::ActionTable(const StepChecker& checker, double separation, double crossing_step_cost)
+    : separation_(separation) {
   const int n = checker.actionCount();
+  crossing_.resize(n);
+  own_lift_off_.resize(n);
+  step_cost_.resize(n);
+  for (int a = 0; a < n; ++a) {
+    crossing_[a] = checker.isCrossing(a) ? 1 : 0;
+    own_lift_off_[a] = checker.ownsLiftOff(a) ? 1 : 0;
+    step_cost_[a] = 1.0 + (crossing_[a] ? crossing_step_cost : 0.0);
+    if (own_lift_off_[a]) own_lift_off_actions_.push_back(a);
+  }
   for (Side s : {Side::kLeft, Side::kRight}) {
     Footstep origin;
     origin.side = s;
@@ -33,7 +43,8 @@ ActionTable::ActionTable(const StepChecker& checker, double separation) : separa
       landing[a] = l.pose;
       centre[a] = stanceCentre(l, separation);
       apex[a] = l.apex_height;
-      max_advance_ = std::max(max_advance_, std::hypot(centre[a].x - support_centre.x, centre[a].y - support_centre.y));
+      max_advance_ = std::max(
+          max_advance_, std::hypot(centre[a].x - support_centre.x, centre[a].y - support_centre.y) / step_cost_[a]);
       if (std::hypot(l.pose.x - beside.x, l.pose.y - beside.y) <= kClosingPositionTolerance &&
           std::abs(wrapAngle(l.pose.yaw)) <= kClosingYawTolerance) {
         const double error = std::hypot(l.pose.x - beside.x, l.pose.y - beside.y) + std::abs(wrapAngle(l.pose.yaw));

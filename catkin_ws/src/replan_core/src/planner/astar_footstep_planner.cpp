@@ -24,6 +24,8 @@ bool AstarParameters::validate(std::string* error) const {
     e << "astar lattice_xy not in (0, 0.5]";
   else if (!(lattice_yaw > 0.0 && lattice_yaw <= 1.0))
     e << "astar lattice_yaw not in (0, 1]";
+  else if (!(crossing_step_cost >= 0.0 && crossing_step_cost <= 100.0))
+    e << "astar crossing_step_cost not in [0, 100]";
   if (e.tellp() == 0) return true;
   if (error) *error = e.str();
   return false;
@@ -31,7 +33,7 @@ bool AstarParameters::validate(std::string* error) const {
 
 AstarFootstepPlanner::AstarFootstepPlanner(std::shared_ptr<const StepChecker> checker, const AstarParameters& params)
     : checker_(std::move(checker)),
-      table_(std::make_shared<ActionTable>(*checker_, checker_->feetSeparation())),
+      table_(std::make_shared<ActionTable>(*checker_, checker_->feetSeparation(), params.crossing_step_cost)),
       params_(params) {}
 
 namespace {
@@ -42,6 +44,7 @@ struct Node {
   int parent = -1;
   int action = -1;  ///< from the parent; roots: the action that left the start stance
   int steps = 0;
+  double step_cost = 0.0;
   double g = 0.0;
   double length = 0.0;
   bool checked = false;
@@ -132,14 +135,16 @@ PlanResult AstarFootstepPlanner::plan(const PlanRequest& request) const {
         result.steps.assign(steps.rbegin(), steps.rend());
         result.tree_size = nodes.size();
         result.path_length = footstepPathLength(request.left, request.right, result.steps);
-        result.cost = static_cast<double>(result.steps.size()) + params_.length_weight * result.path_length;
+        result.cost = cur.step_cost + table_->stepCost(a) + params_.length_weight * result.path_length;
         result.solutions = 1;
         result.first_solution_ms = result.best_solution_ms = 1e3 * elapsed();
         return finish(PlanStatus::kSolved, "");
       }
     }
     const double c = std::cos(cur.support.pose.yaw), sn = std::sin(cur.support.pose.yaw);
+    const bool after_crossing = cur.action >= 0 && table_->isCrossing(cur.action);
     for (int a = 0; a < n_actions; ++a) {
+      if ((after_crossing || table_->isCrossing(a)) && !checker_->follows(cur.action, a)) continue;
       Node n;
       const Pose2D& rel = table_->relativeLanding(cur.support.side, a);
       n.support.side = otherSide(cur.support.side);
@@ -153,7 +158,8 @@ PlanResult AstarFootstepPlanner::plan(const PlanRequest& request) const {
       n.action = a;
       n.steps = cur.steps + 1;
       n.length = cur.length + std::hypot(n.mid.x - cur.mid.x, n.mid.y - cur.mid.y);
-      n.g = n.steps + params_.length_weight * n.length;
+      n.step_cost = cur.step_cost + table_->stepCost(a);
+      n.g = n.step_cost + params_.length_weight * n.length;
       auto it = best.find(k);
       if (it != best.end() && nodes[it->second].g <= n.g) continue;
       nodes.push_back(n);

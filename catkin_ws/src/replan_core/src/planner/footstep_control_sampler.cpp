@@ -16,23 +16,29 @@ constexpr double kApexWeight = 0.5;
 FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInformation* si,
                                                std::shared_ptr<const StepChecker> checker,
                                                std::shared_ptr<const ActionTable> table, double yaw_weight,
-                                               int checks_per_extension)
+                                               int checks_per_extension, double crossing_rank_penalty)
     : ompl::control::DirectedControlSampler(si),
       checker_(std::move(checker)),
       table_(std::move(table)),
       yaw_weight_(yaw_weight),
-      checks_per_extension_(checks_per_extension) {
+      checks_per_extension_(checks_per_extension),
+      crossing_rank_penalty_(crossing_rank_penalty) {
   ranked_.reserve(table_->size());
 }
 
 int FootstepControlSampler::bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre,
-                                            std::vector<bool>* used, StepValidity* last_failure, bool lift_off_free) {
+                                            std::vector<bool>* used, StepValidity* last_failure, bool lift_off_free,
+                                            bool own_lift_off_only) {
   // Rank in the support foot's frame: the table holds each action's stance centre there.
   const Pose2D t = source.pose.relative(target_centre);
   const int n = table_->size();
   ranked_.clear();
+  const bool after_crossing = previous_action >= 0 && previous_action < n && table_->isCrossing(previous_action);
   for (int a = 0; a < n; ++a) {
     if (used && !used->empty() && (*used)[a]) continue;
+    if (own_lift_off_only && !table_->ownsLiftOff(a)) continue;
+    // Regular after regular always follows: the pairing rule is asked only where a crossing action is involved.
+    if ((after_crossing || table_->isCrossing(a)) && !checker_->follows(previous_action, a)) continue;
     const Pose2D& c = table_->relativeCentre(source.side, a);
     // Higher swings rank behind the neighbouring landings: otherwise the apex variants of one landing, which mostly
     // fail together (an obstacle on the landing), would take all the checks of an extension.
@@ -40,7 +46,8 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
     // made it the planner's largest single cost.
     const double dx = c.x - t.x, dy = c.y - t.y;
     const double d =
-        std::sqrt(dx * dx + dy * dy) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) + kApexWeight * table_->apex(a);
+        std::sqrt(dx * dx + dy * dy) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) + kApexWeight * table_->apex(a) +
+        (table_->isCrossing(a) ? crossing_rank_penalty_ : 0.0);
     ranked_.emplace_back(d, a);
   }
   // Only the head of the ranking is ever checked: a min-heap pops it in order without sorting the rest.

@@ -91,6 +91,10 @@ bool PlannerParameters::validate(std::string* error) const {
               "duplicate_distance", duplicate_distance, "[0, 0.5] m");
   ok &= check(std::isfinite(dynamic_domain) && dynamic_domain >= 0.0 && dynamic_domain <= 100.0, "dynamic_domain",
               dynamic_domain, "[0, 100] m");
+  ok &= check(std::isfinite(crossing_step_cost) && crossing_step_cost >= 0.0 && crossing_step_cost <= 100.0,
+              "crossing_step_cost", crossing_step_cost, "[0, 100]");
+  ok &= check(std::isfinite(crossing_rank_penalty) && crossing_rank_penalty >= 0.0 && crossing_rank_penalty <= 10.0,
+              "crossing_rank_penalty", crossing_rank_penalty, "[0, 10] m");
   if (!ok && error) *error = e.str();
   return ok;
 }
@@ -125,7 +129,7 @@ double footstepPathLength(const Footstep& left, const Footstep& right, const std
 
 FootstepPlanner::FootstepPlanner(std::shared_ptr<const StepChecker> checker, const PlannerParameters& params)
     : checker_(std::move(checker)),
-      table_(std::make_shared<ActionTable>(*checker_, checker_->feetSeparation())),
+      table_(std::make_shared<ActionTable>(*checker_, checker_->feetSeparation(), params.crossing_step_cost)),
       params_(params) {
   // OMPL's console output would go around our logger; the planner reports through PlanResult instead.
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);

@@ -57,7 +57,7 @@ FootstepRrt::FootstepRrt(const oc::SpaceInformationPtr& si, std::shared_ptr<cons
       floor_(floor),
       other_feet_(std::move(other_feet)),
       root_actions_(std::move(root_actions)),
-      sampler_(si.get(), checker, table, params.yaw_weight, params.checks_per_extension),
+      sampler_(si.get(), checker, table, params.yaw_weight, params.checks_per_extension, params.crossing_rank_penalty),
       rng_(params.seed),
       grid_(kGridCell, params.yaw_weight) {
   specs_.approximateSolutions = false;
@@ -123,7 +123,14 @@ void FootstepRrt::storeSolution(int root, const std::vector<std::pair<Footstep, 
   have_solution_ = true;
 }
 
-bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, int steps, double length, const Pose2D& mid,
+bool FootstepRrt::ownLiftOffFollows(int action) const {
+  for (int a : table_->ownLiftOffActions())
+    if (checker_->follows(action, a)) return true;
+  return false;
+}
+
+bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, double step_cost, double length,
+                            const Pose2D& mid,
                             Footstep* closing, int* action, double* cost_out, double* length_out) {
   // The closing steps that land within tolerance, the most accurate first: the robot ends a few mm and a few
   // hundredths of a radian off its plan, which must not take a plan at the edge of the tolerance out of it.
@@ -138,7 +145,7 @@ bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, int st
     const Footstep c = checker_->landing(support, a);
     const Pose2D m = midpoint(support, c);
     const double l = length + std::hypot(m.x - mid.x, m.y - mid.y);
-    const double cost = (steps + 1) + params_.length_weight * l;
+    const double cost = step_cost + table_->stepCost(a) + params_.length_weight * l;
     if (have_solution_ && cost >= best_cost_ * params_.min_improvement) continue;
     ++stats_.step_checks;
     if (!checker_->checkStep(support, previous_action, a).valid()) continue;
@@ -161,7 +168,7 @@ bool FootstepRrt::smoothBest(double lookahead) {
   Footstep support = roots_[best_root_];
   int previous = root_actions_[best_root_];
   Pose2D mid = midpoint(support, other_feet_[best_root_]);
-  double length = 0.0;
+  double length = 0.0, step_cost = 0.0;
   std::vector<std::pair<Footstep, int>> steps;
   size_t k = 0;
   const size_t max_steps = best_steps_.size();
@@ -171,7 +178,7 @@ bool FootstepRrt::smoothBest(double lookahead) {
       Footstep closing;
       int a = -1;
       double cost = 0.0, l = 0.0;
-      if (closeFrom(support, previous, static_cast<int>(steps.size()), length, mid, &closing, &a, &cost, &l)) {
+      if (closeFrom(support, previous, step_cost, length, mid, &closing, &a, &cost, &l)) {
         steps.emplace_back(closing, a);
         storeSolution(best_root_, steps, cost, l);
         return true;
@@ -181,9 +188,17 @@ bool FootstepRrt::smoothBest(double lookahead) {
       ++k;
     }
     const int64_t checks_before = sampler_.checks();
-    const int a = sampler_.bestValidAction(support, previous, travelTarget(centre, waypoints[k]), nullptr, nullptr);
+    // Right behind a bar the regular steps' shared lift-off collides: only a crossing can leave, try those alone.
+    bool own_only = false;
+    if (ownLiftOffFollows(previous)) {
+      ++stats_.step_checks;
+      own_only = !checker_->checkLiftOff(support, previous).valid();
+    }
+    const int a = sampler_.bestValidAction(support, previous, travelTarget(centre, waypoints[k]), nullptr, nullptr,
+                                           false, own_only);
     stats_.step_checks += sampler_.checks() - checks_before;
     if (a < 0) return false;
+    step_cost += table_->stepCost(a);
     const Footstep next = checker_->landing(support, a);
     const Pose2D m = midpoint(support, next);
     length += std::hypot(m.x - mid.x, m.y - mid.y);
@@ -200,7 +215,7 @@ bool FootstepRrt::tryClose(int motion_index) {
   Footstep closing;
   int a = -1;
   double cost = 0.0, length = 0.0;
-  if (!closeFrom(m.support, m.action, m.steps, m.length, m.mid, &closing, &a, &cost, &length)) return false;
+  if (!closeFrom(m.support, m.action, m.step_cost, m.length, m.mid, &closing, &a, &cost, &length)) return false;
   recordSolution(motion_index, closing, a, cost, length);
   // Pursue the new plan's own waypoints: straightens the RRT's detours while keeping its way around obstacles.
   for (double lookahead : {1.0, 0.6, 0.3}) smoothBest(lookahead);
@@ -219,6 +234,7 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
     root.action = root_actions_[i];
     ++stats_.step_checks;
     root.lift_off_free = checker_->checkLiftOff(roots_[i], root.action).valid();
+    root.own_lift_off_only = !root.lift_off_free && ownLiftOffFollows(root.action);
     tree_.push_back(root);
     grid_.add(stanceCentre(roots_[i], sep), static_cast<int>(tree_.size()) - 1);
   }
@@ -295,7 +311,8 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const int64_t checks_before = sampler_.checks();
   const Pose2D aim = travelTarget(stanceCentre(tree_[from_index].support, sep), target);
   const int a = sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim,
-                                         &tree_[from_index].used, nullptr, tree_[from_index].lift_off_free);
+                                         &tree_[from_index].used, nullptr, tree_[from_index].lift_off_free,
+                                         tree_[from_index].own_lift_off_only);
   stats_.step_checks += sampler_.checks() - checks_before;
   if (a < 0) return kBlocked;
   const Motion& from = tree_[from_index];
@@ -312,15 +329,19 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   }
   // A landing no step can leave would be the nearest stance of many later targets, each extension from it failing.
   ++stats_.step_checks;
-  if (!checker_->checkLiftOff(m.support, a).valid()) {
+  if (checker_->checkLiftOff(m.support, a).valid()) {
+    m.lift_off_free = true;
+  } else if (ownLiftOffFollows(a)) {
+    m.own_lift_off_only = true;  // feet side by side behind a bar: only a crossing leaves
+  } else {
     ++stats_.dead_ends;
     return kBlocked;
   }
-  m.lift_off_free = true;
   m.mid = midpoint(from.support, m.support);
   m.steps = from.steps + 1;
+  m.step_cost = from.step_cost + table_->stepCost(a);
   m.length = from.length + std::hypot(m.mid.x - from.mid.x, m.mid.y - from.mid.y);
-  m.cost = m.steps + params_.length_weight * m.length;
+  m.cost = m.step_cost + params_.length_weight * m.length;
   if (have_solution_ && m.cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement) return kFailed;
   // A connect that stops getting closer to its target is going nowhere.
   const Pose2D from_centre = stanceCentre(from.support, sep);

@@ -228,6 +228,11 @@ struct Corners {
   /// the motion is then not an interpolation between the corner contexts, so the last pose on each side of the
   /// switch joins them (pairs on the segment from the stance to a corner).
   std::vector<std::vector<Pose2D>> previous_extra;
+  // The crossing family (action_set.h); empty without it.
+  std::vector<Pose2D> lead_from;                   ///< 8 corners of the box a lead action's previous landing lies in
+  std::vector<std::vector<Pose2D>> lead_from_extra;  ///< as previous_extra, for lead_from
+  std::vector<std::pair<Pose2D, double>> lead;     ///< 8 lead poses x alternately the lowest and highest crossing apex
+  std::vector<std::pair<Pose2D, double>> trail;    ///< likewise for the trail poses
 };
 
 Pose2D mirrorPose(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
@@ -270,16 +275,23 @@ bool walkSequence(const MotionSource& motion, Side first, const std::vector<std:
   return true;
 }
 
-/// (x, p, x@h, n, stance): p a right step from the left foot, x a left step from the right foot, n a right step.
-bool walk(const MotionSource& motion, const Pose2D& p, const Pose2D& x, double h, const Pose2D& n, double n_apex,
-          Walk* w, std::string* why) {
+/// The steps around x in its context walks: the first step (placing the feet before p), and the apex of p.
+struct Lead {
+  std::pair<Pose2D, double> first;
+  double p_apex = 0.05;
+};
+
+/// (first, p, x@h, n, stance): p a right step from the left foot, x a left step from the right foot, n a right step.
+bool walk(const MotionSource& motion, const Lead& lead, const Pose2D& p, const Pose2D& x, double h, const Pose2D& n,
+          double n_apex, Walk* w, std::string* why) {
   // One more step on each side: the CoM during x and during n's first half then moves as in a walk that goes on
   // (the preview window sees 1.6 s ahead), not as in one that starts from rest or stops right after.
   // The step after n places the feet side by side: the walk goes on without a stretch of its own that the gait
   // could refuse (that would drop x for a reason that is not x's).
   const WalkState rest = motion.standing(Pose2D());
   const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
-  return walkSequence(motion, Side::kLeft, {{x, 0.05}, {p, 0.05}, {x, h}, {n, n_apex}, {stance, 0.05}}, w, why);
+  return walkSequence(motion, Side::kLeft, {lead.first, {p, lead.p_apex}, {x, h}, {n, n_apex}, {stance, 0.05}}, w,
+                      why);
 }
 
 struct PoseResult {
@@ -299,12 +311,12 @@ Pose2D lerp(const Pose2D& a, const Pose2D& b, double f) {
 /// The context walk (p, x@h, n); when the gait refuses it, the same with p and n pulled halfway towards the
 /// stance, then at the stance. A context the gait cannot walk is one the robot never executes; the pulled one
 /// keeps the union as wide as the gait allows. Counts the runs, the failures and the pulled contexts.
-bool walkPulled(const MotionSource& motion, const Pose2D& p, const Pose2D& x, double h,
+bool walkPulled(const MotionSource& motion, const Lead& lead, const Pose2D& p, const Pose2D& x, double h,
                 const std::pair<Pose2D, double>& n, const Pose2D& stance, Walk* w, PoseResult* r) {
   for (double f : {1.0, 0.5, 0.0}) {
     ++r->runs;
     std::string why;
-    if (walk(motion, lerp(stance, p, f), x, h, lerp(stance, n.first, f), n.second, w, &why)) {
+    if (walk(motion, lead, lerp(stance, p, f), x, h, lerp(stance, n.first, f), n.second, w, &why)) {
       if (f < 1.0) ++r->pulled;
       return true;
     }
@@ -316,12 +328,26 @@ bool walkPulled(const MotionSource& motion, const Pose2D& p, const Pose2D& x, do
 
 double seconds(const LowerBodyTrajectory& t, int64_t k) { return static_cast<double>(k - t.start_index) * t.dt; }
 
-void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Corners& corners,
+/// The contexts of one family's actions (action_set.h): what may come before and after them.
+struct FamilyContexts {
+  const std::vector<Pose2D>* previous = nullptr;                    ///< corner previous steps p
+  const std::vector<std::vector<Pose2D>>* previous_extra = nullptr;  ///< per apex level of x
+  const std::vector<std::pair<Pose2D, double>>* previous_apex = nullptr;  ///< when set: p's own apex (parallel)
+  const std::vector<std::pair<Pose2D, double>>* next = nullptr;     ///< corner next steps n
+  /// More next steps, covered by the down volume only (a lead action after x uses its own volume, not up(x)).
+  const std::vector<std::pair<Pose2D, double>>* extra_next = nullptr;
+  bool whole_swing = false;  ///< the down volume starts at lift-off (a lead action), not at the apex
+  bool from_rest = true;     ///< x can be a walk's first step
+  bool crossing_first = false;  ///< the context walks start with a step in place, not with x at a low apex
+};
+
+void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const FamilyContexts& fc,
                const MotionSource& motion, const SweptVolumeParameters& params, PoseResult* r) {
   HalfSampler sampler(rb);
   HalfSamples samples;
   VolumeAccum up;
-  std::vector<bool> n_covered(corners.next.size(), false);
+  const auto& next = *fc.next;
+  std::vector<bool> n_covered(next.size(), false);
   const Pose2D& x = cand.poses()[static_cast<size_t>(pose)];
   const std::vector<int>& ids = cand.actionsAtPose(pose);
   Walk w;
@@ -334,38 +360,66 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
   };
   const WalkState rest = motion.standing(Pose2D());
   const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
+  // A regular x opens its walks with itself at the normal apex; a crossing x cannot (a long step at a low apex, or a
+  // trail step without its lead), so they open with a step in place.
+  auto leadFor = [&](size_t pi) {
+    Lead l;
+    l.first = fc.crossing_first ? std::make_pair(stance, 0.05) : std::make_pair(x, 0.05);
+    if (fc.previous_apex) l.p_apex = (*fc.previous_apex)[pi % fc.previous_apex->size()].second;
+    return l;
+  };
+  // The down volume's window: from the apex (or from lift-off for a whole swing) of x's swing at step `k`.
+  auto downFrom = [&](int k) {
+    const StepTiming& tx = w.traj.timing[static_cast<size_t>(k)];
+    const double lift = seconds(w.traj, tx.swing_begin);
+    return fc.whole_swing ? lift : 0.5 * (lift + seconds(w.traj, tx.swing_end));
+  };
   int surviving_level = -1;
   for (size_t li = 0; li < ids.size(); ++li) {
     const FootstepAction& a = cand.action(ids[li]);
     VolumeAccum down;
     bool ok = true;
-    std::vector<Pose2D> previous = corners.previous;
-    const auto& extra = corners.previous_extra[static_cast<size_t>(a.apex_level)];
+    std::vector<Pose2D> previous = *fc.previous;
+    const auto& extra = (*fc.previous_extra)[static_cast<size_t>(a.apex_level)];
     previous.insert(previous.end(), extra.begin(), extra.end());
     for (size_t pi = 0; pi < previous.size() && ok; ++pi) {
-      const size_t ni = (static_cast<size_t>(a.apex_level) * corners.previous.size() + pi) % corners.next.size();
-      if (!walkPulled(motion, previous[pi], x, a.apex_height, corners.next[ni], stance, &w, r)) {
+      const size_t ni = (static_cast<size_t>(a.apex_level) * fc.previous->size() + pi) % next.size();
+      if (!walkPulled(motion, leadFor(pi), previous[pi], x, a.apex_height, next[ni], stance, &w, r)) {
         ok = false;
         break;
       }
       const StepTiming& tx = w.traj.timing[2];
       const double lift = seconds(w.traj, tx.swing_begin);
-      const double mid = 0.5 * (lift + seconds(w.traj, tx.swing_end));
       const double next_lift = seconds(w.traj, w.traj.timing[3].swing_begin);
-      sampler.sample(w.traj, mid, next_lift, params.sample_period, w.supports[2].toIsometry(), false, lift,
+      sampler.sample(w.traj, downFrom(2), next_lift, params.sample_period, w.supports[2].toIsometry(), false, lift,
                      seconds(w.traj, tx.swing_end), &samples);
       accumulate(rb, sampler, samples, params.piece_travel, &down);
       addUp(ni, 3);
+    }
+    // Next steps that only the down volume covers; a context the gait refuses even pulled is one it never walks.
+    if (fc.extra_next) {
+      for (size_t k = 0; k < fc.extra_next->size() && ok; ++k) {
+        const size_t pi = k % fc.previous->size();
+        if (!walkPulled(motion, leadFor(pi), (*fc.previous)[pi], x, a.apex_height, (*fc.extra_next)[k], stance, &w,
+                        r))
+          continue;
+        const StepTiming& tx = w.traj.timing[2];
+        sampler.sample(w.traj, downFrom(2), seconds(w.traj, w.traj.timing[3].swing_begin), params.sample_period,
+                       w.supports[2].toIsometry(), false, seconds(w.traj, tx.swing_begin),
+                       seconds(w.traj, tx.swing_end), &samples);
+        accumulate(rb, sampler, samples, params.piece_travel, &down);
+      }
     }
     // x as the last step of a walk, which then ends at rest: the replanner's gait horizon cuts every walk so. The
     // CoM slowing down to stop moves the legs otherwise than in a walk that goes on (the waist stays back over the
     // support). After each previous corner, pulled towards the stance like its walk on; a stop the gait refuses even
     // at the stance never happens (the replanner then cuts the walk later), so it needs no volume.
     for (size_t pi = 0; pi < previous.size() && ok; ++pi) {
+      const Lead l = leadFor(pi);
       for (double f : {1.0, 0.5, 0.0}) {
         ++r->runs;
         std::string why;
-        if (!walkSequence(motion, Side::kLeft, {{x, 0.05}, {lerp(stance, previous[pi], f), 0.05}, {x, a.apex_height}},
+        if (!walkSequence(motion, Side::kLeft, {l.first, {lerp(stance, previous[pi], f), l.p_apex}, {x, a.apex_height}},
                           &w, &why)) {
           ++r->failures;
           r->last_failure = why;
@@ -374,20 +428,19 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
         const StepTiming& tx = w.traj.timing[2];
         const double lift = seconds(w.traj, tx.swing_begin), touchdown = seconds(w.traj, tx.swing_end);
         // As far as a check of a walk's last step reaches (stepSpan): one double support after the touch-down.
-        sampler.sample(w.traj, 0.5 * (lift + touchdown), touchdown + motion.double_support, params.sample_period,
+        sampler.sample(w.traj, downFrom(2), touchdown + motion.double_support, params.sample_period,
                        w.supports[2].toIsometry(), false, lift, touchdown, &samples);
         accumulate(rb, sampler, samples, params.piece_travel, &down);
         break;
       }
     }
     // x as the first step of a walk, from rest, followed by a next step at the first corner.
-    if (ok) {
+    if (ok && fc.from_rest) {
       ++r->runs;
       std::string why;
-      if (walkSequence(motion, Side::kLeft, {{x, a.apex_height}, corners.next[0], {stance, 0.05}}, &w, &why)) {
+      if (walkSequence(motion, Side::kLeft, {{x, a.apex_height}, next[0], {stance, 0.05}}, &w, &why)) {
         const double lift = seconds(w.traj, w.traj.timing[0].swing_begin);
-        const double mid = 0.5 * (lift + seconds(w.traj, w.traj.timing[0].swing_end));
-        sampler.sample(w.traj, mid, seconds(w.traj, w.traj.timing[1].swing_begin), params.sample_period,
+        sampler.sample(w.traj, downFrom(0), seconds(w.traj, w.traj.timing[1].swing_begin), params.sample_period,
                        w.supports[0].toIsometry(), false, lift, seconds(w.traj, w.traj.timing[0].swing_end), &samples);
         accumulate(rb, sampler, samples, params.piece_travel, &down);
       } else {
@@ -404,9 +457,9 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
   if (surviving_level < 0) return;
   // Next-step corners whose walk failed with another apex of x: walk them with a surviving one.
   const FootstepAction& a = cand.action(surviving_level);
-  for (size_t ni = 0; ni < corners.next.size(); ++ni) {
+  for (size_t ni = 0; ni < next.size(); ++ni) {
     if (n_covered[ni]) continue;
-    if (!walkPulled(motion, corners.previous[0], x, a.apex_height, corners.next[ni], stance, &w, r)) {
+    if (!walkPulled(motion, leadFor(0), (*fc.previous)[0], x, a.apex_height, next[ni], stance, &w, r)) {
       r->kept_actions.clear();  // the up volume of this pose cannot be certified
       r->down.clear();
       return;
@@ -414,9 +467,9 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
     addUp(ni, 3);
   }
   // The standing stance is also where every walk starts: its up volume covers first steps from rest.
-  if (std::abs(stance.x - x.x) < 1e-6 && std::abs(stance.y - x.y) < 1e-6 &&
-      std::abs(wrapAngle(stance.yaw - x.yaw)) < 1e-6) {
-    for (const auto& n : corners.next) {
+  if (cand.poseKinds()[static_cast<size_t>(pose)] == ActionKind::kRegular && std::abs(stance.x - x.x) < 1e-6 &&
+      std::abs(stance.y - x.y) < 1e-6 && std::abs(wrapAngle(stance.yaw - x.yaw)) < 1e-6) {
+    for (const auto& n : next) {
       ++r->runs;
       std::string why;
       if (!walkSequence(motion, Side::kRight, {n, {x, 0.05}, n}, &w, &why)) {
@@ -424,27 +477,23 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Cor
         r->last_failure = why;
         continue;  // a first step the gait cannot walk from rest is not a context to cover
       }
-      addUp(corners.next.size(), 0);
+      addUp(next.size(), 0);
     }
   }
   r->up = finalize(rb, up, StepPhase::kUp, params, &r->allowance);
   r->up_ok = true;
 }
 
-/// The 8 extreme poses of the candidate set (one per octant of its normalized x/y/θ range) that the gait can
-/// walk as a single step, the furthest first.
-bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* corners, size_t* runs,
-                   std::string* error) {
-  const auto& poses = cand.poses();
+/// For each of the 8 octants of the normalized x/y/θ range of `poses`, the pose indices ordered from the most
+/// extreme in that octant.
+std::vector<std::vector<int>> octantOrder(const std::vector<Pose2D>& poses) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30), hi = -lo;
   for (const auto& p : poses) {
     lo = lo.cwiseMin(Eigen::Vector3d(p.x, p.y, p.yaw));
     hi = hi.cwiseMax(Eigen::Vector3d(p.x, p.y, p.yaw));
   }
   const Eigen::Vector3d mid = 0.5 * (lo + hi), range = (hi - lo).cwiseMax(1e-9);
-  const double h_lo = cand.apexLevels().front(), h_hi = cand.apexLevels().back();
-  const WalkState rest = motion.standing(Pose2D());
-  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
+  std::vector<std::vector<int>> out(8);
   for (int o = 0; o < 8; ++o) {
     const Eigen::Vector3d d(o & 1 ? 1 : -1, o & 2 ? 1 : -1, o & 4 ? 1 : -1);
     std::vector<std::pair<double, int>> order;
@@ -453,9 +502,60 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
       order.emplace_back(-d.dot(u), static_cast<int>(i));
     }
     std::sort(order.begin(), order.end());
+    for (const auto& e : order) out[static_cast<size_t>(o)].push_back(e.second);
+  }
+  return out;
+}
+
+/// Where x's motion switches along the segment from the stance to each of `corners` as previous step: bisection to
+/// 1e-4 of the segment, both sides kept; per apex level.
+std::vector<std::vector<Pose2D>> switchPoses(const ActionSet& cand, const MotionSource& motion, const Pose2D& stance,
+                                             const std::vector<Pose2D>& corners) {
+  auto variantAfter = [&](const Pose2D& p, double h) {
+    // x (a left swing) starts at the left sole; its stance is the right sole that p placed.
+    return motion.lowers_waist && motion.lowers_waist(Pose2D().compose(mirrorPose(p)), Pose2D(), h);
+  };
+  std::vector<std::vector<Pose2D>> extra(cand.apexLevels().size());
+  for (size_t l = 0; l < cand.apexLevels().size(); ++l) {
+    const double h = cand.apexLevels()[l];
+    for (const Pose2D& c : corners) {
+      const bool at_stance = variantAfter(stance, h);
+      if (variantAfter(c, h) == at_stance) continue;
+      double f_same = 0.0, f_other = 1.0;
+      while (f_other - f_same > 1e-4) {
+        const double f = 0.5 * (f_same + f_other);
+        (variantAfter(lerp(stance, c, f), h) == at_stance ? f_same : f_other) = f;
+      }
+      extra[l].push_back(lerp(stance, c, f_same));
+      extra[l].push_back(lerp(stance, c, f_other));
+    }
+  }
+  return extra;
+}
+
+/// The 8 extreme regular poses of the candidate set (one per octant of their normalized x/y/θ range) that the gait
+/// can walk as a single step, the furthest first; and the crossing family's corners.
+bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* corners, size_t* runs,
+                   std::string* error) {
+  std::vector<Pose2D> poses, lead_poses, trail_poses;
+  for (size_t i = 0; i < cand.poses().size(); ++i) {
+    const ActionKind k = cand.poseKinds()[i];
+    (k == ActionKind::kRegular ? poses : k == ActionKind::kCrossingLead ? lead_poses : trail_poses)
+        .push_back(cand.poses()[i]);
+  }
+  if (poses.empty()) {
+    if (error) *error = "no regular action in the set";
+    return false;
+  }
+  const double h_lo = cand.apexLevels().front(), h_hi = cand.apexLevels().back();
+  const WalkState rest = motion.standing(Pose2D());
+  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
+  const auto orders = octantOrder(poses);
+  for (int o = 0; o < 8; ++o) {
+    const auto& order = orders[static_cast<size_t>(o)];
     bool found = false;
     for (size_t k = 0; k < order.size() && k < 40 && !found; ++k) {
-      const Pose2D& c = poses[static_cast<size_t>(order[k].second)];
+      const Pose2D& c = poses[static_cast<size_t>(order[k])];
       // The corner must be walkable as previous step and as next step at the lowest apex; as a next step at the
       // highest apex it is pulled towards the stance until the gait walks it (an obstacle step far backwards or
       // wide and turned is beyond the legs: no context needs it).
@@ -466,7 +566,7 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
       for (double f : {1.0, 0.5, 0.0}) {
         ++*runs;
         high = lerp(stance, c, f);
-        if ((walked = walk(motion, c, c, h_lo, high, h_hi, &w, &why))) break;
+        if ((walked = walk(motion, Lead{{c, 0.05}, 0.05}, c, c, h_lo, high, h_hi, &w, &why))) break;
       }
       if (!walked) continue;
       found = true;
@@ -479,27 +579,26 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
       return false;
     }
   }
-  // Where x's motion switches along the segment from the stance to each corner previous step: bisection to
-  // 1e-4 of the segment, both sides kept.
-  auto variantAfter = [&](const Pose2D& p, double h) {
-    // x (a left swing) starts at the left sole; its stance is the right sole that p placed.
-    return motion.lowers_waist && motion.lowers_waist(Pose2D().compose(mirrorPose(p)), Pose2D(), h);
-  };
-  corners->previous_extra.assign(cand.apexLevels().size(), {});
-  for (size_t l = 0; l < cand.apexLevels().size(); ++l) {
-    const double h = cand.apexLevels()[l];
-    for (const Pose2D& c : corners->previous) {
-      const bool at_stance = variantAfter(stance, h);
-      if (variantAfter(c, h) == at_stance) continue;
-      double f_same = 0.0, f_other = 1.0;
-      while (f_other - f_same > 1e-4) {
-        const double f = 0.5 * (f_same + f_other);
-        (variantAfter(lerp(stance, c, f), h) == at_stance ? f_same : f_other) = f;
-      }
-      corners->previous_extra[l].push_back(lerp(stance, c, f_same));
-      corners->previous_extra[l].push_back(lerp(stance, c, f_other));
+  corners->previous_extra = switchPoses(cand, motion, stance, corners->previous);
+  if (lead_poses.empty() || trail_poses.empty()) return true;
+  // The crossing family: its apex levels, the corners of its two pose families, and the box before a lead.
+  double c_lo = 1e30, c_hi = -1e30;
+  for (const auto& a : cand.actions())
+    if (a.kind != ActionKind::kRegular) {
+      c_lo = std::min(c_lo, a.apex_height);
+      c_hi = std::max(c_hi, a.apex_height);
     }
+  for (auto* fam : {&lead_poses, &trail_poses}) {
+    auto& out = fam == &lead_poses ? corners->lead : corners->trail;
+    const auto fam_orders = octantOrder(*fam);
+    for (size_t o = 0; o < fam_orders.size(); ++o)
+      out.emplace_back((*fam)[static_cast<size_t>(fam_orders[o].front())], o % 2 ? c_hi : c_lo);
   }
+  const CrossingRule& rule = cand.crossingRule();
+  for (int o = 0; o < 8; ++o)
+    corners->lead_from.emplace_back(o & 1 ? rule.from_x_max : rule.from_x_min, o & 2 ? rule.y_max : rule.y_min,
+                                    o & 4 ? rule.yaw_max : -rule.yaw_max);
+  corners->lead_from_extra = switchPoses(cand, motion, stance, corners->lead_from);
   return true;
 }
 
@@ -521,6 +620,12 @@ uint64_t sweptVolumeContentHash(const Robot& robot, const GaitParameters& g, con
        {a.x_min, a.x_max, a.x_step, a.y_min, a.y_max, a.y_step, a.yaw_min, a.yaw_max, a.yaw_step, a.sole_clearance})
     h.number(v);
   for (double v : a.apex_levels) h.number(v);
+  h.number(a.crossing ? 1.0 : 0.0);
+  if (a.crossing)
+    for (double v : {a.cross_x_min, a.cross_x_max, a.cross_x_step, a.trail_x_min, a.trail_x_max, a.cross_y_min,
+                     a.cross_y_max, a.cross_y_step, a.cross_yaw_max, a.cross_yaw_step, a.cross_from_x,
+                     a.cross_apex_min})
+      h.number(v);
   // Not the thread count: it does not change the result.
   for (double v : {p.margin, p.upper_body_margin, p.sample_period, p.piece_travel, static_cast<double>(p.leaf_pieces)})
     h.number(v);
@@ -543,14 +648,45 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
   report->candidate_actions = cand.size();
   Corners corners;
   if (!chooseCorners(cand, motion, &corners, &report->gait_runs, error)) return SweptVolumeStatus::kGaitFailed;
+  std::vector<Pose2D> lead_previous;
+  for (const auto& l : corners.lead) lead_previous.push_back(l.first);
 
   const size_t n_poses = cand.poses().size();
+  // Per family (action_set.h): a lead follows the box and is followed by a trail; a trail follows a lead and is
+  // followed by regular steps; a regular pose inside the box may be followed by a lead (its down volume covers that).
+  const std::vector<std::vector<Pose2D>> no_extra(cand.apexLevels().size());
+  auto contextsOf = [&](size_t i) {
+    FamilyContexts fc;
+    fc.previous = &corners.previous;
+    fc.previous_extra = &corners.previous_extra;
+    fc.next = &corners.next;
+    switch (cand.poseKinds()[i]) {
+      case ActionKind::kRegular:
+        if (!corners.lead.empty() && cand.crossingRule().contains(cand.poses()[i])) fc.extra_next = &corners.lead;
+        break;
+      case ActionKind::kCrossingLead:
+        fc.previous = &corners.lead_from;
+        fc.previous_extra = &corners.lead_from_extra;
+        fc.next = &corners.trail;
+        fc.whole_swing = true;
+        fc.crossing_first = true;
+        break;
+      case ActionKind::kCrossingTrail:
+        fc.previous = &lead_previous;
+        fc.previous_extra = &no_extra;
+        fc.previous_apex = &corners.lead;
+        fc.from_rest = false;
+        fc.crossing_first = true;
+        break;
+    }
+    return fc;
+  };
   std::vector<PoseResult> results(n_poses);
   std::atomic<size_t> next{0}, done{0};
   std::mutex progress_mutex;
   auto worker = [&]() {
     for (size_t i = next++; i < n_poses; i = next++) {
-      buildPose(*bodies, cand, static_cast<int>(i), corners, motion, params, &results[i]);
+      buildPose(*bodies, cand, static_cast<int>(i), contextsOf(i), motion, params, &results[i]);
       const size_t d = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
@@ -590,7 +726,10 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
     if (error) *error = "the gait walked no action of the set (last failure: " + last_failure + ")";
     return SweptVolumeStatus::kGaitFailed;
   }
-  const ActionSet kept = ActionSet::fromPoses(poses, cand.apexLevels(), acts);
+  std::vector<ActionKind> kinds;
+  for (size_t i = 0; i < n_poses; ++i)
+    if (pose_of_result[i] >= 0) kinds.push_back(cand.poseKinds()[i]);
+  const ActionSet kept = ActionSet::fromPoses(poses, cand.apexLevels(), acts, kinds, cand.crossingRule());
   std::vector<std::string> names;
   for (const auto& b : bodies->bodies()) names.push_back(b.name);
   out->reset(kept, params, content_hash, names);

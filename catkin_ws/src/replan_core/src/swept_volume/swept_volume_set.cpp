@@ -206,6 +206,8 @@ SweptVolumeStatus SweptVolumeSet::save(const std::string& path, std::string* err
     std::vector<StoredAction> acts;
     for (const auto& a : actions_.actions()) acts.push_back({a.pose_index, a.apex_level});
     putVector(out, acts);
+    putVector(out, actions_.poseKinds());
+    put(out, actions_.crossingRule());
     put(out, static_cast<uint64_t>(link_names_.size()));
     for (const auto& n : link_names_) {
       put(out, static_cast<uint32_t>(n.size()));
@@ -263,7 +265,17 @@ SweptVolumeStatus SweptVolumeSet::load(const std::string& path, uint64_t expecte
       return corrupt("action index out of range");
     pairs.emplace_back(a.pose_index, a.apex_level);
   }
-  s.actions_ = ActionSet::fromPoses(poses, apex, pairs);
+  std::vector<ActionKind> kinds;
+  CrossingRule rule;
+  if (!getVector(in, &kinds, kMax) || kinds.size() != poses.size() || !get(in, &rule))
+    return corrupt("truncated action kinds");
+  for (ActionKind k : kinds)
+    if (k != ActionKind::kRegular && k != ActionKind::kCrossingLead && k != ActionKind::kCrossingTrail)
+      return corrupt("unknown action kind");
+  if (!std::isfinite(rule.from_x_min) || !std::isfinite(rule.from_x_max) || !std::isfinite(rule.y_min) || !std::isfinite(rule.y_max) ||
+      !std::isfinite(rule.yaw_max))
+    return corrupt("non-finite crossing rule");
+  s.actions_ = ActionSet::fromPoses(poses, apex, pairs, kinds, rule);
   uint64_t n_links = 0;
   if (!get(in, &n_links) || n_links > 4096) return corrupt("bad link table");
   for (uint64_t i = 0; i < n_links; ++i) {

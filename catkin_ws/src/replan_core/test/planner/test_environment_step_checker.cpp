@@ -94,9 +94,17 @@ TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLiftOffBlocksEveryStep) {
   PieceHit hit;
   ASSERT_TRUE(checker_->collidingPiece(support_, standing_, forward_, &hit));
   EXPECT_EQ(hit.phase, StepPhase::kUp);
-  for (int a = 0; a < checker_->actionCount(); a += 97) {
-    EXPECT_EQ(checker_->checkStep(support_, standing_, a).status, StepStatus::kCollision) << "action " << a;
+  int leads = 0;
+  for (int a = 0; a < checker_->actionCount(); ++a) {
+    // A crossing lead owns its lift-off: its own volume (here the box over its landing, far ahead) decides.
+    if (checker_->ownsLiftOff(a)) {
+      ++leads;
+      EXPECT_TRUE(checker_->checkStep(support_, standing_, a).valid()) << "lead action " << a;
+    } else if (a % 97 == 0 && checker_->follows(standing_, a)) {
+      EXPECT_EQ(checker_->checkStep(support_, standing_, a).status, StepStatus::kCollision) << "action " << a;
+    }
   }
+  EXPECT_GT(leads, 0);
   // The check that trusts an earlier lift-off check sees only the landing, which is clear.
   EXPECT_TRUE(checker_->checkStepAfterLiftOff(support_, standing_, forward_).valid());
   // From a left support the right foot stands on the support's right: the lift-off is mirrored, clear of the box.
@@ -107,6 +115,34 @@ TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLiftOffBlocksEveryStep) {
   ASSERT_EQ(map_->moveObstacle("box", ObstaclePose::fromXyzRpy(1.5, 1.5, 0.05, 0, 0, 0)), MapStatus::kOk);
   EXPECT_TRUE(checker_->checkLiftOff(support_, standing_).valid());
   EXPECT_EQ(checker_->checkLiftOff(support_, -1).status, StepStatus::kUnreachable);
+}
+
+TEST_F(EnvironmentStepCheckerTest, CrossingActionsPairUpOrAreUnreachable) {
+  int lead = -1, trail = -1;
+  for (int a = 0; a < checker_->actionCount(); ++a) {
+    const ActionKind k = checker_->actions().kind(a);
+    if (k == ActionKind::kCrossingLead && lead < 0) lead = a;
+    if (k == ActionKind::kCrossingTrail && trail < 0) trail = a;
+  }
+  ASSERT_GE(lead, 0);
+  ASSERT_GE(trail, 0);
+  EXPECT_TRUE(checker_->isCrossing(lead));
+  EXPECT_FALSE(checker_->isCrossing(forward_));
+  EXPECT_TRUE(checker_->checkStep(support_, standing_, lead).valid());
+  // A lead from a long forward step (feet not side by side), a regular step or another lead after a lead, and a
+  // trail without one: the pairing refuses them before any volume is checked.
+  EXPECT_EQ(checker_->checkStep(support_, forward_, lead).status, StepStatus::kUnreachable);
+  EXPECT_EQ(checker_->checkStep(support_, lead, forward_).status, StepStatus::kUnreachable);
+  EXPECT_EQ(checker_->checkStep(support_, lead, lead).status, StepStatus::kUnreachable);
+  EXPECT_EQ(checker_->checkStep(support_, standing_, trail).status, StepStatus::kUnreachable);
+  EXPECT_TRUE(checker_->follows(lead, trail));
+  EXPECT_TRUE(checker_->checkStep(support_, lead, trail).valid());
+  EXPECT_TRUE(checker_->checkStep(support_, trail, forward_).valid());
+  // The lead lands beyond every regular landing.
+  double longest_regular = 0.0;
+  for (int a = 0; a < checker_->actionCount(); ++a)
+    if (!checker_->isCrossing(a)) longest_regular = std::max(longest_regular, checker_->actions().action(a).landing.x);
+  EXPECT_GT(checker_->actions().action(lead).landing.x, longest_regular + 0.05);
 }
 
 TEST_F(EnvironmentStepCheckerTest, PlacementRespectsFloorZonesAndBounds) {

@@ -33,15 +33,69 @@ TEST(ActionSet, DenseGridWithinBoundsAndNoOverlap) {
   ASSERT_TRUE(p.validate(&error)) << error;
   const ActionSet set = ActionSet::enumerate(c, p);
   EXPECT_GE(set.size(), 2000u);
-  EXPECT_EQ(set.size(), set.poses().size() * p.apex_levels.size());
+  size_t regular_poses = 0, regular = 0;
+  for (ActionKind k : set.poseKinds()) regular_poses += k == ActionKind::kRegular;
   for (const auto& a : set.actions()) {
     EXPECT_TRUE(solesClear(a.landing, c.sole_length, c.sole_width, p.sole_clearance));
+    if (a.kind != ActionKind::kRegular) continue;
+    ++regular;
     EXPECT_GE(a.landing.x, p.x_min - 1e-9);
     EXPECT_LE(a.landing.x, p.x_max + 1e-9);
     EXPECT_GT(a.landing.y, 0.0);
     EXPECT_LE(a.apex_height, 0.25 + 1e-9);
   }
+  EXPECT_EQ(regular, regular_poses * p.apex_levels.size());
   EXPECT_NEAR(set.actions().back().apex_height, 0.25, 1e-12);
+}
+
+TEST(ActionSet, CrossingFamilyIsSparseLongAndHigh) {
+  const RobotConfig c = hrp2Like();
+  const ActionSetParameters p = ActionSetParameters::forRobot(c);
+  const ActionSet set = ActionSet::enumerate(c, p);
+  size_t leads = 0, trails = 0;
+  for (const auto& a : set.actions()) {
+    if (a.kind == ActionKind::kRegular) continue;
+    EXPECT_GE(a.apex_height, p.cross_apex_min);
+    EXPECT_NEAR(a.landing.y, c.feet_separation, 0.03 + 1e-9);
+    EXPECT_LE(std::abs(a.landing.yaw), p.cross_yaw_max + 1e-9);
+    if (a.kind == ActionKind::kCrossingLead) {
+      ++leads;
+      EXPECT_GT(a.landing.x, p.x_max + 0.05);
+      EXPECT_LE(a.landing.x, 0.39 / 0.24 * c.sole_length + 1e-9);  // the gait's obstacle-step reach (0.24 m soles)
+    } else {
+      ++trails;
+      EXPECT_LE(std::abs(a.landing.x), p.cross_from_x + 1e-9);  // beside the lead foot, or nearly
+    }
+  }
+  EXPECT_GT(leads, 0u);
+  EXPECT_GT(trails, 0u);
+  EXPECT_LT(leads + trails, set.size() / 10);  // a sparse addition to the grid
+  // The pairing rule.
+  const int stand = set.standingAction(c.feet_separation);
+  const int far = set.nearest({0.24, c.feet_separation, 0.0}, 0.05);
+  int lead = -1, trail = -1;
+  for (int a = 0; a < static_cast<int>(set.size()); ++a) {
+    if (set.kind(a) == ActionKind::kCrossingLead && lead < 0) lead = a;
+    if (set.kind(a) == ActionKind::kCrossingTrail && trail < 0) trail = a;
+  }
+  EXPECT_FALSE(set.isCrossing(stand));
+  EXPECT_TRUE(set.canFollow(stand, lead));
+  EXPECT_FALSE(set.canFollow(far, lead));
+  EXPECT_TRUE(set.canFollow(lead, trail));
+  EXPECT_FALSE(set.canFollow(lead, stand));
+  EXPECT_FALSE(set.canFollow(stand, trail));
+  EXPECT_FALSE(set.canFollow(trail, lead));
+  EXPECT_TRUE(set.canFollow(trail, far));
+  // Without the family, the grid alone.
+  ActionSetParameters off = p;
+  off.crossing = false;
+  for (const auto& a : ActionSet::enumerate(c, off).actions()) EXPECT_EQ(a.kind, ActionKind::kRegular);
+  // Bounds scale with the robot.
+  RobotConfig small = c;
+  small.feet_separation = 0.095;
+  const ActionSetParameters half = ActionSetParameters::forRobot(small);
+  EXPECT_NEAR(half.cross_x_max, 0.5 * p.cross_x_max, 1e-12);
+  EXPECT_NEAR(half.cross_from_x, 0.5 * p.cross_from_x, 1e-12);
 }
 
 TEST(ActionSet, ApplyMirrorsForTheRightSwing) {
@@ -71,4 +125,12 @@ TEST(ActionSet, ParametersAreValidated) {
   p = ActionSetParameters();
   p.apex_levels = {0.6};
   EXPECT_FALSE(p.validate(&error));
+  p = ActionSetParameters();
+  p.cross_x_min = p.x_max;  // a crossing must land beyond the grid
+  EXPECT_FALSE(p.validate(&error));
+  p = ActionSetParameters();
+  p.apex_levels = {0.05, 0.10};  // no level high enough for a crossing
+  EXPECT_FALSE(p.validate(&error));
+  p.crossing = false;
+  EXPECT_TRUE(p.validate(&error)) << error;
 }

@@ -8,6 +8,7 @@
 #include "replan_core/environment/floor_zones.h"
 #include "replan_core/environment/occupancy_map.h"
 #include "replan_core/planner/environment_step_checker.h"
+#include "replan_core/planner/footstep_planner.h"
 #include "replan_core/replanner/replanner.h"
 #include "replan_core/swept_volume/sampled_motion_checker.h"
 #include "replan_core/swept_volume/swept_volume_builder.h"
@@ -17,7 +18,33 @@ using namespace replan;
 
 namespace {
 
-/// One small action set for the whole file (4 x 2 x 3 poses, 2 apex levels), built once and cached on disk; or,
+/// The small set's parameters: 4 x 2 x 3 regular poses at 2 apex levels, and a small crossing family (lead landings
+/// 0.33 and 0.39 m ahead, trail landings 3 cm behind the lead foot, at the feet separation and 3 cm wider, straight, at the 0.20 m apex).
+ActionSetParameters smallParams(const RobotConfig& robot) {
+  ActionSetParameters ap;
+  ap.x_min = -0.10;
+  ap.x_max = 0.20;
+  ap.x_step = 0.10;
+  ap.y_min = robot.feet_separation;
+  ap.y_max = robot.feet_separation + 0.10;
+  ap.y_step = 0.10;
+  ap.yaw_min = -0.2;
+  ap.yaw_max = 0.2;
+  ap.yaw_step = 0.2;
+  ap.apex_levels = {0.05, 0.20};
+  ap.cross_x_min = 0.33;
+  ap.cross_x_max = 0.39;
+  ap.cross_x_step = 0.06;
+  ap.trail_x_min = -0.03;
+  ap.trail_x_max = 0.0;
+  ap.cross_y_min = robot.feet_separation;
+  ap.cross_y_max = robot.feet_separation + 0.03;
+  ap.cross_y_step = 0.03;
+  ap.cross_yaw_max = 0.0;
+  return ap;
+}
+
+/// One small action set for the whole file (smallParams), built once and cached on disk; or,
 /// with `long_turned_steps`, forward steps out to the planner's longest, widest and most turned ones (x 0 to 0.24 m,
 /// y 0.16 to 0.28 m, yaw ±0.3 rad: the full set's bounds) at the normal apex.
 struct Volumes {
@@ -46,18 +73,9 @@ struct Volumes {
     generator = std::make_shared<WalkingPatternGenerator>(robot, gait);
     bodies = std::make_shared<RobotBodies>();
     if (!RobotBodies::fromRobot(robot, bodies.get(), &error)) return;
-    ActionSetParameters ap;
-    ap.x_min = -0.10;
-    ap.x_max = 0.20;
-    ap.x_step = 0.10;
-    ap.y_min = robot->config.feet_separation;
-    ap.y_max = robot->config.feet_separation + 0.10;
-    ap.y_step = 0.10;
-    ap.yaw_min = -0.2;
-    ap.yaw_max = 0.2;
-    ap.yaw_step = 0.2;
-    ap.apex_levels = {0.05, 0.20};
+    ActionSetParameters ap = smallParams(robot->config);
     if (long_turned_steps) {
+      ap.crossing = false;
       ap.x_min = 0.0;
       ap.x_max = 0.24;
       ap.x_step = 0.08;
@@ -78,6 +96,14 @@ struct Volumes {
     if (st != SweptVolumeStatus::kOk) set.reset();
   }
 };
+
+/// The volumes a check of step (prev, action) uses: up(prev's pose) and down(action), or down(action) alone for a
+/// crossing lead (it holds the whole swing).
+std::vector<const VolumeRange*> stepVolumes(const Volumes& v, int prev, int action) {
+  const ActionSet& set = v.set->actions();
+  if (set.kind(action) == ActionKind::kCrossingLead) return {&v.set->downVolume(action)};
+  return {&v.set->upVolume(set.action(prev).pose_index), &v.set->downVolume(action)};
+}
 
 /// A walk of actions from the standing stance at the origin, the first swing left.
 struct Walk {
@@ -123,7 +149,7 @@ double protrusion(const Volumes& v, const LowerBodyTrajectory& traj, const std::
   const int prev = step == 0 ? set.standingAction(v.robot->config.feet_separation) : actions[step - 1];
   const auto& bodies = v.bodies->bodies();
   std::vector<std::vector<const VolumePiece*>> pieces(bodies.size());
-  for (const VolumeRange* r : {&v.set->upVolume(set.action(prev).pose_index), &v.set->downVolume(actions[step])})
+  for (const VolumeRange* r : stepVolumes(v, prev, actions[step]))
     for (uint32_t k = 0; k < r->piece_count; ++k) {
       const VolumePiece& piece = v.set->pieces()[r->first_piece + k];
       pieces[static_cast<size_t>(piece.link)].push_back(&piece);
@@ -175,7 +201,7 @@ std::string outside(const Volumes& v, const Walk& w, size_t step, double t, cons
     Eigen::Vector3d p = inv * (poses[static_cast<size_t>(v.bodies->bodies()[static_cast<size_t>(b)].link)] * c);
     if (mirror) p.y() = -p.y();
     double best = 1e9;
-    for (const VolumeRange* r : {&v.set->upVolume(set.action(prev).pose_index), &v.set->downVolume(w.actions[step])})
+    for (const VolumeRange* r : stepVolumes(v, prev, w.actions[step]))
       for (uint32_t k = 0; k < r->piece_count; ++k) {
         const VolumePiece& piece = v.set->pieces()[r->first_piece + k];
         if (piece.link != slot) continue;
@@ -202,11 +228,62 @@ TEST(SweptVolumes, BuiltFromTheGaitWithinTheRobotsBounds) {
     EXPECT_TRUE(solesClear(set.action(a).landing, v.robot->config.sole_length, v.robot->config.sole_width, 0.0));
     EXPECT_GT(v.set->downVolume(a).piece_count, 10u);
   }
-  // Every kept action walks without joint-limit violation after the standing stance.
+  // Every kept action walks without joint-limit violation after the standing stance (a crossing as a pair: lead,
+  // then trail).
+  int lead = -1, trail = -1;
+  for (int a = 0; a < static_cast<int>(set.size()); ++a) {
+    if (set.kind(a) == ActionKind::kCrossingLead && lead < 0) lead = a;
+    if (set.kind(a) == ActionKind::kCrossingTrail && trail < 0) trail = a;
+  }
+  ASSERT_GE(lead, 0) << "no crossing lead action kept";
+  ASSERT_GE(trail, 0) << "no crossing trail action kept";
   for (int a = 0; a < static_cast<int>(set.size()); ++a) {
     Walk w;
-    EXPECT_TRUE(walkActions(v, {a, stand}, &w)) << "action " << a;
+    std::vector<int> walk = {a, stand};
+    if (set.kind(a) == ActionKind::kCrossingLead) walk = {a, trail, stand};
+    if (set.kind(a) == ActionKind::kCrossingTrail) walk = {lead, a, stand};
+    for (size_t i = 1; i < walk.size(); ++i) EXPECT_TRUE(set.canFollow(walk[i - 1], walk[i]));
+    EXPECT_TRUE(walkActions(v, walk, &w)) << "action " << a << " (" << toString(set.kind(a)) << ")";
   }
+}
+
+// The crossing family is there, within the gait's limits: leads land beyond the grid, far enough ahead to put a sole
+// past a 5 cm bar in front of the support toe, at an apex above a 15 cm bar; they follow only feet side by side, and
+// only trails follow them.
+TEST(SweptVolumes, CrossingActionsLandBeyondABarAndPairUp) {
+  const Volumes& v = Volumes::get();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSet& set = v.set->actions();
+  const ActionSetParameters ap = smallParams(v.robot->config);
+  const int stand = set.standingAction(v.robot->config.feet_separation);
+  int leads = 0, trails = 0, regular_forward = -1;
+  double longest = 0.0;
+  for (int a = 0; a < static_cast<int>(set.size()); ++a) {
+    const FootstepAction& f = set.action(a);
+    if (f.kind == ActionKind::kRegular) {
+      EXPECT_LE(f.landing.x, ap.x_max + 1e-9);
+      if (f.landing.x > 0.15 && std::abs(f.landing.yaw) < 1e-9) regular_forward = a;
+      continue;
+    }
+    EXPECT_GE(f.apex_height, 0.15 + 0.015);
+    if (f.kind == ActionKind::kCrossingLead) {
+      ++leads;
+      longest = std::max(longest, f.landing.x);
+      EXPECT_TRUE(set.canFollow(stand, a));
+      if (regular_forward >= 0) EXPECT_FALSE(set.canFollow(regular_forward, a));  // feet not side by side
+      EXPECT_FALSE(set.canFollow(a, stand));
+      EXPECT_FALSE(set.canFollow(a, a));
+    } else {
+      ++trails;
+      EXPECT_FALSE(set.canFollow(stand, a));
+      EXPECT_TRUE(set.canFollow(a, stand));
+    }
+  }
+  EXPECT_GE(leads, 2);
+  EXPECT_GE(trails, 1);
+  // Gap between the support toe and the landing heel of the longest: a 5 cm bar and 1.5 cm of margin on each side
+  // fit in it.
+  EXPECT_GE(longest - v.robot->config.sole_length, 0.05 + 2 * 0.015 - 1e-9);
 }
 
 TEST(SweptVolumes, CacheIsKeyedByContent) {
@@ -226,17 +303,7 @@ TEST(SweptVolumes, CacheIsKeyedByContent) {
   SweptVolumeSet again;
   BuildReport report;
   std::string error;
-  ActionSetParameters small;
-  small.x_min = -0.10;
-  small.x_max = 0.20;
-  small.x_step = 0.10;
-  small.y_min = v.robot->config.feet_separation;
-  small.y_max = v.robot->config.feet_separation + 0.10;
-  small.y_step = 0.10;
-  small.yaw_min = -0.2;
-  small.yaw_max = 0.2;
-  small.yaw_step = 0.2;
-  small.apex_levels = {0.05, 0.20};
+  const ActionSetParameters small = smallParams(v.robot->config);
   SweptVolumeParameters two;
   two.threads = 2;
   ASSERT_EQ(loadOrBuildSweptVolumes(v.bodies, v.gait, small, motionSourceFor(v.generator), two,
@@ -265,9 +332,21 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
     std::mt19937 rng(seed);
     std::uniform_int_distribution<int> pick(0, static_cast<int>(set.size()) - 1);
     std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<int> leads;
+    for (int a = 0; a < static_cast<int>(set.size()); ++a)
+      if (set.kind(a) == ActionKind::kCrossingLead) leads.push_back(a);
     while (t->trials < quota) {
+      // Sequences the planner may take (ActionSet::canFollow); a crossing lead, where it may follow, one time in
+      // three, so that crossings make a good share of the steps.
       std::vector<int> actions;
-      for (int i = 0; i < 10; ++i) actions.push_back(pick(rng));
+      for (int i = 0; i < 10; ++i) {
+        const int prev = i == 0 ? stand : actions.back();
+        int a = -1;
+        if (!leads.empty() && set.canFollow(prev, leads.front()) && u(rng) < 1.0 / 3.0)
+          a = leads[rng() % leads.size()];
+        while (a < 0 || !set.canFollow(prev, a)) a = pick(rng);
+        actions.push_back(a);
+      }
       Walk w;
       if (!walkActions(v, actions, &w)) {
         ++t->walks_failed;
@@ -465,4 +544,98 @@ TEST(SweptVolumes, PlannedBoundedHorizonWalksAreAcceptedAndCoveredByTheVolumes) 
   EXPECT_LT(later_cuts, walks / 2);
   // The walks include the case that was refused, or this test would prove nothing about it.
   EXPECT_GE(stretched_walks, 1);
+}
+
+namespace {
+
+/// A plan of the small set's planner from standing at the origin to `goal` in `map`, walked by the gait.
+struct PlannedWalk {
+  PlanResult plan;
+  std::vector<int> actions;
+  LowerBodyTrajectory traj;
+  GaitStatus gait = GaitStatus::kOk;
+  std::string why;
+};
+
+PlannedWalk planAndWalk(const Volumes& v, std::shared_ptr<OccupancyMap> map, const Eigen::AlignedBox2d& floor,
+                        const Pose2D& goal, const PlannerParameters& pp) {
+  auto checker = std::make_shared<EnvironmentStepChecker>(v.set, map, std::make_shared<FloorZones>(), v.robot->config,
+                                                          floor);
+  FootstepPlanner planner(checker, pp);
+  PlanRequest req;
+  stanceAround(Pose2D(), v.robot->config.feet_separation, &req.left, &req.right);
+  req.goal = goal;
+  PlannedWalk out;
+  out.plan = planner.plan(req);
+  std::vector<Footstep> feet;
+  for (const PlannedStep& s : out.plan.steps) {
+    out.actions.push_back(s.action);
+    feet.push_back(s.foot);
+  }
+  if (out.plan.status == PlanStatus::kSolved)
+    out.gait = v.generator->generate(v.generator->standingState(Pose2D()), feet, 0, &out.traj, &out.why);
+  return out;
+}
+
+}  // namespace
+
+// A bar across the whole floor, 5 cm deep and 8 cm high: no regular action lands beyond it, so the plan must cross
+// it with a lead and a trail action. The gait walks the plan within the joint limits, every body stays inside the
+// volumes of its steps, and the legs' exact geometry every 1 ms touches nothing.
+TEST(SweptVolumes, PlannerStepsOverABarAndThePlanPassesTheExactCheck) {
+  const Volumes& v = Volumes::get();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSet& set = v.set->actions();
+  auto map = std::make_shared<OccupancyMap>();
+  ASSERT_EQ(map->setObstacle("bar", ObstacleShape::box(0.05, 3.0, 0.08),
+                             ObstaclePose::fromXyzRpy(0.45, 0.0, 0.04, 0, 0, 0)),
+            MapStatus::kOk);
+  const Eigen::AlignedBox2d floor(Eigen::Vector2d(-1.0, -1.2), Eigen::Vector2d(2.0, 1.2));
+  PlannerParameters pp;
+  pp.time_budget = 10.0;  // generous: the machine is shared; nothing below depends on time
+  pp.improvement_time = 0.0;
+  const PlannedWalk w = planAndWalk(v, map, floor, Pose2D(1.1, 0.0, 0.0), pp);
+  ASSERT_EQ(w.plan.status, PlanStatus::kSolved) << w.plan.message;
+  ASSERT_EQ(w.gait, GaitStatus::kOk) << w.why;
+  int leads = 0;
+  for (size_t i = 0; i < w.actions.size(); ++i) {
+    const int prev = i == 0 ? set.standingAction(v.robot->config.feet_separation) : w.actions[i - 1];
+    EXPECT_TRUE(set.canFollow(prev, w.actions[i])) << "step " << i;
+    leads += set.kind(w.actions[i]) == ActionKind::kCrossingLead;
+    // No sole on the bar (x 0.425 to 0.475).
+    EXPECT_GT(std::abs(w.plan.steps[i].foot.pose.x - 0.45), 0.025 + 0.5 * v.robot->config.sole_length - 0.01);
+  }
+  EXPECT_EQ(leads, 1) << "one crossing (lead then trail) passes the bar";
+  EXPECT_EQ(w.traj.checks.joint_limit_violations, 0);
+  EXPECT_LE(w.traj.checks.max_joint_speed_ratio, 1.0);
+  SampledMotionChecker exact(v.bodies, map->fclTree());
+  for (size_t i = 0; i < w.actions.size(); ++i) {
+    double t0, t1, t_hit = 0.0;
+    std::string body, where;
+    stepSpan(w.traj, i, v.gait.double_support, &t0, &t1);
+    EXPECT_FALSE(exact.collides(w.traj, t0, t1, 0.001, false, &t_hit, &body))
+        << "step " << i << " (" << toString(set.kind(w.actions[i])) << "): " << body << " at " << t_hit - t0;
+    EXPECT_EQ(protrusion(v, w.traj, w.actions, i, &where), 0.0)
+        << "step " << i << " (" << toString(set.kind(w.actions[i])) << "): " << where;
+  }
+}
+
+// On open floor the planner, with its anytime improvement, walks regular steps only: a crossing costs more than the
+// regular steps over the same distance, and ranks behind them.
+TEST(SweptVolumes, PlannerPrefersRegularStepsOnOpenFloor) {
+  const Volumes& v = Volumes::get();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSet& set = v.set->actions();
+  auto map = std::make_shared<OccupancyMap>();
+  const Eigen::AlignedBox2d floor(Eigen::Vector2d(-1.0, -1.5), Eigen::Vector2d(3.0, 1.5));
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    PlannerParameters pp;
+    pp.time_budget = 5.0;
+    pp.improvement_time = 0.5;
+    pp.max_iterations = 3000;  // the same plan whatever the machine's load
+    pp.seed = seed;
+    const PlannedWalk w = planAndWalk(v, map, floor, Pose2D(2.0, 0.0, 0.0), pp);
+    ASSERT_EQ(w.plan.status, PlanStatus::kSolved) << w.plan.message;
+    for (int a : w.actions) EXPECT_FALSE(set.isCrossing(a)) << "seed " << seed << ": " << toString(set.kind(a));
+  }
 }

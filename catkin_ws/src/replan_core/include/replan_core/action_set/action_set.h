@@ -6,8 +6,19 @@
 /// swing uses the mirror image (y → −y, θ → −θ). Bounds come from the robot: the grid is cut to poses where the
 /// soles keep a clearance, and the swept-volume builder keeps only actions that the gait module walks without
 /// IK failure or joint-limit violation.
+///
+/// Besides the grid ("regular" actions) the set holds a sparse crossing family for stepping over a bar: the
+/// regular landings stop at about one sole length ahead, so no regular step puts the swing sole beyond a bar in
+/// front of the support toe. A crossing is a pair of actions:
+/// - a lead action lands the swing foot far ahead (about 1.25 to 1.5 sole lengths) at a high apex, from feet side
+///   by side (the previous action's landing within CrossingRule's box around the stance);
+/// - a trail action then brings the other foot from behind to beside it, at a high apex.
+/// A lead action follows only a regular action inside the box, must be followed by a trail action, and a trail
+/// action only follows a lead one (ActionSet::canFollow). The lead action's volume holds its whole swing, so its
+/// check does not use the stance's lift-off half (which covers the regular next steps, blocked by the bar).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,11 +27,24 @@
 
 namespace replan {
 
+/// Which family an action belongs to (see the file comment).
+enum class ActionKind : int32_t { kRegular = 0, kCrossingLead = 1, kCrossingTrail = 2 };
+const char* toString(ActionKind k);
+
+/// Where the previous action must have landed (left-swing form) for a lead crossing action to follow it.
+struct CrossingRule {
+  double from_x_min = 0.0, from_x_max = 0.0;  ///< m, x of the previous landing
+  double y_min = 0.0, y_max = 0.0;     ///< m
+  double yaw_max = 0.0;                ///< rad, |yaw| at most this
+  bool contains(const Pose2D& landing) const;
+};
+
 struct FootstepAction {
   Pose2D landing;            ///< swing sole centre in the support sole frame, for a left swing foot
   double apex_height = 0.0;  ///< m above the floor
   int pose_index = -1;       ///< index of `landing` in ActionSet::poses(); apex levels of one pose share it
   int apex_level = -1;       ///< index into ActionSetParameters::apex_levels
+  ActionKind kind = ActionKind::kRegular;
 };
 
 struct ActionSetParameters {
@@ -29,19 +53,39 @@ struct ActionSetParameters {
   double yaw_min = -0.30, yaw_max = 0.30, yaw_step = 0.075;    ///< rad
   std::vector<double> apex_levels = {0.05, 0.10, 0.17, 0.25};  ///< m
   double sole_clearance = 0.02;                                ///< m, minimal gap between the two soles at landing
+  // ---- the crossing family (hrp2c values; scaled like the grid) ----
+  bool crossing = true;  ///< enumerate the crossing family
+  /// m, lead landings forward: past a 5 cm bar (8 cm of 2 cm map cells) with the volumes' margins on both sides
+  /// (0.39 m leaves a 15 cm gap between the soles), within what the gait walks from beside (0.39 m at apexes from
+  /// 0.12 m; the bound of its obstacle steps)
+  double cross_x_min = 0.33, cross_x_max = 0.39, cross_x_step = 0.03;
+  /// m, trail landings forward: beside the lead foot, or 3 cm behind it (a shorter trailing swing after the longest
+  /// leads: the trailing foot swings from as far behind as the lead landed)
+  double trail_x_min = -0.03, trail_x_max = 0.0;
+  double cross_y_min = 0.16, cross_y_max = 0.22, cross_y_step = 0.03;  ///< m, both families, and the lead's box
+  double cross_yaw_max = 0.075, cross_yaw_step = 0.075;                 ///< rad, both families, and the lead's box
+  /// m, CrossingRule::from_x_min/max: the feet side by side before a lead, the swing foot up to this far behind (not
+  /// ahead: its toe would come closer to the bar than the support's)
+  double cross_from_x = 0.03;
+  double cross_apex_min = 0.15;  ///< m, crossing actions take the apex levels from this one up
   /// The defaults scaled to a robot: ranges in proportion to its feet separation (hrp2c: 0.19 m).
   static ActionSetParameters forRobot(const RobotConfig& config);
   bool validate(std::string* error) const;
+  /// The rule a lead action's previous landing obeys, from the parameters above.
+  CrossingRule crossingRule() const;
 };
 
 class ActionSet {
  public:
   ActionSet() = default;
-  /// Every grid pose whose soles keep the clearance, with every apex level. No gait check yet.
+  /// Every grid pose whose soles keep the clearance, with every apex level, then (when params.crossing) the lead
+  /// and trail poses with the apex levels from cross_apex_min up. No gait check yet.
   static ActionSet enumerate(const RobotConfig& config, const ActionSetParameters& params);
-  /// Builds a set from explicit poses and apex levels (e.g. after the gait check, or from the cache).
+  /// Builds a set from explicit poses and apex levels (e.g. after the gait check, or from the cache). `pose_kinds`
+  /// (parallel to `poses`; empty: all regular) and `rule` describe the crossing family.
   static ActionSet fromPoses(const std::vector<Pose2D>& poses, const std::vector<double>& apex_levels,
-                             const std::vector<std::pair<int, int>>& actions);
+                             const std::vector<std::pair<int, int>>& actions,
+                             const std::vector<ActionKind>& pose_kinds = {}, const CrossingRule& rule = {});
 
   size_t size() const { return actions_.size(); }
   bool valid(int id) const { return id >= 0 && id < static_cast<int>(actions_.size()); }
@@ -51,12 +95,20 @@ class ActionSet {
   const std::vector<double>& apexLevels() const { return apex_levels_; }
   /// Ids of the actions landing at pose `pose_index`, one per apex level that survived.
   const std::vector<int>& actionsAtPose(int pose_index) const { return by_pose_[static_cast<size_t>(pose_index)]; }
+  /// Family of each pose (all the apex levels of one pose share it).
+  const std::vector<ActionKind>& poseKinds() const { return pose_kinds_; }
+  const CrossingRule& crossingRule() const { return rule_; }
+  ActionKind kind(int id) const { return action(id).kind; }
+  bool isCrossing(int id) const { return action(id).kind != ActionKind::kRegular; }
+  /// The pairing rule of the crossing family (file comment): may `action` be taken right after `previous`?
+  /// Real-time safe.
+  bool canFollow(int previous, int action) const;
 
   /// The landing pose of `action` relative to the support sole, for the given support side.
   Pose2D relativeLanding(Side support_side, int action) const;
   /// The world footstep that `action` makes from support sole `support` on side `support_side`.
   Footstep apply(const Pose2D& support, Side support_side, int action) const;
-  /// The action whose landing is nearest to `relative` (a left-swing pose; metric: metres, yaw scaled by
+  /// The regular action whose landing is nearest to `relative` (a left-swing pose; metric: metres, yaw scaled by
   /// 0.2 m/rad) at the apex level nearest to `apex`.
   int nearest(const Pose2D& relative, double apex) const;
   /// The action nearest to the standing stance (feet parallel at `feet_separation`), lowest apex: the
@@ -69,6 +121,8 @@ class ActionSet {
   std::vector<double> apex_levels_;
   std::vector<FootstepAction> actions_;
   std::vector<std::vector<int>> by_pose_;
+  std::vector<ActionKind> pose_kinds_;
+  CrossingRule rule_;
 };
 
 /// True when the two sole rectangles, support at the origin and swing at `relative`, are at least `clearance`

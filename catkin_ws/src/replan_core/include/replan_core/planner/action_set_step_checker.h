@@ -26,6 +26,11 @@ class ActionSetStepChecker : public StepChecker {
   /// Placement of both soles, and the standing legs (a box over each sole up to the waist) against the map.
   StepValidity checkStance(const Footstep& left, const Footstep& right) const override;
   int stanceAction(const Footstep& support, const Footstep& other) const override;
+  /// ActionSet::canFollow.
+  bool follows(int previous_action, int action) const override;
+  /// A crossing lead action (its swept volume holds its whole swing).
+  bool ownsLiftOff(int action) const override;
+  bool isCrossing(int action) const override;
   Eigen::AlignedBox2d floorBounds() const override { return floor_; }
   double feetSeparation() const override { return separation_; }
 

@@ -15,7 +15,8 @@ Pose2D stanceCentre(const Footstep& support, double separation);
 
 class ActionTable {
  public:
-  ActionTable(const StepChecker& checker, double separation);
+  /// `crossing_step_cost`: what a crossing action (StepChecker::isCrossing) costs on top of 1.
+  ActionTable(const StepChecker& checker, double separation, double crossing_step_cost = 0.0);
 
   int size() const { return static_cast<int>(landing_[0].size()); }
   double separation() const { return separation_; }
@@ -27,8 +28,14 @@ class ActionTable {
   double apex(int action) const { return apex_[action]; }
   /// Actions that put the swing foot parallel beside the support foot, lowest apex first (may be empty).
   const std::vector<int>& closingActions(Side support) const { return closing_[idx(support)]; }
-  /// Largest stance-centre displacement of one step (m): steps to go >= distance / this.
+  /// Largest stance-centre displacement of one step per unit of its cost (m): cost to go >= distance / this.
   double maxCentreAdvance() const { return max_advance_; }
+  bool isCrossing(int action) const { return crossing_[action] != 0; }
+  bool ownsLiftOff(int action) const { return own_lift_off_[action] != 0; }
+  /// Plan cost of one step: 1, plus the crossing cost for a crossing action.
+  double stepCost(int action) const { return step_cost_[action]; }
+  /// The actions that own their lift-off (may leave a stance whose lift-off collides).
+  const std::vector<int>& ownLiftOffActions() const { return own_lift_off_actions_; }
 
  private:
   static int idx(Side s) { return static_cast<int>(s); }
@@ -37,6 +44,9 @@ class ActionTable {
   std::vector<Pose2D> centre_[2];
   std::vector<int> closing_[2];
   std::vector<double> apex_;
+  std::vector<char> crossing_, own_lift_off_;
+  std::vector<double> step_cost_;
+  std::vector<int> own_lift_off_actions_;
   double max_advance_ = 0.0;
 };
 

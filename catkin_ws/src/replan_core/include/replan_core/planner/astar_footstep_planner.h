@@ -17,6 +17,7 @@ struct AstarParameters {
   double length_weight = 0.5;     ///< same cost as the RRT: steps + length_weight * path length
   double lattice_xy = 0.05;       ///< m, stance-centre cells for duplicate detection
   double lattice_yaw = 0.10;      ///< rad
+  double crossing_step_cost = PlannerParameters().crossing_step_cost;  ///< same as the RRT's
   bool validate(std::string* error) const;
 };
 

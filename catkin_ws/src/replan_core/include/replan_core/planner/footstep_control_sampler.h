@@ -16,7 +16,8 @@ namespace replan {
 class FootstepControlSampler : public ompl::control::DirectedControlSampler {
  public:
   FootstepControlSampler(const ompl::control::SpaceInformation* si, std::shared_ptr<const StepChecker> checker,
-                         std::shared_ptr<const ActionTable> table, double yaw_weight, int checks_per_extension);
+                         std::shared_ptr<const ActionTable> table, double yaw_weight, int checks_per_extension,
+                         double crossing_rank_penalty = 0.0);
 
   /// OMPL interface: `dest` holds the target on entry and the reached state on success. Returns 1 (one step) on
   /// success, 0 when none of the best-ranked actions is valid. The step's volume depends on the previous control;
@@ -29,8 +30,11 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
   /// The planner's entry point: like sampleTo, but skips the actions marked in `used` (already expanded or known
   /// invalid from this source; empty = none) and marks every action it checks. Returns the chosen action or -1.
   /// `lift_off_free`: the source's checkLiftOff() is known valid, so each step is checked without it.
+  /// `own_lift_off_only`: the source's checkLiftOff() collides, so only actions that own their lift-off can leave it.
+  /// Actions that do not follow `previous_action` (StepChecker::follows) are skipped unchecked; crossing actions rank
+  /// crossing_rank_penalty m behind.
   int bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre, std::vector<bool>* used,
-                      StepValidity* last_failure, bool lift_off_free = false);
+                      StepValidity* last_failure, bool lift_off_free = false, bool own_lift_off_only = false);
 
   int64_t checks() const { return checks_; }
 
@@ -42,6 +46,7 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
   std::shared_ptr<const ActionTable> table_;
   double yaw_weight_;
   int checks_per_extension_;
+  double crossing_rank_penalty_;
   int64_t checks_ = 0;
   std::vector<std::pair<double, int>> ranked_;  ///< preallocated ranking buffer
 };

@@ -63,20 +63,26 @@ class FootstepRrt : public ompl::base::Planner {
     int parent = -1;
     int action = -1;  ///< action from the parent (roots: the action that left the start stance)
     int steps = 0;
+    double step_cost = 0.0;  ///< sum of ActionTable::stepCost() from the root
     double length = 0.0;
     double cost = 0.0;
     std::vector<bool> used;      ///< by action: already expanded from here or found invalid (empty = none)
     bool bounded = false;        ///< an extension from here failed: its dynamic domain applies
     bool lift_off_free = false;  ///< checkLiftOff() found valid (every landing the tree keeps; roots when checked)
+    /// checkLiftOff() collides, but an action that owns its lift-off may leave (a crossing lead from feet side by
+    /// side right behind a bar); only those are tried from here.
+    bool own_lift_off_only = false;
   };
   double heuristicSteps(const Pose2D& centre) const;
+  /// After a landing by `action` whose checkLiftOff() collides: can an action that owns its lift-off still leave?
+  bool ownLiftOffFollows(int action) const;
   bool tryClose(int motion_index);
   /// Grows one tree until a solution improves the best (returns true) or a limit fires (sets *stop).
   bool growTree(const ompl::base::PlannerTerminationCondition& ptc, bool* stop);
   void recordSolution(int motion_index, const Footstep& closing, int closing_action, double cost, double length);
   void storeSolution(int root, const std::vector<std::pair<Footstep, int>>& steps, double cost, double length);
   /// The cheapest valid closing step from `support` that lands within the goal tolerance and beats the best plan.
-  bool closeFrom(const Footstep& support, int previous_action, int steps, double length, const Pose2D& mid,
+  bool closeFrom(const Footstep& support, int previous_action, double step_cost, double length, const Pose2D& mid,
                  Footstep* closing, int* action, double* cost, double* length_out);
   /// Re-steers the best plan by pursuing its stance centres `lookahead` m ahead; keeps the result if it is cheaper.
   bool smoothBest(double lookahead);

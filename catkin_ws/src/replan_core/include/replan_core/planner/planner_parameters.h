@@ -23,6 +23,15 @@ struct PlannerParameters {
   /// than this from it, when it is their nearest stance, are skipped. Stances along walls otherwise draw most
   /// samples and fail them all. Until the first solution only. 0: off.
   double dynamic_domain = 0.5;
+  /// Cost of a crossing action (action_set.h) on top of the 1 of every step: a lead and its trail cost 2 + 2 times
+  /// this, more than the regular steps over the same distance, so that the anytime search keeps regular steps
+  /// wherever they pass and crosses only where they are blocked (the A* baseline uses the same cost).
+  double crossing_step_cost = 1.0;
+  /// m added to a crossing action's ranking distance in the directed sampler: it ranks behind the regular landings
+  /// up to this much closer to the target (and, by its high apex, behind those of the normal apex), so extensions
+  /// on open floor take regular steps and reach the crossing actions once the regular ones towards the target are
+  /// used up (blocked).
+  double crossing_rank_penalty = 0.10;
   uint32_t seed = 1;  ///< RNG seed: the same seed and limits give the same plan
 
   /// Checks every range; the error names the parameter.

@@ -9,6 +9,8 @@
 /// - up(pose): the first half of the next swing, lift-off to apex, when the feet stand at `pose` — union
 ///   over next steps at the extremes of the action set and every apex level.
 /// This is DESIGN.md's half-step split applied to our gait: each half depends on one relative foot pose.
+/// A crossing lead action (action_set.h) is the exception: its down volume holds its whole swing, lift-off to the
+/// next lift-off, and its step is down(a) alone; the up volume of its pose covers the trail actions only.
 #pragma once
 
 #include <cstdint>
@@ -48,8 +50,9 @@ const char* toString(SweptVolumeStatus s);
 class SweptVolumeSet {
  public:
   /// Bumped whenever the layout or the way volumes are computed changes.
-  /// 4: the gait's obstacle steps (lift-traverse-lower); 5: down volumes cover x as the last step before a stop.
-  static constexpr uint32_t kFormatVersion = 5;
+  /// 4: the gait's obstacle steps (lift-traverse-lower); 5: down volumes cover x as the last step before a stop;
+  /// 6: the crossing family (pose kinds and the lead's rule stored; a lead action's down volume is its whole swing).
+  static constexpr uint32_t kFormatVersion = 6;
   /// Deepest leaf of a volume's tree (the root at depth 0). addVolume() builds balanced trees, far shallower;
   /// load() rejects deeper ones, so that the checker's fixed-size search stack always suffices.
   static constexpr int kMaxTreeDepth = 40;
