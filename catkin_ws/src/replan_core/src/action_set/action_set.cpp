@@ -80,9 +80,8 @@ bool ActionSetParameters::validate(std::string* error) const {
     if (!(h > 0.0 && h <= 0.5)) return fail("action set: apex levels must lie in (0, 0.5] m");
   if (sole_clearance < 0.0) return fail("action set: sole_clearance must be >= 0");
   if (!crossing) return true;
-  const double cross[] = {cross_x_min,  cross_x_max,    cross_x_step,  trail_x_min,  trail_x_max,
-                          cross_y_min,  cross_y_max,    cross_y_step,  cross_yaw_max, cross_yaw_step,
-                          cross_from_x, cross_apex_min};
+  const double cross[] = {cross_x_min, cross_x_max,  cross_x_step,  trail_x_min,    trail_x_max,  cross_y_min,
+                          cross_y_max, cross_y_step, cross_yaw_max, cross_yaw_step, cross_from_x, cross_apex_min};
   for (double v : cross)
     if (!std::isfinite(v)) return fail("action set: crossing parameters must be finite");
   if (cross_x_min > cross_x_max || trail_x_min > trail_x_max || cross_y_min > cross_y_max)

@@ -45,9 +45,8 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
     // sqrt, not std::hypot: this loop runs over the whole action set at every extension, and hypot's overflow care
     // made it the planner's largest single cost.
     const double dx = c.x - t.x, dy = c.y - t.y;
-    const double d =
-        std::sqrt(dx * dx + dy * dy) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) + kApexWeight * table_->apex(a) +
-        (table_->isCrossing(a) ? crossing_rank_penalty_ : 0.0);
+    const double d = std::sqrt(dx * dx + dy * dy) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) +
+                     kApexWeight * table_->apex(a) + (table_->isCrossing(a) ? crossing_rank_penalty_ : 0.0);
     ranked_.emplace_back(d, a);
   }
   // Only the head of the ranking is ever checked: a min-heap pops it in order without sorting the rest.

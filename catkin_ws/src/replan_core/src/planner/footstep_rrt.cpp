@@ -130,8 +130,7 @@ bool FootstepRrt::ownLiftOffFollows(int action) const {
 }
 
 bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, double step_cost, double length,
-                            const Pose2D& mid,
-                            Footstep* closing, int* action, double* cost_out, double* length_out) {
+                            const Pose2D& mid, Footstep* closing, int* action, double* cost_out, double* length_out) {
   // The closing steps that land within tolerance, the most accurate first: the robot ends a few mm and a few
   // hundredths of a radian off its plan, which must not take a plan at the edge of the tolerance out of it.
   closing_candidates_.clear();
@@ -310,9 +309,9 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const double sep = table_->separation();
   const int64_t checks_before = sampler_.checks();
   const Pose2D aim = travelTarget(stanceCentre(tree_[from_index].support, sep), target);
-  const int a = sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim,
-                                         &tree_[from_index].used, nullptr, tree_[from_index].lift_off_free,
-                                         tree_[from_index].own_lift_off_only);
+  const int a =
+      sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim, &tree_[from_index].used,
+                               nullptr, tree_[from_index].lift_off_free, tree_[from_index].own_lift_off_only);
   stats_.step_checks += sampler_.checks() - checks_before;
   if (a < 0) return kBlocked;
   const Motion& from = tree_[from_index];

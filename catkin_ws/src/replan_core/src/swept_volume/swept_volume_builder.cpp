@@ -229,10 +229,10 @@ struct Corners {
   /// switch joins them (pairs on the segment from the stance to a corner).
   std::vector<std::vector<Pose2D>> previous_extra;
   // The crossing family (action_set.h); empty without it.
-  std::vector<Pose2D> lead_from;                   ///< 8 corners of the box a lead action's previous landing lies in
+  std::vector<Pose2D> lead_from;                     ///< 8 corners of the box a lead action's previous landing lies in
   std::vector<std::vector<Pose2D>> lead_from_extra;  ///< as previous_extra, for lead_from
-  std::vector<std::pair<Pose2D, double>> lead;     ///< 8 lead poses x alternately the lowest and highest crossing apex
-  std::vector<std::pair<Pose2D, double>> trail;    ///< likewise for the trail poses
+  std::vector<std::pair<Pose2D, double>> lead;   ///< 8 lead poses x alternately the lowest and highest crossing apex
+  std::vector<std::pair<Pose2D, double>> trail;  ///< likewise for the trail poses
 };
 
 Pose2D mirrorPose(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
@@ -290,8 +290,7 @@ bool walk(const MotionSource& motion, const Lead& lead, const Pose2D& p, const P
   // could refuse (that would drop x for a reason that is not x's).
   const WalkState rest = motion.standing(Pose2D());
   const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
-  return walkSequence(motion, Side::kLeft, {lead.first, {p, lead.p_apex}, {x, h}, {n, n_apex}, {stance, 0.05}}, w,
-                      why);
+  return walkSequence(motion, Side::kLeft, {lead.first, {p, lead.p_apex}, {x, h}, {n, n_apex}, {stance, 0.05}}, w, why);
 }
 
 struct PoseResult {
@@ -312,12 +311,28 @@ Pose2D lerp(const Pose2D& a, const Pose2D& b, double f) {
 /// stance, then at the stance. A context the gait cannot walk is one the robot never executes; the pulled one
 /// keeps the union as wide as the gait allows. Counts the runs, the failures and the pulled contexts.
 bool walkPulled(const MotionSource& motion, const Lead& lead, const Pose2D& p, const Pose2D& x, double h,
-                const std::pair<Pose2D, double>& n, const Pose2D& stance, Walk* w, PoseResult* r) {
-  for (double f : {1.0, 0.5, 0.0}) {
+                const std::pair<Pose2D, double>& n, const Pose2D& stance, Walk* w, PoseResult* r,
+                double next_fallback_apex = -1.0) {
+  // Pulled towards the stance: p and n together. With a fallback apex (after a lead): p only, and n at that apex
+  // instead of its own, since the trailing foot's stride is the lead's, whatever n's pose.
+  struct Try {
+    double f;
+    bool pull_n;
+    double n_apex;
+  };
+  std::vector<Try> tries = {{1.0, true, n.second}, {0.5, true, n.second}, {0.0, true, n.second}};
+  if (next_fallback_apex > 0.0)
+    tries = {{1.0, false, n.second},
+             {0.0, false, n.second},
+             {1.0, false, next_fallback_apex},
+             {0.0, false, next_fallback_apex}};
+  for (size_t k = 0; k < tries.size(); ++k) {
+    const Try& t = tries[k];
     ++r->runs;
     std::string why;
-    if (walk(motion, lead, lerp(stance, p, f), x, h, lerp(stance, n.first, f), n.second, w, &why)) {
-      if (f < 1.0) ++r->pulled;
+    if (walk(motion, lead, lerp(stance, p, t.f), x, h, t.pull_n ? lerp(stance, n.first, t.f) : n.first, t.n_apex, w,
+             &why)) {
+      if (k > 0) ++r->pulled;
       return true;
     }
     ++r->failures;
@@ -330,15 +345,19 @@ double seconds(const LowerBodyTrajectory& t, int64_t k) { return static_cast<dou
 
 /// The contexts of one family's actions (action_set.h): what may come before and after them.
 struct FamilyContexts {
-  const std::vector<Pose2D>* previous = nullptr;                    ///< corner previous steps p
-  const std::vector<std::vector<Pose2D>>* previous_extra = nullptr;  ///< per apex level of x
+  const std::vector<Pose2D>* previous = nullptr;                          ///< corner previous steps p
+  const std::vector<std::vector<Pose2D>>* previous_extra = nullptr;       ///< per apex level of x
   const std::vector<std::pair<Pose2D, double>>* previous_apex = nullptr;  ///< when set: p's own apex (parallel)
-  const std::vector<std::pair<Pose2D, double>>* next = nullptr;     ///< corner next steps n
+  const std::vector<std::pair<Pose2D, double>>* next = nullptr;           ///< corner next steps n
   /// More next steps, covered by the down volume only (a lead action after x uses its own volume, not up(x)).
   const std::vector<std::pair<Pose2D, double>>* extra_next = nullptr;
-  bool whole_swing = false;  ///< the down volume starts at lift-off (a lead action), not at the apex
-  bool from_rest = true;     ///< x can be a walk's first step
+  bool whole_swing = false;     ///< the down volume starts at lift-off (a lead action), not at the apex
+  bool from_rest = true;        ///< x can be a walk's first step
   bool crossing_first = false;  ///< the context walks start with a step in place, not with x at a low apex
+  /// > 0: a refused context is retried with the next step at this apex instead of pulled towards the stance (after a
+  /// lead: the trailing stride is the lead's, and the gait swings it at the lower crossing apex within the joints'
+  /// speed limits where it cannot at the higher one).
+  double next_fallback_apex = -1.0;
 };
 
 void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const FamilyContexts& fc,
@@ -374,6 +393,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
     const double lift = seconds(w.traj, tx.swing_begin);
     return fc.whole_swing ? lift : 0.5 * (lift + seconds(w.traj, tx.swing_end));
   };
+  const double down_travel = fc.whole_swing ? params.crossing_piece_travel : params.piece_travel;
   int surviving_level = -1;
   for (size_t li = 0; li < ids.size(); ++li) {
     const FootstepAction& a = cand.action(ids[li]);
@@ -384,7 +404,8 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
     previous.insert(previous.end(), extra.begin(), extra.end());
     for (size_t pi = 0; pi < previous.size() && ok; ++pi) {
       const size_t ni = (static_cast<size_t>(a.apex_level) * fc.previous->size() + pi) % next.size();
-      if (!walkPulled(motion, leadFor(pi), previous[pi], x, a.apex_height, next[ni], stance, &w, r)) {
+      if (!walkPulled(motion, leadFor(pi), previous[pi], x, a.apex_height, next[ni], stance, &w, r,
+                      fc.next_fallback_apex)) {
         ok = false;
         break;
       }
@@ -393,21 +414,20 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
       const double next_lift = seconds(w.traj, w.traj.timing[3].swing_begin);
       sampler.sample(w.traj, downFrom(2), next_lift, params.sample_period, w.supports[2].toIsometry(), false, lift,
                      seconds(w.traj, tx.swing_end), &samples);
-      accumulate(rb, sampler, samples, params.piece_travel, &down);
+      accumulate(rb, sampler, samples, down_travel, &down);
       addUp(ni, 3);
     }
     // Next steps that only the down volume covers; a context the gait refuses even pulled is one it never walks.
     if (fc.extra_next) {
       for (size_t k = 0; k < fc.extra_next->size() && ok; ++k) {
         const size_t pi = k % fc.previous->size();
-        if (!walkPulled(motion, leadFor(pi), (*fc.previous)[pi], x, a.apex_height, (*fc.extra_next)[k], stance, &w,
-                        r))
+        if (!walkPulled(motion, leadFor(pi), (*fc.previous)[pi], x, a.apex_height, (*fc.extra_next)[k], stance, &w, r))
           continue;
         const StepTiming& tx = w.traj.timing[2];
         sampler.sample(w.traj, downFrom(2), seconds(w.traj, w.traj.timing[3].swing_begin), params.sample_period,
                        w.supports[2].toIsometry(), false, seconds(w.traj, tx.swing_begin),
                        seconds(w.traj, tx.swing_end), &samples);
-        accumulate(rb, sampler, samples, params.piece_travel, &down);
+        accumulate(rb, sampler, samples, down_travel, &down);
       }
     }
     // x as the last step of a walk, which then ends at rest: the replanner's gait horizon cuts every walk so. The
@@ -430,7 +450,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
         // As far as a check of a walk's last step reaches (stepSpan): one double support after the touch-down.
         sampler.sample(w.traj, downFrom(2), touchdown + motion.double_support, params.sample_period,
                        w.supports[2].toIsometry(), false, lift, touchdown, &samples);
-        accumulate(rb, sampler, samples, params.piece_travel, &down);
+        accumulate(rb, sampler, samples, down_travel, &down);
         break;
       }
     }
@@ -442,7 +462,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
         const double lift = seconds(w.traj, w.traj.timing[0].swing_begin);
         sampler.sample(w.traj, downFrom(0), seconds(w.traj, w.traj.timing[1].swing_begin), params.sample_period,
                        w.supports[0].toIsometry(), false, lift, seconds(w.traj, w.traj.timing[0].swing_end), &samples);
-        accumulate(rb, sampler, samples, params.piece_travel, &down);
+        accumulate(rb, sampler, samples, down_travel, &down);
       } else {
         ok = false;
         ++r->failures;
@@ -459,7 +479,8 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
   const FootstepAction& a = cand.action(surviving_level);
   for (size_t ni = 0; ni < next.size(); ++ni) {
     if (n_covered[ni]) continue;
-    if (!walkPulled(motion, leadFor(0), (*fc.previous)[0], x, a.apex_height, next[ni], stance, &w, r)) {
+    if (!walkPulled(motion, leadFor(0), (*fc.previous)[0], x, a.apex_height, next[ni], stance, &w, r,
+                    fc.next_fallback_apex)) {
       r->kept_actions.clear();  // the up volume of this pose cannot be certified
       r->down.clear();
       return;
@@ -540,7 +561,9 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
   std::vector<Pose2D> poses, lead_poses, trail_poses;
   for (size_t i = 0; i < cand.poses().size(); ++i) {
     const ActionKind k = cand.poseKinds()[i];
-    (k == ActionKind::kRegular ? poses : k == ActionKind::kCrossingLead ? lead_poses : trail_poses)
+    (k == ActionKind::kRegular        ? poses
+     : k == ActionKind::kCrossingLead ? lead_poses
+                                      : trail_poses)
         .push_back(cand.poses()[i]);
   }
   if (poses.empty()) {
@@ -622,12 +645,13 @@ uint64_t sweptVolumeContentHash(const Robot& robot, const GaitParameters& g, con
   for (double v : a.apex_levels) h.number(v);
   h.number(a.crossing ? 1.0 : 0.0);
   if (a.crossing)
-    for (double v : {a.cross_x_min, a.cross_x_max, a.cross_x_step, a.trail_x_min, a.trail_x_max, a.cross_y_min,
-                     a.cross_y_max, a.cross_y_step, a.cross_yaw_max, a.cross_yaw_step, a.cross_from_x,
-                     a.cross_apex_min})
+    for (double v :
+         {a.cross_x_min, a.cross_x_max, a.cross_x_step, a.trail_x_min, a.trail_x_max, a.cross_y_min, a.cross_y_max,
+          a.cross_y_step, a.cross_yaw_max, a.cross_yaw_step, a.cross_from_x, a.cross_apex_min})
       h.number(v);
   // Not the thread count: it does not change the result.
-  for (double v : {p.margin, p.upper_body_margin, p.sample_period, p.piece_travel, static_cast<double>(p.leaf_pieces)})
+  for (double v : {p.margin, p.upper_body_margin, p.sample_period, p.piece_travel, static_cast<double>(p.leaf_pieces),
+                   p.crossing_piece_travel})
     h.number(v);
   return h.h;
 }
@@ -670,6 +694,7 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
         fc.next = &corners.trail;
         fc.whole_swing = true;
         fc.crossing_first = true;
+        fc.next_fallback_apex = corners.trail.front().second;  // the lowest crossing apex (octant 0)
         break;
       case ActionKind::kCrossingTrail:
         fc.previous = &lead_previous;

@@ -43,6 +43,8 @@ bool SweptVolumeParameters::validate(std::string* error) const {
   if (!(upper_body_margin >= 0.0 && upper_body_margin <= 0.2)) return fail("upper_body_margin must lie in [0, 0.2] m");
   if (!(sample_period >= 1e-4 && sample_period <= 0.005)) return fail("sample_period must lie in [0.1, 5] ms");
   if (!(piece_travel >= 0.005 && piece_travel <= 1.0)) return fail("piece_travel must lie in [0.005, 1] m");
+  if (!(crossing_piece_travel >= 0.005 && crossing_piece_travel <= 1.0))
+    return fail("crossing_piece_travel must lie in [0.005, 1] m");
   if (leaf_pieces < 1 || leaf_pieces > 64) return fail("leaf_pieces must lie in [1, 64]");
   if (threads < 1 || threads > 64) return fail("threads must lie in [1, 64]");
   return true;
@@ -272,8 +274,8 @@ SweptVolumeStatus SweptVolumeSet::load(const std::string& path, uint64_t expecte
   for (ActionKind k : kinds)
     if (k != ActionKind::kRegular && k != ActionKind::kCrossingLead && k != ActionKind::kCrossingTrail)
       return corrupt("unknown action kind");
-  if (!std::isfinite(rule.from_x_min) || !std::isfinite(rule.from_x_max) || !std::isfinite(rule.y_min) || !std::isfinite(rule.y_max) ||
-      !std::isfinite(rule.yaw_max))
+  if (!std::isfinite(rule.from_x_min) || !std::isfinite(rule.from_x_max) || !std::isfinite(rule.y_min) ||
+      !std::isfinite(rule.y_max) || !std::isfinite(rule.yaw_max))
     return corrupt("non-finite crossing rule");
   s.actions_ = ActionSet::fromPoses(poses, apex, pairs, kinds, rule);
   uint64_t n_links = 0;

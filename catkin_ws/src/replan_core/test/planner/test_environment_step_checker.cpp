@@ -166,6 +166,7 @@ TEST_F(EnvironmentStepCheckerTest, StanceActionRecoversTheActionThatLandedAFoot)
     s.side = side;
     s.pose = Pose2D(0.3, -0.2, 0.7);
     for (int a = 0; a < checker_->actionCount(); a += 97) {
+      if (checker_->isCrossing(a)) continue;  // a stance is described by the regular action nearest to it
       const Footstep l = checker_->landing(s, a);
       const int back = checker_->stanceAction(l, s);
       const Pose2D want = checker_->actions().action(a).landing;
@@ -192,6 +193,10 @@ TEST_F(EnvironmentStepCheckerTest, APairWhoseSwingCutsThroughTheStanceSoleIsUnre
     // The left foot that `prev` landed the right support from, and every landing of the left foot from there.
     const Pose2D from = support_.pose.compose(set.relativeLanding(Side::kLeft, prev).relative(Pose2D()));
     for (int a = 0; a < static_cast<int>(set.size()); a += 11) {
+      if (!checker_->follows(prev, a)) {  // the crossing family's pairing, not the geometry, refuses these
+        EXPECT_EQ(checker_->checkStep(support_, prev, a).status, StepStatus::kUnreachable);
+        continue;
+      }
       const Footstep to = checker_->landing(support_, a);
       const bool cuts = swingCutsThroughStance(support_.pose, from, to.pose, l, w);
       ++checked;

@@ -64,7 +64,9 @@ TEST(ActionSet, CrossingFamilyIsSparseLongAndHigh) {
       EXPECT_LE(a.landing.x, 0.39 / 0.24 * c.sole_length + 1e-9);  // the gait's obstacle-step reach (0.24 m soles)
     } else {
       ++trails;
-      EXPECT_LE(std::abs(a.landing.x), p.cross_from_x + 1e-9);  // beside the lead foot, or nearly
+      EXPECT_GE(a.landing.x, p.trail_x_min - 1e-9);  // a few cm behind the lead foot
+      EXPECT_LE(a.landing.x, p.trail_x_max + 1e-9);
+      EXPECT_LE(std::abs(a.landing.x), 0.06 + 1e-9);
     }
   }
   EXPECT_GT(leads, 0u);
@@ -89,7 +91,8 @@ TEST(ActionSet, CrossingFamilyIsSparseLongAndHigh) {
   // Without the family, the grid alone.
   ActionSetParameters off = p;
   off.crossing = false;
-  for (const auto& a : ActionSet::enumerate(c, off).actions()) EXPECT_EQ(a.kind, ActionKind::kRegular);
+  const ActionSet grid = ActionSet::enumerate(c, off);
+  for (const auto& a : grid.actions()) EXPECT_EQ(a.kind, ActionKind::kRegular);
   // Bounds scale with the robot.
   RobotConfig small = c;
   small.feet_separation = 0.095;

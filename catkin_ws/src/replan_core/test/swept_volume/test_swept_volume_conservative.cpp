@@ -19,7 +19,8 @@ using namespace replan;
 namespace {
 
 /// The small set's parameters: 4 x 2 x 3 regular poses at 2 apex levels, and a small crossing family (lead landings
-/// 0.33 and 0.39 m ahead, trail landings 3 cm behind the lead foot, at the feet separation and 3 cm wider, straight, at the 0.20 m apex).
+/// 0.33 and 0.39 m ahead, trail landings 3 cm behind the lead foot, at the feet separation and 3 cm wider, straight, at
+/// the 0.20 m apex).
 ActionSetParameters smallParams(const RobotConfig& robot) {
   ActionSetParameters ap;
   ap.x_min = -0.10;
@@ -270,7 +271,9 @@ TEST(SweptVolumes, CrossingActionsLandBeyondABarAndPairUp) {
       ++leads;
       longest = std::max(longest, f.landing.x);
       EXPECT_TRUE(set.canFollow(stand, a));
-      if (regular_forward >= 0) EXPECT_FALSE(set.canFollow(regular_forward, a));  // feet not side by side
+      if (regular_forward >= 0) {
+        EXPECT_FALSE(set.canFollow(regular_forward, a));  // feet not side by side
+      }
       EXPECT_FALSE(set.canFollow(a, stand));
       EXPECT_FALSE(set.canFollow(a, a));
     } else {
@@ -326,6 +329,7 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
   struct Tally {
     int trials = 0, exact_collisions = 0, sv_collisions = 0, false_free = 0, false_collision = 0, walks_failed = 0;
     int walks_stretched = 0;  ///< walks in which the gait stretched a swing to keep the joints within their limits
+    int crossing_steps = 0, crossing_collisions = 0;  ///< steps of crossing actions, and those the 1 ms check hits
     std::string first_false_free;
   };
   auto work = [&](unsigned seed, int quota, Tally* t) {
@@ -342,8 +346,7 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
       for (int i = 0; i < 10; ++i) {
         const int prev = i == 0 ? stand : actions.back();
         int a = -1;
-        if (!leads.empty() && set.canFollow(prev, leads.front()) && u(rng) < 1.0 / 3.0)
-          a = leads[rng() % leads.size()];
+        if (!leads.empty() && set.canFollow(prev, leads.front()) && u(rng) < 1.0 / 3.0) a = leads[rng() % leads.size()];
         while (a < 0 || !set.canFollow(prev, a)) a = pick(rng);
         actions.push_back(a);
       }
@@ -389,6 +392,8 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
                         StepCheck::kCollision;
         t->exact_collisions += hit;
         t->sv_collisions += sv;
+        t->crossing_steps += set.isCrossing(actions[i]);
+        t->crossing_collisions += set.isCrossing(actions[i]) && hit;
         t->false_collision += sv && !hit;
         if (hit && !sv && t->false_free++ == 0) {
           t->first_false_free = "step " + std::to_string(i) + " action " + std::to_string(actions[i]) + " body " +
@@ -407,16 +412,22 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
   const int false_collision = a.false_collision + b.false_collision, walks_failed = a.walks_failed + b.walks_failed;
   const std::string first_false_free = a.first_false_free + " " + b.first_false_free;
   const int walks_stretched = a.walks_stretched + b.walks_stretched;
+  const int crossing_steps = a.crossing_steps + b.crossing_steps;
+  const int crossing_collisions = a.crossing_collisions + b.crossing_collisions;
   RecordProperty("exact_collisions", exact_collisions);
   RecordProperty("false_collisions", false_collision);
   std::printf(
       "trials %d, exact collisions %d, swept-volume collisions %d, false free %d, false collisions %d, "
-      "walks the gait refused %d, walks with stretched swings %d\n",
-      trials, exact_collisions, sv_collisions, false_free, false_collision, walks_failed, walks_stretched);
+      "walks the gait refused %d, walks with stretched swings %d; crossing steps %d (%d colliding)\n",
+      trials, exact_collisions, sv_collisions, false_free, false_collision, walks_failed, walks_stretched,
+      crossing_steps, crossing_collisions);
   EXPECT_EQ(false_free, 0) << first_false_free;
   // The obstacles make a real mix, or the test would prove nothing.
   EXPECT_GT(exact_collisions, 1000);
   EXPECT_GT(trials - sv_collisions, 1000);
+  // The crossing family is sampled too, with collisions among its steps.
+  EXPECT_GT(crossing_steps, 500);
+  EXPECT_GT(crossing_collisions, 50);
 }
 
 // A 1 cm bar that the legs touch only between two 15 ms samples: the sampled check misses it, the swept
@@ -559,8 +570,8 @@ struct PlannedWalk {
 
 PlannedWalk planAndWalk(const Volumes& v, std::shared_ptr<OccupancyMap> map, const Eigen::AlignedBox2d& floor,
                         const Pose2D& goal, const PlannerParameters& pp) {
-  auto checker = std::make_shared<EnvironmentStepChecker>(v.set, map, std::make_shared<FloorZones>(), v.robot->config,
-                                                          floor);
+  auto checker =
+      std::make_shared<EnvironmentStepChecker>(v.set, map, std::make_shared<FloorZones>(), v.robot->config, floor);
   FootstepPlanner planner(checker, pp);
   PlanRequest req;
   stanceAround(Pose2D(), v.robot->config.feet_separation, &req.left, &req.right);
@@ -587,9 +598,9 @@ TEST(SweptVolumes, PlannerStepsOverABarAndThePlanPassesTheExactCheck) {
   ASSERT_TRUE(v.set) << v.error;
   const ActionSet& set = v.set->actions();
   auto map = std::make_shared<OccupancyMap>();
-  ASSERT_EQ(map->setObstacle("bar", ObstacleShape::box(0.05, 3.0, 0.08),
-                             ObstaclePose::fromXyzRpy(0.45, 0.0, 0.04, 0, 0, 0)),
-            MapStatus::kOk);
+  ASSERT_EQ(
+      map->setObstacle("bar", ObstacleShape::box(0.05, 3.0, 0.08), ObstaclePose::fromXyzRpy(0.50, 0.0, 0.04, 0, 0, 0)),
+      MapStatus::kOk);
   const Eigen::AlignedBox2d floor(Eigen::Vector2d(-1.0, -1.2), Eigen::Vector2d(2.0, 1.2));
   PlannerParameters pp;
   pp.time_budget = 10.0;  // generous: the machine is shared; nothing below depends on time
@@ -602,8 +613,8 @@ TEST(SweptVolumes, PlannerStepsOverABarAndThePlanPassesTheExactCheck) {
     const int prev = i == 0 ? set.standingAction(v.robot->config.feet_separation) : w.actions[i - 1];
     EXPECT_TRUE(set.canFollow(prev, w.actions[i])) << "step " << i;
     leads += set.kind(w.actions[i]) == ActionKind::kCrossingLead;
-    // No sole on the bar (x 0.425 to 0.475).
-    EXPECT_GT(std::abs(w.plan.steps[i].foot.pose.x - 0.45), 0.025 + 0.5 * v.robot->config.sole_length - 0.01);
+    // No sole on the bar (x 0.475 to 0.525).
+    EXPECT_GT(std::abs(w.plan.steps[i].foot.pose.x - 0.50), 0.025 + 0.5 * v.robot->config.sole_length - 0.01);
   }
   EXPECT_EQ(leads, 1) << "one crossing (lead then trail) passes the bar";
   EXPECT_EQ(w.traj.checks.joint_limit_violations, 0);

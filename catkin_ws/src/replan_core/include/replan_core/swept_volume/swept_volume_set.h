@@ -31,8 +31,11 @@ struct SweptVolumeParameters {
   /// every piece, so a coarser period stays conservative and only costs tightness
   double sample_period = 0.0025;
   double piece_travel = 0.05;  ///< m, a new piece starts when a link point has moved this far
-  int leaf_pieces = 2;         ///< pieces per AABB-tree leaf
-  int threads = 2;             ///< precompute workers
+  /// m, the same for the whole-swing volumes of crossing lead actions: they pass a bar with a few cm to spare, where
+  /// a 5 cm piece of the lifting foot or the descending shank, tilted, would reach the bar itself
+  double crossing_piece_travel = 0.02;
+  int leaf_pieces = 2;  ///< pieces per AABB-tree leaf
+  int threads = 2;      ///< precompute workers
   bool validate(std::string* error) const;
 };
 
