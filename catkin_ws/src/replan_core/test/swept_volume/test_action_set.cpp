@@ -64,7 +64,7 @@ TEST(ActionSet, CrossingFamilyIsSparseLongAndHigh) {
       EXPECT_LE(a.landing.x, 0.39 / 0.24 * c.sole_length + 1e-9);  // the gait's obstacle-step reach (0.24 m soles)
     } else {
       ++trails;
-      EXPECT_GE(a.landing.x, p.trail_x_min - 1e-9);  // a few cm behind the lead foot
+      EXPECT_GE(a.landing.x, p.trail_x_min - 1e-9);  // beside the lead foot, or a few cm ahead
       EXPECT_LE(a.landing.x, p.trail_x_max + 1e-9);
       EXPECT_LE(std::abs(a.landing.x), 0.06 + 1e-9);
     }

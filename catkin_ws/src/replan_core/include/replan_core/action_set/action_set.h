@@ -59,9 +59,10 @@ struct ActionSetParameters {
   /// (0.39 m leaves a 15 cm gap between the soles), within what the gait walks from beside (0.39 m at apexes from
   /// 0.12 m; the bound of its obstacle steps)
   double cross_x_min = 0.33, cross_x_max = 0.39, cross_x_step = 0.03;
-  /// m, trail landings forward: 3 to 6 cm behind the lead foot. The trailing foot swings from as far behind as the
-  /// lead landed; to beside it after a 0.39 m lead the gait exceeds the knee's speed limit (6.2 rad/s, limit 6.0).
-  double trail_x_min = -0.06, trail_x_max = -0.03;
+  /// m, trail landings forward: beside the lead foot or 3 cm ahead, so that the trailing heel too comes down clear
+  /// of the bar. The trailing foot swings from as far behind as the lead landed: after a 0.39 m lead the gait walks
+  /// that at the 0.17 m apex, not at 0.25 m (knee speed 6.04 rad/s, limit 6.0).
+  double trail_x_min = 0.0, trail_x_max = 0.03;
   double cross_y_min = 0.16, cross_y_max = 0.22, cross_y_step = 0.03;  ///< m, both families, and the lead's box
   double cross_yaw_max = 0.075, cross_yaw_step = 0.075;                ///< rad, both families, and the lead's box
   /// m, CrossingRule::from_x_min/max: the feet side by side before a lead, the swing foot up to this far behind (not
