@@ -127,6 +127,8 @@ class PlannerNode {
               param("time_budget", &planner_params_.time_budget, 0.01, 60.0) &&
               param("improvement_time", &planner_params_.improvement_time, 0.0, 60.0) &&
               param("goal_bias", &planner_params_.goal_bias, 0.0, 1.0) && param("seed", &seed, 0, 1 << 30) &&
+              param("crossing_step_cost", &planner_params_.crossing_step_cost, 0.0, 100.0) &&
+              param("crossing_rank_penalty", &planner_params_.crossing_rank_penalty, 0.0, 10.0) &&
               param("committed_steps", &committed, 1, 10) && param("horizon_steps", &horizon, 0, 1000) &&
               param("extend_below", &extend_below, 1, 100) &&
               param("server_margin", &replanner_params_.server_margin, 0.0, 2.0) &&
