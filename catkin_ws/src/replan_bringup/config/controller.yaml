@@ -12,4 +12,5 @@ start_x: 0.0                # m, feet centre of the standing posture held before
 start_y: 0.0
 start_yaw: 0.0              # rad, [-pi, pi]
 state_rate: 5.0             # Hz, controller/state and /diagnostics, [0.1, 50]
+sim_connect_timeout: 30.0   # s, under use_sim_time: wait this long for the simulator on joint_command, [0, 600]
 frame_id: map

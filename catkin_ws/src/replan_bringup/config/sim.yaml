@@ -14,6 +14,7 @@ servo:
   extrapolation_horizon: 0.01 # s, target moves on with the feed-forward velocity between commands
 lockstep: false               # true: publish /clock, run as fast as the controller's commands allow
 lockstep_timeout: 1.0         # s of wall time to wait for a command before advancing anyway
+lockstep_startup_timeout: 30.0 # s of wall time a connected controller has for its first command, (0, 600]
 wait_for_start: true          # scenario time starts at the start signal (false: at node start)
 publish_goal: true            # goal (latched) at the start, then the scenario's goal changes at their times
 publish_floor_zones: true     # floor_zones (latched) for the server and the planner

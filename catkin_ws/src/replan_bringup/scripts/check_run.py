@@ -111,29 +111,22 @@ class EndToEnd(unittest.TestCase):
             r = json.load(f)
         rospy.loginfo("check_run: result %s", json.dumps(r, sort_keys=True))
         ctl = r.get("controller", {})
-        summary = "%s: reached_goal=%s fell=%s contacts=%s zones=%s late=%s final_error=%s end=%s" % (
+        summary = ("%s: reached_goal=%s fell=%s contacts=%s zones=%s late=%s lateness_max_us=%s clock=%s "
+                   "lockstep_timeouts=%s lockstep_from_s=%s final_error=%s end=%s") % (
             r.get("scenario"), r.get("reached_goal"), r.get("fell"), r.get("robot_obstacle_contacts"),
-            r.get("floor_zone_violations"), ctl.get("late_cycles_over_2_5ms"), r.get("final_pose_error"),
-            r.get("end_reason"))
+            r.get("floor_zone_violations"), ctl.get("late_cycles_over_2_5ms"),
+            (ctl.get("lateness_us") or {}).get("max"), r.get("clock"), r.get("lockstep_timeouts"),
+            r.get("lockstep_from_s"), r.get("final_pose_error"), r.get("end_reason"))
         print("check_run: " + summary)
         self.assertFalse(r["fell"], summary)
         self.assertTrue(r["reached_goal"], summary)
         self.assertEqual(r["robot_obstacle_contacts"], 0, summary)
         self.assertEqual(r["floor_zone_violations"], 0, summary)
         self.assertGreater(ctl.get("cycles", 0), 0, "the controller never reported: " + summary)
-        allowed = max_late
-        if (r.get("clock") == "lockstep" and r.get("lockstep_timeouts") == 0 and
-                ctl.get("late_cycles_over_2_5ms") == max_late + 1 and
-                (ctl.get("lateness_us") or {}).get("max", 1e9) <= 5000.0 + 1.0):
-            # Known and not yet explained (2026-12-15): in about 1 lockstep run in 14, one cycle is counted exactly
-            # one period late although the simulator never advanced without the controller's command. Reported,
-            # not hidden: the line below says so in the test's output, and more than one such cycle still fails.
-            print("check_run: WARNING one cycle counted one period late in lockstep (lockstep_timeouts 0): " + summary)
-            allowed += 1
-        self.assertLessEqual(ctl["late_cycles_over_2_5ms"], allowed, summary)
         if r.get("clock") == "lockstep":
             # On the simulated clock a cycle is late only when the simulator went on without its command.
-            self.assertEqual(r.get("lockstep_timeouts"), 0, "the simulator advanced without the controller")
+            self.assertEqual(r.get("lockstep_timeouts"), 0, "the simulator advanced without the controller: " + summary)
+        self.assertLessEqual(ctl["late_cycles_over_2_5ms"], max_late, summary)
 
     # ---- unreachable goal: the planner says why, the robot stays standing ----
     def _check_unreachable(self):

@@ -75,7 +75,7 @@ std::string toJson(const RunResult& r) {
   j << ", \"end_reason\": " << quote(r.end_reason) << ", \"fall_reason\": " << quote(r.fall_reason)
     << ", \"sim_time_s\": " << number(r.sim_time_s) << ", \"max_contact_depth_m\": " << number(r.max_contact_depth_m)
     << ", \"real_time_factor\": " << number(r.real_time_factor) << ", \"clock\": " << quote(r.clock)
-    << ", \"lockstep_timeouts\": " << r.lockstep_timeouts
+    << ", \"lockstep_timeouts\": " << r.lockstep_timeouts << ", \"lockstep_from_s\": " << number(r.lockstep_from)
     << ", \"replan_latency_samples\": " << r.replan_latencies_ms.size() << ", \"floor_zone_log\": [";
   for (size_t i = 0; i < r.floor_zone_log.size(); ++i) j << (i ? ", " : "") << quote(r.floor_zone_log[i]);
   j << "]}\n";

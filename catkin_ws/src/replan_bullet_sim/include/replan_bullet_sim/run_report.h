@@ -44,6 +44,7 @@ struct RunResult {
   /// /clock, so controller lateness is measured in simulated time (late only when the simulator went on without it).
   std::string clock = "wall";
   uint64_t lockstep_timeouts = 0;  ///< 5 ms boundaries passed without the controller's command (lockstep only)
+  double lockstep_from = -1.0;     ///< sim time from which every boundary waited for the controller (-1: never)
   std::vector<std::string> floor_zone_log;
 };
 

@@ -84,6 +84,7 @@ class BulletSimNode {
   void publishContacts();
   void publishMocap();
   void publishMarkers();
+  void publishClock();
   void publishCamera();
   void finish(const std::string& reason);
 
@@ -103,7 +104,8 @@ class BulletSimNode {
 
   bool lockstep_ = false;
   double lockstep_timeout_ = 1.0;
-  double lockstep_speed_ = 1.0;  // at most this times real time; 0 = as fast as the controller answers
+  double lockstep_startup_timeout_ = 30.0;  // wall s for a connected controller's first command
+  double lockstep_speed_ = 1.0;             // at most this times real time; 0 = as fast as the controller answers
   ros::Time last_command_stamp_;
   bool wait_for_start_ = true;
   bool publish_goal_ = true;
@@ -120,6 +122,7 @@ class BulletSimNode {
   Eigen::VectorXd cmd_q_, cmd_qd_, q_, qd_, state_q_, state_qd_;
   int64_t last_cycle_ = -1;
   uint64_t commands_ = 0, rejected_commands_ = 0, rejected_states_ = 0, lockstep_timeouts_ = 0;
+  double lockstep_from_ = -1.0;  // sim time from which boundaries wait for the controller's command
 
   RunResult status_;  // the fields read from the planner, server and controller
   uint32_t last_plan_id_ = 0;
@@ -230,8 +233,13 @@ bool BulletSimNode::init(std::string* error) {
   lockstep_ = param(pnh_, "lockstep", false);
   lockstep_timeout_ = param(pnh_, "lockstep_timeout", lockstep_timeout_);
   lockstep_speed_ = param(pnh_, "lockstep_speed", lockstep_speed_);
+  lockstep_startup_timeout_ = param(pnh_, "lockstep_startup_timeout", lockstep_startup_timeout_);
   if (!(lockstep_timeout_ > 0.0 && lockstep_timeout_ <= 60.0)) {
     *error = "~lockstep_timeout must be in (0, 60] s";
+    return false;
+  }
+  if (!(lockstep_startup_timeout_ > 0.0 && lockstep_startup_timeout_ <= 600.0)) {
+    *error = "~lockstep_startup_timeout must be in (0, 600] s";
     return false;
   }
   if (!(lockstep_speed_ >= 0.0 && lockstep_speed_ <= 100.0)) {
@@ -585,6 +593,12 @@ void BulletSimNode::publishCamera() {
   camera_pub_.publish(cloud);
 }
 
+void BulletSimNode::publishClock() {
+  rosgraph_msgs::Clock c;
+  c.clock = stamp();
+  clock_pub_.publish(c);
+}
+
 void BulletSimNode::finish(const std::string& reason) {
   if (finished_) return;
   finished_ = true;
@@ -595,6 +609,7 @@ void BulletSimNode::finish(const std::string& reason) {
   r.real_time_factor = wall > 0.0 ? world_.time() / wall : 0.0;
   r.clock = lockstep_ ? "lockstep" : "wall";
   r.lockstep_timeouts = lockstep_timeouts_;
+  r.lockstep_from = lockstep_from_;
   ROS_INFO(
       "bullet_sim: run ended (%s): reached_goal=%d fell=%d contacts=%lu zone_violations=%d steps=%d "
       "final error %.3f m / %.3f rad; %lu commands, %lu rejected; %lu obstacle overrides, %lu rejected",
@@ -623,6 +638,7 @@ void BulletSimNode::run() {
     if (publish_goal_) publishGoal(scene_.goal);
   }
   publishMarkers();
+  if (lockstep_) publishClock();  // a controller following /clock takes its first deadline from it
   wall_start_ = ros::WallTime::now();
   timespec next;
   clock_gettime(CLOCK_MONOTONIC, &next);
@@ -633,18 +649,37 @@ void BulletSimNode::run() {
     const int64_t k = world_.steps();
     if (k % control_steps == 0) {
       ros::spinOnce();
-      // Lockstep: once a controller answers on this clock, do not advance past a 5 ms boundary before it has sent
-      // the command of that cycle (stamped at the boundary by a controller following /clock).
-      if (lockstep_ && commands_ > 0) {
+      // Lockstep: once a controller is connected, do not advance past a 5 ms boundary before it has sent the
+      // command of that cycle (stamped at the boundary by a controller following /clock). Waiting from the
+      // connection on, not from the first command received: a clock running free until the first command arrived
+      // made a controller that missed a tick in that window count late cycles (12 in one CI run).
+      const bool connected = commands_ > 0 || command_sub_.getNumPublishers() > 0;
+      if (lockstep_ && connected) {
+        if (lockstep_from_ < 0.0) lockstep_from_ = world_.time();
         const ros::Time boundary = stamp();
-        const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(lockstep_timeout_);
+        const ros::WallTime waiting_since = ros::WallTime::now();
+        // Until the first command the controller may still be starting: wait for it (the clock re-sent every
+        // 0.1 s, so that it has a first reading) for up to the startup timeout, never advancing meanwhile: an
+        // advance that raced the controller's first wake-up counted that cycle one period late.
+        const bool starting = commands_ == 0;
+        const ros::WallTime give_up =
+            waiting_since + ros::WallDuration(starting ? lockstep_startup_timeout_ : lockstep_timeout_);
+        ros::WallTime resend = waiting_since + ros::WallDuration(0.1);
         while (ros::ok() && last_command_stamp_ < boundary && ros::WallTime::now() < give_up) {
           ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0002));
+          if (starting && ros::WallTime::now() > resend) {
+            publishClock();
+            resend += ros::WallDuration(0.1);
+          }
         }
         if (last_command_stamp_ < boundary) {
           ++lockstep_timeouts_;
           ROS_WARN_THROTTLE(5.0, "bullet_sim: no controller command for t=%.3f s within %.1f s; advancing (%lu times)",
-                            boundary.toSec(), lockstep_timeout_, static_cast<unsigned long>(lockstep_timeouts_));
+                            boundary.toSec(), starting ? lockstep_startup_timeout_ : lockstep_timeout_,
+                            static_cast<unsigned long>(lockstep_timeouts_));
+        } else if (starting) {
+          ROS_INFO("bullet_sim: lockstep with the controller from t=%.3f s (its first command after %.2f s)",
+                   world_.time(), (ros::WallTime::now() - waiting_since).toSec());
         }
       }
     }
@@ -665,11 +700,7 @@ void BulletSimNode::run() {
     world_.step();
     const RunState state = monitor_->update(world_, runTime());
     // /clock at the control boundaries only (200 Hz): every node of the stack receives it, rospy ones included.
-    if (lockstep_ && world_.steps() % control_steps == 0) {
-      rosgraph_msgs::Clock c;
-      c.clock = stamp();
-      clock_pub_.publish(c);
-    }
+    if (lockstep_ && world_.steps() % control_steps == 0) publishClock();
     if (k % control_steps == 0) publishMeasuredState();
     if (k % publish_steps == 0) publishJointStatesAndTf();
     if (k % contact_steps == 0) publishContacts();

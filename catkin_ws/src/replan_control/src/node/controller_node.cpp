@@ -43,6 +43,7 @@ class ControllerNode {
     const Pose2D start(p.number("start_x", 0.0, -1e4, 1e4), p.number("start_y", 0.0, -1e4, 1e4),
                        p.number("start_yaw", 0.0, -M_PI, M_PI));
     state_rate_ = p.number("state_rate", 5.0, 0.1, 50.0);
+    const double sim_connect_timeout = p.number("sim_connect_timeout", 30.0, 0.0, 600.0);
     frame_id_ = p.text("frame_id", "map");
     std::string error;
     if (!p.ok() || !c.validate(&error)) {
@@ -68,6 +69,12 @@ class ControllerNode {
     // Under use_sim_time (a lockstep simulator) the loop follows /clock instead of CLOCK_MONOTONIC.
     if (ros::Time::isSimTime()) loop_->setClock(&ros_clock_);
     ROS_INFO("controller: cycle clock %s", loop_->clock().name());
+    // A lockstep simulator holds its clock for the commands of a connected controller only: the loop starts once
+    // the simulator is connected, so that no command is lost and no tick passes unwaited before it.
+    if (ros::Time::isSimTime() && !robot_interface_->waitForSubscriber(sim_connect_timeout)) {
+      ROS_WARN("controller: no subscriber on %s after %.0f s; starting the loop anyway",
+               ros::names::resolve(nh_.getNamespace(), "joint_command").c_str(), sim_connect_timeout);
+    }
 
     state_pub_ = nh_.advertise<replan_msgs::ControllerState>("controller/state", 5, true);
     diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);

@@ -62,6 +62,13 @@ void TopicRobotInterface::onMeasured(const replan_msgs::MeasuredState::ConstPtr&
   measured_.push(m);  // a full ring means the loop is not reading: dropping the newest is harmless
 }
 
+bool TopicRobotInterface::waitForSubscriber(double timeout_s) const {
+  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (ros::ok() && publisher_.getNumSubscribers() == 0 && ros::WallTime::now() < give_up)
+    ros::WallDuration(0.01).sleep();
+  return publisher_.getNumSubscribers() > 0;
+}
+
 void TopicRobotInterface::publisherMain() {
   replan_msgs::JointCommand msg;
   msg.header.frame_id = frame_id_;

@@ -32,6 +32,10 @@ class TopicRobotInterface : public RobotInterface {
   /// Real-time safe: the newest measured state received since the last call.
   bool readMeasured(MeasuredStateData* measured) override;
 
+  /// Waits (wall time, not real-time safe) until a subscriber is connected to the command topic or `timeout_s`
+  /// passes, or ROS shuts down. True when connected.
+  bool waitForSubscriber(double timeout_s) const;
+
   uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
   uint64_t published() const { return published_.load(std::memory_order_relaxed); }
   uint64_t measuredRejected() const { return measured_rejected_.load(std::memory_order_relaxed); }
