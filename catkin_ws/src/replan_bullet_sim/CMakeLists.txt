@@ -23,8 +23,6 @@ catkin_package(
   CATKIN_DEPENDS replan_msgs replan_core
 )
 
-set(REPLAN_WARNINGS -Wall -Wextra -Wno-unused-parameter)
-
 # ---- ROS-free simulation library: src/*.cpp (src/node/ excluded). ----
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(replan_bullet_sim SHARED ${SIM_SOURCES})
@@ -49,32 +47,10 @@ if(NODE_SOURCES)
 endif()
 
 # ---- Benchmarks: benchmark/<name>.cpp -> bench_<name>, print JSON. Not tests. ----
-file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/*.cpp)
-foreach(src ${BENCH_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(bench_${name} ${src})
-  target_link_libraries(bench_${name} replan_bullet_sim)
-  target_compile_options(bench_${name} PRIVATE ${REPLAN_WARNINGS})
-endforeach()
+replan_add_benchmarks(LINK replan_bullet_sim)
 
 install(TARGETS replan_bullet_sim LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/replan_bullet_sim/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
-# ---- Tests: test/test_*.cpp -> plain gtest (no ROS); test/*.test -> rostests. ----
-if(CATKIN_ENABLE_TESTING)
-  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)
-  foreach(src ${TEST_SOURCES})
-    get_filename_component(name ${src} NAME_WE)
-    catkin_add_gtest(${name} ${src})
-    if(TARGET ${name})
-      target_link_libraries(${name} replan_bullet_sim gtest_main)
-      target_compile_definitions(${name} PRIVATE REPLAN_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
-      target_compile_options(${name} PRIVATE ${REPLAN_WARNINGS})
-    endif()
-  endforeach()
-  find_package(rostest REQUIRED)
-  file(GLOB ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.test)
-  foreach(t ${ROSTESTS})
-    add_rostest(${t})
-  endforeach()
-endif()
+# ---- Tests: test/test_*.cpp -> plain gtest; test/*.test -> rostests of the node. ----
+replan_add_tests(LINK replan_bullet_sim DEFINITIONS REPLAN_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")

@@ -17,8 +17,6 @@ catkin_package(
   CATKIN_DEPENDS roscpp replan_msgs replan_core geometry_msgs diagnostic_msgs
 )
 
-set(REPLAN_WARNINGS -Wall -Wextra -Wno-unused-parameter)
-
 # ---- ROS-free controller library: buffer, hand-over, loop, statistics, robot interface, stabilizer hook. ----
 file(GLOB CONTROL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(replan_control SHARED ${CONTROL_SOURCES})
@@ -41,32 +39,11 @@ target_link_libraries(controller replan_control_ros)
 target_compile_options(controller PRIVATE ${REPLAN_WARNINGS})
 
 # ---- Benchmarks: benchmark/<name>.cpp -> bench_<name>, print JSON. ----
-file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/*.cpp)
-foreach(src ${BENCH_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(bench_${name} ${src})
-  target_link_libraries(bench_${name} replan_control)
-  target_compile_options(bench_${name} PRIVATE ${REPLAN_WARNINGS})
-endforeach()
+replan_add_benchmarks(LINK replan_control)
 
 install(TARGETS replan_control replan_control_ros LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS controller RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/replan_control/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 # ---- Tests: test/test_*.cpp -> plain gtest; test/*.test -> rostests of the node. ----
-if(CATKIN_ENABLE_TESTING)
-  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)
-  foreach(src ${TEST_SOURCES})
-    get_filename_component(name ${src} NAME_WE)
-    catkin_add_gtest(${name} ${src})
-    if(TARGET ${name})
-      target_link_libraries(${name} replan_control gtest_main)
-      target_compile_options(${name} PRIVATE ${REPLAN_WARNINGS})
-    endif()
-  endforeach()
-  find_package(rostest REQUIRED)
-  file(GLOB ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.test)
-  foreach(t ${ROSTESTS})
-    add_rostest(${t})
-  endforeach()
-endif()
+replan_add_tests(LINK replan_control)

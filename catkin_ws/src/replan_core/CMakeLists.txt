@@ -23,12 +23,12 @@ catkin_package(
   LIBRARIES replan_core replan_core_ros
   CATKIN_DEPENDS replan_msgs
   DEPENDS EIGEN3 OMPL OCTOMAP
+  CFG_EXTRAS replan_core-extras.cmake
 )
+include(cmake/replan_core-extras.cmake)
 
 # The description package's source folder: the ROS-free tools find robot models there without rospack.
 get_filename_component(REPLAN_DESCRIPTION_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../replan_description ABSOLUTE)
-
-set(REPLAN_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
 # ---- ROS-free core library: one folder per module under src/ (model, gait, environment, ...). ----
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -54,14 +54,7 @@ foreach(src ${TOOL_SOURCES})
 endforeach()
 
 # ---- Benchmarks: benchmark/<name>.cpp -> bench_<name>, print JSON. Not tests. ----
-file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/*.cpp)
-foreach(src ${BENCH_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(bench_${name} ${src})
-  target_link_libraries(bench_${name} replan_core)
-  target_compile_definitions(bench_${name} PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
-  target_compile_options(bench_${name} PRIVATE ${REPLAN_WARNINGS})
-endforeach()
+replan_add_benchmarks(LINK replan_core DEFINITIONS REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
 
 # ---- ROS nodes (thin): src/node/<name>_node.cpp. ----
 file(GLOB NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/node/*_node.cpp)
@@ -91,28 +84,13 @@ endforeach()
 install(TARGETS replan_core LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/replan_core/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
-# ---- Tests: test/<module>/test_*.cpp -> one plain gtest executable each (no ROS). ----
-if(CATKIN_ENABLE_TESTING)
-  find_package(GTest REQUIRED)
-  file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)
-  foreach(src ${TEST_SOURCES})
-    get_filename_component(name ${src} NAME_WE)
-    catkin_add_gtest(${name} ${src})
-    if(TARGET ${name})
-      target_link_libraries(${name} replan_core gtest_main)
-      # test/node/: helpers of the ROS side (replan_core_ros).
-      if(src MATCHES "/test/node/" AND TARGET replan_core_ros)
-        target_include_directories(${name} PRIVATE ${catkin_INCLUDE_DIRS})
-        target_link_libraries(${name} replan_core_ros ${catkin_LIBRARIES})
-      endif()
-      target_compile_definitions(${name} PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
-      target_compile_options(${name} PRIVATE ${REPLAN_WARNINGS})
-    endif()
-  endforeach()
-  # rostests of the ROS nodes of this package
-  find_package(rostest REQUIRED)
-  file(GLOB ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.test)
-  foreach(t ${ROSTESTS})
-    add_rostest(${t})
-  endforeach()
-endif()
+# ---- Tests: test/<module>/test_*.cpp -> one plain gtest executable each (no ROS); test/*.test -> rostests. ----
+replan_add_tests(RECURSE LINK replan_core DEFINITIONS REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
+# test/node/: helpers of the ROS side (replan_core_ros).
+while(REPLAN_GTESTS)
+  list(POP_FRONT REPLAN_GTESTS name src)
+  if(src MATCHES "/test/node/" AND TARGET replan_core_ros)
+    target_include_directories(${name} PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(${name} replan_core_ros ${catkin_LIBRARIES})
+  endif()
+endwhile()

@@ -17,8 +17,6 @@ catkin_package(
   CATKIN_DEPENDS roscpp replan_msgs replan_core replan_control
 )
 
-set(REPLAN_WARNINGS -Wall -Wextra -Wno-unused-parameter)
-
 # ---- ROS-free server logic: validation, the controller timeline and its buffer mirror. ----
 file(GLOB SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(replan_server SHARED ${SERVER_SOURCES})
@@ -38,19 +36,5 @@ install(TARGETS replan_server LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATI
 install(TARGETS server RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/replan_server/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
-if(CATKIN_ENABLE_TESTING)
-  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)
-  foreach(src ${TEST_SOURCES})
-    get_filename_component(name ${src} NAME_WE)
-    catkin_add_gtest(${name} ${src})
-    if(TARGET ${name})
-      target_link_libraries(${name} replan_server gtest_main)
-      target_compile_options(${name} PRIVATE ${REPLAN_WARNINGS})
-    endif()
-  endforeach()
-  find_package(rostest REQUIRED)
-  file(GLOB ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.test)
-  foreach(t ${ROSTESTS})
-    add_rostest(${t})
-  endforeach()
-endif()
+# ---- Tests: test/test_*.cpp -> plain gtest; test/*.test -> rostests of the node. ----
+replan_add_tests(LINK replan_server)
