@@ -68,13 +68,17 @@ class PlannerNodeBadInput(unittest.TestCase):
         c.data = b"".join(struct.pack("fff", *p) for p in points)
         return c
 
-    def wait_for(self, predicate, timeout=10.0):
+    @staticmethod
+    def wait_until(condition, timeout):
         deadline = time.time() + timeout
         while time.time() < deadline and not rospy.is_shutdown():
-            if self.status is not None and predicate(self.status):
+            if condition():
                 return True
             time.sleep(0.05)
-        return False
+        return condition()
+
+    def wait_for(self, predicate, timeout=10.0):
+        return self.wait_until(lambda: self.status is not None and predicate(self.status), timeout)
 
     def rejected(self):
         return self.status.rejected_inputs
@@ -117,7 +121,12 @@ class PlannerNodeBadInput(unittest.TestCase):
 
     def test_bad_input(self):
         self.assertIsNotNone(self.status, "planner status never arrived")
-        time.sleep(0.5)  # let the publishers connect
+        # A message published before the planner's subscriber is connected is lost, and a lost NaN goal is not
+        # rejected: wait for every connection (a fixed sleep failed once on a loaded machine).
+        pubs = [self.goal_pub, self.nav_pub, self.obstacles_pub, self.cloud_pub, self.start_pub, self.state_pub]
+        self.assertTrue(self.wait_until(lambda: all(p.get_num_connections() > 0 for p in pubs), 30.0),
+                        "the planner never subscribed to: %s" %
+                        [p.resolved_name for p in pubs if p.get_num_connections() == 0])
         self.start()
         before = self.rejected()
         # NaN, inf, unknown frame, a non-unit quaternion, a rotated 2D Nav Goal.
