@@ -10,7 +10,7 @@ import rostest
 from replan_msgs.msg import ControllerState, LowerBodyTrajectory, StartSignal
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from replan_test_trajectories import ControllerMonitor, bend, leg_joint_names  # noqa: E402
+from replan_test_trajectories import ControllerMonitor, bend, leg_joint_names, wait_connected  # noqa: E402
 
 NS = "/replan"
 
@@ -25,7 +25,7 @@ class ControllerNodeTest(unittest.TestCase):
         cls.names = leg_joint_names()
         cls.monitor.wait(lambda: cls.monitor.state is not None and cls.monitor.idle_commands > 10, 20.0,
                          "the controller")
-        rospy.sleep(0.5)  # subscriptions connected
+        wait_connected([cls.traj_pub, cls.start_pub])
 
     def signal(self, command):
         msg = StartSignal()

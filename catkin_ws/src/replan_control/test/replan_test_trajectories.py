@@ -4,6 +4,7 @@ controller's held posture (ControllerState.last_sample) and end at rest. No gait
 import math
 import os
 import threading
+import time
 
 import rospkg
 import rospy
@@ -18,6 +19,19 @@ def leg_joint_names(robot="hrp2c"):
     with open(path) as f:
         config = yaml.safe_load(f)
     return list(config["legs"]["left"]["joints"]) + list(config["legs"]["right"]["joints"])
+
+
+def wait_connected(publishers, timeout=30.0):
+    """Waits until every publisher has a subscriber: a message published before that is lost. Raises on timeout,
+    naming the topics nobody subscribed to."""
+    deadline = time.time() + timeout  # wall time: a test on sim time must not wait for its clock
+    while time.time() < deadline and not rospy.is_shutdown():
+        if all(p.get_num_connections() > 0 for p in publishers):
+            return
+        time.sleep(0.02)
+    missing = [p.resolved_name for p in publishers if p.get_num_connections() == 0]
+    if missing:
+        raise AssertionError("nobody subscribed within %.0f s to %s" % (timeout, missing))
 
 
 def bend(start, k0, n, amplitude, traj_id, joints=(3, 9), rest=30, swing=None):

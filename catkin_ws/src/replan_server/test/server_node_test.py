@@ -17,7 +17,7 @@ from replan_msgs.msg import (ControllerState, FloorZone, FloorZones, Footstep, F
 from visualization_msgs.msg import MarkerArray
 
 sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("replan_control"), "test"))
-from replan_test_trajectories import ControllerMonitor, bend, leg_joint_names  # noqa: E402
+from replan_test_trajectories import ControllerMonitor, bend, leg_joint_names, wait_connected  # noqa: E402
 
 NS = "/replan"
 
@@ -66,7 +66,7 @@ class ServerNodeTest(unittest.TestCase):
         cls.names = leg_joint_names()
         cls.monitor.wait(lambda: cls.monitor.state is not None, 20.0, "the controller")
         cls.timeline.wait(lambda m: True, 20.0, "the server's timeline")
-        rospy.sleep(1.0)  # subscriptions connected
+        wait_connected([cls.traj_pub, cls.start_pub, cls.obstacles_pub, cls.goal_pub, cls.zones_pub, cls.footsteps_pub])
 
     def verdict_of(self, traj_id):
         return self.status.wait(lambda m: m.trajectory_id == traj_id, 5.0, "the verdict on %d" % traj_id)
