@@ -17,7 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
+from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
 
 TOPICS = {
     "state": "/replan/measured_state",
@@ -107,8 +107,15 @@ def panel_top(ax, data, sole_size):
     ax.autoscale_view()
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    if data["state"]:
-        ax.legend(loc="best", fontsize=7)
+    handles = ax.get_legend_handles_labels()[0]
+    if n:
+        # Proxies: the footprints themselves are hundreds of patches.
+        handles += [Patch(fc="tab:blue", alpha=0.55, label="left foot, last plan"),
+                    Patch(fc="tab:red", alpha=0.55, label="right foot, last plan")]
+        if n > 1:
+            handles.append(Patch(fill=False, ec="0.4", alpha=0.5, label="earlier plans (%d)" % (n - 1)))
+    if handles:
+        ax.legend(handles=handles, loc="best", fontsize=7)
 
 
 def panel_com_zmp(ax, data):
@@ -145,7 +152,8 @@ def panel_latency(ax, data, run):
     ax.set_ylabel("replans")
     if run and "replan_latency_ms" in run:
         r = run["replan_latency_ms"]
-        ax.set_title("Replanning latency (p50 %.1f, p95 %.1f, max %.1f ms)" % (r["p50"], r["p95"], r["max"]))
+        ax.set_title("Replanning latency: p50 %.1f, p95 %.1f, max %.1f ms" % (r["p50"], r["p95"], r["max"]),
+                     fontsize=10)
 
 
 def panel_lateness(ax, data, run):
@@ -164,7 +172,7 @@ def panel_lateness(ax, data, run):
     ax.set_xlabel("wake-up lateness (us)")
     ax.set_ylabel("cycles")
     ax.set_title("Controller lateness: %d cycles, %d late, max %.0f us" % (last.cycle, last.late_cycles,
-                                                                           last.lateness_max_us))
+                                                                           last.lateness_max_us), fontsize=10)
     ax.legend(fontsize=7)
 
 
@@ -188,9 +196,12 @@ def main():
     panel_latency(fig.add_subplot(lower[0]), data, run)
     panel_lateness(fig.add_subplot(lower[1]), data, run)
     if run:
-        fig.suptitle("%s: reached_goal=%s fell=%s contacts=%d time %.1f s, %d steps, %d replans" % (
+        t = run.get("time_to_goal_s")
+        fig.suptitle("%s: reached_goal=%s fell=%s contacts=%d %s, %d steps, %d replans%s" % (
             run.get("scenario"), run.get("reached_goal"), run.get("fell"), run.get("robot_obstacle_contacts", -1),
-            run.get("time_to_goal_s") or -1, run.get("steps_executed", -1), run.get("replans", -1)))
+            "time to goal %.1f s" % t if t is not None and t >= 0 else "goal not reached",
+            run.get("steps_executed", -1), run.get("replans", -1),
+            "; ended: " + run["end_reason"] if run.get("end_reason") and not run.get("reached_goal") else ""))
     fig.tight_layout()
     fig.savefig(args.out, dpi=90)
     print("report: wrote %s" % args.out)
