@@ -22,7 +22,10 @@
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
   <arg name="ns" default="replan"/>
-  <arg name="lockstep" default="false"/>         <!-- simulated time (/clock) paced by the controller's commands -->
+  <!-- true: simulated time (/clock), paced at lockstep_speed x real time, waits for the controller's command at every
+       5 ms; a machine that cannot keep up slows the run down instead of letting the physics lag behind the
+       controller (on wall clock a loaded machine makes the robot fall). false: each on the wall clock. -->
+  <arg name="lockstep" default="true"/>
   <arg name="lockstep_speed" default="1.0"/>     <!-- lockstep at most this times real time (0 = unpaced) -->
   <arg name="shutdown_on_end" default="true"/>   <!-- the simulator exits 1 s after the run ends -->
   <arg name="planner_required" default="true"/>  <!-- false: the rest keeps running when the planner dies -->

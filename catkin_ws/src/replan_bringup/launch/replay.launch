@@ -50,6 +50,7 @@
       <arg name="scenario" value="$(arg scenario)"/>
       <arg name="robot" value="$(arg robot)"/>
       <arg name="auto_start" value="false"/>
+      <arg name="lockstep" value="false"/>  <!-- the bag plays on the wall clock: the stack follows it -->
       <arg name="planner_config" value="$(arg planner_config)"/>
       <arg name="rviz" value="$(arg rviz)"/>
     </include>

@@ -52,6 +52,12 @@ def yaw_of(q):
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
+def clip(text, width=100):
+    """One status line that fits the view: a tf error message alone is a few hundred characters."""
+    text = " ".join(text.split())
+    return text if len(text) <= width else text[:width - 3] + "..."
+
+
 class Monitor:
     def __init__(self):
         config = rospy.get_param("~robot_config")
@@ -135,15 +141,15 @@ class Monitor:
         state = PLANNER_STATES.get(m.state, str(m.state))
         text = "planner: %s, plan %d, %d replans, last %.1f ms" % (state, m.plan_id, m.replans, m.planning_time_ms)
         if m.replan_reason:
-            text += "\n  why: " + m.replan_reason
+            text += "\n  why: " + clip(m.replan_reason)
         if m.message:
-            text += "\n  " + m.message
+            text += "\n  " + clip(m.message)
         self.texts["planner"] = text
 
     def on_server(self, m):
         self.texts["server"] = "server: trajectory %d %s (%d accepted, %d rejected)%s" % (
             m.trajectory_id, VERDICTS.get(m.verdict, str(m.verdict)), m.accepted, m.rejected,
-            ("\n  " + m.reason) if m.verdict and m.reason else "")
+            ("\n  " + clip(m.reason)) if m.verdict and m.reason else "")
 
     def on_controller(self, m):
         self.texts["controller"] = "controller: %s, k=%d, %d late, %d underruns, max %.0f us%s" % (

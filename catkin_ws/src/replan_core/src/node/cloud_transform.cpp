@@ -51,17 +51,20 @@ CloudFrameStatus lookupSensorPose(const tf2::BufferCore& tf, const std::string& 
     *why = "no tf from '" + frame + "' to '" + map_frame + "' (" + error + ")";
     return CloudFrameStatus::kUnknownFrame;
   }
+  // The latest time tf holds for the whole chain, read BEFORE the lookup at the stamp: the listener's thread adds
+  // transforms meanwhile, and a latest read after a failed lookup could already cover the stamp and call a cloud
+  // that only came early "too old" (seen in rviz with the depth camera in lockstep).
+  ros::Time latest;
+  try {
+    latest = tf.lookupTransform(map_frame, frame, ros::Time(0)).header.stamp;
+  } catch (const tf2::TransformException& e) {
+    *why = "'" + frame + "' to '" + map_frame + "': " + e.what();
+    return CloudFrameStatus::kUnknownFrame;
+  }
   geometry_msgs::TransformStamped t;
   try {
     t = tf.lookupTransform(map_frame, frame, h.stamp);
   } catch (const tf2::ExtrapolationException& e) {
-    ros::Time latest;
-    try {
-      latest = tf.lookupTransform(map_frame, frame, ros::Time(0)).header.stamp;
-    } catch (const tf2::TransformException& e2) {
-      *why = "'" + frame + "' to '" + map_frame + "': " + e2.what();
-      return CloudFrameStatus::kUnknownFrame;
-    }
     if (h.stamp > latest) {
       *why = "'" + frame + "' to '" + map_frame + "' known until " + std::to_string(latest.toSec()) + " s, cloud at " +
              std::to_string(h.stamp.toSec()) + " s";
