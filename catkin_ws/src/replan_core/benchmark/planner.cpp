@@ -253,6 +253,8 @@ int main(int argc, char** argv) {
                        "splice %.1f ms, stop %d %s\n",
                        trial, u, o.total_ms, cpu.back(), o.planning_ms, static_cast<long>(o.plan_iterations),
                        static_cast<long>(o.plan_step_checks), o.splice_ms, o.stop, o.message.c_str());
+          std::fprintf(stderr, "  block at (%.3f, %.3f), plan steps %d, budget %.0f ms, reason %s\n", target.pose.x,
+                       target.pose.y, rep.plannedStepCount(), o.budget_ms, o.reason.c_str());
         }
         ++trials;
         if (o.emitted) {

@@ -11,6 +11,8 @@ namespace {
 // m of ranking distance per m of swing apex: the next apex level (5 to 8 cm higher) ranks behind landings 3 to 4 cm
 // further from the target.
 constexpr double kApexWeight = 0.5;
+// Heads of the ranking up to this size are kept sorted while ranking; longer ones come off a heap.
+constexpr int kInsertionHead = 16;
 }  // namespace
 
 FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInformation* si,
@@ -23,6 +25,7 @@ FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInforma
       yaw_weight_(yaw_weight),
       checks_per_extension_(checks_per_extension) {
   ranked_.reserve(table_->size());
+  head_.reserve(std::max(checks_per_extension, 0));
 }
 
 int FootstepControlSampler::bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre,
@@ -30,7 +33,12 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
   // Rank in the support foot's frame: the table holds each action's stance centre there.
   const Pose2D t = source.pose.relative(target_centre);
   const int n = table_->size();
+  // Only the head of the ranking is ever checked: the first checks_per_extension entries in (distance, action)
+  // order. A short head is kept sorted while ranking (most actions lose to its last entry at once, no sort of the
+  // rest); a long one comes off a min-heap. Both give the order of a full sort.
+  const bool short_head = checks_per_extension_ <= kInsertionHead;
   ranked_.clear();
+  head_.clear();
   for (int a = 0; a < n; ++a) {
     if (used && !used->empty() && (*used)[a]) continue;
     const Pose2D& c = table_->relativeCentre(source.side, a);
@@ -39,18 +47,29 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
     // sqrt, not std::hypot: this loop runs over the whole action set at every extension, and hypot's overflow care
     // made it the planner's largest single cost.
     const double dx = c.x - t.x, dy = c.y - t.y;
-    const double d =
-        std::sqrt(dx * dx + dy * dy) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) + kApexWeight * table_->apex(a);
-    ranked_.emplace_back(d, a);
+    const std::pair<double, int> r(
+        std::sqrt(dx * dx + dy * dy) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) + kApexWeight * table_->apex(a),
+        a);
+    if (!short_head) {
+      ranked_.push_back(r);
+    } else if (static_cast<int>(head_.size()) < checks_per_extension_) {
+      head_.insert(std::upper_bound(head_.begin(), head_.end(), r), r);
+    } else if (r < head_.back()) {
+      head_.pop_back();
+      head_.insert(std::upper_bound(head_.begin(), head_.end(), r), r);
+    }
   }
-  // Only the head of the ranking is ever checked: a min-heap pops it in order without sorting the rest.
-  auto greater = [](const std::pair<double, int>& x, const std::pair<double, int>& y) { return x > y; };
-  std::make_heap(ranked_.begin(), ranked_.end(), greater);
-  auto end = ranked_.end();
-  for (int checked = 0; checked < checks_per_extension_ && end != ranked_.begin(); ++checked) {
-    std::pop_heap(ranked_.begin(), end, greater);
-    --end;
-    const int a = end->second;
+  if (!short_head) {
+    auto greater = [](const std::pair<double, int>& x, const std::pair<double, int>& y) { return x > y; };
+    std::make_heap(ranked_.begin(), ranked_.end(), greater);
+    for (auto end = ranked_.end(); end != ranked_.begin() && static_cast<int>(head_.size()) < checks_per_extension_;
+         --end) {
+      std::pop_heap(ranked_.begin(), end, greater);
+      head_.push_back(*(end - 1));
+    }
+  }
+  for (const auto& r : head_) {
+    const int a = r.second;
     ++checks_;
     const StepValidity c = lift_off_free ? checker_->checkStepAfterLiftOff(source, previous_action, a)
                                          : checker_->checkStep(source, previous_action, a);

@@ -43,7 +43,8 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
   double yaw_weight_;
   int checks_per_extension_;
   int64_t checks_ = 0;
-  std::vector<std::pair<double, int>> ranked_;  ///< preallocated ranking buffer
+  std::vector<std::pair<double, int>> ranked_;  ///< preallocated ranking buffer (long heads only)
+  std::vector<std::pair<double, int>> head_;    ///< the best-ranked entries, in order (preallocated)
 };
 
 }  // namespace replan
