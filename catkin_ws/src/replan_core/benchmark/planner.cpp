@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -202,8 +203,8 @@ int main(int argc, char** argv) {
   {
     Scenario sc;
     const std::string open = scenes_dir + "/open_floor_4m.yaml";
-    std::vector<double> latency, planning, splicing, cpu;
-    int emitted = 0, stops = 0, trials = 0;
+    std::vector<double> latency, planning, splicing, cpu, walk_on;
+    int emitted = 0, stops = 0, trials = 0, searched_on = 0, halted = 0;
     if (loadScenario(open, &sc, &error) == ScenarioStatus::kOk) {
       for (int trial = 0; trial < 20; ++trial) {
         ScenarioWorld w;
@@ -264,6 +265,23 @@ int main(int argc, char** argv) {
           planning.push_back(o.planning_ms);
           splicing.push_back(o.splice_ms);
         }
+        // Time to a trajectory that walks on past the block: the reaction's, or the reaction's and that of the search
+        // that goes on right after its stop (as the node calls it, the controller's clock having moved on meanwhile).
+        double walk_on_ms = o.emitted && !o.stop ? o.total_ms : -1.0;
+        if (o.search_pending) {
+          ++searched_on;
+          const int64_t k_next = k + static_cast<int64_t>(std::ceil(o.total_ms / 5.0));
+          const ReplanOutcome c = rep.update(k_next, "search pending");
+          if (c.emitted && !c.stop) walk_on_ms = o.total_ms + c.total_ms;
+          if (getenv("BENCH_VERBOSE")) {
+            std::fprintf(stderr, "  searched on: %.1f ms, planning %.1f ms, emitted %d stop %d %s\n", c.total_ms,
+                         c.planning_ms, c.emitted, c.stop, c.message.c_str());
+          }
+        }
+        if (walk_on_ms >= 0.0)
+          walk_on.push_back(walk_on_ms);
+        else
+          ++halted;
       }
     }
     json << ", \"replanning\": {\"trials\": " << trials << ", \"emitted\": " << emitted << ", \"stops\": " << stops
@@ -273,7 +291,10 @@ int main(int argc, char** argv) {
          << ", \"cpu_ms_p95\": " << percentile(cpu, 0.95) << ", \"planning_ms_p50\": " << percentile(planning, 0.5)
          << ", \"planning_ms_p95\": " << percentile(planning, 0.95)
          << ", \"splice_ms_p50\": " << percentile(splicing, 0.5)
-         << ", \"splice_ms_p95\": " << percentile(splicing, 0.95) << "}";
+         << ", \"splice_ms_p95\": " << percentile(splicing, 0.95) << ", \"searched_on\": " << searched_on
+         << ", \"walk_on\": " << walk_on.size() << ", \"halted\": " << halted
+         << ", \"walk_on_ms_p50\": " << percentile(walk_on, 0.5) << ", \"walk_on_ms_p95\": " << percentile(walk_on, 0.95)
+         << "}";
     md << "\nReplanning (open_floor_4m, a block dropped on the 5th uncommitted step mid-walk, update() timed): "
        << trials << " trials, " << emitted << " trajectories emitted (" << stops << " stops), latency p50 "
        << fmt("%.1f", percentile(latency, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(latency, 0.95)) << " ms, max "
@@ -281,7 +302,10 @@ int main(int argc, char** argv) {
        << " / p95 " << fmt("%.1f", percentile(cpu, 0.95)) << " ms (planning p50 "
        << fmt("%.1f", percentile(planning, 0.5)) << " / p95 " << fmt("%.1f", percentile(planning, 0.95))
        << " ms, gait splice p50 " << fmt("%.1f", percentile(splicing, 0.5)) << " / p95 "
-       << fmt("%.1f", percentile(splicing, 0.95)) << " ms)\n";
+       << fmt("%.1f", percentile(splicing, 0.95)) << " ms); " << searched_on
+       << " searched on after a stop; a walk-on trajectory in " << walk_on.size() << " trials (p50 "
+       << fmt("%.1f", percentile(walk_on, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(walk_on, 0.95))
+       << " ms from the update), none in " << halted << "\n";
   }
   json << "}\n";
   std::printf("%s", json.str().c_str());

@@ -70,6 +70,12 @@ bool ReplannerParameters::validate(std::string* error) const {
     e << "extend_below " << extend_below << " not in [1, 100]";
   else if (horizon_steps > 0 && extend_below > horizon_steps)
     e << "extend_below " << extend_below << " above horizon_steps " << horizon_steps;
+  else if (replan_horizon_steps < 0 || replan_horizon_steps > 1000)
+    e << "replan_horizon_steps " << replan_horizon_steps << " not in [0, 1000]";
+  else if (horizon_steps > 0 && replan_horizon_steps > horizon_steps)
+    e << "replan_horizon_steps " << replan_horizon_steps << " above horizon_steps " << horizon_steps;
+  else if (!(reaction_budget >= 0.0 && reaction_budget <= 10.0))
+    e << "reaction_budget not in [0, 10] s";
   else if (!(goal_allowance_xy >= 0.0 && goal_allowance_xy <= 0.5))
     e << "goal_allowance_xy not in [0, 0.5] m";
   else if (!(goal_allowance_yaw >= 0.0 && goal_allowance_yaw <= 0.5))
@@ -225,11 +231,15 @@ double Replanner::remainingCost(int first) const {
   return (n - first) + planner_params_.length_weight * footstepPathLength(s.left, s.right, rest);
 }
 
-GaitStatus Replanner::walkHorizon(const std::vector<PlannedStep>& steps, const GaitCall& gait, LowerBodyTrajectory* t,
-                                  std::vector<int>* actions, std::vector<PlannedStep>* pending,
+int Replanner::replanHorizon() const {
+  return params_.replan_horizon_steps > 0 ? params_.replan_horizon_steps : params_.horizon_steps;
+}
+
+GaitStatus Replanner::walkHorizon(const std::vector<PlannedStep>& steps, int horizon, const GaitCall& gait,
+                                  LowerBodyTrajectory* t, std::vector<int>* actions, std::vector<PlannedStep>* pending,
                                   std::string* error) const {
   const int all = static_cast<int>(steps.size());
-  const int h = params_.horizon_steps > 0 ? std::min(params_.horizon_steps, all) : all;
+  const int h = horizon > 0 ? std::min(horizon, all) : all;
   // A walk that ends at rest right after a sharp step can ask more of the joints than one walking on through it:
   // when the cut walk fails, cut later, and at last walk the whole plan.
   GaitStatus g = GaitStatus::kOk;
@@ -302,48 +312,74 @@ void Replanner::rejected(uint32_t id) {
   plan_goal_version_ = 0;  // whatever we planned did not happen: retry
 }
 
-void Replanner::stopOrKeep(int64_t k_now, double t0, int u, ReplanOutcome* out) {
+void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanOutcome* out) {
   const double dt = current_->dt;
   const int n = static_cast<int>(current_->timing.size());
-  if (current_is_stop_ || u >= n) {
-    // Already stopping (or nothing left to walk): the current trajectory ends at rest by itself. Steps beyond it
-    // are not walked.
+  if (u >= n || (current_is_stop_ && (invalid < 0 || invalid >= n))) {
+    // Nothing left to walk, or already stopping on valid steps: the current trajectory ends at rest by itself.
+    // Steps beyond it are not walked.
     pending_.clear();
     state_ = ReplannerState::kStopping;
     return;
   }
   const auto& timing = current_->timing;
   const int64_t k_emit = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / dt));
-  int64_t k0 = std::max(k_emit, u > 0 ? timing[u - 1].swing_begin + 1 : current_->start_index);
+  const int64_t k0 = std::max(k_emit, u > 0 ? timing[u - 1].swing_begin + 1 : current_->start_index);
   if (k0 > timing[u].swing_begin) {
     out->message += "; too late for a stop before step " + std::to_string(u);
     state_ = ReplannerState::kStopping;
     return;
   }
-  LowerBodyTrajectory stop;
-  std::string error;
-  const GaitStatus g = generator_->splice(*current_, k0, {}, &stop, &error);
-  if (g != GaitStatus::kOk) {
-    out->message += "; stop failed: " + error;
+  // Walking the valid steps before the invalid one keeps the robot going (and leaves the search more time before
+  // the stop's closing step must be sent); feet together right after the committed steps is the fallback.
+  const int h = replanHorizon();
+  int valid = invalid > u ? invalid - u : 0;
+  if (h > 0) valid = std::min(valid, h);
+  std::vector<int> keeps = {valid};
+  if (valid > 0) keeps.push_back(0);
+  const Stance from = stanceBefore(u);
+  std::string why;
+  for (int keep : keeps) {
+    std::vector<PlannedStep> walked;
+    std::vector<Footstep> feet;
+    Stance s = from;
+    auto advance = [&s](const PlannedStep& p) {
+      (p.foot.side == Side::kLeft ? s.left : s.right) = p.foot;
+      s.last_landed = p.foot.side;
+      s.last_action = p.action;
+    };
+    for (int j = u; j < u + keep; ++j) {
+      walked.push_back(plannedStep(j));
+      feet.push_back(walked.back().foot);
+      advance(walked.back());
+    }
+    LowerBodyTrajectory stop;
+    std::string error;
+    const double t_gait = clock_();
+    const GaitStatus g = generator_->splice(*current_, k0, feet, &stop, &error);
+    out->splice_ms += 1e3 * elapsed(t_gait);
+    if (g != GaitStatus::kOk || stop.timing.size() < static_cast<size_t>(u + keep)) {
+      why = g != GaitStatus::kOk ? "stop failed: " + error : "stop kept an unexpected number of steps";
+      continue;
+    }
+    // The steps the gait adds to bring the feet together take the action that describes where they land.
+    for (size_t j = static_cast<size_t>(u + keep); j < stop.timing.size(); ++j) {
+      const Footstep& f = stop.footsteps[j + 2];
+      walked.push_back({f, checker_->stanceAction(f, f.side == Side::kLeft ? s.right : s.left)});
+      advance(walked.back());
+    }
+    if (!stepsValid(from, walked)) {
+      ++own_check_rejections_;
+      why = "the stop's closing step collides: not sent";
+      continue;
+    }
+    std::vector<int> actions(actions_.begin(), actions_.begin() + u);
+    for (const PlannedStep& p : walked) actions.push_back(p.action);
+    emit(std::move(stop), std::move(actions), {}, true, out);
     state_ = ReplannerState::kStopping;
     return;
   }
-  std::vector<int> actions(actions_.begin(), actions_.begin() + u);
-  std::vector<PlannedStep> closing;
-  const Stance s = stanceBefore(u);
-  for (size_t j = static_cast<size_t>(u); j < stop.timing.size(); ++j) {
-    const Footstep& f = stop.footsteps[j + 2];
-    const Footstep& support = f.side == Side::kLeft ? s.right : s.left;
-    closing.push_back({f, checker_->stanceAction(f, support)});
-    actions.push_back(closing.back().action);
-  }
-  if (!stepsValid(s, closing)) {
-    ++own_check_rejections_;
-    out->message += "; the stop's closing step collides: not sent";
-    state_ = ReplannerState::kStopping;
-    return;
-  }
-  emit(std::move(stop), std::move(actions), {}, true, out);
+  out->message += "; " + why;
   state_ = ReplannerState::kStopping;
 }
 
@@ -427,7 +463,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     std::string error;
     const double t_gait = clock_();
     const GaitStatus g = walkHorizon(
-        plan.steps,
+        plan.steps, params_.horizon_steps,
         [&](const std::vector<Footstep>& feet, LowerBodyTrajectory* out_t, std::string* e) {
           return generator_->generate(initial, feet, k0, out_t, e);
         },
@@ -463,7 +499,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     out.reason = "walking on: " + std::to_string(pending_.size()) + " pending steps";
     std::vector<PlannedStep> rest;
     for (int j = u; j < plannedStepCount(); ++j) rest.push_back(plannedStep(j));
-    spliceFrom(k_now, t0, u, std::move(rest), false, &out);
+    spliceFrom(k_now, t0, u, std::move(rest), false, params_.horizon_steps, -1, &out);
     return finish();
   }
   if (invalid >= 0) {
@@ -481,13 +517,17 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   const int64_t k_limit = u < n ? timing[u].swing_begin : current_->endIndex() - 1;
   double budget = (k_limit - k_now) * dt - params_.server_margin - params_.generation_reserve - elapsed(t0);
   budget = std::min({budget, params_.max_budget, improve ? params_.improvement_budget : 1e9});
+  // A step became invalid: a short first query answers most cases at once. When it finds nothing, a stop goes out
+  // within the reaction time and the next update() searches on with the whole budget.
+  const bool reaction = invalid >= 0 && params_.reaction_budget > 0.0 && budget > params_.reaction_budget;
+  if (reaction) budget = params_.reaction_budget;
   out.budget_ms = 1e3 * budget;
   const Stance stance = stanceBefore(u);
   if (budget < kMinBudget) {
     out.message = "no time left before step " + std::to_string(u);
     if (need) {
       ++failures_;
-      stopOrKeep(k_now, t0, u, &out);
+      stopOrKeep(k_now, t0, u, invalid, &out);
     }
     return finish();
   }
@@ -508,11 +548,17 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     }
     out.reason = "shorter plan found";
   }
+  if (plan.status != PlanStatus::kSolved && reaction && plan.status == PlanStatus::kTimeout) {
+    out.message = "no plan within the reaction budget: stop before step " + std::to_string(invalid) + ", searching on";
+    stopOrKeep(k_now, t0, u, invalid, &out);
+    out.search_pending = true;
+    return finish();
+  }
   if (plan.status != PlanStatus::kSolved) {
     ++failures_;
     out.message = planFailure(plan);
     if (goal_changed) plan_goal_version_ = goal_version_;
-    stopOrKeep(k_now, t0, u, &out);
+    stopOrKeep(k_now, t0, u, invalid, &out);
     if (plan.status == PlanStatus::kGoalInvalid || plan.status == PlanStatus::kGoalOutsideMap ||
         plan.status == PlanStatus::kInvalidInput) {
       state_ = ReplannerState::kFailed;
@@ -522,15 +568,15 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   if (!stepsValid(stance, plan.steps)) {
     ++own_check_rejections_;
     out.message = kOwnCheckCollides;
-    stopOrKeep(k_now, t0, u, &out);
+    stopOrKeep(k_now, t0, u, invalid, &out);
     return finish();
   }
-  if (spliceFrom(k_now, t0, u, plan.steps, true, &out)) plan_goal_version_ = goal_version_;
+  if (spliceFrom(k_now, t0, u, plan.steps, true, replanHorizon(), invalid, &out)) plan_goal_version_ = goal_version_;
   return finish();
 }
 
 bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedStep> steps, bool stop_on_failure,
-                           ReplanOutcome* out) {
+                           int horizon, int invalid, ReplanOutcome* out) {
   const double dt = current_->dt;
   const auto& timing = current_->timing;
   const int n = static_cast<int>(timing.size());
@@ -542,7 +588,7 @@ bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedS
     // Walking on can wait for the next step: the trajectory ends at rest by itself.
     if (!stop_on_failure) return false;
     ++failures_;
-    stopOrKeep(k_now, t0, u, out);
+    stopOrKeep(k_now, t0, u, invalid, out);
     return false;
   }
   std::vector<PlannedStep> pending;
@@ -551,7 +597,7 @@ bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedS
   std::string error;
   const double t_gait = clock_();
   const GaitStatus g = walkHorizon(
-      steps,
+      steps, horizon,
       [&](const std::vector<Footstep>& feet, LowerBodyTrajectory* out_t, std::string* e) {
         return generator_->splice(*current_, k0, feet, out_t, e);
       },
@@ -563,7 +609,7 @@ bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedS
     ++failures_;
     out->message = g != GaitStatus::kOk ? "gait: " + error : "splice kept an unexpected number of steps";
     if (stop_on_failure) {
-      stopOrKeep(k_now, t0, u, out);
+      stopOrKeep(k_now, t0, u, invalid, out);
     } else {
       // The pending steps cannot be walked from here: stop at the trajectory's end and plan again.
       pending_.clear();

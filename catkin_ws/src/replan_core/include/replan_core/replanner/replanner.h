@@ -38,6 +38,13 @@ struct ReplannerParameters {
   int horizon_steps = 8;
   /// Pending steps are spliced on once fewer than this many uncommitted steps remain in the trajectory.
   int extend_below = 4;
+  /// Uncommitted plan steps walked by the trajectory of a replan (0: horizon_steps). Its splice is part of the
+  /// reaction latency and costs about its length; the rest of the plan is pending and walked on as usual.
+  int replan_horizon_steps = 4;
+  /// s, budget of the first planning query once a step became invalid (0: the whole budget at once). When it finds
+  /// nothing, a stop is emitted at once (the valid steps before the invalid one, then feet together) and the
+  /// search goes on in the next update() with the budget the commit horizon leaves (ReplanOutcome::search_pending).
+  double reaction_budget = 0.025;
   /// m and rad kept from the goal tolerance when planning: the robot ends a little off its planned stance (the
   /// controller's tracking, the last step's settling), and the goal counts as reached with the full tolerance. A
   /// plan at the edge of the tolerance would otherwise miss it. At most half the tolerance is kept.
@@ -75,6 +82,9 @@ struct ReplanOutcome {
   double budget_ms = 0.0;
   int first_uncommitted = -1;  ///< trajectory step index where replanning started
   int invalid_step = -1;       ///< first uncommitted step found invalid, -1 if none
+  /// The reaction query found nothing within reaction_budget and a stop was emitted: call update() again soon, it
+  /// goes on searching with the whole budget (and splices a walk-on plan into the stop when it finds one).
+  bool search_pending = false;
 };
 
 class Replanner {
@@ -140,16 +150,21 @@ class Replanner {
             ReplanOutcome* out);
   using GaitCall =
       std::function<GaitStatus(const std::vector<Footstep>& steps, LowerBodyTrajectory* out, std::string* error)>;
-  /// Walks the plan `steps` up to the gait horizon through `gait` (a generate or a splice); the steps walked go to
-  /// `actions`, the rest to `pending`. Refused at the horizon, it tries a later cut, then the whole plan.
-  GaitStatus walkHorizon(const std::vector<PlannedStep>& steps, const GaitCall& gait, LowerBodyTrajectory* t,
-                         std::vector<int>* actions, std::vector<PlannedStep>* pending, std::string* error) const;
-  void stopOrKeep(int64_t k_now, double t0, int u, ReplanOutcome* out);
+  /// Walks the plan `steps` up to `horizon` steps (0: all) through `gait` (a generate or a splice); the steps
+  /// walked go to `actions`, the rest to `pending`. Refused at the horizon, it tries a later cut, then the whole plan.
+  GaitStatus walkHorizon(const std::vector<PlannedStep>& steps, int horizon, const GaitCall& gait,
+                         LowerBodyTrajectory* t, std::vector<int>* actions, std::vector<PlannedStep>* pending,
+                         std::string* error) const;
+  /// Emits a stop from the first uncommitted step u: with `invalid` > u the plan's steps u .. invalid − 1 (at most
+  /// the replan horizon) are walked first, then the feet close; if the gait or the check refuses that, the feet
+  /// close right after the committed steps. A current stop that is still valid is kept.
+  void stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanOutcome* out);
+  int replanHorizon() const;
   /// Splices `steps` (the plan from step u on) into the trajectory from the first uncommitted step u, up to the gait
   /// horizon, and emits the result. On failure returns false and, with `stop_on_failure`, emits a stop (or keeps the
   /// trajectory); without it the trajectory is kept (it ends at rest by itself).
   bool spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedStep> steps, bool stop_on_failure,
-                  ReplanOutcome* out);
+                  int horizon, int invalid, ReplanOutcome* out);
 
   std::shared_ptr<const StepChecker> checker_;
   std::shared_ptr<const WalkingPatternGenerator> generator_;
