@@ -22,6 +22,10 @@ seed: 1                          # RNG seed, [0, 2^30]
 committed_steps: 2               # the step being executed and the next one, [1, 10]
 horizon_steps: 8                 # uncommitted steps one generated trajectory walks (0: the whole plan), [0, 1000]
 extend_below: 4                  # pending steps are spliced on below this many uncommitted steps, [1, 100]
+replan_horizon_steps: 4          # uncommitted steps a replan's trajectory walks (0: horizon_steps), [0, horizon_steps];
+                                 # its splice is part of the reaction latency, the rest follows as pending steps
+reaction_budget: 0.025           # s, first query once a step became invalid, [0, 10]; finding nothing, a stop (valid
+                                 # steps, then feet together) is sent at once and the search goes on (0: off)
 server_margin: 0.30              # s between sending a trajectory and its first sample, [0, 2]; covers generation,
                                   # transport and validation of a long trajectory on a loaded machine
 max_budget: 1.0                  # s, planning budget cap, [0.01, 60]

@@ -293,8 +293,8 @@ int main(int argc, char** argv) {
          << ", \"splice_ms_p50\": " << percentile(splicing, 0.5)
          << ", \"splice_ms_p95\": " << percentile(splicing, 0.95) << ", \"searched_on\": " << searched_on
          << ", \"walk_on\": " << walk_on.size() << ", \"halted\": " << halted
-         << ", \"walk_on_ms_p50\": " << percentile(walk_on, 0.5) << ", \"walk_on_ms_p95\": " << percentile(walk_on, 0.95)
-         << "}";
+         << ", \"walk_on_ms_p50\": " << percentile(walk_on, 0.5)
+         << ", \"walk_on_ms_p95\": " << percentile(walk_on, 0.95) << "}";
     md << "\nReplanning (open_floor_4m, a block dropped on the 5th uncommitted step mid-walk, update() timed): "
        << trials << " trials, " << emitted << " trajectories emitted (" << stops << " stops), latency p50 "
        << fmt("%.1f", percentile(latency, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(latency, 0.95)) << " ms, max "

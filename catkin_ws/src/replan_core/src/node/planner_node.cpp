@@ -117,6 +117,7 @@ class PlannerNode {
     int seed = static_cast<int>(planner_params_.seed);
     int committed = replanner_params_.committed_steps;
     int horizon = replanner_params_.horizon_steps, extend_below = replanner_params_.extend_below;
+    int replan_horizon = replanner_params_.replan_horizon_steps;
     bool ok = param("resolution", &resolution_, 0.005, 0.2) && param("update_rate", &update_rate_, 0.5, 100.0) &&
               param("marker_rate", &marker_rate_, 0.1, 30.0) && param("max_cloud_rate", &max_cloud_rate_, 0.1, 100.0) &&
               param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
@@ -128,7 +129,8 @@ class PlannerNode {
               param("improvement_time", &planner_params_.improvement_time, 0.0, 60.0) &&
               param("goal_bias", &planner_params_.goal_bias, 0.0, 1.0) && param("seed", &seed, 0, 1 << 30) &&
               param("committed_steps", &committed, 1, 10) && param("horizon_steps", &horizon, 0, 1000) &&
-              param("extend_below", &extend_below, 1, 100) &&
+              param("extend_below", &extend_below, 1, 100) && param("replan_horizon_steps", &replan_horizon, 0, 1000) &&
+              param("reaction_budget", &replanner_params_.reaction_budget, 0.0, 10.0) &&
               param("server_margin", &replanner_params_.server_margin, 0.0, 2.0) &&
               param("max_budget", &replanner_params_.max_budget, 0.01, 60.0) &&
               param("improvement_budget", &replanner_params_.improvement_budget, 0.0, 10.0) &&
@@ -139,6 +141,7 @@ class PlannerNode {
     replanner_params_.committed_steps = committed;
     replanner_params_.horizon_steps = horizon;
     replanner_params_.extend_below = extend_below;
+    replanner_params_.replan_horizon_steps = replan_horizon;
     std::string error;
     if (!planner_params_.validate(&error) || !replanner_params_.validate(&error)) {
       ROS_FATAL("planner: %s", error.c_str());
@@ -427,6 +430,13 @@ class PlannerNode {
       publishVolumes();
     }
     publishStatus();
+    // The reaction sent a stop: search on with the whole budget right after the callbacks waiting now (an obstacle
+    // update among them is taken into account first), not at the next periodic tick.
+    if (o.search_pending) {
+      search_timer_ = nh_.createTimer(
+          ros::Duration(0.001), [this](const ros::TimerEvent&) { tick("searching on after the reaction's stop"); },
+          true);
+    }
   }
 
   void publishFootsteps() {
@@ -498,7 +508,7 @@ class PlannerNode {
   ros::NodeHandle nh_, pnh_{"~"};
   std::vector<ros::Subscriber> subs_;
   ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_;
-  ros::Timer timer_, cells_timer_;
+  ros::Timer timer_, cells_timer_, search_timer_;
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;

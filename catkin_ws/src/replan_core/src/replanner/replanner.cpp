@@ -17,6 +17,9 @@ const Logger kLog("replan.replanner");
 constexpr double kMinBudget = 0.005;  // s
 // Extra steps walked when the gait refuses a walk cut at the horizon (see walkHorizon).
 constexpr int kHorizonRetryExtra = 2;
+// Feet closer than this to the parallel stance need no closing step (the gait's own rule for a stop).
+constexpr double kSideBySide = 0.01;     // m
+constexpr double kSideBySideYaw = 0.02;  // rad
 
 // The status text of a failed query (e.g. "goal stance invalid: ..." for an unreachable goal): one wording for the
 // query from standing and the replan while walking.
@@ -163,9 +166,7 @@ Replanner::Stance Replanner::stanceBefore(int step) const {
   s.right = f[1];
   for (int j = 0; j < step; ++j) {
     const PlannedStep p = plannedStep(j);
-    (p.foot.side == Side::kLeft ? s.left : s.right) = p.foot;
-    s.last_landed = p.foot.side;
-    s.last_action = p.action;
+    s.land(p);
   }
   return s;
 }
@@ -201,9 +202,7 @@ int Replanner::firstInvalid(int first, StepStatus* status) const {
       if (status) *status = v.status;
       return j;
     }
-    (step.side == Side::kLeft ? s.left : s.right) = step;
-    s.last_landed = step.side;
-    s.last_action = p.action;
+    s.land(p);
   }
   return -1;
 }
@@ -216,9 +215,7 @@ bool Replanner::stepsValid(const Stance& from, const std::vector<PlannedStep>& s
     const int previous =
         s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
     if (p.action < 0 || !checker_->checkStep(support, previous, p.action).valid()) return false;
-    (p.foot.side == Side::kLeft ? s.left : s.right) = p.foot;
-    s.last_landed = p.foot.side;
-    s.last_action = p.action;
+    s.land(p);
   }
   return true;
 }
@@ -343,15 +340,23 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanO
     std::vector<PlannedStep> walked;
     std::vector<Footstep> feet;
     Stance s = from;
-    auto advance = [&s](const PlannedStep& p) {
-      (p.foot.side == Side::kLeft ? s.left : s.right) = p.foot;
-      s.last_landed = p.foot.side;
-      s.last_action = p.action;
-    };
     for (int j = u; j < u + keep; ++j) {
       walked.push_back(plannedStep(j));
       feet.push_back(walked.back().foot);
-      advance(walked.back());
+      s.land(walked.back());
+    }
+    if (keep > 0) {
+      // The gait ends a walk at rest where its last step leaves the feet: bring the trailing foot beside the other
+      // one, as it does for a stop right after the committed steps.
+      const Footstep& lead = s.last_landed == Side::kLeft ? s.left : s.right;
+      const Footstep& trailing = s.last_landed == Side::kLeft ? s.right : s.left;
+      Footstep closing;
+      closing.side = trailing.side;
+      closing.pose = lead.pose.compose(Pose2D(0.0, sideSign(trailing.side) * checker_->feetSeparation(), 0.0));
+      closing.apex_height = generator_->parameters().default_apex_height;
+      const Pose2D rel = closing.pose.relative(trailing.pose);
+      if (std::abs(rel.x) > kSideBySide || std::abs(rel.y) > kSideBySide || std::abs(rel.yaw) > kSideBySideYaw)
+        feet.push_back(closing);
     }
     LowerBodyTrajectory stop;
     std::string error;
@@ -366,7 +371,7 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanO
     for (size_t j = static_cast<size_t>(u + keep); j < stop.timing.size(); ++j) {
       const Footstep& f = stop.footsteps[j + 2];
       walked.push_back({f, checker_->stanceAction(f, f.side == Side::kLeft ? s.right : s.left)});
-      advance(walked.back());
+      s.land(walked.back());
     }
     if (!stepsValid(from, walked)) {
       ++own_check_rejections_;

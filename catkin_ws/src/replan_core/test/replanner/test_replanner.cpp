@@ -215,6 +215,120 @@ TEST(ReplannerParameters, RejectsOutOfRangeValues) {
   p.extend_below = 4;
   EXPECT_FALSE(p.validate(&error));
   EXPECT_NE(error.find("extend_below"), std::string::npos);
+  p = ReplannerParameters();
+  p.replan_horizon_steps = p.horizon_steps + 1;
+  EXPECT_FALSE(p.validate(&error));
+  EXPECT_NE(error.find("replan_horizon_steps"), std::string::npos);
+  p = ReplannerParameters();
+  p.reaction_budget = -0.01;
+  EXPECT_FALSE(p.validate(&error));
+  EXPECT_NE(error.find("reaction_budget"), std::string::npos);
+}
+
+// The reaction to an invalid step: a query of reaction_budget; finding nothing (here: a wall across the floor, no
+// plan exists), the stop walks the plan's valid steps up to the invalid one and brings the feet together before
+// the wall, every step valid under the replanner's own check. The search goes on with the whole budget in the next
+// update (no second stop while nothing changes), and once the wall is gone a walk-on plan is spliced into the stop.
+TEST_F(ReplannerTest, AReactionThatFindsNothingStopsAfterTheValidStepsAndSearchesOn) {
+  planner_.max_iterations = 2000;  // a bounded search: the same steps in both runs below
+  std::vector<std::vector<Footstep>> stops;
+  for (int run = 0; run < 2; ++run) {
+    replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
+    Footstep l, r;
+    stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
+    replanner_->setStance(l, r);
+    replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+    ASSERT_TRUE(replanner_->update(0, "").emitted);
+    const LowerBodyTrajectory before = replanner_->trajectory();
+    const std::vector<int> actions_before = replanner_->actions();
+    const int64_t k = before.timing[1].swing_begin + 10;
+    const int u = replanner_->firstUncommitted(k);
+    ASSERT_EQ(u, 3);
+    ASSERT_GE(replanner_->plannedStepCount(), u + 4);
+    // A wall across the floor just past the landing of step u + 2: steps u and u + 1 stay valid.
+    const double x = std::max(step(u + 1).pose.x, step(u).pose.x) + 0.15;
+    ASSERT_GT(step(u + 2).pose.x + 0.12, x);  // the sole of step u + 2 reaches into it
+    checker_->boxes.push_back(block(x, -3.0, x + 0.1, 3.0, 2.0));
+    const ReplanOutcome o = replanner_->update(k, "obstacle moved");
+    EXPECT_EQ(o.invalid_step, u + 2);
+    EXPECT_LE(o.budget_ms, 1e3 * params_.reaction_budget + 1e-9);
+    ASSERT_TRUE(o.emitted) << o.message;
+    EXPECT_TRUE(o.stop);
+    EXPECT_TRUE(o.search_pending);
+    EXPECT_EQ(replanner_->state(), ReplannerState::kStopping);
+    const LowerBodyTrajectory& stop = replanner_->trajectory();
+    // The committed steps and the two valid ones are walked as planned, then at most a closing step.
+    ASSERT_GE(stop.timing.size(), static_cast<size_t>(u + 2));
+    ASSERT_LE(stop.timing.size(), static_cast<size_t>(u + 3));
+    for (int j = 0; j < u + 2; ++j) {
+      EXPECT_EQ(step(j).pose.x, before.footsteps[static_cast<size_t>(j) + 2].pose.x) << "step " << j;
+      EXPECT_EQ(step(j).pose.y, before.footsteps[static_cast<size_t>(j) + 2].pose.y) << "step " << j;
+      EXPECT_EQ(replanner_->actions()[static_cast<size_t>(j)], actions_before[static_cast<size_t>(j)]);
+    }
+    const Pose2D rel = stop.footsteps[stop.footsteps.size() - 2].pose.relative(stop.footsteps.back().pose);
+    EXPECT_NEAR(std::abs(rel.y), 0.19, 0.02);
+    EXPECT_NEAR(rel.x, 0.0, 0.02);
+    for (const Footstep& f : stop.footsteps) EXPECT_LT(f.pose.x + 0.12, x);
+    EXPECT_EQ(replanner_->actions().size(), stop.timing.size());
+    // The replanner's own check passes every step of the stop.
+    Footstep last[2] = {stop.footsteps[0], stop.footsteps[1]};
+    int previous = -1;
+    for (size_t j = 0; j < stop.timing.size(); ++j) {
+      const Footstep& f = stop.footsteps[j + 2];
+      const Footstep& support = last[static_cast<int>(otherSide(f.side))];
+      const int prev = previous >= 0 ? previous : checker_->stanceAction(support, last[static_cast<int>(f.side)]);
+      if (static_cast<int>(j) >= u) {
+        EXPECT_TRUE(checker_->checkStep(support, prev, replanner_->actions()[j]).valid()) << "step " << j;
+      }
+      last[static_cast<int>(f.side)] = f;
+      previous = replanner_->actions()[j];
+    }
+    stops.push_back(stop.footsteps);
+    // Searching on: the whole budget the commit horizon leaves, nothing new to send while the wall stands.
+    const ReplanOutcome again = replanner_->update(k + 2, "search pending");
+    EXPECT_TRUE(again.replanned);
+    EXPECT_GT(again.budget_ms, 1e3 * params_.reaction_budget);
+    EXPECT_FALSE(again.emitted);
+    EXPECT_FALSE(again.search_pending);
+    EXPECT_EQ(replanner_->state(), ReplannerState::kStopping);
+    // The wall goes: the next search finds the way on and splices it into the stop, from the same step u.
+    checker_->boxes.pop_back();
+    const ReplanOutcome on = replanner_->update(k + 4, "periodic");
+    ASSERT_TRUE(on.emitted) << on.message;
+    EXPECT_FALSE(on.stop);
+    EXPECT_EQ(on.first_uncommitted, u);
+    EXPECT_EQ(replanner_->state(), ReplannerState::kExecuting);
+    const Pose2D c = finalCentre();
+    EXPECT_LE(std::hypot(c.x - 3.0, c.y), 0.1);
+  }
+  ASSERT_EQ(stops[0].size(), stops[1].size());
+  for (size_t i = 0; i < stops[0].size(); ++i) {
+    EXPECT_EQ(stops[0][i].pose.x, stops[1][i].pose.x);
+    EXPECT_EQ(stops[0][i].pose.y, stops[1][i].pose.y);
+  }
+}
+
+// A replan's trajectory walks at most replan_horizon_steps uncommitted steps (its splice is part of the reaction
+// latency); the rest of the new plan is pending and walked on as usual.
+TEST_F(ReplannerTest, AReplanWalksTheShorterReplanHorizon) {
+  replanner_->setGoal(Pose2D(4.0, 0.0, 0.0), 0.1, 0.15);
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  const LowerBodyTrajectory before = replanner_->trajectory();
+  ASSERT_EQ(static_cast<int>(before.timing.size()), params_.horizon_steps);
+  const int64_t k = before.timing[1].swing_begin + 10;
+  const int u = replanner_->firstUncommitted(k);
+  const Footstep target = step(u + 1);
+  checker_->boxes.push_back(block(target.pose.x - 0.1, target.pose.y - 0.1, target.pose.x + 0.1, target.pose.y + 0.1));
+  const ReplanOutcome o = replanner_->update(k, "obstacle moved");
+  ASSERT_TRUE(o.emitted) << o.message;
+  ASSERT_FALSE(o.stop) << o.message;
+  const int walked = static_cast<int>(replanner_->trajectory().timing.size()) - u;
+  EXPECT_GE(walked, 1);
+  EXPECT_LE(walked, params_.replan_horizon_steps + 2);  // a later cut when the gait refuses the first one
+  EXPECT_LT(walked, params_.horizon_steps);
+  EXPECT_FALSE(replanner_->pending().empty());
+  const Pose2D c = finalCentre();
+  EXPECT_LE(std::hypot(c.x - 4.0, c.y), 0.1);
 }
 
 TEST_F(ReplannerTest, TheGaitWalksABoundedHorizonAndWalksOnIntoThePendingSteps) {

@@ -133,6 +133,11 @@ class Replanner {
     Footstep left, right;
     Side last_landed = Side::kLeft;  ///< the foot that landed last (the support for the next step)
     int last_action = -1;            ///< the action of that landing, -1 for the start stance
+    void land(const PlannedStep& p) {
+      (p.foot.side == Side::kLeft ? left : right) = p.foot;
+      last_landed = p.foot.side;
+      last_action = p.action;
+    }
   };
   Stance stanceBefore(int step) const;
   PlanRequest requestFrom(const Stance& s, bool fixed_swing) const;
@@ -163,8 +168,8 @@ class Replanner {
   /// Splices `steps` (the plan from step u on) into the trajectory from the first uncommitted step u, up to the gait
   /// horizon, and emits the result. On failure returns false and, with `stop_on_failure`, emits a stop (or keeps the
   /// trajectory); without it the trajectory is kept (it ends at rest by itself).
-  bool spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedStep> steps, bool stop_on_failure,
-                  int horizon, int invalid, ReplanOutcome* out);
+  bool spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedStep> steps, bool stop_on_failure, int horizon,
+                  int invalid, ReplanOutcome* out);
 
   std::shared_ptr<const StepChecker> checker_;
   std::shared_ptr<const WalkingPatternGenerator> generator_;
