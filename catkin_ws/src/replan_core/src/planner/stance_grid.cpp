@@ -64,13 +64,19 @@ int StanceGrid::nearest(const Pose2D& centre, double* distance_out, const std::v
         }
       }
     };
-    for (int64_t ix = cx - r; ix <= cx + r; ++ix) {
-      visit(ix, cy - r);
-      if (r > 0) visit(ix, cy + r);
+    // Cells outside the occupied cells' bounding box hold nothing: a query far from the tree (the global samples)
+    // would otherwise look up every cell of rings many metres long.
+    const int64_t x_lo = std::max(cx - r, min_ix_), x_hi = std::min(cx + r, max_ix_);
+    const int64_t y_lo = std::max(cy - r + 1, min_iy_), y_hi = std::min(cy + r - 1, max_iy_);
+    const bool bottom = cy - r >= min_iy_ && cy - r <= max_iy_, top = r > 0 && cy + r >= min_iy_ && cy + r <= max_iy_;
+    for (int64_t ix = x_lo; ix <= x_hi; ++ix) {
+      if (bottom) visit(ix, cy - r);
+      if (top) visit(ix, cy + r);
     }
-    for (int64_t iy = cy - r + 1; iy <= cy + r - 1; ++iy) {
-      visit(cx - r, iy);
-      visit(cx + r, iy);
+    const bool left = cx - r >= min_ix_ && cx - r <= max_ix_, right = r > 0 && cx + r >= min_ix_ && cx + r <= max_ix_;
+    for (int64_t iy = y_lo; iy <= y_hi; ++iy) {
+      if (left) visit(cx - r, iy);
+      if (right) visit(cx + r, iy);
     }
   }
   if (distance_out) *distance_out = best_d;
