@@ -29,7 +29,8 @@ FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInforma
 }
 
 int FootstepControlSampler::bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre,
-                                            std::vector<bool>* used, StepValidity* last_failure, bool lift_off_free) {
+                                            std::vector<bool>* used, StepValidity* last_failure, bool lift_off_free,
+                                            const std::function<bool(int)>& landing_ok) {
   // Rank in the support foot's frame: the table holds each action's stance centre there.
   const Pose2D t = source.pose.relative(target_centre);
   const int n = table_->size();
@@ -77,8 +78,8 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
       if (used->empty()) used->assign(n, false);
       (*used)[a] = true;  // taken now, or invalid: never again from this source
     }
-    if (c.valid()) return a;
-    if (last_failure) *last_failure = c;
+    if (c.valid() && (!landing_ok || landing_ok(a))) return a;
+    if (!c.valid() && last_failure) *last_failure = c;
   }
   return -1;
 }

@@ -294,10 +294,30 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const double sep = table_->separation();
   const int64_t checks_before = sampler_.checks();
   const Pose2D aim = travelTarget(stanceCentre(tree_[from_index].support, sep), target);
-  const int a = sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim,
-                                         &tree_[from_index].used, nullptr, tree_[from_index].lift_off_free);
+  // A landing the tree already holds, or one no step can leave (it would be the nearest stance of many later
+  // targets, each extension from it failing), is passed over for the next-ranked action.
+  bool blocked = false;
+  auto landing_ok = [&](int action) {
+    const Footstep l = checker_->landing(tree_[from_index].support, action);
+    double d_known = 0.0;
+    const int known = grid_.nearest(stanceCentre(l, sep), &d_known);
+    if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == l.side) return false;
+    ++stats_.step_checks;
+    if (!checker_->checkLiftOff(l, action).valid()) {
+      ++stats_.dead_ends;
+      blocked = true;
+      return false;
+    }
+    return true;
+  };
+  StepValidity failure;
+  failure.status = StepStatus::kValid;
+  const int a =
+      sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim, &tree_[from_index].used,
+                               &failure, tree_[from_index].lift_off_free, landing_ok);
   stats_.step_checks += sampler_.checks() - checks_before;
-  if (a < 0) return kBlocked;
+  // Only the world blocks a stance; duplicates say nothing about its surroundings.
+  if (a < 0) return blocked || !failure.valid() ? kBlocked : kFailed;
   const Motion& from = tree_[from_index];
 
   Motion m;
@@ -305,17 +325,6 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   m.parent = from_index;
   m.action = a;
   const Pose2D centre = stanceCentre(m.support, sep);
-  double d_known = 0.0;
-  const int known = grid_.nearest(centre, &d_known);
-  if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == m.support.side) {
-    return kFailed;
-  }
-  // A landing no step can leave would be the nearest stance of many later targets, each extension from it failing.
-  ++stats_.step_checks;
-  if (!checker_->checkLiftOff(m.support, a).valid()) {
-    ++stats_.dead_ends;
-    return kBlocked;
-  }
   m.lift_off_free = true;
   m.mid = midpoint(from.support, m.support);
   m.steps = from.steps + 1;

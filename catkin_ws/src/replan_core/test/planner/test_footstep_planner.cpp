@@ -1,12 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
 #include "grid_step_checker.h"
 #include "replan_core/planner/action_table.h"
 #include "replan_core/planner/astar_footstep_planner.h"
+#include "replan_core/planner/footstep_control_sampler.h"
 #include "replan_core/planner/footstep_planner.h"
+#include "replan_core/planner/footstep_state_space.h"
 #include "replan_core/planner/stance_grid.h"
 
 namespace replan {
@@ -130,6 +133,52 @@ TEST(ActionTable, FindsTheClosingActionsAndTheLargestAdvance) {
   }
   EXPECT_NEAR(largest, table.maxCentreAdvance(), 1e-9);
   EXPECT_GT(largest, 0.25);  // at least the longest straight step
+}
+
+// The sampler checks the best-ranked actions in ranking order, each at most once per source, and a landing the
+// planner refuses (a dead end, a duplicate) passes the check on to the next-ranked action, within the same number of
+// checks per extension.
+TEST(FootstepControlSampler, ChecksTheBestRankedInOrderAndPassesRefusedLandingsOn) {
+  auto checker = std::make_shared<GridStepChecker>();
+  auto table = std::make_shared<ActionTable>(*checker, 0.19);
+  const auto si = makeFootstepSpaceInformation(checker, checker->floorBounds());
+  FootstepControlSampler sampler(si.get(), checker, table, 0.25, 3);
+  Footstep source;
+  source.side = Side::kLeft;
+  source.pose = Pose2D(0.3, 0.2, 0.4);
+  const Pose2D target(1.5, 0.9, 0.2);
+  // The ranking order, one action at a time: the best one, then the best one with it marked as used, and so on.
+  std::vector<bool> used;
+  std::vector<int> order;
+  for (int i = 0; i < 3; ++i) order.push_back(sampler.bestValidAction(source, 0, target, &used, nullptr));
+  EXPECT_NE(order[0], order[1]);
+  EXPECT_NE(order[1], order[2]);
+  EXPECT_NE(order[0], order[2]);
+  // Refusing the first two landings gives the third, having offered them in that order.
+  std::vector<int> offered;
+  std::vector<bool> used2;
+  const int64_t before = sampler.checks();
+  const int a = sampler.bestValidAction(source, 0, target, &used2, nullptr, false, [&](int action) {
+    offered.push_back(action);
+    return offered.size() >= 3;
+  });
+  EXPECT_EQ(a, order[2]);
+  EXPECT_EQ(offered, order);
+  EXPECT_EQ(sampler.checks() - before, 3);
+  EXPECT_EQ(std::count(used2.begin(), used2.end(), true), 3);
+  // Refusing every landing ends the extension after its three checks.
+  std::vector<bool> used3;
+  EXPECT_EQ(sampler.bestValidAction(source, 0, target, &used3, nullptr, false, [](int) { return false; }), -1);
+  EXPECT_EQ(std::count(used3.begin(), used3.end(), true), 3);
+  // The first-ranked action lands the stance nearest the target among all actions (up to the apex ranking).
+  const Pose2D best = stanceCentre(checker->landing(source, order[0]), 0.19);
+  for (int b = 0; b < checker->actionCount(); ++b) {
+    if (checker->landing(source, b).apex_height != checker->landing(source, order[0]).apex_height) continue;
+    const Pose2D c = stanceCentre(checker->landing(source, b), 0.19);
+    EXPECT_LE(std::hypot(best.x - target.x, best.y - target.y) + 0.25 * std::abs(wrapAngle(best.yaw - target.yaw)),
+              std::hypot(c.x - target.x, c.y - target.y) + 0.25 * std::abs(wrapAngle(c.yaw - target.yaw)) + 1e-9)
+        << "action " << b;
+  }
 }
 
 TEST(FootstepPlanner, WalksStraightAcrossOpenFloor) {

@@ -5,6 +5,7 @@
 
 #include <ompl/control/DirectedControlSampler.h>
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -29,8 +30,11 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
   /// The planner's entry point: like sampleTo, but skips the actions marked in `used` (already expanded or known
   /// invalid from this source; empty = none) and marks every action it checks. Returns the chosen action or -1.
   /// `lift_off_free`: the source's checkLiftOff() is known valid, so each step is checked without it.
+  /// `landing_ok` (optional): called for each valid step; false passes it over like an invalid one (the planner's
+  /// dead-end and duplicate landings), so that the next-ranked actions still get their checks.
   int bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre, std::vector<bool>* used,
-                      StepValidity* last_failure, bool lift_off_free = false);
+                      StepValidity* last_failure, bool lift_off_free = false,
+                      const std::function<bool(int)>& landing_ok = nullptr);
 
   int64_t checks() const { return checks_; }
 
