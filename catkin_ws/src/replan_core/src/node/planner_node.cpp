@@ -77,6 +77,9 @@ class PlannerNode {
     timer_ = nh_.createTimer(ros::Duration(1.0 / update_rate_), [this](const ros::TimerEvent&) { tick("periodic"); });
     cells_timer_ =
         nh_.createTimer(ros::Duration(1.0 / marker_rate_), [this](const ros::TimerEvent&) { publishCells(); });
+    search_timer_ = nh_.createTimer(
+        ros::Duration(0.001), [this](const ros::TimerEvent&) { tick("searching on after the reaction's stop"); },
+        /*oneshot=*/true, /*autostart=*/false);
     publishStatus();
     ROS_INFO("planner: ready, %d actions, floor [%.1f, %.1f] x [%.1f, %.1f]", checker_->actionCount(), floor_.min().x(),
              floor_.max().x(), floor_.min().y(), floor_.max().y());
@@ -433,9 +436,8 @@ class PlannerNode {
     // The reaction sent a stop: search on with the whole budget right after the callbacks waiting now (an obstacle
     // update among them is taken into account first), not at the next periodic tick.
     if (o.search_pending) {
-      search_timer_ = nh_.createTimer(
-          ros::Duration(0.001), [this](const ros::TimerEvent&) { tick("searching on after the reaction's stop"); },
-          true);
+      search_timer_.stop();  // re-arms the one-shot timer, also from its own callback
+      search_timer_.start();
     }
   }
 
