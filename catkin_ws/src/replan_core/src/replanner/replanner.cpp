@@ -520,8 +520,11 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
 
   const auto& timing = current_->timing;
   const int64_t k_limit = u < n ? timing[u].swing_begin : current_->endIndex() - 1;
-  double budget = (k_limit - k_now) * dt - params_.server_margin - params_.generation_reserve - elapsed(t0);
-  budget = std::min({budget, params_.max_budget, improve ? params_.improvement_budget : 1e9});
+  auto budgetLeft = [&]() {
+    const double b = (k_limit - k_now) * dt - params_.server_margin - params_.generation_reserve - elapsed(t0);
+    return std::min({b, params_.max_budget, improve ? params_.improvement_budget : 1e9});
+  };
+  double budget = budgetLeft();
   // A step became invalid: a short first query answers most cases at once. When it finds nothing, a stop goes out
   // within the reaction time and the next update() searches on with the whole budget.
   const bool reaction = invalid >= 0 && params_.reaction_budget > 0.0 && budget > params_.reaction_budget;
@@ -536,16 +539,20 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     }
     return finish();
   }
-  PlannerParameters pp = queryParameters(budget, &out);
-  pp.improvement_time = improve ? budget : std::min(pp.improvement_time, budget);
-  if (improve) last_improvement_ = clock_();
-  const PlanResult plan = FootstepPlanner(checker_, pp).plan(requestFrom(stance, u > 0));
-  out.replanned = true;
-  ++replans_;
-  out.plan_status = plan.status;
-  out.planning_ms = plan.planning_time_ms;
-  out.plan_iterations = plan.iterations;
-  out.plan_step_checks = plan.step_checks;
+  auto query = [&](double b) {
+    PlannerParameters pp = queryParameters(b, &out);
+    pp.improvement_time = improve ? b : std::min(pp.improvement_time, b);
+    if (improve) last_improvement_ = clock_();
+    const PlanResult r = FootstepPlanner(checker_, pp).plan(requestFrom(stance, u > 0));
+    out.replanned = true;
+    ++replans_;
+    out.plan_status = r.status;
+    out.planning_ms += r.planning_time_ms;
+    out.plan_iterations += r.iterations;
+    out.plan_step_checks += r.step_checks;
+    return r;
+  };
+  PlanResult plan = query(budget);
   if (improve) {
     if (plan.status != PlanStatus::kSolved || plan.cost > params_.shorter_plan_ratio * remainingCost(u)) {
       out.reason.clear();  // nothing better: nothing happened
@@ -553,11 +560,21 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     }
     out.reason = "shorter plan found";
   }
-  if (plan.status != PlanStatus::kSolved && reaction && plan.status == PlanStatus::kTimeout) {
-    out.message = "no plan within the reaction budget: stop before step " + std::to_string(invalid) + ", searching on";
+  if (reaction && plan.status == PlanStatus::kTimeout) {
     stopOrKeep(k_now, t0, u, invalid, &out);
-    out.search_pending = true;
-    return finish();
+    if (out.emitted) {
+      out.message =
+          "no plan within the reaction budget: stop before step " + std::to_string(invalid) + ", searching on";
+      out.search_pending = true;
+      return finish();
+    }
+    // No stop could go out (too late, or the gait or the check refused it): the invalid step is still in the
+    // trajectory, so search on now with the whole budget, as without a reaction.
+    const double rest = budgetLeft();
+    if (rest >= kMinBudget) {
+      out.budget_ms += 1e3 * rest;
+      plan = query(rest);
+    }
   }
   if (plan.status != PlanStatus::kSolved) {
     ++failures_;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -200,11 +202,36 @@ TEST_F(EnvironmentStepCheckerTest, PlannerWalksAroundAWallWithTheEnvironmentChec
   req.goal = Pose2D(1.6, 0.0, 0.0);
   const PlanResult res = planner.plan(req);
   ASSERT_EQ(res.status, PlanStatus::kSolved) << res.message;
+  // The sole (a turned rectangle) against the wall's footprint, by separating axes: plans may turn round the wall's
+  // end close to it, so a box around the wall would flag soles that do not touch it.
+  const std::array<Eigen::Vector2d, 4> wall = {Eigen::Vector2d(0.75, -0.8), Eigen::Vector2d(0.85, -0.8),
+                                               Eigen::Vector2d(0.85, 0.8), Eigen::Vector2d(0.75, 0.8)};
+  auto touchesWall = [&](const Pose2D& foot) {
+    const auto sole = soleCorners(foot, robot_.config.sole_length, robot_.config.sole_width);
+    for (const auto* shape : {&sole, &wall}) {
+      for (size_t i = 0; i < 4; ++i) {
+        const Eigen::Vector2d edge = (*shape)[(i + 1) % 4] - (*shape)[i];
+        const Eigen::Vector2d axis(-edge.y(), edge.x());
+        double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+        for (int k = 0; k < 2; ++k) {
+          for (const Eigen::Vector2d& c : k == 0 ? sole : wall) {
+            lo[k] = std::min(lo[k], axis.dot(c));
+            hi[k] = std::max(hi[k], axis.dot(c));
+          }
+        }
+        if (hi[0] < lo[1] || hi[1] < lo[0]) return false;
+      }
+    }
+    return true;
+  };
+  ASSERT_TRUE(touchesWall(Pose2D(0.8, 0.3, 0.2)));
+  ASSERT_TRUE(touchesWall(Pose2D(0.65, -0.85, 0.0)));     // over the wall's end
+  ASSERT_FALSE(touchesWall(Pose2D(0.68, -0.87, -0.98)));  // turned round it (a plan's step)
   Footstep support = res.steps.front().foot.side == Side::kLeft ? req.right : req.left;
   int previous = checker_->stanceAction(support, res.steps.front().foot.side == Side::kLeft ? req.left : req.right);
   for (const PlannedStep& s : res.steps) {
     EXPECT_TRUE(checker_->checkStep(support, previous, s.action).valid());
-    EXPECT_FALSE(std::abs(s.foot.pose.x - 0.8) < 0.2 && std::abs(s.foot.pose.y) < 0.9) << "a sole inside the wall";
+    EXPECT_FALSE(touchesWall(s.foot.pose)) << "a sole on the wall at " << s.foot.pose.x << ", " << s.foot.pose.y;
     support = s.foot;
     previous = s.action;
   }
