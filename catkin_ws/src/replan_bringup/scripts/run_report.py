@@ -138,12 +138,14 @@ def panel_com_zmp(ax, data):
 
 def panel_latency(ax, data, run):
     ax.set_title("Replanning latency")
+    # One sample per new trajectory that answered an update, as the simulator's run result counts them: a replan
+    # that sent nothing leaves the previous latency in the status, which must not be counted again.
     values = []
-    last_replans = None
+    last_plan = None
     for _, m in data["planner"]:
-        if last_replans is not None and m.replans > last_replans and m.replan_latency_ms > 0:
+        if last_plan is not None and m.plan_id != last_plan and m.replan_latency_ms > 0:
             values.append(m.replan_latency_ms)
-        last_replans = m.replans
+        last_plan = m.plan_id
     if not values:
         ax.text(0.5, 0.5, "no replan in this run", ha="center", transform=ax.transAxes)
         return
