@@ -79,22 +79,15 @@ int main(int argc, char** argv) {
     }
   }
   std::string error;
-  auto robot = loadRobotShared(robot_name, &error);
-  if (!robot) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
-  }
-  GaitParameters params;
-  if (!GaitParameters::forRobot(*robot, &params, &error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
-  }
   setMinLogLevel(LogLevel::kWarn);
-  const WalkingPatternGenerator gen(robot, params);
-  if (!gen.initError().empty()) {
-    std::fprintf(stderr, "%s\n", gen.initError().c_str());
+  const auto generator = loadWalkingPatternGenerator(robot_name, &error);
+  if (!generator) {
+    std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
+  const WalkingPatternGenerator& gen = *generator;
+  const std::shared_ptr<const Robot>& robot = gen.sharedRobot();
+  const GaitParameters& params = gen.parameters();
   const double sep = robot->config.feet_separation;
   const bool small = robot->config.feet_separation < 0.15;
   RegularWalk w;

@@ -113,21 +113,13 @@ int main(int argc, char** argv) {
                                : (first == "right" ? RegularWalk::First::kRight : RegularWalk::First::kAuto);
 
   std::string error;
-  auto robot = loadRobotShared(robot_name, &error);
-  if (!robot) {
-    std::fprintf(stderr, "cannot load robot '%s': %s\n", robot_name.c_str(), error.c_str());
+  const auto generator = loadWalkingPatternGenerator(robot_name, &error);
+  if (!generator) {
+    std::fprintf(stderr, "robot '%s': %s\n", robot_name.c_str(), error.c_str());
     return 1;
   }
-  GaitParameters params;
-  if (!GaitParameters::forRobot(*robot, &params, &error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
-  }
-  WalkingPatternGenerator gen(robot, params);
-  if (!gen.initError().empty()) {
-    std::fprintf(stderr, "%s\n", gen.initError().c_str());
-    return 1;
-  }
+  const WalkingPatternGenerator& gen = *generator;
+  const std::shared_ptr<const Robot>& robot = gen.sharedRobot();
   const WalkState start = gen.standingState(Pose2D());
   std::vector<Footstep> steps;
   if (!footstep_file.empty()) {

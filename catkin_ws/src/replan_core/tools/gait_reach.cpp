@@ -74,21 +74,13 @@ int main(int argc, char** argv) {
     }
   }
   std::string error;
-  auto robot = loadRobotShared(robot_name, &error);
-  if (!robot) {
+  const auto generator = loadWalkingPatternGenerator(robot_name, &error);
+  if (!generator) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
-  GaitParameters p;
-  if (!GaitParameters::forRobot(*robot, &p, &error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
-  }
-  const WalkingPatternGenerator gen(robot, p);
-  if (!gen.initError().empty()) {
-    std::fprintf(stderr, "%s\n", gen.initError().c_str());
-    return 1;
-  }
+  const WalkingPatternGenerator& gen = *generator;
+  const std::shared_ptr<const Robot>& robot = gen.sharedRobot();
   std::printf("{\"robot\": \"%s\", \"sole_length\": %.3f, \"resolution\": %.3f, \"reach\": [\n", robot_name.c_str(),
               robot->config.sole_length, res);
   for (size_t i = 0; i < apexes.size(); ++i) {

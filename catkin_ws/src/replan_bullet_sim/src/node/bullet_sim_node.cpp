@@ -662,8 +662,8 @@ void BulletSimNode::run() {
         // 0.1 s, so that it has a first reading) for up to the startup timeout, never advancing meanwhile: an
         // advance that raced the controller's first wake-up counted that cycle one period late.
         const bool starting = commands_ == 0;
-        const ros::WallTime give_up =
-            waiting_since + ros::WallDuration(starting ? lockstep_startup_timeout_ : lockstep_timeout_);
+        const double timeout = starting ? lockstep_startup_timeout_ : lockstep_timeout_;
+        const ros::WallTime give_up = waiting_since + ros::WallDuration(timeout);
         ros::WallTime resend = waiting_since + ros::WallDuration(0.1);
         while (ros::ok() && last_command_stamp_ < boundary && ros::WallTime::now() < give_up) {
           ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0002));
@@ -675,8 +675,7 @@ void BulletSimNode::run() {
         if (last_command_stamp_ < boundary) {
           ++lockstep_timeouts_;
           ROS_WARN_THROTTLE(5.0, "bullet_sim: no controller command for t=%.3f s within %.1f s; advancing (%lu times)",
-                            boundary.toSec(), starting ? lockstep_startup_timeout_ : lockstep_timeout_,
-                            static_cast<unsigned long>(lockstep_timeouts_));
+                            boundary.toSec(), timeout, static_cast<unsigned long>(lockstep_timeouts_));
         } else if (starting) {
           ROS_INFO("bullet_sim: lockstep with the controller from t=%.3f s (its first command after %.2f s)",
                    world_.time(), (ros::WallTime::now() - waiting_since).toSec());

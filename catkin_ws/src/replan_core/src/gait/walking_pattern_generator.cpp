@@ -786,4 +786,18 @@ bool WalkingPatternGenerator::isStepReachable(Side swing, const Pose2D& landing_
   return checkStep(swing, landing_in_stance, apex_height, nullptr) == GaitStatus::kOk;
 }
 
+std::shared_ptr<const WalkingPatternGenerator> loadWalkingPatternGenerator(const std::string& robot_name,
+                                                                           std::string* error) {
+  std::shared_ptr<const Robot> robot = loadRobotShared(robot_name, error);
+  if (!robot) return nullptr;
+  GaitParameters params;
+  if (!GaitParameters::forRobot(*robot, &params, error)) return nullptr;
+  auto generator = std::make_shared<const WalkingPatternGenerator>(robot, params);
+  if (!generator->initError().empty()) {
+    if (error) *error = generator->initError();
+    return nullptr;
+  }
+  return generator;
+}
+
 }  // namespace replan

@@ -252,10 +252,10 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
       std::fill(goal_tried_.begin(), goal_tried_.end(), 0);
       near = grid_.nearest(target, nullptr);
     }
+    const Pose2D c = stanceCentre(tree_[near].support, sep);
     // The domain speeds up the first solution in narrow spaces; the anytime search after it looks for shortcuts
     // through the whole space, where bounded stances would hold it back.
     if (!towards_goal && !have_solution_ && tree_[near].bounded && params_.dynamic_domain > 0.0) {
-      const Pose2D c = stanceCentre(tree_[near].support, sep);
       if (std::hypot(target.x - c.x, target.y - c.y) > params_.dynamic_domain) {
         ++stats_.outside_domain;  // not an iteration: nothing was tried (the goal-biased ones always are)
         continue;
@@ -263,7 +263,6 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
     }
     ++stats_.iterations;
     if (!towards_goal && rng_.uniform01() < kHeadingTowardsTarget) {
-      const Pose2D c = stanceCentre(tree_[near].support, sep);
       if (std::hypot(target.x - c.x, target.y - c.y) > 1e-6) target.yaw = std::atan2(target.y - c.y, target.x - c.x);
     }
     // Towards the goal the tree connects (keeps stepping while it gets closer); elsewhere it takes one step.
@@ -293,17 +292,21 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
 int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const double sep = table_->separation();
   const int64_t checks_before = sampler_.checks();
-  const Pose2D aim = travelTarget(stanceCentre(tree_[from_index].support, sep), target);
+  const Pose2D from_centre = stanceCentre(tree_[from_index].support, sep);
+  const Pose2D aim = travelTarget(from_centre, target);
   // A landing the tree already holds, or one no step can leave (it would be the nearest stance of many later
   // targets, each extension from it failing), is passed over for the next-ranked action.
   bool blocked = false;
+  Footstep landing;  // of the last action offered: the chosen one's when the sampler returns
+  Pose2D centre;
   auto landing_ok = [&](int action) {
-    const Footstep l = checker_->landing(tree_[from_index].support, action);
+    landing = checker_->landing(tree_[from_index].support, action);
+    centre = stanceCentre(landing, sep);
     double d_known = 0.0;
-    const int known = grid_.nearest(stanceCentre(l, sep), &d_known);
-    if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == l.side) return false;
+    const int known = grid_.nearest(centre, &d_known);
+    if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == landing.side) return false;
     ++stats_.step_checks;
-    if (!checker_->checkLiftOff(l, action).valid()) {
+    if (!checker_->checkLiftOff(landing, action).valid()) {
       ++stats_.dead_ends;
       blocked = true;
       return false;
@@ -321,10 +324,9 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const Motion& from = tree_[from_index];
 
   Motion m;
-  m.support = checker_->landing(from.support, a);
+  m.support = landing;
   m.parent = from_index;
   m.action = a;
-  const Pose2D centre = stanceCentre(m.support, sep);
   m.lift_off_free = true;
   m.mid = midpoint(from.support, m.support);
   m.steps = from.steps + 1;
@@ -332,7 +334,6 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   m.cost = m.steps + params_.length_weight * m.length;
   if (have_solution_ && m.cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement) return kFailed;
   // A connect that stops getting closer to its target is going nowhere.
-  const Pose2D from_centre = stanceCentre(from.support, sep);
   const bool closer = grid_.distance(centre, target) < grid_.distance(from_centre, target);
   tree_.push_back(std::move(m));
   const int id = static_cast<int>(tree_.size()) - 1;

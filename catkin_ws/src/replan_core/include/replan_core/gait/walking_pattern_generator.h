@@ -102,4 +102,9 @@ class WalkingPatternGenerator {
   std::shared_ptr<const Impl> impl_;  ///< preview gains, computed once from the Riccati equation
 };
 
+/// The generator of robot `robot_name` (a model name or a config path) with the robot's default gait parameters;
+/// null, with `error` set, when the robot, its parameters or the generator's set-up fail. Not real-time safe.
+std::shared_ptr<const WalkingPatternGenerator> loadWalkingPatternGenerator(const std::string& robot_name,
+                                                                           std::string* error);
+
 }  // namespace replan
