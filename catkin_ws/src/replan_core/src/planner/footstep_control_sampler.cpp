@@ -11,6 +11,8 @@ namespace {
 // m of ranking distance per m of swing apex: the next apex level (5 to 8 cm higher) ranks behind landings 3 to 4 cm
 // further from the target.
 constexpr double kApexWeight = 0.5;
+// Heads of the ranking up to this size are kept sorted while ranking; longer ones come off a heap.
+constexpr int kInsertionHead = 16;
 }  // namespace
 
 FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInformation* si,
@@ -24,15 +26,21 @@ FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInforma
       checks_per_extension_(checks_per_extension),
       crossing_rank_penalty_(crossing_rank_penalty) {
   ranked_.reserve(table_->size());
+  head_.reserve(std::max(checks_per_extension, 0));
 }
 
 int FootstepControlSampler::bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre,
                                             std::vector<bool>* used, StepValidity* last_failure, bool lift_off_free,
-                                            bool own_lift_off_only) {
+                                            bool own_lift_off_only, const std::function<bool(int)>& landing_ok) {
   // Rank in the support foot's frame: the table holds each action's stance centre there.
   const Pose2D t = source.pose.relative(target_centre);
   const int n = table_->size();
+  // Only the head of the ranking is ever checked: the first checks_per_extension entries in (distance, action)
+  // order. A short head is kept sorted while ranking (most actions lose to its last entry at once, no sort of the
+  // rest); a long one comes off a min-heap. Both give the order of a full sort.
+  const bool short_head = checks_per_extension_ <= kInsertionHead;
   ranked_.clear();
+  head_.clear();
   const bool after_crossing = previous_action >= 0 && previous_action < n && table_->isCrossing(previous_action);
   for (int a = 0; a < n; ++a) {
     if (used && !used->empty() && (*used)[a]) continue;
@@ -45,18 +53,30 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
     // sqrt, not std::hypot: this loop runs over the whole action set at every extension, and hypot's overflow care
     // made it the planner's largest single cost.
     const double dx = c.x - t.x, dy = c.y - t.y;
-    const double d = std::sqrt(dx * dx + dy * dy) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) +
-                     kApexWeight * table_->apex(a) + (table_->isCrossing(a) ? crossing_rank_penalty_ : 0.0);
-    ranked_.emplace_back(d, a);
+    const std::pair<double, int> r(std::sqrt(dx * dx + dy * dy) + yaw_weight_ * std::abs(wrapAngle(c.yaw - t.yaw)) +
+                                       kApexWeight * table_->apex(a) +
+                                       (table_->isCrossing(a) ? crossing_rank_penalty_ : 0.0),
+                                   a);
+    if (!short_head) {
+      ranked_.push_back(r);
+    } else if (static_cast<int>(head_.size()) < checks_per_extension_) {
+      head_.insert(std::upper_bound(head_.begin(), head_.end(), r), r);
+    } else if (r < head_.back()) {
+      head_.pop_back();
+      head_.insert(std::upper_bound(head_.begin(), head_.end(), r), r);
+    }
   }
-  // Only the head of the ranking is ever checked: a min-heap pops it in order without sorting the rest.
-  auto greater = [](const std::pair<double, int>& x, const std::pair<double, int>& y) { return x > y; };
-  std::make_heap(ranked_.begin(), ranked_.end(), greater);
-  auto end = ranked_.end();
-  for (int checked = 0; checked < checks_per_extension_ && end != ranked_.begin(); ++checked) {
-    std::pop_heap(ranked_.begin(), end, greater);
-    --end;
-    const int a = end->second;
+  if (!short_head) {
+    auto greater = [](const std::pair<double, int>& x, const std::pair<double, int>& y) { return x > y; };
+    std::make_heap(ranked_.begin(), ranked_.end(), greater);
+    for (auto end = ranked_.end(); end != ranked_.begin() && static_cast<int>(head_.size()) < checks_per_extension_;
+         --end) {
+      std::pop_heap(ranked_.begin(), end, greater);
+      head_.push_back(*(end - 1));
+    }
+  }
+  for (const auto& r : head_) {
+    const int a = r.second;
     ++checks_;
     const StepValidity c = lift_off_free ? checker_->checkStepAfterLiftOff(source, previous_action, a)
                                          : checker_->checkStep(source, previous_action, a);
@@ -64,8 +84,8 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
       if (used->empty()) used->assign(n, false);
       (*used)[a] = true;  // taken now, or invalid: never again from this source
     }
-    if (c.valid()) return a;
-    if (last_failure) *last_failure = c;
+    if (c.valid() && (!landing_ok || landing_ok(a))) return a;
+    if (!c.valid() && last_failure) *last_failure = c;
   }
   return -1;
 }

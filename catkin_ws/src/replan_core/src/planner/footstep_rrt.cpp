@@ -267,10 +267,10 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
       std::fill(goal_tried_.begin(), goal_tried_.end(), 0);
       near = grid_.nearest(target, nullptr);
     }
+    const Pose2D c = stanceCentre(tree_[near].support, sep);
     // The domain speeds up the first solution in narrow spaces; the anytime search after it looks for shortcuts
     // through the whole space, where bounded stances would hold it back.
     if (!towards_goal && !have_solution_ && tree_[near].bounded && params_.dynamic_domain > 0.0) {
-      const Pose2D c = stanceCentre(tree_[near].support, sep);
       if (std::hypot(target.x - c.x, target.y - c.y) > params_.dynamic_domain) {
         ++stats_.outside_domain;  // not an iteration: nothing was tried (the goal-biased ones always are)
         continue;
@@ -278,7 +278,6 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
     }
     ++stats_.iterations;
     if (!towards_goal && rng_.uniform01() < kHeadingTowardsTarget) {
-      const Pose2D c = stanceCentre(tree_[near].support, sep);
       if (std::hypot(target.x - c.x, target.y - c.y) > 1e-6) target.yaw = std::atan2(target.y - c.y, target.x - c.x);
     }
     // Towards the goal the tree connects (keeps stepping while it gets closer); elsewhere it takes one step.
@@ -308,34 +307,49 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
 int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const double sep = table_->separation();
   const int64_t checks_before = sampler_.checks();
-  const Pose2D aim = travelTarget(stanceCentre(tree_[from_index].support, sep), target);
-  const int a =
-      sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim, &tree_[from_index].used,
-                               nullptr, tree_[from_index].lift_off_free, tree_[from_index].own_lift_off_only);
+  const Pose2D from_centre = stanceCentre(tree_[from_index].support, sep);
+  const Pose2D aim = travelTarget(from_centre, target);
+  // A landing the tree already holds, or one no step can leave (it would be the nearest stance of many later
+  // targets, each extension from it failing), is passed over for the next-ranked action.
+  bool blocked = false;
+  Footstep landing;  // of the last action offered: the chosen one's when the sampler returns
+  Pose2D centre;
+  bool own_lift_off_only = false;
+  auto landing_ok = [&](int action) {
+    landing = checker_->landing(tree_[from_index].support, action);
+    centre = stanceCentre(landing, sep);
+    double d_known = 0.0;
+    const int known = grid_.nearest(centre, &d_known);
+    if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == landing.side) return false;
+    ++stats_.step_checks;
+    own_lift_off_only = false;
+    if (!checker_->checkLiftOff(landing, action).valid()) {
+      if (ownLiftOffFollows(action)) {
+        own_lift_off_only = true;  // feet side by side behind a bar: only a crossing leaves
+        return true;
+      }
+      ++stats_.dead_ends;
+      blocked = true;
+      return false;
+    }
+    return true;
+  };
+  StepValidity failure;
+  failure.status = StepStatus::kValid;
+  const int a = sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim,
+                                         &tree_[from_index].used, &failure, tree_[from_index].lift_off_free,
+                                         tree_[from_index].own_lift_off_only, landing_ok);
   stats_.step_checks += sampler_.checks() - checks_before;
-  if (a < 0) return kBlocked;
+  // Only the world blocks a stance; duplicates say nothing about its surroundings.
+  if (a < 0) return blocked || !failure.valid() ? kBlocked : kFailed;
   const Motion& from = tree_[from_index];
 
   Motion m;
-  m.support = checker_->landing(from.support, a);
+  m.support = landing;
   m.parent = from_index;
   m.action = a;
-  const Pose2D centre = stanceCentre(m.support, sep);
-  double d_known = 0.0;
-  const int known = grid_.nearest(centre, &d_known);
-  if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == m.support.side) {
-    return kFailed;
-  }
-  // A landing no step can leave would be the nearest stance of many later targets, each extension from it failing.
-  ++stats_.step_checks;
-  if (checker_->checkLiftOff(m.support, a).valid()) {
-    m.lift_off_free = true;
-  } else if (ownLiftOffFollows(a)) {
-    m.own_lift_off_only = true;  // feet side by side behind a bar: only a crossing leaves
-  } else {
-    ++stats_.dead_ends;
-    return kBlocked;
-  }
+  m.lift_off_free = !own_lift_off_only;
+  m.own_lift_off_only = own_lift_off_only;
   m.mid = midpoint(from.support, m.support);
   m.steps = from.steps + 1;
   m.step_cost = from.step_cost + table_->stepCost(a);
@@ -343,7 +357,6 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   m.cost = m.step_cost + params_.length_weight * m.length;
   if (have_solution_ && m.cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement) return kFailed;
   // A connect that stops getting closer to its target is going nowhere.
-  const Pose2D from_centre = stanceCentre(from.support, sep);
   const bool closer = grid_.distance(centre, target) < grid_.distance(from_centre, target);
   tree_.push_back(std::move(m));
   const int id = static_cast<int>(tree_.size()) - 1;

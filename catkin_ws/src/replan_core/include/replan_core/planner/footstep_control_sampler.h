@@ -5,6 +5,7 @@
 
 #include <ompl/control/DirectedControlSampler.h>
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -33,8 +34,11 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
   /// `own_lift_off_only`: the source's checkLiftOff() collides, so only actions that own their lift-off can leave it.
   /// Actions that do not follow `previous_action` (StepChecker::follows) are skipped unchecked; crossing actions rank
   /// crossing_rank_penalty m behind.
+  /// `landing_ok` (optional): called for each valid step; false passes it over like an invalid one (the planner's
+  /// dead-end and duplicate landings), so that the next-ranked actions still get their checks.
   int bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre, std::vector<bool>* used,
-                      StepValidity* last_failure, bool lift_off_free = false, bool own_lift_off_only = false);
+                      StepValidity* last_failure, bool lift_off_free = false, bool own_lift_off_only = false,
+                      const std::function<bool(int)>& landing_ok = nullptr);
 
   int64_t checks() const { return checks_; }
 
@@ -48,7 +52,8 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
   int checks_per_extension_;
   double crossing_rank_penalty_;
   int64_t checks_ = 0;
-  std::vector<std::pair<double, int>> ranked_;  ///< preallocated ranking buffer
+  std::vector<std::pair<double, int>> ranked_;  ///< preallocated ranking buffer (long heads only)
+  std::vector<std::pair<double, int>> head_;    ///< the best-ranked entries, in order (preallocated)
 };
 
 }  // namespace replan
