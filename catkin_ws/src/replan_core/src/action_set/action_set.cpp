@@ -26,6 +26,8 @@ const char* toString(ActionKind k) {
       return "crossing_lead";
     case ActionKind::kCrossingTrail:
       return "crossing_trail";
+    case ActionKind::kCrossingPrep:
+      return "crossing_prep";
   }
   return "unknown";
 }
@@ -38,11 +40,12 @@ bool CrossingRule::contains(const Pose2D& p) const {
 CrossingRule ActionSetParameters::crossingRule() const {
   CrossingRule r;
   if (!crossing) return r;  // contains() nothing but the exact origin, and no lead action exists
-  r.from_x_min = 0.0;
-  r.from_x_max = cross_from_x;
+  r.from_x_min = approach_x_min;
+  r.from_x_max = x_max;
   r.y_min = cross_y_min;
   r.y_max = cross_y_max;
-  r.yaw_max = cross_yaw_max;
+  r.yaw_max = approach_yaw_max;
+  r.after_trail_x_min = after_trail_x_min;
   return r;
 }
 
@@ -57,8 +60,9 @@ ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
   p.y_step *= k;
   for (double& h : p.apex_levels) h *= std::min(1.0, k);
   p.sole_clearance *= k;
-  for (double* v : {&p.cross_x_min, &p.cross_x_max, &p.cross_x_step, &p.trail_x_min, &p.trail_x_max, &p.cross_y_min,
-                    &p.cross_y_max, &p.cross_y_step, &p.cross_from_x})
+  for (double* v :
+       {&p.cross_x_min, &p.cross_x_max, &p.cross_x_step, &p.trail_x_min, &p.trail_x_max, &p.cross_y_min, &p.cross_y_max,
+        &p.cross_y_step, &p.approach_x_min, &p.after_trail_x_min, &p.prep_x_max, &p.prep_x_step})
     *v *= k;
   p.cross_apex_min *= std::min(1.0, k);
   return p;
@@ -80,8 +84,10 @@ bool ActionSetParameters::validate(std::string* error) const {
     if (!(h > 0.0 && h <= 0.5)) return fail("action set: apex levels must lie in (0, 0.5] m");
   if (sole_clearance < 0.0) return fail("action set: sole_clearance must be >= 0");
   if (!crossing) return true;
-  const double cross[] = {cross_x_min, cross_x_max,  cross_x_step,  trail_x_min,    trail_x_max,  cross_y_min,
-                          cross_y_max, cross_y_step, cross_yaw_max, cross_yaw_step, cross_from_x, cross_apex_min};
+  const double cross[] = {cross_x_min,       cross_x_max,    cross_x_step,   trail_x_min,
+                          trail_x_max,       cross_y_min,    cross_y_max,    cross_y_step,
+                          cross_yaw_max,     cross_yaw_step, approach_x_min, approach_yaw_max,
+                          after_trail_x_min, prep_x_max,     prep_x_step,    cross_apex_min};
   for (double v : cross)
     if (!std::isfinite(v)) return fail("action set: crossing parameters must be finite");
   if (cross_x_min > cross_x_max || trail_x_min > trail_x_max || cross_y_min > cross_y_max)
@@ -89,7 +95,11 @@ bool ActionSetParameters::validate(std::string* error) const {
   if (cross_x_step <= 0.0 || cross_y_step <= 0.0 || cross_yaw_step <= 0.0 || cross_yaw_max < 0.0)
     return fail("action set: crossing steps must be > 0 and cross_yaw_max >= 0");
   if (cross_x_min <= x_max) return fail("action set: cross_x_min must lie beyond x_max (longer than the grid)");
-  if (cross_y_min <= 0.0 || cross_from_x < 0.0) return fail("action set: cross_y_min > 0 and cross_from_x >= 0");
+  if (cross_y_min <= 0.0 || approach_yaw_max < 0.0) return fail("action set: cross_y_min > 0, approach_yaw_max >= 0");
+  if (!(approach_x_min > 0.0 && approach_x_min <= x_max)) return fail("action set: approach_x_min in (0, x_max]");
+  if (!(prep_x_max >= 0.0 && prep_x_step > 0.0)) return fail("action set: prep_x_max >= 0 and prep_x_step > 0");
+  if (!(after_trail_x_min >= x_min && after_trail_x_min <= x_max))
+    return fail("action set: after_trail_x_min in [x_min, x_max]");
   bool high = false;
   for (double h : apex_levels) high = high || h >= cross_apex_min;
   if (!high) return fail("action set: no apex level reaches cross_apex_min");
@@ -132,12 +142,23 @@ ActionSet ActionSet::enumerate(const RobotConfig& config, const ActionSetParamet
             kinds.push_back(kind);
           }
     }
+    // Preps: parallel beside the support foot, at every crossing width.
+    for (double x : gridValues(0.0, params.prep_x_max, params.prep_x_step))
+      for (double y : gridValues(params.cross_y_min, params.cross_y_max, params.cross_y_step)) {
+        const Pose2D p(x, y, 0.0);
+        if (!solesClear(p, config.sole_length, config.sole_width, params.sole_clearance)) continue;
+        poses.push_back(p);
+        kinds.push_back(ActionKind::kCrossingPrep);
+      }
   }
   std::vector<std::pair<int, int>> actions;
   for (int i = 0; i < static_cast<int>(poses.size()); ++i)
     for (int h = 0; h < static_cast<int>(params.apex_levels.size()); ++h)
+      // A prep swings low like the regular step it is; the lead and trail swing at the crossing apexes.
       if (kinds[static_cast<size_t>(i)] == ActionKind::kRegular ||
-          params.apex_levels[static_cast<size_t>(h)] >= params.cross_apex_min - 1e-9)
+          (kinds[static_cast<size_t>(i)] == ActionKind::kCrossingPrep
+               ? h == 0
+               : params.apex_levels[static_cast<size_t>(h)] >= params.cross_apex_min - 1e-9))
         actions.emplace_back(i, h);
   return fromPoses(poses, params.apex_levels, actions, kinds, params.crossingRule());
 }
@@ -202,9 +223,13 @@ int ActionSet::nearest(const Pose2D& rel, double apex) const {
 
 bool ActionSet::canFollow(int previous, int id) const {
   const ActionKind k = action(id).kind, pk = action(previous).kind;
+  if (pk == ActionKind::kCrossingPrep) return k == ActionKind::kCrossingLead;
   if (pk == ActionKind::kCrossingLead) return k == ActionKind::kCrossingTrail;
-  if (k == ActionKind::kCrossingTrail) return false;  // only after a lead action (above)
-  if (k == ActionKind::kCrossingLead) return pk == ActionKind::kRegular && rule_.contains(action(previous).landing);
+  if (pk == ActionKind::kCrossingTrail)
+    return k == ActionKind::kRegular && action(id).landing.x >= rule_.after_trail_x_min - 1e-9;
+  // A lead or trail only after its own predecessor (above).
+  if (k == ActionKind::kCrossingLead || k == ActionKind::kCrossingTrail) return false;
+  if (k == ActionKind::kCrossingPrep) return pk == ActionKind::kRegular && rule_.contains(action(previous).landing);
   return true;
 }
 

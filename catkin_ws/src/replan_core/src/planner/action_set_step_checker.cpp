@@ -83,7 +83,7 @@ bool ActionSetStepChecker::follows(int previous_action, int action) const {
 }
 
 bool ActionSetStepChecker::ownsLiftOff(int action) const {
-  return actions_->valid(action) && actions_->kind(action) == ActionKind::kCrossingLead;
+  return actions_->valid(action) && actions_->ownsLiftOff(action);
 }
 
 bool ActionSetStepChecker::isCrossing(int action) const {

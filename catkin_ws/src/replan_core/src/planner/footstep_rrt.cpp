@@ -24,6 +24,9 @@ constexpr int kFailed = -1;
 constexpr int kStalled = -2;
 constexpr int kSolved = -3;
 constexpr int kBlocked = -4;  // no valid action among those checked, or the landing is a dead end
+// m: a crossing is tried only towards a target at least this far ahead of the support foot (a lead lands about 0.4 m
+// ahead), and within 45 degrees of straight ahead.
+constexpr double kCrossingMinAhead = 0.3;
 
 Pose2D midpoint(const Footstep& a, const Footstep& b) {
   return Pose2D(0.5 * (a.pose.x + b.pose.x), 0.5 * (a.pose.y + b.pose.y),
@@ -341,7 +344,11 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
                                          tree_[from_index].own_lift_off_only, landing_ok);
   stats_.step_checks += sampler_.checks() - checks_before;
   // Only the world blocks a stance; duplicates say nothing about its surroundings.
-  if (a < 0) return blocked || !failure.valid() ? kBlocked : kFailed;
+  if (a < 0) {
+    if (!blocked && failure.valid()) return kFailed;
+    const int crossed = extendCrossing(from_index, target);
+    return crossed == kFailed ? kBlocked : crossed;
+  }
   const Motion& from = tree_[from_index];
 
   Motion m;
@@ -367,6 +374,84 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
     return kSolved;
   }
   return closer ? id : kStalled;
+}
+
+int FootstepRrt::addMotion(int parent, const Footstep& support, int action, bool lift_off_free) {
+  const Motion& from = tree_[static_cast<size_t>(parent)];
+  Motion m;
+  m.support = support;
+  m.parent = parent;
+  m.action = action;
+  m.lift_off_free = lift_off_free;
+  m.mid = midpoint(from.support, support);
+  m.steps = from.steps + 1;
+  m.step_cost = from.step_cost + table_->stepCost(action);
+  m.length = from.length + std::hypot(m.mid.x - from.mid.x, m.mid.y - from.mid.y);
+  m.cost = m.step_cost + params_.length_weight * m.length;
+  tree_.push_back(std::move(m));
+  const int id = static_cast<int>(tree_.size()) - 1;
+  grid_.add(stanceCentre(support, table_->separation()), id);
+  stats_.tree_size = std::max(stats_.tree_size, tree_.size());
+  return id;
+}
+
+int FootstepRrt::extendCrossing(int from_index, const Pose2D& target) {
+  Motion& from = tree_[static_cast<size_t>(from_index)];
+  if (from.crossing_tried || table_->ownLiftOffActions().empty()) return kFailed;
+  from.crossing_tried = true;
+  // A crossing goes straight ahead of the support foot, about two sole lengths.
+  const double sep = table_->separation();
+  const Pose2D ahead = from.support.pose.relative(target);
+  if (ahead.x < kCrossingMinAhead || std::abs(ahead.y) > ahead.x) return kFailed;
+  const Footstep support = from.support;
+  const int previous = from.action;
+  // Own-lift-off actions that may follow here are the preps; the leads and trails after them, the one landing
+  // nearest the target first.
+  for (int prep : table_->ownLiftOffActions()) {
+    if (!checker_->follows(previous, prep)) continue;
+    ++stats_.step_checks;
+    if (!checker_->checkStep(support, previous, prep).valid()) continue;
+    const Footstep beside = checker_->landing(support, prep);
+    const Pose2D from_beside = beside.pose.relative(target);
+    crossing_leads_.clear();
+    for (int l : table_->ownLiftOffActions()) {
+      if (!checker_->follows(prep, l)) continue;
+      const Pose2D& c = table_->relativeCentre(beside.side, l);
+      crossing_leads_.emplace_back(std::hypot(c.x - from_beside.x, c.y - from_beside.y), l);
+    }
+    std::sort(crossing_leads_.begin(), crossing_leads_.end());
+    for (const auto& lead : crossing_leads_) {
+      ++stats_.step_checks;
+      if (!checker_->checkStep(beside, prep, lead.second).valid()) continue;
+      const Footstep over = checker_->landing(beside, lead.second);
+      for (int t = 0; t < table_->size(); ++t) {
+        if (!table_->isCrossing(t) || !checker_->follows(lead.second, t)) continue;
+        ++stats_.step_checks;
+        if (!checker_->checkStep(over, lead.second, t).valid()) continue;
+        const Footstep after = checker_->landing(over, t);
+        const Pose2D centre = stanceCentre(after, sep);
+        double d_known = 0.0;
+        const int known = grid_.nearest(centre, &d_known);
+        if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == after.side) continue;
+        ++stats_.step_checks;
+        if (!checker_->checkLiftOff(after, t).valid()) continue;  // regular steps must leave the trail's landing
+        ++stats_.crossings;
+        const int a_id = addMotion(from_index, beside, prep, false);
+        tree_[static_cast<size_t>(a_id)].own_lift_off_only = true;
+        const int b_id = addMotion(a_id, over, lead.second, false);
+        const int id = addMotion(b_id, after, t, true);
+        if (have_solution_ &&
+            tree_[static_cast<size_t>(id)].cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement)
+          return kFailed;
+        if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02 &&
+            tryClose(id)) {
+          return kSolved;
+        }
+        return id;
+      }
+    }
+  }
+  return kFailed;
 }
 
 ob::PlannerStatus FootstepRrt::solve(const ob::PlannerTerminationCondition& ptc) {

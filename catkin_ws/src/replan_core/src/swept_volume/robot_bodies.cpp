@@ -32,6 +32,7 @@ bool RobotBodies::fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out
     body.link = static_cast<int>(li);
     body.name = link.name;
     body.lower_body = lower[li];
+    body.source = static_cast<int>(b.bodies_.size());
     for (const auto& g : link.collisions) {
       Eigen::Vector3d half = Eigen::Vector3d::Zero();
       switch (g.type) {
@@ -58,13 +59,20 @@ bool RobotBodies::fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out
     }
     b.bodies_.push_back(std::move(body));
   }
-  // Mirror pairs from the standing posture: reflect each body's centre in the base frame's xz plane and take
-  // the body whose centre lies nearest.
-  Eigen::VectorXd q = robot->composeConfiguration(Vector6d::Zero(), Vector6d::Zero());
+  b.findMirrors();
+  *out = std::move(b);
+  return true;
+}
+
+void RobotBodies::findMirrors() {
+  // Reflect each body's centre in the base frame's xz plane and take the body whose centre lies nearest.
+  const RobotModel& model = robot_->model;
+  mirror_.clear();
+  Eigen::VectorXd q = robot_->composeConfiguration(Vector6d::Zero(), Vector6d::Zero());
   std::vector<Eigen::Isometry3d> poses;
   model.forwardKinematics(Eigen::Isometry3d::Identity(), q, &poses);
   std::vector<Eigen::Vector3d> centres;
-  for (const auto& body : b.bodies_) {
+  for (const auto& body : bodies_) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const auto& p : body.corners) c += poses[static_cast<size_t>(body.link)] * p;
     centres.push_back(c / static_cast<double>(body.corners.size()));
@@ -80,10 +88,49 @@ bool RobotBodies::fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out
         best = static_cast<int>(j);
       }
     }
-    b.mirror_.push_back(best);
+    mirror_.push_back(best);
   }
-  *out = std::move(b);
-  return true;
+}
+
+RobotBodies RobotBodies::segmented(double max_length) const {
+  RobotBodies out;
+  out.robot_ = robot_;
+  for (const RobotBody& body : bodies_) {
+    // Each primitive's 8 corners are consecutive (fromRobot): its box, in its own frame, from two opposite corners.
+    bool cut = false;
+    std::vector<RobotBody> pieces;
+    for (size_t first = 0; first + 8 <= body.corners.size(); first += 8) {
+      const Eigen::Isometry3d& origin = body.shape_origins[first / 8];
+      const Eigen::Vector3d half = (origin.inverse() * body.corners[first + 7]).cwiseAbs();
+      int axis = 0;
+      half.maxCoeff(&axis);
+      const int n = max_length > 0.0 && body.lower_body
+                        ? std::max(1, static_cast<int>(std::ceil(2.0 * half[axis] / max_length - 1e-9)))
+                        : 1;
+      cut = cut || n > 1;
+      for (int k = 0; k < n; ++k) {
+        RobotBody seg;
+        seg.link = body.link;
+        seg.name = body.name;
+        seg.lower_body = body.lower_body;
+        seg.source = body.source;
+        Eigen::Vector3d lo = -half, hi = half;
+        lo[axis] = -half[axis] + 2.0 * half[axis] * k / n;
+        hi[axis] = -half[axis] + 2.0 * half[axis] * (k + 1) / n;
+        for (int i = 0; i < 8; ++i)
+          seg.corners.push_back(
+              origin * Eigen::Vector3d(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z()));
+        pieces.push_back(std::move(seg));
+      }
+    }
+    if (!cut) {
+      out.bodies_.push_back(body);
+      continue;
+    }
+    for (auto& seg : pieces) out.bodies_.push_back(std::move(seg));
+  }
+  out.findMirrors();
+  return out;
 }
 
 void RobotBodies::linkPosesAt(const LowerBodyTrajectory& traj, double t, std::vector<Eigen::Isometry3d>* link_poses,

@@ -21,6 +21,9 @@ namespace {
 
 const Logger kLog("replan.swept_volume");
 
+/// Longest window of a crossing action's volumes, in phase (a half-step spans 1): at least 10 pieces per half.
+constexpr double kCrossingWindowPhase = 0.1;
+
 // ---- content hash (FNV-1a 64) ----
 struct Hasher {
   uint64_t h = 1469598103934665603ull;
@@ -147,8 +150,10 @@ void windowInstants(const HalfSamples& s, double phase_begin, double phase_end, 
   *k_hi = std::clamp(*k_hi, *k_lo, s.instants - 1);
 }
 
+// `max_phase` > 0 also cuts a window once it spans that much phase: the first context walk may barely move a body
+// that other contexts move far (a step in place first), and its one window would then bound all of their motion.
 void accumulate(const RobotBodies& rb, const HalfSampler& sampler, const HalfSamples& s, double piece_travel,
-                VolumeAccum* acc) {
+                VolumeAccum* acc, double max_phase = 0.0) {
   const auto& bodies = rb.bodies();
   if (!acc->initialized) {
     // Windows from the first context walk: a new piece whenever a point of the body has travelled piece_travel.
@@ -158,7 +163,10 @@ void accumulate(const RobotBodies& rb, const HalfSampler& sampler, const HalfSam
       double travel = 0.0;
       for (int k = 1; k < s.instants; ++k) {
         travel += stepLength(s, sampler.offset(b), bodies[b].corners.size(), k);
-        if (travel > piece_travel && k < s.instants - 1) {
+        const bool long_window =
+            max_phase > 0.0 &&
+            s.phases[static_cast<size_t>(k)] - s.phases[static_cast<size_t>(cuts.back())] >= max_phase;
+        if ((travel > piece_travel || long_window) && k < s.instants - 1) {
           cuts.push_back(k);
           travel = 0.0;
         }
@@ -212,7 +220,7 @@ std::vector<VolumePiece> finalize(const RobotBodies& rb, const VolumeAccum& acc,
       v.set(p.axes * (0.5 * (p.lo + p.hi)), Eigen::Quaterniond(p.axes), half);
       v.t_begin = p.t_begin;
       v.t_end = p.t_end;
-      v.link = static_cast<int16_t>(b);
+      v.link = static_cast<int16_t>(rb.bodies()[b].source);
       v.phase = phase;
       out.push_back(v);
     }
@@ -229,8 +237,12 @@ struct Corners {
   /// switch joins them (pairs on the segment from the stance to a corner).
   std::vector<std::vector<Pose2D>> previous_extra;
   // The crossing family (action_set.h); empty without it.
-  std::vector<Pose2D> lead_from;                     ///< 8 corners of the box a lead action's previous landing lies in
-  std::vector<std::vector<Pose2D>> lead_from_extra;  ///< as previous_extra, for lead_from
+  std::vector<Pose2D> lead_from;                       ///< the extreme prep poses: a lead's previous landing
+  std::vector<std::vector<Pose2D>> lead_from_extra;    ///< as previous_extra, for lead_from
+  std::vector<Pose2D> prep_from;                       ///< corners of the box a prep's previous landing lies in
+  std::vector<std::vector<Pose2D>> prep_from_extra;    ///< as previous_extra, for prep_from
+  std::vector<std::pair<Pose2D, double>> prep;         ///< the extreme prep poses with their apex
+  std::vector<std::pair<Pose2D, double>> after_trail;  ///< as next, over the regular poses that may follow a trail
   std::vector<std::pair<Pose2D, double>> lead;   ///< 8 lead poses x alternately the lowest and highest crossing apex
   std::vector<std::pair<Pose2D, double>> trail;  ///< likewise for the trail poses
 };
@@ -370,11 +382,14 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
   const Pose2D& x = cand.poses()[static_cast<size_t>(pose)];
   const std::vector<int>& ids = cand.actionsAtPose(pose);
   Walk w;
+  // The crossing family passes a bar with a few cm to spare: finer windows.
+  const bool crossing = cand.poseKinds()[static_cast<size_t>(pose)] != ActionKind::kRegular;
+  const double max_phase = crossing ? kCrossingWindowPhase : 0.0;
   auto addUp = [&](size_t ni, size_t step) {
     const StepTiming& tn = w.traj.timing[step];
     const double lift = seconds(w.traj, tn.swing_begin), mid = 0.5 * (lift + seconds(w.traj, tn.swing_end));
     sampler.sample(w.traj, lift, mid, params.sample_period, w.supports[step].toIsometry(), true, lift, -1.0, &samples);
-    accumulate(rb, sampler, samples, params.piece_travel, &up);
+    accumulate(rb, sampler, samples, crossing ? params.crossing_piece_travel : params.piece_travel, &up, max_phase);
     if (ni < n_covered.size()) n_covered[ni] = true;
   };
   const WalkState rest = motion.standing(Pose2D());
@@ -393,7 +408,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
     const double lift = seconds(w.traj, tx.swing_begin);
     return fc.whole_swing ? lift : 0.5 * (lift + seconds(w.traj, tx.swing_end));
   };
-  const double down_travel = fc.whole_swing ? params.crossing_piece_travel : params.piece_travel;
+  const double down_travel = crossing ? params.crossing_piece_travel : params.piece_travel;
   int surviving_level = -1;
   for (size_t li = 0; li < ids.size(); ++li) {
     const FootstepAction& a = cand.action(ids[li]);
@@ -414,7 +429,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
       const double next_lift = seconds(w.traj, w.traj.timing[3].swing_begin);
       sampler.sample(w.traj, downFrom(2), next_lift, params.sample_period, w.supports[2].toIsometry(), false, lift,
                      seconds(w.traj, tx.swing_end), &samples);
-      accumulate(rb, sampler, samples, down_travel, &down);
+      accumulate(rb, sampler, samples, down_travel, &down, max_phase);
       addUp(ni, 3);
     }
     // Next steps that only the down volume covers; a context the gait refuses even pulled is one it never walks.
@@ -427,7 +442,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
         sampler.sample(w.traj, downFrom(2), seconds(w.traj, w.traj.timing[3].swing_begin), params.sample_period,
                        w.supports[2].toIsometry(), false, seconds(w.traj, tx.swing_begin),
                        seconds(w.traj, tx.swing_end), &samples);
-        accumulate(rb, sampler, samples, down_travel, &down);
+        accumulate(rb, sampler, samples, down_travel, &down, max_phase);
       }
     }
     // x as the last step of a walk, which then ends at rest: the replanner's gait horizon cuts every walk so. The
@@ -450,7 +465,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
         // As far as a check of a walk's last step reaches (stepSpan): one double support after the touch-down.
         sampler.sample(w.traj, downFrom(2), touchdown + motion.double_support, params.sample_period,
                        w.supports[2].toIsometry(), false, lift, touchdown, &samples);
-        accumulate(rb, sampler, samples, down_travel, &down);
+        accumulate(rb, sampler, samples, down_travel, &down, max_phase);
         break;
       }
     }
@@ -462,7 +477,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
         const double lift = seconds(w.traj, w.traj.timing[0].swing_begin);
         sampler.sample(w.traj, downFrom(0), seconds(w.traj, w.traj.timing[1].swing_begin), params.sample_period,
                        w.supports[0].toIsometry(), false, lift, seconds(w.traj, w.traj.timing[0].swing_end), &samples);
-        accumulate(rb, sampler, samples, down_travel, &down);
+        accumulate(rb, sampler, samples, down_travel, &down, max_phase);
       } else {
         ok = false;
         ++r->failures;
@@ -558,11 +573,12 @@ std::vector<std::vector<Pose2D>> switchPoses(const ActionSet& cand, const Motion
 /// can walk as a single step, the furthest first; and the crossing family's corners.
 bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* corners, size_t* runs,
                    std::string* error) {
-  std::vector<Pose2D> poses, lead_poses, trail_poses;
+  std::vector<Pose2D> poses, lead_poses, trail_poses, prep_poses;
   for (size_t i = 0; i < cand.poses().size(); ++i) {
     const ActionKind k = cand.poseKinds()[i];
     (k == ActionKind::kRegular        ? poses
      : k == ActionKind::kCrossingLead ? lead_poses
+     : k == ActionKind::kCrossingPrep ? prep_poses
                                       : trail_poses)
         .push_back(cand.poses()[i]);
   }
@@ -603,24 +619,50 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
     }
   }
   corners->previous_extra = switchPoses(cand, motion, stance, corners->previous);
-  if (lead_poses.empty() || trail_poses.empty()) return true;
+  if (lead_poses.empty() || trail_poses.empty() || prep_poses.empty()) return true;
   // The crossing family: its apex levels, the corners of its two pose families, and the box before a lead.
   double c_lo = 1e30, c_hi = -1e30;
   for (const auto& a : cand.actions())
-    if (a.kind != ActionKind::kRegular) {
+    if (a.kind == ActionKind::kCrossingLead || a.kind == ActionKind::kCrossingTrail) {
       c_lo = std::min(c_lo, a.apex_height);
       c_hi = std::max(c_hi, a.apex_height);
     }
+  // Corners without repeats: a family flat along an axis (the preps: x and yaw) has fewer distinct ones.
+  auto addUnique = [](std::vector<Pose2D>* out, const Pose2D& c) {
+    for (const Pose2D& q : *out)
+      if (std::abs(q.x - c.x) < 1e-9 && std::abs(q.y - c.y) < 1e-9 && std::abs(q.yaw - c.yaw) < 1e-9) return false;
+    out->push_back(c);
+    return true;
+  };
   for (auto* fam : {&lead_poses, &trail_poses}) {
     auto& out = fam == &lead_poses ? corners->lead : corners->trail;
     const auto fam_orders = octantOrder(*fam);
     for (size_t o = 0; o < fam_orders.size(); ++o)
       out.emplace_back((*fam)[static_cast<size_t>(fam_orders[o].front())], o % 2 ? c_hi : c_lo);
   }
+  for (const auto& order : octantOrder(prep_poses)) {
+    const Pose2D& c = prep_poses[static_cast<size_t>(order.front())];
+    if (addUnique(&corners->lead_from, c)) corners->prep.emplace_back(c, h_lo);
+  }
   const CrossingRule& rule = cand.crossingRule();
   for (int o = 0; o < 8; ++o)
-    corners->lead_from.emplace_back(o & 1 ? rule.from_x_max : rule.from_x_min, o & 2 ? rule.y_max : rule.y_min,
-                                    o & 4 ? rule.yaw_max : -rule.yaw_max);
+    addUnique(&corners->prep_from, Pose2D(o & 1 ? rule.from_x_max : rule.from_x_min, o & 2 ? rule.y_max : rule.y_min,
+                                          o & 4 ? rule.yaw_max : -rule.yaw_max));
+  corners->prep_from_extra = switchPoses(cand, motion, stance, corners->prep_from);
+  // After a trail: the extreme forward regular poses, at the lowest apex and (pulled towards the stance as far as the
+  // gait needs, like next) the highest.
+  std::vector<Pose2D> forward;
+  for (const Pose2D& p : poses)
+    if (p.x >= rule.after_trail_x_min - 1e-9) forward.push_back(p);
+  if (forward.empty()) {
+    if (error) *error = "no regular pose may follow a crossing trail (after_trail_x_min)";
+    return false;
+  }
+  for (const auto& order : octantOrder(forward)) {
+    const Pose2D& c = forward[static_cast<size_t>(order.front())];
+    corners->after_trail.emplace_back(c, h_lo);
+    corners->after_trail.emplace_back(c, h_hi);
+  }
   corners->lead_from_extra = switchPoses(cand, motion, stance, corners->lead_from);
   return true;
 }
@@ -645,13 +687,14 @@ uint64_t sweptVolumeContentHash(const Robot& robot, const GaitParameters& g, con
   for (double v : a.apex_levels) h.number(v);
   h.number(a.crossing ? 1.0 : 0.0);
   if (a.crossing)
-    for (double v :
-         {a.cross_x_min, a.cross_x_max, a.cross_x_step, a.trail_x_min, a.trail_x_max, a.cross_y_min, a.cross_y_max,
-          a.cross_y_step, a.cross_yaw_max, a.cross_yaw_step, a.cross_from_x, a.cross_apex_min})
+    for (double v : {a.cross_x_min, a.cross_x_max, a.cross_x_step, a.trail_x_min, a.trail_x_max, a.cross_y_min,
+                     a.cross_y_max, a.cross_y_step, a.cross_yaw_max, a.cross_yaw_step, a.approach_x_min,
+                     a.approach_yaw_max, a.after_trail_x_min, a.prep_x_max, a.prep_x_step, a.cross_apex_min})
       h.number(v);
+  h.number(kCrossingWindowPhase);
   // Not the thread count: it does not change the result.
   for (double v : {p.margin, p.upper_body_margin, p.sample_period, p.piece_travel, static_cast<double>(p.leaf_pieces),
-                   p.crossing_piece_travel})
+                   p.crossing_piece_travel, p.crossing_segment_length})
     h.number(v);
   return h.h;
 }
@@ -686,7 +729,14 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
     fc.next = &corners.next;
     switch (cand.poseKinds()[i]) {
       case ActionKind::kRegular:
-        if (!corners.lead.empty() && cand.crossingRule().contains(cand.poses()[i])) fc.extra_next = &corners.lead;
+        if (!corners.prep.empty() && cand.crossingRule().contains(cand.poses()[i])) fc.extra_next = &corners.prep;
+        break;
+      case ActionKind::kCrossingPrep:
+        fc.previous = &corners.prep_from;
+        fc.previous_extra = &corners.prep_from_extra;
+        fc.next = &corners.lead;
+        fc.whole_swing = true;
+        fc.from_rest = false;  // it follows a forward step, never the standing stance
         break;
       case ActionKind::kCrossingLead:
         fc.previous = &corners.lead_from;
@@ -697,6 +747,7 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
         fc.next_fallback_apex = corners.trail.front().second;  // the lowest crossing apex (octant 0)
         break;
       case ActionKind::kCrossingTrail:
+        fc.next = &corners.after_trail;
         fc.previous = &lead_previous;
         fc.previous_extra = &no_extra;
         fc.previous_apex = &corners.lead;
@@ -706,12 +757,15 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
     }
     return fc;
   };
+  // The crossing family passes a bar with a few cm to spare: its volumes bound the legs cut into segments.
+  const RobotBodies segmented = bodies->segmented(params.crossing_segment_length);
   std::vector<PoseResult> results(n_poses);
   std::atomic<size_t> next{0}, done{0};
   std::mutex progress_mutex;
   auto worker = [&]() {
     for (size_t i = next++; i < n_poses; i = next++) {
-      buildPose(*bodies, cand, static_cast<int>(i), contextsOf(i), motion, params, &results[i]);
+      buildPose(cand.poseKinds()[i] == ActionKind::kRegular ? *bodies : segmented, cand, static_cast<int>(i),
+                contextsOf(i), motion, params, &results[i]);
       const size_t d = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);

@@ -283,9 +283,9 @@ StepCheck SweptVolumeChecker::check(const Pose2D& support, Side support_side, in
   const VolumeRange& down = set_->downVolume(action);
   int piece = -1;
   int* want = hit ? &piece : nullptr;  // without `hit`, stop at the first colliding piece rather than the earliest
-  // The up half comes first in time: a collision there is the earliest. A crossing lead's own volume holds its whole
-  // swing; the stance's up volume (regular next steps) is not its motion.
-  const bool own_lift_off = actions.kind(action) == ActionKind::kCrossingLead;
+  // The up half comes first in time: a collision there is the earliest. A crossing prep's or lead's own volume holds
+  // its whole swing; the stance's up volume (regular next steps) is not its motion.
+  const bool own_lift_off = actions.ownsLiftOff(action);
   if (!own_lift_off && volumeCollides(up, s, mirror, want)) {
     ++counters_.collisions;
     if (hit) *hit = worldPiece(set_->pieces()[up.first_piece + static_cast<uint32_t>(piece)], s, mirror);
@@ -329,9 +329,8 @@ void SweptVolumeChecker::stepPieces(const Pose2D& support, Side support_side, in
   const Eigen::Isometry3d s = support.toIsometry(0.0);
   const bool mirror = support_side == Side::kLeft;
   const VolumeRange none;
-  const VolumeRange* up = actions.kind(action) == ActionKind::kCrossingLead
-                              ? &none
-                              : &set_->upVolume(actions.action(previous_action).pose_index);
+  const VolumeRange* up =
+      actions.ownsLiftOff(action) ? &none : &set_->upVolume(actions.action(previous_action).pose_index);
   for (const VolumeRange* r : {up, &set_->downVolume(action)})
     for (uint32_t i = 0; i < r->piece_count; ++i)
       out->push_back(worldPiece(set_->pieces()[r->first_piece + i], s, mirror));

@@ -45,6 +45,8 @@ bool SweptVolumeParameters::validate(std::string* error) const {
   if (!(piece_travel >= 0.005 && piece_travel <= 1.0)) return fail("piece_travel must lie in [0.005, 1] m");
   if (!(crossing_piece_travel >= 0.005 && crossing_piece_travel <= 1.0))
     return fail("crossing_piece_travel must lie in [0.005, 1] m");
+  if (!(crossing_segment_length == 0.0 || (crossing_segment_length >= 0.02 && crossing_segment_length <= 1.0)))
+    return fail("crossing_segment_length must be 0 or lie in [0.02, 1] m");
   if (leaf_pieces < 1 || leaf_pieces > 64) return fail("leaf_pieces must lie in [1, 64]");
   if (threads < 1 || threads > 64) return fail("threads must lie in [1, 64]");
   return true;
@@ -272,10 +274,11 @@ SweptVolumeStatus SweptVolumeSet::load(const std::string& path, uint64_t expecte
   if (!getVector(in, &kinds, kMax) || kinds.size() != poses.size() || !get(in, &rule))
     return corrupt("truncated action kinds");
   for (ActionKind k : kinds)
-    if (k != ActionKind::kRegular && k != ActionKind::kCrossingLead && k != ActionKind::kCrossingTrail)
+    if (k != ActionKind::kRegular && k != ActionKind::kCrossingLead && k != ActionKind::kCrossingTrail &&
+        k != ActionKind::kCrossingPrep)
       return corrupt("unknown action kind");
   if (!std::isfinite(rule.from_x_min) || !std::isfinite(rule.from_x_max) || !std::isfinite(rule.y_min) ||
-      !std::isfinite(rule.y_max) || !std::isfinite(rule.yaw_max))
+      !std::isfinite(rule.y_max) || !std::isfinite(rule.yaw_max) || !std::isfinite(rule.after_trail_x_min))
     return corrupt("non-finite crossing rule");
   s.actions_ = ActionSet::fromPoses(poses, apex, pairs, kinds, rule);
   uint64_t n_links = 0;

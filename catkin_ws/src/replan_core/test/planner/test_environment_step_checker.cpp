@@ -96,17 +96,23 @@ TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLiftOffBlocksEveryStep) {
   PieceHit hit;
   ASSERT_TRUE(checker_->collidingPiece(support_, standing_, forward_, &hit));
   EXPECT_EQ(hit.phase, StepPhase::kUp);
-  int leads = 0;
+  int own = 0;
   for (int a = 0; a < checker_->actionCount(); ++a) {
-    // A crossing lead owns its lift-off: its own volume (here the box over its landing, far ahead) decides.
+    // A crossing prep or lead owns its lift-off: its own volume decides, whatever the stance's lift-off half says.
     if (checker_->ownsLiftOff(a)) {
-      ++leads;
-      EXPECT_TRUE(checker_->checkStep(support_, standing_, a).valid()) << "lead action " << a;
+      for (int prev = 0; prev < checker_->actionCount(); ++prev) {
+        if (!checker_->follows(prev, a)) continue;
+        ++own;
+        const bool own_free =
+            checker_->volumeChecker().checkLanding(support_.pose, support_.side, a) == StepCheck::kFree;
+        EXPECT_EQ(checker_->checkStep(support_, prev, a).valid(), own_free) << "action " << a << " after " << prev;
+        break;
+      }
     } else if (a % 97 == 0 && checker_->follows(standing_, a)) {
       EXPECT_EQ(checker_->checkStep(support_, standing_, a).status, StepStatus::kCollision) << "action " << a;
     }
   }
-  EXPECT_GT(leads, 0);
+  EXPECT_GT(own, 0);
   // The check that trusts an earlier lift-off check sees only the landing, which is clear.
   EXPECT_TRUE(checker_->checkStepAfterLiftOff(support_, standing_, forward_).valid());
   // From a left support the right foot stands on the support's right: the lift-off is mirrored, clear of the box.
@@ -120,26 +126,33 @@ TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLiftOffBlocksEveryStep) {
 }
 
 TEST_F(EnvironmentStepCheckerTest, CrossingActionsPairUpOrAreUnreachable) {
-  int lead = -1, trail = -1;
+  int lead = -1, trail = -1, prep = -1;
   for (int a = 0; a < checker_->actionCount(); ++a) {
     const ActionKind k = checker_->actions().kind(a);
     if (k == ActionKind::kCrossingLead && lead < 0) lead = a;
     if (k == ActionKind::kCrossingTrail && trail < 0) trail = a;
+    if (k == ActionKind::kCrossingPrep && prep < 0) prep = a;
   }
   ASSERT_GE(lead, 0);
   ASSERT_GE(trail, 0);
+  ASSERT_GE(prep, 0);
   EXPECT_TRUE(checker_->isCrossing(lead));
+  EXPECT_TRUE(checker_->isCrossing(prep));
   EXPECT_FALSE(checker_->isCrossing(forward_));
-  EXPECT_TRUE(checker_->checkStep(support_, standing_, lead).valid());
-  // A lead from a long forward step (feet not side by side), a regular step or another lead after a lead, and a
+  // On open floor: a long forward step, the prep beside, the lead, the trail, a forward step.
+  EXPECT_TRUE(checker_->checkStep(support_, forward_, prep).valid());
+  EXPECT_TRUE(checker_->checkStep(support_, prep, lead).valid());
+  EXPECT_TRUE(checker_->checkStep(support_, lead, trail).valid());
+  EXPECT_TRUE(checker_->checkStep(support_, trail, forward_).valid());
+  // A prep from the standing stance, a lead without its prep, a regular step or another lead after a lead, and a
   // trail without one: the pairing refuses them before any volume is checked.
+  EXPECT_EQ(checker_->checkStep(support_, standing_, prep).status, StepStatus::kUnreachable);
+  EXPECT_EQ(checker_->checkStep(support_, standing_, lead).status, StepStatus::kUnreachable);
   EXPECT_EQ(checker_->checkStep(support_, forward_, lead).status, StepStatus::kUnreachable);
   EXPECT_EQ(checker_->checkStep(support_, lead, forward_).status, StepStatus::kUnreachable);
   EXPECT_EQ(checker_->checkStep(support_, lead, lead).status, StepStatus::kUnreachable);
   EXPECT_EQ(checker_->checkStep(support_, standing_, trail).status, StepStatus::kUnreachable);
   EXPECT_TRUE(checker_->follows(lead, trail));
-  EXPECT_TRUE(checker_->checkStep(support_, lead, trail).valid());
-  EXPECT_TRUE(checker_->checkStep(support_, trail, forward_).valid());
   // The lead lands beyond every regular landing.
   double longest_regular = 0.0;
   for (int a = 0; a < checker_->actionCount(); ++a)

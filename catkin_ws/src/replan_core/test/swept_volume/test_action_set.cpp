@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "replan_core/action_set/action_set.h"
@@ -45,19 +46,29 @@ TEST(ActionSet, DenseGridWithinBoundsAndNoOverlap) {
     EXPECT_LE(a.apex_height, 0.25 + 1e-9);
   }
   EXPECT_EQ(regular, regular_poses * p.apex_levels.size());
-  EXPECT_NEAR(set.actions().back().apex_height, 0.25, 1e-12);
+  double highest = 0.0;
+  for (const auto& a : set.actions()) highest = std::max(highest, a.apex_height);
+  EXPECT_NEAR(highest, 0.25, 1e-12);
 }
 
 TEST(ActionSet, CrossingFamilyIsSparseLongAndHigh) {
   const RobotConfig c = hrp2Like();
   const ActionSetParameters p = ActionSetParameters::forRobot(c);
   const ActionSet set = ActionSet::enumerate(c, p);
-  size_t leads = 0, trails = 0;
+  size_t leads = 0, trails = 0, preps = 0;
   for (const auto& a : set.actions()) {
     if (a.kind == ActionKind::kRegular) continue;
-    EXPECT_GE(a.apex_height, p.cross_apex_min);
     EXPECT_NEAR(a.landing.y, c.feet_separation, 0.03 + 1e-9);
     EXPECT_LE(std::abs(a.landing.yaw), p.cross_yaw_max + 1e-9);
+    if (a.kind == ActionKind::kCrossingPrep) {
+      ++preps;
+      EXPECT_EQ(a.apex_height, p.apex_levels.front());  // a low step beside the support foot
+      EXPECT_GE(a.landing.x, 0.0);                      // never behind it: the lead's foot would start nearer the bar
+      EXPECT_LE(a.landing.x, p.prep_x_max + 1e-9);
+      EXPECT_EQ(a.landing.yaw, 0.0);
+      continue;
+    }
+    EXPECT_GE(a.apex_height, p.cross_apex_min);
     if (a.kind == ActionKind::kCrossingLead) {
       ++leads;
       EXPECT_GT(a.landing.x, p.x_max + 0.05);
@@ -71,23 +82,42 @@ TEST(ActionSet, CrossingFamilyIsSparseLongAndHigh) {
   }
   EXPECT_GT(leads, 0u);
   EXPECT_GT(trails, 0u);
-  EXPECT_LT(leads + trails, set.size() / 10);  // a sparse addition to the grid
-  // The pairing rule.
+  EXPECT_GT(preps, 1u);
+  EXPECT_LT(leads + trails + preps, set.size() / 10);  // a sparse addition to the grid
+  // The pairing rule: a forward step, prep, lead, trail, then forward regular steps.
   const int stand = set.standingAction(c.feet_separation);
   const int far = set.nearest({0.24, c.feet_separation, 0.0}, 0.05);
-  int lead = -1, trail = -1;
+  const int short_step = set.nearest({0.06, c.feet_separation, 0.0}, 0.05);
+  const int back = set.nearest({-0.12, c.feet_separation, 0.0}, 0.05);
+  const int turned = set.nearest({0.24, c.feet_separation, 0.3}, 0.05);
+  int lead = -1, trail = -1, prep = -1;
   for (int a = 0; a < static_cast<int>(set.size()); ++a) {
     if (set.kind(a) == ActionKind::kCrossingLead && lead < 0) lead = a;
     if (set.kind(a) == ActionKind::kCrossingTrail && trail < 0) trail = a;
+    if (set.kind(a) == ActionKind::kCrossingPrep && prep < 0) prep = a;
   }
   EXPECT_FALSE(set.isCrossing(stand));
-  EXPECT_TRUE(set.canFollow(stand, lead));
+  EXPECT_TRUE(set.ownsLiftOff(prep));
+  EXPECT_TRUE(set.ownsLiftOff(lead));
+  EXPECT_FALSE(set.ownsLiftOff(trail));
+  EXPECT_FALSE(set.ownsLiftOff(far));
+  EXPECT_TRUE(set.canFollow(far, prep));
+  EXPECT_FALSE(set.canFollow(short_step, prep));  // its swing foot would come from beside, towards the bar
+  EXPECT_FALSE(set.canFollow(turned, prep));
+  EXPECT_FALSE(set.canFollow(stand, prep));
+  EXPECT_FALSE(set.canFollow(stand, lead));
   EXPECT_FALSE(set.canFollow(far, lead));
+  EXPECT_TRUE(set.canFollow(prep, lead));
+  EXPECT_FALSE(set.canFollow(prep, stand));
+  EXPECT_FALSE(set.canFollow(prep, trail));
   EXPECT_TRUE(set.canFollow(lead, trail));
   EXPECT_FALSE(set.canFollow(lead, stand));
   EXPECT_FALSE(set.canFollow(stand, trail));
   EXPECT_FALSE(set.canFollow(trail, lead));
+  EXPECT_FALSE(set.canFollow(trail, prep));
   EXPECT_TRUE(set.canFollow(trail, far));
+  EXPECT_TRUE(set.canFollow(trail, stand));  // in place: x = 0
+  EXPECT_FALSE(set.canFollow(trail, back));  // a step back would lift the heel towards the bar
   // Without the family, the grid alone.
   ActionSetParameters off = p;
   off.crossing = false;
@@ -98,7 +128,8 @@ TEST(ActionSet, CrossingFamilyIsSparseLongAndHigh) {
   small.feet_separation = 0.095;
   const ActionSetParameters half = ActionSetParameters::forRobot(small);
   EXPECT_NEAR(half.cross_x_max, 0.5 * p.cross_x_max, 1e-12);
-  EXPECT_NEAR(half.cross_from_x, 0.5 * p.cross_from_x, 1e-12);
+  EXPECT_NEAR(half.approach_x_min, 0.5 * p.approach_x_min, 1e-12);
+  EXPECT_NEAR(half.prep_x_max, 0.5 * p.prep_x_max, 1e-12);
 }
 
 TEST(ActionSet, ApplyMirrorsForTheRightSwing) {

@@ -229,20 +229,24 @@ TEST(SweptVolumes, BuiltFromTheGaitWithinTheRobotsBounds) {
     EXPECT_TRUE(solesClear(set.action(a).landing, v.robot->config.sole_length, v.robot->config.sole_width, 0.0));
     EXPECT_GT(v.set->downVolume(a).piece_count, 10u);
   }
-  // Every kept action walks without joint-limit violation after the standing stance (a crossing as a pair: lead,
-  // then trail).
-  int lead = -1, trail = -1;
+  // Every kept action walks without joint-limit violation after the standing stance (a crossing as a whole: a
+  // forward step, prep, lead, trail).
+  int lead = -1, trail = -1, prep = -1;
   for (int a = 0; a < static_cast<int>(set.size()); ++a) {
     if (set.kind(a) == ActionKind::kCrossingLead && lead < 0) lead = a;
     if (set.kind(a) == ActionKind::kCrossingTrail && trail < 0) trail = a;
+    if (set.kind(a) == ActionKind::kCrossingPrep && prep < 0) prep = a;
   }
   ASSERT_GE(lead, 0) << "no crossing lead action kept";
   ASSERT_GE(trail, 0) << "no crossing trail action kept";
+  ASSERT_GE(prep, 0) << "no crossing prep action kept";
+  const int forward = set.nearest({0.20, v.robot->config.feet_separation, 0.0}, 0.05);
   for (int a = 0; a < static_cast<int>(set.size()); ++a) {
     Walk w;
     std::vector<int> walk = {a, stand};
-    if (set.kind(a) == ActionKind::kCrossingLead) walk = {a, trail, stand};
-    if (set.kind(a) == ActionKind::kCrossingTrail) walk = {lead, a, stand};
+    if (set.kind(a) == ActionKind::kCrossingPrep) walk = {forward, a, lead, trail, stand};
+    if (set.kind(a) == ActionKind::kCrossingLead) walk = {forward, prep, a, trail, stand};
+    if (set.kind(a) == ActionKind::kCrossingTrail) walk = {forward, prep, lead, a, stand};
     for (size_t i = 1; i < walk.size(); ++i) EXPECT_TRUE(set.canFollow(walk[i - 1], walk[i]));
     EXPECT_TRUE(walkActions(v, walk, &w)) << "action " << a << " (" << toString(set.kind(a)) << ")";
   }
@@ -257,7 +261,7 @@ TEST(SweptVolumes, CrossingActionsLandBeyondABarAndPairUp) {
   const ActionSet& set = v.set->actions();
   const ActionSetParameters ap = smallParams(v.robot->config);
   const int stand = set.standingAction(v.robot->config.feet_separation);
-  int leads = 0, trails = 0, regular_forward = -1;
+  int leads = 0, trails = 0, preps = 0, regular_forward = -1;
   double longest = 0.0;
   for (int a = 0; a < static_cast<int>(set.size()); ++a) {
     const FootstepAction& f = set.action(a);
@@ -266,13 +270,22 @@ TEST(SweptVolumes, CrossingActionsLandBeyondABarAndPairUp) {
       if (f.landing.x > 0.15 && std::abs(f.landing.yaw) < 1e-9) regular_forward = a;
       continue;
     }
+    if (f.kind == ActionKind::kCrossingPrep) {
+      ++preps;
+      EXPECT_FALSE(set.canFollow(stand, a));  // from beside, the swing foot would start towards the bar
+      if (regular_forward >= 0) {
+        EXPECT_TRUE(set.canFollow(regular_forward, a));
+      }
+      EXPECT_FALSE(set.canFollow(a, stand));
+      continue;
+    }
     EXPECT_GE(f.apex_height, 0.15 + 0.015);
     if (f.kind == ActionKind::kCrossingLead) {
       ++leads;
       longest = std::max(longest, f.landing.x);
-      EXPECT_TRUE(set.canFollow(stand, a));
+      EXPECT_FALSE(set.canFollow(stand, a));
       if (regular_forward >= 0) {
-        EXPECT_FALSE(set.canFollow(regular_forward, a));  // feet not side by side
+        EXPECT_FALSE(set.canFollow(regular_forward, a));  // only after a prep
       }
       EXPECT_FALSE(set.canFollow(a, stand));
       EXPECT_FALSE(set.canFollow(a, a));
@@ -284,6 +297,7 @@ TEST(SweptVolumes, CrossingActionsLandBeyondABarAndPairUp) {
   }
   EXPECT_GE(leads, 2);
   EXPECT_GE(trails, 1);
+  EXPECT_GE(preps, 1);
   // Gap between the support toe and the landing heel of the longest: a 5 cm bar and 1.5 cm of margin on each side
   // fit in it.
   EXPECT_GE(longest - v.robot->config.sole_length, 0.05 + 2 * 0.015 - 1e-9);
@@ -336,17 +350,17 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
     std::mt19937 rng(seed);
     std::uniform_int_distribution<int> pick(0, static_cast<int>(set.size()) - 1);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<int> leads;
+    std::vector<int> preps;
     for (int a = 0; a < static_cast<int>(set.size()); ++a)
-      if (set.kind(a) == ActionKind::kCrossingLead) leads.push_back(a);
+      if (set.kind(a) == ActionKind::kCrossingPrep) preps.push_back(a);
     while (t->trials < quota) {
-      // Sequences the planner may take (ActionSet::canFollow); a crossing lead, where it may follow, one time in
-      // three, so that crossings make a good share of the steps.
+      // Sequences the planner may take (ActionSet::canFollow); a crossing, where its prep may follow, one time in
+      // three, so that crossings make a good share of the steps (its lead and trail then follow by the rule).
       std::vector<int> actions;
       for (int i = 0; i < 10; ++i) {
         const int prev = i == 0 ? stand : actions.back();
         int a = -1;
-        if (!leads.empty() && set.canFollow(prev, leads.front()) && u(rng) < 1.0 / 3.0) a = leads[rng() % leads.size()];
+        if (!preps.empty() && set.canFollow(prev, preps.front()) && u(rng) < 1.0 / 3.0) a = preps[rng() % preps.size()];
         while (a < 0 || !set.canFollow(prev, a)) a = pick(rng);
         actions.push_back(a);
       }
@@ -591,12 +605,9 @@ PlannedWalk planAndWalk(const Volumes& v, std::shared_ptr<OccupancyMap> map, con
 }  // namespace
 
 // A bar across the whole floor, 2 cm deep (4 cm of map cells) and 8 cm high: no regular action lands beyond it, so
-// the plan must cross it with a lead and a trail action. The gait walks the plan within the joint limits, every body
-// stays inside the volumes of its steps, and the legs' exact geometry every 1 ms touches nothing.
-// Disabled: fails today (no plan within 10 s), cause in this small set not diagnosed. In the scene suite the
-// crossing's volumes leave almost no stance from which a lead and its trail are both free (docs/BENCHMARKS.md,
-// "Crossing actions").
-TEST(SweptVolumes, DISABLED_PlannerStepsOverABarAndThePlanPassesTheExactCheck) {
+// the plan must cross it with a prep, a lead and a trail action. The gait walks the plan within the joint limits, every
+// body stays inside the volumes of its steps, and the legs' exact geometry every 1 ms touches nothing.
+TEST(SweptVolumes, PlannerStepsOverABarAndThePlanPassesTheExactCheck) {
   const Volumes& v = Volumes::get();
   ASSERT_TRUE(v.set) << v.error;
   const ActionSet& set = v.set->actions();
@@ -619,7 +630,7 @@ TEST(SweptVolumes, DISABLED_PlannerStepsOverABarAndThePlanPassesTheExactCheck) {
     // No sole on the bar (x 0.49 to 0.51).
     EXPECT_GT(std::abs(w.plan.steps[i].foot.pose.x - 0.50), 0.01 + 0.5 * v.robot->config.sole_length);
   }
-  EXPECT_EQ(leads, 1) << "one crossing (lead then trail) passes the bar";
+  EXPECT_EQ(leads, 1) << "one crossing (prep, lead, trail) passes the bar";
   EXPECT_EQ(w.traj.checks.joint_limit_violations, 0);
   EXPECT_LE(w.traj.checks.max_joint_speed_ratio, 1.0);
   SampledMotionChecker exact(v.bodies, map->fclTree());

@@ -9,13 +9,15 @@
 ///
 /// Besides the grid ("regular" actions) the set holds a sparse crossing family for stepping over a bar: the
 /// regular landings stop at about one sole length ahead, so no regular step puts the swing sole beyond a bar in
-/// front of the support toe. A crossing is a pair of actions:
-/// - a lead action lands the swing foot far ahead (about 1.25 to 1.5 sole lengths) at a high apex, from feet side
-///   by side (the previous action's landing within CrossingRule's box around the stance);
-/// - a trail action then brings the other foot from behind to beside it, at a high apex.
-/// A lead action follows only a regular action inside the box, must be followed by a trail action, and a trail
-/// action only follows a lead one (ActionSet::canFollow). The lead action's volume holds its whole swing, so its
-/// check does not use the stance's lift-off half (which covers the regular next steps, blocked by the bar).
+/// front of the support toe. A crossing is three actions:
+/// - a prep action brings the swing foot from behind to parallel beside the support foot, after a regular forward
+///   step (the previous action's landing within CrossingRule's box);
+/// - a lead action then lands the other foot far ahead (about 1.5 sole lengths) at a high apex;
+/// - a trail action then brings the first foot from behind to beside it, at a high apex.
+/// Each follows only the one before it, and forward regular steps follow a trail (ActionSet::canFollow). The prep and
+/// lead actions own their lift-off: their volume holds their whole swing, from the one context the pairing rule leaves,
+/// so their check does not use the stance's lift-off half (the union over every regular step, which reaches the
+/// bar). That union would also put the feet side by side right behind a bar out of reach of a regular step.
 #pragma once
 
 #include <cstdint>
@@ -28,14 +30,17 @@
 namespace replan {
 
 /// Which family an action belongs to (see the file comment).
-enum class ActionKind : int32_t { kRegular = 0, kCrossingLead = 1, kCrossingTrail = 2 };
+enum class ActionKind : int32_t { kRegular = 0, kCrossingLead = 1, kCrossingTrail = 2, kCrossingPrep = 3 };
 const char* toString(ActionKind k);
 
-/// Where the previous action must have landed (left-swing form) for a lead crossing action to follow it.
+/// Where the previous (regular) action must have landed (left-swing form) for a crossing prep action to follow it.
 struct CrossingRule {
   double from_x_min = 0.0, from_x_max = 0.0;  ///< m, x of the previous landing
   double y_min = 0.0, y_max = 0.0;            ///< m
   double yaw_max = 0.0;                       ///< rad, |yaw| at most this
+  /// m, a regular step after a trail lands at least this far forward: the trail's lift-off volume then covers only
+  /// steps that leave the bar behind (a step back would lift the heel towards it)
+  double after_trail_x_min = 0.0;
   bool contains(const Pose2D& landing) const;
 };
 
@@ -64,10 +69,17 @@ struct ActionSetParameters {
   /// that at the 0.17 m apex, not at 0.25 m (knee speed 6.04 rad/s, limit 6.0).
   double trail_x_min = 0.0, trail_x_max = 0.03;
   double cross_y_min = 0.16, cross_y_max = 0.22, cross_y_step = 0.03;  ///< m, both families, and the lead's box
-  double cross_yaw_max = 0.075, cross_yaw_step = 0.075;                ///< rad, both families, and the lead's box
-  /// m, CrossingRule::from_x_min/max: the feet side by side before a lead, the swing foot up to this far behind (not
-  /// ahead: its toe would come closer to the bar than the support's)
-  double cross_from_x = 0.03;
+  double cross_yaw_max = 0.075, cross_yaw_step = 0.075;                ///< rad, both families
+  /// m, CrossingRule::from_x_min (from_x_max is x_max): a prep follows a forward step at least this long, so that
+  /// its swing foot comes from behind and never reaches past the support toe towards the bar.
+  double approach_x_min = 0.15;
+  /// rad, CrossingRule::yaw_max: and nearly straight (a turned approach swings the prep's start about the support).
+  double approach_yaw_max = 0.075;
+  double after_trail_x_min = 0.0;  ///< m, CrossingRule::after_trail_x_min
+  /// m, prep landings forward of beside the support, 0 .. prep_x_max: regular steps put the soles on a 3 cm grid, and
+  /// the lead has a window of about 2 cm for its support; prep offsets on a finer grid put one stance in it. Never
+  /// behind: the lead's swing foot would start closer to the bar.
+  double prep_x_max = 0.015, prep_x_step = 0.015;
   double cross_apex_min = 0.15;  ///< m, crossing actions take the apex levels from this one up
   /// The defaults scaled to a robot: ranges in proportion to its feet separation (hrp2c: 0.19 m).
   static ActionSetParameters forRobot(const RobotConfig& config);
@@ -101,6 +113,10 @@ class ActionSet {
   const CrossingRule& crossingRule() const { return rule_; }
   ActionKind kind(int id) const { return action(id).kind; }
   bool isCrossing(int id) const { return action(id).kind != ActionKind::kRegular; }
+  /// A prep or lead action: its volume holds its whole swing (file comment). Real-time safe.
+  bool ownsLiftOff(int id) const {
+    return action(id).kind == ActionKind::kCrossingLead || action(id).kind == ActionKind::kCrossingPrep;
+  }
   /// The pairing rule of the crossing family (file comment): may `action` be taken right after `previous`?
   /// Real-time safe.
   bool canFollow(int previous, int action) const;

@@ -28,7 +28,7 @@ class ActionSetStepChecker : public StepChecker {
   int stanceAction(const Footstep& support, const Footstep& other) const override;
   /// ActionSet::canFollow.
   bool follows(int previous_action, int action) const override;
-  /// A crossing lead action (its swept volume holds its whole swing).
+  /// A crossing prep or lead action (its swept volume holds its whole swing).
   bool ownsLiftOff(int action) const override;
   bool isCrossing(int action) const override;
   Eigen::AlignedBox2d floorBounds() const override { return floor_; }

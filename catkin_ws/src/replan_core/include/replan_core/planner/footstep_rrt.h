@@ -34,6 +34,7 @@ struct FootstepRrtStats {
   int64_t dead_ends = 0;       ///< landings dropped because no step can leave them (the lift-off collides)
   int64_t goal_exhausted = 0;  ///< goal-directed connects that failed at once from their nearest stance
   int64_t outside_domain = 0;  ///< random targets skipped: beyond the dynamic domain of their nearest stance
+  int64_t crossings = 0;       ///< closing + lead + trail sequences added by extendCrossing()
   double first_solution_s = -1.0;
   double best_solution_s = -1.0;
   double best_cost = 0.0;
@@ -72,6 +73,7 @@ class FootstepRrt : public ompl::base::Planner {
     /// checkLiftOff() collides, but an action that owns its lift-off may leave (a crossing lead from feet side by
     /// side right behind a bar); only those are tried from here.
     bool own_lift_off_only = false;
+    bool crossing_tried = false;  ///< extendCrossing() ran from here
   };
   double heuristicSteps(const Pose2D& centre) const;
   /// After a landing by `action` whose checkLiftOff() collides: can an action that owns its lift-off still leave?
@@ -89,6 +91,13 @@ class FootstepRrt : public ompl::base::Planner {
   double elapsed() const;
   /// One step from tree_[from] towards `target`: the new motion's index, or kFailed / kBlocked / kStalled / kSolved.
   int extend(int from, const Pose2D& target);
+  /// When no regular step leaves tree_[from] towards `target` ahead: a crossing (action_set.h) over what blocks, its
+  /// prep, lead and trail as three motions, or none. Directed sampling alone almost never strings them: the prep makes
+  /// no progress towards the target, and the lead has a window of a few cm.
+  /// Tried once per stance. Returns like extend().
+  int extendCrossing(int from, const Pose2D& target);
+  /// Adds a motion after tree_[parent]; returns its index.
+  int addMotion(int parent, const Footstep& support, int action, bool lift_off_free);
 
   ompl::control::SpaceInformation* csi_;
   std::shared_ptr<const StepChecker> checker_;
@@ -106,6 +115,7 @@ class FootstepRrt : public ompl::base::Planner {
   /// not marked, instead of retrying the same dead end (cleared when every stance is marked).
   std::vector<char> goal_tried_;
   std::vector<std::pair<double, int>> closing_candidates_;  ///< closeFrom()'s scratch: (goal error, action)
+  std::vector<std::pair<double, int>> crossing_leads_;      ///< extendCrossing()'s scratch: (distance, lead)
   FootstepRrtStats stats_;
   std::vector<std::pair<Footstep, int>> best_steps_;
   double best_cost_ = 0.0;

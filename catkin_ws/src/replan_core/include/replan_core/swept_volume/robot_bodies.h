@@ -20,6 +20,7 @@ struct RobotBody {
   int link = -1;  ///< index into RobotModel::links()
   std::string name;
   bool lower_body = false;  ///< base link or a leg chain link; the rest is the upper body at fixed posture
+  int source = -1;          ///< index of the whole body this one is part of (RobotBodies::segmented), else its own
   /// Corners of each collision primitive's bounding box, link frame: their convex hull holds the link.
   std::vector<Eigen::Vector3d> corners;
   /// The exact primitives as FCL shapes, with their poses in the link frame.
@@ -31,6 +32,13 @@ class RobotBodies {
  public:
   /// Every link with collision geometry. Mesh geometry is not supported and makes `error` say so.
   static bool fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out, std::string* error);
+
+  /// The bodies the swept volumes bound: every lower-body primitive longer than `max_length` along an axis of its
+  /// box is cut across that axis into equal segments of at most `max_length`, each a body of its own (same link and
+  /// name, corners only: no exact shapes). A long link that turns about one end (the shank about the ankle) sweeps a
+  /// fan, and one box per instant window bounds the whole fan: near the turning end the segments stay tight. Other
+  /// bodies are kept whole. `max_length` <= 0 keeps every body.
+  RobotBodies segmented(double max_length) const;
 
   const Robot& robot() const { return *robot_; }
   const std::vector<RobotBody>& bodies() const { return bodies_; }
@@ -44,6 +52,9 @@ class RobotBodies {
                    Eigen::VectorXd* q) const;
 
  private:
+  /// Mirror pairs from the standing posture (see mirrorBody).
+  void findMirrors();
+
   std::shared_ptr<const Robot> robot_;
   std::vector<RobotBody> bodies_;
   std::vector<int> mirror_;

@@ -34,6 +34,10 @@ struct SweptVolumeParameters {
   /// m, the same for the whole-swing volumes of crossing lead actions: they pass a bar with a few cm to spare, where
   /// a 5 cm piece of the lifting foot or the descending shank, tilted, would reach the bar itself
   double crossing_piece_travel = 0.02;
+  /// m, the crossing family's volumes bound the leg links cut into segments this long at most
+  /// (RobotBodies::segmented): the landing shank turns about the ankle while the body comes over the bar, and one box
+  /// over its whole length reached down to the bar's top behind the heel. 0: whole links.
+  double crossing_segment_length = 0.09;
   int leaf_pieces = 2;  ///< pieces per AABB-tree leaf
   int threads = 2;      ///< precompute workers
   bool validate(std::string* error) const;
@@ -55,7 +59,8 @@ class SweptVolumeSet {
   /// Bumped whenever the layout or the way volumes are computed changes.
   /// 4: the gait's obstacle steps (lift-traverse-lower); 5: down volumes cover x as the last step before a stop;
   /// 6: the crossing family (pose kinds and the lead's rule stored; a lead action's down volume is its whole swing).
-  static constexpr uint32_t kFormatVersion = 6;
+  /// 7: the crossing volumes bound segmented leg links (crossing_segment_length).
+  static constexpr uint32_t kFormatVersion = 7;
   /// Deepest leaf of a volume's tree (the root at depth 0). addVolume() builds balanced trees, far shallower;
   /// load() rejects deeper ones, so that the checker's fixed-size search stack always suffices.
   static constexpr int kMaxTreeDepth = 40;
