@@ -27,6 +27,9 @@ constexpr int kBlocked = -4;  // no valid action among those checked, or the lan
 // m: a crossing is tried only towards a target at least this far ahead of the support foot (a lead lands about 0.4 m
 // ahead), and within 45 degrees of straight ahead.
 constexpr double kCrossingMinAhead = 0.3;
+// Leads per prep, and trails per lead, that findCrossing() checks (nearest the target first).
+constexpr int kCrossingLeadsTried = 3;
+constexpr int kCrossingTrailsTried = 2;
 
 Pose2D midpoint(const Footstep& a, const Footstep& b) {
   return Pose2D(0.5 * (a.pose.x + b.pose.x), 0.5 * (a.pose.y + b.pose.y),
@@ -318,6 +321,7 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   Footstep landing;  // of the last action offered: the chosen one's when the sampler returns
   Pose2D centre;
   bool own_lift_off_only = false;
+  CrossingSteps crossing;  // found from an own-lift-off landing: added right after it
   auto landing_ok = [&](int action) {
     landing = checker_->landing(tree_[from_index].support, action);
     centre = stanceCentre(landing, sep);
@@ -327,8 +331,10 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
     ++stats_.step_checks;
     own_lift_off_only = false;
     if (!checker_->checkLiftOff(landing, action).valid()) {
-      if (ownLiftOffFollows(action)) {
-        own_lift_off_only = true;  // feet side by side behind a bar: only a crossing leaves
+      // Right behind a bar only a crossing leaves: kept with it, or not at all (a stance that only a crossing could
+      // leave would be the nearest of many later targets, and most of them lie behind walls, not bars).
+      if (ownLiftOffFollows(action) && findCrossing(landing, action, target, &crossing)) {
+        own_lift_off_only = true;
         return true;
       }
       ++stats_.dead_ends;
@@ -369,6 +375,7 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const int id = static_cast<int>(tree_.size()) - 1;
   grid_.add(centre, id);
   stats_.tree_size = std::max(stats_.tree_size, tree_.size());
+  if (own_lift_off_only) return addCrossing(id, crossing);
   if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02 &&
       tryClose(id)) {
     return kSolved;
@@ -397,14 +404,19 @@ int FootstepRrt::addMotion(int parent, const Footstep& support, int action, bool
 
 int FootstepRrt::extendCrossing(int from_index, const Pose2D& target) {
   Motion& from = tree_[static_cast<size_t>(from_index)];
-  if (from.crossing_tried || table_->ownLiftOffActions().empty()) return kFailed;
+  if (from.crossing_tried || !from.lift_off_free) return kFailed;
   from.crossing_tried = true;
+  CrossingSteps c;
+  if (!findCrossing(from.support, from.action, target, &c)) return kFailed;
+  return addCrossing(from_index, c);
+}
+
+bool FootstepRrt::findCrossing(const Footstep& support, int previous, const Pose2D& target, CrossingSteps* out) {
+  if (table_->ownLiftOffActions().empty() || !ownLiftOffFollows(previous)) return false;
   // A crossing goes straight ahead of the support foot, about two sole lengths.
+  const Pose2D ahead = support.pose.relative(target);
+  if (ahead.x < kCrossingMinAhead || std::abs(ahead.y) > ahead.x) return false;
   const double sep = table_->separation();
-  const Pose2D ahead = from.support.pose.relative(target);
-  if (ahead.x < kCrossingMinAhead || std::abs(ahead.y) > ahead.x) return kFailed;
-  const Footstep support = from.support;
-  const int previous = from.action;
   // Own-lift-off actions that may follow here are the preps; the leads and trails after them, the one landing
   // nearest the target first.
   for (int prep : table_->ownLiftOffActions()) {
@@ -420,38 +432,56 @@ int FootstepRrt::extendCrossing(int from_index, const Pose2D& target) {
       crossing_leads_.emplace_back(std::hypot(c.x - from_beside.x, c.y - from_beside.y), l);
     }
     std::sort(crossing_leads_.begin(), crossing_leads_.end());
-    for (const auto& lead : crossing_leads_) {
+    // A few of each: this runs at every long straight landing whose lift-off collides, near walls as near bars, and
+    // the leads and trails of one crossing mostly pass or fail together.
+    const size_t leads = std::min(crossing_leads_.size(), static_cast<size_t>(kCrossingLeadsTried));
+    for (size_t li = 0; li < leads; ++li) {
+      const auto& lead = crossing_leads_[li];
       ++stats_.step_checks;
       if (!checker_->checkStep(beside, prep, lead.second).valid()) continue;
       const Footstep over = checker_->landing(beside, lead.second);
+      const Pose2D from_over = over.pose.relative(target);
+      crossing_trails_.clear();
       for (int t = 0; t < table_->size(); ++t) {
         if (!table_->isCrossing(t) || !checker_->follows(lead.second, t)) continue;
+        const Pose2D& c = table_->relativeCentre(over.side, t);
+        crossing_trails_.emplace_back(std::hypot(c.x - from_over.x, c.y - from_over.y), t);
+      }
+      std::sort(crossing_trails_.begin(), crossing_trails_.end());
+      const size_t trails = std::min(crossing_trails_.size(), static_cast<size_t>(kCrossingTrailsTried));
+      for (size_t ti = 0; ti < trails; ++ti) {
+        const int t = crossing_trails_[ti].second;
         ++stats_.step_checks;
         if (!checker_->checkStep(over, lead.second, t).valid()) continue;
         const Footstep after = checker_->landing(over, t);
-        const Pose2D centre = stanceCentre(after, sep);
         double d_known = 0.0;
-        const int known = grid_.nearest(centre, &d_known);
+        const int known = grid_.nearest(stanceCentre(after, sep), &d_known);
         if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == after.side) continue;
         ++stats_.step_checks;
         if (!checker_->checkLiftOff(after, t).valid()) continue;  // regular steps must leave the trail's landing
-        ++stats_.crossings;
-        const int a_id = addMotion(from_index, beside, prep, false);
-        tree_[static_cast<size_t>(a_id)].own_lift_off_only = true;
-        const int b_id = addMotion(a_id, over, lead.second, false);
-        const int id = addMotion(b_id, after, t, true);
-        if (have_solution_ &&
-            tree_[static_cast<size_t>(id)].cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement)
-          return kFailed;
-        if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02 &&
-            tryClose(id)) {
-          return kSolved;
-        }
-        return id;
+        *out = {beside, over, after, prep, lead.second, t};
+        return true;
       }
     }
   }
-  return kFailed;
+  return false;
+}
+
+int FootstepRrt::addCrossing(int parent, const CrossingSteps& c) {
+  ++stats_.crossings;
+  const int a_id = addMotion(parent, c.beside, c.prep, false);
+  tree_[static_cast<size_t>(a_id)].own_lift_off_only = true;
+  const int b_id = addMotion(a_id, c.over, c.lead, false);
+  const int id = addMotion(b_id, c.after, c.trail, true);
+  const Pose2D centre = stanceCentre(c.after, table_->separation());
+  if (have_solution_ &&
+      tree_[static_cast<size_t>(id)].cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement)
+    return kFailed;
+  if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02 &&
+      tryClose(id)) {
+    return kSolved;
+  }
+  return id;
 }
 
 ob::PlannerStatus FootstepRrt::solve(const ob::PlannerTerminationCondition& ptc) {

@@ -267,7 +267,9 @@ TEST(SweptVolumes, CrossingActionsLandBeyondABarAndPairUp) {
     const FootstepAction& f = set.action(a);
     if (f.kind == ActionKind::kRegular) {
       EXPECT_LE(f.landing.x, ap.x_max + 1e-9);
-      if (f.landing.x > 0.15 && std::abs(f.landing.yaw) < 1e-9) regular_forward = a;
+      if (f.landing.x > 0.15 && std::abs(f.landing.yaw) < 1e-9 &&
+          std::abs(f.landing.y - v.robot->config.feet_separation) < 1e-6)
+        regular_forward = a;
       continue;
     }
     if (f.kind == ActionKind::kCrossingPrep) {

@@ -70,11 +70,12 @@ struct ActionSetParameters {
   double trail_x_min = 0.0, trail_x_max = 0.03;
   double cross_y_min = 0.16, cross_y_max = 0.22, cross_y_step = 0.03;  ///< m, both families, and the lead's box
   double cross_yaw_max = 0.075, cross_yaw_step = 0.075;                ///< rad, both families
-  /// m, CrossingRule::from_x_min (from_x_max is x_max): a prep follows a forward step at least this long, so that
-  /// its swing foot comes from behind and never reaches past the support toe towards the bar.
-  double approach_x_min = 0.15;
-  /// rad, CrossingRule::yaw_max: and nearly straight (a turned approach swings the prep's start about the support).
-  double approach_yaw_max = 0.075;
+  /// m, CrossingRule::from_x_min (from_x_max is x_max): a prep follows a long forward step, so that its swing foot
+  /// comes from behind and never reaches past the support toe towards the bar. Long steps only also keep the planner
+  /// from trying crossings after every short step near a wall (FootstepRrt::findCrossing).
+  double approach_x_min = 0.18;
+  /// rad, CrossingRule::yaw_max: straight (a turned approach swings the prep's start about the support).
+  double approach_yaw_max = 0.0;
   double after_trail_x_min = 0.0;  ///< m, CrossingRule::after_trail_x_min
   /// m, prep landings forward of beside the support, 0 .. prep_x_max: regular steps put the soles on a 3 cm grid, and
   /// the lead has a window of about 2 cm for its support; prep offsets on a finer grid put one stance in it. Never

@@ -96,6 +96,17 @@ class FootstepRrt : public ompl::base::Planner {
   /// no progress towards the target, and the lead has a window of a few cm.
   /// Tried once per stance. Returns like extend().
   int extendCrossing(int from, const Pose2D& target);
+  /// The three steps of a crossing (action_set.h), with their landings.
+  struct CrossingSteps {
+    Footstep beside, over, after;  ///< landings of the prep, the lead and the trail
+    int prep = -1, lead = -1, trail = -1;
+  };
+  /// A crossing from `support` (landed by `previous`) towards `target` ahead whose three steps are valid and whose
+  /// trail landing regular steps can leave; the lead landing nearest the target first. Checks only: the tree is left
+  /// as it is.
+  bool findCrossing(const Footstep& support, int previous, const Pose2D& target, CrossingSteps* out);
+  /// Adds `c` after tree_[parent]; returns like extend().
+  int addCrossing(int parent, const CrossingSteps& c);
   /// Adds a motion after tree_[parent]; returns its index.
   int addMotion(int parent, const Footstep& support, int action, bool lift_off_free);
 
@@ -115,7 +126,8 @@ class FootstepRrt : public ompl::base::Planner {
   /// not marked, instead of retrying the same dead end (cleared when every stance is marked).
   std::vector<char> goal_tried_;
   std::vector<std::pair<double, int>> closing_candidates_;  ///< closeFrom()'s scratch: (goal error, action)
-  std::vector<std::pair<double, int>> crossing_leads_;      ///< extendCrossing()'s scratch: (distance, lead)
+  std::vector<std::pair<double, int>> crossing_leads_;      ///< findCrossing()'s scratch: (distance, lead)
+  std::vector<std::pair<double, int>> crossing_trails_;     ///< findCrossing()'s scratch: (distance, trail)
   FootstepRrtStats stats_;
   std::vector<std::pair<Footstep, int>> best_steps_;
   double best_cost_ = 0.0;
