@@ -68,6 +68,27 @@ struct Volumes {
     return v[i];
   }
 
+  /// The planner's own set (the robot's default action-set and swept-volume parameters), from the default cache:
+  /// `./replan test` precomputes it first.
+  static const Volumes& production() {
+    static Volumes v;
+    static bool built = false;
+    if (!built) {
+      built = true;
+      v.robot = loadRobotShared("hrp2c", &v.error);
+      if (!v.robot || !GaitParameters::forRobot(*v.robot, &v.gait, &v.error)) return v;
+      v.generator = std::make_shared<WalkingPatternGenerator>(v.robot, v.gait);
+      v.bodies = std::make_shared<RobotBodies>();
+      if (!RobotBodies::fromRobot(v.robot, v.bodies.get(), &v.error)) return v;
+      v.set = std::make_shared<SweptVolumeSet>();
+      if (loadOrBuildSweptVolumes(v.bodies, v.gait, ActionSetParameters::forRobot(v.robot->config),
+                                  motionSourceFor(v.generator), SweptVolumeParameters(), defaultSweptVolumeCacheDir(),
+                                  nullptr, v.set.get(), &v.report, &v.error) != SweptVolumeStatus::kOk)
+        v.set.reset();
+    }
+    return v;
+  }
+
   void build(bool long_turned_steps) {
     robot = loadRobotShared("hrp2c", &error);
     if (!robot || !GaitParameters::forRobot(*robot, &gait, &error)) return;
@@ -99,10 +120,10 @@ struct Volumes {
 };
 
 /// The volumes a check of step (prev, action) uses: up(prev's pose) and down(action), or down(action) alone for a
-/// crossing lead (it holds the whole swing).
+/// crossing prep or lead (it holds the whole swing).
 std::vector<const VolumeRange*> stepVolumes(const Volumes& v, int prev, int action) {
   const ActionSet& set = v.set->actions();
-  if (set.kind(action) == ActionKind::kCrossingLead) return {&v.set->downVolume(action)};
+  if (set.ownsLiftOff(action)) return {&v.set->downVolume(action)};
   return {&v.set->upVolume(set.action(prev).pose_index), &v.set->downVolume(action)};
 }
 
@@ -606,22 +627,23 @@ PlannedWalk planAndWalk(const Volumes& v, std::shared_ptr<OccupancyMap> map, con
 
 }  // namespace
 
-// A bar across the whole floor, 2 cm deep (4 cm of map cells) and 8 cm high: no regular action lands beyond it, so
-// the plan must cross it with a prep, a lead and a trail action. The gait walks the plan within the joint limits, every
-// body stays inside the volumes of its steps, and the legs' exact geometry every 1 ms touches nothing.
+// The scene suite's 8 cm bar (5 cm deep, 8 cm of 2 cm map cells) across the whole floor, with the planner's own set:
+// no regular action lands beyond it, so the plan must cross it with a prep, a lead and a trail action. The gait walks
+// the plan within the joint limits, every body stays inside the volumes of its steps, and the legs' exact geometry
+// every 1 ms touches nothing.
 TEST(SweptVolumes, PlannerStepsOverABarAndThePlanPassesTheExactCheck) {
-  const Volumes& v = Volumes::get();
+  const Volumes& v = Volumes::production();
   ASSERT_TRUE(v.set) << v.error;
   const ActionSet& set = v.set->actions();
   auto map = std::make_shared<OccupancyMap>();
   ASSERT_EQ(
-      map->setObstacle("bar", ObstacleShape::box(0.02, 3.0, 0.08), ObstaclePose::fromXyzRpy(0.50, 0.0, 0.04, 0, 0, 0)),
+      map->setObstacle("bar", ObstacleShape::box(0.05, 3.0, 0.08), ObstaclePose::fromXyzRpy(1.20, 0.0, 0.04, 0, 0, 0)),
       MapStatus::kOk);
-  const Eigen::AlignedBox2d floor(Eigen::Vector2d(-1.0, -1.2), Eigen::Vector2d(2.0, 1.2));
+  const Eigen::AlignedBox2d floor(Eigen::Vector2d(-1.0, -1.2), Eigen::Vector2d(3.0, 1.2));
   PlannerParameters pp;
   pp.time_budget = 10.0;  // generous: the machine is shared; nothing below depends on time
   pp.improvement_time = 0.0;
-  const PlannedWalk w = planAndWalk(v, map, floor, Pose2D(1.1, 0.0, 0.0), pp);
+  const PlannedWalk w = planAndWalk(v, map, floor, Pose2D(2.3, 0.0, 0.0), pp);
   ASSERT_EQ(w.plan.status, PlanStatus::kSolved) << w.plan.message;
   ASSERT_EQ(w.gait, GaitStatus::kOk) << w.why;
   int leads = 0;
@@ -629,8 +651,8 @@ TEST(SweptVolumes, PlannerStepsOverABarAndThePlanPassesTheExactCheck) {
     const int prev = i == 0 ? set.standingAction(v.robot->config.feet_separation) : w.actions[i - 1];
     EXPECT_TRUE(set.canFollow(prev, w.actions[i])) << "step " << i;
     leads += set.kind(w.actions[i]) == ActionKind::kCrossingLead;
-    // No sole on the bar (x 0.49 to 0.51).
-    EXPECT_GT(std::abs(w.plan.steps[i].foot.pose.x - 0.50), 0.01 + 0.5 * v.robot->config.sole_length);
+    // No sole on the bar (x 1.175 to 1.225).
+    EXPECT_GT(std::abs(w.plan.steps[i].foot.pose.x - 1.20), 0.025 + 0.5 * v.robot->config.sole_length);
   }
   EXPECT_EQ(leads, 1) << "one crossing (prep, lead, trail) passes the bar";
   EXPECT_EQ(w.traj.checks.joint_limit_violations, 0);
