@@ -24,6 +24,12 @@ constexpr int kFailed = -1;
 constexpr int kStalled = -2;
 constexpr int kSolved = -3;
 constexpr int kBlocked = -4;  // no valid action among those checked, or the landing is a dead end
+// m: a crossing is tried only towards a target at least this far ahead of the support foot (a lead lands about 0.4 m
+// ahead), and within 45 degrees of straight ahead.
+constexpr double kCrossingMinAhead = 0.3;
+// Leads per prep, and trails per lead, that findCrossing() checks (nearest the target first).
+constexpr int kCrossingLeadsTried = 3;
+constexpr int kCrossingTrailsTried = 2;
 
 Pose2D midpoint(const Footstep& a, const Footstep& b) {
   return Pose2D(0.5 * (a.pose.x + b.pose.x), 0.5 * (a.pose.y + b.pose.y),
@@ -57,7 +63,7 @@ FootstepRrt::FootstepRrt(const oc::SpaceInformationPtr& si, std::shared_ptr<cons
       floor_(floor),
       other_feet_(std::move(other_feet)),
       root_actions_(std::move(root_actions)),
-      sampler_(si.get(), checker, table, params.yaw_weight, params.checks_per_extension),
+      sampler_(si.get(), checker, table, params.yaw_weight, params.checks_per_extension, params.crossing_rank_penalty),
       rng_(params.seed),
       grid_(kGridCell, params.yaw_weight) {
   specs_.approximateSolutions = false;
@@ -123,8 +129,14 @@ void FootstepRrt::storeSolution(int root, const std::vector<std::pair<Footstep, 
   have_solution_ = true;
 }
 
-bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, int steps, double length, const Pose2D& mid,
-                            Footstep* closing, int* action, double* cost_out, double* length_out) {
+bool FootstepRrt::ownLiftOffFollows(int action) const {
+  for (int a : table_->ownLiftOffActions())
+    if (checker_->follows(action, a)) return true;
+  return false;
+}
+
+bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, double step_cost, double length,
+                            const Pose2D& mid, Footstep* closing, int* action, double* cost_out, double* length_out) {
   // The closing steps that land within tolerance, the most accurate first: the robot ends a few mm and a few
   // hundredths of a radian off its plan, which must not take a plan at the edge of the tolerance out of it.
   closing_candidates_.clear();
@@ -138,7 +150,7 @@ bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, int st
     const Footstep c = checker_->landing(support, a);
     const Pose2D m = midpoint(support, c);
     const double l = length + std::hypot(m.x - mid.x, m.y - mid.y);
-    const double cost = (steps + 1) + params_.length_weight * l;
+    const double cost = step_cost + table_->stepCost(a) + params_.length_weight * l;
     if (have_solution_ && cost >= best_cost_ * params_.min_improvement) continue;
     ++stats_.step_checks;
     if (!checker_->checkStep(support, previous_action, a).valid()) continue;
@@ -161,7 +173,7 @@ bool FootstepRrt::smoothBest(double lookahead) {
   Footstep support = roots_[best_root_];
   int previous = root_actions_[best_root_];
   Pose2D mid = midpoint(support, other_feet_[best_root_]);
-  double length = 0.0;
+  double length = 0.0, step_cost = 0.0;
   std::vector<std::pair<Footstep, int>> steps;
   size_t k = 0;
   const size_t max_steps = best_steps_.size();
@@ -171,7 +183,7 @@ bool FootstepRrt::smoothBest(double lookahead) {
       Footstep closing;
       int a = -1;
       double cost = 0.0, l = 0.0;
-      if (closeFrom(support, previous, static_cast<int>(steps.size()), length, mid, &closing, &a, &cost, &l)) {
+      if (closeFrom(support, previous, step_cost, length, mid, &closing, &a, &cost, &l)) {
         steps.emplace_back(closing, a);
         storeSolution(best_root_, steps, cost, l);
         return true;
@@ -181,9 +193,17 @@ bool FootstepRrt::smoothBest(double lookahead) {
       ++k;
     }
     const int64_t checks_before = sampler_.checks();
-    const int a = sampler_.bestValidAction(support, previous, travelTarget(centre, waypoints[k]), nullptr, nullptr);
+    // Right behind a bar the regular steps' shared lift-off collides: only a crossing can leave, try those alone.
+    bool own_only = false;
+    if (ownLiftOffFollows(previous)) {
+      ++stats_.step_checks;
+      own_only = !checker_->checkLiftOff(support, previous).valid();
+    }
+    const int a = sampler_.bestValidAction(support, previous, travelTarget(centre, waypoints[k]), nullptr, nullptr,
+                                           false, own_only);
     stats_.step_checks += sampler_.checks() - checks_before;
     if (a < 0) return false;
+    step_cost += table_->stepCost(a);
     const Footstep next = checker_->landing(support, a);
     const Pose2D m = midpoint(support, next);
     length += std::hypot(m.x - mid.x, m.y - mid.y);
@@ -200,7 +220,7 @@ bool FootstepRrt::tryClose(int motion_index) {
   Footstep closing;
   int a = -1;
   double cost = 0.0, length = 0.0;
-  if (!closeFrom(m.support, m.action, m.steps, m.length, m.mid, &closing, &a, &cost, &length)) return false;
+  if (!closeFrom(m.support, m.action, m.step_cost, m.length, m.mid, &closing, &a, &cost, &length)) return false;
   recordSolution(motion_index, closing, a, cost, length);
   // Pursue the new plan's own waypoints: straightens the RRT's detours while keeping its way around obstacles.
   for (double lookahead : {1.0, 0.6, 0.3}) smoothBest(lookahead);
@@ -219,6 +239,7 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
     root.action = root_actions_[i];
     ++stats_.step_checks;
     root.lift_off_free = checker_->checkLiftOff(roots_[i], root.action).valid();
+    root.own_lift_off_only = !root.lift_off_free && ownLiftOffFollows(root.action);
     tree_.push_back(root);
     grid_.add(stanceCentre(roots_[i], sep), static_cast<int>(tree_.size()) - 1);
   }
@@ -299,6 +320,8 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   bool blocked = false;
   Footstep landing;  // of the last action offered: the chosen one's when the sampler returns
   Pose2D centre;
+  bool own_lift_off_only = false;
+  CrossingSteps crossing;  // found from an own-lift-off landing: added right after it
   auto landing_ok = [&](int action) {
     landing = checker_->landing(tree_[from_index].support, action);
     centre = stanceCentre(landing, sep);
@@ -306,7 +329,14 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
     const int known = grid_.nearest(centre, &d_known);
     if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == landing.side) return false;
     ++stats_.step_checks;
+    own_lift_off_only = false;
     if (!checker_->checkLiftOff(landing, action).valid()) {
+      // Right behind a bar only a crossing leaves: kept with it, or not at all (a stance that only a crossing could
+      // leave would be the nearest of many later targets, and most of them lie behind walls, not bars).
+      if (ownLiftOffFollows(action) && findCrossing(landing, action, target, &crossing)) {
+        own_lift_off_only = true;
+        return true;
+      }
       ++stats_.dead_ends;
       blocked = true;
       return false;
@@ -315,23 +345,29 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   };
   StepValidity failure;
   failure.status = StepStatus::kValid;
-  const int a =
-      sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim, &tree_[from_index].used,
-                               &failure, tree_[from_index].lift_off_free, landing_ok);
+  const int a = sampler_.bestValidAction(tree_[from_index].support, tree_[from_index].action, aim,
+                                         &tree_[from_index].used, &failure, tree_[from_index].lift_off_free,
+                                         tree_[from_index].own_lift_off_only, landing_ok);
   stats_.step_checks += sampler_.checks() - checks_before;
   // Only the world blocks a stance; duplicates say nothing about its surroundings.
-  if (a < 0) return blocked || !failure.valid() ? kBlocked : kFailed;
+  if (a < 0) {
+    if (!blocked && failure.valid()) return kFailed;
+    const int crossed = extendCrossing(from_index, target);
+    return crossed == kFailed ? kBlocked : crossed;
+  }
   const Motion& from = tree_[from_index];
 
   Motion m;
   m.support = landing;
   m.parent = from_index;
   m.action = a;
-  m.lift_off_free = true;
+  m.lift_off_free = !own_lift_off_only;
+  m.own_lift_off_only = own_lift_off_only;
   m.mid = midpoint(from.support, m.support);
   m.steps = from.steps + 1;
+  m.step_cost = from.step_cost + table_->stepCost(a);
   m.length = from.length + std::hypot(m.mid.x - from.mid.x, m.mid.y - from.mid.y);
-  m.cost = m.steps + params_.length_weight * m.length;
+  m.cost = m.step_cost + params_.length_weight * m.length;
   if (have_solution_ && m.cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement) return kFailed;
   // A connect that stops getting closer to its target is going nowhere.
   const bool closer = grid_.distance(centre, target) < grid_.distance(from_centre, target);
@@ -339,11 +375,113 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   const int id = static_cast<int>(tree_.size()) - 1;
   grid_.add(centre, id);
   stats_.tree_size = std::max(stats_.tree_size, tree_.size());
+  if (own_lift_off_only) return addCrossing(id, crossing);
   if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02 &&
       tryClose(id)) {
     return kSolved;
   }
   return closer ? id : kStalled;
+}
+
+int FootstepRrt::addMotion(int parent, const Footstep& support, int action, bool lift_off_free) {
+  const Motion& from = tree_[static_cast<size_t>(parent)];
+  Motion m;
+  m.support = support;
+  m.parent = parent;
+  m.action = action;
+  m.lift_off_free = lift_off_free;
+  m.mid = midpoint(from.support, support);
+  m.steps = from.steps + 1;
+  m.step_cost = from.step_cost + table_->stepCost(action);
+  m.length = from.length + std::hypot(m.mid.x - from.mid.x, m.mid.y - from.mid.y);
+  m.cost = m.step_cost + params_.length_weight * m.length;
+  tree_.push_back(std::move(m));
+  const int id = static_cast<int>(tree_.size()) - 1;
+  grid_.add(stanceCentre(support, table_->separation()), id);
+  stats_.tree_size = std::max(stats_.tree_size, tree_.size());
+  return id;
+}
+
+int FootstepRrt::extendCrossing(int from_index, const Pose2D& target) {
+  Motion& from = tree_[static_cast<size_t>(from_index)];
+  if (from.crossing_tried || !from.lift_off_free) return kFailed;
+  from.crossing_tried = true;
+  CrossingSteps c;
+  if (!findCrossing(from.support, from.action, target, &c)) return kFailed;
+  return addCrossing(from_index, c);
+}
+
+bool FootstepRrt::findCrossing(const Footstep& support, int previous, const Pose2D& target, CrossingSteps* out) {
+  if (table_->ownLiftOffActions().empty() || !ownLiftOffFollows(previous)) return false;
+  // A crossing goes straight ahead of the support foot, about two sole lengths.
+  const Pose2D ahead = support.pose.relative(target);
+  if (ahead.x < kCrossingMinAhead || std::abs(ahead.y) > ahead.x) return false;
+  const double sep = table_->separation();
+  // Own-lift-off actions that may follow here are the preps; the leads and trails after them, the one landing
+  // nearest the target first.
+  for (int prep : table_->ownLiftOffActions()) {
+    if (!checker_->follows(previous, prep)) continue;
+    ++stats_.step_checks;
+    if (!checker_->checkStep(support, previous, prep).valid()) continue;
+    const Footstep beside = checker_->landing(support, prep);
+    const Pose2D from_beside = beside.pose.relative(target);
+    crossing_leads_.clear();
+    for (int l : table_->ownLiftOffActions()) {
+      if (!checker_->follows(prep, l)) continue;
+      const Pose2D& c = table_->relativeCentre(beside.side, l);
+      crossing_leads_.emplace_back(std::hypot(c.x - from_beside.x, c.y - from_beside.y), l);
+    }
+    std::sort(crossing_leads_.begin(), crossing_leads_.end());
+    // A few of each: this runs at every long straight landing whose lift-off collides, near walls as near bars, and
+    // the leads and trails of one crossing mostly pass or fail together.
+    const size_t leads = std::min(crossing_leads_.size(), static_cast<size_t>(kCrossingLeadsTried));
+    for (size_t li = 0; li < leads; ++li) {
+      const auto& lead = crossing_leads_[li];
+      ++stats_.step_checks;
+      if (!checker_->checkStep(beside, prep, lead.second).valid()) continue;
+      const Footstep over = checker_->landing(beside, lead.second);
+      const Pose2D from_over = over.pose.relative(target);
+      crossing_trails_.clear();
+      for (int t = 0; t < table_->size(); ++t) {
+        if (!table_->isCrossing(t) || !checker_->follows(lead.second, t)) continue;
+        const Pose2D& c = table_->relativeCentre(over.side, t);
+        crossing_trails_.emplace_back(std::hypot(c.x - from_over.x, c.y - from_over.y), t);
+      }
+      std::sort(crossing_trails_.begin(), crossing_trails_.end());
+      const size_t trails = std::min(crossing_trails_.size(), static_cast<size_t>(kCrossingTrailsTried));
+      for (size_t ti = 0; ti < trails; ++ti) {
+        const int t = crossing_trails_[ti].second;
+        ++stats_.step_checks;
+        if (!checker_->checkStep(over, lead.second, t).valid()) continue;
+        const Footstep after = checker_->landing(over, t);
+        double d_known = 0.0;
+        const int known = grid_.nearest(stanceCentre(after, sep), &d_known);
+        if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == after.side) continue;
+        ++stats_.step_checks;
+        if (!checker_->checkLiftOff(after, t).valid()) continue;  // regular steps must leave the trail's landing
+        *out = {beside, over, after, prep, lead.second, t};
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+int FootstepRrt::addCrossing(int parent, const CrossingSteps& c) {
+  ++stats_.crossings;
+  const int a_id = addMotion(parent, c.beside, c.prep, false);
+  tree_[static_cast<size_t>(a_id)].own_lift_off_only = true;
+  const int b_id = addMotion(a_id, c.over, c.lead, false);
+  const int id = addMotion(b_id, c.after, c.trail, true);
+  const Pose2D centre = stanceCentre(c.after, table_->separation());
+  if (have_solution_ &&
+      tree_[static_cast<size_t>(id)].cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement)
+    return kFailed;
+  if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02 &&
+      tryClose(id)) {
+    return kSolved;
+  }
+  return id;
 }
 
 ob::PlannerStatus FootstepRrt::solve(const ob::PlannerTerminationCondition& ptc) {

@@ -43,6 +43,10 @@ bool SweptVolumeParameters::validate(std::string* error) const {
   if (!(upper_body_margin >= 0.0 && upper_body_margin <= 0.2)) return fail("upper_body_margin must lie in [0, 0.2] m");
   if (!(sample_period >= 1e-4 && sample_period <= 0.005)) return fail("sample_period must lie in [0.1, 5] ms");
   if (!(piece_travel >= 0.005 && piece_travel <= 1.0)) return fail("piece_travel must lie in [0.005, 1] m");
+  if (!(crossing_piece_travel >= 0.005 && crossing_piece_travel <= 1.0))
+    return fail("crossing_piece_travel must lie in [0.005, 1] m");
+  if (!(crossing_segment_length == 0.0 || (crossing_segment_length >= 0.02 && crossing_segment_length <= 1.0)))
+    return fail("crossing_segment_length must be 0 or lie in [0.02, 1] m");
   if (leaf_pieces < 1 || leaf_pieces > 64) return fail("leaf_pieces must lie in [1, 64]");
   if (threads < 1 || threads > 64) return fail("threads must lie in [1, 64]");
   return true;
@@ -206,6 +210,8 @@ SweptVolumeStatus SweptVolumeSet::save(const std::string& path, std::string* err
     std::vector<StoredAction> acts;
     for (const auto& a : actions_.actions()) acts.push_back({a.pose_index, a.apex_level});
     putVector(out, acts);
+    putVector(out, actions_.poseKinds());
+    put(out, actions_.crossingRule());
     put(out, static_cast<uint64_t>(link_names_.size()));
     for (const auto& n : link_names_) {
       put(out, static_cast<uint32_t>(n.size()));
@@ -263,7 +269,18 @@ SweptVolumeStatus SweptVolumeSet::load(const std::string& path, uint64_t expecte
       return corrupt("action index out of range");
     pairs.emplace_back(a.pose_index, a.apex_level);
   }
-  s.actions_ = ActionSet::fromPoses(poses, apex, pairs);
+  std::vector<ActionKind> kinds;
+  CrossingRule rule;
+  if (!getVector(in, &kinds, kMax) || kinds.size() != poses.size() || !get(in, &rule))
+    return corrupt("truncated action kinds");
+  for (ActionKind k : kinds)
+    if (k != ActionKind::kRegular && k != ActionKind::kCrossingLead && k != ActionKind::kCrossingTrail &&
+        k != ActionKind::kCrossingPrep)
+      return corrupt("unknown action kind");
+  if (!std::isfinite(rule.from_x_min) || !std::isfinite(rule.from_x_max) || !std::isfinite(rule.y_min) ||
+      !std::isfinite(rule.y_max) || !std::isfinite(rule.yaw_max) || !std::isfinite(rule.after_trail_x_min))
+    return corrupt("non-finite crossing rule");
+  s.actions_ = ActionSet::fromPoses(poses, apex, pairs, kinds, rule);
   uint64_t n_links = 0;
   if (!get(in, &n_links) || n_links > 4096) return corrupt("bad link table");
   for (uint64_t i = 0; i < n_links; ++i) {

@@ -96,9 +96,23 @@ TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLiftOffBlocksEveryStep) {
   PieceHit hit;
   ASSERT_TRUE(checker_->collidingPiece(support_, standing_, forward_, &hit));
   EXPECT_EQ(hit.phase, StepPhase::kUp);
-  for (int a = 0; a < checker_->actionCount(); a += 97) {
-    EXPECT_EQ(checker_->checkStep(support_, standing_, a).status, StepStatus::kCollision) << "action " << a;
+  int own = 0;
+  for (int a = 0; a < checker_->actionCount(); ++a) {
+    // A crossing prep or lead owns its lift-off: its own volume decides, whatever the stance's lift-off half says.
+    if (checker_->ownsLiftOff(a)) {
+      for (int prev = 0; prev < checker_->actionCount(); ++prev) {
+        if (!checker_->follows(prev, a)) continue;
+        ++own;
+        const bool own_free =
+            checker_->volumeChecker().checkLanding(support_.pose, support_.side, a) == StepCheck::kFree;
+        EXPECT_EQ(checker_->checkStep(support_, prev, a).valid(), own_free) << "action " << a << " after " << prev;
+        break;
+      }
+    } else if (a % 97 == 0 && checker_->follows(standing_, a)) {
+      EXPECT_EQ(checker_->checkStep(support_, standing_, a).status, StepStatus::kCollision) << "action " << a;
+    }
   }
+  EXPECT_GT(own, 0);
   // The check that trusts an earlier lift-off check sees only the landing, which is clear.
   EXPECT_TRUE(checker_->checkStepAfterLiftOff(support_, standing_, forward_).valid());
   // From a left support the right foot stands on the support's right: the lift-off is mirrored, clear of the box.
@@ -109,6 +123,41 @@ TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLiftOffBlocksEveryStep) {
   ASSERT_EQ(map_->moveObstacle("box", ObstaclePose::fromXyzRpy(1.5, 1.5, 0.05, 0, 0, 0)), MapStatus::kOk);
   EXPECT_TRUE(checker_->checkLiftOff(support_, standing_).valid());
   EXPECT_EQ(checker_->checkLiftOff(support_, -1).status, StepStatus::kUnreachable);
+}
+
+TEST_F(EnvironmentStepCheckerTest, CrossingActionsPairUpOrAreUnreachable) {
+  int lead = -1, trail = -1, prep = -1;
+  for (int a = 0; a < checker_->actionCount(); ++a) {
+    const ActionKind k = checker_->actions().kind(a);
+    if (k == ActionKind::kCrossingLead && lead < 0) lead = a;
+    if (k == ActionKind::kCrossingTrail && trail < 0) trail = a;
+    if (k == ActionKind::kCrossingPrep && prep < 0) prep = a;
+  }
+  ASSERT_GE(lead, 0);
+  ASSERT_GE(trail, 0);
+  ASSERT_GE(prep, 0);
+  EXPECT_TRUE(checker_->isCrossing(lead));
+  EXPECT_TRUE(checker_->isCrossing(prep));
+  EXPECT_FALSE(checker_->isCrossing(forward_));
+  // On open floor: a long forward step, the prep beside, the lead, the trail, a forward step.
+  EXPECT_TRUE(checker_->checkStep(support_, forward_, prep).valid());
+  EXPECT_TRUE(checker_->checkStep(support_, prep, lead).valid());
+  EXPECT_TRUE(checker_->checkStep(support_, lead, trail).valid());
+  EXPECT_TRUE(checker_->checkStep(support_, trail, forward_).valid());
+  // A prep from the standing stance, a lead without its prep, a regular step or another lead after a lead, and a
+  // trail without one: the pairing refuses them before any volume is checked.
+  EXPECT_EQ(checker_->checkStep(support_, standing_, prep).status, StepStatus::kUnreachable);
+  EXPECT_EQ(checker_->checkStep(support_, standing_, lead).status, StepStatus::kUnreachable);
+  EXPECT_EQ(checker_->checkStep(support_, forward_, lead).status, StepStatus::kUnreachable);
+  EXPECT_EQ(checker_->checkStep(support_, lead, forward_).status, StepStatus::kUnreachable);
+  EXPECT_EQ(checker_->checkStep(support_, lead, lead).status, StepStatus::kUnreachable);
+  EXPECT_EQ(checker_->checkStep(support_, standing_, trail).status, StepStatus::kUnreachable);
+  EXPECT_TRUE(checker_->follows(lead, trail));
+  // The lead lands beyond every regular landing.
+  double longest_regular = 0.0;
+  for (int a = 0; a < checker_->actionCount(); ++a)
+    if (!checker_->isCrossing(a)) longest_regular = std::max(longest_regular, checker_->actions().action(a).landing.x);
+  EXPECT_GT(checker_->actions().action(lead).landing.x, longest_regular + 0.05);
 }
 
 TEST_F(EnvironmentStepCheckerTest, PlacementRespectsFloorZonesAndBounds) {
@@ -132,6 +181,7 @@ TEST_F(EnvironmentStepCheckerTest, StanceActionRecoversTheActionThatLandedAFoot)
     s.side = side;
     s.pose = Pose2D(0.3, -0.2, 0.7);
     for (int a = 0; a < checker_->actionCount(); a += 97) {
+      if (checker_->isCrossing(a)) continue;  // a stance is described by the regular action nearest to it
       const Footstep l = checker_->landing(s, a);
       const int back = checker_->stanceAction(l, s);
       const Pose2D want = checker_->actions().action(a).landing;
@@ -158,6 +208,10 @@ TEST_F(EnvironmentStepCheckerTest, APairWhoseSwingCutsThroughTheStanceSoleIsUnre
     // The left foot that `prev` landed the right support from, and every landing of the left foot from there.
     const Pose2D from = support_.pose.compose(set.relativeLanding(Side::kLeft, prev).relative(Pose2D()));
     for (int a = 0; a < static_cast<int>(set.size()); a += 11) {
+      if (!checker_->follows(prev, a)) {  // the crossing family's pairing, not the geometry, refuses these
+        EXPECT_EQ(checker_->checkStep(support_, prev, a).status, StepStatus::kUnreachable);
+        continue;
+      }
       const Footstep to = checker_->landing(support_, a);
       const bool cuts = swingCutsThroughStance(support_.pose, from, to.pose, l, w);
       ++checked;

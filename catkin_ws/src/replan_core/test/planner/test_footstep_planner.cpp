@@ -158,7 +158,7 @@ TEST(FootstepControlSampler, ChecksTheBestRankedInOrderAndPassesRefusedLandingsO
   std::vector<int> offered;
   std::vector<bool> used2;
   const int64_t before = sampler.checks();
-  const int a = sampler.bestValidAction(source, 0, target, &used2, nullptr, false, [&](int action) {
+  const int a = sampler.bestValidAction(source, 0, target, &used2, nullptr, false, false, [&](int action) {
     offered.push_back(action);
     return offered.size() >= 3;
   });
@@ -168,7 +168,7 @@ TEST(FootstepControlSampler, ChecksTheBestRankedInOrderAndPassesRefusedLandingsO
   EXPECT_EQ(std::count(used2.begin(), used2.end(), true), 3);
   // Refusing every landing ends the extension after its three checks.
   std::vector<bool> used3;
-  EXPECT_EQ(sampler.bestValidAction(source, 0, target, &used3, nullptr, false, [](int) { return false; }), -1);
+  EXPECT_EQ(sampler.bestValidAction(source, 0, target, &used3, nullptr, false, false, [](int) { return false; }), -1);
   EXPECT_EQ(std::count(used3.begin(), used3.end(), true), 3);
   // The first-ranked action lands the stance nearest the target among all actions (up to the apex ranking).
   const Pose2D best = stanceCentre(checker->landing(source, order[0]), 0.19);

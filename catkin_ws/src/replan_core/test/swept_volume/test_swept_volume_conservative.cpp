@@ -8,6 +8,7 @@
 #include "replan_core/environment/floor_zones.h"
 #include "replan_core/environment/occupancy_map.h"
 #include "replan_core/planner/environment_step_checker.h"
+#include "replan_core/planner/footstep_planner.h"
 #include "replan_core/replanner/replanner.h"
 #include "replan_core/swept_volume/sampled_motion_checker.h"
 #include "replan_core/swept_volume/swept_volume_builder.h"
@@ -17,7 +18,34 @@ using namespace replan;
 
 namespace {
 
-/// One small action set for the whole file (4 x 2 x 3 poses, 2 apex levels), built once and cached on disk; or,
+/// The small set's parameters: 4 x 2 x 3 regular poses at 2 apex levels, and a small crossing family (lead landings
+/// 0.33 and 0.39 m ahead, trail landings beside the lead foot, at the feet separation and 3 cm wider, straight, at
+/// the 0.20 m apex).
+ActionSetParameters smallParams(const RobotConfig& robot) {
+  ActionSetParameters ap;
+  ap.x_min = -0.10;
+  ap.x_max = 0.20;
+  ap.x_step = 0.10;
+  ap.y_min = robot.feet_separation;
+  ap.y_max = robot.feet_separation + 0.10;
+  ap.y_step = 0.10;
+  ap.yaw_min = -0.2;
+  ap.yaw_max = 0.2;
+  ap.yaw_step = 0.2;
+  ap.apex_levels = {0.05, 0.20};
+  ap.cross_x_min = 0.33;
+  ap.cross_x_max = 0.39;
+  ap.cross_x_step = 0.06;
+  ap.trail_x_min = 0.0;
+  ap.trail_x_max = 0.0;
+  ap.cross_y_min = robot.feet_separation;
+  ap.cross_y_max = robot.feet_separation + 0.03;
+  ap.cross_y_step = 0.03;
+  ap.cross_yaw_max = 0.0;
+  return ap;
+}
+
+/// One small action set for the whole file (smallParams), built once and cached on disk; or,
 /// with `long_turned_steps`, forward steps out to the planner's longest, widest and most turned ones (x 0 to 0.24 m,
 /// y 0.16 to 0.28 m, yaw ±0.3 rad: the full set's bounds) at the normal apex.
 struct Volumes {
@@ -40,24 +68,36 @@ struct Volumes {
     return v[i];
   }
 
+  /// The planner's own set (the robot's default action-set and swept-volume parameters), from the default cache:
+  /// `./replan test` precomputes it first.
+  static const Volumes& production() {
+    static Volumes v;
+    static bool built = false;
+    if (!built) {
+      built = true;
+      v.robot = loadRobotShared("hrp2c", &v.error);
+      if (!v.robot || !GaitParameters::forRobot(*v.robot, &v.gait, &v.error)) return v;
+      v.generator = std::make_shared<WalkingPatternGenerator>(v.robot, v.gait);
+      v.bodies = std::make_shared<RobotBodies>();
+      if (!RobotBodies::fromRobot(v.robot, v.bodies.get(), &v.error)) return v;
+      v.set = std::make_shared<SweptVolumeSet>();
+      if (loadOrBuildSweptVolumes(v.bodies, v.gait, ActionSetParameters::forRobot(v.robot->config),
+                                  motionSourceFor(v.generator), SweptVolumeParameters(), defaultSweptVolumeCacheDir(),
+                                  nullptr, v.set.get(), &v.report, &v.error) != SweptVolumeStatus::kOk)
+        v.set.reset();
+    }
+    return v;
+  }
+
   void build(bool long_turned_steps) {
     robot = loadRobotShared("hrp2c", &error);
     if (!robot || !GaitParameters::forRobot(*robot, &gait, &error)) return;
     generator = std::make_shared<WalkingPatternGenerator>(robot, gait);
     bodies = std::make_shared<RobotBodies>();
     if (!RobotBodies::fromRobot(robot, bodies.get(), &error)) return;
-    ActionSetParameters ap;
-    ap.x_min = -0.10;
-    ap.x_max = 0.20;
-    ap.x_step = 0.10;
-    ap.y_min = robot->config.feet_separation;
-    ap.y_max = robot->config.feet_separation + 0.10;
-    ap.y_step = 0.10;
-    ap.yaw_min = -0.2;
-    ap.yaw_max = 0.2;
-    ap.yaw_step = 0.2;
-    ap.apex_levels = {0.05, 0.20};
+    ActionSetParameters ap = smallParams(robot->config);
     if (long_turned_steps) {
+      ap.crossing = false;
       ap.x_min = 0.0;
       ap.x_max = 0.24;
       ap.x_step = 0.08;
@@ -78,6 +118,14 @@ struct Volumes {
     if (st != SweptVolumeStatus::kOk) set.reset();
   }
 };
+
+/// The volumes a check of step (prev, action) uses: up(prev's pose) and down(action), or down(action) alone for a
+/// crossing prep or lead (it holds the whole swing).
+std::vector<const VolumeRange*> stepVolumes(const Volumes& v, int prev, int action) {
+  const ActionSet& set = v.set->actions();
+  if (set.ownsLiftOff(action)) return {&v.set->downVolume(action)};
+  return {&v.set->upVolume(set.action(prev).pose_index), &v.set->downVolume(action)};
+}
 
 /// A walk of actions from the standing stance at the origin, the first swing left.
 struct Walk {
@@ -123,7 +171,7 @@ double protrusion(const Volumes& v, const LowerBodyTrajectory& traj, const std::
   const int prev = step == 0 ? set.standingAction(v.robot->config.feet_separation) : actions[step - 1];
   const auto& bodies = v.bodies->bodies();
   std::vector<std::vector<const VolumePiece*>> pieces(bodies.size());
-  for (const VolumeRange* r : {&v.set->upVolume(set.action(prev).pose_index), &v.set->downVolume(actions[step])})
+  for (const VolumeRange* r : stepVolumes(v, prev, actions[step]))
     for (uint32_t k = 0; k < r->piece_count; ++k) {
       const VolumePiece& piece = v.set->pieces()[r->first_piece + k];
       pieces[static_cast<size_t>(piece.link)].push_back(&piece);
@@ -175,7 +223,7 @@ std::string outside(const Volumes& v, const Walk& w, size_t step, double t, cons
     Eigen::Vector3d p = inv * (poses[static_cast<size_t>(v.bodies->bodies()[static_cast<size_t>(b)].link)] * c);
     if (mirror) p.y() = -p.y();
     double best = 1e9;
-    for (const VolumeRange* r : {&v.set->upVolume(set.action(prev).pose_index), &v.set->downVolume(w.actions[step])})
+    for (const VolumeRange* r : stepVolumes(v, prev, w.actions[step]))
       for (uint32_t k = 0; k < r->piece_count; ++k) {
         const VolumePiece& piece = v.set->pieces()[r->first_piece + k];
         if (piece.link != slot) continue;
@@ -202,11 +250,80 @@ TEST(SweptVolumes, BuiltFromTheGaitWithinTheRobotsBounds) {
     EXPECT_TRUE(solesClear(set.action(a).landing, v.robot->config.sole_length, v.robot->config.sole_width, 0.0));
     EXPECT_GT(v.set->downVolume(a).piece_count, 10u);
   }
-  // Every kept action walks without joint-limit violation after the standing stance.
+  // Every kept action walks without joint-limit violation after the standing stance (a crossing as a whole: a
+  // forward step, prep, lead, trail).
+  int lead = -1, trail = -1, prep = -1;
+  for (int a = 0; a < static_cast<int>(set.size()); ++a) {
+    if (set.kind(a) == ActionKind::kCrossingLead && lead < 0) lead = a;
+    if (set.kind(a) == ActionKind::kCrossingTrail && trail < 0) trail = a;
+    if (set.kind(a) == ActionKind::kCrossingPrep && prep < 0) prep = a;
+  }
+  ASSERT_GE(lead, 0) << "no crossing lead action kept";
+  ASSERT_GE(trail, 0) << "no crossing trail action kept";
+  ASSERT_GE(prep, 0) << "no crossing prep action kept";
+  const int forward = set.nearest({0.20, v.robot->config.feet_separation, 0.0}, 0.05);
   for (int a = 0; a < static_cast<int>(set.size()); ++a) {
     Walk w;
-    EXPECT_TRUE(walkActions(v, {a, stand}, &w)) << "action " << a;
+    std::vector<int> walk = {a, stand};
+    if (set.kind(a) == ActionKind::kCrossingPrep) walk = {forward, a, lead, trail, stand};
+    if (set.kind(a) == ActionKind::kCrossingLead) walk = {forward, prep, a, trail, stand};
+    if (set.kind(a) == ActionKind::kCrossingTrail) walk = {forward, prep, lead, a, stand};
+    for (size_t i = 1; i < walk.size(); ++i) EXPECT_TRUE(set.canFollow(walk[i - 1], walk[i]));
+    EXPECT_TRUE(walkActions(v, walk, &w)) << "action " << a << " (" << toString(set.kind(a)) << ")";
   }
+}
+
+// The crossing family is there, within the gait's limits: leads land beyond the grid, far enough ahead to put a sole
+// past a 5 cm bar in front of the support toe, at an apex above a 15 cm bar; they follow only feet side by side, and
+// only trails follow them.
+TEST(SweptVolumes, CrossingActionsLandBeyondABarAndPairUp) {
+  const Volumes& v = Volumes::get();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSet& set = v.set->actions();
+  const ActionSetParameters ap = smallParams(v.robot->config);
+  const int stand = set.standingAction(v.robot->config.feet_separation);
+  int leads = 0, trails = 0, preps = 0, regular_forward = -1;
+  double longest = 0.0;
+  for (int a = 0; a < static_cast<int>(set.size()); ++a) {
+    const FootstepAction& f = set.action(a);
+    if (f.kind == ActionKind::kRegular) {
+      EXPECT_LE(f.landing.x, ap.x_max + 1e-9);
+      if (f.landing.x > 0.15 && std::abs(f.landing.yaw) < 1e-9 &&
+          std::abs(f.landing.y - v.robot->config.feet_separation) < 1e-6)
+        regular_forward = a;
+      continue;
+    }
+    if (f.kind == ActionKind::kCrossingPrep) {
+      ++preps;
+      EXPECT_FALSE(set.canFollow(stand, a));  // from beside, the swing foot would start towards the bar
+      if (regular_forward >= 0) {
+        EXPECT_TRUE(set.canFollow(regular_forward, a));
+      }
+      EXPECT_FALSE(set.canFollow(a, stand));
+      continue;
+    }
+    EXPECT_GE(f.apex_height, 0.15 + 0.015);
+    if (f.kind == ActionKind::kCrossingLead) {
+      ++leads;
+      longest = std::max(longest, f.landing.x);
+      EXPECT_FALSE(set.canFollow(stand, a));
+      if (regular_forward >= 0) {
+        EXPECT_FALSE(set.canFollow(regular_forward, a));  // only after a prep
+      }
+      EXPECT_FALSE(set.canFollow(a, stand));
+      EXPECT_FALSE(set.canFollow(a, a));
+    } else {
+      ++trails;
+      EXPECT_FALSE(set.canFollow(stand, a));
+      EXPECT_TRUE(set.canFollow(a, stand));
+    }
+  }
+  EXPECT_GE(leads, 2);
+  EXPECT_GE(trails, 1);
+  EXPECT_GE(preps, 1);
+  // Gap between the support toe and the landing heel of the longest: a 5 cm bar and 1.5 cm of margin on each side
+  // fit in it.
+  EXPECT_GE(longest - v.robot->config.sole_length, 0.05 + 2 * 0.015 - 1e-9);
 }
 
 TEST(SweptVolumes, CacheIsKeyedByContent) {
@@ -226,17 +343,7 @@ TEST(SweptVolumes, CacheIsKeyedByContent) {
   SweptVolumeSet again;
   BuildReport report;
   std::string error;
-  ActionSetParameters small;
-  small.x_min = -0.10;
-  small.x_max = 0.20;
-  small.x_step = 0.10;
-  small.y_min = v.robot->config.feet_separation;
-  small.y_max = v.robot->config.feet_separation + 0.10;
-  small.y_step = 0.10;
-  small.yaw_min = -0.2;
-  small.yaw_max = 0.2;
-  small.yaw_step = 0.2;
-  small.apex_levels = {0.05, 0.20};
+  const ActionSetParameters small = smallParams(v.robot->config);
   SweptVolumeParameters two;
   two.threads = 2;
   ASSERT_EQ(loadOrBuildSweptVolumes(v.bodies, v.gait, small, motionSourceFor(v.generator), two,
@@ -259,15 +366,27 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
   struct Tally {
     int trials = 0, exact_collisions = 0, sv_collisions = 0, false_free = 0, false_collision = 0, walks_failed = 0;
     int walks_stretched = 0;  ///< walks in which the gait stretched a swing to keep the joints within their limits
+    int crossing_steps = 0, crossing_collisions = 0;  ///< steps of crossing actions, and those the 1 ms check hits
     std::string first_false_free;
   };
   auto work = [&](unsigned seed, int quota, Tally* t) {
     std::mt19937 rng(seed);
     std::uniform_int_distribution<int> pick(0, static_cast<int>(set.size()) - 1);
     std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<int> preps;
+    for (int a = 0; a < static_cast<int>(set.size()); ++a)
+      if (set.kind(a) == ActionKind::kCrossingPrep) preps.push_back(a);
     while (t->trials < quota) {
+      // Sequences the planner may take (ActionSet::canFollow); a crossing, where its prep may follow, one time in
+      // three, so that crossings make a good share of the steps (its lead and trail then follow by the rule).
       std::vector<int> actions;
-      for (int i = 0; i < 10; ++i) actions.push_back(pick(rng));
+      for (int i = 0; i < 10; ++i) {
+        const int prev = i == 0 ? stand : actions.back();
+        int a = -1;
+        if (!preps.empty() && set.canFollow(prev, preps.front()) && u(rng) < 1.0 / 3.0) a = preps[rng() % preps.size()];
+        while (a < 0 || !set.canFollow(prev, a)) a = pick(rng);
+        actions.push_back(a);
+      }
       Walk w;
       if (!walkActions(v, actions, &w)) {
         ++t->walks_failed;
@@ -310,6 +429,8 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
                         StepCheck::kCollision;
         t->exact_collisions += hit;
         t->sv_collisions += sv;
+        t->crossing_steps += set.isCrossing(actions[i]);
+        t->crossing_collisions += set.isCrossing(actions[i]) && hit;
         t->false_collision += sv && !hit;
         if (hit && !sv && t->false_free++ == 0) {
           t->first_false_free = "step " + std::to_string(i) + " action " + std::to_string(actions[i]) + " body " +
@@ -328,16 +449,22 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
   const int false_collision = a.false_collision + b.false_collision, walks_failed = a.walks_failed + b.walks_failed;
   const std::string first_false_free = a.first_false_free + " " + b.first_false_free;
   const int walks_stretched = a.walks_stretched + b.walks_stretched;
+  const int crossing_steps = a.crossing_steps + b.crossing_steps;
+  const int crossing_collisions = a.crossing_collisions + b.crossing_collisions;
   RecordProperty("exact_collisions", exact_collisions);
   RecordProperty("false_collisions", false_collision);
   std::printf(
       "trials %d, exact collisions %d, swept-volume collisions %d, false free %d, false collisions %d, "
-      "walks the gait refused %d, walks with stretched swings %d\n",
-      trials, exact_collisions, sv_collisions, false_free, false_collision, walks_failed, walks_stretched);
+      "walks the gait refused %d, walks with stretched swings %d; crossing steps %d (%d colliding)\n",
+      trials, exact_collisions, sv_collisions, false_free, false_collision, walks_failed, walks_stretched,
+      crossing_steps, crossing_collisions);
   EXPECT_EQ(false_free, 0) << first_false_free;
   // The obstacles make a real mix, or the test would prove nothing.
   EXPECT_GT(exact_collisions, 1000);
   EXPECT_GT(trials - sv_collisions, 1000);
+  // The crossing family is sampled too, with collisions among its steps.
+  EXPECT_GT(crossing_steps, 500);
+  EXPECT_GT(crossing_collisions, 50);
 }
 
 // A 1 cm bar that the legs touch only between two 15 ms samples: the sampled check misses it, the swept
@@ -465,4 +592,99 @@ TEST(SweptVolumes, PlannedBoundedHorizonWalksAreAcceptedAndCoveredByTheVolumes) 
   EXPECT_LT(later_cuts, walks / 2);
   // The walks include the case that was refused, or this test would prove nothing about it.
   EXPECT_GE(stretched_walks, 1);
+}
+
+namespace {
+
+/// A plan of the small set's planner from standing at the origin to `goal` in `map`, walked by the gait.
+struct PlannedWalk {
+  PlanResult plan;
+  std::vector<int> actions;
+  LowerBodyTrajectory traj;
+  GaitStatus gait = GaitStatus::kOk;
+  std::string why;
+};
+
+PlannedWalk planAndWalk(const Volumes& v, std::shared_ptr<OccupancyMap> map, const Eigen::AlignedBox2d& floor,
+                        const Pose2D& goal, const PlannerParameters& pp) {
+  auto checker =
+      std::make_shared<EnvironmentStepChecker>(v.set, map, std::make_shared<FloorZones>(), v.robot->config, floor);
+  FootstepPlanner planner(checker, pp);
+  PlanRequest req;
+  stanceAround(Pose2D(), v.robot->config.feet_separation, &req.left, &req.right);
+  req.goal = goal;
+  PlannedWalk out;
+  out.plan = planner.plan(req);
+  std::vector<Footstep> feet;
+  for (const PlannedStep& s : out.plan.steps) {
+    out.actions.push_back(s.action);
+    feet.push_back(s.foot);
+  }
+  if (out.plan.status == PlanStatus::kSolved)
+    out.gait = v.generator->generate(v.generator->standingState(Pose2D()), feet, 0, &out.traj, &out.why);
+  return out;
+}
+
+}  // namespace
+
+// The scene suite's 8 cm bar (5 cm deep, 8 cm of 2 cm map cells) across the whole floor, with the planner's own set:
+// no regular action lands beyond it, so the plan must cross it with a prep, a lead and a trail action. The gait walks
+// the plan within the joint limits, every body stays inside the volumes of its steps, and the legs' exact geometry
+// every 1 ms touches nothing.
+TEST(SweptVolumes, PlannerStepsOverABarAndThePlanPassesTheExactCheck) {
+  const Volumes& v = Volumes::production();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSet& set = v.set->actions();
+  auto map = std::make_shared<OccupancyMap>();
+  ASSERT_EQ(
+      map->setObstacle("bar", ObstacleShape::box(0.05, 3.0, 0.08), ObstaclePose::fromXyzRpy(1.20, 0.0, 0.04, 0, 0, 0)),
+      MapStatus::kOk);
+  const Eigen::AlignedBox2d floor(Eigen::Vector2d(-1.0, -1.2), Eigen::Vector2d(3.0, 1.2));
+  PlannerParameters pp;
+  pp.time_budget = 10.0;  // generous: the machine is shared; nothing below depends on time
+  pp.improvement_time = 0.0;
+  const PlannedWalk w = planAndWalk(v, map, floor, Pose2D(2.3, 0.0, 0.0), pp);
+  ASSERT_EQ(w.plan.status, PlanStatus::kSolved) << w.plan.message;
+  ASSERT_EQ(w.gait, GaitStatus::kOk) << w.why;
+  int leads = 0;
+  for (size_t i = 0; i < w.actions.size(); ++i) {
+    const int prev = i == 0 ? set.standingAction(v.robot->config.feet_separation) : w.actions[i - 1];
+    EXPECT_TRUE(set.canFollow(prev, w.actions[i])) << "step " << i;
+    leads += set.kind(w.actions[i]) == ActionKind::kCrossingLead;
+    // No sole on the bar (x 1.175 to 1.225).
+    EXPECT_GT(std::abs(w.plan.steps[i].foot.pose.x - 1.20), 0.025 + 0.5 * v.robot->config.sole_length);
+  }
+  EXPECT_EQ(leads, 1) << "one crossing (prep, lead, trail) passes the bar";
+  EXPECT_EQ(w.traj.checks.joint_limit_violations, 0);
+  EXPECT_LE(w.traj.checks.max_joint_speed_ratio, 1.0);
+  SampledMotionChecker exact(v.bodies, map->fclTree());
+  for (size_t i = 0; i < w.actions.size(); ++i) {
+    double t0, t1, t_hit = 0.0;
+    std::string body, where;
+    stepSpan(w.traj, i, v.gait.double_support, &t0, &t1);
+    EXPECT_FALSE(exact.collides(w.traj, t0, t1, 0.001, false, &t_hit, &body))
+        << "step " << i << " (" << toString(set.kind(w.actions[i])) << "): " << body << " at " << t_hit - t0;
+    EXPECT_EQ(protrusion(v, w.traj, w.actions, i, &where), 0.0)
+        << "step " << i << " (" << toString(set.kind(w.actions[i])) << "): " << where;
+  }
+}
+
+// On open floor the planner, with its anytime improvement, walks regular steps only: a crossing costs more than the
+// regular steps over the same distance, and ranks behind them.
+TEST(SweptVolumes, PlannerPrefersRegularStepsOnOpenFloor) {
+  const Volumes& v = Volumes::get();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSet& set = v.set->actions();
+  auto map = std::make_shared<OccupancyMap>();
+  const Eigen::AlignedBox2d floor(Eigen::Vector2d(-1.0, -1.5), Eigen::Vector2d(3.0, 1.5));
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    PlannerParameters pp;
+    pp.time_budget = 5.0;
+    pp.improvement_time = 0.5;
+    pp.max_iterations = 3000;  // the same plan whatever the machine's load
+    pp.seed = seed;
+    const PlannedWalk w = planAndWalk(v, map, floor, Pose2D(2.0, 0.0, 0.0), pp);
+    ASSERT_EQ(w.plan.status, PlanStatus::kSolved) << w.plan.message;
+    for (int a : w.actions) EXPECT_FALSE(set.isCrossing(a)) << "seed " << seed << ": " << toString(set.kind(a));
+  }
 }

@@ -34,6 +34,7 @@ struct FootstepRrtStats {
   int64_t dead_ends = 0;       ///< landings dropped because no step can leave them (the lift-off collides)
   int64_t goal_exhausted = 0;  ///< goal-directed connects that failed at once from their nearest stance
   int64_t outside_domain = 0;  ///< random targets skipped: beyond the dynamic domain of their nearest stance
+  int64_t crossings = 0;       ///< closing + lead + trail sequences added by extendCrossing()
   double first_solution_s = -1.0;
   double best_solution_s = -1.0;
   double best_cost = 0.0;
@@ -63,26 +64,51 @@ class FootstepRrt : public ompl::base::Planner {
     int parent = -1;
     int action = -1;  ///< action from the parent (roots: the action that left the start stance)
     int steps = 0;
+    double step_cost = 0.0;  ///< sum of ActionTable::stepCost() from the root
     double length = 0.0;
     double cost = 0.0;
     std::vector<bool> used;      ///< by action: already expanded from here or found invalid (empty = none)
     bool bounded = false;        ///< an extension from here failed: its dynamic domain applies
     bool lift_off_free = false;  ///< checkLiftOff() found valid (every landing the tree keeps; roots when checked)
+    /// checkLiftOff() collides, but an action that owns its lift-off may leave (a crossing lead from feet side by
+    /// side right behind a bar); only those are tried from here.
+    bool own_lift_off_only = false;
+    bool crossing_tried = false;  ///< extendCrossing() ran from here
   };
   double heuristicSteps(const Pose2D& centre) const;
+  /// After a landing by `action` whose checkLiftOff() collides: can an action that owns its lift-off still leave?
+  bool ownLiftOffFollows(int action) const;
   bool tryClose(int motion_index);
   /// Grows one tree until a solution improves the best (returns true) or a limit fires (sets *stop).
   bool growTree(const ompl::base::PlannerTerminationCondition& ptc, bool* stop);
   void recordSolution(int motion_index, const Footstep& closing, int closing_action, double cost, double length);
   void storeSolution(int root, const std::vector<std::pair<Footstep, int>>& steps, double cost, double length);
   /// The cheapest valid closing step from `support` that lands within the goal tolerance and beats the best plan.
-  bool closeFrom(const Footstep& support, int previous_action, int steps, double length, const Pose2D& mid,
+  bool closeFrom(const Footstep& support, int previous_action, double step_cost, double length, const Pose2D& mid,
                  Footstep* closing, int* action, double* cost, double* length_out);
   /// Re-steers the best plan by pursuing its stance centres `lookahead` m ahead; keeps the result if it is cheaper.
   bool smoothBest(double lookahead);
   double elapsed() const;
   /// One step from tree_[from] towards `target`: the new motion's index, or kFailed / kBlocked / kStalled / kSolved.
   int extend(int from, const Pose2D& target);
+  /// When no regular step leaves tree_[from] towards `target` ahead: a crossing (action_set.h) over what blocks, its
+  /// prep, lead and trail as three motions, or none. Directed sampling alone almost never strings them: the prep makes
+  /// no progress towards the target, and the lead has a window of a few cm.
+  /// Tried once per stance. Returns like extend().
+  int extendCrossing(int from, const Pose2D& target);
+  /// The three steps of a crossing (action_set.h), with their landings.
+  struct CrossingSteps {
+    Footstep beside, over, after;  ///< landings of the prep, the lead and the trail
+    int prep = -1, lead = -1, trail = -1;
+  };
+  /// A crossing from `support` (landed by `previous`) towards `target` ahead whose three steps are valid and whose
+  /// trail landing regular steps can leave; the lead landing nearest the target first. Checks only: the tree is left
+  /// as it is.
+  bool findCrossing(const Footstep& support, int previous, const Pose2D& target, CrossingSteps* out);
+  /// Adds `c` after tree_[parent]; returns like extend().
+  int addCrossing(int parent, const CrossingSteps& c);
+  /// Adds a motion after tree_[parent]; returns its index.
+  int addMotion(int parent, const Footstep& support, int action, bool lift_off_free);
 
   ompl::control::SpaceInformation* csi_;
   std::shared_ptr<const StepChecker> checker_;
@@ -100,6 +126,8 @@ class FootstepRrt : public ompl::base::Planner {
   /// not marked, instead of retrying the same dead end (cleared when every stance is marked).
   std::vector<char> goal_tried_;
   std::vector<std::pair<double, int>> closing_candidates_;  ///< closeFrom()'s scratch: (goal error, action)
+  std::vector<std::pair<double, int>> crossing_leads_;      ///< findCrossing()'s scratch: (distance, lead)
+  std::vector<std::pair<double, int>> crossing_trails_;     ///< findCrossing()'s scratch: (distance, trail)
   FootstepRrtStats stats_;
   std::vector<std::pair<Footstep, int>> best_steps_;
   double best_cost_ = 0.0;

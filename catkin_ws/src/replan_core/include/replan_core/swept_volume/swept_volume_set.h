@@ -9,6 +9,8 @@
 /// - up(pose): the first half of the next swing, lift-off to apex, when the feet stand at `pose` — union
 ///   over next steps at the extremes of the action set and every apex level.
 /// This is DESIGN.md's half-step split applied to our gait: each half depends on one relative foot pose.
+/// A crossing lead action (action_set.h) is the exception: its down volume holds its whole swing, lift-off to the
+/// next lift-off, and its step is down(a) alone; the up volume of its pose covers the trail actions only.
 #pragma once
 
 #include <cstdint>
@@ -29,8 +31,15 @@ struct SweptVolumeParameters {
   /// every piece, so a coarser period stays conservative and only costs tightness
   double sample_period = 0.0025;
   double piece_travel = 0.05;  ///< m, a new piece starts when a link point has moved this far
-  int leaf_pieces = 2;         ///< pieces per AABB-tree leaf
-  int threads = 2;             ///< precompute workers
+  /// m, the same for the whole-swing volumes of crossing lead actions: they pass a bar with a few cm to spare, where
+  /// a 5 cm piece of the lifting foot or the descending shank, tilted, would reach the bar itself
+  double crossing_piece_travel = 0.02;
+  /// m, the crossing family's volumes bound the leg links cut into segments this long at most
+  /// (RobotBodies::segmented): the landing shank turns about the ankle while the body comes over the bar, and one box
+  /// over its whole length reached down to the bar's top behind the heel. 0: whole links.
+  double crossing_segment_length = 0.09;
+  int leaf_pieces = 2;  ///< pieces per AABB-tree leaf
+  int threads = 2;      ///< precompute workers
   bool validate(std::string* error) const;
 };
 
@@ -48,8 +57,10 @@ const char* toString(SweptVolumeStatus s);
 class SweptVolumeSet {
  public:
   /// Bumped whenever the layout or the way volumes are computed changes.
-  /// 4: the gait's obstacle steps (lift-traverse-lower); 5: down volumes cover x as the last step before a stop.
-  static constexpr uint32_t kFormatVersion = 5;
+  /// 4: the gait's obstacle steps (lift-traverse-lower); 5: down volumes cover x as the last step before a stop;
+  /// 6: the crossing family (pose kinds and the lead's rule stored; a lead action's down volume is its whole swing).
+  /// 7: the crossing volumes bound segmented leg links (crossing_segment_length).
+  static constexpr uint32_t kFormatVersion = 7;
   /// Deepest leaf of a volume's tree (the root at depth 0). addVolume() builds balanced trees, far shallower;
   /// load() rejects deeper ones, so that the checker's fixed-size search stack always suffices.
   static constexpr int kMaxTreeDepth = 40;
