@@ -1,4 +1,6 @@
-# A 15 cm bar across a 1.6 m corridor: the only way is to step over it with a high enough swing apex.
+# A 15 cm bar across a 1.6 m corridor: the only way is to step over it with a high enough swing apex. Beyond the
+# crossing of hrp2c's gait today (the rear shank comes down over the bar in the double support after the lead):
+# docs/BENCHMARKS.md, "bars stepped over".
 name: bar_step_over_15cm
 robot: hrp2c
 start: {x: 0.0, y: 0.0, yaw: 0.0}
