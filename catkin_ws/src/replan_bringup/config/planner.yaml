@@ -32,3 +32,15 @@ max_budget: 1.0                  # s, planning budget cap, [0.01, 60]
 improvement_budget: 0.05         # s per search for a shorter plan, [0, 10]
 improvement_period: 1.0          # s between searches for a shorter plan, [0.1, 600]
 shorter_plan_ratio: 0.8          # take a new plan when it costs <= this times the rest of the current one, (0, 1]
+# Measured stance: the soles' poses from tf (frame_id -> the robot config's sole frames). Planning from rest (start,
+# finished walk or stop, new goal while standing) starts from them when they are off the plan's stance.
+measured_stance: true            # false: plan from the model's feet only (no tf subscription)
+measured_stance_max_age: 0.5     # s, older soles' transforms are stale and not used, [0.01, 10]
+measured_max_sole_height: 0.03   # m, a sole higher above the floor is not standing on it, (0, 1]
+measured_max_sole_tilt: 0.15     # rad, a sole tilted more is not flat on the floor, (0, 1.5]
+reanchor_xy: 0.03                # m, measured feet centre off the plan's by more re-anchors planning from rest, (0, 1]
+reanchor_yaw: 0.05               # rad, the same for the heading, (0, 1]
+reanchor_max_xy: 0.5             # m, farther off is not believed (<= the server's rest_base_continuity_tolerance),
+                                 # [reanchor_xy, 10]
+reanchor_max_feet_mismatch: 0.05 # m, measured feet disagreeing more with the plan's placement of one foot relative
+                                 # to the other are not believed, (0, 0.5]

@@ -17,3 +17,4 @@ uint32 replans
 uint32 failures
 uint64 rejected_inputs
 int32 steps_remaining
+uint32 reanchors               # plans from rest that started from the measured stance, off the plan's (drift)

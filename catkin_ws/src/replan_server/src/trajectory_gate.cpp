@@ -55,6 +55,7 @@ ValidationResult TrajectoryGate::offer(const TrajectoryCandidate& t, int64_t cur
   std::swap(mirror_, spare_);
   any_accepted_ = true;
   ++counts_[0];
+  if (r.reanchored) ++reanchored_;
   return r;
 }
 

@@ -42,6 +42,8 @@ bool ValidatorConfig::validate(std::string* error) const {
     return fail("continuity_tolerance must be in (0, 0.5] rad");
   if (!(base_continuity_tolerance > 0.0 && base_continuity_tolerance <= 0.5))
     return fail("base_continuity_tolerance must be in (0, 0.5] m");
+  if (!(rest_base_continuity_tolerance >= base_continuity_tolerance && rest_base_continuity_tolerance <= 5.0))
+    return fail("rest_base_continuity_tolerance must be in [base_continuity_tolerance, 5] m");
   if (!(limit_tolerance >= 0.0 && limit_tolerance <= 0.1)) return fail("limit_tolerance must be in [0, 0.1] rad");
   if (rest_samples < 2 || rest_samples > 2000) return fail("rest_samples must be in [2, 2000]");
   if (!(rest_joint_velocity > 0.0 && rest_joint_velocity <= 1.0))
@@ -148,12 +150,20 @@ ValidationResult TrajectoryValidator::continuity(const TrajectoryCandidate& t,
     return {Verdict::kDiscontinuous, os.str()};
   }
   const double base_gap = (next.base_position - old.base_position).norm();
-  if (base_gap > config_.base_continuity_tolerance) {
-    os << "at k0 = " << k0 << " the base jumps " << base_gap << " m from the buffer (tolerance "
-       << config_.base_continuity_tolerance << ")";
-    return {Verdict::kDiscontinuous, os.str()};
+  if (base_gap <= config_.base_continuity_tolerance) return {};
+  // The controller holds a rest posture at k0 and the new trajectory starts from double support: a walk from rest.
+  const bool from_rest = k0 >= buffer.endIndex() - 1 && old.support == 0 && next.support == 0;
+  if (from_rest && base_gap <= config_.rest_base_continuity_tolerance) {
+    os << "a walk from rest re-anchored: at k0 = " << k0 << " the base starts " << base_gap
+       << " m from the held posture (tolerance " << config_.rest_base_continuity_tolerance << ")";
+    ValidationResult r{Verdict::kAccepted, os.str()};
+    r.reanchored = true;
+    return r;
   }
-  return {};
+  os << "at k0 = " << k0 << " the base jumps " << base_gap << " m from the buffer (tolerance "
+     << (from_rest ? config_.rest_base_continuity_tolerance : config_.base_continuity_tolerance)
+     << (from_rest ? " from rest" : " while walking") << ")";
+  return {Verdict::kDiscontinuous, os.str()};
 }
 
 ValidationResult TrajectoryValidator::atRest(const TrajectoryCandidate& t) const {
@@ -211,7 +221,8 @@ ValidationResult TrajectoryValidator::validate(const TrajectoryCandidate& t, int
   }
   r = continuity(t, buffer);
   if (!r.accepted()) return r;
-  return atRest(t);
+  const ValidationResult rest = atRest(t);
+  return rest.accepted() ? r : rest;
 }
 
 bool insideConvexHull(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p, double margin) {

@@ -41,6 +41,15 @@ struct Scene {
     }
     return t;
   }
+  /// The controller after its start signal, holding the standing posture (its buffer ran out at k = 0).
+  ControllerTimeline holdingStanding() const {
+    ControllerTimeline timeline;
+    timeline.mode = 2;
+    timeline.cycle = 5;
+    timeline.buffer_end = 1;
+    timeline.held = standing;
+    return timeline;
+  }
   control::TrajectoryBuffer buffer() const {
     control::TrajectoryBuffer b(1000);
     b.reset(0, standing);
@@ -116,9 +125,77 @@ TEST(TrajectoryValidator, AJumpFromTheBufferAtK0IsDiscontinuous) {
   shifted = s.standing;
   shifted.q[9] += 0.5 * s.config.continuity_tolerance;
   EXPECT_EQ(v.validate(s.bend(shifted, 20, 200, 0.1), 0, s.buffer()).verdict, Verdict::kAccepted);
+  // While the buffer still plays at k0 (a walk in progress), the base must continue too.
+  control::TrajectoryBuffer playing(1000);
+  const TrajectoryCandidate first = s.bend(s.standing, 0, 200, 0.0);
+  const control::TrajectoryBuffer standing = s.buffer();
+  ASSERT_EQ(playing.splice(standing, 0, 0, first.samples.data(), first.samples.size(), 1, 0.005),
+            control::SpliceStatus::kOk);
   shifted = s.standing;
   shifted.base_position.x() += 0.05;
-  EXPECT_EQ(v.validate(s.bend(shifted, 20, 200, 0.1), 0, s.buffer()).verdict, Verdict::kDiscontinuous);
+  r = v.validate(s.bend(shifted, 20, 200, 0.1), 0, playing);
+  EXPECT_EQ(r.verdict, Verdict::kDiscontinuous);
+  EXPECT_NE(r.reason.find("while walking"), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.reanchored);
+}
+
+// A walk from rest (the controller holds the buffer's last, double-support sample at k0) may start its base where the
+// planner measured the robot to stand, within rest_base_continuity_tolerance; its joints must still continue.
+TEST(TrajectoryValidator, AWalkFromRestMayReanchorTheBaseButNotTheJoints) {
+  Scene s;
+  TrajectoryValidator v(*s.robot, s.config);
+  ControlSample drifted = s.standing;
+  drifted.base_position += Eigen::Vector3d(0.15, -0.06, 0.0);  // 16 cm of drift
+  drifted.com += Eigen::Vector3d(0.15, -0.06, 0.0);            // the posture moved as a whole, CoM over the feet
+  drifted.base_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()));
+  auto r = v.validate(s.bend(drifted, 20, 200, 0.1), 0, s.buffer());
+  EXPECT_EQ(r.verdict, Verdict::kAccepted) << r.reason;
+  EXPECT_TRUE(r.reanchored);
+  EXPECT_NE(r.reason.find("0.161"), std::string::npos) << r.reason;
+  // Within the walking tolerance nothing is re-anchored.
+  ControlSample close = s.standing;
+  close.base_position.x() += 0.5 * s.config.base_continuity_tolerance;
+  r = v.validate(s.bend(close, 20, 200, 0.1), 0, s.buffer());
+  EXPECT_EQ(r.verdict, Verdict::kAccepted) << r.reason;
+  EXPECT_FALSE(r.reanchored);
+  // Farther than the rest tolerance: not a drift.
+  ControlSample far = s.standing;
+  far.base_position.x() += 1.1 * s.config.rest_base_continuity_tolerance;
+  r = v.validate(s.bend(far, 20, 200, 0.1), 0, s.buffer());
+  EXPECT_EQ(r.verdict, Verdict::kDiscontinuous);
+  EXPECT_NE(r.reason.find("from rest"), std::string::npos) << r.reason;
+  // The joints of the standing posture do not depend on where it stands: a joint jump is still refused.
+  ControlSample bent = drifted;
+  bent.q[3] += 2.0 * s.config.continuity_tolerance;
+  EXPECT_EQ(v.validate(s.bend(bent, 20, 200, 0.1), 0, s.buffer()).verdict, Verdict::kDiscontinuous);
+  // A first sample in single support is no walk from rest.
+  auto single = s.bend(drifted, 20, 200, 0.1);
+  single.samples.front().support = 1;
+  EXPECT_EQ(v.validate(single, 0, s.buffer()).verdict, Verdict::kDiscontinuous);
+  // The tolerance is bounded by the walking one.
+  ValidatorConfig bad = s.config;
+  bad.rest_base_continuity_tolerance = 0.5 * bad.base_continuity_tolerance;
+  std::string error;
+  EXPECT_FALSE(bad.validate(&error));
+  EXPECT_NE(error.find("rest_base_continuity_tolerance"), std::string::npos) << error;
+}
+
+TEST(TrajectoryGate, CountsTheWalksFromRestItReanchors) {
+  Scene s;
+  TrajectoryGate gate(*s.robot, s.config);
+  gate.updateTimeline(s.holdingStanding());
+  const auto first = s.bend(s.standing, 20, 200, 0.2, 1);
+  ASSERT_TRUE(gate.offer(first, 5).accepted());
+  EXPECT_EQ(gate.reanchored(), 0u);
+  // After the walk, from its last sample moved by the drift.
+  ControlSample drifted = gate.mirror().last();
+  drifted.base_position.y() += 0.1;
+  drifted.com.y() += 0.1;
+  const auto r = gate.offer(s.bend(drifted, 230, 200, 0.2, 2), 215);
+  EXPECT_TRUE(r.accepted()) << r.reason;
+  EXPECT_EQ(gate.reanchored(), 1u);
+  EXPECT_EQ(gate.accepted(), 2u);
+  EXPECT_DOUBLE_EQ(gate.mirror().at(230).base_position.y(), drifted.base_position.y());
 }
 
 TEST(TrajectoryValidator, MustEndInDoubleSupportStillWithTheCoMOverTheFeet) {
@@ -143,11 +220,7 @@ TEST(TrajectoryGate, MirrorsTheControllerBufferAndCountsEveryVerdict) {
   TrajectoryGate gate(*s.robot, s.config);
   const auto first = s.bend(s.standing, 20, 200, 0.2, 1);
   EXPECT_EQ(gate.offer(first, 0).verdict, Verdict::kNotStarted);
-  ControllerTimeline timeline;
-  timeline.mode = 2;
-  timeline.cycle = 5;
-  timeline.buffer_end = 1;
-  timeline.held = s.standing;
+  ControllerTimeline timeline = s.holdingStanding();
   gate.updateTimeline(timeline);
   EXPECT_EQ(gate.offer(first, 5).verdict, Verdict::kAccepted);
   EXPECT_EQ(gate.mirror().endIndex(), 220);

@@ -17,12 +17,14 @@
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <array>
 #include <chrono>
 #include <set>
 
 #include "replan_core/common/logger.h"
 #include "replan_core/node/cloud_transform.h"
 #include "replan_core/node/environment_markers.h"
+#include "replan_core/node/measured_soles.h"
 #include "replan_core/node/planner_conversions.h"
 #include "replan_core/node/ros_log_sink.h"
 #include "replan_core/planner/environment_step_checker.h"
@@ -60,6 +62,12 @@ class PlannerNode {
     stanceAround(start_, setup_.robot->config.feet_separation, &l, &r);
     replanner_->setStance(l, r);
     joint_names_ = setup_.robot->legJointNames();
+    for (int s = 0; s < 2; ++s) sole_frames_[s] = setup_.robot->config.legs[s].sole_frame;
+    if (measured_stance_) {
+      ROS_INFO("planner: measuring the stance from tf: '%s' -> '%s', '%s'", frame_id_.c_str(), sole_frames_[0].c_str(),
+               sole_frames_[1].c_str());
+      ensureTfListener();
+    }
 
     trajectory_pub_ = nh_.advertise<replan_msgs::LowerBodyTrajectory>("planner/trajectory", 2);
     footsteps_pub_ = nh_.advertise<replan_msgs::Footsteps>("footsteps", 1, true);
@@ -121,6 +129,8 @@ class PlannerNode {
     int committed = replanner_params_.committed_steps;
     int horizon = replanner_params_.horizon_steps, extend_below = replanner_params_.extend_below;
     int replan_horizon = replanner_params_.replan_horizon_steps;
+    pnh_.param("measured_stance", measured_stance_, measured_stance_);
+    ROS_INFO("planner: ~measured_stance = %s", measured_stance_ ? "true" : "false");
     bool ok = param("resolution", &resolution_, 0.005, 0.2) && param("update_rate", &update_rate_, 0.5, 100.0) &&
               param("marker_rate", &marker_rate_, 0.1, 30.0) && param("max_cloud_rate", &max_cloud_rate_, 0.1, 100.0) &&
               param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
@@ -138,7 +148,14 @@ class PlannerNode {
               param("max_budget", &replanner_params_.max_budget, 0.01, 60.0) &&
               param("improvement_budget", &replanner_params_.improvement_budget, 0.0, 10.0) &&
               param("improvement_period", &replanner_params_.improvement_period, 0.1, 600.0) &&
-              param("shorter_plan_ratio", &replanner_params_.shorter_plan_ratio, 0.01, 1.0);
+              param("shorter_plan_ratio", &replanner_params_.shorter_plan_ratio, 0.01, 1.0) &&
+              param("measured_stance_max_age", &measured_max_age_, 0.01, 10.0) &&
+              param("measured_max_sole_height", &measured_params_.max_sole_height, 1e-3, 1.0) &&
+              param("measured_max_sole_tilt", &measured_params_.max_sole_tilt, 1e-3, 1.5) &&
+              param("reanchor_xy", &replanner_params_.reanchor_xy, 1e-3, 1.0) &&
+              param("reanchor_yaw", &replanner_params_.reanchor_yaw, 1e-3, 1.0) &&
+              param("reanchor_max_xy", &replanner_params_.reanchor_max_xy, 1e-3, 10.0) &&
+              param("reanchor_max_feet_mismatch", &replanner_params_.reanchor_max_feet_mismatch, 1e-3, 0.5);
     if (!ok) return false;
     planner_params_.seed = static_cast<uint32_t>(seed);
     replanner_params_.committed_steps = committed;
@@ -146,7 +163,8 @@ class PlannerNode {
     replanner_params_.extend_below = extend_below;
     replanner_params_.replan_horizon_steps = replan_horizon;
     std::string error;
-    if (!planner_params_.validate(&error) || !replanner_params_.validate(&error)) {
+    if (!planner_params_.validate(&error) || !replanner_params_.validate(&error) ||
+        !measured_params_.validate(&error)) {
       ROS_FATAL("planner: %s", error.c_str());
       return false;
     }
@@ -220,11 +238,16 @@ class PlannerNode {
   /// kTfWarmUp after that, a frame tf does not know yet is waited for rather than rejected. The listener spins its own
   /// thread, so tf keeps arriving while a planning query holds this one. A cloud whose transform has not arrived yet
   /// waits in the message filter (its callback then runs on this thread) rather than blocking replanning in a lookup.
-  void listenToTf() {
+  void ensureTfListener() {
     if (tf_listener_) return;
-    ROS_INFO("planner: a cloud in a sensor frame: listening to tf");
     tf_listening_since_ = wallSeconds();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_, nh_, true);
+  }
+
+  void listenToTf() {
+    if (cloud_filter_) return;
+    ROS_INFO("planner: a cloud in a sensor frame: listening to tf");
+    ensureTfListener();
     cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(tf_buffer_, frame_id_,
                                                                                        kCloudsWaitingForTf, nh_);
     cloud_filter_->registerCallback(&PlannerNode::onCloudTransformable, this);
@@ -409,17 +432,48 @@ class PlannerNode {
     tick("floor zones changed", wallSeconds());
   }
 
+  /// The soles' poses from tf (recent, finite, flat on the floor) for the replanner, which plans from rest from
+  /// them when they disagree with its model; without them it plans from the model. Each change between the two is
+  /// logged once; every refused measurement is counted by its reason.
+  void updateMeasuredStance() {
+    if (!measured_stance_) return;
+    Footstep l, r;
+    std::string why;
+    const SoleLookupStatus st = measuredStanceFromTf(tf_buffer_, frame_id_, sole_frames_, ros::Time::now(),
+                                                     measured_max_age_, measured_params_, &l, &r, &why);
+    ++measured_counts_[static_cast<size_t>(st)];
+    if (st == SoleLookupStatus::kOk) {
+      replanner_->setMeasuredStance(l, r);
+      if (!measured_ok_)
+        ROS_INFO("planner: measured stance available (%s, %s)", sole_frames_[0].c_str(), sole_frames_[1].c_str());
+    } else {
+      replanner_->clearMeasuredStance();
+      if (measured_ok_ || measured_counts_[static_cast<size_t>(st)] == 1) {
+        uint64_t refused = 0;
+        for (size_t i = 1; i < measured_counts_.size(); ++i) refused += measured_counts_[i];
+        ROS_WARN(
+            "planner: no measured stance (%s: %s): planning from rest from the model's feet (%lu of %lu "
+            "measurements refused so far)",
+            toString(st), why.c_str(), static_cast<unsigned long>(refused),
+            static_cast<unsigned long>(refused + measured_counts_[0]));
+      }
+    }
+    measured_ok_ = st == SoleLookupStatus::kOk;
+  }
+
   /// Revalidates and replans; publishes what the replanner emits.
   void tick(const std::string& trigger, double t_received = -1.0) {
     if (!started_) {
       publishStatus();
       return;
     }
+    updateMeasuredStance();
     const ReplanOutcome o = replanner_->update(currentCycle(), trigger);
-    if (o.replanned) {
-      last_planning_ms_ = o.planning_ms;
+    if (o.replanned || o.reanchored) {
+      if (o.replanned) last_planning_ms_ = o.planning_ms;
       if (!o.reason.empty()) last_reason_ = o.reason;
     }
+    if (o.reanchored) ROS_INFO("planner: %s", o.reason.c_str());
     if (!o.message.empty()) last_message_ = o.message;
     if (o.emitted) {
       replan_msgs::LowerBodyTrajectory msg;
@@ -495,6 +549,7 @@ class PlannerNode {
     s.replan_latency_ms = last_latency_ms_;
     s.replans = static_cast<uint32_t>(replanner_->replans());
     s.failures = static_cast<uint32_t>(replanner_->failures());
+    s.reanchors = static_cast<uint32_t>(replanner_->reanchors());
     s.rejected_inputs = rejected_inputs_;
     s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
                                                           replanner_->stepInProgress(currentCycle())
@@ -512,6 +567,11 @@ class PlannerNode {
   ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_;
   ros::Timer timer_, cells_timer_, search_timer_;
   tf2_ros::Buffer tf_buffer_;
+  bool measured_stance_ = true, measured_ok_ = false;
+  double measured_max_age_ = 0.5;  // s
+  MeasuredStanceParameters measured_params_;
+  std::string sole_frames_[2];
+  std::array<uint64_t, 5> measured_counts_{};  // by SoleLookupStatus
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
   std::string robot_name_, cache_dir_, frame_id_;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "replan_core/common/logger.h"
@@ -83,6 +84,14 @@ bool ReplannerParameters::validate(std::string* error) const {
     e << "goal_allowance_xy not in [0, 0.5] m";
   else if (!(goal_allowance_yaw >= 0.0 && goal_allowance_yaw <= 0.5))
     e << "goal_allowance_yaw not in [0, 0.5] rad";
+  else if (!(reanchor_xy > 0.0 && reanchor_xy <= 1.0))
+    e << "reanchor_xy not in (0, 1] m";
+  else if (!(reanchor_yaw > 0.0 && reanchor_yaw <= 1.0))
+    e << "reanchor_yaw not in (0, 1] rad";
+  else if (!(reanchor_max_xy >= reanchor_xy && reanchor_max_xy <= 10.0))
+    e << "reanchor_max_xy not in [reanchor_xy, 10] m";
+  else if (!(reanchor_max_feet_mismatch > 0.0 && reanchor_max_feet_mismatch <= 0.5))
+    e << "reanchor_max_feet_mismatch not in (0, 0.5] m";
   if (e.tellp() == 0) return true;
   if (error) *error = "replanner parameter " + e.str();
   return false;
@@ -108,6 +117,43 @@ void Replanner::setStance(const Footstep& left, const Footstep& right) {
   actions_.clear();
   pending_.clear();
   current_is_stop_ = false;
+}
+
+void Replanner::setMeasuredStance(const Footstep& left, const Footstep& right) {
+  measured_ = MeasuredFeet{left, right};
+  measured_->left.side = Side::kLeft;
+  measured_->right.side = Side::kRight;
+}
+
+bool Replanner::goalReachedFrom(const Footstep& left, const Footstep& right) const {
+  const Pose2D c = feetCentre(left, right);
+  return std::hypot(c.x - goal_->x, c.y - goal_->y) <= tolerance_xy_ &&
+         std::abs(wrapAngle(c.yaw - goal_->yaw)) <= tolerance_yaw_;
+}
+
+bool Replanner::reanchor(ReplanOutcome* out) {
+  if (!measured_) return false;
+  const StanceOffset o = stanceOffset(stance_left_, stance_right_, measured_->left, measured_->right);
+  if (o.xy <= params_.reanchor_xy && o.yaw <= params_.reanchor_yaw) return false;
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(1) << "measured stance " << 100.0 * o.xy << " cm / " << std::setprecision(3)
+     << o.yaw << " rad off the plan's";
+  if (o.xy > params_.reanchor_max_xy || o.feet_mismatch > params_.reanchor_max_feet_mismatch) {
+    ++measurements_refused_;
+    os << std::setprecision(1) << " with the feet " << 100.0 * o.feet_mismatch
+       << " cm off the planned placement: not believed, planning from the model";
+    out->message = os.str();
+    return false;
+  }
+  Footstep l, r;
+  reanchoredStance(stance_left_, stance_right_, measured_->left, measured_->right, &l, &r);
+  stance_left_ = l;
+  stance_right_ = r;
+  ++reanchors_;
+  out->reanchored = true;
+  out->reason = "re-anchored at rest: " + os.str();
+  kLog.info("%s", out->reason.c_str());
+  return true;
 }
 
 void Replanner::setGoal(const Pose2D& goal, double tolerance_xy, double tolerance_yaw) {
@@ -402,23 +448,28 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   const double dt = generator_->parameters().dt;
   const bool goal_changed = goal_version_ != plan_goal_version_;
 
+  bool reanchor_tried = false;
   // A finished walk: the robot stands (or settles) at the final stance.
   if (current_ && stepInProgress(k_now) >= static_cast<int>(current_->timing.size()) &&
       k_now + static_cast<int64_t>(std::ceil(params_.server_margin / dt)) >= current_->endIndex() - 1) {
     const Stance s = stanceBefore(static_cast<int>(current_->timing.size()));
     const bool was_stop = current_is_stop_;
     setStance(s.left, s.right);
-    if (!goal_changed && !was_stop) {
-      const Pose2D c = feetCentre(s.left, s.right);
-      if (std::hypot(c.x - goal_->x, c.y - goal_->y) <= tolerance_xy_ &&
-          std::abs(wrapAngle(c.yaw - goal_->yaw)) <= tolerance_yaw_) {
-        state_ = ReplannerState::kGoalReached;
-        return finish();
-      }
+    // Reached or not, judged from where the robot really stands.
+    reanchor(&out);
+    reanchor_tried = true;
+    if (!goal_changed && !was_stop && goalReachedFrom(stance_left_, stance_right_)) {
+      state_ = ReplannerState::kGoalReached;
+      return finish();
     }
   }
   if (!current_) {
-    if (!goal_changed && (state_ == ReplannerState::kGoalReached)) return finish();
+    // From rest: plan from the feet as measured when they disagree with the model (done above for a finished walk).
+    const bool reanchored = reanchor_tried ? out.reanchored : reanchor(&out);
+    if (!goal_changed && state_ == ReplannerState::kGoalReached &&
+        (!reanchored || goalReachedFrom(stance_left_, stance_right_))) {
+      return finish();
+    }
     // From standing: the whole budget is ours, the robot waits.
     PlanRequest req;
     req.left = stance_left_;
@@ -427,7 +478,8 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     plannedTolerance(&req);
     const PlannerParameters pp = queryParameters(std::min(planner_params_.time_budget, params_.max_budget), &out);
     out.budget_ms = 1e3 * pp.time_budget;
-    out.reason = trigger.empty() ? "new goal" : trigger;
+    const std::string why = trigger.empty() ? "new goal" : trigger;
+    out.reason = reanchored ? out.reason + "; " + (goal_changed ? why : "correction walk") : why;
     out.first_uncommitted = 0;
     const PlanResult plan = FootstepPlanner(checker_, pp).plan(req);
     out.replanned = true;

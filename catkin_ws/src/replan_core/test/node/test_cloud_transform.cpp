@@ -7,28 +7,13 @@
 
 #include "replan_core/environment/occupancy_map.h"
 #include "replan_core/node/cloud_transform.h"
+#include "transform_message.h"
 
 using namespace replan;
 
 namespace {
 
-geometry_msgs::TransformStamped transform(const std::string& parent, const std::string& child, double t, double x,
-                                          double y, double z, double yaw, double pitch = 0.0) {
-  geometry_msgs::TransformStamped m;
-  m.header.frame_id = parent;
-  m.header.stamp = ros::Time(t);
-  m.child_frame_id = child;
-  m.transform.translation.x = x;
-  m.transform.translation.y = y;
-  m.transform.translation.z = z;
-  const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()));
-  m.transform.rotation.w = q.w();
-  m.transform.rotation.x = q.x();
-  m.transform.rotation.y = q.y();
-  m.transform.rotation.z = q.z();
-  return m;
-}
+using replan::testing::transform;
 
 sensor_msgs::PointCloud2 cloud(const std::string& frame, double t, const std::vector<Eigen::Vector3f>& points) {
   sensor_msgs::PointCloud2 c;

@@ -480,5 +480,208 @@ TEST_F(ReplannerTest, AnObstacleTeleportingOntoTheCommittedStanceStopsBeforeTheN
   }
 }
 
+// ---- Measured stance: planning from rest starts where the robot really stands. ----
+
+class ReanchorTest : public ReplannerTest {
+ protected:
+  // Walks to `goal` in one trajectory (no pending steps) and returns its end; the model's final stance in `l`, `r`.
+  int64_t walk(const Pose2D& goal, Footstep* l, Footstep* r) {
+    replanner_->setGoal(goal, 0.1, 0.15);
+    const ReplanOutcome o = replanner_->update(0, "");
+    EXPECT_TRUE(o.emitted) << o.message;
+    EXPECT_TRUE(replanner_->pending().empty());
+    walk_ = replanner_->trajectory();
+    finalStance(walk_, l, r);
+    return walk_.endIndex();
+  }
+  // Where trajectory `t` leaves the feet.
+  static void finalStance(const LowerBodyTrajectory& t, Footstep* l, Footstep* r) {
+    Footstep last[2] = {t.footsteps[0], t.footsteps[1]};
+    for (size_t j = 2; j < t.footsteps.size(); ++j) last[static_cast<int>(t.footsteps[j].side)] = t.footsteps[j];
+    *l = last[0];
+    *r = last[1];
+  }
+  // The model's stance `l`, `r` moved rigidly so that its feet centre is `centre`.
+  static void movedTo(const Pose2D& centre, Footstep* l, Footstep* r) {
+    Footstep ml = *l, mr = *r;
+    stanceAround(centre, 0.19, l, r);  // any stance centred there: reanchoredStance keeps the placement
+    reanchoredStance(ml, mr, *l, *r, l, r);
+  }
+  LowerBodyTrajectory walk_;
+};
+
+// The wall-clock demo's case: the walk ends 15 cm and 0.1 rad off its plan, outside the goal tolerance. The model
+// is re-anchored on the measured feet and a correction walk goes out from there: same joints as the robot holds,
+// base where the robot stands, ending at the goal.
+TEST_F(ReanchorTest, ADriftedEndOfWalkIsReanchoredAndCorrected) {
+  Footstep l, r;
+  const int64_t k_end = walk(Pose2D(1.0, 0.0, 0.0), &l, &r);
+  const Pose2D c = feetCentre(l, r);
+  Footstep ql = l, qr = r;
+  movedTo(Pose2D(c.x + 0.02, c.y - 0.15, c.yaw + 0.1), &ql, &qr);
+  replanner_->setMeasuredStance(ql, qr);
+  const ReplanOutcome o = replanner_->update(k_end, "periodic");
+  EXPECT_TRUE(o.reanchored);
+  ASSERT_TRUE(o.emitted) << o.message;
+  EXPECT_FALSE(o.stop);
+  EXPECT_EQ(replanner_->reanchors(), 1u);
+  EXPECT_NE(o.reason.find("re-anchored at rest: measured stance 15.1 cm / 0.100 rad off the plan's; correction walk"),
+            std::string::npos)
+      << o.reason;
+  EXPECT_EQ(replanner_->state(), ReplannerState::kExecuting);
+  const LowerBodyTrajectory& t = replanner_->trajectory();
+  EXPECT_GE(t.start_index, k_end);
+  EXPECT_NEAR(t.footsteps[0].pose.x, ql.pose.x, 1e-9);
+  EXPECT_NEAR(t.footsteps[1].pose.y, qr.pose.y, 1e-9);
+  EXPECT_NEAR(wrapAngle(t.footsteps[0].pose.yaw - ql.pose.yaw), 0.0, 1e-9);
+  // What the server checks at k0: the joints continue the held posture within its 0.02 rad, the base moved by the
+  // drift (15.1 cm, less what the heading change turns the standing posture's base offset by).
+  const LowerBodySample& held = walk_.samples.back();
+  for (int q = 0; q < 12; ++q) EXPECT_NEAR(t.samples.front().q[q], held.q[q], 0.02) << q;
+  EXPECT_NEAR((t.samples.front().base.translation() - held.base.translation()).head<2>().norm(), 0.151, 0.01);
+  const Pose2D end = finalCentre();
+  EXPECT_LE(std::hypot(end.x - 1.0, end.y), 0.1);
+  EXPECT_LE(std::abs(end.yaw), 0.15);
+  // The correction walk's own end, measured where it was planned: nothing more to do.
+  Footstep el, er;
+  finalStance(t, &el, &er);
+  replanner_->setMeasuredStance(el, er);
+  const ReplanOutcome done = replanner_->update(t.endIndex(), "periodic");
+  EXPECT_FALSE(done.emitted);
+  EXPECT_FALSE(done.reanchored);
+  EXPECT_EQ(replanner_->state(), ReplannerState::kGoalReached);
+  EXPECT_EQ(replanner_->reanchors(), 1u);
+}
+
+TEST_F(ReanchorTest, DriftBelowTheThresholdKeepsTheModel) {
+  Footstep l, r;
+  const int64_t k_end = walk(Pose2D(1.0, 0.0, 0.0), &l, &r);
+  const Pose2D c = feetCentre(l, r);
+  Footstep ql = l, qr = r;
+  movedTo(Pose2D(c.x + 0.02, c.y + 0.01, c.yaw + 0.03), &ql, &qr);  // 2.2 cm, 0.03 rad
+  replanner_->setMeasuredStance(ql, qr);
+  const ReplanOutcome o = replanner_->update(k_end, "periodic");
+  EXPECT_FALSE(o.reanchored);
+  EXPECT_FALSE(o.emitted);
+  EXPECT_EQ(replanner_->state(), ReplannerState::kGoalReached);
+  EXPECT_DOUBLE_EQ(replanner_->stanceLeft().pose.x, l.pose.x);
+  EXPECT_EQ(replanner_->reanchors(), 0u);
+}
+
+// Off the plan, but still within the goal tolerance: the model follows the robot, and it stays.
+TEST_F(ReanchorTest, DriftWithinTheGoalToleranceReanchorsWithoutWalking) {
+  Footstep l, r;
+  const Pose2D goal(1.0, 0.0, 0.0);
+  const int64_t k_end = walk(goal, &l, &r);
+  const Pose2D c = feetCentre(l, r);
+  // 5 cm from the goal, on the other side of it from the model's stance: more than 3 cm from the model.
+  Eigen::Vector2d away(goal.x - c.x, goal.y - c.y);
+  away = away.norm() > 1e-6 ? Eigen::Vector2d(away.normalized()) : Eigen::Vector2d(1.0, 0.0);
+  Footstep ql = l, qr = r;
+  movedTo(Pose2D(goal.x + 0.05 * away.x(), goal.y + 0.05 * away.y(), c.yaw), &ql, &qr);
+  replanner_->setMeasuredStance(ql, qr);
+  const ReplanOutcome o = replanner_->update(k_end, "periodic");
+  EXPECT_TRUE(o.reanchored) << o.message;
+  EXPECT_FALSE(o.emitted);
+  EXPECT_FALSE(o.replanned);
+  EXPECT_EQ(replanner_->state(), ReplannerState::kGoalReached);
+  EXPECT_NEAR(replanner_->stanceLeft().pose.x, ql.pose.x, 1e-9);
+  EXPECT_EQ(replanner_->reanchors(), 1u);
+}
+
+// A measurement far off (a localization jump, wrong frames) or with the feet not where the joints hold them is not a
+// drift of the stance: it is reported and counted, and the model is kept.
+TEST_F(ReanchorTest, AnUnbelievableMeasurementIsNotUsed) {
+  Footstep l, r;
+  const int64_t k_end = walk(Pose2D(1.0, 0.0, 0.0), &l, &r);
+  const Pose2D c = feetCentre(l, r);
+  Footstep ql = l, qr = r;
+  movedTo(Pose2D(c.x + 0.8, c.y, c.yaw), &ql, &qr);
+  replanner_->setMeasuredStance(ql, qr);
+  ReplanOutcome o = replanner_->update(k_end, "periodic");
+  EXPECT_FALSE(o.reanchored);
+  EXPECT_FALSE(o.emitted);
+  EXPECT_NE(o.message.find("80.0 cm / 0.000 rad off the plan's"), std::string::npos) << o.message;
+  EXPECT_NE(o.message.find("not believed"), std::string::npos) << o.message;
+  EXPECT_EQ(replanner_->state(), ReplannerState::kGoalReached);
+  ql = l;
+  qr = r;
+  ql.pose = l.pose.compose(Pose2D(0.14, 0.0, 0.0));  // the left foot alone 14 cm ahead: 7 cm off the placement
+  replanner_->setMeasuredStance(ql, qr);
+  o = replanner_->update(k_end + 10, "periodic");
+  EXPECT_FALSE(o.reanchored);
+  EXPECT_NE(o.message.find("with the feet 7.0 cm off the planned placement"), std::string::npos) << o.message;
+  EXPECT_EQ(replanner_->measurementsRefused(), 2u);
+  EXPECT_EQ(replanner_->reanchors(), 0u);
+}
+
+// While walking, the plan is followed as planned: the measurement is for planning from rest.
+TEST_F(ReanchorTest, TheMeasurementIsNotUsedWhileWalking) {
+  Footstep l, r;
+  walk(Pose2D(1.0, 0.0, 0.0), &l, &r);
+  const int64_t k = walk_.timing[1].swing_begin + 10;
+  Footstep ql = walk_.footsteps[0], qr = walk_.footsteps[1];
+  movedTo(Pose2D(0.2, 0.2, 0.2), &ql, &qr);
+  replanner_->setMeasuredStance(ql, qr);
+  const ReplanOutcome o = replanner_->update(k, "periodic");
+  EXPECT_FALSE(o.reanchored);
+  EXPECT_FALSE(o.emitted);
+  EXPECT_EQ(replanner_->reanchors(), 0u);
+}
+
+// At rest after the goal was reached: a push (or a slow slide) that carries the robot out of the tolerance is
+// corrected, and a new goal is planned from where the robot stands.
+TEST_F(ReanchorTest, AtRestAfterTheGoalAPushIsCorrectedAndANewGoalStartsFromTheMeasuredFeet) {
+  Footstep l, r;
+  const int64_t k_end = walk(Pose2D(1.0, 0.0, 0.0), &l, &r);
+  ASSERT_FALSE(replanner_->update(k_end, "periodic").emitted);  // no measurement: the model says reached
+  ASSERT_EQ(replanner_->state(), ReplannerState::kGoalReached);
+  const Pose2D c = feetCentre(l, r);
+  Footstep ql = l, qr = r;
+  movedTo(Pose2D(c.x - 0.2, c.y, c.yaw), &ql, &qr);
+  replanner_->setMeasuredStance(ql, qr);
+  const ReplanOutcome push = replanner_->update(k_end + 400, "periodic");
+  EXPECT_TRUE(push.reanchored);
+  ASSERT_TRUE(push.emitted) << push.message;
+  EXPECT_NE(push.reason.find("correction walk"), std::string::npos) << push.reason;
+  EXPECT_NEAR(replanner_->trajectory().footsteps[0].pose.x, ql.pose.x, 1e-9);
+
+  // Walked, then the robot stands again (measured where planned) and gets a new goal after sliding 10 cm.
+  const LowerBodyTrajectory correction = replanner_->trajectory();
+  Footstep last[2];
+  finalStance(correction, &last[0], &last[1]);
+  replanner_->setMeasuredStance(last[0], last[1]);
+  ASSERT_FALSE(replanner_->update(correction.endIndex(), "periodic").emitted);
+  ASSERT_EQ(replanner_->state(), ReplannerState::kGoalReached);
+  const Pose2D c2 = feetCentre(last[0], last[1]);
+  ql = last[0];
+  qr = last[1];
+  movedTo(Pose2D(c2.x, c2.y + 0.1, c2.yaw), &ql, &qr);
+  replanner_->setMeasuredStance(ql, qr);
+  replanner_->setGoal(Pose2D(1.0, 0.8, 1.0), 0.1, 0.15);
+  const ReplanOutcome o = replanner_->update(correction.endIndex() + 100, "goal changed");
+  EXPECT_TRUE(o.reanchored);
+  ASSERT_TRUE(o.emitted) << o.message;
+  EXPECT_NE(o.reason.find("; goal changed"), std::string::npos) << o.reason;
+  EXPECT_NEAR(replanner_->trajectory().footsteps[1].pose.y, qr.pose.y, 1e-9);
+  EXPECT_EQ(replanner_->reanchors(), 2u);
+}
+
+TEST(ReplannerParameters, ReanchorThresholdsAreValidated) {
+  ReplannerParameters p;
+  std::string error;
+  EXPECT_TRUE(p.validate(&error)) << error;
+  p.reanchor_xy = 0.0;
+  EXPECT_FALSE(p.validate(&error));
+  EXPECT_NE(error.find("reanchor_xy"), std::string::npos) << error;
+  p = ReplannerParameters();
+  p.reanchor_max_xy = 0.5 * p.reanchor_xy;
+  EXPECT_FALSE(p.validate(&error));
+  EXPECT_NE(error.find("reanchor_max_xy"), std::string::npos) << error;
+  p = ReplannerParameters();
+  p.reanchor_max_feet_mismatch = std::nan("");
+  EXPECT_FALSE(p.validate(&error));
+}
+
 }  // namespace
 }  // namespace replan

@@ -91,6 +91,29 @@ TEST_F(TrajectoryAuditTest, JointOffsetAtTheSpliceIsDiscontinuous) {
   EXPECT_EQ(r.verdict, AuditVerdict::kDiscontinuous) << r.detail;
 }
 
+// After the walk the planner may re-anchor on where the robot really stands: a new walk from rest whose base starts
+// away from the held one is continuous; the same offset in the middle of the walk is not.
+TEST_F(TrajectoryAuditTest, AWalkFromRestMayStartWhereTheRobotReallyStands) {
+  TrajectoryAudit audit(bodies_, params_);
+  ASSERT_EQ(audit.check(walk_, map_).verdict, AuditVerdict::kOk);
+  const Pose2D drifted(0.45, -0.1, 0.1);  // the feet centre 0.1 m and 0.1 rad off the walk's end (0.4, 0, 0)
+  std::vector<Footstep> steps = {
+      {Side::kLeft, drifted.compose(Pose2D(0.2, 0.5 * robot_->config.feet_separation, 0)), 0.05}};
+  LowerBodyTrajectory from_rest, mid_walk;
+  std::string error;
+  ASSERT_EQ(generator_->generate(generator_->standingState(drifted), steps, walk_.endIndex() + 20, &from_rest, &error),
+            GaitStatus::kOk)
+      << error;
+  mid_walk = from_rest;
+  mid_walk.start_index = walk_.timing[1].double_support_begin;
+  AuditResult r = audit.check(from_rest, map_);
+  EXPECT_EQ(r.verdict, AuditVerdict::kOk) << r.detail;
+  TrajectoryAudit other(bodies_, params_);
+  ASSERT_EQ(other.check(walk_, map_).verdict, AuditVerdict::kOk);
+  r = other.check(mid_walk, map_);
+  EXPECT_EQ(r.verdict, AuditVerdict::kDiscontinuous) << r.detail;
+}
+
 TEST_F(TrajectoryAuditTest, StartBeforeTheTrajectoryInEffectRewritesThePast) {
   TrajectoryAudit audit(bodies_, params_);
   ASSERT_EQ(audit.check(walk_, map_).verdict, AuditVerdict::kOk);
@@ -140,6 +163,9 @@ TEST(TrajectoryAuditParameters, RejectsBadValues) {
   EXPECT_FALSE(p.validate(&error));
   p = TrajectoryAuditParameters();
   p.splice_joint_tolerance = -1.0;
+  EXPECT_FALSE(p.validate(&error));
+  p = TrajectoryAuditParameters();
+  p.rest_base_tolerance = 0.5 * p.splice_base_tolerance;
   EXPECT_FALSE(p.validate(&error));
 }
 

@@ -47,6 +47,8 @@ class TrajectoryGate {
   const control::TrajectoryBuffer& mirror() const { return *mirror_; }
   uint64_t accepted() const { return counts_[0]; }
   uint64_t rejected() const;
+  /// Accepted walks from rest whose base was re-anchored (ValidationResult::reanchored).
+  uint64_t reanchored() const { return reanchored_; }
   const std::array<uint64_t, kNumVerdicts>& counts() const { return counts_; }
   const TrajectoryValidator& validator() const { return validator_; }
 
@@ -58,6 +60,7 @@ class TrajectoryGate {
   bool stopped_ = false;
   bool any_accepted_ = false;
   std::array<uint64_t, kNumVerdicts> counts_{};
+  uint64_t reanchored_ = 0;
 };
 
 }  // namespace server

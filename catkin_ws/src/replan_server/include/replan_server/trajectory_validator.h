@@ -31,7 +31,9 @@ const char* toString(Verdict v);
 
 struct ValidationResult {
   Verdict verdict = Verdict::kAccepted;
-  std::string reason;
+  std::string reason;  ///< why not; for an accepted walk from rest re-anchored elsewhere, where
+  /// Accepted as a walk from rest whose free-flyer starts away from the held one (rest_base_continuity_tolerance).
+  bool reanchored = false;
   bool accepted() const { return verdict == Verdict::kAccepted; }
 };
 
@@ -39,9 +41,15 @@ struct ValidationResult {
 struct ValidatorConfig {
   double dt = 0.005;  ///< s, the controller period
   std::string frame_id = "map";
-  int start_margin_cycles = 10;               ///< k0 >= current cycle + margin
-  double continuity_tolerance = 0.02;         ///< rad, |q_new(k0) - q_buffer(k0)| per joint
-  double base_continuity_tolerance = 0.02;    ///< m, free-flyer position at k0
+  int start_margin_cycles = 10;             ///< k0 >= current cycle + margin
+  double continuity_tolerance = 0.02;       ///< rad, |q_new(k0) - q_buffer(k0)| per joint
+  double base_continuity_tolerance = 0.02;  ///< m, free-flyer position at k0
+  /// m, free-flyer position at k0 of a walk from rest: k0 at or after the buffer's last sample (the controller holds
+  /// a rest posture), that sample and the new first one in double support. The joints must still continue within
+  /// continuity_tolerance; the base may start where the planner measured the robot to stand: the controller commands
+  /// joints only, and the floor position of a standing robot's posture is the planner's to re-anchor when the robot
+  /// drifted from its plan. While walking the base must continue within base_continuity_tolerance.
+  double rest_base_continuity_tolerance = 0.5;
   double limit_tolerance = 1e-6;              ///< rad outside the URDF limits still accepted
   int rest_samples = 20;                      ///< the last samples that must be at rest
   double rest_joint_velocity = 0.01;          ///< rad/s, largest joint speed over the last samples

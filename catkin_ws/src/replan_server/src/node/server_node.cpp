@@ -48,6 +48,8 @@ class ServerNode {
     c.start_margin_cycles = p.integer("start_margin_cycles", c.start_margin_cycles, 1, 2000);
     c.continuity_tolerance = p.number("continuity_tolerance", c.continuity_tolerance, 1e-6, 0.5);
     c.base_continuity_tolerance = p.number("base_continuity_tolerance", c.base_continuity_tolerance, 1e-6, 0.5);
+    c.rest_base_continuity_tolerance =
+        p.number("rest_base_continuity_tolerance", c.rest_base_continuity_tolerance, 1e-6, 5.0);
     c.limit_tolerance = p.number("limit_tolerance", c.limit_tolerance, 0.0, 0.1);
     c.rest_samples = p.integer("rest_samples", c.rest_samples, 2, 2000);
     c.rest_joint_velocity = p.number("rest_joint_velocity", c.rest_joint_velocity, 1e-6, 1.0);
@@ -116,8 +118,9 @@ class ServerNode {
     }
     if (r.accepted()) {
       trajectory_pub_.publish(msg);
-      ROS_INFO("server: trajectory %u accepted (%zu samples from cycle %ld, controller at ~%ld)", msg->id,
-               msg->samples.size(), static_cast<long>(msg->start_index), static_cast<long>(now));
+      ROS_INFO("server: trajectory %u accepted (%zu samples from cycle %ld, controller at ~%ld)%s%s", msg->id,
+               msg->samples.size(), static_cast<long>(msg->start_index), static_cast<long>(now),
+               r.reason.empty() ? "" : ": ", r.reason.c_str());
     } else {
       ROS_WARN_THROTTLE(kRejectionLogPeriod, "server: trajectory %u rejected (%s): %s (%lu rejected so far)", msg->id,
                         toString(r.verdict), r.reason.c_str(), static_cast<unsigned long>(gate_->rejected()));
@@ -127,7 +130,7 @@ class ServerNode {
     status.header.frame_id = frame_id_;
     status.trajectory_id = msg->id;
     status.verdict = static_cast<uint8_t>(r.verdict);
-    status.reason = r.accepted() ? "" : r.reason;
+    status.reason = r.reason;  // accepted: empty, or how a walk from rest was re-anchored
     status.controller_cycle = now;
     status.accepted = gate_->accepted();
     status.rejected = gate_->rejected();
@@ -333,6 +336,7 @@ class ServerNode {
     d.message = gate_->timelineKnown() ? "controller timeline known" : "no controller state received";
     auto add = [&d](const std::string& key, const std::string& value) { control::addDiagnosticValue(&d, key, value); };
     add("accepted", std::to_string(gate_->accepted()));
+    add("accepted walks from rest re-anchored", std::to_string(gate_->reanchored()));
     for (int v = 1; v < kNumVerdicts; ++v)
       add(std::string("rejected: ") + toString(static_cast<Verdict>(v)),
           std::to_string(gate_->counts()[static_cast<size_t>(v)]));

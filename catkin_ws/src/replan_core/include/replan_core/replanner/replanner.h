@@ -12,6 +12,12 @@
 /// same on a 2 m and on a 20 m walk. The trajectory then ends at rest after its last step (safe if nothing follows);
 /// the rest of the plan is pending and is spliced on, step chunk by step chunk, while the robot walks. Revalidation
 /// covers the trajectory's uncommitted steps and the pending ones.
+///
+/// Measured stance: the robot drifts from its plan (its feet slip, its tracking is not perfect), and a plan made from
+/// the model's feet alone carries the drift to the goal. Given the feet as measured (setMeasuredStance), planning from
+/// rest (the start, a finished walk or stop, a new goal while standing) re-anchors the model on them when they are
+/// off by more than reanchor_xy / reanchor_yaw: the goal is judged from where the robot really stands, and a walk
+/// that misses it is followed by a correction walk from there. While walking, the plan is followed as it is.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +29,7 @@
 
 #include "replan_core/gait/walking_pattern_generator.h"
 #include "replan_core/planner/footstep_planner.h"
+#include "replan_core/replanner/measured_stance.h"
 
 namespace replan {
 
@@ -50,6 +57,15 @@ struct ReplannerParameters {
   /// plan at the edge of the tolerance would otherwise miss it. At most half the tolerance is kept.
   double goal_allowance_xy = 0.02;
   double goal_allowance_yaw = 0.03;
+  /// m and rad: a measured stance off the model's by more than this (feet centre) re-anchors planning from rest.
+  double reanchor_xy = 0.03;
+  double reanchor_yaw = 0.05;
+  /// m: a measured stance farther off than this from the model's is not believed (a localization jump, wrong frames;
+  /// the server accepts a walk from rest at most its rest_base_continuity_tolerance away) and is not used.
+  double reanchor_max_xy = 0.5;
+  /// m: a measured stance whose feet disagree by more than this with the model's placement of one foot relative to
+  /// the other is not a drift of the stance the controller holds, and is not used (see StanceOffset::feet_mismatch).
+  double reanchor_max_feet_mismatch = 0.05;
   bool validate(std::string* error) const;
 };
 
@@ -85,6 +101,8 @@ struct ReplanOutcome {
   /// The reaction query found nothing within reaction_budget and a stop was emitted: call update() again soon, it
   /// goes on searching with the whole budget (and splices a walk-on plan into the stop when it finds one).
   bool search_pending = false;
+  /// Planning from rest re-anchored the model's stance on the measured one (`reason` says by how much).
+  bool reanchored = false;
 };
 
 class Replanner {
@@ -96,6 +114,14 @@ class Replanner {
 
   /// Where the robot stands before its first trajectory (or after a reset).
   void setStance(const Footstep& left, const Footstep& right);
+  /// The feet as measured now (map frame), validated by the caller (stanceFromSoles, recent): planning from rest
+  /// starts from them when they disagree with the model. Set it before each update(); clear it when the measurement
+  /// is missing or stale (planning then goes on from the model).
+  void setMeasuredStance(const Footstep& left, const Footstep& right);
+  void clearMeasuredStance() { measured_.reset(); }
+  /// Where the next plan from rest starts (the model's stance, re-anchored or not).
+  const Footstep& stanceLeft() const { return stance_left_; }
+  const Footstep& stanceRight() const { return stance_right_; }
   /// A new goal (feet centre); the next update() plans towards it.
   void setGoal(const Pose2D& goal, double tolerance_xy, double tolerance_yaw);
   void clearGoal();
@@ -127,6 +153,10 @@ class Replanner {
   uint64_t replans() const { return replans_; }
   uint64_t failures() const { return failures_; }
   uint64_t ownCheckRejections() const { return own_check_rejections_; }
+  /// Times planning from rest re-anchored on the measured stance.
+  uint64_t reanchors() const { return reanchors_; }
+  /// Measured stances that were off the model but not believed (reanchor_max_xy, reanchor_max_feet_mismatch).
+  uint64_t measurementsRefused() const { return measurements_refused_; }
 
  private:
   struct Stance {
@@ -143,6 +173,11 @@ class Replanner {
   PlanRequest requestFrom(const Stance& s, bool fixed_swing) const;
   /// The goal tolerance the planner gets: the goal's, less the allowance for where the robot really ends.
   void plannedTolerance(PlanRequest* request) const;
+  /// The feet centre of the stance is within the goal's (full) tolerance.
+  bool goalReachedFrom(const Footstep& left, const Footstep& right) const;
+  /// At rest: moves the model's stance onto the measured one if they disagree by more than the threshold and the
+  /// measurement is believed. Returns true when it did (then `out` says so).
+  bool reanchor(ReplanOutcome* out);
   /// The planner parameters of the next query with `budget`: each query takes the next seed, so that a retry on an
   /// unchanged world searches anew instead of repeating the failure, and a replayed run draws the same seeds.
   PlannerParameters queryParameters(double budget, ReplanOutcome* out) const;
@@ -177,6 +212,10 @@ class Replanner {
   ReplannerParameters params_;
   Clock clock_;
   Footstep stance_left_, stance_right_;
+  struct MeasuredFeet {
+    Footstep left, right;
+  };
+  std::optional<MeasuredFeet> measured_;
   std::optional<Pose2D> goal_;
   double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15;
   uint64_t goal_version_ = 0, plan_goal_version_ = 0;
@@ -192,7 +231,7 @@ class Replanner {
   ReplannerState state_ = ReplannerState::kIdle;
   bool current_is_stop_ = false;
   double last_improvement_ = -1e9;
-  uint64_t replans_ = 0, failures_ = 0, own_check_rejections_ = 0;
+  uint64_t replans_ = 0, failures_ = 0, own_check_rejections_ = 0, reanchors_ = 0, measurements_refused_ = 0;
 };
 
 }  // namespace replan

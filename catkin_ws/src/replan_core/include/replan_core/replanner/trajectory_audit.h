@@ -20,8 +20,12 @@ struct TrajectoryAuditParameters {
   double period = 0.005;                 ///< s between collision samples, (0, 0.1]
   double splice_joint_tolerance = 0.02;  ///< rad, |q_new(k0) - q_in_effect(k0)| per joint (the server's tolerance)
   double splice_base_tolerance = 0.02;   ///< m, free-flyer position at k0
-  double max_joint_step = 0.05;          ///< rad between consecutive samples (10 rad/s at 5 ms): a jump, not a motion
-  double max_base_step = 0.02;           ///< m between consecutive samples (4 m/s at 5 ms)
+  /// m, free-flyer position at k0 of a walk from rest (k0 at or after the last sample of the trajectory in effect,
+  /// both in double support): the planner re-anchors it on where the robot really stands (the server's
+  /// rest_base_continuity_tolerance).
+  double rest_base_tolerance = 0.5;
+  double max_joint_step = 0.05;  ///< rad between consecutive samples (10 rad/s at 5 ms): a jump, not a motion
+  double max_base_step = 0.02;   ///< m between consecutive samples (4 m/s at 5 ms)
   bool validate(std::string* error) const;
 };
 
