@@ -433,32 +433,27 @@ class PlannerNode {
   }
 
   /// The soles' poses from tf (recent, finite, flat on the floor) for the replanner, which plans from rest from
-  /// them when they disagree with its model; without them it plans from the model. Each change between the two is
-  /// logged once; every refused measurement is counted by its reason.
+  /// them when they disagree with its model; without them it plans from the model. While walking a sole is in the
+  /// air at every step: each status is logged the first time only, and counted.
   void updateMeasuredStance() {
     if (!measured_stance_) return;
     Footstep l, r;
     std::string why;
     const SoleLookupStatus st = measuredStanceFromTf(tf_buffer_, frame_id_, sole_frames_, ros::Time::now(),
                                                      measured_max_age_, measured_params_, &l, &r, &why);
-    ++measured_counts_[static_cast<size_t>(st)];
+    const uint64_t n = ++measured_counts_[static_cast<size_t>(st)];
     if (st == SoleLookupStatus::kOk) {
       replanner_->setMeasuredStance(l, r);
-      if (!measured_ok_)
+      if (n == 1)
         ROS_INFO("planner: measured stance available (%s, %s)", sole_frames_[0].c_str(), sole_frames_[1].c_str());
     } else {
       replanner_->clearMeasuredStance();
-      if (measured_ok_ || measured_counts_[static_cast<size_t>(st)] == 1) {
-        uint64_t refused = 0;
-        for (size_t i = 1; i < measured_counts_.size(); ++i) refused += measured_counts_[i];
+      if (n == 1)
         ROS_WARN(
-            "planner: no measured stance (%s: %s): planning from rest from the model's feet (%lu of %lu "
-            "measurements refused so far)",
-            toString(st), why.c_str(), static_cast<unsigned long>(refused),
-            static_cast<unsigned long>(refused + measured_counts_[0]));
-      }
+            "planner: no measured stance (%s: %s): until there is one, planning from rest starts from the model's "
+            "feet (logged once)",
+            toString(st), why.c_str());
     }
-    measured_ok_ = st == SoleLookupStatus::kOk;
   }
 
   /// Revalidates and replans; publishes what the replanner emits.
@@ -567,7 +562,7 @@ class PlannerNode {
   ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_;
   ros::Timer timer_, cells_timer_, search_timer_;
   tf2_ros::Buffer tf_buffer_;
-  bool measured_stance_ = true, measured_ok_ = false;
+  bool measured_stance_ = true;
   double measured_max_age_ = 0.5;  // s
   MeasuredStanceParameters measured_params_;
   std::string sole_frames_[2];
