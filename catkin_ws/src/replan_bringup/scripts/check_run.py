@@ -5,7 +5,8 @@
   reach           the simulator's run result (~result_path, written when the run ends): goal reached, no fall,
                   no robot-obstacle contact, no floor-zone violation, and at most ~max_late_cycles controller
                   cycles later than 2.5 ms. In lockstep the controller's lateness is on the simulated clock, and
-                  the simulator must never have advanced without the controller's command.
+                  the simulator must never have advanced without the controller's command. With ~min_reanchors,
+                  the planner must have re-anchored on the measured stance at least that often (PlannerStatus).
   unreachable     the planner reports STATE_FAILED with a reason; the robot stays standing where it started.
   planner_killed  once the robot walks, the planner node (~planner_node) is killed; the robot comes to rest in
                   double support, standing, and the controller holds.
@@ -127,6 +128,12 @@ class EndToEnd(unittest.TestCase):
             # On the simulated clock a cycle is late only when the simulator went on without its command.
             self.assertEqual(r.get("lockstep_timeouts"), 0, "the simulator advanced without the controller: " + summary)
         self.assertLessEqual(ctl["late_cycles_over_2_5ms"], max_late, summary)
+        min_reanchors = int(rospy.get_param("~min_reanchors", 0))
+        if min_reanchors > 0:
+            p = self.obs.planner
+            self.assertIsNotNone(p, "no planner status: " + summary)
+            self.assertGreaterEqual(p.reanchors, min_reanchors, "re-anchored %d times (last reason '%s'): %s" % (
+                p.reanchors, p.replan_reason, summary))
 
     # ---- unreachable goal: the planner says why, the robot stays standing ----
     def _check_unreachable(self):
