@@ -162,6 +162,33 @@ class ServerNodeTest(unittest.TestCase):
             self.assertAlmostEqual(m.joint(k, knee), walk.samples[300].leg_positions[3], 9, "cycle %d" % k)
         self.assertEqual(m.wait_state_after(k0 + 450).buffer_end, k0 + 301)
 
+    def test_4c_a_walk_from_rest_may_start_where_the_robot_really_stands(self):
+        m = self.monitor
+        # At rest after trajectory 31: a walk whose base (and CoM) start 12 cm off the held posture, as the planner
+        # sends after re-anchoring on the measured feet, is accepted with its reason; the joints continue.
+        m.wait(lambda: m.state.mode == ControllerState.MODE_HOLDING, 10.0, "the robot at rest")
+        drifted = copy.deepcopy(self.held())
+        for p in (drifted.base_pose.position, drifted.com):
+            p.x += 0.1
+            p.y -= 0.066
+        walk = bend(drifted, 0, 400, 0.1, 40)
+        k0 = walk.start_index = m.now_cycle() + 60
+        self.traj_pub.publish(walk)
+        status = self.verdict_of(40)
+        self.assertEqual(status.verdict, ServerStatus.ACCEPTED, status.reason)
+        self.assertIn("walk from rest re-anchored", status.reason)
+        m.wait(lambda: m.arrival[-1] > k0 + 100, 10.0, "trajectory 40")
+        self.assertEqual(m.wait_state_after(k0 + 100).active_trajectory_id, 40)
+        # The same offset while it plays is a jump of the base: rejected, trajectory 40 kept.
+        k1 = m.now_cycle() + 100
+        jump = copy.deepcopy(walk.samples[k1 - k0])
+        for p in (jump.base_pose.position, jump.com):
+            p.x += 0.1
+        self.traj_pub.publish(bend(jump, k1, 200, 0.0, 41))
+        status = self.verdict_of(41)
+        self.assertEqual(status.verdict, ServerStatus.REJECTED_DISCONTINUOUS, status.reason)
+        self.assertIn("while walking", status.reason)
+
     def test_5_obstacles_are_relayed_and_garbage_is_not(self):
         good = Obstacles3D()
         good.header.frame_id = "map"
