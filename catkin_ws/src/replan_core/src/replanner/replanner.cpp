@@ -134,7 +134,12 @@ bool Replanner::goalReachedFrom(const Footstep& left, const Footstep& right) con
 bool Replanner::reanchor(ReplanOutcome* out) {
   if (!measured_) return false;
   const StanceOffset o = stanceOffset(stance_left_, stance_right_, measured_->left, measured_->right);
-  if (o.xy <= params_.reanchor_xy && o.yaw <= params_.reanchor_yaw) return false;
+  // A drift below the threshold still counts when it carries a stance planned near the goal tolerance's edge out of
+  // it: the goal is judged from where the robot stands.
+  const bool misses_goal =
+      goal_ && goalReachedFrom(stance_left_, stance_right_) && !goalReachedFrom(measured_->left, measured_->right);
+  const bool below = o.xy <= params_.reanchor_xy && o.yaw <= params_.reanchor_yaw;
+  if (below && !misses_goal) return false;
   std::ostringstream os;
   os << std::fixed << std::setprecision(1) << "measured stance " << 100.0 * o.xy << " cm / " << std::setprecision(3)
      << o.yaw << " rad off the plan's";
@@ -151,7 +156,7 @@ bool Replanner::reanchor(ReplanOutcome* out) {
   stance_right_ = r;
   ++reanchors_;
   out->reanchored = true;
-  out->reason = "re-anchored at rest: " + os.str();
+  out->reason = "re-anchored at rest: " + os.str() + (below ? ", out of the goal tolerance" : "");
   kLog.info("%s", out->reason.c_str());
   return true;
 }

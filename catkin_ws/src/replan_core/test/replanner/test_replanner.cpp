@@ -667,6 +667,36 @@ TEST_F(ReanchorTest, AtRestAfterTheGoalAPushIsCorrectedAndANewGoalStartsFromTheM
   EXPECT_EQ(replanner_->reanchors(), 2u);
 }
 
+// A drift below the threshold that still carries the stance out of the goal tolerance (the plan ends near its edge)
+// re-anchors: the goal counts as reached only where the robot really stands.
+TEST_F(ReanchorTest, ADriftBelowTheThresholdThatMissesTheGoalIsCorrected) {
+  params_.reanchor_xy = 0.05;  // above the drift below, whatever the plan's end within its 2 cm
+  replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
+  Footstep sl, sr;
+  stanceAround(Pose2D(0, 0, 0), 0.19, &sl, &sr);
+  replanner_->setStance(sl, sr);
+  const Pose2D goal(1.0, 0.0, 0.0);
+  replanner_->setGoal(goal, 0.04, 0.15);  // planned to 2 cm
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  walk_ = replanner_->trajectory();
+  Footstep l, r;
+  finalStance(walk_, &l, &r);
+  const Pose2D c = feetCentre(l, r);
+  ASSERT_LE(std::hypot(c.x - goal.x, c.y - goal.y), 0.02 + 1e-9);
+  // 4.5 cm from the goal, on the model's side of it: at most 4.5 cm from the model's stance.
+  Eigen::Vector2d dir(c.x - goal.x, c.y - goal.y);
+  dir = dir.norm() > 1e-6 ? Eigen::Vector2d(dir.normalized()) : Eigen::Vector2d(1.0, 0.0);
+  Footstep ql = l, qr = r;
+  movedTo(Pose2D(goal.x + 0.045 * dir.x(), goal.y + 0.045 * dir.y(), c.yaw), &ql, &qr);
+  replanner_->setMeasuredStance(ql, qr);
+  const ReplanOutcome o = replanner_->update(walk_.endIndex(), "periodic");
+  EXPECT_TRUE(o.reanchored);
+  EXPECT_NE(o.reason.find("out of the goal tolerance; correction walk"), std::string::npos) << o.reason;
+  ASSERT_TRUE(o.emitted) << o.message;
+  const Pose2D end = finalCentre();
+  EXPECT_LE(std::hypot(end.x - goal.x, end.y - goal.y), 0.04);
+}
+
 TEST(ReplannerParameters, ReanchorThresholdsAreValidated) {
   ReplannerParameters p;
   std::string error;

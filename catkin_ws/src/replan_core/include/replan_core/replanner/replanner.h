@@ -16,8 +16,9 @@
 /// Measured stance: the robot drifts from its plan (its feet slip, its tracking is not perfect), and a plan made from
 /// the model's feet alone carries the drift to the goal. Given the feet as measured (setMeasuredStance), planning from
 /// rest (the start, a finished walk or stop, a new goal while standing) re-anchors the model on them when they are
-/// off by more than reanchor_xy / reanchor_yaw: the goal is judged from where the robot really stands, and a walk
-/// that misses it is followed by a correction walk from there. While walking, the plan is followed as it is.
+/// off by more than reanchor_xy / reanchor_yaw, or by less when that is enough to miss the goal tolerance: the goal
+/// is judged from where the robot really stands, and a walk that misses it is followed by a correction walk. While
+/// walking, the plan is followed as it is.
 #pragma once
 
 #include <cstdint>
@@ -175,8 +176,9 @@ class Replanner {
   void plannedTolerance(PlanRequest* request) const;
   /// The feet centre of the stance is within the goal's (full) tolerance.
   bool goalReachedFrom(const Footstep& left, const Footstep& right) const;
-  /// At rest: moves the model's stance onto the measured one if they disagree by more than the threshold and the
-  /// measurement is believed. Returns true when it did (then `out` says so).
+  /// At rest: moves the model's stance onto the measured one if they disagree by more than the threshold (or at all
+  /// when the measured stance misses the goal tolerance that the model's meets) and the measurement is believed.
+  /// Returns true when it did (then `out` says so).
   bool reanchor(ReplanOutcome* out);
   /// The planner parameters of the next query with `budget`: each query takes the next seed, so that a retry on an
   /// unchanged world searches anew instead of repeating the failure, and a replayed run draws the same seeds.
