@@ -325,9 +325,7 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   auto landing_ok = [&](int action) {
     landing = checker_->landing(tree_[from_index].support, action);
     centre = stanceCentre(landing, sep);
-    double d_known = 0.0;
-    const int known = grid_.nearest(centre, &d_known);
-    if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == landing.side) return false;
+    if (holds(landing, centre)) return false;
     ++stats_.step_checks;
     own_lift_off_only = false;
     if (!checker_->checkLiftOff(landing, action).valid()) {
@@ -355,35 +353,24 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
     const int crossed = extendCrossing(from_index, target);
     return crossed == kFailed ? kBlocked : crossed;
   }
-  const Motion& from = tree_[from_index];
-
-  Motion m;
-  m.support = landing;
-  m.parent = from_index;
-  m.action = a;
-  m.lift_off_free = !own_lift_off_only;
+  Motion m = makeMotion(from_index, landing, a, !own_lift_off_only);
   m.own_lift_off_only = own_lift_off_only;
-  m.mid = midpoint(from.support, m.support);
-  m.steps = from.steps + 1;
-  m.step_cost = from.step_cost + table_->stepCost(a);
-  m.length = from.length + std::hypot(m.mid.x - from.mid.x, m.mid.y - from.mid.y);
-  m.cost = m.step_cost + params_.length_weight * m.length;
   if (have_solution_ && m.cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement) return kFailed;
   // A connect that stops getting closer to its target is going nowhere.
   const bool closer = grid_.distance(centre, target) < grid_.distance(from_centre, target);
-  tree_.push_back(std::move(m));
-  const int id = static_cast<int>(tree_.size()) - 1;
-  grid_.add(centre, id);
-  stats_.tree_size = std::max(stats_.tree_size, tree_.size());
+  const int id = pushMotion(std::move(m), centre);
   if (own_lift_off_only) return addCrossing(id, crossing);
-  if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02 &&
-      tryClose(id)) {
-    return kSolved;
-  }
+  if (closesAt(id, centre)) return kSolved;
   return closer ? id : kStalled;
 }
 
-int FootstepRrt::addMotion(int parent, const Footstep& support, int action, bool lift_off_free) {
+bool FootstepRrt::holds(const Footstep& landing, const Pose2D& centre) const {
+  double d_known = 0.0;
+  const int known = grid_.nearest(centre, &d_known);
+  return known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == landing.side;
+}
+
+FootstepRrt::Motion FootstepRrt::makeMotion(int parent, const Footstep& support, int action, bool lift_off_free) const {
   const Motion& from = tree_[static_cast<size_t>(parent)];
   Motion m;
   m.support = support;
@@ -395,11 +382,20 @@ int FootstepRrt::addMotion(int parent, const Footstep& support, int action, bool
   m.step_cost = from.step_cost + table_->stepCost(action);
   m.length = from.length + std::hypot(m.mid.x - from.mid.x, m.mid.y - from.mid.y);
   m.cost = m.step_cost + params_.length_weight * m.length;
+  return m;
+}
+
+int FootstepRrt::pushMotion(Motion&& m, const Pose2D& centre) {
   tree_.push_back(std::move(m));
   const int id = static_cast<int>(tree_.size()) - 1;
-  grid_.add(stanceCentre(support, table_->separation()), id);
+  grid_.add(centre, id);
   stats_.tree_size = std::max(stats_.tree_size, tree_.size());
   return id;
+}
+
+bool FootstepRrt::closesAt(int id, const Pose2D& centre) {
+  return std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02 &&
+         tryClose(id);
 }
 
 int FootstepRrt::extendCrossing(int from_index, const Pose2D& target) {
@@ -454,9 +450,7 @@ bool FootstepRrt::findCrossing(const Footstep& support, int previous, const Pose
         ++stats_.step_checks;
         if (!checker_->checkStep(over, lead.second, t).valid()) continue;
         const Footstep after = checker_->landing(over, t);
-        double d_known = 0.0;
-        const int known = grid_.nearest(stanceCentre(after, sep), &d_known);
-        if (known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == after.side) continue;
+        if (holds(after, stanceCentre(after, sep))) continue;
         ++stats_.step_checks;
         if (!checker_->checkLiftOff(after, t).valid()) continue;  // regular steps must leave the trail's landing
         *out = {beside, over, after, prep, lead.second, t};
@@ -469,19 +463,17 @@ bool FootstepRrt::findCrossing(const Footstep& support, int previous, const Pose
 
 int FootstepRrt::addCrossing(int parent, const CrossingSteps& c) {
   ++stats_.crossings;
-  const int a_id = addMotion(parent, c.beside, c.prep, false);
-  tree_[static_cast<size_t>(a_id)].own_lift_off_only = true;
-  const int b_id = addMotion(a_id, c.over, c.lead, false);
-  const int id = addMotion(b_id, c.after, c.trail, true);
-  const Pose2D centre = stanceCentre(c.after, table_->separation());
+  const double sep = table_->separation();
+  Motion prep = makeMotion(parent, c.beside, c.prep, false);
+  prep.own_lift_off_only = true;
+  const int a_id = pushMotion(std::move(prep), stanceCentre(c.beside, sep));
+  const int b_id = pushMotion(makeMotion(a_id, c.over, c.lead, false), stanceCentre(c.over, sep));
+  const Pose2D centre = stanceCentre(c.after, sep);
+  const int id = pushMotion(makeMotion(b_id, c.after, c.trail, true), centre);
   if (have_solution_ &&
       tree_[static_cast<size_t>(id)].cost + heuristicSteps(centre) >= best_cost_ * params_.min_improvement)
     return kFailed;
-  if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02 &&
-      tryClose(id)) {
-    return kSolved;
-  }
-  return id;
+  return closesAt(id, centre) ? kSolved : id;
 }
 
 ob::PlannerStatus FootstepRrt::solve(const ob::PlannerTerminationCondition& ptc) {

@@ -107,8 +107,14 @@ class FootstepRrt : public ompl::base::Planner {
   bool findCrossing(const Footstep& support, int previous, const Pose2D& target, CrossingSteps* out);
   /// Adds `c` after tree_[parent]; returns like extend().
   int addCrossing(int parent, const CrossingSteps& c);
-  /// Adds a motion after tree_[parent]; returns its index.
-  int addMotion(int parent, const Footstep& support, int action, bool lift_off_free);
+  /// Does the tree already hold a stance of `landing`'s side within duplicate_distance of `centre`?
+  bool holds(const Footstep& landing, const Pose2D& centre) const;
+  /// The motion of `action` landing `support` after tree_[parent] (steps, cost and length carried on); not added.
+  Motion makeMotion(int parent, const Footstep& support, int action, bool lift_off_free) const;
+  /// Adds `m` (stance centre `centre`) to the tree and the grid; returns its index.
+  int pushMotion(Motion&& m, const Pose2D& centre);
+  /// Whether tree_[id], its stance centre at `centre`, is near enough to the goal and closes a plan there.
+  bool closesAt(int id, const Pose2D& centre);
 
   ompl::control::SpaceInformation* csi_;
   std::shared_ptr<const StepChecker> checker_;
