@@ -56,6 +56,20 @@ geometry_msgs::Point point(const Eigen::Vector3d& p) {
   return q;
 }
 
+/// A marker's identity (frame, stamp, namespace, id), its type and action, and an identity pose.
+visualization_msgs::Marker marker(const std::string& frame_id, const ros::Time& stamp, const std::string& ns, int id,
+                                  int32_t type, int32_t action) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = frame_id;
+  m.header.stamp = stamp;
+  m.ns = ns;
+  m.id = id;
+  m.type = type;
+  m.action = action;
+  m.pose.orientation.w = 1.0;
+  return m;
+}
+
 }  // namespace
 
 visualization_msgs::MarkerArray occupiedCellMarkers(const octomap::OcTree& tree, const std::string& frame_id,
@@ -77,16 +91,15 @@ visualization_msgs::MarkerArray occupiedCellMarkers(const octomap::OcTree& tree,
   }
   for (unsigned d = 0; d <= depth; ++d) {
     auto& m = out.markers[d];
-    m.header.frame_id = frame_id;
-    m.header.stamp = stamp;
-    m.ns = ns;
-    m.id = static_cast<int>(d);
-    m.type = visualization_msgs::Marker::CUBE_LIST;
+    visualization_msgs::Marker head =
+        marker(frame_id, stamp, ns, static_cast<int>(d), visualization_msgs::Marker::CUBE_LIST,
+               m.points.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD);
+    head.points.swap(m.points);
+    head.colors.swap(m.colors);
+    m = std::move(head);
     const double size = tree.getNodeSize(d);
     m.scale.x = m.scale.y = m.scale.z = size;
-    m.pose.orientation.w = 1.0;
     m.color.a = 1.0f;
-    m.action = m.points.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
   }
   return out;
 }
@@ -94,14 +107,8 @@ visualization_msgs::MarkerArray occupiedCellMarkers(const octomap::OcTree& tree,
 visualization_msgs::Marker sweptVolumeMarker(const std::vector<PieceHit>& pieces, const std::string& frame_id,
                                              const ros::Time& stamp, const std::string& ns, int id,
                                              const std::array<float, 4>& rgba) {
-  visualization_msgs::Marker m;
-  m.header.frame_id = frame_id;
-  m.header.stamp = stamp;
-  m.ns = ns;
-  m.id = id;
-  m.type = visualization_msgs::Marker::LINE_LIST;
-  m.action = visualization_msgs::Marker::ADD;
-  m.pose.orientation.w = 1.0;
+  visualization_msgs::Marker m =
+      marker(frame_id, stamp, ns, id, visualization_msgs::Marker::LINE_LIST, visualization_msgs::Marker::ADD);
   m.scale.x = 0.003;
   m.color.r = rgba[0];
   m.color.g = rgba[1];
@@ -124,15 +131,25 @@ visualization_msgs::Marker sweptVolumeMarker(const std::vector<PieceHit>& pieces
   return m;
 }
 
+visualization_msgs::MarkerArray sweptVolumeMarkers(const std::vector<std::vector<PieceHit>>& steps, int slots,
+                                                   const std::string& frame_id, const ros::Time& stamp,
+                                                   const std::string& ns) {
+  visualization_msgs::MarkerArray arr;
+  for (int id = 0; id < slots; ++id) {
+    if (id < static_cast<int>(steps.size())) {
+      arr.markers.push_back(sweptVolumeMarker(steps[id], frame_id, stamp, ns, id));
+      continue;
+    }
+    arr.markers.push_back(
+        marker(frame_id, stamp, ns, id, visualization_msgs::Marker::LINE_LIST, visualization_msgs::Marker::DELETE));
+  }
+  return arr;
+}
+
 visualization_msgs::Marker collisionMarker(const PieceHit& hit, const std::string& frame_id, const ros::Time& stamp,
                                            const std::string& ns, int id) {
-  visualization_msgs::Marker m;
-  m.header.frame_id = frame_id;
-  m.header.stamp = stamp;
-  m.ns = ns;
-  m.id = id;
-  m.type = visualization_msgs::Marker::CUBE;
-  m.action = visualization_msgs::Marker::ADD;
+  visualization_msgs::Marker m =
+      marker(frame_id, stamp, ns, id, visualization_msgs::Marker::CUBE, visualization_msgs::Marker::ADD);
   const Eigen::Quaterniond q(hit.pose.linear());
   m.pose.position = point(hit.pose.translation());
   m.pose.orientation.x = q.x();

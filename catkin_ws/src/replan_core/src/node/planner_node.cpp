@@ -507,9 +507,8 @@ class PlannerNode {
     if (!replanner_->hasTrajectory() || volumes_pub_.getNumSubscribers() == 0) return;
     const LowerBodyTrajectory& t = replanner_->trajectory();
     const auto& actions = replanner_->actions();
-    visualization_msgs::MarkerArray arr;
-    const ros::Time stamp = ros::Time::now();
     const int from = replanner_->stepInProgress(currentCycle());
+    std::vector<std::vector<PieceHit>> steps;
     Footstep last[2] = {t.footsteps[0], t.footsteps[1]};
     int previous = -1;
     for (size_t j = 0; j < t.timing.size(); ++j) {
@@ -517,14 +516,13 @@ class PlannerNode {
       const Footstep& support = last[static_cast<int>(otherSide(f.side))];
       if (static_cast<int>(j) >= from && static_cast<int>(j) < from + kVolumeMarkers) {
         const int prev = previous >= 0 ? previous : checker_->stanceAction(support, last[static_cast<int>(f.side)]);
-        std::vector<PieceHit> pieces;
-        checker_->volumeChecker().stepPieces(support.pose, support.side, prev, actions[j], &pieces);
-        arr.markers.push_back(sweptVolumeMarker(pieces, frame_id_, stamp, "swept_volumes", static_cast<int>(j) - from));
+        steps.emplace_back();
+        checker_->volumeChecker().stepPieces(support.pose, support.side, prev, actions[j], &steps.back());
       }
       last[static_cast<int>(f.side)] = f;
       previous = actions[j];
     }
-    volumes_pub_.publish(arr);
+    volumes_pub_.publish(sweptVolumeMarkers(steps, kVolumeMarkers, frame_id_, ros::Time::now(), "swept_volumes"));
   }
 
   void publishCells() {
@@ -554,7 +552,9 @@ class PlannerNode {
     status_pub_.publish(s);
   }
 
-  static constexpr int kVolumeMarkers = 4;  // swept volumes shown for the next steps
+  // Swept volumes shown: the step in progress and the next. A step's volume is about 180 boxes; more steps drew a
+  // blue tangle over the robot, standing or walking slowly.
+  static constexpr int kVolumeMarkers = 2;
   // Clouds waiting for their transform: the newest matter, an older one is dropped (and counted) when a third comes.
   static constexpr uint32_t kCloudsWaitingForTf = 2;
   static constexpr double kTfWarmUp = 1.0;  // s after subscribing to tf: /tf_static and the first /tf arrive

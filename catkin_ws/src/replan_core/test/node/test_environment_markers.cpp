@@ -56,3 +56,26 @@ TEST(EnvironmentMarkers, SweptVolumeEdgesAndCollisionCube) {
   EXPECT_NEAR(cube.pose.position.y, 2.0, 1e-12);
   EXPECT_EQ(cube.text, "l_foot_link");
 }
+
+TEST(EnvironmentMarkers, SweptVolumesOfFewerStepsThanSlotsDeleteTheRest) {
+  PieceHit a;
+  a.half_extents = Eigen::Vector3d(0.1, 0.05, 0.02);
+  const auto two = sweptVolumeMarkers({{a}, {a, a}, {a}}, 2, "map", ros::Time(0), "sv");
+  ASSERT_EQ(two.markers.size(), 2u);  // the third step is beyond the slots
+  EXPECT_EQ(two.markers[0].action, visualization_msgs::Marker::ADD);
+  EXPECT_EQ(two.markers[1].points.size(), 2u * 24u);
+  EXPECT_EQ(two.markers[1].id, 1);
+
+  // The last step of a walk: its volume stays, the finished step's id is deleted.
+  const auto one = sweptVolumeMarkers({{a}}, 2, "map", ros::Time(0), "sv");
+  ASSERT_EQ(one.markers.size(), 2u);
+  EXPECT_EQ(one.markers[0].action, visualization_msgs::Marker::ADD);
+  EXPECT_EQ(one.markers[1].action, visualization_msgs::Marker::DELETE);
+  EXPECT_EQ(one.markers[1].id, 1);
+  EXPECT_EQ(one.markers[1].ns, "sv");
+
+  const auto none = sweptVolumeMarkers({}, 2, "map", ros::Time(0), "sv");
+  ASSERT_EQ(none.markers.size(), 2u);
+  EXPECT_EQ(none.markers[0].action, visualization_msgs::Marker::DELETE);
+  EXPECT_EQ(none.markers[1].action, visualization_msgs::Marker::DELETE);
+}

@@ -21,7 +21,13 @@ visualization_msgs::MarkerArray occupiedCellMarkers(const octomap::OcTree& tree,
 /// The boxes of a swept volume (e.g. SweptVolumeChecker::stepPieces()) as one LINE_LIST of their edges.
 visualization_msgs::Marker sweptVolumeMarker(const std::vector<PieceHit>& pieces, const std::string& frame_id,
                                              const ros::Time& stamp, const std::string& ns, int id,
-                                             const std::array<float, 4>& rgba = {0.2f, 0.6f, 1.0f, 0.6f});
+                                             const std::array<float, 4>& rgba = {0.2f, 0.6f, 1.0f, 0.35f});
+
+/// One LINE_LIST per step (id = its index in `steps`) in `slots` ids: the ids no step fills get a DELETE, so that
+/// the volumes of finished steps disappear in rviz when fewer steps remain. Steps beyond `slots` are left out.
+visualization_msgs::MarkerArray sweptVolumeMarkers(const std::vector<std::vector<PieceHit>>& steps, int slots,
+                                                   const std::string& frame_id, const ros::Time& stamp,
+                                                   const std::string& ns);
 
 /// The colliding piece as a solid red CUBE.
 visualization_msgs::Marker collisionMarker(const PieceHit& hit, const std::string& frame_id, const ros::Time& stamp,
