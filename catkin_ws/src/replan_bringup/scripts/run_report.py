@@ -17,6 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
 
 TOPICS = {
@@ -139,22 +140,32 @@ def panel_com_zmp(ax, data):
 def panel_latency(ax, data, run):
     ax.set_title("Replanning latency")
     # One sample per new trajectory that answered an update, as the simulator's run result counts them: a replan
-    # that sent nothing leaves the previous latency in the status, which must not be counted again.
-    values = []
+    # that sent nothing leaves the previous latency in the status, which must not be counted again. Obstacle
+    # updates (the replanning latency) and new goals (a query for a new walk) apart; bags from before the status
+    # said which are drawn as obstacle updates.
+    environment, goal = [], []
     last_plan = None
     for _, m in data["planner"]:
         if last_plan is not None and m.plan_id != last_plan and m.replan_latency_ms > 0:
-            values.append(m.replan_latency_ms)
+            source = getattr(m, "latency_source", None)
+            if source == 2:
+                goal.append(m.replan_latency_ms)
+            elif source != 0:
+                environment.append(m.replan_latency_ms)
         last_plan = m.plan_id
-    if not values:
+    if not environment and not goal:
         ax.text(0.5, 0.5, "no replan in this run", ha="center", transform=ax.transAxes)
         return
-    ax.hist(values, bins=min(30, max(5, len(values))), color="tab:purple")
-    ax.set_xlabel("obstacle/goal update -> trajectory (ms)")
-    ax.set_ylabel("replans")
+    values = environment + goal
+    bins = np.linspace(0.0, max(values) * 1.05, min(30, max(5, len(values))) + 1)
+    ax.hist([environment, goal], bins=bins, stacked=True, color=["tab:purple", "tab:gray"],
+            label=["obstacle update (%d)" % len(environment), "new goal / start (%d)" % len(goal)])
+    ax.set_xlabel("update received -> trajectory published (ms)")
+    ax.set_ylabel("trajectories")
+    ax.legend(fontsize=7)
     if run and "replan_latency_ms" in run:
         r = run["replan_latency_ms"]
-        ax.set_title("Replanning latency: p50 %.1f, p95 %.1f, max %.1f ms" % (r["p50"], r["p95"], r["max"]),
+        ax.set_title("Replanning latency (obstacles): p50 %.1f, p95 %.1f, max %.1f ms" % (r["p50"], r["p95"], r["max"]),
                      fontsize=10)
 
 

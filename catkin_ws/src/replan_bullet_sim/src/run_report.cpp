@@ -54,7 +54,7 @@ LatencySummary summarize(const std::vector<double>& values) {
 }
 
 std::string toJson(const RunResult& r) {
-  const LatencySummary lat = summarize(r.replan_latencies_ms);
+  const LatencySummary lat = summarize(r.replan_latencies_ms), goal = summarize(r.goal_latencies_ms);
   std::ostringstream j;
   j << "{\"scenario\": " << quote(r.scenario) << ", \"reached_goal\": " << (r.reached_goal ? "true" : "false")
     << ", \"fell\": " << (r.fell ? "true" : "false") << ", \"robot_obstacle_contacts\": " << r.robot_obstacle_contacts
@@ -76,7 +76,10 @@ std::string toJson(const RunResult& r) {
     << ", \"sim_time_s\": " << number(r.sim_time_s) << ", \"max_contact_depth_m\": " << number(r.max_contact_depth_m)
     << ", \"real_time_factor\": " << number(r.real_time_factor) << ", \"clock\": " << quote(r.clock)
     << ", \"lockstep_timeouts\": " << r.lockstep_timeouts << ", \"lockstep_from_s\": " << number(r.lockstep_from)
-    << ", \"replan_latency_samples\": " << r.replan_latencies_ms.size() << ", \"floor_zone_log\": [";
+    << ", \"replan_latency_samples\": " << r.replan_latencies_ms.size()
+    << ", \"goal_latency_ms\": {\"p50\": " << number(goal.p50) << ", \"p95\": " << number(goal.p95)
+    << ", \"max\": " << number(goal.max) << "}"
+    << ", \"goal_latency_samples\": " << r.goal_latencies_ms.size() << ", \"floor_zone_log\": [";
   for (size_t i = 0; i < r.floor_zone_log.size(); ++i) j << (i ? ", " : "") << quote(r.floor_zone_log[i]);
   j << "]}\n";
   return j.str();

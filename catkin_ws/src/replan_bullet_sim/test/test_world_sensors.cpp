@@ -196,6 +196,15 @@ TEST(RunReport, JsonHasTheDesignFields) {
   EXPECT_DOUBLE_EQ(j["replan_latency_ms"]["p50"].as<double>(), 3.0);
   EXPECT_DOUBLE_EQ(j["replan_latency_ms"]["p95"].as<double>(), 100.0);
   EXPECT_DOUBLE_EQ(j["replan_latency_ms"]["max"].as<double>(), 100.0);
+  EXPECT_EQ(j["replan_latency_samples"].as<int>(), 5);
+  // No goal query was timed: zeros, apart from the replanning latency.
+  EXPECT_EQ(j["goal_latency_samples"].as<int>(), 0);
+  EXPECT_DOUBLE_EQ(j["goal_latency_ms"]["max"].as<double>(), 0.0);
+  r.goal_latencies_ms = {250, 40};
+  const YAML::Node g = YAML::Load(toJson(r));
+  EXPECT_DOUBLE_EQ(g["goal_latency_ms"]["p50"].as<double>(), 40.0);
+  EXPECT_DOUBLE_EQ(g["goal_latency_ms"]["max"].as<double>(), 250.0);
+  EXPECT_DOUBLE_EQ(g["replan_latency_ms"]["max"].as<double>(), 100.0);
   EXPECT_EQ(j["controller"]["cycles"].as<int>(), 6300);
   for (const char* key : {"p50", "p99", "p999", "max"}) EXPECT_TRUE(j["controller"]["lateness_us"][key].IsDefined());
   EXPECT_TRUE(j["controller"]["late_cycles_over_2_5ms"].IsDefined());

@@ -214,6 +214,10 @@ class PlannerNodeBadInput(unittest.TestCase):
         while not self.trajectories and time.time() < deadline:
             time.sleep(0.05)
         self.assertTrue(self.trajectories, "no trajectory published")
+        # Its latency is a new goal's, which the run results keep apart from the replanning latency.
+        self.assertTrue(self.wait_for(lambda s: s.latency_source == PlannerStatus.LATENCY_GOAL, 5.0),
+                        "the goal's trajectory reported latency source %d" % self.status.latency_source)
+        self.assertGreater(self.status.replan_latency_ms, 0.0)
         t = self.trajectories[-1]
         self.assertEqual(len(t.joint_names), 12)
         self.assertGreater(len(t.samples), 100)
@@ -238,6 +242,12 @@ class PlannerNodeBadInput(unittest.TestCase):
                         "teleport not in any replan reason: %s" % [s.replan_reason for s in self.statuses[n_status:]])
         self.assertTrue(self.wait_for(lambda s: s.state in (PlannerStatus.STATE_STOPPING, PlannerStatus.STATE_FAILED),
                                       10.0), "walking on towards a goal in collision: %s" % self.status.message)
+        # The stop answered an obstacle update: that is the replanning latency.
+        answered = [s for s in self.statuses[n_status:] if s.plan_id > far_id and "teleported" in s.replan_reason]
+        self.assertTrue(answered and answered[0].latency_source == PlannerStatus.LATENCY_ENVIRONMENT and
+                        answered[0].replan_latency_ms > 0.0,
+                        "the stop after the teleport: %s" % [(s.plan_id, s.latency_source, s.replan_latency_ms)
+                                                             for s in answered])
         time.sleep(0.5)  # let a last trajectory arrive
         # Whatever was sent after the teleport stops short of the crate: the waist ends well away from it.
         for t in self.trajectories:

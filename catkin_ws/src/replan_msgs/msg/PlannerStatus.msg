@@ -5,6 +5,10 @@ uint8 STATE_EXECUTING=2        # a valid plan is being walked
 uint8 STATE_STOPPING=3         # no valid plan: a stop trajectory was sent
 uint8 STATE_GOAL_REACHED=4
 uint8 STATE_FAILED=5           # goal unreachable or invalid
+# What the trajectory of replan_latency_ms answered.
+uint8 LATENCY_NONE=0           # a periodic tick (revalidation, shorter plan, searching on): no latency
+uint8 LATENCY_ENVIRONMENT=1    # an obstacle, point-cloud or floor-zone update: the replanning latency
+uint8 LATENCY_GOAL=2           # a goal, the start signal or the server's rejection: a query for a new walk
 
 Header header
 uint8 state
@@ -13,6 +17,7 @@ string replan_reason           # e.g. "obstacle moved: step 4 collides", "goal c
 string message                 # failures and rejected inputs, human readable
 float64 planning_time_ms       # last planning query
 float64 replan_latency_ms      # last update received -> trajectory published
+uint8 latency_source           # LATENCY_*: what that update was
 uint32 replans
 uint32 failures
 uint64 rejected_inputs

@@ -31,7 +31,8 @@ struct RunResult {
   int steps_executed = 0;
   uint32_t replans = 0;
   uint64_t trajectories_rejected = 0;
-  std::vector<double> replan_latencies_ms;  ///< summarised as replan_latency_ms
+  /// Obstacle, point-cloud and floor-zone update received -> trajectory published: replan_latency_ms.
+  std::vector<double> replan_latencies_ms;
   ControllerSummary controller;
   double final_xy_error = 0.0, final_yaw_error = 0.0;
   // Extras (DESIGN.md allows them).
@@ -46,6 +47,9 @@ struct RunResult {
   uint64_t lockstep_timeouts = 0;  ///< 5 ms boundaries passed without the controller's command (lockstep only)
   double lockstep_from = -1.0;     ///< sim time from which every boundary waited for the controller (-1: never)
   std::vector<std::string> floor_zone_log;
+  /// Goal, start signal or server rejection received -> trajectory published (a query for a new walk, from scratch
+  /// or from the commit point): goal_latency_ms, apart from the replanning latency.
+  std::vector<double> goal_latencies_ms;
 };
 
 /// Nearest-rank percentile, q in [0, 1]; 0 for an empty set.

@@ -357,11 +357,16 @@ void BulletSimNode::onStart(const replan_msgs::StartSignal::ConstPtr& msg) {
 }
 
 void BulletSimNode::onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg) {
-  // A latency sample per new trajectory that answered an update (the planner reports 0 for periodic ones); a
-  // replan that sent nothing leaves the previous latency in the status, which must not be counted again.
+  // A latency sample per new trajectory that answered an update (the planner reports none for periodic ones); a
+  // replan that sent nothing leaves the previous latency in the status, which must not be counted again. The
+  // replanning latency is the environment's; a new goal's query is reported apart.
   if (msg->plan_id != last_plan_id_) {
-    if (msg->replan_latency_ms > 0.0 && std::isfinite(msg->replan_latency_ms))
-      status_.replan_latencies_ms.push_back(msg->replan_latency_ms);
+    if (msg->replan_latency_ms > 0.0 && std::isfinite(msg->replan_latency_ms)) {
+      if (msg->latency_source == replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT)
+        status_.replan_latencies_ms.push_back(msg->replan_latency_ms);
+      else if (msg->latency_source == replan_msgs::PlannerStatus::LATENCY_GOAL)
+        status_.goal_latencies_ms.push_back(msg->replan_latency_ms);
+    }
     last_plan_id_ = msg->plan_id;
   }
   status_.replans = msg->replans;

@@ -232,7 +232,9 @@ class PlannerNode {
       last_positions_.erase(id);
       changed = true;
     }
-    if (changed) tick(teleported ? "obstacle teleported" : "obstacles moved", t_received);
+    if (changed)
+      tick(teleported ? "obstacle teleported" : "obstacles moved", t_received,
+           replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
   }
 
   /// Clouds in a sensor frame go to the map frame through tf. The node subscribes to tf only once such a cloud
@@ -344,7 +346,7 @@ class PlannerNode {
                       non_finite, ins.cells_changed, static_cast<unsigned long>(cloud_points_used_),
                       static_cast<unsigned long>(cloud_points_non_finite_), static_cast<unsigned long>(clouds_waited_),
                       max_tf_wait_ms_, static_cast<unsigned long>(clouds_dropped_));
-    if (ins.cells_changed > 0) tick("point cloud", t_received);
+    if (ins.cells_changed > 0) tick("point cloud", t_received, replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
   }
 
   void setGoal(const Pose2D& goal, double tol_xy, double tol_yaw) {
@@ -352,7 +354,7 @@ class PlannerNode {
     // does not carry a stance planned at the tolerance's edge outside it.
     replanner_->setGoal(goal, tol_xy > 0.0 ? tol_xy : tolerance_xy_, tol_yaw > 0.0 ? tol_yaw : tolerance_yaw_);
     ROS_INFO("planner: new goal (%.2f, %.2f, %.2f)", goal.x, goal.y, goal.yaw);
-    tick("goal changed", wallSeconds());
+    tick("goal changed", wallSeconds(), replan_msgs::PlannerStatus::LATENCY_GOAL);
   }
 
   void onGoal(const replan_msgs::Goal::ConstPtr& msg) {
@@ -402,7 +404,7 @@ class PlannerNode {
     state_time_ = ros::Time::now().toSec() - std::min(std::max(age, 0.0), 2.0);
     if (!started_ && msg->mode != replan_msgs::ControllerState::MODE_IDLE) {
       started_ = true;
-      tick("start", wallSeconds());
+      tick("start", wallSeconds(), replan_msgs::PlannerStatus::LATENCY_GOAL);
     }
   }
 
@@ -416,7 +418,7 @@ class PlannerNode {
     last_message_ = "server rejected trajectory " + std::to_string(msg->trajectory_id) + ": " + msg->reason;
     ROS_WARN("planner: %s", last_message_.c_str());
     replanner_->rejected(msg->trajectory_id);
-    tick("server rejected the last trajectory", wallSeconds());
+    tick("server rejected the last trajectory", wallSeconds(), replan_msgs::PlannerStatus::LATENCY_GOAL);
   }
 
   void onFloorZones(const replan_msgs::FloorZones::ConstPtr& msg) {
@@ -431,7 +433,7 @@ class PlannerNode {
     }
     *zones_ = next;
     last_zones_stamp_ = msg->header.stamp;
-    tick("floor zones changed", wallSeconds());
+    tick("floor zones changed", wallSeconds(), replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
   }
 
   /// The soles' poses from tf (recent, finite, flat on the floor) for the replanner, which plans from rest from
@@ -458,8 +460,10 @@ class PlannerNode {
     }
   }
 
-  /// Revalidates and replans; publishes what the replanner emits.
-  void tick(const std::string& trigger, double t_received = -1.0) {
+  /// Revalidates and replans; publishes what the replanner emits. `t_received`: when the update that triggers it
+  /// arrived (wall clock), `source`: what it was (PlannerStatus::LATENCY_*), for the latency of what it emits.
+  void tick(const std::string& trigger, double t_received = -1.0,
+            uint8_t source = replan_msgs::PlannerStatus::LATENCY_NONE) {
     if (!started_) {
       publishStatus();
       return;
@@ -480,6 +484,7 @@ class PlannerNode {
       // A trajectory from a periodic tick (revalidation, shorter plan) answers no update: report no latency rather
       // than the previous one again, which the run statistics would count once per replan.
       last_latency_ms_ = t_received > 0.0 ? 1e3 * (wallSeconds() - t_received) : 0.0;
+      last_latency_source_ = t_received > 0.0 ? source : static_cast<uint8_t>(replan_msgs::PlannerStatus::LATENCY_NONE);
       publishFootsteps();
       publishVolumes();
     }
@@ -542,6 +547,7 @@ class PlannerNode {
     s.message = last_message_;
     s.planning_time_ms = last_planning_ms_;
     s.replan_latency_ms = last_latency_ms_;
+    s.latency_source = last_latency_source_;
     s.replans = static_cast<uint32_t>(replanner_->replans());
     s.failures = static_cast<uint32_t>(replanner_->failures());
     s.reanchors = static_cast<uint32_t>(replanner_->reanchors());
@@ -597,6 +603,7 @@ class PlannerNode {
   double max_tf_wait_ms_ = 0.0, tf_listening_since_ = 0.0;
   std::string last_reason_, last_message_;
   double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0;
+  uint8_t last_latency_source_ = replan_msgs::PlannerStatus::LATENCY_NONE;
 };
 
 }  // namespace
