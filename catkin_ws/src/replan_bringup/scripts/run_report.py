@@ -157,7 +157,8 @@ def panel_latency(ax, data, run):
         ax.text(0.5, 0.5, "no replan in this run", ha="center", transform=ax.transAxes)
         return
     values = environment + goal
-    bins = np.linspace(0.0, max(values) * 1.05, min(30, max(5, len(values))) + 1)
+    width = max(5.0, max(values) / 60.0)  # ms: 5 ms bins, fewer when a sample is far out
+    bins = np.arange(0.0, max(values) + width, width)
     ax.hist([environment, goal], bins=bins, stacked=True, color=["tab:purple", "tab:gray"],
             label=["obstacle update (%d)" % len(environment), "new goal / start (%d)" % len(goal)])
     ax.set_xlabel("update received -> trajectory published (ms)")
@@ -165,8 +166,8 @@ def panel_latency(ax, data, run):
     ax.legend(fontsize=7)
     if run and "replan_latency_ms" in run:
         r = run["replan_latency_ms"]
-        ax.set_title("Replanning latency (obstacles): p50 %.1f, p95 %.1f, max %.1f ms" % (r["p50"], r["p95"], r["max"]),
-                     fontsize=10)
+        ax.set_title("Replanning latency, obstacle updates:\np50 %.1f, p95 %.1f, max %.1f ms" % (r["p50"], r["p95"],
+                                                                                           r["max"]), fontsize=9)
 
 
 def panel_lateness(ax, data, run):

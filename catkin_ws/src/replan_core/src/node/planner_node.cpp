@@ -38,6 +38,13 @@ double wallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+/// When a message arrived, on the wall clock: roscpp stamps its receipt in ROS time before it waits in the callback
+/// queue (behind a planning query, say), and latencies count from there. Under use_sim_time the wait is measured in
+/// simulated time, which runs at most at real time.
+double receivedWall(const ros::Time& receipt) {
+  return wallSeconds() - std::max(0.0, (ros::Time::now() - receipt).toSec());
+}
+
 class PlannerNode {
  public:
   bool init() {
@@ -189,8 +196,9 @@ class PlannerNode {
     return state_cycle_ + static_cast<int64_t>((ros::Time::now().toSec() - state_time_) / state_dt_);
   }
 
-  void onObstacles(const replan_msgs::Obstacles3D::ConstPtr& msg) {
-    const double t_received = wallSeconds();
+  void onObstacles(const ros::MessageEvent<const replan_msgs::Obstacles3D>& event) {
+    const replan_msgs::Obstacles3D::ConstPtr msg = event.getConstMessage();
+    const double t_received = receivedWall(event.getReceiptTime());
     std::string why;
     if (!checkHeader(msg->header, frame_id_, &last_obstacles_stamp_, &why)) return reject("obstacles_3d", why);
     // All or nothing: an obstacle missing from a frame is removed, so a frame with one bad entry is dropped whole
@@ -261,8 +269,9 @@ class PlannerNode {
         });
   }
 
-  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
-    const double t_received = wallSeconds();
+  void onCloud(const ros::MessageEvent<const sensor_msgs::PointCloud2>& event) {
+    const sensor_msgs::PointCloud2::ConstPtr msg = event.getConstMessage();
+    const double t_received = receivedWall(event.getReceiptTime());
     std::string why;
     if (!checkStamp(msg->header, &last_cloud_stamp_, &why)) return reject("points", why);
     // A flood of clouds must not starve planning: integrate at most max_cloud_rate per second.
@@ -421,7 +430,9 @@ class PlannerNode {
     tick("server rejected the last trajectory", wallSeconds(), replan_msgs::PlannerStatus::LATENCY_GOAL);
   }
 
-  void onFloorZones(const replan_msgs::FloorZones::ConstPtr& msg) {
+  void onFloorZones(const ros::MessageEvent<const replan_msgs::FloorZones>& event) {
+    const replan_msgs::FloorZones::ConstPtr msg = event.getConstMessage();
+    const double t_received = receivedWall(event.getReceiptTime());
     std::string why;
     std::vector<FloorZone> zones;
     if (!checkHeader(msg->header, frame_id_, &last_zones_stamp_, &why) || !floorZonesFromMsg(*msg, &zones, &why)) {
@@ -433,7 +444,7 @@ class PlannerNode {
     }
     *zones_ = next;
     last_zones_stamp_ = msg->header.stamp;
-    tick("floor zones changed", wallSeconds(), replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
+    tick("floor zones changed", t_received, replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
   }
 
   /// The soles' poses from tf (recent, finite, flat on the floor) for the replanner, which plans from rest from
@@ -482,9 +493,13 @@ class PlannerNode {
       trajectoryToMsg(replanner_->trajectory(), o.id, joint_names_, frame_id_, stamp, &msg);
       trajectory_pub_.publish(msg);
       // A trajectory from a periodic tick (revalidation, shorter plan) answers no update: report no latency rather
-      // than the previous one again, which the run statistics would count once per replan.
-      last_latency_ms_ = t_received > 0.0 ? 1e3 * (wallSeconds() - t_received) : 0.0;
-      last_latency_source_ = t_received > 0.0 ? source : static_cast<uint8_t>(replan_msgs::PlannerStatus::LATENCY_NONE);
+      // than the previous one again, which the run statistics would count once per replan. Nor does one from an
+      // environment update that left every step valid: it carries the periodic work that update ran (a shorter
+      // plan, or searching on after a stop, whose stop was the reaction and was counted).
+      const bool answered =
+          t_received > 0.0 && (source != replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT || o.invalid_step >= 0);
+      last_latency_ms_ = answered ? 1e3 * (wallSeconds() - t_received) : 0.0;
+      last_latency_source_ = answered ? source : static_cast<uint8_t>(replan_msgs::PlannerStatus::LATENCY_NONE);
       publishFootsteps();
       publishVolumes();
     }
