@@ -23,3 +23,4 @@ uint32 failures
 uint64 rejected_inputs
 int32 steps_remaining
 uint32 reanchors               # plans from rest that started from the measured stance, off the plan's (drift)
+uint32 preemptions             # optional searches ended early: an obstacle update that changes something waited

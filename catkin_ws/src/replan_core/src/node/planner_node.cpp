@@ -10,6 +10,7 @@
 #include <replan_msgs/PlannerStatus.h>
 #include <replan_msgs/ServerStatus.h>
 #include <replan_msgs/StartSignal.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/buffer.h>
@@ -25,6 +26,7 @@
 #include "replan_core/node/cloud_transform.h"
 #include "replan_core/node/environment_markers.h"
 #include "replan_core/node/measured_soles.h"
+#include "replan_core/node/obstacle_change_watch.h"
 #include "replan_core/node/planner_conversions.h"
 #include "replan_core/node/ros_log_sink.h"
 #include "replan_core/planner/environment_step_checker.h"
@@ -89,6 +91,7 @@ class PlannerNode {
     subs_.push_back(nh_.subscribe("controller/state", 5, &PlannerNode::onControllerState, this));
     subs_.push_back(nh_.subscribe("server/status", 10, &PlannerNode::onServerStatus, this));
     subs_.push_back(nh_.subscribe("obstacles_2d", 5, &PlannerNode::onFloorZones, this));
+    if (preempt_searches_) watchObstacles();
     timer_ = nh_.createTimer(ros::Duration(1.0 / update_rate_), [this](const ros::TimerEvent&) { tick("periodic"); });
     cells_timer_ =
         nh_.createTimer(ros::Duration(1.0 / marker_rate_), [this](const ros::TimerEvent&) { publishCells(); });
@@ -138,6 +141,9 @@ class PlannerNode {
     int replan_horizon = replanner_params_.replan_horizon_steps;
     pnh_.param("measured_stance", measured_stance_, measured_stance_);
     ROS_INFO("planner: ~measured_stance = %s", measured_stance_ ? "true" : "false");
+    pnh_.param("preempt_searches", preempt_searches_, preempt_searches_);
+    ROS_INFO("planner: ~preempt_searches = %s", preempt_searches_ ? "true" : "false");
+    int max_preemptions = replanner_params_.max_search_preemptions;
     bool ok = param("resolution", &resolution_, 0.005, 0.2) && param("update_rate", &update_rate_, 0.5, 100.0) &&
               param("marker_rate", &marker_rate_, 0.1, 30.0) && param("max_cloud_rate", &max_cloud_rate_, 0.1, 100.0) &&
               param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
@@ -153,6 +159,7 @@ class PlannerNode {
               param("committed_steps", &committed, 1, 10) && param("horizon_steps", &horizon, 0, 1000) &&
               param("extend_below", &extend_below, 1, 100) && param("replan_horizon_steps", &replan_horizon, 0, 1000) &&
               param("reaction_budget", &replanner_params_.reaction_budget, 0.0, 10.0) &&
+              param("max_search_preemptions", &max_preemptions, 0, 1000) &&
               param("server_margin", &replanner_params_.server_margin, 0.0, 2.0) &&
               param("max_budget", &replanner_params_.max_budget, 0.01, 60.0) &&
               param("improvement_budget", &replanner_params_.improvement_budget, 0.0, 10.0) &&
@@ -171,6 +178,7 @@ class PlannerNode {
     replanner_params_.horizon_steps = horizon;
     replanner_params_.extend_below = extend_below;
     replanner_params_.replan_horizon_steps = replan_horizon;
+    replanner_params_.max_search_preemptions = max_preemptions;
     std::string error;
     if (!planner_params_.validate(&error) || !replanner_params_.validate(&error) ||
         !measured_params_.validate(&error)) {
@@ -201,6 +209,7 @@ class PlannerNode {
     const double t_received = receivedWall(event.getReceiptTime());
     std::string why;
     if (!checkHeader(msg->header, frame_id_, &last_obstacles_stamp_, &why)) return reject("obstacles_3d", why);
+    obstacle_watch_.taken(msg->header.stamp);  // stamps from here on only grow
     // All or nothing: an obstacle missing from a frame is removed, so a frame with one bad entry is dropped whole
     // rather than taken as "every other obstacle left".
     std::vector<std::pair<ObstacleShape, ObstaclePose>> parsed(msg->obstacles.size());
@@ -471,6 +480,20 @@ class PlannerNode {
     }
   }
 
+  /// A second subscription to obstacles_3d, on a thread of its own, sees a frame that changes something while this
+  /// thread is in a planning query; the replanner's optional searches (a shorter plan, searching on after a stop)
+  /// then end, and the frame's reaction does not wait for their budget.
+  void watchObstacles() {
+    ros::SubscribeOptions so = ros::SubscribeOptions::create<replan_msgs::Obstacles3D>(
+        "obstacles_3d", 5,
+        [this](const replan_msgs::Obstacles3D::ConstPtr& m) { obstacle_watch_.observe(*m, wallSeconds()); },
+        ros::VoidPtr(), &watch_queue_);
+    watch_sub_ = nh_.subscribe(so);
+    watch_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &watch_queue_);
+    watch_spinner_->start();
+    replanner_->setPreemption([this] { return obstacle_watch_.waiting(wallSeconds()); });
+  }
+
   /// Revalidates and replans; publishes what the replanner emits. `t_received`: when the update that triggers it
   /// arrived (wall clock), `source`: what it was (PlannerStatus::LATENCY_*), for the latency of what it emits.
   void tick(const std::string& trigger, double t_received = -1.0,
@@ -566,6 +589,7 @@ class PlannerNode {
     s.replans = static_cast<uint32_t>(replanner_->replans());
     s.failures = static_cast<uint32_t>(replanner_->failures());
     s.reanchors = static_cast<uint32_t>(replanner_->reanchors());
+    s.preemptions = static_cast<uint32_t>(replanner_->preemptions());
     s.rejected_inputs = rejected_inputs_;
     s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
                                                           replanner_->stepInProgress(currentCycle())
@@ -619,6 +643,11 @@ class PlannerNode {
   std::string last_reason_, last_message_;
   double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0;
   uint8_t last_latency_source_ = replan_msgs::PlannerStatus::LATENCY_NONE;
+  bool preempt_searches_ = true;
+  ObstacleChangeWatch obstacle_watch_;
+  ros::CallbackQueue watch_queue_;
+  ros::Subscriber watch_sub_;
+  std::unique_ptr<ros::AsyncSpinner> watch_spinner_;
 };
 
 }  // namespace

@@ -92,6 +92,8 @@ bool ReplannerParameters::validate(std::string* error) const {
     e << "reanchor_max_xy not in [reanchor_xy, 10] m";
   else if (!(reanchor_max_feet_mismatch > 0.0 && reanchor_max_feet_mismatch <= 0.5))
     e << "reanchor_max_feet_mismatch not in (0, 0.5] m";
+  else if (max_search_preemptions < 0 || max_search_preemptions > 1000)
+    e << "max_search_preemptions " << max_search_preemptions << " not in [0, 1000]";
   if (e.tellp() == 0) return true;
   if (error) *error = "replanner parameter " + e.str();
   return false;
@@ -587,6 +589,11 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   const bool reaction = invalid >= 0 && params_.reaction_budget > 0.0 && budget > params_.reaction_budget;
   if (reaction) budget = params_.reaction_budget;
   out.budget_ms = 1e3 * budget;
+  // Neither query answers a change: an update waiting behind it may end it. A search on runs to the end now and
+  // then, or something that never stops moving would keep the robot standing.
+  const bool searching_on = retry && invalid < 0 && !goal_changed;
+  const bool preemptible =
+      preemption_ && (improve || (searching_on && preempted_in_row_ < params_.max_search_preemptions));
   const Stance stance = stanceBefore(u);
   if (budget < kMinBudget) {
     out.message = "no time left before step " + std::to_string(u);
@@ -600,7 +607,10 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     PlannerParameters pp = queryParameters(b, &out);
     pp.improvement_time = improve ? b : std::min(pp.improvement_time, b);
     if (improve) last_improvement_ = clock_();
-    const PlanResult r = FootstepPlanner(checker_, pp).plan(requestFrom(stance, u > 0));
+    const FootstepPlanner planner(checker_, pp);
+    const PlanRequest request = requestFrom(stance, u > 0);
+    const PlanResult r = preemptible ? planner.plan(request, ompl::base::PlannerTerminationCondition(preemption_))
+                                     : planner.plan(request);
     out.replanned = true;
     ++replans_;
     out.plan_status = r.status;
@@ -610,6 +620,18 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     return r;
   };
   PlanResult plan = query(budget);
+  out.preempted = preemptible && preemption_();
+  if (out.preempted) ++preemptions_;
+  if (searching_on) {
+    if (out.preempted && plan.status != PlanStatus::kSolved) {
+      ++preempted_in_row_;
+      out.message =
+          "searching on: preempted by an environment update (" + std::to_string(preempted_in_row_) + " in a row)";
+      out.search_pending = true;
+      return finish();
+    }
+    preempted_in_row_ = 0;
+  }
   if (improve) {
     if (plan.status != PlanStatus::kSolved || plan.cost > params_.shorter_plan_ratio * remainingCost(u)) {
       out.reason.clear();  // nothing better: nothing happened

@@ -223,6 +223,10 @@ TEST(ReplannerParameters, RejectsOutOfRangeValues) {
   p.reaction_budget = -0.01;
   EXPECT_FALSE(p.validate(&error));
   EXPECT_NE(error.find("reaction_budget"), std::string::npos);
+  p = ReplannerParameters();
+  p.max_search_preemptions = -1;
+  EXPECT_FALSE(p.validate(&error));
+  EXPECT_NE(error.find("max_search_preemptions"), std::string::npos);
 }
 
 // The reaction to an invalid step: a query of reaction_budget; finding nothing (here: a wall across the floor, no
@@ -306,6 +310,91 @@ TEST_F(ReplannerTest, AReactionThatFindsNothingStopsAfterTheValidStepsAndSearche
     EXPECT_EQ(stops[0][i].pose.x, stops[1][i].pose.x);
     EXPECT_EQ(stops[0][i].pose.y, stops[1][i].pose.y);
   }
+}
+
+// An environment update waiting (the preemption says so) ends a search on after a stop, without a failure and with
+// the search still pending, but never the reaction itself; after max_search_preemptions in a row a search runs to
+// its end, so that something that never stops moving cannot keep the robot standing.
+TEST_F(ReplannerTest, ASearchOnIsPreemptedByAWaitingUpdateButNotTheReactionNorForever) {
+  planner_.max_iterations = 2000;
+  params_.max_search_preemptions = 2;
+  replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
+  bool waiting = false;
+  int polled = 0;
+  replanner_->setPreemption([&] {
+    ++polled;
+    return waiting;
+  });
+  Footstep l, r;
+  stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
+  replanner_->setStance(l, r);
+  replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  EXPECT_EQ(polled, 0);  // a plan for a new goal answers the goal: never preempted
+  const int64_t k = replanner_->trajectory().timing[1].swing_begin + 10;
+  const int u = replanner_->firstUncommitted(k);
+  const double x = std::max(step(u + 1).pose.x, step(u).pose.x) + 0.15;
+  checker_->boxes.push_back(block(x, -3.0, x + 0.1, 3.0, 2.0));
+  waiting = true;  // another update is already waiting: the reaction goes out all the same
+  const ReplanOutcome o = replanner_->update(k, "obstacle moved");
+  ASSERT_TRUE(o.emitted) << o.message;
+  EXPECT_TRUE(o.stop);
+  EXPECT_FALSE(o.preempted);
+  EXPECT_EQ(polled, 0);
+  const uint64_t failures = replanner_->failures();
+  for (int i = 1; i <= 2; ++i) {
+    const ReplanOutcome again = replanner_->update(k + 2 * i, "search pending");
+    EXPECT_TRUE(again.replanned);
+    EXPECT_TRUE(again.preempted);
+    EXPECT_TRUE(again.search_pending);
+    EXPECT_FALSE(again.emitted);
+    EXPECT_NE(again.message.find("preempted"), std::string::npos) << again.message;
+    EXPECT_EQ(replanner_->failures(), failures);
+    EXPECT_EQ(replanner_->preemptions(), static_cast<uint64_t>(i));
+    EXPECT_EQ(replanner_->state(), ReplannerState::kStopping);
+  }
+  // Two in a row: the next search runs to its end although an update still waits; it finds nothing (the wall).
+  polled = 0;
+  const ReplanOutcome full = replanner_->update(k + 6, "search pending");
+  EXPECT_TRUE(full.replanned);
+  EXPECT_FALSE(full.preempted);
+  EXPECT_EQ(polled, 0);
+  EXPECT_EQ(replanner_->failures(), failures + 1);
+  EXPECT_FALSE(full.search_pending);
+  // The count starts again: preemptible again.
+  EXPECT_TRUE(replanner_->update(k + 8, "search pending").preempted);
+  // Nothing waits and the wall is gone: the search on splices the way on into the stop.
+  waiting = false;
+  checker_->boxes.pop_back();
+  const ReplanOutcome on = replanner_->update(k + 10, "periodic");
+  ASSERT_TRUE(on.emitted) << on.message;
+  EXPECT_FALSE(on.stop);
+  EXPECT_FALSE(on.preempted);
+  EXPECT_EQ(replanner_->state(), ReplannerState::kExecuting);
+  EXPECT_EQ(replanner_->preemptions(), 3u);
+}
+
+// A search for a shorter plan is optional: a waiting update ends it and nothing is sent.
+TEST_F(ReplannerTest, ASearchForAShorterPlanIsPreemptedByAWaitingUpdate) {
+  params_.improvement_budget = 0.05;
+  params_.improvement_period = 0.1;
+  replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
+  bool waiting = true;
+  replanner_->setPreemption([&] { return waiting; });
+  Footstep l, r;
+  stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
+  replanner_->setStance(l, r);
+  replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  const uint32_t id = replanner_->trajectoryId();
+  clock_ = 1.0;
+  const ReplanOutcome o = replanner_->update(replanner_->trajectory().timing[0].swing_begin, "periodic");
+  EXPECT_TRUE(o.replanned);
+  EXPECT_TRUE(o.preempted);
+  EXPECT_FALSE(o.emitted);
+  EXPECT_EQ(replanner_->trajectoryId(), id);
+  EXPECT_EQ(replanner_->state(), ReplannerState::kExecuting);
+  EXPECT_EQ(replanner_->failures(), 0u);
 }
 
 // A replan's trajectory walks at most replan_horizon_steps uncommitted steps (its splice is part of the reaction

@@ -67,6 +67,9 @@ struct ReplannerParameters {
   /// m: a measured stance whose feet disagree by more than this with the model's placement of one foot relative to
   /// the other is not a drift of the stance the controller holds, and is not used (see StanceOffset::feet_mismatch).
   double reanchor_max_feet_mismatch = 0.05;
+  /// A search on after a stop that was preempted this many times in a row (setPreemption) runs its next query to
+  /// the end, so that it cannot starve while something keeps moving (0: searches on are never preempted).
+  int max_search_preemptions = 5;
   bool validate(std::string* error) const;
 };
 
@@ -104,6 +107,9 @@ struct ReplanOutcome {
   bool search_pending = false;
   /// Planning from rest re-anchored the model's stance on the measured one (`reason` says by how much).
   bool reanchored = false;
+  /// The query ended early: an environment update was waiting (setPreemption). A search on that found nothing goes
+  /// on after it (search_pending), and no failure is counted.
+  bool preempted = false;
 };
 
 class Replanner {
@@ -126,6 +132,11 @@ class Replanner {
   /// A new goal (feet centre); the next update() plans towards it.
   void setGoal(const Pose2D& goal, double tolerance_xy, double tolerance_yaw);
   void clearGoal();
+  /// Polled by the queries that answer no invalid step (a search for a shorter plan, a search on after a stop):
+  /// true ends them, so that an environment update waiting behind them is not delayed by their whole budget. It runs
+  /// on the thread of update() at every planner iteration: it must be cheap (an atomic load), and may be empty.
+  using Preemption = std::function<bool()>;
+  void setPreemption(Preemption preemption) { preemption_ = std::move(preemption); }
   /// Revalidates, replans if needed, and emits. `k_now`: the controller's current cycle (an estimate).
   ReplanOutcome update(int64_t k_now, const std::string& trigger);
   /// The server accepted trajectory `id`: the controller now plays it. Rejections fall back to the last one accepted.
@@ -158,6 +169,8 @@ class Replanner {
   uint64_t reanchors() const { return reanchors_; }
   /// Measured stances that were off the model but not believed (reanchor_max_xy, reanchor_max_feet_mismatch).
   uint64_t measurementsRefused() const { return measurements_refused_; }
+  /// Queries that ended early for an environment update (setPreemption).
+  uint64_t preemptions() const { return preemptions_; }
 
  private:
   struct Stance {
@@ -233,6 +246,9 @@ class Replanner {
   ReplannerState state_ = ReplannerState::kIdle;
   bool current_is_stop_ = false;
   double last_improvement_ = -1e9;
+  Preemption preemption_;
+  int preempted_in_row_ = 0;  // searches on since the last one that ran to the end
+  uint64_t preemptions_ = 0;
   uint64_t replans_ = 0, failures_ = 0, own_check_rejections_ = 0, reanchors_ = 0, measurements_refused_ = 0;
 };
 
