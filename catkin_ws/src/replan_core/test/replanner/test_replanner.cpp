@@ -32,6 +32,14 @@ class ReplannerTest : public ::testing::Test {
     stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
     replanner_->setStance(l, r);
   }
+  // A new replanner with the fixture's (maybe changed) parameters, standing at the origin, its goal 3 m ahead.
+  void restart() {
+    replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
+    Footstep l, r;
+    stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
+    replanner_->setStance(l, r);
+    replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+  }
   // The landing of trajectory step j.
   const Footstep& step(int j) const { return replanner_->trajectory().footsteps[static_cast<size_t>(j) + 2]; }
   // Feet centre after the whole plan: the trajectory's steps, then the pending ones beyond the gait horizon.
@@ -237,11 +245,7 @@ TEST_F(ReplannerTest, AReactionThatFindsNothingStopsAfterTheValidStepsAndSearche
   planner_.max_iterations = 2000;  // a bounded search: the same steps in both runs below
   std::vector<std::vector<Footstep>> stops;
   for (int run = 0; run < 2; ++run) {
-    replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
-    Footstep l, r;
-    stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
-    replanner_->setStance(l, r);
-    replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+    restart();
     ASSERT_TRUE(replanner_->update(0, "").emitted);
     const LowerBodyTrajectory before = replanner_->trajectory();
     const std::vector<int> actions_before = replanner_->actions();
@@ -318,17 +322,13 @@ TEST_F(ReplannerTest, AReactionThatFindsNothingStopsAfterTheValidStepsAndSearche
 TEST_F(ReplannerTest, ASearchOnIsPreemptedByAWaitingUpdateButNotTheReactionNorForever) {
   planner_.max_iterations = 2000;
   params_.max_search_preemptions = 2;
-  replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
+  restart();
   bool waiting = false;
   int polled = 0;
   replanner_->setPreemption([&] {
     ++polled;
     return waiting;
   });
-  Footstep l, r;
-  stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
-  replanner_->setStance(l, r);
-  replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
   ASSERT_TRUE(replanner_->update(0, "").emitted);
   EXPECT_EQ(polled, 0);  // a plan for a new goal answers the goal: never preempted
   const int64_t k = replanner_->trajectory().timing[1].swing_begin + 10;
@@ -378,13 +378,8 @@ TEST_F(ReplannerTest, ASearchOnIsPreemptedByAWaitingUpdateButNotTheReactionNorFo
 TEST_F(ReplannerTest, ASearchForAShorterPlanIsPreemptedByAWaitingUpdate) {
   params_.improvement_budget = 0.05;
   params_.improvement_period = 0.1;
-  replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
-  bool waiting = true;
-  replanner_->setPreemption([&] { return waiting; });
-  Footstep l, r;
-  stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
-  replanner_->setStance(l, r);
-  replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+  restart();
+  replanner_->setPreemption([] { return true; });
   ASSERT_TRUE(replanner_->update(0, "").emitted);
   const uint32_t id = replanner_->trajectoryId();
   clock_ = 1.0;
