@@ -30,8 +30,8 @@ reaction_budget: 0.025           # s, first query once a step became invalid, [0
                                  # steps, then feet together) is sent at once and the search goes on (0: off)
 preempt_searches: true           # an obstacle frame that changes something, arriving during a search for a shorter
                                  # plan or a search on after a stop, ends that search: its reaction does not wait
-max_search_preemptions: 5        # a search on preempted this often in a row runs its next query to the end, so that
-                                 # something that keeps moving cannot keep the robot standing, [0, 1000] (0: never)
+max_search_preemption: 1.0       # s: searches on preempted this long in a row, the next runs to its end, so that
+                                 # something that keeps moving cannot keep the robot standing, [0, 60] (0: never)
 server_margin: 0.30              # s between sending a trajectory and its first sample, [0, 2]; covers generation,
                                   # transport and validation of a long trajectory on a loaded machine
 max_budget: 1.0                  # s, planning budget cap, [0.01, 60]

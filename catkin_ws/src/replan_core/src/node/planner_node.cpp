@@ -143,7 +143,6 @@ class PlannerNode {
     ROS_INFO("planner: ~measured_stance = %s", measured_stance_ ? "true" : "false");
     pnh_.param("preempt_searches", preempt_searches_, preempt_searches_);
     ROS_INFO("planner: ~preempt_searches = %s", preempt_searches_ ? "true" : "false");
-    int max_preemptions = replanner_params_.max_search_preemptions;
     bool ok = param("resolution", &resolution_, 0.005, 0.2) && param("update_rate", &update_rate_, 0.5, 100.0) &&
               param("marker_rate", &marker_rate_, 0.1, 30.0) && param("max_cloud_rate", &max_cloud_rate_, 0.1, 100.0) &&
               param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
@@ -159,7 +158,7 @@ class PlannerNode {
               param("committed_steps", &committed, 1, 10) && param("horizon_steps", &horizon, 0, 1000) &&
               param("extend_below", &extend_below, 1, 100) && param("replan_horizon_steps", &replan_horizon, 0, 1000) &&
               param("reaction_budget", &replanner_params_.reaction_budget, 0.0, 10.0) &&
-              param("max_search_preemptions", &max_preemptions, 0, 1000) &&
+              param("max_search_preemption", &replanner_params_.max_search_preemption, 0.0, 60.0) &&
               param("server_margin", &replanner_params_.server_margin, 0.0, 2.0) &&
               param("max_budget", &replanner_params_.max_budget, 0.01, 60.0) &&
               param("improvement_budget", &replanner_params_.improvement_budget, 0.0, 10.0) &&
@@ -178,7 +177,6 @@ class PlannerNode {
     replanner_params_.horizon_steps = horizon;
     replanner_params_.extend_below = extend_below;
     replanner_params_.replan_horizon_steps = replan_horizon;
-    replanner_params_.max_search_preemptions = max_preemptions;
     std::string error;
     if (!planner_params_.validate(&error) || !replanner_params_.validate(&error) ||
         !measured_params_.validate(&error)) {

@@ -92,8 +92,8 @@ bool ReplannerParameters::validate(std::string* error) const {
     e << "reanchor_max_xy not in [reanchor_xy, 10] m";
   else if (!(reanchor_max_feet_mismatch > 0.0 && reanchor_max_feet_mismatch <= 0.5))
     e << "reanchor_max_feet_mismatch not in (0, 0.5] m";
-  else if (max_search_preemptions < 0 || max_search_preemptions > 1000)
-    e << "max_search_preemptions " << max_search_preemptions << " not in [0, 1000]";
+  else if (!(max_search_preemption >= 0.0 && max_search_preemption <= 60.0))
+    e << "max_search_preemption not in [0, 60] s";
   if (e.tellp() == 0) return true;
   if (error) *error = "replanner parameter " + e.str();
   return false;
@@ -593,7 +593,9 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   // then, or something that never stops moving would keep the robot standing.
   const bool searching_on = retry && invalid < 0 && !goal_changed;
   const bool preemptible =
-      preemption_ && (improve || (searching_on && preempted_in_row_ < params_.max_search_preemptions));
+      preemption_ && (improve || (searching_on && (preempted_in_row_ == 0
+                                                       ? params_.max_search_preemption > 0.0
+                                                       : clock_() - preempted_since_ < params_.max_search_preemption)));
   const Stance stance = stanceBefore(u);
   if (budget < kMinBudget) {
     out.message = "no time left before step " + std::to_string(u);
@@ -624,7 +626,7 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   if (out.preempted) ++preemptions_;
   if (searching_on) {
     if (out.preempted && plan.status != PlanStatus::kSolved) {
-      ++preempted_in_row_;
+      if (preempted_in_row_++ == 0) preempted_since_ = t0;
       out.message =
           "searching on: preempted by an environment update (" + std::to_string(preempted_in_row_) + " in a row)";
       out.search_pending = true;
@@ -633,7 +635,10 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
     preempted_in_row_ = 0;
   }
   if (improve) {
-    if (plan.status != PlanStatus::kSolved || plan.cost > params_.shorter_plan_ratio * remainingCost(u)) {
+    // Preempted, a shorter plan found is dropped too: its splice would delay the waiting update, which may
+    // invalidate it, and the next search for a shorter plan comes soon.
+    if (plan.status != PlanStatus::kSolved || out.preempted ||
+        plan.cost > params_.shorter_plan_ratio * remainingCost(u)) {
       out.reason.clear();  // nothing better: nothing happened
       return finish();
     }

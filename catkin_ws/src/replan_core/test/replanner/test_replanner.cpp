@@ -232,9 +232,9 @@ TEST(ReplannerParameters, RejectsOutOfRangeValues) {
   EXPECT_FALSE(p.validate(&error));
   EXPECT_NE(error.find("reaction_budget"), std::string::npos);
   p = ReplannerParameters();
-  p.max_search_preemptions = -1;
+  p.max_search_preemption = -1.0;
   EXPECT_FALSE(p.validate(&error));
-  EXPECT_NE(error.find("max_search_preemptions"), std::string::npos);
+  EXPECT_NE(error.find("max_search_preemption"), std::string::npos);
 }
 
 // The reaction to an invalid step: a query of reaction_budget; finding nothing (here: a wall across the floor, no
@@ -317,11 +317,12 @@ TEST_F(ReplannerTest, AReactionThatFindsNothingStopsAfterTheValidStepsAndSearche
 }
 
 // An environment update waiting (the preemption says so) ends a search on after a stop, without a failure and with
-// the search still pending, but never the reaction itself; after max_search_preemptions in a row a search runs to
-// its end, so that something that never stops moving cannot keep the robot standing.
+// the search still pending, but never the reaction itself; once searches have been preempted for
+// max_search_preemption in a row, one runs to its end, so that something that never stops moving cannot keep the
+// robot standing.
 TEST_F(ReplannerTest, ASearchOnIsPreemptedByAWaitingUpdateButNotTheReactionNorForever) {
   planner_.max_iterations = 2000;
-  params_.max_search_preemptions = 2;
+  params_.max_search_preemption = 0.5;
   restart();
   bool waiting = false;
   int polled = 0;
@@ -343,6 +344,7 @@ TEST_F(ReplannerTest, ASearchOnIsPreemptedByAWaitingUpdateButNotTheReactionNorFo
   EXPECT_EQ(polled, 0);
   const uint64_t failures = replanner_->failures();
   for (int i = 1; i <= 2; ++i) {
+    clock_ = 0.3 * (i - 1);  // 0.3 s after the first preemption: within max_search_preemption
     const ReplanOutcome again = replanner_->update(k + 2 * i, "search pending");
     EXPECT_TRUE(again.replanned);
     EXPECT_TRUE(again.preempted);
@@ -353,7 +355,9 @@ TEST_F(ReplannerTest, ASearchOnIsPreemptedByAWaitingUpdateButNotTheReactionNorFo
     EXPECT_EQ(replanner_->preemptions(), static_cast<uint64_t>(i));
     EXPECT_EQ(replanner_->state(), ReplannerState::kStopping);
   }
-  // Two in a row: the next search runs to its end although an update still waits; it finds nothing (the wall).
+  // 0.6 s of preemptions: the next search runs to its end although an update still waits; it finds nothing (the
+  // wall).
+  clock_ = 0.6;
   polled = 0;
   const ReplanOutcome full = replanner_->update(k + 6, "search pending");
   EXPECT_TRUE(full.replanned);
@@ -362,6 +366,7 @@ TEST_F(ReplannerTest, ASearchOnIsPreemptedByAWaitingUpdateButNotTheReactionNorFo
   EXPECT_EQ(replanner_->failures(), failures + 1);
   EXPECT_FALSE(full.search_pending);
   // The count starts again: preemptible again.
+  clock_ = 0.7;
   EXPECT_TRUE(replanner_->update(k + 8, "search pending").preempted);
   // Nothing waits and the wall is gone: the search on splices the way on into the stop.
   waiting = false;

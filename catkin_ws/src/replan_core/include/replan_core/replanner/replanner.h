@@ -67,9 +67,11 @@ struct ReplannerParameters {
   /// m: a measured stance whose feet disagree by more than this with the model's placement of one foot relative to
   /// the other is not a drift of the stance the controller holds, and is not used (see StanceOffset::feet_mismatch).
   double reanchor_max_feet_mismatch = 0.05;
-  /// A search on after a stop that was preempted this many times in a row (setPreemption) runs its next query to
-  /// the end, so that it cannot starve while something keeps moving (0: searches on are never preempted).
-  int max_search_preemptions = 5;
+  /// s: once the searches on after a stop have been preempted (setPreemption) for this long in a row, the next one
+  /// runs to its end, so that the search cannot starve while something keeps moving (0: never preempted). While an
+  /// obstacle slides into the path for a moment the searches give way to its updates; the one that runs to the end
+  /// delays the reactions behind it by its budget.
+  double max_search_preemption = 1.0;
   bool validate(std::string* error) const;
 };
 
@@ -247,7 +249,8 @@ class Replanner {
   bool current_is_stop_ = false;
   double last_improvement_ = -1e9;
   Preemption preemption_;
-  int preempted_in_row_ = 0;  // searches on since the last one that ran to the end
+  int preempted_in_row_ = 0;      // searches on preempted since the last one that ran to the end
+  double preempted_since_ = 0.0;  // clock_() of the first of them
   uint64_t preemptions_ = 0;
   uint64_t replans_ = 0, failures_ = 0, own_check_rejections_ = 0, reanchors_ = 0, measurements_refused_ = 0;
 };
