@@ -32,6 +32,14 @@ class ReplannerTest : public ::testing::Test {
     stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
     replanner_->setStance(l, r);
   }
+  // A new replanner with the fixture's (maybe changed) parameters, standing at the origin, its goal 3 m ahead.
+  void restart() {
+    replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
+    Footstep l, r;
+    stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
+    replanner_->setStance(l, r);
+    replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+  }
   // The landing of trajectory step j.
   const Footstep& step(int j) const { return replanner_->trajectory().footsteps[static_cast<size_t>(j) + 2]; }
   // Feet centre after the whole plan: the trajectory's steps, then the pending ones beyond the gait horizon.
@@ -223,6 +231,10 @@ TEST(ReplannerParameters, RejectsOutOfRangeValues) {
   p.reaction_budget = -0.01;
   EXPECT_FALSE(p.validate(&error));
   EXPECT_NE(error.find("reaction_budget"), std::string::npos);
+  p = ReplannerParameters();
+  p.max_search_preemption = -1.0;
+  EXPECT_FALSE(p.validate(&error));
+  EXPECT_NE(error.find("max_search_preemption"), std::string::npos);
 }
 
 // The reaction to an invalid step: a query of reaction_budget; finding nothing (here: a wall across the floor, no
@@ -233,11 +245,7 @@ TEST_F(ReplannerTest, AReactionThatFindsNothingStopsAfterTheValidStepsAndSearche
   planner_.max_iterations = 2000;  // a bounded search: the same steps in both runs below
   std::vector<std::vector<Footstep>> stops;
   for (int run = 0; run < 2; ++run) {
-    replanner_ = std::make_unique<Replanner>(checker_, generator_, planner_, params_, [this] { return clock_; });
-    Footstep l, r;
-    stanceAround(Pose2D(0, 0, 0), 0.19, &l, &r);
-    replanner_->setStance(l, r);
-    replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+    restart();
     ASSERT_TRUE(replanner_->update(0, "").emitted);
     const LowerBodyTrajectory before = replanner_->trajectory();
     const std::vector<int> actions_before = replanner_->actions();
@@ -306,6 +314,87 @@ TEST_F(ReplannerTest, AReactionThatFindsNothingStopsAfterTheValidStepsAndSearche
     EXPECT_EQ(stops[0][i].pose.x, stops[1][i].pose.x);
     EXPECT_EQ(stops[0][i].pose.y, stops[1][i].pose.y);
   }
+}
+
+// An environment update waiting (the preemption says so) ends a search on after a stop, without a failure and with
+// the search still pending, but never the reaction itself; once searches have been preempted for
+// max_search_preemption in a row, one runs to its end, so that something that never stops moving cannot keep the
+// robot standing.
+TEST_F(ReplannerTest, ASearchOnIsPreemptedByAWaitingUpdateButNotTheReactionNorForever) {
+  planner_.max_iterations = 2000;
+  params_.max_search_preemption = 0.5;
+  restart();
+  bool waiting = false;
+  int polled = 0;
+  replanner_->setPreemption([&] {
+    ++polled;
+    return waiting;
+  });
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  EXPECT_EQ(polled, 0);  // a plan for a new goal answers the goal: never preempted
+  const int64_t k = replanner_->trajectory().timing[1].swing_begin + 10;
+  const int u = replanner_->firstUncommitted(k);
+  const double x = std::max(step(u + 1).pose.x, step(u).pose.x) + 0.15;
+  checker_->boxes.push_back(block(x, -3.0, x + 0.1, 3.0, 2.0));
+  waiting = true;  // another update is already waiting: the reaction goes out all the same
+  const ReplanOutcome o = replanner_->update(k, "obstacle moved");
+  ASSERT_TRUE(o.emitted) << o.message;
+  EXPECT_TRUE(o.stop);
+  EXPECT_FALSE(o.preempted);
+  EXPECT_EQ(polled, 0);
+  const uint64_t failures = replanner_->failures();
+  for (int i = 1; i <= 2; ++i) {
+    clock_ = 0.3 * (i - 1);  // 0.3 s after the first preemption: within max_search_preemption
+    const ReplanOutcome again = replanner_->update(k + 2 * i, "search pending");
+    EXPECT_TRUE(again.replanned);
+    EXPECT_TRUE(again.preempted);
+    EXPECT_TRUE(again.search_pending);
+    EXPECT_FALSE(again.emitted);
+    EXPECT_NE(again.message.find("preempted"), std::string::npos) << again.message;
+    EXPECT_EQ(replanner_->failures(), failures);
+    EXPECT_EQ(replanner_->preemptions(), static_cast<uint64_t>(i));
+    EXPECT_EQ(replanner_->state(), ReplannerState::kStopping);
+  }
+  // 0.6 s of preemptions: the next search runs to its end although an update still waits; it finds nothing (the
+  // wall).
+  clock_ = 0.6;
+  polled = 0;
+  const ReplanOutcome full = replanner_->update(k + 6, "search pending");
+  EXPECT_TRUE(full.replanned);
+  EXPECT_FALSE(full.preempted);
+  EXPECT_EQ(polled, 0);
+  EXPECT_EQ(replanner_->failures(), failures + 1);
+  EXPECT_FALSE(full.search_pending);
+  // The count starts again: preemptible again.
+  clock_ = 0.7;
+  EXPECT_TRUE(replanner_->update(k + 8, "search pending").preempted);
+  // Nothing waits and the wall is gone: the search on splices the way on into the stop.
+  waiting = false;
+  checker_->boxes.pop_back();
+  const ReplanOutcome on = replanner_->update(k + 10, "periodic");
+  ASSERT_TRUE(on.emitted) << on.message;
+  EXPECT_FALSE(on.stop);
+  EXPECT_FALSE(on.preempted);
+  EXPECT_EQ(replanner_->state(), ReplannerState::kExecuting);
+  EXPECT_EQ(replanner_->preemptions(), 3u);
+}
+
+// A search for a shorter plan is optional: a waiting update ends it and nothing is sent.
+TEST_F(ReplannerTest, ASearchForAShorterPlanIsPreemptedByAWaitingUpdate) {
+  params_.improvement_budget = 0.05;
+  params_.improvement_period = 0.1;
+  restart();
+  replanner_->setPreemption([] { return true; });
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  const uint32_t id = replanner_->trajectoryId();
+  clock_ = 1.0;
+  const ReplanOutcome o = replanner_->update(replanner_->trajectory().timing[0].swing_begin, "periodic");
+  EXPECT_TRUE(o.replanned);
+  EXPECT_TRUE(o.preempted);
+  EXPECT_FALSE(o.emitted);
+  EXPECT_EQ(replanner_->trajectoryId(), id);
+  EXPECT_EQ(replanner_->state(), ReplannerState::kExecuting);
+  EXPECT_EQ(replanner_->failures(), 0u);
 }
 
 // A replan's trajectory walks at most replan_horizon_steps uncommitted steps (its splice is part of the reaction
