@@ -327,11 +327,17 @@ class PlannerNode {
   void onCloudTransformFailed(const sensor_msgs::PointCloud2::ConstPtr& msg,
                               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
     waitedSince(msg);
+    // Pushed out of the wait by newer clouds (tf lags, or this thread was busy): newer data supersedes it, as with
+    // the rate limit. A drop, not bad input: a frame tf never knows is rejected on arrival (lookupSensorPose).
+    if (reason == tf2_ros::filter_failure_reasons::Unknown) {
+      ++clouds_replaced_;
+      return;
+    }
     const std::string frame =
         "'" + msg->header.frame_id + "' to '" + frame_id_ + "' at " + std::to_string(msg->header.stamp.toSec()) + " s";
     reject("points", reason == tf2_ros::filter_failure_reasons::OutTheBack
                          ? "no transform from " + frame + ": older than tf's buffer"
-                         : "no transform from " + frame + " before newer clouds replaced it");
+                         : "no transform from " + frame + ": " + "empty frame_id");
   }
 
   void integrateCloud(const sensor_msgs::PointCloud2& msg, const Eigen::Isometry3d& map_from_sensor,
@@ -357,11 +363,12 @@ class PlannerNode {
     ROS_INFO_THROTTLE(10.0,
                       "planner: clouds: %lu integrated (last: %zu points, %zu used, %zu non-finite dropped, %zu cells "
                       "changed; %lu points used in all, %lu non-finite dropped), %lu waited for tf (at most %.1f ms), "
-                      "%lu over ~max_cloud_rate dropped",
+                      "%lu over ~max_cloud_rate dropped, %lu replaced by newer ones while waiting for tf",
                       static_cast<unsigned long>(clouds_integrated_), ins.points_in + non_finite, ins.points_used,
                       non_finite, ins.cells_changed, static_cast<unsigned long>(cloud_points_used_),
                       static_cast<unsigned long>(cloud_points_non_finite_), static_cast<unsigned long>(clouds_waited_),
-                      max_tf_wait_ms_, static_cast<unsigned long>(clouds_dropped_));
+                      max_tf_wait_ms_, static_cast<unsigned long>(clouds_dropped_),
+                      static_cast<unsigned long>(clouds_replaced_));
     if (ins.cells_changed > 0) tick("point cloud", t_received, replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
   }
 
@@ -635,7 +642,8 @@ class PlannerNode {
   double state_dt_ = 0.005, state_time_ = 0.0;  // ROS time (s) at which the last controller state was current
   uint8_t state_mode_ = 0;
   uint64_t rejected_inputs_ = 0, teleports_ = 0, clouds_dropped_ = 0, server_rejections_ = 0, cells_revision_ = ~0ULL;
-  uint64_t clouds_integrated_ = 0, clouds_waited_ = 0, cloud_points_used_ = 0, cloud_points_non_finite_ = 0;
+  uint64_t clouds_integrated_ = 0, clouds_waited_ = 0, clouds_replaced_ = 0, cloud_points_used_ = 0,
+           cloud_points_non_finite_ = 0;
   std::map<const sensor_msgs::PointCloud2*, double> waiting_since_;  // wall time each cloud waiting for tf arrived
   double max_tf_wait_ms_ = 0.0, tf_listening_since_ = 0.0;
   std::string last_reason_, last_message_;
