@@ -10,6 +10,9 @@ rest_base_continuity_tolerance: 0.5 # m, free-flyer position at k0 of a walk fro
                                    # last sample, both in double support), [base_continuity_tolerance, 5]: the
                                    # planner re-anchors a walk from rest on where the robot really stands; the joints
                                    # still continue within continuity_tolerance
+base_orientation_continuity_tolerance: 0.02 # rad, free-flyer orientation at k0 while walking, (0, 0.5]
+rest_base_orientation_tolerance: 0.5 # rad, free-flyer orientation at k0 of a walk from rest,
+                                   # [base_orientation_continuity_tolerance, pi]
 limit_tolerance: 1.0e-6            # rad beyond the URDF limits still accepted, [0, 0.1]
 rest_samples: 20                   # the last samples that must be at rest, [2, 2000]
 rest_joint_velocity: 0.01          # rad/s over those samples, (0, 1]

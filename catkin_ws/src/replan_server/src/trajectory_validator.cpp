@@ -44,6 +44,11 @@ bool ValidatorConfig::validate(std::string* error) const {
     return fail("base_continuity_tolerance must be in (0, 0.5] m");
   if (!(rest_base_continuity_tolerance >= base_continuity_tolerance && rest_base_continuity_tolerance <= 5.0))
     return fail("rest_base_continuity_tolerance must be in [base_continuity_tolerance, 5] m");
+  if (!(base_orientation_continuity_tolerance > 0.0 && base_orientation_continuity_tolerance <= 0.5))
+    return fail("base_orientation_continuity_tolerance must be in (0, 0.5] rad");
+  if (!(rest_base_orientation_tolerance >= base_orientation_continuity_tolerance &&
+        rest_base_orientation_tolerance <= M_PI))
+    return fail("rest_base_orientation_tolerance must be in [base_orientation_continuity_tolerance, pi] rad");
   if (!(limit_tolerance >= 0.0 && limit_tolerance <= 0.1)) return fail("limit_tolerance must be in [0, 0.1] rad");
   if (rest_samples < 2 || rest_samples > 2000) return fail("rest_samples must be in [2, 2000]");
   if (!(rest_joint_velocity > 0.0 && rest_joint_velocity <= 1.0))
@@ -150,20 +155,29 @@ ValidationResult TrajectoryValidator::continuity(const TrajectoryCandidate& t,
     return {Verdict::kDiscontinuous, os.str()};
   }
   const double base_gap = (next.base_position - old.base_position).norm();
-  if (base_gap <= config_.base_continuity_tolerance) return {};
+  const double turn = next.base_orientation.angularDistance(old.base_orientation);
+  if (base_gap <= config_.base_continuity_tolerance && turn <= config_.base_orientation_continuity_tolerance) return {};
   // The controller holds a rest posture at k0 and the new trajectory starts from double support: a walk from rest.
   const bool from_rest = k0 >= buffer.endIndex() - 1 && old.support == 0 && next.support == 0;
-  if (from_rest && base_gap <= config_.rest_base_continuity_tolerance) {
-    os << "a walk from rest re-anchored: at k0 = " << k0 << " the base starts " << base_gap
-       << " m from the held posture (tolerance " << config_.rest_base_continuity_tolerance << ")";
-    ValidationResult r{Verdict::kAccepted, os.str()};
-    r.reanchored = true;
-    return r;
+  const double max_gap = from_rest ? config_.rest_base_continuity_tolerance : config_.base_continuity_tolerance;
+  const double max_turn =
+      from_rest ? config_.rest_base_orientation_tolerance : config_.base_orientation_continuity_tolerance;
+  const char* when = from_rest ? " from rest" : " while walking";
+  if (base_gap > max_gap) {
+    os << "at k0 = " << k0 << " the base jumps " << base_gap << " m from the buffer (tolerance " << max_gap << when
+       << ")";
+    return {Verdict::kDiscontinuous, os.str()};
   }
-  os << "at k0 = " << k0 << " the base jumps " << base_gap << " m from the buffer (tolerance "
-     << (from_rest ? config_.rest_base_continuity_tolerance : config_.base_continuity_tolerance)
-     << (from_rest ? " from rest" : " while walking") << ")";
-  return {Verdict::kDiscontinuous, os.str()};
+  if (turn > max_turn) {
+    os << "at k0 = " << k0 << " the base turns " << turn << " rad from the buffer (tolerance " << max_turn << when
+       << ")";
+    return {Verdict::kDiscontinuous, os.str()};
+  }
+  os << "a walk from rest re-anchored: at k0 = " << k0 << " the base starts " << base_gap << " m / " << turn
+     << " rad from the held posture (tolerance " << max_gap << " m / " << max_turn << " rad)";
+  ValidationResult r{Verdict::kAccepted, os.str()};
+  r.reanchored = true;
+  return r;
 }
 
 ValidationResult TrajectoryValidator::atRest(const TrajectoryCandidate& t) const {

@@ -137,6 +137,14 @@ TEST(TrajectoryValidator, AJumpFromTheBufferAtK0IsDiscontinuous) {
   EXPECT_EQ(r.verdict, Verdict::kDiscontinuous);
   EXPECT_NE(r.reason.find("while walking"), std::string::npos) << r.reason;
   EXPECT_FALSE(r.reanchored);
+  // The base's heading too: 0.05 rad of turn at k0 is refused, 0.01 rad taken.
+  shifted = s.standing;
+  shifted.base_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()));
+  r = v.validate(s.bend(shifted, 20, 200, 0.1), 0, playing);
+  EXPECT_EQ(r.verdict, Verdict::kDiscontinuous);
+  EXPECT_NE(r.reason.find("turns 0.05"), std::string::npos) << r.reason;
+  shifted.base_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ()));
+  EXPECT_EQ(v.validate(s.bend(shifted, 20, 200, 0.1), 0, playing).verdict, Verdict::kAccepted);
 }
 
 // A walk from rest (the controller holds the buffer's last, double-support sample at k0) may start its base where the
@@ -164,6 +172,13 @@ TEST(TrajectoryValidator, AWalkFromRestMayReanchorTheBaseButNotTheJoints) {
   r = v.validate(s.bend(far, 20, 200, 0.1), 0, s.buffer());
   EXPECT_EQ(r.verdict, Verdict::kDiscontinuous);
   EXPECT_NE(r.reason.find("from rest"), std::string::npos) << r.reason;
+  // Turned farther than the rest tolerance (the base where it stood, its heading 0.6 rad off): refused.
+  ControlSample turned = s.standing;
+  turned.base_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()));
+  r = v.validate(s.bend(turned, 20, 200, 0.1), 0, s.buffer());
+  EXPECT_EQ(r.verdict, Verdict::kDiscontinuous);
+  EXPECT_NE(r.reason.find("turns 0.6"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("from rest"), std::string::npos) << r.reason;
   // The joints of the standing posture do not depend on where it stands: a joint jump is still refused.
   ControlSample bent = drifted;
   bent.q[3] += 2.0 * s.config.continuity_tolerance;
@@ -178,6 +193,10 @@ TEST(TrajectoryValidator, AWalkFromRestMayReanchorTheBaseButNotTheJoints) {
   std::string error;
   EXPECT_FALSE(bad.validate(&error));
   EXPECT_NE(error.find("rest_base_continuity_tolerance"), std::string::npos) << error;
+  bad = s.config;
+  bad.rest_base_orientation_tolerance = 0.5 * bad.base_orientation_continuity_tolerance;
+  EXPECT_FALSE(bad.validate(&error));
+  EXPECT_NE(error.find("rest_base_orientation_tolerance"), std::string::npos) << error;
 }
 
 TEST(TrajectoryGate, CountsTheWalksFromRestItReanchors) {

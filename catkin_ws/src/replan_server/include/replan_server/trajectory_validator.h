@@ -50,6 +50,10 @@ struct ValidatorConfig {
   /// joints only, and the floor position of a standing robot's posture is the planner's to re-anchor when the robot
   /// drifted from its plan. While walking the base must continue within base_continuity_tolerance.
   double rest_base_continuity_tolerance = 0.5;
+  double base_orientation_continuity_tolerance = 0.02;  ///< rad, free-flyer orientation at k0 while walking
+  /// rad, free-flyer orientation at k0 of a walk from rest (as rest_base_continuity_tolerance: the planner turns a
+  /// standing robot's plan onto its measured heading).
+  double rest_base_orientation_tolerance = 0.5;
   double limit_tolerance = 1e-6;              ///< rad outside the URDF limits still accepted
   int rest_samples = 20;                      ///< the last samples that must be at rest
   double rest_joint_velocity = 0.01;          ///< rad/s, largest joint speed over the last samples

@@ -50,6 +50,10 @@ class ServerNode {
     c.base_continuity_tolerance = p.number("base_continuity_tolerance", c.base_continuity_tolerance, 1e-6, 0.5);
     c.rest_base_continuity_tolerance =
         p.number("rest_base_continuity_tolerance", c.rest_base_continuity_tolerance, 1e-6, 5.0);
+    c.base_orientation_continuity_tolerance =
+        p.number("base_orientation_continuity_tolerance", c.base_orientation_continuity_tolerance, 1e-6, 0.5);
+    c.rest_base_orientation_tolerance =
+        p.number("rest_base_orientation_tolerance", c.rest_base_orientation_tolerance, 1e-6, M_PI);
     c.limit_tolerance = p.number("limit_tolerance", c.limit_tolerance, 0.0, 0.1);
     c.rest_samples = p.integer("rest_samples", c.rest_samples, 2, 2000);
     c.rest_joint_velocity = p.number("rest_joint_velocity", c.rest_joint_velocity, 1e-6, 1.0);
