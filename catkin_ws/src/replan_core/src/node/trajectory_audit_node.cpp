@@ -49,14 +49,18 @@ class TrajectoryAuditNode {
     pnh_.param("splice_joint_tolerance", ap.splice_joint_tolerance, ap.splice_joint_tolerance);
     pnh_.param("splice_base_tolerance", ap.splice_base_tolerance, ap.splice_base_tolerance);
     pnh_.param("rest_base_tolerance", ap.rest_base_tolerance, ap.rest_base_tolerance);
+    pnh_.param("splice_base_turn_tolerance", ap.splice_base_turn_tolerance, ap.splice_base_turn_tolerance);
+    pnh_.param("rest_base_turn_tolerance", ap.rest_base_turn_tolerance, ap.rest_base_turn_tolerance);
     pnh_.param("max_joint_step", ap.max_joint_step, ap.max_joint_step);
     pnh_.param("max_base_step", ap.max_base_step, ap.max_base_step);
     ROS_INFO(
         "trajectory_audit: ~robot = %s, ~frame_id = %s, ~resolution = %.3f m, ~period = %.4f s, "
         "~splice_joint_tolerance = %.3f rad, ~splice_base_tolerance = %.3f m, ~rest_base_tolerance = %.3f m, "
+        "~splice_base_turn_tolerance = %.3f rad, ~rest_base_turn_tolerance = %.3f rad, "
         "~max_joint_step = %.3f rad, ~max_base_step = %.3f m",
         robot_name.c_str(), frame_id_.c_str(), mp.resolution, ap.period, ap.splice_joint_tolerance,
-        ap.splice_base_tolerance, ap.rest_base_tolerance, ap.max_joint_step, ap.max_base_step);
+        ap.splice_base_tolerance, ap.rest_base_tolerance, ap.splice_base_turn_tolerance, ap.rest_base_turn_tolerance,
+        ap.max_joint_step, ap.max_base_step);
     if (!mp.validate(&error) || !ap.validate(&error)) {
       ROS_FATAL("trajectory_audit: %s", error.c_str());
       return false;

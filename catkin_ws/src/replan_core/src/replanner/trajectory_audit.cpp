@@ -31,11 +31,12 @@ double maxJointDifference(const LowerBodySample& a, const LowerBodySample& b, in
 
 bool TrajectoryAuditParameters::validate(std::string* error) const {
   if (!(period > 0.0 && period <= 0.1) || !(splice_joint_tolerance > 0.0) || !(splice_base_tolerance > 0.0) ||
-      !(rest_base_tolerance >= splice_base_tolerance) || !(max_joint_step > 0.0) || !(max_base_step > 0.0)) {
+      !(rest_base_tolerance >= splice_base_tolerance) || !(splice_base_turn_tolerance > 0.0) ||
+      !(rest_base_turn_tolerance >= splice_base_turn_tolerance) || !(max_joint_step > 0.0) || !(max_base_step > 0.0)) {
     if (error)
       *error =
           "trajectory audit: period must be in (0, 0.1] s, every tolerance > 0, rest_base_tolerance >= "
-          "splice_base_tolerance";
+          "splice_base_tolerance, rest_base_turn_tolerance >= splice_base_turn_tolerance";
     return false;
   }
   return true;
@@ -108,11 +109,14 @@ AuditResult TrajectoryAudit::checkSplice(const LowerBodyTrajectory& t) const {
   int joint = -1;
   const double dq = maxJointDifference(old, t.samples.front(), &joint);
   const double db = (old.base.translation() - t.samples.front().base.translation()).norm();
+  const double turn = Eigen::AngleAxisd(old.base.linear().transpose() * t.samples.front().base.linear()).angle();
   const bool from_rest = t.start_index >= prev.endIndex() - 1 && old.support == SupportPhase::kDouble &&
                          t.samples.front().support == SupportPhase::kDouble;
   const double base_tolerance = from_rest ? params_.rest_base_tolerance : params_.splice_base_tolerance;
-  if (dq > params_.splice_joint_tolerance || db > base_tolerance) {
-    os << "at k0=" << t.start_index << ": joint " << joint << " differs by " << dq << " rad, base by " << db << " m";
+  const double turn_tolerance = from_rest ? params_.rest_base_turn_tolerance : params_.splice_base_turn_tolerance;
+  if (dq > params_.splice_joint_tolerance || db > base_tolerance || turn > turn_tolerance) {
+    os << "at k0=" << t.start_index << ": joint " << joint << " differs by " << dq << " rad, base by " << db
+       << " m and " << turn << " rad";
     return {AuditVerdict::kDiscontinuous, os.str()};
   }
   return {};

@@ -112,6 +112,18 @@ TEST_F(TrajectoryAuditTest, AWalkFromRestMayStartWhereTheRobotReallyStands) {
   ASSERT_EQ(other.check(walk_, map_).verdict, AuditVerdict::kOk);
   r = other.check(mid_walk, map_);
   EXPECT_EQ(r.verdict, AuditVerdict::kDiscontinuous) << r.detail;
+  // Turned beyond the rest tolerance (0.6 rad), from rest: not a drift.
+  const Pose2D turned(0.4, 0.0, 0.6);
+  steps = {{Side::kLeft, turned.compose(Pose2D(0.2, 0.5 * robot_->config.feet_separation, 0)), 0.05}};
+  LowerBodyTrajectory spun;
+  ASSERT_EQ(generator_->generate(generator_->standingState(turned), steps, walk_.endIndex() + 20, &spun, &error),
+            GaitStatus::kOk)
+      << error;
+  TrajectoryAudit third(bodies_, params_);
+  ASSERT_EQ(third.check(walk_, map_).verdict, AuditVerdict::kOk);
+  r = third.check(spun, map_);
+  EXPECT_EQ(r.verdict, AuditVerdict::kDiscontinuous) << r.detail;
+  EXPECT_NE(r.detail.find("0.6 rad"), std::string::npos) << r.detail;
 }
 
 TEST_F(TrajectoryAuditTest, StartBeforeTheTrajectoryInEffectRewritesThePast) {
@@ -166,6 +178,9 @@ TEST(TrajectoryAuditParameters, RejectsBadValues) {
   EXPECT_FALSE(p.validate(&error));
   p = TrajectoryAuditParameters();
   p.rest_base_tolerance = 0.5 * p.splice_base_tolerance;
+  EXPECT_FALSE(p.validate(&error));
+  p = TrajectoryAuditParameters();
+  p.rest_base_turn_tolerance = 0.5 * p.splice_base_turn_tolerance;
   EXPECT_FALSE(p.validate(&error));
 }
 

@@ -24,6 +24,8 @@ struct TrajectoryAuditParameters {
   /// both in double support): the planner re-anchors it on where the robot really stands (the server's
   /// rest_base_continuity_tolerance).
   double rest_base_tolerance = 0.5;
+  double splice_base_turn_tolerance = 0.02;  ///< rad, free-flyer orientation at k0 (the server's tolerance)
+  double rest_base_turn_tolerance = 0.5;     ///< rad, the same for a walk from rest (re-anchored on the heading)
   double max_joint_step = 0.05;  ///< rad between consecutive samples (10 rad/s at 5 ms): a jump, not a motion
   double max_base_step = 0.02;   ///< m between consecutive samples (4 m/s at 5 ms)
   bool validate(std::string* error) const;
