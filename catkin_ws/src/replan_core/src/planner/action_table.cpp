@@ -26,6 +26,7 @@ ActionTable::ActionTable(const StepChecker& checker, double separation, double c
     own_lift_off_[a] = checker.ownsLiftOff(a) ? 1 : 0;
     step_cost_[a] = 1.0 + (crossing_[a] ? crossing_step_cost : 0.0);
     if (own_lift_off_[a]) own_lift_off_actions_.push_back(a);
+    if (crossing_[a]) crossing_actions_.push_back(a);
   }
   for (Side s : {Side::kLeft, Side::kRight}) {
     Footstep origin;

@@ -420,33 +420,16 @@ bool FootstepRrt::findCrossing(const Footstep& support, int previous, const Pose
     ++stats_.step_checks;
     if (!checker_->checkStep(support, previous, prep).valid()) continue;
     const Footstep beside = checker_->landing(support, prep);
-    const Pose2D from_beside = beside.pose.relative(target);
-    crossing_leads_.clear();
-    for (int l : table_->ownLiftOffActions()) {
-      if (!checker_->follows(prep, l)) continue;
-      const Pose2D& c = table_->relativeCentre(beside.side, l);
-      crossing_leads_.emplace_back(std::hypot(c.x - from_beside.x, c.y - from_beside.y), l);
-    }
-    std::sort(crossing_leads_.begin(), crossing_leads_.end());
     // A few of each: this runs at every long straight landing whose lift-off collides, near walls as near bars, and
     // the leads and trails of one crossing mostly pass or fail together.
-    const size_t leads = std::min(crossing_leads_.size(), static_cast<size_t>(kCrossingLeadsTried));
-    for (size_t li = 0; li < leads; ++li) {
-      const auto& lead = crossing_leads_[li];
+    rankFollowers(beside, prep, target, table_->ownLiftOffActions(), kCrossingLeadsTried, &crossing_leads_);
+    for (const auto& lead : crossing_leads_) {
       ++stats_.step_checks;
       if (!checker_->checkStep(beside, prep, lead.second).valid()) continue;
       const Footstep over = checker_->landing(beside, lead.second);
-      const Pose2D from_over = over.pose.relative(target);
-      crossing_trails_.clear();
-      for (int t = 0; t < table_->size(); ++t) {
-        if (!table_->isCrossing(t) || !checker_->follows(lead.second, t)) continue;
-        const Pose2D& c = table_->relativeCentre(over.side, t);
-        crossing_trails_.emplace_back(std::hypot(c.x - from_over.x, c.y - from_over.y), t);
-      }
-      std::sort(crossing_trails_.begin(), crossing_trails_.end());
-      const size_t trails = std::min(crossing_trails_.size(), static_cast<size_t>(kCrossingTrailsTried));
-      for (size_t ti = 0; ti < trails; ++ti) {
-        const int t = crossing_trails_[ti].second;
+      rankFollowers(over, lead.second, target, table_->crossingActions(), kCrossingTrailsTried, &crossing_trails_);
+      for (const auto& trail : crossing_trails_) {
+        const int t = trail.second;
         ++stats_.step_checks;
         if (!checker_->checkStep(over, lead.second, t).valid()) continue;
         const Footstep after = checker_->landing(over, t);
@@ -459,6 +442,20 @@ bool FootstepRrt::findCrossing(const Footstep& support, int previous, const Pose
     }
   }
   return false;
+}
+
+void FootstepRrt::rankFollowers(const Footstep& from, int previous, const Pose2D& target,
+                                const std::vector<int>& candidates, size_t keep,
+                                std::vector<std::pair<double, int>>* out) const {
+  const Pose2D rel = from.pose.relative(target);
+  out->clear();
+  for (int a : candidates) {
+    if (!checker_->follows(previous, a)) continue;
+    const Pose2D& c = table_->relativeCentre(from.side, a);
+    out->emplace_back(std::hypot(c.x - rel.x, c.y - rel.y), a);
+  }
+  std::sort(out->begin(), out->end());
+  if (out->size() > keep) out->resize(keep);
 }
 
 int FootstepRrt::addCrossing(int parent, const CrossingSteps& c) {

@@ -592,10 +592,10 @@ ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   // Neither query answers a change: an update waiting behind it may end it. A search on runs to the end now and
   // then, or something that never stops moving would keep the robot standing.
   const bool searching_on = retry && invalid < 0 && !goal_changed;
-  const bool preemptible =
-      preemption_ && (improve || (searching_on && (preempted_in_row_ == 0
-                                                       ? params_.max_search_preemption > 0.0
-                                                       : clock_() - preempted_since_ < params_.max_search_preemption)));
+  const bool search_on_preemptible =
+      params_.max_search_preemption > 0.0 &&
+      (preempted_in_row_ == 0 || clock_() - preempted_since_ < params_.max_search_preemption);
+  const bool preemptible = preemption_ && (improve || (searching_on && search_on_preemptible));
   const Stance stance = stanceBefore(u);
   if (budget < kMinBudget) {
     out.message = "no time left before step " + std::to_string(u);

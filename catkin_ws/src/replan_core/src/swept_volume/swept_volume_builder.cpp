@@ -402,13 +402,16 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
     if (fc.previous_apex) l.p_apex = (*fc.previous_apex)[pi % fc.previous_apex->size()].second;
     return l;
   };
-  // The down volume's window: from the apex (or from lift-off for a whole swing) of x's swing at step `k`.
-  auto downFrom = [&](int k) {
-    const StepTiming& tx = w.traj.timing[static_cast<size_t>(k)];
-    const double lift = seconds(w.traj, tx.swing_begin);
-    return fc.whole_swing ? lift : 0.5 * (lift + seconds(w.traj, tx.swing_end));
-  };
   const double down_travel = crossing ? params.crossing_piece_travel : params.piece_travel;
+  // x's swing at step `k` of the walk into `down`: from its apex (from lift-off for a whole swing) until `until`.
+  auto addDown = [&](size_t k, double until, VolumeAccum* down) {
+    const StepTiming& tx = w.traj.timing[k];
+    const double lift = seconds(w.traj, tx.swing_begin), touchdown = seconds(w.traj, tx.swing_end);
+    sampler.sample(w.traj, fc.whole_swing ? lift : 0.5 * (lift + touchdown), until, params.sample_period,
+                   w.supports[k].toIsometry(), false, lift, touchdown, &samples);
+    accumulate(rb, sampler, samples, down_travel, down, max_phase);
+  };
+  auto nextLift = [&](size_t k) { return seconds(w.traj, w.traj.timing[k + 1].swing_begin); };
   int surviving_level = -1;
   for (size_t li = 0; li < ids.size(); ++li) {
     const FootstepAction& a = cand.action(ids[li]);
@@ -424,25 +427,15 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
         ok = false;
         break;
       }
-      const StepTiming& tx = w.traj.timing[2];
-      const double lift = seconds(w.traj, tx.swing_begin);
-      const double next_lift = seconds(w.traj, w.traj.timing[3].swing_begin);
-      sampler.sample(w.traj, downFrom(2), next_lift, params.sample_period, w.supports[2].toIsometry(), false, lift,
-                     seconds(w.traj, tx.swing_end), &samples);
-      accumulate(rb, sampler, samples, down_travel, &down, max_phase);
+      addDown(2, nextLift(2), &down);
       addUp(ni, 3);
     }
     // Next steps that only the down volume covers; a context the gait refuses even pulled is one it never walks.
     if (fc.extra_next) {
       for (size_t k = 0; k < fc.extra_next->size() && ok; ++k) {
         const size_t pi = k % fc.previous->size();
-        if (!walkPulled(motion, leadFor(pi), (*fc.previous)[pi], x, a.apex_height, (*fc.extra_next)[k], stance, &w, r))
-          continue;
-        const StepTiming& tx = w.traj.timing[2];
-        sampler.sample(w.traj, downFrom(2), seconds(w.traj, w.traj.timing[3].swing_begin), params.sample_period,
-                       w.supports[2].toIsometry(), false, seconds(w.traj, tx.swing_begin),
-                       seconds(w.traj, tx.swing_end), &samples);
-        accumulate(rb, sampler, samples, down_travel, &down, max_phase);
+        if (walkPulled(motion, leadFor(pi), (*fc.previous)[pi], x, a.apex_height, (*fc.extra_next)[k], stance, &w, r))
+          addDown(2, nextLift(2), &down);
       }
     }
     // x as the last step of a walk, which then ends at rest: the replanner's gait horizon cuts every walk so. The
@@ -460,12 +453,8 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
           r->last_failure = why;
           continue;
         }
-        const StepTiming& tx = w.traj.timing[2];
-        const double lift = seconds(w.traj, tx.swing_begin), touchdown = seconds(w.traj, tx.swing_end);
         // As far as a check of a walk's last step reaches (stepSpan): one double support after the touch-down.
-        sampler.sample(w.traj, downFrom(2), touchdown + motion.double_support, params.sample_period,
-                       w.supports[2].toIsometry(), false, lift, touchdown, &samples);
-        accumulate(rb, sampler, samples, down_travel, &down, max_phase);
+        addDown(2, seconds(w.traj, w.traj.timing[2].swing_end) + motion.double_support, &down);
         break;
       }
     }
@@ -474,10 +463,7 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
       ++r->runs;
       std::string why;
       if (walkSequence(motion, Side::kLeft, {{x, a.apex_height}, next[0], {stance, 0.05}}, &w, &why)) {
-        const double lift = seconds(w.traj, w.traj.timing[0].swing_begin);
-        sampler.sample(w.traj, downFrom(0), seconds(w.traj, w.traj.timing[1].swing_begin), params.sample_period,
-                       w.supports[0].toIsometry(), false, lift, seconds(w.traj, w.traj.timing[0].swing_end), &samples);
-        accumulate(rb, sampler, samples, down_travel, &down, max_phase);
+        addDown(0, nextLift(0), &down);
       } else {
         ok = false;
         ++r->failures;
@@ -719,8 +705,9 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
   for (const auto& l : corners.lead) lead_previous.push_back(l.first);
 
   const size_t n_poses = cand.poses().size();
-  // Per family (action_set.h): a lead follows the box and is followed by a trail; a trail follows a lead and is
-  // followed by regular steps; a regular pose inside the box may be followed by a lead (its down volume covers that).
+  // Per family (action_set.h): a prep follows a regular step inside the crossing rule's box and is followed by a
+  // lead; a lead follows a prep and is followed by a trail; a trail follows a lead and is followed by forward regular
+  // steps; a regular pose inside the box may be followed by a prep (its down volume covers that).
   const std::vector<std::vector<Pose2D>> no_extra(cand.apexLevels().size());
   auto contextsOf = [&](size_t i) {
     FamilyContexts fc;

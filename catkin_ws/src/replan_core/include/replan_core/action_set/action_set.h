@@ -85,7 +85,7 @@ struct ActionSetParameters {
   /// The defaults scaled to a robot: ranges in proportion to its feet separation (hrp2c: 0.19 m).
   static ActionSetParameters forRobot(const RobotConfig& config);
   bool validate(std::string* error) const;
-  /// The rule a lead action's previous landing obeys, from the parameters above.
+  /// The rule a prep action's previous landing obeys, from the parameters above.
   CrossingRule crossingRule() const;
 };
 
@@ -93,7 +93,8 @@ class ActionSet {
  public:
   ActionSet() = default;
   /// Every grid pose whose soles keep the clearance, with every apex level, then (when params.crossing) the lead
-  /// and trail poses with the apex levels from cross_apex_min up. No gait check yet.
+  /// and trail poses with the apex levels from cross_apex_min up and the prep poses at the lowest apex. No gait check
+  /// yet.
   static ActionSet enumerate(const RobotConfig& config, const ActionSetParameters& params);
   /// Builds a set from explicit poses and apex levels (e.g. after the gait check, or from the cache). `pose_kinds`
   /// (parallel to `poses`; empty: all regular) and `rule` describe the crossing family.

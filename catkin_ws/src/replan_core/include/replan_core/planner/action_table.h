@@ -36,6 +36,8 @@ class ActionTable {
   double stepCost(int action) const { return step_cost_[action]; }
   /// The actions that own their lift-off (may leave a stance whose lift-off collides).
   const std::vector<int>& ownLiftOffActions() const { return own_lift_off_actions_; }
+  /// Every crossing action (StepChecker::isCrossing), in index order.
+  const std::vector<int>& crossingActions() const { return crossing_actions_; }
 
  private:
   static int idx(Side s) { return static_cast<int>(s); }
@@ -46,7 +48,7 @@ class ActionTable {
   std::vector<double> apex_;
   std::vector<char> crossing_, own_lift_off_;
   std::vector<double> step_cost_;
-  std::vector<int> own_lift_off_actions_;
+  std::vector<int> own_lift_off_actions_, crossing_actions_;
   double max_advance_ = 0.0;
 };
 

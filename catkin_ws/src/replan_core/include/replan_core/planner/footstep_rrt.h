@@ -34,7 +34,7 @@ struct FootstepRrtStats {
   int64_t dead_ends = 0;       ///< landings dropped because no step can leave them (the lift-off collides)
   int64_t goal_exhausted = 0;  ///< goal-directed connects that failed at once from their nearest stance
   int64_t outside_domain = 0;  ///< random targets skipped: beyond the dynamic domain of their nearest stance
-  int64_t crossings = 0;       ///< closing + lead + trail sequences added by extendCrossing()
+  int64_t crossings = 0;       ///< prep + lead + trail sequences added to the tree (addCrossing())
   double first_solution_s = -1.0;
   double best_solution_s = -1.0;
   double best_cost = 0.0;
@@ -105,6 +105,10 @@ class FootstepRrt : public ompl::base::Planner {
   /// trail landing regular steps can leave; the lead landing nearest the target first. Checks only: the tree is left
   /// as it is.
   bool findCrossing(const Footstep& support, int previous, const Pose2D& target, CrossingSteps* out);
+  /// The actions of `candidates` that may follow `previous` from `from`, into `out` as (distance of their stance
+  /// centre from `target`, action), nearest first; at most `keep` of them are left.
+  void rankFollowers(const Footstep& from, int previous, const Pose2D& target, const std::vector<int>& candidates,
+                     size_t keep, std::vector<std::pair<double, int>>* out) const;
   /// Adds `c` after tree_[parent]; returns like extend().
   int addCrossing(int parent, const CrossingSteps& c);
   /// Does the tree already hold a stance of `landing`'s side within duplicate_distance of `centre`?

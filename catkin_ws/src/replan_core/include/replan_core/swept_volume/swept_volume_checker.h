@@ -44,7 +44,7 @@ class SweptVolumeChecker {
 
   /// Checks the step that lands `action` from support sole `support` (floor pose of the support foot on side
   /// `support_side`), the feet having been placed by `previous_action` (ActionSet::standingAction() for a
-  /// walk's first step). A crossing lead action is checked against its own volume only (swept_volume_set.h).
+  /// walk's first step). A crossing prep or lead action is checked against its own volume only (swept_volume_set.h).
   /// Sets `hit` (when given) to the earliest colliding piece. No allocation unless `hit`
   /// is set and a collision is found; not thread-safe per instance (use one checker per thread).
   StepCheck check(const Pose2D& support, Side support_side, int previous_action, int action,

@@ -9,8 +9,9 @@
 /// - up(pose): the first half of the next swing, lift-off to apex, when the feet stand at `pose` — union
 ///   over next steps at the extremes of the action set and every apex level.
 /// This is DESIGN.md's half-step split applied to our gait: each half depends on one relative foot pose.
-/// A crossing lead action (action_set.h) is the exception: its down volume holds its whole swing, lift-off to the
-/// next lift-off, and its step is down(a) alone; the up volume of its pose covers the trail actions only.
+/// A crossing prep or lead action (action_set.h) is the exception: its down volume holds its whole swing, lift-off to
+/// the next lift-off, and its step is down(a) alone; the up volume of its pose covers only the actions that may follow
+/// it (a lead after a prep, a trail after a lead).
 #pragma once
 
 #include <cstdint>
@@ -31,7 +32,7 @@ struct SweptVolumeParameters {
   /// every piece, so a coarser period stays conservative and only costs tightness
   double sample_period = 0.0025;
   double piece_travel = 0.05;  ///< m, a new piece starts when a link point has moved this far
-  /// m, the same for the whole-swing volumes of crossing lead actions: they pass a bar with a few cm to spare, where
+  /// m, the same for the volumes of the crossing family: they pass a bar with a few cm to spare, where
   /// a 5 cm piece of the lifting foot or the descending shank, tilted, would reach the bar itself
   double crossing_piece_travel = 0.02;
   /// m, the crossing family's volumes bound the leg links cut into segments this long at most
