@@ -39,7 +39,9 @@ target_include_directories(replan_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${OMP
                            ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(replan_core PUBLIC ${OMPL_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${urdfdom_LIBRARIES} yaml-cpp
                       assimp::assimp Threads::Threads)
-target_compile_definitions(replan_core PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
+# Only the file that resolves robot names needs the source path; the other objects stay the same in any checkout.
+set_source_files_properties(src/model/robot_config.cpp PROPERTIES
+                            COMPILE_DEFINITIONS REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
 target_compile_options(replan_core PRIVATE ${REPLAN_WARNINGS})
 
 # ---- Command-line tools: tools/<name>.cpp -> replan_<name>, ROS-free. ----
@@ -48,7 +50,6 @@ foreach(src ${TOOL_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(replan_${name} ${src})
   target_link_libraries(replan_${name} replan_core)
-  target_compile_definitions(replan_${name} PRIVATE REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
   target_compile_options(replan_${name} PRIVATE ${REPLAN_WARNINGS})
   install(TARGETS replan_${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endforeach()
@@ -85,7 +86,7 @@ install(TARGETS replan_core LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION
 install(DIRECTORY include/replan_core/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 # ---- Tests: test/<module>/test_*.cpp -> one plain gtest executable each (no ROS); test/*.test -> rostests. ----
-replan_add_tests(RECURSE LINK replan_core DEFINITIONS REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
+replan_add_tests(RECURSE LINK replan_core)
 # test/node/: helpers of the ROS side (replan_core_ros).
 while(REPLAN_GTESTS)
   list(POP_FRONT REPLAN_GTESTS name src)
