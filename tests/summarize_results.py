@@ -33,10 +33,35 @@ def suite_output(suite):
     return out.text if out is not None and out.text else ""
 
 
+def file_seconds(tree):
+    """A result file's time in seconds: its root's time, else the sum of its suites' or cases' times."""
+    for el in [tree] + tree.findall(".//testsuite"):
+        try:
+            return float(el.get("time"))
+        except (TypeError, ValueError):
+            continue
+    return sum(float(c.get("time") or 0.0) for c in tree.iter("testcase"))
+
+
+def print_times(times, root, most=12):
+    """Where the test time went: per package folder, and the slowest result files."""
+    if not times:
+        return
+    per_group = {}
+    for path, seconds in times:
+        group = os.path.relpath(path, root).split(os.sep)[0]
+        per_group[group] = per_group.get(group, 0.0) + seconds
+    print("test time: %.0f s in %d result files; by package: %s" % (
+        sum(t for _, t in times), len(times),
+        ", ".join("%s %.0f s" % (g, t) for g, t in sorted(per_group.items(), key=lambda x: -x[1]))))
+    for path, seconds in sorted(times, key=lambda x: -x[1])[:most]:
+        print("  %6.1f s  %s" % (seconds, os.path.relpath(path, root)))
+
+
 def main():
     root = sys.argv[1] if len(sys.argv) > 1 else "catkin_ws/build/test_results"
     passed = failed = skipped = 0
-    failures = []
+    failures, times = [], []
     for path in sorted(glob.glob(os.path.join(root, "**", "*.xml"), recursive=True)):
         try:
             tree = ET.parse(path).getroot()
@@ -44,6 +69,7 @@ def main():
             failed += 1
             failures.append("%s: unreadable result file (%s)" % (path, e))
             continue
+        times.append((path, file_seconds(tree)))
         suites = [tree] if tree.tag == "testsuite" else tree.findall(".//testsuite") or [tree]
         for suite in suites:
             for case in suite.findall("testcase"):
@@ -65,6 +91,7 @@ def main():
                 # leaves a suite without test cases: that is a test that did not run, not a pass.
                 failed += 1
                 failures.append("%s: suite without test cases (the test did not run)" % os.path.relpath(path, root))
+    print_times(times, root)
     for f in failures:
         print(f if f.startswith("    ") else "FAILED: " + f)
     print("tests: %d passed, %d failed, %d skipped" % (passed, failed, skipped))

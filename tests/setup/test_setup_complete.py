@@ -13,7 +13,7 @@ looked up with `dpkg -S`. So a missing install step fails here on any machine, n
 """
 import ast
 import glob
-import importlib.util
+import json
 import os
 import re
 import shutil
@@ -63,51 +63,59 @@ def debian_packages():
 
 
 def installed_with(packages):
-    """The packages apt installs for `packages` (Depends, Pre-Depends, recursively), plus those on every system."""
-    out = subprocess.run(["apt-cache", "depends", "--recurse", "--no-recommends", "--no-suggests", "--no-conflicts",
-                          "--no-breaks", "--no-replaces", "--no-enhances"] + sorted(packages),
-                         capture_output=True, text=True, check=True).stdout
-    closure = set(packages)
+    """The packages apt installs for `packages` (Depends and Pre-Depends, recursively, over what this machine has
+    installed: dpkg's status), plus those on every system (Essential, Priority: required; apt itself among them)."""
+    out = subprocess.run(["dpkg-query", "-W", "-f", "${Package}\\t${Essential}\\t${Priority}\\t${Depends}, "
+                          "${Pre-Depends}\\t${Provides}\\n"], capture_output=True, text=True, check=True).stdout
+    depends, providers, closure = {}, {}, set(packages)
     for line in out.splitlines():
-        line = line.strip()
-        if line.startswith(("Depends:", "PreDepends:")):
-            line = line.split(":", 1)[1].strip()
-        elif ":" in line:
-            continue
-        closure.add(line.strip("<>").split(":")[0])
-    # Essential and Priority: required packages are on every Debian system (apt itself among them).
-    base = subprocess.run(["dpkg-query", "-W", "-f", "${Package} ${Essential} ${Priority}\\n"], capture_output=True,
-                          text=True, check=True).stdout
-    closure.update(l.split()[0] for l in base.splitlines() if " yes " in l + " " or l.endswith(" required"))
+        name, essential, priority, deps, provides = (line.split("\t") + [""] * 5)[:5]
+        # "a (>= 1) | b, c:any" -> a, b, c: any alternative may be what apt chose.
+        depends[name] = {re.split(r"[\s:(]", d.strip())[0] for d in re.split(r"[,|]", deps) if d.strip()}
+        for virtual in provides.split(","):
+            if virtual.strip():
+                providers.setdefault(re.split(r"[\s(]", virtual.strip())[0], set()).add(name)
+        if essential == "yes" or priority == "required":
+            closure.add(name)
+    todo = list(closure)
+    while todo:
+        for dep in depends.get(todo.pop(), ()):
+            for name in {dep} | providers.get(dep, set()):
+                if name not in closure:
+                    closure.add(name)
+                    todo.append(name)
     return closure
 
 
 _owners = {}
 
 
-def owner_package(path):
-    if path not in _owners:
-        _owners[path] = _owner_package(path)
-    return _owners[path]
-
-
-def _owner_package(path):
-    """The Debian package that installed `path` (tried as given, resolved, and across the merged /usr), or None."""
-    candidates = [path, os.path.realpath(path)]
-    for p in list(candidates):
+def path_variants(path):
+    """`path` as given, resolved, and across the merged /usr (dpkg knows each file under one of these names)."""
+    out = [path, os.path.realpath(path)]
+    for p in list(out):
         for a, b in (("/usr/bin/", "/bin/"), ("/usr/sbin/", "/sbin/"), ("/usr/lib/", "/lib/")):
             if p.startswith(a):
-                candidates.append(b + p[len(a):])
+                out.append(b + p[len(a):])
             elif p.startswith(b):
-                candidates.append(a + p[len(b):])
-    for p in candidates:
-        r = subprocess.run(["dpkg", "-S", p], capture_output=True, text=True)
-        if r.returncode == 0:
-            for line in r.stdout.splitlines():
-                pkgs, _, owned = line.partition(": ")
-                if owned.strip() == p and not pkgs.startswith("diversion by"):
-                    return pkgs.split(",")[0].strip().split(":")[0]
-    return None
+                out.append(a + p[len(b):])
+    return list(dict.fromkeys(out))
+
+
+def owner_packages(paths):
+    """{path: the Debian package that installed it, or None}, from one `dpkg -S` over every variant of the paths."""
+    todo = [p for p in dict.fromkeys(paths) if p not in _owners]
+    if todo:
+        variants = sorted({v for p in todo for v in path_variants(p)})
+        out = subprocess.run(["dpkg", "-S"] + variants, capture_output=True, text=True).stdout
+        owned = {}
+        for line in out.splitlines():
+            pkgs, _, path = line.partition(": ")
+            if not pkgs.startswith("diversion by"):
+                owned.setdefault(path.strip(), pkgs.split(",")[0].strip().split(":")[0])
+        for p in todo:
+            _owners[p] = next((owned[v] for v in path_variants(p) if v in owned), None)
+    return {p: _owners[p] for p in paths}
 
 
 # ---- finding the calls ----
@@ -310,8 +318,13 @@ class SetupComplete(unittest.TestCase):
         cls.packages = debian_packages()
         cls.closure = installed_with(cls.packages)
 
-    def check_file(self, what, path, where, problems):
-        owner = owner_package(path)
+    def check_files(self, files, problems):
+        """files: (what, path, where); each path must belong to a package that setup installs."""
+        owners = owner_packages([path for _, path, _ in files])
+        for what, path, where in files:
+            self.check_owner(what, path, where, owners[path], problems)
+
+    def check_owner(self, what, path, where, owner, problems):
         if owner is None:
             problems.append("%s (%s): %s belongs to no Debian package" % (what, where, path))
         elif owner not in self.closure:
@@ -319,6 +332,7 @@ class SetupComplete(unittest.TestCase):
                             "add it to DEBIAN_PACKAGES" % (what, where, path, owner))
 
     def check_programs(self, calls, problems):
+        files = []
         for program, where in calls:
             if "/" in program:
                 path = os.path.join(ROOT, program)  # absolute, or a script of this repository
@@ -329,7 +343,8 @@ class SetupComplete(unittest.TestCase):
                 problems.append("%s (%s): not installed on this machine; add the Debian package that provides it "
                                 "to DEBIAN_PACKAGES" % (program, where))
             elif not os.path.realpath(path).startswith(ROOT):
-                self.check_file(program, path, where, problems)
+                files.append((program, path, where))
+        self.check_files(files, problems)
 
     def test_package_list_parses(self):
         self.assertGreater(len(self.packages), 20)
@@ -355,27 +370,32 @@ class SetupComplete(unittest.TestCase):
 
     def test_python_modules(self):
         ours = {os.path.splitext(os.path.basename(p))[0] for p in repo_files("**/*.py")} | workspace_packages()
-        problems, seen = [], set()
+        first = {}  # module -> where it is first imported
         for path in repo_files("**/*.py"):
             for module, line in python_calls(path)[1]:
-                if module in ours or module in sys.builtin_module_names or module in seen:
-                    continue
-                seen.add(module)
-                where = "%s:%d" % (relative(path), line)
-                # Resolve the module as /usr/bin/python3 does: this interpreter may be another one.
-                r = subprocess.run(["/usr/bin/python3", "-c", "import importlib.util, sys; s = importlib.util."
-                                    "find_spec(sys.argv[1]); print(s.origin if s and s.origin else '')", module],
-                                   capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=os.environ.get(
-                                       "PYTHONPATH", "")))
-                origin = r.stdout.strip()
-                if r.returncode != 0 or not origin:
-                    problems.append("import %s (%s): /usr/bin/python3 cannot import it; add its Debian package"
-                                    % (module, where))
-                elif origin in ("built-in", "frozen") or os.path.realpath(origin).startswith(ROOT):
-                    continue
-                else:
-                    self.check_file("import " + module, origin, where, problems)
-        self.assertIn("yaml", seen)
+                if module not in ours and module not in sys.builtin_module_names:
+                    first.setdefault(module, "%s:%d" % (relative(path), line))
+        self.assertIn("yaml", first)
+        # Resolve the modules as /usr/bin/python3 does (this interpreter may be another one), all in one process.
+        r = subprocess.run(["/usr/bin/python3", "-c", "import importlib.util, json, sys\n"
+                            "def origin(m):\n"
+                            "    try:\n"
+                            "        s = importlib.util.find_spec(m)\n"
+                            "    except Exception:\n"
+                            "        return ''\n"
+                            "    return s.origin or '' if s else ''\n"
+                            "print(json.dumps({m: origin(m) for m in sys.argv[1:]}))"] + sorted(first),
+                           capture_output=True, text=True, check=True)
+        origins = json.loads(r.stdout)
+        problems, files = [], []
+        for module, where in sorted(first.items()):
+            origin = origins.get(module, "")
+            if not origin:
+                problems.append("import %s (%s): /usr/bin/python3 cannot import it; add its Debian package"
+                                % (module, where))
+            elif origin not in ("built-in", "frozen") and not os.path.realpath(origin).startswith(ROOT):
+                files.append(("import " + module, origin, where))
+        self.check_files(files, problems)
         self.assertEqual(problems, [], "\n".join(problems))
 
     def test_launch_nodes(self):
@@ -387,12 +407,14 @@ class SetupComplete(unittest.TestCase):
             self.check_programs([(p, relative(path)) for p in prefixes], problems)
         external = sorted({(p, t, w) for p, t, w in nodes if p not in ours})
         self.assertTrue(any(p == "rviz" for p, _, _ in external), "the scanner found no rviz node")
+        files = []
         for package, executable, where in external:
             path, why = find_ros_executable(package, executable)
             if path is None:
                 problems.append("%s/%s (%s): %s; add its Debian package" % (package, executable, where, why))
             else:
-                self.check_file("%s/%s" % (package, executable), path, where, problems)
+                files.append(("%s/%s" % (package, executable), path, where))
+        self.check_files(files, problems)
         self.assertEqual(problems, [], "\n".join(problems))
 
 
