@@ -1,0 +1,51 @@
+/// @file
+/// The CPU budget of the stack's processes over a run: each node's CPU time (user + system, all its threads) from
+/// /proc/<pid>/stat, read once when the run starts and once when it ends. Linux only; a process on another machine or
+/// one that ended is reported as not measured, with the reason.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace replan {
+namespace sim {
+
+/// CPU seconds (user + system) that process `pid` has used so far; false with the reason when /proc cannot say.
+bool processCpuSeconds(int pid, double* cpu_s, std::string* error);
+
+/// Parses the text of /proc/<pid>/stat (the command name may hold spaces and parentheses); ticks per second as
+/// sysconf(_SC_CLK_TCK) gives them.
+bool parseProcStat(const std::string& stat, double ticks_per_s, double* cpu_s, std::string* error);
+
+/// One process of the stack at the two ends of the window.
+struct ProcessCpu {
+  int pid = -1;
+  double cpu_start_s = 0.0, cpu_end_s = 0.0;
+  bool measured = false;  ///< both ends read
+  std::string why_not;    ///< when not measured
+  /// Share of one core over the window (1.0 = one core busy the whole time).
+  double coreShare(double window_s) const { return window_s > 0.0 ? (cpu_end_s - cpu_start_s) / window_s : 0.0; }
+};
+
+/// The nodes' CPU over one window of wall-clock time, keyed by node name.
+class CpuBudget {
+ public:
+  /// Opens the window at wall time `t_s` (s): reads every process's CPU time now.
+  void start(const std::map<std::string, int>& pids, double t_s);
+  /// Closes it at `t_s`: reads the processes again (those that started in between count from 0).
+  void finish(const std::map<std::string, int>& pids, double t_s);
+  bool started() const { return t_start_ >= 0.0; }
+  double window() const { return t_end_ > t_start_ ? t_end_ - t_start_ : 0.0; }
+  const std::map<std::string, ProcessCpu>& processes() const { return processes_; }
+  /// {"window_s": …, "nodes": {"/replan/planner": {"pid": …, "cpu_s": …, "core_share": …}, …}} (null figures for a
+  /// process not measured, with "why_not").
+  std::string toJson() const;
+
+ private:
+  std::map<std::string, ProcessCpu> processes_;
+  double t_start_ = -1.0, t_end_ = -1.0;
+};
+
+}  // namespace sim
+}  // namespace replan

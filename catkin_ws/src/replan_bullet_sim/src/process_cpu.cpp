@@ -1,0 +1,110 @@
+#include "replan_bullet_sim/process_cpu.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace replan {
+namespace sim {
+
+namespace {
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+bool parseProcStat(const std::string& stat, double ticks_per_s, double* cpu_s, std::string* error) {
+  // Fields after the command name, which ends at the last ')': state is field 3, utime 14, stime 15 (proc(5)).
+  const size_t close = stat.rfind(')');
+  if (close == std::string::npos || !(ticks_per_s > 0.0)) {
+    if (error) *error = "not a /proc/<pid>/stat line";
+    return false;
+  }
+  std::istringstream fields(stat.substr(close + 1));
+  std::string field;
+  double utime = -1.0, stime = -1.0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {
+    if (i == 14) utime = std::atof(field.c_str());
+    if (i == 15) stime = std::atof(field.c_str());
+  }
+  if (!(utime >= 0.0 && stime >= 0.0)) {
+    if (error) *error = "the stat line has no utime and stime";
+    return false;
+  }
+  *cpu_s = (utime + stime) / ticks_per_s;
+  return true;
+}
+
+bool processCpuSeconds(int pid, double* cpu_s, std::string* error) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  if (pid <= 0 || !in || !std::getline(in, stat)) {
+    if (error) *error = "no process " + std::to_string(pid) + " on this machine";
+    return false;
+  }
+  return parseProcStat(stat, static_cast<double>(sysconf(_SC_CLK_TCK)), cpu_s, error);
+}
+
+void CpuBudget::start(const std::map<std::string, int>& pids, double t_s) {
+  processes_.clear();
+  t_start_ = t_s;
+  t_end_ = -1.0;
+  for (const auto& [name, pid] : pids) {
+    ProcessCpu& p = processes_[name];
+    p.pid = pid;
+    if (!processCpuSeconds(pid, &p.cpu_start_s, &p.why_not)) p.pid = -1;
+  }
+}
+
+void CpuBudget::finish(const std::map<std::string, int>& pids, double t_s) {
+  t_end_ = t_s;
+  for (const auto& [name, pid] : pids) {
+    ProcessCpu& p = processes_[name];
+    if (p.pid >= 0 && p.pid != pid) {
+      p.why_not = "restarted during the run";
+      p.measured = false;
+      continue;
+    }
+    if (p.pid < 0 && p.why_not.empty()) p.cpu_start_s = 0.0;  // started after the window opened
+    p.pid = pid;
+    std::string why;
+    p.measured = processCpuSeconds(pid, &p.cpu_end_s, &why) && p.why_not.empty();
+    if (!why.empty()) p.why_not = why;
+  }
+  for (auto& [name, p] : processes_) {
+    if (!pids.count(name) && p.why_not.empty()) {
+      p.measured = false;
+      p.why_not = "ended before the run did";
+    }
+  }
+}
+
+std::string CpuBudget::toJson() const {
+  std::ostringstream j;
+  j << std::fixed << std::setprecision(3) << "{\"window_s\": " << window() << ", \"nodes\": {";
+  bool first = true;
+  for (const auto& [name, p] : processes_) {
+    j << (first ? "" : ", ") << quoted(name) << ": {\"pid\": " << p.pid;
+    if (p.measured)
+      j << ", \"cpu_s\": " << p.cpu_end_s - p.cpu_start_s << ", \"core_share\": " << p.coreShare(window());
+    else
+      j << ", \"cpu_s\": null, \"core_share\": null, \"why_not\": " << quoted(p.why_not);
+    j << "}";
+    first = false;
+  }
+  j << "}}";
+  return j.str();
+}
+
+}  // namespace sim
+}  // namespace replan
