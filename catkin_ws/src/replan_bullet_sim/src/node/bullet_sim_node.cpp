@@ -13,7 +13,6 @@
 #include <replan_msgs/PlannerStatus.h>
 #include <replan_msgs/ServerStatus.h>
 #include <replan_msgs/StartSignal.h>
-#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
@@ -21,7 +20,6 @@
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
-#include <time.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <atomic>
@@ -33,8 +31,10 @@
 #include "replan_bullet_sim/run_monitor.h"
 #include "replan_bullet_sim/scene_loader.h"
 #include "replan_bullet_sim/standing_posture.h"
+#include "replan_bullet_sim/step_pacer.h"
 #include "replan_core/common/logger.h"
 #include "replan_core/node/ros_log_sink.h"
+#include "ros_controller_link.h"
 #include "ros_conversions.h"
 
 namespace replan {
@@ -70,6 +70,36 @@ class BulletSimNode {
   void run();
 
  private:
+  /// What init() reads besides the members it sets directly; consumed by the set-up phases.
+  struct SetupParameters {
+    std::string scenario_path;
+    std::string robot_override;
+    WorldOptions world;
+    MocapOptions mocap;
+    int camera_enabled = -1;  ///< -1: as the scenario says; 0, 1: the launch argument's
+    DepthCameraOptions camera;
+    std::string camera_link;
+    std::vector<double> camera_offset;
+    double fall_min_waist_height_ratio = 0.6;  ///< of the robot's standing waist height
+    double fall_max_tilt = RunMonitorOptions().fall.max_tilt;
+  };
+  // init()'s phases, in order: everything that can fail comes before the first topic.
+  bool readParameters(std::string* error);
+  bool loadSceneAndRobot(std::string* error);
+  bool buildWorld(std::string* error);
+  bool makeSensors(std::string* error);
+  bool makeCamera(std::string* error);
+  bool makeMonitors(std::string* error);
+  void advertise();
+  void publishStatics();
+  // run()'s phases.
+  void startRun();
+  void awaitCommand();
+  void moveObstacles(double run_time);
+  void applyGoalChanges(double run_time);
+  void publishFlows(int64_t step);
+  bool endRun(RunState state, double* end_at, std::string* end_reason);
+
   void onCommand(const replan_msgs::JointCommand::ConstPtr& msg);
   void onStart(const replan_msgs::StartSignal::ConstPtr& msg);
   void onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg);
@@ -91,6 +121,7 @@ class BulletSimNode {
   static constexpr double kClockOffset = 1.0;  // ros::Time(0) means "unset"; the sim clock starts at 1 s
 
   ros::NodeHandle nh_, pnh_;
+  SetupParameters setup_;
   SimScene scene_;
   std::shared_ptr<const Robot> robot_;
   SimulatedWorld world_;
@@ -106,7 +137,6 @@ class BulletSimNode {
   double lockstep_timeout_ = 1.0;
   double lockstep_startup_timeout_ = 30.0;  // wall s for a connected controller's first command
   double lockstep_speed_ = 1.0;             // at most this times real time; 0 = as fast as the controller answers
-  ros::Time last_command_stamp_;
   bool wait_for_start_ = true;
   bool publish_goal_ = true;
   bool publish_floor_zones_ = true;
@@ -117,12 +147,16 @@ class BulletSimNode {
   size_t next_goal_change_ = 0;
   bool finished_ = false;
   ros::WallTime wall_start_;
+  MonotonicPacingClock pacing_clock_;
+  std::unique_ptr<StepPacer> pacer_;
+  std::unique_ptr<RosControllerLink> link_;
+  // Physics steps per control boundary (5 ms), joint state (10 ms), contacts (20 ms) and markers (0.5 s).
+  int control_steps_ = 1, publish_steps_ = 1, contact_steps_ = 1, marker_steps_ = 1;
 
   std::unordered_map<std::string, int> joint_index_;
   Eigen::VectorXd cmd_q_, cmd_qd_, q_, qd_, state_q_, state_qd_;
   int64_t last_cycle_ = -1;
-  uint64_t commands_ = 0, rejected_commands_ = 0, rejected_states_ = 0, lockstep_timeouts_ = 0;
-  double lockstep_from_ = -1.0;  // sim time from which boundaries wait for the controller's command
+  uint64_t rejected_commands_ = 0, rejected_states_ = 0;
 
   RunResult status_;  // the fields read from the planner, server and controller
   uint32_t last_plan_id_ = 0;
@@ -136,17 +170,22 @@ class BulletSimNode {
 
 bool BulletSimNode::init(std::string* error) {
   // ---- Everything that can fail, before any topic exists. ----
-  const std::string scenario_path = param<std::string>(pnh_, "scenario", "");
-  if (!scenario_path.empty()) {
-    if (!loadSimScene(scenario_path, &scene_, error)) return false;
-  }
-  // The scenario names its robot; ~robot overrides it (and names the robot when there is no scenario).
-  const std::string robot_override = param<std::string>(pnh_, "robot", "");
-  if (!robot_override.empty()) scene_.robot = robot_override;
-  robot_ = loadRobotShared(scene_.robot, error);
-  if (!robot_) return false;
+  if (!readParameters(error) || !loadSceneAndRobot(error) || !buildWorld(error) || !makeSensors(error) ||
+      !makeMonitors(error))
+    return false;
+  // ---- Topics. ----
+  advertise();
+  publishStatics();
+  return true;
+}
 
-  WorldOptions wo;
+bool BulletSimNode::readParameters(std::string* error) {
+  SetupParameters& p = setup_;
+  p.scenario_path = param<std::string>(pnh_, "scenario", "");
+  // The scenario names its robot; ~robot overrides it (and names the robot when there is no scenario).
+  p.robot_override = param<std::string>(pnh_, "robot", "");
+
+  WorldOptions& wo = p.world;
   wo.time_step = param(pnh_, "time_step", wo.time_step);
   wo.solver_iterations = param(pnh_, "solver_iterations", wo.solver_iterations);
   wo.ground_friction = param(pnh_, "ground_friction", wo.ground_friction);
@@ -156,79 +195,44 @@ bool BulletSimNode::init(std::string* error) {
   wo.servo.position_gain = param(pnh_, "servo/position_gain", wo.servo.position_gain);
   wo.servo.max_velocity_scale = param(pnh_, "servo/max_velocity_scale", wo.servo.max_velocity_scale);
   wo.servo.extrapolation_horizon = param(pnh_, "servo/extrapolation_horizon", wo.servo.extrapolation_horizon);
-  if (world_.init(robot_, wo, error) != WorldStatus::kOk) return false;
-  for (const SceneObstacle& o : scene_.obstacles) {
-    if (world_.addObstacle(o.body, error) < 0) return false;
-  }
-  Eigen::Isometry3d base;
-  Eigen::VectorXd q;
-  if (!standingPosture(*robot_, scene_.start, &base, &q, error)) return false;
-  world_.humanoid().setState(base, q);
-  world_.motors().setTargets(q, Eigen::VectorXd::Zero(q.size()));
 
-  MocapOptions mo;
+  MocapOptions& mo = p.mocap;
   mo.rate_hz = param(pnh_, "mocap/rate", mo.rate_hz);
   mo.latency_s = param(pnh_, "mocap/latency", mo.latency_s);
   mo.position_noise_m = param(pnh_, "mocap/position_noise", mo.position_noise_m);
   mo.orientation_noise_rad = param(pnh_, "mocap/orientation_noise", mo.orientation_noise_rad);
   mo.dropout_probability = param(pnh_, "mocap/dropout_probability", mo.dropout_probability);
   mo.seed = static_cast<uint32_t>(param(pnh_, "mocap/seed", static_cast<int>(mo.seed)));
-  if (!mo.validate(error)) return false;
-  mocap_ = std::make_unique<MocapEmulator>(mo);
-  std::vector<std::string> obstacle_ids;
-  for (const SceneObstacle& o : scene_.obstacles) obstacle_ids.push_back(o.body.id);
-  overrides_ = std::make_unique<ObstacleOverrides>(obstacle_ids);
 
   // The camera: the scenario may ask for it; the launch argument (a string "", "true" or "false") overrides.
   // Given on the command line (_camera/enabled:=true) it arrives as a bool, from the launch file as a string.
-  bool camera_on = scene_.depth_camera;
   XmlRpc::XmlRpcValue camera_arg;
   if (pnh_.getParam("camera/enabled", camera_arg)) {
     if (camera_arg.getType() == XmlRpc::XmlRpcValue::TypeBoolean) {
-      camera_on = static_cast<bool>(camera_arg);
+      p.camera_enabled = static_cast<bool>(camera_arg) ? 1 : 0;
     } else if (camera_arg.getType() == XmlRpc::XmlRpcValue::TypeString &&
                (static_cast<std::string>(camera_arg) == "true" || static_cast<std::string>(camera_arg) == "false")) {
-      camera_on = static_cast<std::string>(camera_arg) == "true";
+      p.camera_enabled = static_cast<std::string>(camera_arg) == "true" ? 1 : 0;
     } else if (!(camera_arg.getType() == XmlRpc::XmlRpcValue::TypeString &&
                  static_cast<std::string>(camera_arg).empty())) {
       *error = "~camera/enabled must be true, false or \"\" (as the scenario says)";
       return false;
     }
   }
-  ROS_INFO("bullet_sim: camera/enabled = %s", camera_on ? "true" : "false");
-  if (camera_on) {
-    DepthCameraOptions co;
-    co.width = param(pnh_, "camera/width", co.width);
-    co.height = param(pnh_, "camera/height", co.height);
-    co.horizontal_fov = param(pnh_, "camera/horizontal_fov", co.horizontal_fov);
-    co.vertical_fov = param(pnh_, "camera/vertical_fov", co.vertical_fov);
-    co.max_range = param(pnh_, "camera/max_range", co.max_range);
-    co.min_range = param(pnh_, "camera/min_range", co.min_range);
-    co.rate_hz = param(pnh_, "camera/rate", co.rate_hz);
-    co.include_ground = param(pnh_, "camera/include_ground", co.include_ground);
-    if (!co.validate(error)) return false;
-    const std::string link = param<std::string>(pnh_, "camera/link", "head_link");
-    camera_link_ = robot_->model.linkIndex(link);
-    if (camera_link_ < 0) {
-      *error = "~camera/link: no link '" + link + "' in " + robot_->model.name();
-      return false;
-    }
-    std::vector<double> offset;
-    pnh_.param("camera/offset", offset, std::vector<double>{0.1, 0.0, 0.1, 0.0, 0.35, 0.0});
-    if (offset.size() != 6) {
-      *error = "~camera/offset must be [x, y, z, roll, pitch, yaw]";
-      return false;
-    }
-    camera_offset_ = xyzRpy(offset);
-    camera_ = std::make_unique<DepthCamera>(co);
-    camera_period_ = 1.0 / co.rate_hz;
-  }
+  DepthCameraOptions& co = p.camera;
+  co.width = param(pnh_, "camera/width", co.width);
+  co.height = param(pnh_, "camera/height", co.height);
+  co.horizontal_fov = param(pnh_, "camera/horizontal_fov", co.horizontal_fov);
+  co.vertical_fov = param(pnh_, "camera/vertical_fov", co.vertical_fov);
+  co.max_range = param(pnh_, "camera/max_range", co.max_range);
+  co.min_range = param(pnh_, "camera/min_range", co.min_range);
+  co.rate_hz = param(pnh_, "camera/rate", co.rate_hz);
+  co.include_ground = param(pnh_, "camera/include_ground", co.include_ground);
+  p.camera_link = param<std::string>(pnh_, "camera/link", "head_link");
+  pnh_.param("camera/offset", p.camera_offset, std::vector<double>{0.1, 0.0, 0.1, 0.0, 0.35, 0.0});
 
-  RunMonitorOptions ro;
-  ro.fall.min_waist_height = param(pnh_, "fall/min_waist_height_ratio", 0.6) * robot_->config.standing_waist_height;
-  ro.fall.max_tilt = param(pnh_, "fall/max_tilt", ro.fall.max_tilt);
-  if (!ro.validate(error)) return false;
-  monitor_ = std::make_unique<RunMonitor>(scene_, world_, ro);
+  p.fall_min_waist_height_ratio = param(pnh_, "fall/min_waist_height_ratio", p.fall_min_waist_height_ratio);
+  p.fall_max_tilt = param(pnh_, "fall/max_tilt", p.fall_max_tilt);
 
   lockstep_ = param(pnh_, "lockstep", false);
   lockstep_timeout_ = param(pnh_, "lockstep_timeout", lockstep_timeout_);
@@ -252,13 +256,85 @@ bool BulletSimNode::init(std::string* error) {
   shutdown_on_end_ = param(pnh_, "shutdown_on_end", shutdown_on_end_);
   publish_sole_tf_ = param(pnh_, "publish_sole_tf", publish_sole_tf_);
   result_path_ = param<std::string>(pnh_, "result_path", "");
+  return true;
+}
+
+bool BulletSimNode::loadSceneAndRobot(std::string* error) {
+  if (!setup_.scenario_path.empty()) {
+    if (!loadSimScene(setup_.scenario_path, &scene_, error)) return false;
+  }
+  if (!setup_.robot_override.empty()) scene_.robot = setup_.robot_override;
+  robot_ = loadRobotShared(scene_.robot, error);
+  return robot_ != nullptr;
+}
+
+bool BulletSimNode::buildWorld(std::string* error) {
+  if (world_.init(robot_, setup_.world, error) != WorldStatus::kOk) return false;
+  for (const SceneObstacle& o : scene_.obstacles) {
+    if (world_.addObstacle(o.body, error) < 0) return false;
+  }
+  Eigen::Isometry3d base;
+  Eigen::VectorXd q;
+  if (!standingPosture(*robot_, scene_.start, &base, &q, error)) return false;
+  world_.humanoid().setState(base, q);
+  world_.motors().setTargets(q, Eigen::VectorXd::Zero(q.size()));
 
   const RobotModel& model = robot_->model;
   for (int i = 0; i < model.numActuated(); ++i) joint_index_[model.joints()[model.actuatedJoints()[i]].name] = i;
   cmd_q_ = q;
   cmd_qd_ = Eigen::VectorXd::Zero(q.size());
+  return true;
+}
 
-  // ---- Topics. ----
+bool BulletSimNode::makeSensors(std::string* error) {
+  if (!setup_.mocap.validate(error)) return false;
+  mocap_ = std::make_unique<MocapEmulator>(setup_.mocap);
+  std::vector<std::string> obstacle_ids;
+  for (const SceneObstacle& o : scene_.obstacles) obstacle_ids.push_back(o.body.id);
+  overrides_ = std::make_unique<ObstacleOverrides>(obstacle_ids);
+  return makeCamera(error);
+}
+
+bool BulletSimNode::makeCamera(std::string* error) {
+  const bool camera_on = setup_.camera_enabled < 0 ? scene_.depth_camera : setup_.camera_enabled == 1;
+  ROS_INFO("bullet_sim: camera/enabled = %s", camera_on ? "true" : "false");
+  if (!camera_on) return true;
+  const DepthCameraOptions& co = setup_.camera;
+  if (!co.validate(error)) return false;
+  const std::string& link = setup_.camera_link;
+  camera_link_ = robot_->model.linkIndex(link);
+  if (camera_link_ < 0) {
+    *error = "~camera/link: no link '" + link + "' in " + robot_->model.name();
+    return false;
+  }
+  if (setup_.camera_offset.size() != 6) {
+    *error = "~camera/offset must be [x, y, z, roll, pitch, yaw]";
+    return false;
+  }
+  camera_offset_ = xyzRpy(setup_.camera_offset);
+  camera_ = std::make_unique<DepthCamera>(co);
+  camera_period_ = 1.0 / co.rate_hz;
+  return true;
+}
+
+bool BulletSimNode::makeMonitors(std::string* error) {
+  RunMonitorOptions ro;
+  ro.fall.min_waist_height = setup_.fall_min_waist_height_ratio * robot_->config.standing_waist_height;
+  ro.fall.max_tilt = setup_.fall_max_tilt;
+  if (!ro.validate(error)) return false;
+  monitor_ = std::make_unique<RunMonitor>(scene_, world_, ro);
+
+  PacingOptions po;
+  po.lockstep = lockstep_;
+  po.time_step = world_.timeStep();
+  po.speed = lockstep_speed_;
+  po.command_timeout = lockstep_timeout_;
+  po.startup_timeout = lockstep_startup_timeout_;
+  pacer_ = std::make_unique<StepPacer>(po, &pacing_clock_);
+  return true;
+}
+
+void BulletSimNode::advertise() {
   joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("/joint_states", 10);
   measured_pub_ = nh_.advertise<replan_msgs::MeasuredState>("measured_state", 10);
   contacts_pub_ = nh_.advertise<replan_msgs::Contacts>("sim/contacts", 10);
@@ -270,6 +346,8 @@ bool BulletSimNode::init(std::string* error) {
   if (lockstep_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
   static_tf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
+  link_ = std::make_unique<RosControllerLink>(
+      &command_sub_, [this] { publishClock(); }, kClockOffset);
   command_sub_ =
       nh_.subscribe("joint_command", 10, &BulletSimNode::onCommand, this, ros::TransportHints().tcpNoDelay());
   start_sub_ = nh_.subscribe("start", 10, &BulletSimNode::onStart, this);
@@ -277,7 +355,10 @@ bool BulletSimNode::init(std::string* error) {
   server_sub_ = nh_.subscribe("server/status", 50, &BulletSimNode::onServer, this);
   controller_sub_ = nh_.subscribe("controller/state", 10, &BulletSimNode::onController, this);
   override_sub_ = nh_.subscribe("sim/obstacle_override", 10, &BulletSimNode::onOverride, this);
+}
 
+void BulletSimNode::publishStatics() {
+  const RobotModel& model = robot_->model;
   std::vector<geometry_msgs::TransformStamped> statics(1);
   statics[0].header.stamp = stamp();
   statics[0].header.frame_id = "map";
@@ -312,7 +393,6 @@ bool BulletSimNode::init(std::string* error) {
   ROS_INFO("bullet_sim: scenario '%s', robot '%s' (%.1f kg), %zu obstacles, %zu floor zones, %zu goal changes%s",
            scene_.name.c_str(), model.name().c_str(), model.totalMass(), scene_.obstacles.size(),
            scene_.floor_zones.size(), scene_.goal_changes.size(), camera_ ? ", depth camera" : "");
-  return true;
 }
 
 void BulletSimNode::onCommand(const replan_msgs::JointCommand::ConstPtr& msg) {
@@ -342,8 +422,7 @@ void BulletSimNode::onCommand(const replan_msgs::JointCommand::ConstPtr& msg) {
   cmd_q_ = q_;
   cmd_qd_ = qd_;
   last_cycle_ = msg->cycle;
-  last_command_stamp_ = std::max(last_command_stamp_, msg->header.stamp);
-  ++commands_;
+  link_->accepted(msg->header.stamp);
   world_.motors().setTargets(cmd_q_, cmd_qd_);
   if (start_time_ < 0.0 && !wait_for_start_) start_time_ = world_.time();
 }
@@ -613,14 +692,14 @@ void BulletSimNode::finish(const std::string& reason) {
   const double wall = (ros::WallTime::now() - wall_start_).toSec();
   r.real_time_factor = wall > 0.0 ? world_.time() / wall : 0.0;
   r.clock = lockstep_ ? "lockstep" : "wall";
-  r.lockstep_timeouts = lockstep_timeouts_;
-  r.lockstep_from = lockstep_from_;
+  r.lockstep_timeouts = pacer_->timeouts();
+  r.lockstep_from = pacer_->lockstepFrom();
   ROS_INFO(
       "bullet_sim: run ended (%s): reached_goal=%d fell=%d contacts=%lu zone_violations=%d steps=%d "
       "final error %.3f m / %.3f rad; %lu commands, %lu rejected; %lu obstacle overrides, %lu rejected",
       reason.c_str(), r.reached_goal, r.fell, static_cast<unsigned long>(r.robot_obstacle_contacts),
       r.floor_zone_violations, r.steps_executed, r.final_xy_error, r.final_yaw_error,
-      static_cast<unsigned long>(commands_), static_cast<unsigned long>(rejected_commands_),
+      static_cast<unsigned long>(link_->commands()), static_cast<unsigned long>(rejected_commands_),
       static_cast<unsigned long>(overrides_->accepted()), static_cast<unsigned long>(overrides_->rejected()));
   if (!result_path_.empty()) {
     std::string error;
@@ -633,11 +712,36 @@ void BulletSimNode::finish(const std::string& reason) {
 }
 
 void BulletSimNode::run() {
+  startRun();
+  double end_at = -1.0;  // sim time at which to stop after the run ended (lets the fall or rest show)
+  std::string end_reason = "shutdown";
+  while (ros::ok()) {
+    const int64_t k = world_.steps();
+    if (k % control_steps_ == 0) {
+      ros::spinOnce();
+      awaitCommand();
+    }
+    const double rt = runTime();
+    moveObstacles(rt);
+    applyGoalChanges(rt);
+    world_.step();
+    const RunState state = monitor_->update(world_, runTime());
+    publishFlows(k);
+    if (endRun(state, &end_at, &end_reason)) break;
+    // Pacing: real time, or in lockstep at most lockstep_speed times real time.
+    if (pacer_->paceStep() && !lockstep_)
+      ROS_WARN_THROTTLE(5.0, "bullet_sim: physics behind real time (%lu resyncs)",
+                        static_cast<unsigned long>(pacer_->resyncs()));
+  }
+  finish(end_reason);
+}
+
+void BulletSimNode::startRun() {
   const double dt = world_.timeStep();
-  const int control_steps = std::max(1, static_cast<int>(std::lround(0.005 / dt)));
-  const int publish_steps = std::max(1, static_cast<int>(std::lround(0.01 / dt)));
-  const int contact_steps = std::max(1, static_cast<int>(std::lround(0.02 / dt)));
-  const int marker_steps = std::max(1, static_cast<int>(std::lround(0.5 / dt)));
+  control_steps_ = std::max(1, static_cast<int>(std::lround(0.005 / dt)));
+  publish_steps_ = std::max(1, static_cast<int>(std::lround(0.01 / dt)));
+  contact_steps_ = std::max(1, static_cast<int>(std::lround(0.02 / dt)));
+  marker_steps_ = std::max(1, static_cast<int>(std::lround(0.5 / dt)));
   if (!wait_for_start_) {
     start_time_ = 0.0;
     if (publish_goal_) publishGoal(scene_.goal);
@@ -645,105 +749,63 @@ void BulletSimNode::run() {
   publishMarkers();
   if (lockstep_) publishClock();  // a controller following /clock takes its first deadline from it
   wall_start_ = ros::WallTime::now();
-  timespec next;
-  clock_gettime(CLOCK_MONOTONIC, &next);
-  uint64_t overruns = 0;
-  double end_at = -1.0;  // sim time at which to stop after the run ended (lets the fall or rest show)
-  std::string end_reason = "shutdown";
-  while (ros::ok()) {
-    const int64_t k = world_.steps();
-    if (k % control_steps == 0) {
-      ros::spinOnce();
-      // Lockstep: once a controller is connected, do not advance past a 5 ms boundary before it has sent the
-      // command of that cycle (stamped at the boundary by a controller following /clock). Waiting from the
-      // connection on, not from the first command received: a clock running free until the first command arrived
-      // made a controller that missed a tick in that window count late cycles (12 in one CI run).
-      const bool connected = commands_ > 0 || command_sub_.getNumPublishers() > 0;
-      if (lockstep_ && connected) {
-        if (lockstep_from_ < 0.0) lockstep_from_ = world_.time();
-        const ros::Time boundary = stamp();
-        const ros::WallTime waiting_since = ros::WallTime::now();
-        // Until the first command the controller may still be starting: wait for it (the clock re-sent every
-        // 0.1 s, so that it has a first reading) for up to the startup timeout, never advancing meanwhile: an
-        // advance that raced the controller's first wake-up counted that cycle one period late.
-        const bool starting = commands_ == 0;
-        const double timeout = starting ? lockstep_startup_timeout_ : lockstep_timeout_;
-        const ros::WallTime give_up = waiting_since + ros::WallDuration(timeout);
-        ros::WallTime resend = waiting_since + ros::WallDuration(0.1);
-        while (ros::ok() && last_command_stamp_ < boundary && ros::WallTime::now() < give_up) {
-          ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0002));
-          if (starting && ros::WallTime::now() > resend) {
-            publishClock();
-            resend += ros::WallDuration(0.1);
-          }
-        }
-        if (last_command_stamp_ < boundary) {
-          ++lockstep_timeouts_;
-          ROS_WARN_THROTTLE(5.0, "bullet_sim: no controller command for t=%.3f s within %.1f s; advancing (%lu times)",
-                            boundary.toSec(), timeout, static_cast<unsigned long>(lockstep_timeouts_));
-        } else if (starting) {
-          ROS_INFO("bullet_sim: lockstep with the controller from t=%.3f s (its first command after %.2f s)",
-                   world_.time(), (ros::WallTime::now() - waiting_since).toSec());
-        }
-      }
-    }
-    const double rt = runTime();
-    for (int i = 0; i < world_.numObstacles(); ++i) {
-      if (const Eigen::Isometry3d* held = overrides_->pose(i)) {
-        world_.setObstaclePose(i, *held);
-      } else if (scene_.obstacles[i].motion.moves()) {
-        world_.setObstaclePose(i, scene_.obstacles[i].motion.poseAt(std::max(0.0, rt)));
-      }
-    }
-    while (rt >= 0.0 && next_goal_change_ < scene_.goal_changes.size() &&
-           rt >= scene_.goal_changes[next_goal_change_].t) {
-      if (publish_goal_) publishGoal(scene_.goal_changes[next_goal_change_].goal);
-      ROS_INFO("bullet_sim: goal change %zu at t=%.2f s", next_goal_change_, rt);
-      ++next_goal_change_;
-    }
-    world_.step();
-    const RunState state = monitor_->update(world_, runTime());
-    // /clock at the control boundaries only (200 Hz): every node of the stack receives it, rospy ones included.
-    if (lockstep_ && world_.steps() % control_steps == 0) publishClock();
-    if (k % control_steps == 0) publishMeasuredState();
-    if (k % publish_steps == 0) publishJointStatesAndTf();
-    if (k % contact_steps == 0) publishContacts();
-    if (k % marker_steps == 0) publishMarkers();
-    if (scene_.motion_capture) publishMocap();
-    if (camera_ && world_.time() >= next_camera_) {
-      next_camera_ = world_.time() + camera_period_;
-      publishCamera();
-    }
-    if (state != RunState::kRunning && end_at < 0.0) {
-      end_reason = state == RunState::kFell ? "fell: " + monitor_->fall().reason() : toString(state);
-      ROS_WARN_COND(state == RunState::kFell, "bullet_sim: the robot fell (%s)", monitor_->fall().reason().c_str());
-      finish(end_reason);
-      end_at = world_.time() + 1.0;
-    }
-    if (end_at >= 0.0 && world_.time() >= end_at && shutdown_on_end_) break;
-    // Pacing: real time, or in lockstep at most lockstep_speed times real time.
-    const double period = lockstep_ ? (lockstep_speed_ > 0.0 ? dt / lockstep_speed_ : 0.0) : dt;
-    if (period > 0.0) {
-      next.tv_nsec += static_cast<long>(period * 1e9);
-      while (next.tv_nsec >= 1000000000L) {
-        next.tv_nsec -= 1000000000L;
-        ++next.tv_sec;
-      }
-      timespec now;
-      clock_gettime(CLOCK_MONOTONIC, &now);
-      const double behind = (now.tv_sec - next.tv_sec) + 1e-9 * (now.tv_nsec - next.tv_nsec);
-      if (behind > 0.05) {  // more than 50 ms behind: drop the debt instead of running fast to catch up
-        next = now;
-        ++overruns;
-        if (!lockstep_)
-          ROS_WARN_THROTTLE(5.0, "bullet_sim: physics behind real time (%lu resyncs)",
-                            static_cast<unsigned long>(overruns));
-      } else {
-        clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
-      }
+  pacer_->start();
+}
+
+void BulletSimNode::awaitCommand() {
+  // Lockstep: once a controller is connected, do not advance past a 5 ms boundary before it has sent the command of
+  // that cycle (stamped at the boundary by a controller following /clock).
+  const CommandWaitResult wait = pacer_->awaitCommand(world_.time(), link_.get());
+  if (wait.outcome == CommandWait::kTimedOut) {
+    ROS_WARN_THROTTLE(5.0, "bullet_sim: no controller command for t=%.3f s within %.1f s; advancing (%lu times)",
+                      stamp().toSec(), wait.timeout_s, static_cast<unsigned long>(pacer_->timeouts()));
+  } else if (wait.outcome == CommandWait::kFirstReceived) {
+    ROS_INFO("bullet_sim: lockstep with the controller from t=%.3f s (its first command after %.2f s)", world_.time(),
+             wait.waited_s);
+  }
+}
+
+void BulletSimNode::moveObstacles(double run_time) {
+  for (int i = 0; i < world_.numObstacles(); ++i) {
+    if (const Eigen::Isometry3d* held = overrides_->pose(i)) {
+      world_.setObstaclePose(i, *held);
+    } else if (scene_.obstacles[i].motion.moves()) {
+      world_.setObstaclePose(i, scene_.obstacles[i].motion.poseAt(std::max(0.0, run_time)));
     }
   }
-  finish(end_reason);
+}
+
+void BulletSimNode::applyGoalChanges(double run_time) {
+  while (run_time >= 0.0 && next_goal_change_ < scene_.goal_changes.size() &&
+         run_time >= scene_.goal_changes[next_goal_change_].t) {
+    if (publish_goal_) publishGoal(scene_.goal_changes[next_goal_change_].goal);
+    ROS_INFO("bullet_sim: goal change %zu at t=%.2f s", next_goal_change_, run_time);
+    ++next_goal_change_;
+  }
+}
+
+void BulletSimNode::publishFlows(int64_t k) {
+  // /clock at the control boundaries only (200 Hz): every node of the stack receives it, rospy ones included.
+  if (lockstep_ && world_.steps() % control_steps_ == 0) publishClock();
+  if (k % control_steps_ == 0) publishMeasuredState();
+  if (k % publish_steps_ == 0) publishJointStatesAndTf();
+  if (k % contact_steps_ == 0) publishContacts();
+  if (k % marker_steps_ == 0) publishMarkers();
+  if (scene_.motion_capture) publishMocap();
+  if (camera_ && world_.time() >= next_camera_) {
+    next_camera_ = world_.time() + camera_period_;
+    publishCamera();
+  }
+}
+
+bool BulletSimNode::endRun(RunState state, double* end_at, std::string* end_reason) {
+  if (state != RunState::kRunning && *end_at < 0.0) {
+    *end_reason = state == RunState::kFell ? "fell: " + monitor_->fall().reason() : toString(state);
+    ROS_WARN_COND(state == RunState::kFell, "bullet_sim: the robot fell (%s)", monitor_->fall().reason().c_str());
+    finish(*end_reason);
+    *end_at = world_.time() + 1.0;
+  }
+  return *end_at >= 0.0 && world_.time() >= *end_at && shutdown_on_end_;
 }
 
 }  // namespace
