@@ -55,7 +55,7 @@ bool soleOverlapsPolygon(const Eigen::Isometry3d& sole, double length, double wi
   return false;
 }
 
-FloorZoneMonitor::FloorZoneMonitor(std::vector<FloorZonePolygon> zones, double sole_length, double sole_width)
+FloorZoneMonitor::FloorZoneMonitor(std::vector<FloorZoneSpec> zones, double sole_length, double sole_width)
     : zones_(std::move(zones)), length_(sole_length), width_(sole_width), inside_(2 * zones_.size(), 0) {}
 
 int FloorZoneMonitor::update(double t, const Eigen::Isometry3d soles[2], const bool on_floor[2]) {

@@ -32,13 +32,13 @@ bool RunMonitorOptions::validate(std::string* error) const {
   return true;
 }
 
-RunMonitor::RunMonitor(const SimScene& scene, const SimulatedWorld& world, const RunMonitorOptions& options)
-    : scene_(scene),
+RunMonitor::RunMonitor(const Scenario& scenario, const SimulatedWorld& world, const RunMonitorOptions& options)
+    : scenario_(scenario),
       options_(options),
-      goal_(scene.goal),
+      goal_(scenario.goal),
       contacts_(static_cast<int>(world.humanoid().robot().model.links().size()), world.numObstacles()),
       fall_(options.fall),
-      zones_(scene.floor_zones, world.humanoid().robot().config.sole_length,
+      zones_(scenario.floor_zones, world.humanoid().robot().config.sole_length,
              world.humanoid().robot().config.sole_width) {}
 
 Pose2D RunMonitor::feetCentre(const SimulatedWorld& world) {
@@ -71,8 +71,8 @@ RunState RunMonitor::update(const SimulatedWorld& world, double run_time) {
   if (run_time < 0.0 || state_ != RunState::kRunning) return state_;
   last_run_time_ = run_time;
   const Pose2D c = feetCentre(world);
-  const bool within = std::hypot(c.x - goal_.x, c.y - goal_.y) <= scene_.tolerance_xy &&
-                      std::abs(wrapAngle(c.yaw - goal_.yaw)) <= scene_.tolerance_yaw;
+  const bool within = std::hypot(c.x - goal_.x, c.y - goal_.y) <= scenario_.goal_tolerance_xy &&
+                      std::abs(wrapAngle(c.yaw - goal_.yaw)) <= scenario_.goal_tolerance_yaw;
   const bool at_rest = world.humanoid().baseLinearVelocity().norm() < options_.rest_speed && on_floor[0] && on_floor[1];
   if (within && at_rest) {
     if (rest_since_ < 0.0) rest_since_ = run_time;
@@ -83,12 +83,12 @@ RunState RunMonitor::update(const SimulatedWorld& world, double run_time) {
   } else {
     rest_since_ = -1.0;
   }
-  if (state_ == RunState::kRunning && run_time > scene_.time_limit) state_ = RunState::kTimeLimit;
+  if (state_ == RunState::kRunning && run_time > scenario_.time_limit) state_ = RunState::kTimeLimit;
   return state_;
 }
 
 void RunMonitor::fill(const SimulatedWorld& world, RunResult* r) const {
-  r->scenario = scene_.name;
+  r->scenario = scenario_.name;
   r->reached_goal = state_ == RunState::kGoalReached;
   r->fell = fall_.fallen();
   r->fall_reason = fall_.reason();

@@ -116,7 +116,7 @@ class WalkingInPhysics : public ::testing::Test {
     world_.humanoid().setState(s0.base, legs(s0));
     FallDetector fall(FallOptions{0.6 * robot_->config.standing_waist_height, 0.6});
     ContactMonitor contacts(static_cast<int>(robot_->model.links().size()), world_.numObstacles());
-    RunMonitor steps(SimScene(), world_, RunMonitorOptions());
+    RunMonitor steps(Scenario(), world_, RunMonitorOptions());
     AnkleStabilizer stabilizer(*robot_, AnkleStabilizerOptions());
     Tracking t;
     double sum_sq = 0.0;

@@ -7,13 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "replan_core/scenario/scenario.h"
+
 namespace replan {
 namespace sim {
-
-struct FloorZonePolygon {
-  std::string id;
-  std::vector<Eigen::Vector2d> polygon;  ///< map frame, either winding, not self-intersecting
-};
 
 /// True when the sole rectangle (centre pose, length along its x, width along its y) overlaps the polygon.
 bool soleOverlapsPolygon(const Eigen::Isometry3d& sole, double length, double width,
@@ -21,16 +18,16 @@ bool soleOverlapsPolygon(const Eigen::Isometry3d& sole, double length, double wi
 
 class FloorZoneMonitor {
  public:
-  FloorZoneMonitor(std::vector<FloorZonePolygon> zones, double sole_length, double sole_width);
+  FloorZoneMonitor(std::vector<FloorZoneSpec> zones, double sole_length, double sole_width);
   /// One update per physics step: sole poses and whether each foot bears weight, by Side. Returns new violations.
   int update(double t, const Eigen::Isometry3d soles[2], const bool on_floor[2]);
   int violations() const { return violations_; }
-  const std::vector<FloorZonePolygon>& zones() const { return zones_; }
+  const std::vector<FloorZoneSpec>& zones() const { return zones_; }
   /// "left foot on wet_floor at t=12.30 s" for each violation.
   const std::vector<std::string>& log() const { return log_; }
 
  private:
-  std::vector<FloorZonePolygon> zones_;
+  std::vector<FloorZoneSpec> zones_;
   double length_, width_;
   std::vector<char> inside_;  ///< by foot * zones + zone
   int violations_ = 0;

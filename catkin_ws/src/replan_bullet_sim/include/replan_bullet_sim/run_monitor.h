@@ -10,7 +10,8 @@
 #include "replan_bullet_sim/fall_detector.h"
 #include "replan_bullet_sim/floor_zone_monitor.h"
 #include "replan_bullet_sim/run_report.h"
-#include "replan_bullet_sim/sim_scene.h"
+#include "replan_bullet_sim/simulated_world.h"
+#include "replan_core/scenario/scenario.h"
 
 namespace replan {
 namespace sim {
@@ -29,7 +30,7 @@ enum class RunState { kRunning, kGoalReached, kFell, kTimeLimit };
 
 class RunMonitor {
  public:
-  RunMonitor(const SimScene& scene, const SimulatedWorld& world, const RunMonitorOptions& options);
+  RunMonitor(const Scenario& scenario, const SimulatedWorld& world, const RunMonitorOptions& options);
   /// After every physics step. `run_time` is the scenario time (since the start signal), < 0 before the start.
   /// Real-time safe except on the step where a fall or a violation is first recorded (formats a message).
   RunState update(const SimulatedWorld& world, double run_time);
@@ -47,7 +48,7 @@ class RunMonitor {
   void fill(const SimulatedWorld& world, RunResult* r) const;
 
  private:
-  SimScene scene_;
+  Scenario scenario_;
   RunMonitorOptions options_;
   Pose2D goal_;
   ContactMonitor contacts_;

@@ -1,6 +1,6 @@
 /// @file
 /// Reads a scenario file with replan_core's loader (which reports unknown keys, bad values, missing meshes and NaN
-/// with file, line and key) and turns it into the simulator's scene.
+/// with file, line and key) and adds the simulator's bodies.
 #pragma once
 
 #include <string>
@@ -11,7 +11,10 @@
 namespace replan {
 namespace sim {
 
-/// The simulator's view of a loaded scenario. Scripted obstacles become kinematic bodies.
+/// The physics body of a scenario obstacle: kinematic when scripted.
+SceneObstacle toSceneObstacle(const ScenarioObstacle& obstacle);
+
+/// The simulator's view of a loaded scenario: the scenario itself and its obstacles' bodies.
 SimScene toSimScene(const Scenario& scenario);
 
 /// loadScenario() + toSimScene(). False with the loader's message (file, line, key) on any error.

@@ -270,7 +270,7 @@ bool BulletSimNode::loadSceneAndRobot(std::string* error) {
 
 bool BulletSimNode::buildWorld(std::string* error) {
   if (world_.init(robot_, setup_.world, error) != WorldStatus::kOk) return false;
-  for (const SceneObstacle& o : scene_.obstacles) {
+  for (const SceneObstacle& o : scene_.sim_obstacles) {
     if (world_.addObstacle(o.body, error) < 0) return false;
   }
   Eigen::Isometry3d base;
@@ -290,13 +290,13 @@ bool BulletSimNode::makeSensors(std::string* error) {
   if (!setup_.mocap.validate(error)) return false;
   mocap_ = std::make_unique<MocapEmulator>(setup_.mocap);
   std::vector<std::string> obstacle_ids;
-  for (const SceneObstacle& o : scene_.obstacles) obstacle_ids.push_back(o.body.id);
+  for (const ScenarioObstacle& o : scene_.obstacles) obstacle_ids.push_back(o.id);
   overrides_ = std::make_unique<ObstacleOverrides>(obstacle_ids);
   return makeCamera(error);
 }
 
 bool BulletSimNode::makeCamera(std::string* error) {
-  const bool camera_on = setup_.camera_enabled < 0 ? scene_.depth_camera : setup_.camera_enabled == 1;
+  const bool camera_on = setup_.camera_enabled < 0 ? scene_.sensors.depth_camera : setup_.camera_enabled == 1;
   ROS_INFO("bullet_sim: camera/enabled = %s", camera_on ? "true" : "false");
   if (!camera_on) return true;
   const DepthCameraOptions& co = setup_.camera;
@@ -377,7 +377,7 @@ void BulletSimNode::publishStatics() {
     replan_msgs::FloorZones zones;
     zones.header.stamp = stamp();
     zones.header.frame_id = "map";
-    for (const FloorZonePolygon& z : scene_.floor_zones) {
+    for (const FloorZoneSpec& z : scene_.floor_zones) {
       replan_msgs::FloorZone m;
       m.id = z.id;
       for (const Eigen::Vector2d& p : z.polygon) {
@@ -505,8 +505,8 @@ void BulletSimNode::publishGoal(const Pose2D& goal) {
   g.x = goal.x;
   g.y = goal.y;
   g.yaw = goal.yaw;
-  g.tolerance_xy = scene_.tolerance_xy;
-  g.tolerance_yaw = scene_.tolerance_yaw;
+  g.tolerance_xy = scene_.goal_tolerance_xy;
+  g.tolerance_yaw = scene_.goal_tolerance_yaw;
   goal_pub_.publish(g);
   monitor_->setGoal(goal);
 }
@@ -568,7 +568,7 @@ void BulletSimNode::publishContacts() {
   for (const ActiveContact& a : monitor_->contacts().active()) {
     replan_msgs::Contact c;
     c.robot_link = robot_->model.links()[a.link].name;
-    c.obstacle_id = scene_.obstacles[a.obstacle].body.id;
+    c.obstacle_id = scene_.obstacles[a.obstacle].id;
     c.depth = a.depth;
     c.position = toPointMsg(a.position);
     msg.contacts.push_back(c);
@@ -591,7 +591,7 @@ void BulletSimNode::publishMocap() {
                                  : ros::Time::now() - ros::Duration(t - frame.capture_time);
     msg.header.frame_id = "map";
     for (size_t k = 0; k < frame.obstacles.size(); ++k)
-      msg.obstacles.push_back(toObstacleMsg(scene_.obstacles[frame.obstacles[k]], frame.poses[k]));
+      msg.obstacles.push_back(toObstacleMsg(scene_.sim_obstacles[frame.obstacles[k]], frame.poses[k]));
     mocap_pub_.publish(msg);
   }
 }
@@ -600,7 +600,7 @@ void BulletSimNode::publishMarkers() {
   visualization_msgs::MarkerArray arr;
   const ros::Time now = stamp();
   for (int i = 0; i < world_.numObstacles(); ++i) {
-    const SceneObstacle& o = scene_.obstacles[i];
+    const SceneObstacle& o = scene_.sim_obstacles[i];
     visualization_msgs::Marker m;
     m.header.stamp = now;
     m.header.frame_id = "map";
@@ -769,8 +769,8 @@ void BulletSimNode::moveObstacles(double run_time) {
   for (int i = 0; i < world_.numObstacles(); ++i) {
     if (const Eigen::Isometry3d* held = overrides_->pose(i)) {
       world_.setObstaclePose(i, *held);
-    } else if (scene_.obstacles[i].motion.moves()) {
-      world_.setObstaclePose(i, scene_.obstacles[i].motion.poseAt(std::max(0.0, run_time)));
+    } else if (scene_.obstacles[i].moves()) {
+      world_.setObstaclePose(i, scene_.obstacles[i].poseAt(std::max(0.0, run_time)));
     }
   }
 }
@@ -791,7 +791,7 @@ void BulletSimNode::publishFlows(int64_t k) {
   if (k % publish_steps_ == 0) publishJointStatesAndTf();
   if (k % contact_steps_ == 0) publishContacts();
   if (k % marker_steps_ == 0) publishMarkers();
-  if (scene_.motion_capture) publishMocap();
+  if (scene_.sensors.motion_capture) publishMocap();
   if (camera_ && world_.time() >= next_camera_) {
     next_camera_ = world_.time() + camera_period_;
     publishCamera();
