@@ -1,6 +1,6 @@
 /// @file
-/// The scenario as the simulator runs it (DESIGN.md "Scenario file"): replan_core's Scenario, loaded and validated by
-/// its loader, extended with what only the simulator needs, each obstacle's physics body.
+/// The scenario as the simulator runs it (docs/DESIGN.md "Scenario file (YAML)"): replan_core's Scenario, loaded and
+/// validated by its loader, extended with what only the simulator needs, each obstacle's physics body.
 #pragma once
 
 #include <string>

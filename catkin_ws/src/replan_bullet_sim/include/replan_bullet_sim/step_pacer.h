@@ -3,7 +3,8 @@
 /// control boundary until the controller's command of that cycle has arrived, and at most `speed` times real time.
 /// The simulation slows down rather than skips: it never passes a boundary without the command (until a timeout),
 /// and when it falls behind its wall-time grid it drops the debt instead of running fast to catch up.
-/// ROS-free: the node adapts its topics to ControllerLink (src/node/ros_controller_link.h).
+/// See docs/DESIGN.md "Simulation and clocks". ROS-free: the node adapts its topics to ControllerLink
+/// (src/node/ros_controller_link.h).
 #pragma once
 
 #include <cstdint>
