@@ -46,9 +46,13 @@ bool parseProcStat(const std::string& stat, double ticks_per_s, double* cpu_s, s
 }
 
 bool processCpuSeconds(int pid, double* cpu_s, std::string* error) {
+  if (pid <= 0) {
+    if (error) *error = "no pid: on another machine, or the node did not answer";
+    return false;
+  }
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   std::string stat;
-  if (pid <= 0 || !in || !std::getline(in, stat)) {
+  if (!in || !std::getline(in, stat)) {
     if (error) *error = "no process " + std::to_string(pid) + " on this machine";
     return false;
   }

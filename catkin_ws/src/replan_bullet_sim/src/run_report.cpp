@@ -81,7 +81,7 @@ std::string toJson(const RunResult& r) {
     << ", \"max\": " << number(goal.max) << "}"
     << ", \"goal_latency_samples\": " << r.goal_latencies_ms.size() << ", \"floor_zone_log\": [";
   for (size_t i = 0; i < r.floor_zone_log.size(); ++i) j << (i ? ", " : "") << quote(r.floor_zone_log[i]);
-  j << "]}\n";
+  j << "], \"cpu\": " << (r.cpu_budget_json.empty() ? "null" : r.cpu_budget_json) << "}\n";
   return j.str();
 }
 

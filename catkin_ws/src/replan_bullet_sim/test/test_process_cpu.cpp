@@ -45,8 +45,10 @@ TEST(ProcessCpu, RejectsWhatIsNotAStatLine) {
 TEST(ProcessCpu, MissingProcessSaysSo) {
   double cpu = 0.0;
   std::string error;
-  EXPECT_FALSE(processCpuSeconds(-3, &cpu, &error));
+  EXPECT_FALSE(processCpuSeconds(0x3ffffff0, &cpu, &error));  // above any pid_max
   EXPECT_NE(error.find("no process"), std::string::npos);
+  EXPECT_FALSE(processCpuSeconds(-1, &cpu, &error));  // stackProcesses(): a node elsewhere
+  EXPECT_NE(error.find("another machine"), std::string::npos);
 }
 
 TEST(CpuBudget, CountsTheCpuUsedInsideTheWindow) {

@@ -1,5 +1,6 @@
 // Obstacles, contacts, falls, floor zones, motion capture, depth camera and the run result.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include "replan_bullet_sim/contact_monitor.h"
@@ -7,6 +8,7 @@
 #include "replan_bullet_sim/fall_detector.h"
 #include "replan_bullet_sim/floor_zone_monitor.h"
 #include "replan_bullet_sim/mocap_emulator.h"
+#include "replan_bullet_sim/process_cpu.h"
 #include "replan_bullet_sim/run_report.h"
 #include "replan_bullet_sim/simulated_world.h"
 #include "replan_bullet_sim/standing_posture.h"
@@ -212,6 +214,16 @@ TEST(RunReport, JsonHasTheDesignFields) {
   EXPECT_TRUE(j["final_pose_error"]["yaw"].IsDefined());
   r.time_to_goal_s = -1.0;
   EXPECT_TRUE(YAML::Load(toJson(r))["time_to_goal_s"].IsNull());
+  // The CPU budget: null when not measured, else the nodes' figures as CpuBudget writes them.
+  EXPECT_TRUE(j["cpu"].IsNull());
+  CpuBudget budget;
+  budget.start({{"/replan/controller", getpid()}}, 10.0);
+  budget.finish({{"/replan/controller", getpid()}}, 14.0);
+  r.cpu_budget_json = budget.toJson();
+  const YAML::Node c = YAML::Load(toJson(r))["cpu"];
+  EXPECT_DOUBLE_EQ(c["window_s"].as<double>(), 4.0);
+  EXPECT_EQ(c["nodes"]["/replan/controller"]["pid"].as<int>(), getpid());
+  EXPECT_GE(c["nodes"]["/replan/controller"]["core_share"].as<double>(), 0.0);
 }
 
 }  // namespace

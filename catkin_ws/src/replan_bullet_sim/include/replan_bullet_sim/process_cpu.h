@@ -11,7 +11,8 @@
 namespace replan {
 namespace sim {
 
-/// CPU seconds (user + system) that process `pid` has used so far; false with the reason when /proc cannot say.
+/// CPU seconds (user + system) that process `pid` has used so far; false with the reason when /proc cannot say (pid
+/// <= 0: a process of another machine).
 bool processCpuSeconds(int pid, double* cpu_s, std::string* error);
 
 /// Parses the text of /proc/<pid>/stat (the command name may hold spaces and parentheses); ticks per second as

@@ -50,6 +50,8 @@ struct RunResult {
   /// Goal, start signal or server rejection received -> trajectory published (a query for a new walk, from scratch
   /// or from the commit point): goal_latency_ms, apart from the replanning latency.
   std::vector<double> goal_latencies_ms;
+  /// The nodes' CPU time from the start signal to the end of the run (CpuBudget::toJson), "" when not measured.
+  std::string cpu_budget_json;
 };
 
 /// Nearest-rank percentile, q in [0, 1]; 0 for an empty set.

@@ -23,11 +23,14 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <atomic>
+#include <future>
+#include <memory>
 #include <unordered_map>
 
 #include "replan_bullet_sim/depth_camera.h"
 #include "replan_bullet_sim/mocap_emulator.h"
 #include "replan_bullet_sim/obstacle_overrides.h"
+#include "replan_bullet_sim/process_cpu.h"
 #include "replan_bullet_sim/run_monitor.h"
 #include "replan_bullet_sim/scene_loader.h"
 #include "replan_bullet_sim/standing_posture.h"
@@ -35,6 +38,7 @@
 #include "replan_core/common/logger.h"
 #include "replan_core/node/ros_log_sink.h"
 #include "ros_controller_link.h"
+#include "stack_processes.h"
 #include "ros_conversions.h"
 
 namespace replan {
@@ -94,6 +98,9 @@ class BulletSimNode {
   void publishStatics();
   // run()'s phases.
   void startRun();
+  /// The CPU budget of the stack's nodes, from the start signal to the end of the run.
+  void openCpuWindow();
+  std::string closeCpuWindow();
   void awaitCommand();
   void moveObstacles(double run_time);
   void applyGoalChanges(double run_time);
@@ -144,6 +151,7 @@ class BulletSimNode {
   bool publish_sole_tf_ = false;
   std::string result_path_;
   double start_time_ = -1.0;
+  std::future<std::unique_ptr<CpuBudget>> cpu_window_;
   size_t next_goal_change_ = 0;
   bool finished_ = false;
   ros::WallTime wall_start_;
@@ -424,12 +432,16 @@ void BulletSimNode::onCommand(const replan_msgs::JointCommand::ConstPtr& msg) {
   last_cycle_ = msg->cycle;
   link_->accepted(msg->header.stamp);
   world_.motors().setTargets(cmd_q_, cmd_qd_);
-  if (start_time_ < 0.0 && !wait_for_start_) start_time_ = world_.time();
+  if (start_time_ < 0.0 && !wait_for_start_) {
+    start_time_ = world_.time();
+    openCpuWindow();
+  }
 }
 
 void BulletSimNode::onStart(const replan_msgs::StartSignal::ConstPtr& msg) {
   if (msg->command == replan_msgs::StartSignal::START && start_time_ < 0.0) {
     start_time_ = world_.time();
+    openCpuWindow();
     ROS_INFO("bullet_sim: start signal at sim time %.3f s", start_time_);
     if (publish_goal_) publishGoal(scene_.goal);
   }
@@ -694,6 +706,7 @@ void BulletSimNode::finish(const std::string& reason) {
   r.clock = lockstep_ ? "lockstep" : "wall";
   r.lockstep_timeouts = pacer_->timeouts();
   r.lockstep_from = pacer_->lockstepFrom();
+  r.cpu_budget_json = closeCpuWindow();
   ROS_INFO(
       "bullet_sim: run ended (%s): reached_goal=%d fell=%d contacts=%lu zone_violations=%d steps=%d "
       "final error %.3f m / %.3f rad; %lu commands, %lu rejected; %lu obstacle overrides, %lu rejected",
@@ -709,6 +722,27 @@ void BulletSimNode::finish(const std::string& reason) {
       ROS_ERROR("bullet_sim: %s", error.c_str());
     }
   }
+}
+
+void BulletSimNode::openCpuWindow() {
+  // The master and the nodes answer over XML-RPC, which may take a while: not on the physics loop.
+  cpu_window_ = std::async(std::launch::async, [] {
+    auto budget = std::make_unique<CpuBudget>();
+    budget->start(stackProcesses(), ros::WallTime::now().toSec());
+    return budget;
+  });
+}
+
+std::string BulletSimNode::closeCpuWindow() {
+  if (!cpu_window_.valid()) return "";
+  std::unique_ptr<CpuBudget> budget = cpu_window_.get();
+  budget->finish(stackProcesses(), ros::WallTime::now().toSec());
+  for (const auto& [name, p] : budget->processes()) {
+    if (p.measured)
+      ROS_INFO("bullet_sim: CPU of %s over the run: %.2f s, %.1f %% of a core", name.c_str(),
+               p.cpu_end_s - p.cpu_start_s, 100.0 * p.coreShare(budget->window()));
+  }
+  return budget->toJson();
 }
 
 void BulletSimNode::run() {

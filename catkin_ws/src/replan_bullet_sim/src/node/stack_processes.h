@@ -1,0 +1,17 @@
+/// @file
+/// The processes of the running ROS stack: every node the master knows, with its pid (the node's getPid), for the
+/// CPU budget of a run. Blocking XML-RPC calls: never on the physics loop.
+#pragma once
+
+#include <map>
+#include <string>
+
+namespace replan {
+namespace sim {
+
+/// Node name -> pid, for the nodes whose URI is on this machine; a node on another host, or one that does not answer,
+/// gets pid -1.
+std::map<std::string, int> stackProcesses();
+
+}  // namespace sim
+}  // namespace replan
