@@ -190,6 +190,29 @@ def panel_lateness(ax, data, run):
     ax.legend(fontsize=7)
 
 
+# Share of one core each node may use (issue targets for the whole stack on 2 cores).
+CPU_TARGETS = {"controller": 0.05, "server": 0.03}
+
+
+def panel_cpu(ax, run):
+    """The CPU budget of the run: each node's share of one core from the start signal to the end."""
+    nodes = ((run or {}).get("cpu") or {}).get("nodes") or {}
+    shares = sorted((v["core_share"], n) for n, v in nodes.items() if v.get("core_share") is not None)
+    if not shares:
+        ax.text(0.5, 0.5, "no CPU budget in the run result", ha="center", transform=ax.transAxes)
+        ax.set_axis_off()
+        return
+    names = [n for _, n in shares]
+    ax.barh(names, [100.0 * s for s, _ in shares], color="tab:blue")
+    for i, n in enumerate(names):
+        target = CPU_TARGETS.get(n.split("/")[-1])
+        if target is not None:
+            ax.plot([100.0 * target] * 2, [i - 0.4, i + 0.4], color="r", lw=2)
+    ax.set_xlabel("%% of one core over the run's %.0f s (red: target)" % run["cpu"]["window_s"])
+    ax.tick_params(axis="y", labelsize=8)
+    ax.set_title("CPU per node: %.0f %% of a core in all" % (100.0 * sum(s for s, _ in shares)), fontsize=10)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("bag")
@@ -203,10 +226,11 @@ def main():
             run = json.load(f)
     data = read_bag(args.bag)
     fig = plt.figure(figsize=(14, 9))
-    grid = fig.add_gridspec(2, 3)
-    panel_top(fig.add_subplot(grid[:, 0:2]), data, args.sole)
+    grid = fig.add_gridspec(3, 3)
+    panel_top(fig.add_subplot(grid[0:2, 0:2]), data, args.sole)
+    panel_cpu(fig.add_subplot(grid[2, 0:2]), run)
     panel_com_zmp(fig.add_subplot(grid[0, 2]), data)
-    lower = grid[1, 2].subgridspec(2, 1, hspace=0.6)
+    lower = grid[1:, 2].subgridspec(2, 1, hspace=0.6)
     panel_latency(fig.add_subplot(lower[0]), data, run)
     panel_lateness(fig.add_subplot(lower[1]), data, run)
     if run:
