@@ -7,7 +7,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs replan_core geometry_msgs sensor_msgs diagnostic_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs replan_core geometry_msgs sensor_msgs diagnostic_msgs
+                                        rosgraph_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -11,6 +11,7 @@
   <depend>replan_core</depend>
   <depend>sensor_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>eigen</depend>
   <test_depend>gtest</test_depend>

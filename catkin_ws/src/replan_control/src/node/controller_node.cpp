@@ -67,7 +67,10 @@ class ControllerNode {
     loop_ = std::make_unique<ControlLoop>(*robot_, c, robot_interface_.get(), nullptr);
     loop_->setInitialPosture(initial);
     // Under use_sim_time (a lockstep simulator) the loop follows /clock instead of CLOCK_MONOTONIC.
-    if (ros::Time::isSimTime()) loop_->setClock(&ros_clock_);
+    if (ros::Time::isSimTime()) {
+      ros_clock_.connect(nh_);
+      loop_->setClock(&ros_clock_);
+    }
     ROS_INFO("controller: cycle clock %s", loop_->clock().name());
     // A lockstep simulator holds its clock for the commands of a connected controller only: the loop starts once
     // the simulator is connected, so that no command is lost and no tick passes unwaited before it.
