@@ -2,12 +2,12 @@
 """rviz monitoring markers that no single node owns.
 
 - the planned CoM and ZMP paths of the accepted trajectory (server -> controller), and the support polygon
-  now (the weight-bearing soles from tf, as the controller's command says);
+  now (the weight-bearing soles from tf, in the support phase of the sample the controller plays now);
 - the planner, server and controller status as text above the robot.
 
 Subscribes (relative names, run it in the /replan namespace): trajectory (LowerBodyTrajectory),
-planner/status (PlannerStatus), server/status (ServerStatus), controller/state (ControllerState),
-joint_command (JointCommand, for the support phase), and tf.
+planner/status (PlannerStatus), server/status (ServerStatus), controller/state (ControllerState, its timeline),
+and tf.
 Publishes monitor/markers (visualization_msgs/MarkerArray, latched).
 Parameters: ~robot_config (the robot config YAML: sole frames and size), ~path_stride (samples between path points, >= 1),
 ~text_x, ~text_y, ~text_z (where the status text floats, map frame).
@@ -18,7 +18,7 @@ import rospy
 import tf2_ros
 import yaml
 from geometry_msgs.msg import Point
-from replan_msgs.msg import ControllerState, JointCommand, LowerBodySample, LowerBodyTrajectory, PlannerStatus, ServerStatus
+from replan_msgs.msg import ControllerState, LowerBodySample, LowerBodyTrajectory, PlannerStatus, ServerStatus
 from visualization_msgs.msg import Marker, MarkerArray
 
 PLANNER_STATES = {0: "idle", 1: "planning", 2: "executing", 3: "stopping", 4: "goal reached", 5: "failed"}
@@ -65,7 +65,10 @@ class Monitor:
             robot = yaml.safe_load(f)
         self.sole = (float(robot["sole"]["length"]), float(robot["sole"]["width"]))
         self.soles = [robot["legs"]["left"]["sole_frame"], robot["legs"]["right"]["sole_frame"]]
-        self.support = None
+        # The support phase the controller plays now, from the accepted trajectories and its timeline (the 200 Hz
+        # joint commands would say it too, at a cost this node does not need to pay 5 times a second).
+        self.played = []  # (start_index, supports) of the accepted trajectories, newest last
+        self.timeline = None  # (cycle, stamp, dt, mode) of the last controller state
         self.path_markers = []
         self.stride = int(rospy.get_param("~path_stride", 4))
         self.text_pos = (rospy.get_param("~text_x", 0.0), rospy.get_param("~text_y", -1.5),
@@ -80,7 +83,6 @@ class Monitor:
         rospy.Subscriber("planner/status", PlannerStatus, self.on_planner, queue_size=5)
         rospy.Subscriber("server/status", ServerStatus, self.on_server, queue_size=5)
         rospy.Subscriber("controller/state", ControllerState, self.on_controller, queue_size=5)
-        rospy.Subscriber("joint_command", JointCommand, self.on_command, queue_size=1)
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         rospy.Timer(rospy.Duration(0.2), lambda _: self.publish())
@@ -98,6 +100,7 @@ class Monitor:
     def on_trajectory(self, msg):
         if not msg.samples or msg.header.frame_id not in ("map", ""):
             return
+        self.on_accepted(msg)
         com = self.marker("com_path", 0, Marker.LINE_STRIP, msg.header.frame_id or "map")
         zmp = self.marker("zmp_path", 0, Marker.LINE_STRIP, msg.header.frame_id or "map")
         com.scale.x, zmp.scale.x = 0.012, 0.008
@@ -110,18 +113,35 @@ class Monitor:
         self.path_markers = [com, zmp]
         self.publish()
 
-    def on_command(self, m):
-        self.support = m.support
+    def on_accepted(self, msg):
+        supports = [s.support for s in msg.samples]
+        if supports:
+            # Replacement semantics: a trajectory replaces what is buffered from its start index on.
+            self.played = [p for p in self.played if p[0] < msg.start_index][-3:] + [(msg.start_index, supports)]
+
+    def support_now(self):
+        """The support phase of the sample the controller plays at this moment, None when unknown."""
+        if self.timeline is None or not self.played:
+            return None
+        cycle, stamp, dt, mode = self.timeline
+        if mode == ControllerState.MODE_IDLE or dt <= 0:
+            return None
+        k = cycle + int((rospy.Time.now() - stamp).to_sec() / dt) if mode != ControllerState.MODE_HOLDING else cycle
+        for start, supports in reversed(self.played):
+            if k >= start:
+                return supports[min(k - start, len(supports) - 1)]
+        return None
 
     def support_marker(self):
         """The support polygon now: the weight-bearing soles (from tf), their convex hull in double support."""
         marker = self.marker("support_polygon", 0, Marker.LINE_STRIP)
         marker.scale.x = 0.008
         marker.color.r, marker.color.g, marker.color.b = 0.95, 0.95, 0.95
-        if self.support is None:
+        support = self.support_now()
+        if support is None:
             return None
         frames = {LowerBodySample.SUPPORT_LEFT: [self.soles[0]], LowerBodySample.SUPPORT_RIGHT: [self.soles[1]]}.get(
-            self.support, self.soles)
+            support, self.soles)
         corners = []
         for frame in frames:
             try:
@@ -152,6 +172,7 @@ class Monitor:
             ("\n  " + clip(m.reason)) if m.verdict and m.reason else "")
 
     def on_controller(self, m):
+        self.timeline = (m.cycle, m.header.stamp, m.dt, m.mode)
         self.texts["controller"] = "controller: %s, k=%d, %d late, %d underruns, max %.0f us%s" % (
             CONTROLLER_MODES.get(m.mode, str(m.mode)), m.cycle, m.late_cycles, m.underruns, m.lateness_max_us,
             "" if m.realtime_scheduling else " (no SCHED_FIFO)")

@@ -19,8 +19,8 @@ def main():
         return 1
     rospy.loginfo("starter: delay %.1f s, timeout %.1f s", delay, timeout)
     seen = {"controller": False, "planner": False}
-    rospy.Subscriber("controller/state", ControllerState, lambda m: seen.__setitem__("controller", True))
-    rospy.Subscriber("planner/status", PlannerStatus, lambda m: seen.__setitem__("planner", True))
+    subs = [rospy.Subscriber("controller/state", ControllerState, lambda m: seen.__setitem__("controller", True)),
+            rospy.Subscriber("planner/status", PlannerStatus, lambda m: seen.__setitem__("planner", True))]
     pub = rospy.Publisher("start_request", StartSignal, queue_size=1, latch=True)
     t0 = rospy.Time.now()
     rate = rospy.Rate(10)
@@ -39,6 +39,8 @@ def main():
     msg.command = StartSignal.START
     pub.publish(msg)
     rospy.loginfo("starter: start signal sent")
+    for sub in subs:  # what is left to do is serving the latched signal to late subscribers
+        sub.unregister()
     rospy.spin()
     return 0
 
