@@ -197,7 +197,8 @@ CPU_TARGETS = {"controller": 0.05, "server": 0.03}
 def panel_cpu(ax, run):
     """The CPU budget of the run: each node's share of one core from the start signal to the end."""
     nodes = ((run or {}).get("cpu") or {}).get("nodes") or {}
-    shares = sorted((v["core_share"], n) for n, v in nodes.items() if v.get("core_share") is not None)
+    # Per simulated second: what the node needs to keep real time (a loaded lockstep run is slower than that).
+    shares = sorted((v["core_share_real_time"], n) for n, v in nodes.items() if v.get("core_share_real_time") is not None)
     if not shares:
         ax.text(0.5, 0.5, "no CPU budget in the run result", ha="center", transform=ax.transAxes)
         ax.set_axis_off()
@@ -208,7 +209,8 @@ def panel_cpu(ax, run):
         target = CPU_TARGETS.get(n.split("/")[-1])
         if target is not None:
             ax.plot([100.0 * target] * 2, [i - 0.4, i + 0.4], color="r", lw=2)
-    ax.set_xlabel("%% of one core over the run's %.0f s (red: target)" % run["cpu"]["window_s"])
+    ax.set_xlabel("%% of one core per simulated second, over the run's %.0f s (red: target)"
+                  % run["cpu"]["sim_window_s"])
     ax.tick_params(axis="y", labelsize=8)
     ax.set_title("CPU per node: %.0f %% of a core in all" % (100.0 * sum(s for s, _ in shares)), fontsize=10)
 

@@ -59,10 +59,11 @@ bool processCpuSeconds(int pid, double* cpu_s, std::string* error) {
   return parseProcStat(stat, static_cast<double>(sysconf(_SC_CLK_TCK)), cpu_s, error);
 }
 
-void CpuBudget::start(const std::map<std::string, int>& pids, double t_s) {
+void CpuBudget::start(const std::map<std::string, int>& pids, double t_s, double sim_s) {
   processes_.clear();
   t_start_ = t_s;
   t_end_ = -1.0;
+  sim_start_ = sim_end_ = sim_s;
   for (const auto& [name, pid] : pids) {
     ProcessCpu& p = processes_[name];
     p.pid = pid;
@@ -70,8 +71,9 @@ void CpuBudget::start(const std::map<std::string, int>& pids, double t_s) {
   }
 }
 
-void CpuBudget::finish(const std::map<std::string, int>& pids, double t_s) {
+void CpuBudget::finish(const std::map<std::string, int>& pids, double t_s, double sim_s) {
   t_end_ = t_s;
+  sim_end_ = sim_s;
   for (const auto& [name, pid] : pids) {
     ProcessCpu& p = processes_[name];
     if (p.pid >= 0 && p.pid != pid) {
@@ -95,14 +97,16 @@ void CpuBudget::finish(const std::map<std::string, int>& pids, double t_s) {
 
 std::string CpuBudget::toJson() const {
   std::ostringstream j;
-  j << std::fixed << std::setprecision(3) << "{\"window_s\": " << window() << ", \"nodes\": {";
+  j << std::fixed << std::setprecision(3) << "{\"window_s\": " << window() << ", \"sim_window_s\": " << simWindow()
+    << ", \"nodes\": {";
   bool first = true;
   for (const auto& [name, p] : processes_) {
     j << (first ? "" : ", ") << quoted(name) << ": {\"pid\": " << p.pid;
     if (p.measured)
-      j << ", \"cpu_s\": " << p.cpu_end_s - p.cpu_start_s << ", \"core_share\": " << p.coreShare(window());
+      j << ", \"cpu_s\": " << p.cpu_end_s - p.cpu_start_s << ", \"core_share\": " << p.coreShare(window())
+        << ", \"core_share_real_time\": " << p.coreShare(simWindow());
     else
-      j << ", \"cpu_s\": null, \"core_share\": null, \"why_not\": " << quoted(p.why_not);
+      j << ", \"cpu_s\": null, \"core_share\": null, \"core_share_real_time\": null, \"why_not\": " << quoted(p.why_not);
     j << "}";
     first = false;
   }

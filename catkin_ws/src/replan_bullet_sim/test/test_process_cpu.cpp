@@ -54,23 +54,25 @@ TEST(ProcessCpu, MissingProcessSaysSo) {
 TEST(CpuBudget, CountsTheCpuUsedInsideTheWindow) {
   CpuBudget budget;
   const std::map<std::string, int> pids = {{"/me", getpid()}, {"/gone", -7}};
-  budget.start(pids, 100.0);
+  budget.start(pids, 100.0, 5.0);
   burnCpu(0.2);
-  budget.finish(pids, 102.0);
+  budget.finish(pids, 102.0, 6.0);
   const ProcessCpu& me = budget.processes().at("/me");
   ASSERT_TRUE(me.measured) << me.why_not;
   EXPECT_GE(me.cpu_end_s - me.cpu_start_s, 0.2 - 1e-9);
   EXPECT_NEAR(me.coreShare(budget.window()), (me.cpu_end_s - me.cpu_start_s) / 2.0, 1e-12);
   EXPECT_FALSE(budget.processes().at("/gone").measured);
   const std::string json = budget.toJson();
-  EXPECT_NE(json.find("\"window_s\": 2.000"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"window_s\": 2.000, \"sim_window_s\": 1.000"), std::string::npos) << json;
+  // Half as fast as real time: the share at real time is twice the wall-clock one.
+  EXPECT_NEAR(me.coreShare(budget.simWindow()), 2.0 * me.coreShare(budget.window()), 1e-12);
   EXPECT_NE(json.find("\"/gone\": {\"pid\": -7, \"cpu_s\": null"), std::string::npos) << json;
 }
 
 TEST(CpuBudget, AProcessRestartedOrEndedInTheWindowIsNotMeasured) {
   CpuBudget budget;
-  budget.start({{"/a", getpid()}, {"/b", getpid()}}, 0.0);
-  budget.finish({{"/a", getppid()}, {"/late", getpid()}}, 1.0);
+  budget.start({{"/a", getpid()}, {"/b", getpid()}}, 0.0, 0.0);
+  budget.finish({{"/a", getppid()}, {"/late", getpid()}}, 1.0, 1.0);
   EXPECT_FALSE(budget.processes().at("/a").measured);
   EXPECT_EQ(budget.processes().at("/a").why_not, "restarted during the run");
   EXPECT_FALSE(budget.processes().at("/b").measured);

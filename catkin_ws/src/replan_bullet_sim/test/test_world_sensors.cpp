@@ -217,13 +217,16 @@ TEST(RunReport, JsonHasTheDesignFields) {
   // The CPU budget: null when not measured, else the nodes' figures as CpuBudget writes them.
   EXPECT_TRUE(j["cpu"].IsNull());
   CpuBudget budget;
-  budget.start({{"/replan/controller", getpid()}}, 10.0);
-  budget.finish({{"/replan/controller", getpid()}}, 14.0);
+  budget.start({{"/replan/controller", getpid()}}, 10.0, 0.0);
+  budget.finish({{"/replan/controller", getpid()}}, 14.0, 2.0);
   r.cpu_budget_json = budget.toJson();
   const YAML::Node c = YAML::Load(toJson(r))["cpu"];
   EXPECT_DOUBLE_EQ(c["window_s"].as<double>(), 4.0);
   EXPECT_EQ(c["nodes"]["/replan/controller"]["pid"].as<int>(), getpid());
   EXPECT_GE(c["nodes"]["/replan/controller"]["core_share"].as<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(c["sim_window_s"].as<double>(), 2.0);
+  EXPECT_NEAR(c["nodes"]["/replan/controller"]["core_share_real_time"].as<double>(),
+              2.0 * c["nodes"]["/replan/controller"]["core_share"].as<double>(), 2e-3);
 }
 
 }  // namespace

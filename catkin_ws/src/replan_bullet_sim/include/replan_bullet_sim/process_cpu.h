@@ -32,20 +32,25 @@ struct ProcessCpu {
 /// The nodes' CPU over one window of wall-clock time, keyed by node name.
 class CpuBudget {
  public:
-  /// Opens the window at wall time `t_s` (s): reads every process's CPU time now.
-  void start(const std::map<std::string, int>& pids, double t_s);
-  /// Closes it at `t_s`: reads the processes again (those that started in between count from 0).
-  void finish(const std::map<std::string, int>& pids, double t_s);
+  /// Opens the window at wall time `t_s` and simulated time `sim_s` (s): reads every process's CPU time now.
+  void start(const std::map<std::string, int>& pids, double t_s, double sim_s);
+  /// Closes it: reads the processes again (those that started in between count from 0).
+  void finish(const std::map<std::string, int>& pids, double t_s, double sim_s);
   bool started() const { return t_start_ >= 0.0; }
+  /// Wall-clock seconds of the window.
   double window() const { return t_end_ > t_start_ ? t_end_ - t_start_ : 0.0; }
+  /// Simulated seconds of the window: a lockstep run slower than real time spends its CPU over more wall time, and
+  /// the share of a core the stack needs to keep real time is the CPU time per simulated second.
+  double simWindow() const { return sim_end_ > sim_start_ ? sim_end_ - sim_start_ : 0.0; }
   const std::map<std::string, ProcessCpu>& processes() const { return processes_; }
-  /// {"window_s": …, "nodes": {"/replan/planner": {"pid": …, "cpu_s": …, "core_share": …}, …}} (null figures for a
-  /// process not measured, with "why_not").
+  /// {"window_s": …, "sim_window_s": …, "nodes": {"/replan/planner": {"pid": …, "cpu_s": …, "core_share": …,
+  /// "core_share_real_time": …}, …}} (null figures for a process not measured, with "why_not"). core_share is per
+  /// wall-clock second, core_share_real_time per simulated second.
   std::string toJson() const;
 
  private:
   std::map<std::string, ProcessCpu> processes_;
-  double t_start_ = -1.0, t_end_ = -1.0;
+  double t_start_ = -1.0, t_end_ = -1.0, sim_start_ = 0.0, sim_end_ = 0.0;
 };
 
 }  // namespace sim

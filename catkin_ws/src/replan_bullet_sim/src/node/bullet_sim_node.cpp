@@ -726,9 +726,9 @@ void BulletSimNode::finish(const std::string& reason) {
 
 void BulletSimNode::openCpuWindow() {
   // The master and the nodes answer over XML-RPC, which may take a while: not on the physics loop.
-  cpu_window_ = std::async(std::launch::async, [] {
+  cpu_window_ = std::async(std::launch::async, [sim_s = world_.time()] {
     auto budget = std::make_unique<CpuBudget>();
-    budget->start(stackProcesses(), ros::WallTime::now().toSec());
+    budget->start(stackProcesses(), ros::WallTime::now().toSec(), sim_s);
     return budget;
   });
 }
@@ -736,11 +736,12 @@ void BulletSimNode::openCpuWindow() {
 std::string BulletSimNode::closeCpuWindow() {
   if (!cpu_window_.valid()) return "";
   std::unique_ptr<CpuBudget> budget = cpu_window_.get();
-  budget->finish(stackProcesses(), ros::WallTime::now().toSec());
+  budget->finish(stackProcesses(), ros::WallTime::now().toSec(), world_.time());
   for (const auto& [name, p] : budget->processes()) {
     if (p.measured)
-      ROS_INFO("bullet_sim: CPU of %s over the run: %.2f s, %.1f %% of a core", name.c_str(),
-               p.cpu_end_s - p.cpu_start_s, 100.0 * p.coreShare(budget->window()));
+      ROS_INFO("bullet_sim: CPU of %s over the run: %.2f s, %.1f %% of a core (%.1f %% at real time)", name.c_str(),
+               p.cpu_end_s - p.cpu_start_s, 100.0 * p.coreShare(budget->window()),
+               100.0 * p.coreShare(budget->simWindow()));
   }
   return budget->toJson();
 }
