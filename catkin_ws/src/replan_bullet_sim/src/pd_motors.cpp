@@ -42,8 +42,8 @@ void PdMotors::configure(SimulatedHumanoid* humanoid, btMultiBodyDynamicsWorld* 
   const RobotModel& model = humanoid->robot().model;
   velocity_limit_ = Eigen::VectorXd::Constant(n, 1e9);
   for (int i = 0; i < n; ++i) {
-    auto motor = std::make_unique<btMultiBodyJointMotor>(humanoid->multibody(), humanoid->jointBody(i), 0.0,
-                                                         humanoid->effortLimit(i) * time_step);
+    auto motor = std::make_unique<JointVelocityConstraint>(humanoid->multibody(), humanoid->jointBody(i),
+                                                           humanoid->effortLimit(i) * time_step);
     world->addMultiBodyConstraint(motor.get());
     motors_.push_back(std::move(motor));
     const double v = model.joints()[model.actuatedJoints()[i]].velocity;
@@ -73,7 +73,7 @@ void PdMotors::apply() {
     const double target = q_ref_[i] + qd_ref_[i] * lead;
     double v = qd_ref_[i] + options_.position_gain * (target - q_[i]);
     v = std::max(-velocity_limit_[i], std::min(velocity_limit_[i], v));
-    motors_[i]->setVelocityTarget(v, 1.0);
+    motors_[i]->setVelocityTarget(v);
   }
 }
 

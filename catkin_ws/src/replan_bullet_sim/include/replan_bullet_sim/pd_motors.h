@@ -1,12 +1,10 @@
 /// @file
 /// Position-controlled joints, as on a real humanoid's harmonic-drive servos: a cascaded position / velocity servo
 /// per actuated joint tracking the commanded (q, q̇). The outer loop is proportional, q̇* = q̇_ref + k (q_ref − q);
-/// the inner velocity loop is a Bullet joint-motor constraint solved implicitly with the contacts, its impulse
-/// clamped to the URDF effort limit × dt. Being implicit, it is stable at any stiffness; an explicit PD torque at the
-/// stiffness of a position-controlled joint is not at 1 kHz on light links.
+/// the inner velocity loop is a joint velocity constraint (joint_velocity_constraint.h) solved implicitly with the
+/// contacts, its impulse clamped to the URDF effort limit × dt. Being implicit, it is stable at any stiffness; an
+/// explicit PD torque at the stiffness of a position-controlled joint is not at 1 kHz on light links.
 #pragma once
-
-#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 
 #include <Eigen/Core>
 #include <atomic>
@@ -14,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "replan_bullet_sim/joint_velocity_constraint.h"
 #include "replan_bullet_sim/simulated_humanoid.h"
 
 namespace replan {
@@ -61,7 +60,7 @@ class PdMotors {
   btMultiBodyDynamicsWorld* world_ = nullptr;
   double time_step_ = 0.001;
   ServoOptions options_;
-  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors_;
+  std::vector<std::unique_ptr<JointVelocityConstraint>> motors_;
   Eigen::VectorXd q_ref_, qd_ref_, tau_, q_, qd_, velocity_limit_;
   double since_command_ = 0.0;
   std::atomic<uint64_t> saturations_{0};
