@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "replan_bullet_sim/bullet_conversions.h"
+#include "replan_bullet_sim/joint_row_solver.h"
 #include "replan_bullet_sim/mesh_shape.h"
 #include "replan_core/common/logger.h"
 
@@ -62,7 +63,7 @@ WorldStatus SimulatedWorld::init(std::shared_ptr<const Robot> robot, const World
   config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
-  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+  solver_ = std::make_unique<JointRowSolver>();
   world_ =
       std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get());
   world_->setGravity(btVector3(0, 0, -options.gravity));
