@@ -56,11 +56,17 @@ btScalar JointRowSolver::resolveJointRow(const btMultiBodySolverConstraint& c, i
   } else {
     c.m_appliedImpulse = sum;
   }
-  const btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[c.m_jacAindex];
-  btScalar* delta_velocity = &m_data.m_deltaVelocities[c.m_deltaVelAindex];
+  // applyDeltaVee and btMultiBody::applyDeltaVeeMultiDof2 in one loop: the solver's delta velocities and the
+  // multibody's own accumulator (only readable through a const accessor; the multibody is not const).
+  const btScalar* __restrict__ response = &m_data.m_deltaVelocitiesUnitImpulse[c.m_jacAindex];
+  btScalar* __restrict__ solver_delta = &m_data.m_deltaVelocities[c.m_deltaVelAindex];
+  btScalar* __restrict__ body_delta = const_cast<btScalar*>(c.m_multiBodyA->getDeltaVelocityVector());
   const int ndof = c.m_multiBodyA->getNumDofs() + 6;
-  for (int i = 0; i < ndof; ++i) delta_velocity[i] += response[i] * delta_impulse;  // applyDeltaVee, inlined
-  c.m_multiBodyA->applyDeltaVeeMultiDof2(response, delta_impulse);
+  for (int i = 0; i < ndof; ++i) {
+    const btScalar dv = response[i] * delta_impulse;
+    solver_delta[i] += dv;
+    body_delta[i] += dv;
+  }
   return delta_impulse / c.m_jacDiagABInv;
 }
 
