@@ -132,6 +132,8 @@ struct WalkingPatternGenerator::Impl {
                            std::vector<Footstep>* steps, int first_index, std::string* error) const;
   /// IK of both legs for feet poses (world) with the base placed so that the whole-body CoM is at com_xy.
   bool standStill(const Pose2D feet[2], Vector6d q[2], std::string* why) const;
+
+  struct Synthesis;
 };
 
 WalkingPatternGenerator::WalkingPatternGenerator(std::shared_ptr<const Robot> robot, const GaitParameters& params)
@@ -327,35 +329,127 @@ GaitStatus WalkingPatternGenerator::Impl::slowingSwingsDown(const GaitParameters
   }
 }
 
-GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const GaitParameters& params,
-                                                     const WalkTimeline& tl, const WalkState* initial,
-                                                     const LowerBodyTrajectory* current, LowerBodyTrajectory* out,
-                                                     std::string* error, SwingSpeeds* speeds) const {
-  const double dt = params.dt;
-  const int64_t n = tl.end - tl.begin;
-  const int horizon = preview.horizon();
-  const double zc = com_height;
-  const bool copy_first = current != nullptr;
+/// The feet of one sample: the landed ones and the swing foot along its trajectory.
+struct SampleFeet {
+  Eigen::Isometry3d pose[2];
+  double yaw[2] = {0.0, 0.0};
+  SupportPhase support = SupportPhase::kDouble;
+  int step_index = -1;  ///< footstep being taken (LowerBodyTrajectory layout), -1 once every step has landed
+  bool in_swing = false;
+  int swing_side = -1;
+};
+
+/// One synthesis of a timeline, phase by phase: the ZMP reference, the CoM by preview control, the blend onto
+/// rest, the waist drop, then the whole body sample by sample (feet, IK, joint and ZMP checks).
+struct WalkingPatternGenerator::Impl::Synthesis {
+  Synthesis(const Impl& impl, const Robot& robot, const GaitParameters& params, const WalkTimeline& tl,
+            const WalkState* initial, const LowerBodyTrajectory* current, SwingSpeeds* speeds);
+
+  /// ZMP reference over the samples and the preview window beyond them.
+  void zmpReference();
+  /// CoM (x, y) by preview control from the initial state or the spliced trajectory's first sample.
+  void previewCom();
+  /// Onto exact rest: the preview only converges asymptotically, so the CoM is blended onto the feet centre
+  /// (position, velocity and acceleration consistently) and then held.
+  void blendOntoRest();
+  /// Waist lowered around lift-traverse-lower steps, and the CoM height with it.
+  void lowerWaist();
+  /// Feet, waist, IK, whole-body CoM, multibody ZMP and checks, sample by sample.
+  GaitStatus wholeBody(std::string* error);
+  /// The joint-limit and joint-speed verdict once every sample is in.
+  GaitStatus jointVerdict(std::string* error);
+
+  const Impl& im;
+  const Robot& robot;
+  const GaitParameters& params;
+  const WalkTimeline& tl;
+  const WalkState* initial;
+  const LowerBodyTrajectory* current;  ///< spliced trajectory, or null for a fresh walk
+  SwingSpeeds* speeds;
+  const double dt;
+  const int64_t n;
+  const double zc;
+  const bool copy_first;
   LowerBodyTrajectory traj;
+
+ private:
+  /// Each step window's rise, hold and fall of the waist, combined as 1 − Π(1 − w).
+  void waistWindows();
+  /// A splice fades the difference to the spliced trajectory's waist height (and its rate) at k0 out.
+  void fadeSpliceWaist();
+  /// Lands every step whose swing has ended by cycle k.
+  void landStepsUntil(int64_t k);
+  /// The feet at cycle k: the landed ones, and the swing foot along its trajectory.
+  SampleFeet feetAt(int64_t k);
+  /// The spliced trajectory's own first sample: only what the next samples need.
+  void seedFromSplicedSample(const LowerBodySample& s, Eigen::Vector3d* coms);
+  /// Places the base, solves both legs and the link CoMs of sample i; wb is the whole-body CoM.
+  GaitStatus solveSample(int64_t i, int64_t k, const SampleFeet& f, Eigen::Vector3d* coms, Eigen::Vector3d* wb,
+                         std::string* error);
+  /// Joint limits and speeds of sample i's joints against the previous sample's.
+  void checkJoints(int64_t k, const SampleFeet& f, const LowerBodySample* prev);
+  /// ZMP margins of sample i and, one sample behind, the multibody ZMP's.
+  void checkZmp(int64_t i, const SampleFeet& f);
+
+  const int horizon;
+  const int m;  ///< massive links
+  std::vector<double> ref[2];
+  std::vector<double> drop, drop_rate, drop_accel;
+  std::vector<Eigen::Vector3d> ring;  ///< link CoMs of the last three samples
+  Pose2D landed[2];
+  int cursor = 0;
+  int swing_of = -1;
+  SwingTrajectory swing;
+  Vector6d q[2];
+  Eigen::Vector2d offset;
+  int poly_key = -2;
+  std::vector<Eigen::Vector2d> polygon, previous_polygon;  // of samples i and, across a phase change, i - 1
+  int64_t polygon_changed_at = -1;
+  const LegChain* legs[2];
+  double velocity_limit[2][LegChain::kNumJoints];  // URDF, rad/s; 0 = none
+  std::string first_limit_error;
+  bool limit_in_new_step = false;
+  bool speed_outside_new_swings = false;
+  int64_t prev_valid = -1;
+};
+
+WalkingPatternGenerator::Impl::Synthesis::Synthesis(const Impl& impl, const Robot& robot_in,
+                                                    const GaitParameters& params_in, const WalkTimeline& tl_in,
+                                                    const WalkState* initial_in, const LowerBodyTrajectory* current_in,
+                                                    SwingSpeeds* speeds_in)
+    : im(impl),
+      robot(robot_in),
+      params(params_in),
+      tl(tl_in),
+      initial(initial_in),
+      current(current_in),
+      speeds(speeds_in),
+      dt(params_in.dt),
+      n(tl_in.end - tl_in.begin),
+      zc(impl.com_height),
+      copy_first(current_in != nullptr),
+      horizon(impl.preview.horizon()),
+      m(impl.masses.size()),
+      landed{tl_in.footsteps[0].pose, tl_in.footsteps[1].pose},
+      q{impl.standing_q[0], impl.standing_q[1]},
+      offset(impl.standing_offset),
+      legs{&robot_in.legs[0], &robot_in.legs[1]} {
   traj.start_index = tl.begin;
   traj.dt = dt;
   traj.footsteps = tl.footsteps;
   traj.timing = tl.timing;
-  if (n < 1) {
-    *error = "internal: empty timeline";
-    return GaitStatus::kBadParameters;
-  }
   traj.samples.resize(static_cast<size_t>(n));
   speeds->ratio.assign(tl.timing.size(), 0.0);
   speeds->kept_steps = tl.kept_steps;
   speeds->speed_only = false;
-  bool speed_outside_new_swings = false;
   GaitChecks& checks = traj.checks;
   checks.min_zmp_margin = checks.min_cart_table_zmp_margin = checks.min_multibody_zmp_margin = 1e9;
+}
 
-  // ---- ZMP reference over the samples and the preview window beyond them.
+void WalkingPatternGenerator::Impl::Synthesis::zmpReference() {
   const int64_t total = n + horizon + 1;
-  std::vector<double> ref[2] = {std::vector<double>(total), std::vector<double>(total)};
+  ref[0].resize(total);
+  ref[1].resize(total);
   const int64_t n_copy = copy_first ? std::clamp<int64_t>(tl.zmp_copy_end - tl.begin, 0, total) : 0;
   for (int64_t i = 0; i < n_copy; ++i) {
     const int64_t k = tl.begin + i;
@@ -364,8 +458,9 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     ref[1][i] = z.y();
   }
   tl.zmp.fill(tl.begin + n_copy, total - n_copy, ref[0].data() + n_copy, ref[1].data() + n_copy);
+}
 
-  // ---- CoM by preview control.
+void WalkingPatternGenerator::Impl::Synthesis::previewCom() {
   CartState x[2];
   if (copy_first) {
     const LowerBodySample& s0 = current->at(tl.begin);
@@ -384,95 +479,48 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
       s.zmp = Eigen::Vector3d(ref[0][i], ref[1][i], 0.0);
     }
     if (i + 1 == n) break;
-    for (int a = 0; a < 2; ++a) x[a] = preview.advance(x[a], preview.jerk(x[a], ref[a].data() + i + 1));
+    for (int a = 0; a < 2; ++a) x[a] = im.preview.advance(x[a], im.preview.jerk(x[a], ref[a].data() + i + 1));
   }
+}
 
-  // ---- Onto exact rest: the preview only converges asymptotically, so the CoM is blended onto the feet centre
-  // (position, velocity and acceleration consistently) and then held.
-  {
-    const int64_t bb = std::max(tl.blend_begin, tl.begin + 1), rb = tl.rest_begin;
-    const Eigen::Vector2d target = tl.final_centre;
-    bool recorded = false;
-    for (int64_t k = std::max(bb, tl.begin + (copy_first ? 1 : 0)); k < tl.end; ++k) {
-      LowerBodySample& s = traj.samples[k - tl.begin];
-      const Eigen::Vector2d d = s.com.head<2>() - target;
-      if (k >= rb && !recorded) {
-        checks.rest_blend_correction = d.norm();
-        recorded = true;
-      }
-      if (k >= rb) {
-        s.com = Eigen::Vector3d(target.x(), target.y(), zc);
-        s.com_velocity.setZero();
-        s.com_acceleration.setZero();
-        continue;
-      }
-      const double len = static_cast<double>(rb - bb) * dt;
-      const double tau = static_cast<double>(k - bb) / static_cast<double>(rb - bb);
-      const double w = quinticStep(tau), w1 = quinticStepRate(tau) / len, w2 = quinticStepAccel(tau) / (len * len);
-      const Eigen::Vector2d v = s.com_velocity.head<2>(), acc = s.com_acceleration.head<2>();
-      s.com.head<2>() = target + (1.0 - w) * d;
-      s.com_velocity.head<2>() = (1.0 - w) * v - w1 * d;
-      s.com_acceleration.head<2>() = (1.0 - w) * acc - 2.0 * w1 * v - w2 * d;
+void WalkingPatternGenerator::Impl::Synthesis::blendOntoRest() {
+  const int64_t bb = std::max(tl.blend_begin, tl.begin + 1), rb = tl.rest_begin;
+  const Eigen::Vector2d target = tl.final_centre;
+  bool recorded = false;
+  for (int64_t k = std::max(bb, tl.begin + (copy_first ? 1 : 0)); k < tl.end; ++k) {
+    LowerBodySample& s = traj.samples[k - tl.begin];
+    const Eigen::Vector2d d = s.com.head<2>() - target;
+    if (k >= rb && !recorded) {
+      traj.checks.rest_blend_correction = d.norm();
+      recorded = true;
     }
+    if (k >= rb) {
+      s.com = Eigen::Vector3d(target.x(), target.y(), zc);
+      s.com_velocity.setZero();
+      s.com_acceleration.setZero();
+      continue;
+    }
+    const double len = static_cast<double>(rb - bb) * dt;
+    const double tau = static_cast<double>(k - bb) / static_cast<double>(rb - bb);
+    const double w = quinticStep(tau), w1 = quinticStepRate(tau) / len, w2 = quinticStepAccel(tau) / (len * len);
+    const Eigen::Vector2d v = s.com_velocity.head<2>(), acc = s.com_acceleration.head<2>();
+    s.com.head<2>() = target + (1.0 - w) * d;
+    s.com_velocity.head<2>() = (1.0 - w) * v - w1 * d;
+    s.com_acceleration.head<2>() = (1.0 - w) * acc - 2.0 * w1 * v - w2 * d;
   }
+}
 
-  // ---- Waist lowered around lift-traverse-lower steps: each one's window rises over the ramp before lift-off, holds
-  // during the swing and falls over the ramp after touch-down (quintic, so C2); overlapping windows combine as 1 − Π(1
-  // − w). A splice fades the difference to the spliced trajectory's waist height (and its rate) at k0 out over the
-  // ramp. The CoM follows the waist down; the final rest is the standing posture.
-  std::vector<double> drop(static_cast<size_t>(n), 0.0), drop_rate(static_cast<size_t>(n), 0.0),
-      drop_accel(static_cast<size_t>(n), 0.0);
+// Each lift-traverse-lower step's window rises over the ramp before lift-off, holds during the swing and falls over
+// the ramp after touch-down (quintic, so C2); overlapping windows combine as 1 − Π(1 − w). A splice fades the
+// difference to the spliced trajectory's waist height (and its rate) at k0 out over the ramp. The CoM follows the
+// waist down; the final rest is the standing posture.
+void WalkingPatternGenerator::Impl::Synthesis::lowerWaist() {
+  drop.assign(static_cast<size_t>(n), 0.0);
+  drop_rate.assign(static_cast<size_t>(n), 0.0);
+  drop_accel.assign(static_cast<size_t>(n), 0.0);
   if (params.obstacle_waist_drop > 0.0) {
-    const double ramp = static_cast<double>(cycles(params.obstacle_waist_ramp, dt)) * dt;
-    const double depth = params.obstacle_waist_drop;
-    for (int64_t i = 0; i < n; ++i) {
-      const double t = static_cast<double>(tl.begin + i) * dt;
-      double p = 1.0, p1 = 0.0, p2 = 0.0;  // Π(1 − w_j) and its first two time derivatives
-      for (int j = 0; j < tl.numSteps(); ++j) {
-        // Only a lift-traverse-lower step needs the reach; a trailing foot far behind (the bump) would run its
-        // ankle pitch into the limit with the knees bent further.
-        if (!lowersWaist(durations, tl.support[j], tl.swing_start[j], tl.footsteps[j + 2].apex_height)) continue;
-        const double sb = static_cast<double>(tl.timing[j].swing_begin) * dt;
-        const double se = static_cast<double>(tl.timing[j].swing_end) * dt;
-        double w = 1.0, w1 = 0.0, w2 = 0.0;
-        if (t < sb) {
-          const double u = (t - (sb - ramp)) / ramp;
-          w = quinticStep(u), w1 = quinticStepRate(u) / ramp, w2 = quinticStepAccel(u) / (ramp * ramp);
-        } else if (t > se) {
-          const double u = (se + ramp - t) / ramp;
-          w = quinticStep(u), w1 = -quinticStepRate(u) / ramp, w2 = quinticStepAccel(u) / (ramp * ramp);
-        }
-        const double q = 1.0 - w;
-        const double np = p * q, np1 = p1 * q - p * w1, np2 = p2 * q - 2.0 * p1 * w1 - p * w2;
-        p = np, p1 = np1, p2 = np2;
-      }
-      drop[i] = depth * (1.0 - p);
-      drop_rate[i] = -depth * p1;
-      drop_accel[i] = -depth * p2;
-    }
-  }
-  if (copy_first && params.obstacle_waist_drop > 0.0) {
-    // Continuity at k0 with whatever the spliced trajectory's waist was doing.
-    const double ramp = static_cast<double>(cycles(params.obstacle_waist_ramp, dt)) * dt;
-    const int64_t k0 = tl.begin;
-    const int64_t kp = current->contains(k0 - 1) ? k0 - 1 : k0, kn = current->contains(k0 + 1) ? k0 + 1 : k0;
-    const double e0 = (waist_height - current->at(k0).base.translation().z()) - drop[0];
-    double e1 = 0.0;
-    if (kn > kp) {
-      const double dz = current->at(kn).base.translation().z() - current->at(kp).base.translation().z();
-      e1 = -dz / (static_cast<double>(kn - kp) * dt) - drop_rate[0];
-    }
-    for (int64_t i = 0; i < n; ++i) {
-      const double t = static_cast<double>(i) * dt;
-      if (t >= ramp) break;
-      const double u = t / ramp;
-      const double f = 1.0 - quinticStep(u), f1 = -quinticStepRate(u) / ramp;
-      const double f2 = -quinticStepAccel(u) / (ramp * ramp);
-      const double g = e0 + e1 * t;
-      drop[i] += g * f;
-      drop_rate[i] += e1 * f + g * f1;
-      drop_accel[i] += 2.0 * e1 * f1 + g * f2;
-    }
+    waistWindows();
+    if (copy_first) fadeSpliceWaist();
   }
   for (int64_t i = (copy_first ? 1 : 0); i < n; ++i) {
     LowerBodySample& s = traj.samples[i];
@@ -480,188 +528,271 @@ GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const G
     s.com_velocity.z() = -drop_rate[i];
     s.com_acceleration.z() = -drop_accel[i];
   }
+}
 
-  // ---- Feet, waist, IK, whole-body CoM, multibody ZMP and checks, sample by sample.
-  const int n_steps = tl.numSteps();
-  const int m = masses.size();
-  std::vector<Eigen::Vector3d> ring(3 * static_cast<size_t>(m));
-  Pose2D landed[2] = {tl.footsteps[0].pose, tl.footsteps[1].pose};
-  int cursor = 0;
-  int swing_of = -1;
-  SwingTrajectory swing;
-  Vector6d q[2] = {standing_q[0], standing_q[1]};
-  Eigen::Vector2d offset = standing_offset;
-  int poly_key = -2;
-  std::vector<Eigen::Vector2d> polygon, previous_polygon;  // of samples i and, across a phase change, i - 1
-  int64_t polygon_changed_at = -1;
+void WalkingPatternGenerator::Impl::Synthesis::waistWindows() {
+  const double ramp = static_cast<double>(cycles(params.obstacle_waist_ramp, dt)) * dt;
+  const double depth = params.obstacle_waist_drop;
+  for (int64_t i = 0; i < n; ++i) {
+    const double t = static_cast<double>(tl.begin + i) * dt;
+    double p = 1.0, p1 = 0.0, p2 = 0.0;  // Π(1 − w_j) and its first two time derivatives
+    for (int j = 0; j < tl.numSteps(); ++j) {
+      // Only a lift-traverse-lower step needs the reach; a trailing foot far behind (the bump) would run its
+      // ankle pitch into the limit with the knees bent further.
+      if (!lowersWaist(im.durations, tl.support[j], tl.swing_start[j], tl.footsteps[j + 2].apex_height)) continue;
+      const double sb = static_cast<double>(tl.timing[j].swing_begin) * dt;
+      const double se = static_cast<double>(tl.timing[j].swing_end) * dt;
+      double w = 1.0, w1 = 0.0, w2 = 0.0;
+      if (t < sb) {
+        const double u = (t - (sb - ramp)) / ramp;
+        w = quinticStep(u), w1 = quinticStepRate(u) / ramp, w2 = quinticStepAccel(u) / (ramp * ramp);
+      } else if (t > se) {
+        const double u = (se + ramp - t) / ramp;
+        w = quinticStep(u), w1 = -quinticStepRate(u) / ramp, w2 = quinticStepAccel(u) / (ramp * ramp);
+      }
+      const double q = 1.0 - w;
+      const double np = p * q, np1 = p1 * q - p * w1, np2 = p2 * q - 2.0 * p1 * w1 - p * w2;
+      p = np, p1 = np1, p2 = np2;
+    }
+    drop[i] = depth * (1.0 - p);
+    drop_rate[i] = -depth * p1;
+    drop_accel[i] = -depth * p2;
+  }
+}
+
+void WalkingPatternGenerator::Impl::Synthesis::fadeSpliceWaist() {
+  // Continuity at k0 with whatever the spliced trajectory's waist was doing.
+  const double ramp = static_cast<double>(cycles(params.obstacle_waist_ramp, dt)) * dt;
+  const int64_t k0 = tl.begin;
+  const int64_t kp = current->contains(k0 - 1) ? k0 - 1 : k0, kn = current->contains(k0 + 1) ? k0 + 1 : k0;
+  const double e0 = (im.waist_height - current->at(k0).base.translation().z()) - drop[0];
+  double e1 = 0.0;
+  if (kn > kp) {
+    const double dz = current->at(kn).base.translation().z() - current->at(kp).base.translation().z();
+    e1 = -dz / (static_cast<double>(kn - kp) * dt) - drop_rate[0];
+  }
+  for (int64_t i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i) * dt;
+    if (t >= ramp) break;
+    const double u = t / ramp;
+    const double f = 1.0 - quinticStep(u), f1 = -quinticStepRate(u) / ramp;
+    const double f2 = -quinticStepAccel(u) / (ramp * ramp);
+    const double g = e0 + e1 * t;
+    drop[i] += g * f;
+    drop_rate[i] += e1 * f + g * f1;
+    drop_accel[i] += 2.0 * e1 * f1 + g * f2;
+  }
+}
+
+void WalkingPatternGenerator::Impl::Synthesis::landStepsUntil(int64_t k) {
+  while (cursor < tl.numSteps() && k >= tl.timing[cursor].swing_end) {
+    const Footstep& f = tl.footsteps[cursor + 2];
+    landed[static_cast<int>(f.side)] = f.pose;
+    ++cursor;
+  }
+}
+
+SampleFeet WalkingPatternGenerator::Impl::Synthesis::feetAt(int64_t k) {
+  SampleFeet f;
+  for (int a = 0; a < 2; ++a) {
+    f.pose[a] = landed[a].toIsometry();
+    f.yaw[a] = landed[a].yaw;
+  }
+  if (cursor >= tl.numSteps()) return f;
+  f.step_index = cursor + 2;
+  const StepTiming& t = tl.timing[cursor];
+  if (k < t.swing_begin) return f;
+  const Footstep& step = tl.footsteps[cursor + 2];
+  if (swing_of != cursor) {
+    const Pose2D& stance = tl.support[cursor];
+    const Pose2D& start = tl.swing_start[cursor];
+    swing = SwingTrajectory(start, step.pose, step.apex_height, static_cast<double>(t.swing_end - t.swing_begin) * dt,
+                            swingShape(im.durations, stance, start, step.apex_height),
+                            toePitch(im.durations, stance, start, step.apex_height), 0.5 * robot.config.sole_length);
+    swing_of = cursor;
+  }
+  f.swing_side = static_cast<int>(step.side);
+  f.pose[f.swing_side] = swing.pose(static_cast<double>(k - t.swing_begin) * dt);
+  f.yaw[f.swing_side] = yawOf(f.pose[f.swing_side]);
+  f.support = step.side == Side::kLeft ? SupportPhase::kRight : SupportPhase::kLeft;
+  f.in_swing = true;
+  return f;
+}
+
+void WalkingPatternGenerator::Impl::Synthesis::seedFromSplicedSample(const LowerBodySample& s, Eigen::Vector3d* coms) {
+  for (int a = 0; a < 2; ++a) q[a] = Eigen::Map<const Vector6d>(s.q.data() + 6 * a);
+  im.masses.linkComs(s.base, q[0], q[1], coms);
+  const Eigen::Vector3d wb = im.masses.centerOfMass(coms);
+  offset = Eigen::Rotation2Dd(-yawOf(s.base)).toRotationMatrix() * (wb - s.base.translation()).head<2>();
+}
+
+GaitStatus WalkingPatternGenerator::Impl::Synthesis::solveSample(int64_t i, int64_t k, const SampleFeet& f,
+                                                                 Eigen::Vector3d* coms, Eigen::Vector3d* wb,
+                                                                 std::string* error) {
+  LowerBodySample& s = traj.samples[i];
+  GaitChecks& checks = traj.checks;
+  const double yaw = meanYaw(f.yaw[0], f.yaw[1]);
+  const LowerBodySample* prev = prev_valid >= 0 ? &traj.samples[prev_valid] : nullptr;
+  const bool at_rest = k >= tl.rest_begin;
+  s.base = basePose(s.com.head<2>(), yaw, offset, im.waist_height - drop[i]);
+  if (prev && at_rest && sameIsometry(prev->base, s.base) && sameIsometry(prev->feet[0], f.pose[0]) &&
+      sameIsometry(prev->feet[1], f.pose[1])) {
+    // Held still: the same inputs give the same joints, bit for bit.
+    s.q = prev->q;
+    std::copy(&ring[((i - 1) % 3) * m], &ring[((i - 1) % 3) * m] + m, coms);
+    *wb = im.masses.centerOfMass(coms);
+    return GaitStatus::kOk;
+  }
+  // The first sample of a fresh walk has no previous offset: iterate the waist placement to a fixed point.
+  const int rounds = (i == 0) ? 4 : 1;
+  for (int round = 0; round < rounds; ++round) {
+    s.base = basePose(s.com.head<2>(), yaw, offset, im.waist_height - drop[i]);
+    const Eigen::Isometry3d base_inv = s.base.inverse();
+    Eigen::Isometry3d link_poses[2][LegChain::kNumJoints];
+    for (int a = 0; a < 2; ++a) {
+      double res = 0.0;
+      const bool ok = im.ik[a].solve(base_inv * f.pose[a], &q[a], &res, link_poses[a]);
+      checks.max_ik_residual = std::max(checks.max_ik_residual, res);
+      if (!ok) {
+        *error =
+            fmt("IK of the %s leg failed at cycle %lld (%s of step %d), residual %.3g: the sole is out of "
+                "reach of the leg there",
+                sideName(static_cast<Side>(a)), static_cast<long long>(k), f.in_swing ? "swing" : "double support",
+                f.step_index - 2, res);
+        // Along a new step, the step is out of reach; elsewhere (a kept step, the settle) the IK failed.
+        return f.step_index - 2 >= tl.kept_steps ? GaitStatus::kUnreachableStep : GaitStatus::kIkFailed;
+      }
+    }
+    im.masses.linkComs(s.base, link_poses[0], link_poses[1], coms);
+    *wb = im.masses.centerOfMass(coms);
+    // Lagging by one sample (5 ms) keeps one IK per leg and sample; the error is the offset's change per cycle.
+    if (!at_rest) offset = Eigen::Rotation2Dd(-yaw).toRotationMatrix() * (*wb - s.base.translation()).head<2>();
+  }
+  for (int a = 0; a < 2; ++a) std::copy(q[a].data(), q[a].data() + 6, s.q.data() + 6 * a);
+  checkJoints(k, f, prev);
+  return GaitStatus::kOk;
+}
+
+void WalkingPatternGenerator::Impl::Synthesis::checkJoints(int64_t k, const SampleFeet& f,
+                                                           const LowerBodySample* prev) {
+  GaitChecks& checks = traj.checks;
+  const char* phase = f.in_swing ? "swing" : "double support";
+  for (int a = 0; a < 2; ++a) {
+    for (int j = 0; j < LegChain::kNumJoints; ++j) {
+      if (q[a][j] < legs[a]->lower()[j] || q[a][j] > legs[a]->upper()[j]) {
+        ++checks.joint_limit_violations;
+        if (first_limit_error.empty()) {
+          limit_in_new_step = f.step_index - 2 >= tl.kept_steps;
+          first_limit_error = fmt("joint '%s' = %.4f rad outside [%.4f, %.4f] at cycle %lld (%s of step %d)",
+                                  legs[a]->jointNames()[j].c_str(), q[a][j], legs[a]->lower()[j], legs[a]->upper()[j],
+                                  static_cast<long long>(k), phase, f.step_index - 2);
+        }
+      }
+      if (!prev || velocity_limit[a][j] <= 0.0) continue;
+      const double ratio = std::abs(q[a][j] - prev->q[6 * a + j]) / (dt * velocity_limit[a][j]);
+      checks.max_joint_speed_ratio = std::max(checks.max_joint_speed_ratio, ratio);
+      if (f.in_swing) speeds->ratio[cursor] = std::max(speeds->ratio[cursor], ratio);
+      if (ratio <= 1.0) continue;
+      ++checks.joint_velocity_violations;
+      if (!f.in_swing || cursor < tl.kept_steps) speed_outside_new_swings = true;
+      if (first_limit_error.empty()) {
+        limit_in_new_step = f.step_index - 2 >= tl.kept_steps;
+        first_limit_error = fmt("joint '%s' moves at %.2f rad/s, above its %.2f rad/s, at cycle %lld (%s of step %d)",
+                                legs[a]->jointNames()[j].c_str(), ratio * velocity_limit[a][j], velocity_limit[a][j],
+                                static_cast<long long>(k), phase, f.step_index - 2);
+      }
+    }
+  }
+}
+
+void WalkingPatternGenerator::Impl::Synthesis::checkZmp(int64_t i, const SampleFeet& f) {
+  GaitChecks& checks = traj.checks;
+  const LowerBodySample& s = traj.samples[i];
   const double zc_g = zc / kGravity;
-  const LegChain* legs[2] = {&robot.legs[0], &robot.legs[1]};
-  double velocity_limit[2][LegChain::kNumJoints];  // URDF, rad/s; 0 = none
+  // Support polygon of this phase: the stance sole, or the hull of both.
+  const int key = f.in_swing ? 2 * cursor + 1 : 2 * cursor;
+  if (key != poly_key) {
+    const double l = robot.config.sole_length, w = robot.config.sole_width;
+    previous_polygon.swap(polygon);
+    polygon_changed_at = i;
+    polygon = f.in_swing ? supportPolygon(landed[1 - f.swing_side], l, w) : supportPolygon(landed[0], landed[1], l, w);
+    poly_key = key;
+  }
+  checks.min_zmp_margin = std::min(checks.min_zmp_margin, polygonMargin(polygon, s.zmp.head<2>()));
+  const Eigen::Vector2d cart = s.com.head<2>() - zc_g * s.com_acceleration.head<2>();
+  checks.min_cart_table_zmp_margin = std::min(checks.min_cart_table_zmp_margin, polygonMargin(polygon, cart));
+  if (i < 2) return;
+  const int64_t c = i - 1;
+  const Eigen::Vector2d mb = multibodyZmp(im.masses.masses(), &ring[((c - 1) % 3) * m], &ring[(c % 3) * m],
+                                          &ring[((c + 1) % 3) * m], dt, kGravity);
+  const LowerBodySample& sc = traj.samples[c];
+  const Eigen::Vector2d ct = sc.com.head<2>() - zc_g * sc.com_acceleration.head<2>();
+  checks.max_multibody_zmp_deviation = std::max(checks.max_multibody_zmp_deviation, (mb - ct).norm());
+  const std::vector<Eigen::Vector2d>& poly_c = polygon_changed_at == i ? previous_polygon : polygon;
+  checks.min_multibody_zmp_margin = std::min(checks.min_multibody_zmp_margin, polygonMargin(poly_c, mb));
+}
+
+GaitStatus WalkingPatternGenerator::Impl::Synthesis::wholeBody(std::string* error) {
+  ring.resize(3 * static_cast<size_t>(m));
   for (int a = 0; a < 2; ++a)
     for (int j = 0; j < LegChain::kNumJoints; ++j)
       velocity_limit[a][j] = robot.model.joints()[robot.model.jointIndex(legs[a]->jointNames()[j])].velocity;
-  std::string first_limit_error;
-  bool limit_in_new_step = false;
-  int64_t prev_valid = -1;
-
   for (int64_t i = 0; i < n; ++i) {
     const int64_t k = tl.begin + i;
-    while (cursor < n_steps && k >= tl.timing[cursor].swing_end) {
-      const Footstep& f = tl.footsteps[cursor + 2];
-      landed[static_cast<int>(f.side)] = f.pose;
-      ++cursor;
-    }
+    landStepsUntil(k);
+    const SampleFeet f = feetAt(k);
     LowerBodySample& s = traj.samples[i];
     Eigen::Vector3d* coms = &ring[(i % 3) * m];
-    bool in_swing = false;
-    int swing_side = -1;
-    Eigen::Isometry3d feet[2] = {landed[0].toIsometry(), landed[1].toIsometry()};
-    double yaws[2] = {landed[0].yaw, landed[1].yaw};
-    SupportPhase support = SupportPhase::kDouble;
-    int step_index = -1;
-    if (cursor < n_steps) {
-      step_index = cursor + 2;
-      const StepTiming& t = tl.timing[cursor];
-      if (k >= t.swing_begin) {
-        const Footstep& f = tl.footsteps[cursor + 2];
-        if (swing_of != cursor) {
-          swing = SwingTrajectory(tl.swing_start[cursor], f.pose, f.apex_height,
-                                  static_cast<double>(t.swing_end - t.swing_begin) * dt,
-                                  swingShape(durations, tl.support[cursor], tl.swing_start[cursor], f.apex_height),
-                                  toePitch(durations, tl.support[cursor], tl.swing_start[cursor], f.apex_height),
-                                  0.5 * robot.config.sole_length);
-          swing_of = cursor;
-        }
-        swing_side = static_cast<int>(f.side);
-        feet[swing_side] = swing.pose(static_cast<double>(k - t.swing_begin) * dt);
-        yaws[swing_side] = yawOf(feet[swing_side]);
-        support = f.side == Side::kLeft ? SupportPhase::kRight : SupportPhase::kLeft;
-        in_swing = true;
-      }
-    }
-
     if (copy_first && i == 0) {
-      // The spliced trajectory's own sample: only what the next samples need.
-      for (int a = 0; a < 2; ++a) q[a] = Eigen::Map<const Vector6d>(s.q.data() + 6 * a);
-      masses.linkComs(s.base, q[0], q[1], coms);
-      const Eigen::Vector3d wb = masses.centerOfMass(coms);
-      offset = Eigen::Rotation2Dd(-yawOf(s.base)).toRotationMatrix() * (wb - s.base.translation()).head<2>();
+      seedFromSplicedSample(s, coms);
       prev_valid = i;
       continue;
     }
-    s.feet[0] = feet[0];
-    s.feet[1] = feet[1];
-    s.support = support;
-    s.step_index = step_index;
-    const double yaw = meanYaw(yaws[0], yaws[1]);
-    const LowerBodySample* prev = prev_valid >= 0 ? &traj.samples[prev_valid] : nullptr;
-    const bool at_rest = k >= tl.rest_begin;
+    s.feet[0] = f.pose[0];
+    s.feet[1] = f.pose[1];
+    s.support = f.support;
+    s.step_index = f.step_index;
     Eigen::Vector3d wb;
-    s.base = basePose(s.com.head<2>(), yaw, offset, waist_height - drop[i]);
-    if (prev && at_rest && sameIsometry(prev->base, s.base) && sameIsometry(prev->feet[0], feet[0]) &&
-        sameIsometry(prev->feet[1], feet[1])) {
-      // Held still: the same inputs give the same joints, bit for bit.
-      s.q = prev->q;
-      std::copy(&ring[((i - 1) % 3) * m], &ring[((i - 1) % 3) * m] + m, coms);
-      wb = masses.centerOfMass(coms);
-    } else {
-      // The first sample of a fresh walk has no previous offset: iterate the waist placement to a fixed point.
-      const int rounds = (i == 0) ? 4 : 1;
-      for (int round = 0; round < rounds; ++round) {
-        s.base = basePose(s.com.head<2>(), yaw, offset, waist_height - drop[i]);
-        const Eigen::Isometry3d base_inv = s.base.inverse();
-        Eigen::Isometry3d link_poses[2][LegChain::kNumJoints];
-        for (int a = 0; a < 2; ++a) {
-          double res = 0.0;
-          const bool ok = ik[a].solve(base_inv * feet[a], &q[a], &res, link_poses[a]);
-          checks.max_ik_residual = std::max(checks.max_ik_residual, res);
-          if (!ok) {
-            *error =
-                fmt("IK of the %s leg failed at cycle %lld (%s of step %d), residual %.3g: the sole is out of "
-                    "reach of the leg there",
-                    sideName(static_cast<Side>(a)), static_cast<long long>(k), in_swing ? "swing" : "double support",
-                    step_index - 2, res);
-            out->checks = checks;
-            out->samples.clear();
-            // Along a new step, the step is out of reach; elsewhere (a kept step, the settle) the IK failed.
-            return step_index - 2 >= tl.kept_steps ? GaitStatus::kUnreachableStep : GaitStatus::kIkFailed;
-          }
-        }
-        masses.linkComs(s.base, link_poses[0], link_poses[1], coms);
-        wb = masses.centerOfMass(coms);
-        // Lagging by one sample (5 ms) keeps one IK per leg and sample; the error is the offset's change per cycle.
-        if (!at_rest) offset = Eigen::Rotation2Dd(-yaw).toRotationMatrix() * (wb - s.base.translation()).head<2>();
-      }
-      for (int a = 0; a < 2; ++a) {
-        std::copy(q[a].data(), q[a].data() + 6, s.q.data() + 6 * a);
-        for (int j = 0; j < LegChain::kNumJoints; ++j) {
-          if (q[a][j] < legs[a]->lower()[j] || q[a][j] > legs[a]->upper()[j]) {
-            ++checks.joint_limit_violations;
-            if (first_limit_error.empty()) {
-              limit_in_new_step = step_index - 2 >= tl.kept_steps;
-              first_limit_error =
-                  fmt("joint '%s' = %.4f rad outside [%.4f, %.4f] at cycle %lld (%s of step %d)",
-                      legs[a]->jointNames()[j].c_str(), q[a][j], legs[a]->lower()[j], legs[a]->upper()[j],
-                      static_cast<long long>(k), in_swing ? "swing" : "double support", step_index - 2);
-            }
-          }
-          if (prev && velocity_limit[a][j] > 0.0) {
-            const double ratio = std::abs(q[a][j] - prev->q[6 * a + j]) / (dt * velocity_limit[a][j]);
-            checks.max_joint_speed_ratio = std::max(checks.max_joint_speed_ratio, ratio);
-            if (in_swing) speeds->ratio[cursor] = std::max(speeds->ratio[cursor], ratio);
-            if (ratio > 1.0) {
-              ++checks.joint_velocity_violations;
-              if (!in_swing || cursor < tl.kept_steps) speed_outside_new_swings = true;
-              if (first_limit_error.empty()) {
-                limit_in_new_step = step_index - 2 >= tl.kept_steps;
-                first_limit_error =
-                    fmt("joint '%s' moves at %.2f rad/s, above its %.2f rad/s, at cycle %lld (%s of "
-                        "step %d)",
-                        legs[a]->jointNames()[j].c_str(), ratio * velocity_limit[a][j], velocity_limit[a][j],
-                        static_cast<long long>(k), in_swing ? "swing" : "double support", step_index - 2);
-              }
-            }
-          }
-        }
-      }
-    }
-    checks.max_com_tracking_error = std::max(checks.max_com_tracking_error, (wb - s.com).head<2>().norm());
+    const GaitStatus status = solveSample(i, k, f, coms, &wb, error);
+    if (status != GaitStatus::kOk) return status;
+    traj.checks.max_com_tracking_error = std::max(traj.checks.max_com_tracking_error, (wb - s.com).head<2>().norm());
     prev_valid = i;
-
-    // Support polygon of this phase: the stance sole, or the hull of both.
-    const int key = in_swing ? 2 * cursor + 1 : 2 * cursor;
-    if (key != poly_key) {
-      const double l = robot.config.sole_length, w = robot.config.sole_width;
-      previous_polygon.swap(polygon);
-      polygon_changed_at = i;
-      polygon = in_swing ? supportPolygon(landed[1 - swing_side], l, w) : supportPolygon(landed[0], landed[1], l, w);
-      poly_key = key;
-    }
-    checks.min_zmp_margin = std::min(checks.min_zmp_margin, polygonMargin(polygon, s.zmp.head<2>()));
-    const Eigen::Vector2d cart = s.com.head<2>() - zc_g * s.com_acceleration.head<2>();
-    checks.min_cart_table_zmp_margin = std::min(checks.min_cart_table_zmp_margin, polygonMargin(polygon, cart));
-
-    if (i >= 2) {
-      const int64_t c = i - 1;
-      const Eigen::Vector2d mb = multibodyZmp(masses.masses(), &ring[((c - 1) % 3) * m], &ring[(c % 3) * m],
-                                              &ring[((c + 1) % 3) * m], dt, kGravity);
-      const LowerBodySample& sc = traj.samples[c];
-      const Eigen::Vector2d ct = sc.com.head<2>() - zc_g * sc.com_acceleration.head<2>();
-      checks.max_multibody_zmp_deviation = std::max(checks.max_multibody_zmp_deviation, (mb - ct).norm());
-      const std::vector<Eigen::Vector2d>& poly_c = polygon_changed_at == i ? previous_polygon : polygon;
-      checks.min_multibody_zmp_margin = std::min(checks.min_multibody_zmp_margin, polygonMargin(poly_c, mb));
-    }
+    checkZmp(i, f);
   }
-  if (checks.joint_limit_violations > 0 || checks.joint_velocity_violations > 0) {
-    *error = fmt("%d joint-limit and %d joint-velocity violations; the first: ", checks.joint_limit_violations,
-                 checks.joint_velocity_violations) +
-             first_limit_error;
-    speeds->speed_only = checks.joint_limit_violations == 0 && !speed_outside_new_swings;
-    out->checks = checks;
+  return GaitStatus::kOk;
+}
+
+GaitStatus WalkingPatternGenerator::Impl::Synthesis::jointVerdict(std::string* error) {
+  const GaitChecks& checks = traj.checks;
+  if (checks.joint_limit_violations == 0 && checks.joint_velocity_violations == 0) return GaitStatus::kOk;
+  *error = fmt("%d joint-limit and %d joint-velocity violations; the first: ", checks.joint_limit_violations,
+               checks.joint_velocity_violations) +
+           first_limit_error;
+  speeds->speed_only = checks.joint_limit_violations == 0 && !speed_outside_new_swings;
+  return limit_in_new_step ? GaitStatus::kUnreachableStep : GaitStatus::kJointLimits;
+}
+
+GaitStatus WalkingPatternGenerator::Impl::synthesize(const Robot& robot, const GaitParameters& params,
+                                                     const WalkTimeline& tl, const WalkState* initial,
+                                                     const LowerBodyTrajectory* current, LowerBodyTrajectory* out,
+                                                     std::string* error, SwingSpeeds* speeds) const {
+  if (tl.end - tl.begin < 1) {
+    *error = "internal: empty timeline";
+    return GaitStatus::kBadParameters;
+  }
+  Synthesis pass(*this, robot, params, tl, initial, current, speeds);
+  pass.zmpReference();
+  pass.previewCom();
+  pass.blendOntoRest();
+  pass.lowerWaist();
+  GaitStatus status = pass.wholeBody(error);
+  if (status == GaitStatus::kOk) status = pass.jointVerdict(error);
+  if (status != GaitStatus::kOk) {
+    out->checks = pass.traj.checks;
     out->samples.clear();
-    return limit_in_new_step ? GaitStatus::kUnreachableStep : GaitStatus::kJointLimits;
+    return status;
   }
-  *out = std::move(traj);
+  *out = std::move(pass.traj);
   return GaitStatus::kOk;
 }
 
