@@ -3,9 +3,15 @@
 #include <cmath>
 #include <limits>
 
+#include "replan_core/crossing/crossing_family.h"
+
 namespace replan {
 
 namespace {
+
+Pose2D mirror(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
+
+}  // namespace
 
 std::vector<double> gridValues(double lo, double hi, double step) {
   std::vector<double> v;
@@ -13,10 +19,6 @@ std::vector<double> gridValues(double lo, double hi, double step) {
   for (int i = 0; i <= n; ++i) v.push_back(lo + i * step);
   return v;
 }
-
-Pose2D mirror(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
-
-}  // namespace
 
 const char* toString(ActionKind k) {
   switch (k) {
@@ -32,22 +34,7 @@ const char* toString(ActionKind k) {
   return "unknown";
 }
 
-bool CrossingRule::contains(const Pose2D& p) const {
-  return p.x >= from_x_min - 1e-9 && p.x <= from_x_max + 1e-9 && p.y >= y_min - 1e-9 && p.y <= y_max + 1e-9 &&
-         std::abs(p.yaw) <= yaw_max + 1e-9;
-}
-
-CrossingRule ActionSetParameters::crossingRule() const {
-  CrossingRule r;
-  if (!crossing) return r;  // contains() nothing but the exact origin, and no lead action exists
-  r.from_x_min = approach_x_min;
-  r.from_x_max = x_max;
-  r.y_min = cross_y_min;
-  r.y_max = cross_y_max;
-  r.yaw_max = approach_yaw_max;
-  r.after_trail_x_min = after_trail_x_min;
-  return r;
-}
+CrossingRule ActionSetParameters::crossingRule() const { return crossingRuleOf(*this); }
 
 ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
   ActionSetParameters p;
@@ -60,11 +47,7 @@ ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
   p.y_step *= k;
   for (double& h : p.apex_levels) h *= std::min(1.0, k);
   p.sole_clearance *= k;
-  for (double* v :
-       {&p.cross_x_min, &p.cross_x_max, &p.cross_x_step, &p.trail_x_min, &p.trail_x_max, &p.cross_y_min, &p.cross_y_max,
-        &p.cross_y_step, &p.approach_x_min, &p.after_trail_x_min, &p.prep_x_max, &p.prep_x_step})
-    *v *= k;
-  p.cross_apex_min *= std::min(1.0, k);
+  scaleCrossingParameters(k, &p);
   return p;
 }
 
@@ -83,27 +66,7 @@ bool ActionSetParameters::validate(std::string* error) const {
   for (double h : apex_levels)
     if (!(h > 0.0 && h <= 0.5)) return fail("action set: apex levels must lie in (0, 0.5] m");
   if (sole_clearance < 0.0) return fail("action set: sole_clearance must be >= 0");
-  if (!crossing) return true;
-  const double cross[] = {cross_x_min,       cross_x_max,    cross_x_step,   trail_x_min,
-                          trail_x_max,       cross_y_min,    cross_y_max,    cross_y_step,
-                          cross_yaw_max,     cross_yaw_step, approach_x_min, approach_yaw_max,
-                          after_trail_x_min, prep_x_max,     prep_x_step,    cross_apex_min};
-  for (double v : cross)
-    if (!std::isfinite(v)) return fail("action set: crossing parameters must be finite");
-  if (cross_x_min > cross_x_max || trail_x_min > trail_x_max || cross_y_min > cross_y_max)
-    return fail("action set: a crossing min exceeds its max");
-  if (cross_x_step <= 0.0 || cross_y_step <= 0.0 || cross_yaw_step <= 0.0 || cross_yaw_max < 0.0)
-    return fail("action set: crossing steps must be > 0 and cross_yaw_max >= 0");
-  if (cross_x_min <= x_max) return fail("action set: cross_x_min must lie beyond x_max (longer than the grid)");
-  if (cross_y_min <= 0.0 || approach_yaw_max < 0.0) return fail("action set: cross_y_min > 0, approach_yaw_max >= 0");
-  if (!(approach_x_min > 0.0 && approach_x_min <= x_max)) return fail("action set: approach_x_min in (0, x_max]");
-  if (!(prep_x_max >= 0.0 && prep_x_step > 0.0)) return fail("action set: prep_x_max >= 0 and prep_x_step > 0");
-  if (!(after_trail_x_min >= x_min && after_trail_x_min <= x_max))
-    return fail("action set: after_trail_x_min in [x_min, x_max]");
-  bool high = false;
-  for (double h : apex_levels) high = high || h >= cross_apex_min;
-  if (!high) return fail("action set: no apex level reaches cross_apex_min");
-  return true;
+  return !crossing || validateCrossingParameters(*this, error);
 }
 
 bool solesClear(const Pose2D& rel, double length, double width, double clearance) {
@@ -129,37 +92,11 @@ ActionSet ActionSet::enumerate(const RobotConfig& config, const ActionSetParamet
         if (solesClear(p, config.sole_length, config.sole_width, params.sole_clearance)) poses.push_back(p);
       }
   std::vector<ActionKind> kinds(poses.size(), ActionKind::kRegular);
-  if (params.crossing) {
-    for (ActionKind kind : {ActionKind::kCrossingLead, ActionKind::kCrossingTrail}) {
-      const bool lead = kind == ActionKind::kCrossingLead;
-      for (double x : gridValues(lead ? params.cross_x_min : params.trail_x_min,
-                                 lead ? params.cross_x_max : params.trail_x_max, params.cross_x_step))
-        for (double y : gridValues(params.cross_y_min, params.cross_y_max, params.cross_y_step))
-          for (double yaw : gridValues(-params.cross_yaw_max, params.cross_yaw_max, params.cross_yaw_step)) {
-            const Pose2D p(x, y, std::abs(yaw) < 1e-12 ? 0.0 : yaw);
-            if (!solesClear(p, config.sole_length, config.sole_width, params.sole_clearance)) continue;
-            poses.push_back(p);
-            kinds.push_back(kind);
-          }
-    }
-    // Preps: parallel beside the support foot, at every crossing width.
-    for (double x : gridValues(0.0, params.prep_x_max, params.prep_x_step))
-      for (double y : gridValues(params.cross_y_min, params.cross_y_max, params.cross_y_step)) {
-        const Pose2D p(x, y, 0.0);
-        if (!solesClear(p, config.sole_length, config.sole_width, params.sole_clearance)) continue;
-        poses.push_back(p);
-        kinds.push_back(ActionKind::kCrossingPrep);
-      }
-  }
+  appendCrossingPoses(config, params, &poses, &kinds);
   std::vector<std::pair<int, int>> actions;
   for (int i = 0; i < static_cast<int>(poses.size()); ++i)
     for (int h = 0; h < static_cast<int>(params.apex_levels.size()); ++h)
-      // A prep swings low like the regular step it is; the lead and trail swing at the crossing apexes.
-      if (kinds[static_cast<size_t>(i)] == ActionKind::kRegular ||
-          (kinds[static_cast<size_t>(i)] == ActionKind::kCrossingPrep
-               ? h == 0
-               : params.apex_levels[static_cast<size_t>(h)] >= params.cross_apex_min - 1e-9))
-        actions.emplace_back(i, h);
+      if (takesApexLevel(kinds[static_cast<size_t>(i)], h, params)) actions.emplace_back(i, h);
   return fromPoses(poses, params.apex_levels, actions, kinds, params.crossingRule());
 }
 
@@ -221,17 +158,7 @@ int ActionSet::nearest(const Pose2D& rel, double apex) const {
   return best;
 }
 
-bool ActionSet::canFollow(int previous, int id) const {
-  const ActionKind k = action(id).kind, pk = action(previous).kind;
-  if (pk == ActionKind::kCrossingPrep) return k == ActionKind::kCrossingLead;
-  if (pk == ActionKind::kCrossingLead) return k == ActionKind::kCrossingTrail;
-  if (pk == ActionKind::kCrossingTrail)
-    return k == ActionKind::kRegular && action(id).landing.x >= rule_.after_trail_x_min - 1e-9;
-  // A lead or trail only after its own predecessor (above).
-  if (k == ActionKind::kCrossingLead || k == ActionKind::kCrossingTrail) return false;
-  if (k == ActionKind::kCrossingPrep) return pk == ActionKind::kRegular && rule_.contains(action(previous).landing);
-  return true;
-}
+bool ActionSet::canFollow(int previous, int id) const { return crossingFollows(*this, previous, id); }
 
 int ActionSet::standingAction(double feet_separation) const { return nearest({0.0, feet_separation, 0.0}, 0.0); }
 

@@ -23,7 +23,8 @@ ActionSetStepChecker::ActionSetStepChecker(std::shared_ptr<const ActionSet> acti
       sole_width_(robot.sole_width),
       separation_(robot.feet_separation),
       leg_height_(robot.standing_waist_height),
-      floor_(floor_bounds) {}
+      floor_(floor_bounds),
+      crossing_rules_(actions_) {}
 
 Footstep ActionSetStepChecker::landing(const Footstep& support, int action) const {
   return actions_->apply(support.pose, support.side, action);
@@ -76,18 +77,6 @@ StepValidity ActionSetStepChecker::checkStance(const Footstep& left, const Foots
     }
   }
   return {};
-}
-
-bool ActionSetStepChecker::follows(int previous_action, int action) const {
-  return actions_->valid(previous_action) && actions_->valid(action) && actions_->canFollow(previous_action, action);
-}
-
-bool ActionSetStepChecker::ownsLiftOff(int action) const {
-  return actions_->valid(action) && actions_->ownsLiftOff(action);
-}
-
-bool ActionSetStepChecker::isCrossing(int action) const {
-  return actions_->valid(action) && actions_->isCrossing(action);
 }
 
 int ActionSetStepChecker::stanceAction(const Footstep& support, const Footstep& other) const {

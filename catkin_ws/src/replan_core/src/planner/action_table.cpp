@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "replan_core/crossing/crossing_rules.h"
+
 namespace replan {
 
 namespace {
@@ -18,12 +20,13 @@ Pose2D stanceCentre(const Footstep& support, double separation) {
 ActionTable::ActionTable(const StepChecker& checker, double separation, double crossing_step_cost)
     : separation_(separation) {
   const int n = checker.actionCount();
+  const CrossingRules* rules = checker.crossingRules();
   crossing_.resize(n);
   own_lift_off_.resize(n);
   step_cost_.resize(n);
   for (int a = 0; a < n; ++a) {
-    crossing_[a] = checker.isCrossing(a) ? 1 : 0;
-    own_lift_off_[a] = checker.ownsLiftOff(a) ? 1 : 0;
+    crossing_[a] = rules && rules->isCrossing(a) ? 1 : 0;
+    own_lift_off_[a] = rules && rules->ownsLiftOff(a) ? 1 : 0;
     step_cost_[a] = 1.0 + (crossing_[a] ? crossing_step_cost : 0.0);
     if (own_lift_off_[a]) own_lift_off_actions_.push_back(a);
     if (crossing_[a]) crossing_actions_.push_back(a);

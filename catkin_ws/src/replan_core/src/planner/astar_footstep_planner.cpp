@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "replan_core/crossing/crossing_rules.h"
 #include "replan_core/planner/action_table.h"
 
 namespace replan {
@@ -144,7 +145,7 @@ PlanResult AstarFootstepPlanner::plan(const PlanRequest& request) const {
     const double c = std::cos(cur.support.pose.yaw), sn = std::sin(cur.support.pose.yaw);
     const bool after_crossing = cur.action >= 0 && table_->isCrossing(cur.action);
     for (int a = 0; a < n_actions; ++a) {
-      if ((after_crossing || table_->isCrossing(a)) && !checker_->follows(cur.action, a)) continue;
+      if ((after_crossing || table_->isCrossing(a)) && !checker_->crossingRules()->follows(cur.action, a)) continue;
       Node n;
       const Pose2D& rel = table_->relativeLanding(cur.support.side, a);
       n.support.side = otherSide(cur.support.side);

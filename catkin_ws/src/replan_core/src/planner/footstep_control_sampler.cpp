@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "replan_core/crossing/crossing_rules.h"
 #include "replan_core/planner/footstep_state_space.h"
 
 namespace replan {
@@ -45,8 +46,9 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
   for (int a = 0; a < n; ++a) {
     if (used && !used->empty() && (*used)[a]) continue;
     if (own_lift_off_only && !table_->ownsLiftOff(a)) continue;
-    // Regular after regular always follows: the pairing rule is asked only where a crossing action is involved.
-    if ((after_crossing || table_->isCrossing(a)) && !checker_->follows(previous_action, a)) continue;
+    // Regular after regular always follows: the pairing rule is asked only where a crossing action is involved (and
+    // then the checker has crossing rules).
+    if ((after_crossing || table_->isCrossing(a)) && !checker_->crossingRules()->follows(previous_action, a)) continue;
     const Pose2D& c = table_->relativeCentre(source.side, a);
     // Higher swings rank behind the neighbouring landings: otherwise the apex variants of one landing, which mostly
     // fail together (an obstacle on the landing), would take all the checks of an extension.

@@ -24,12 +24,6 @@ constexpr int kFailed = -1;
 constexpr int kStalled = -2;
 constexpr int kSolved = -3;
 constexpr int kBlocked = -4;  // no valid action among those checked, or the landing is a dead end
-// m: a crossing is tried only towards a target at least this far ahead of the support foot (a lead lands about 0.4 m
-// ahead), and within 45 degrees of straight ahead.
-constexpr double kCrossingMinAhead = 0.3;
-// Leads per prep, and trails per lead, that findCrossing() checks (nearest the target first).
-constexpr int kCrossingLeadsTried = 3;
-constexpr int kCrossingTrailsTried = 2;
 
 Pose2D midpoint(const Footstep& a, const Footstep& b) {
   return Pose2D(0.5 * (a.pose.x + b.pose.x), 0.5 * (a.pose.y + b.pose.y),
@@ -64,6 +58,7 @@ FootstepRrt::FootstepRrt(const oc::SpaceInformationPtr& si, std::shared_ptr<cons
       other_feet_(std::move(other_feet)),
       root_actions_(std::move(root_actions)),
       sampler_(si.get(), checker, table, params.yaw_weight, params.checks_per_extension, params.crossing_rank_penalty),
+      crossing_(checker, table),
       rng_(params.seed),
       grid_(kGridCell, params.yaw_weight) {
   specs_.approximateSolutions = false;
@@ -129,12 +124,6 @@ void FootstepRrt::storeSolution(int root, const std::vector<std::pair<Footstep, 
   have_solution_ = true;
 }
 
-bool FootstepRrt::ownLiftOffFollows(int action) const {
-  for (int a : table_->ownLiftOffActions())
-    if (checker_->follows(action, a)) return true;
-  return false;
-}
-
 bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, double step_cost, double length,
                             const Pose2D& mid, Footstep* closing, int* action, double* cost_out, double* length_out) {
   // The closing steps that land within tolerance, the most accurate first: the robot ends a few mm and a few
@@ -195,7 +184,7 @@ bool FootstepRrt::smoothBest(double lookahead) {
     const int64_t checks_before = sampler_.checks();
     // Right behind a bar the regular steps' shared lift-off collides: only a crossing can leave, try those alone.
     bool own_only = false;
-    if (ownLiftOffFollows(previous)) {
+    if (crossing_.ownLiftOffFollows(previous)) {
       ++stats_.step_checks;
       own_only = !checker_->checkLiftOff(support, previous).valid();
     }
@@ -239,7 +228,7 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
     root.action = root_actions_[i];
     ++stats_.step_checks;
     root.lift_off_free = checker_->checkLiftOff(roots_[i], root.action).valid();
-    root.own_lift_off_only = !root.lift_off_free && ownLiftOffFollows(root.action);
+    root.own_lift_off_only = !root.lift_off_free && crossing_.ownLiftOffFollows(root.action);
     tree_.push_back(root);
     grid_.add(stanceCentre(roots_[i], sep), static_cast<int>(tree_.size()) - 1);
   }
@@ -331,7 +320,7 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
     if (!checker_->checkLiftOff(landing, action).valid()) {
       // Right behind a bar only a crossing leaves: kept with it, or not at all (a stance that only a crossing could
       // leave would be the nearest of many later targets, and most of them lie behind walls, not bars).
-      if (ownLiftOffFollows(action) && findCrossing(landing, action, target, &crossing)) {
+      if (crossing_.ownLiftOffFollows(action) && findCrossing(landing, action, target, &crossing)) {
         own_lift_off_only = true;
         return true;
       }
@@ -408,54 +397,10 @@ int FootstepRrt::extendCrossing(int from_index, const Pose2D& target) {
 }
 
 bool FootstepRrt::findCrossing(const Footstep& support, int previous, const Pose2D& target, CrossingSteps* out) {
-  if (table_->ownLiftOffActions().empty() || !ownLiftOffFollows(previous)) return false;
-  // A crossing goes straight ahead of the support foot, about two sole lengths.
-  const Pose2D ahead = support.pose.relative(target);
-  if (ahead.x < kCrossingMinAhead || std::abs(ahead.y) > ahead.x) return false;
   const double sep = table_->separation();
-  // Own-lift-off actions that may follow here are the preps; the leads and trails after them, the one landing
-  // nearest the target first.
-  for (int prep : table_->ownLiftOffActions()) {
-    if (!checker_->follows(previous, prep)) continue;
-    ++stats_.step_checks;
-    if (!checker_->checkStep(support, previous, prep).valid()) continue;
-    const Footstep beside = checker_->landing(support, prep);
-    // A few of each: this runs at every long straight landing whose lift-off collides, near walls as near bars, and
-    // the leads and trails of one crossing mostly pass or fail together.
-    rankFollowers(beside, prep, target, table_->ownLiftOffActions(), kCrossingLeadsTried, &crossing_leads_);
-    for (const auto& lead : crossing_leads_) {
-      ++stats_.step_checks;
-      if (!checker_->checkStep(beside, prep, lead.second).valid()) continue;
-      const Footstep over = checker_->landing(beside, lead.second);
-      rankFollowers(over, lead.second, target, table_->crossingActions(), kCrossingTrailsTried, &crossing_trails_);
-      for (const auto& trail : crossing_trails_) {
-        const int t = trail.second;
-        ++stats_.step_checks;
-        if (!checker_->checkStep(over, lead.second, t).valid()) continue;
-        const Footstep after = checker_->landing(over, t);
-        if (holds(after, stanceCentre(after, sep))) continue;
-        ++stats_.step_checks;
-        if (!checker_->checkLiftOff(after, t).valid()) continue;  // regular steps must leave the trail's landing
-        *out = {beside, over, after, prep, lead.second, t};
-        return true;
-      }
-    }
-  }
-  return false;
-}
-
-void FootstepRrt::rankFollowers(const Footstep& from, int previous, const Pose2D& target,
-                                const std::vector<int>& candidates, size_t keep,
-                                std::vector<std::pair<double, int>>* out) const {
-  const Pose2D rel = from.pose.relative(target);
-  out->clear();
-  for (int a : candidates) {
-    if (!checker_->follows(previous, a)) continue;
-    const Pose2D& c = table_->relativeCentre(from.side, a);
-    out->emplace_back(std::hypot(c.x - rel.x, c.y - rel.y), a);
-  }
-  std::sort(out->begin(), out->end());
-  if (out->size() > keep) out->resize(keep);
+  return crossing_.find(
+      support, previous, target, [&](const Footstep& after) { return holds(after, stanceCentre(after, sep)); },
+      &stats_.step_checks, out);
 }
 
 int FootstepRrt::addCrossing(int parent, const CrossingSteps& c) {

@@ -14,6 +14,8 @@
 #include <thread>
 
 #include "replan_core/common/logger.h"
+#include "replan_core/crossing/crossing_contexts.h"
+#include "replan_core/swept_volume/volume_contexts.h"
 
 namespace replan {
 
@@ -236,18 +238,8 @@ struct Corners {
   /// the motion is then not an interpolation between the corner contexts, so the last pose on each side of the
   /// switch joins them (pairs on the segment from the stance to a corner).
   std::vector<std::vector<Pose2D>> previous_extra;
-  // The crossing family (action_set.h); empty without it.
-  std::vector<Pose2D> lead_from;                       ///< the extreme prep poses: a lead's previous landing
-  std::vector<std::vector<Pose2D>> lead_from_extra;    ///< as previous_extra, for lead_from
-  std::vector<Pose2D> prep_from;                       ///< corners of the box a prep's previous landing lies in
-  std::vector<std::vector<Pose2D>> prep_from_extra;    ///< as previous_extra, for prep_from
-  std::vector<std::pair<Pose2D, double>> prep;         ///< the extreme prep poses with their apex
-  std::vector<std::pair<Pose2D, double>> after_trail;  ///< as next, over the regular poses that may follow a trail
-  std::vector<std::pair<Pose2D, double>> lead;   ///< 8 lead poses x alternately the lowest and highest crossing apex
-  std::vector<std::pair<Pose2D, double>> trail;  ///< likewise for the trail poses
+  CrossingCorners crossing;  ///< the crossing family's (crossing/crossing_contexts.h)
 };
-
-Pose2D mirrorPose(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
 
 struct Walk {
   LowerBodyTrajectory traj;
@@ -300,8 +292,7 @@ bool walk(const MotionSource& motion, const Lead& lead, const Pose2D& p, const P
   // (the preview window sees 1.6 s ahead), not as in one that starts from rest or stops right after.
   // The step after n places the feet side by side: the walk goes on without a stretch of its own that the gait
   // could refuse (that would drop x for a reason that is not x's).
-  const WalkState rest = motion.standing(Pose2D());
-  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
+  const Pose2D stance = standingStance(motion);
   return walkSequence(motion, Side::kLeft, {lead.first, {p, lead.p_apex}, {x, h}, {n, n_apex}, {stance, 0.05}}, w, why);
 }
 
@@ -314,10 +305,6 @@ struct PoseResult {
   double allowance = 0.0;
   std::string last_failure;
 };
-
-Pose2D lerp(const Pose2D& a, const Pose2D& b, double f) {
-  return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.yaw + f * (b.yaw - a.yaw)};
-}
 
 /// The context walk (p, x@h, n); when the gait refuses it, the same with p and n pulled halfway towards the
 /// stance, then at the stance. A context the gait cannot walk is one the robot never executes; the pulled one
@@ -342,8 +329,8 @@ bool walkPulled(const MotionSource& motion, const Lead& lead, const Pose2D& p, c
     const Try& t = tries[k];
     ++r->runs;
     std::string why;
-    if (walk(motion, lead, lerp(stance, p, t.f), x, h, t.pull_n ? lerp(stance, n.first, t.f) : n.first, t.n_apex, w,
-             &why)) {
+    if (walk(motion, lead, lerpPose(stance, p, t.f), x, h, t.pull_n ? lerpPose(stance, n.first, t.f) : n.first,
+             t.n_apex, w, &why)) {
       if (k > 0) ++r->pulled;
       return true;
     }
@@ -355,226 +342,212 @@ bool walkPulled(const MotionSource& motion, const Lead& lead, const Pose2D& p, c
 
 double seconds(const LowerBodyTrajectory& t, int64_t k) { return static_cast<double>(k - t.start_index) * t.dt; }
 
-/// The contexts of one family's actions (action_set.h): what may come before and after them.
-struct FamilyContexts {
-  const std::vector<Pose2D>* previous = nullptr;                          ///< corner previous steps p
-  const std::vector<std::vector<Pose2D>>* previous_extra = nullptr;       ///< per apex level of x
-  const std::vector<std::pair<Pose2D, double>>* previous_apex = nullptr;  ///< when set: p's own apex (parallel)
-  const std::vector<std::pair<Pose2D, double>>* next = nullptr;           ///< corner next steps n
-  /// More next steps, covered by the down volume only (a lead action after x uses its own volume, not up(x)).
-  const std::vector<std::pair<Pose2D, double>>* extra_next = nullptr;
-  bool whole_swing = false;     ///< the down volume starts at lift-off (a lead action), not at the apex
-  bool from_rest = true;        ///< x can be a walk's first step
-  bool crossing_first = false;  ///< the context walks start with a step in place, not with x at a low apex
-  /// > 0: a refused context is retried with the next step at this apex instead of pulled towards the stance (after a
-  /// lead: the trailing stride is the lead's, and the gait swings it at the lower crossing apex within the joints'
-  /// speed limits where it cannot at the higher one).
-  double next_fallback_apex = -1.0;
+/// The volumes of one landing pose x: each action's down volume over its contexts, then the pose's up volume.
+class PoseBuilder {
+ public:
+  PoseBuilder(const RobotBodies& rb, const ActionSet& cand, int pose, const FamilyContexts& fc,
+              const MotionSource& motion, const SweptVolumeParameters& params, PoseResult* r)
+      : rb_(rb),
+        cand_(cand),
+        fc_(fc),
+        motion_(motion),
+        params_(params),
+        r_(r),
+        sampler_(rb),
+        next_(*fc.next),
+        n_covered_(next_.size(), false),
+        x_(cand.poses()[static_cast<size_t>(pose)]),
+        // The crossing family passes a bar with a few cm to spare: finer windows.
+        crossing_(cand.poseKinds()[static_cast<size_t>(pose)] != ActionKind::kRegular),
+        max_phase_(crossing_ ? kCrossingWindowPhase : 0.0),
+        travel_(crossing_ ? params.crossing_piece_travel : params.piece_travel),
+        stance_(standingStance(motion)) {}
+
+  void build(int pose) {
+    const std::vector<int>& ids = cand_.actionsAtPose(pose);
+    int surviving_level = -1;
+    for (int id : ids) {
+      const FootstepAction& a = cand_.action(id);
+      VolumeAccum down;
+      if (!coverContexts(a, &down)) continue;
+      coverStops(a, &down);
+      if (fc_.from_rest && !coverFromRest(a, &down)) continue;
+      surviving_level = id;
+      r_->kept_actions.push_back(id);
+      r_->down.push_back(finalize(rb_, down, StepPhase::kDown, params_, &r_->allowance));
+    }
+    if (surviving_level < 0) return;
+    if (!coverUncoveredNext(cand_.action(surviving_level))) {
+      r_->kept_actions.clear();  // the up volume of this pose cannot be certified
+      r_->down.clear();
+      return;
+    }
+    if (cand_.poseKinds()[static_cast<size_t>(pose)] == ActionKind::kRegular) coverStandingStart();
+    r_->up = finalize(rb_, up_, StepPhase::kUp, params_, &r_->allowance);
+    r_->up_ok = true;
+  }
+
+ private:
+  /// The next step's first half (lift-off to apex) at step `step` of the walk into the up volume.
+  void addUp(size_t ni, size_t step) {
+    const StepTiming& tn = w_.traj.timing[step];
+    const double lift = seconds(w_.traj, tn.swing_begin), mid = 0.5 * (lift + seconds(w_.traj, tn.swing_end));
+    sampler_.sample(w_.traj, lift, mid, params_.sample_period, w_.supports[step].toIsometry(), true, lift, -1.0,
+                    &samples_);
+    accumulate(rb_, sampler_, samples_, travel_, &up_, max_phase_);
+    if (ni < n_covered_.size()) n_covered_[ni] = true;
+  }
+  /// x's swing at step `k` of the walk into `down`: from its apex (from lift-off for a whole swing) until `until`.
+  void addDown(size_t k, double until, VolumeAccum* down) {
+    const StepTiming& tx = w_.traj.timing[k];
+    const double lift = seconds(w_.traj, tx.swing_begin), touchdown = seconds(w_.traj, tx.swing_end);
+    sampler_.sample(w_.traj, fc_.whole_swing ? lift : 0.5 * (lift + touchdown), until, params_.sample_period,
+                    w_.supports[k].toIsometry(), false, lift, touchdown, &samples_);
+    accumulate(rb_, sampler_, samples_, travel_, down, max_phase_);
+  }
+  double nextLift(size_t k) const { return seconds(w_.traj, w_.traj.timing[k + 1].swing_begin); }
+  // A regular x opens its walks with itself at the normal apex; a crossing x cannot (a long step at a low apex, or a
+  // trail step without its lead), so they open with a step in place.
+  Lead leadFor(size_t pi) const {
+    Lead l;
+    l.first = fc_.crossing_first ? std::make_pair(stance_, 0.05) : std::make_pair(x_, 0.05);
+    if (fc_.previous_apex) l.p_apex = (*fc_.previous_apex)[pi % fc_.previous_apex->size()].second;
+    return l;
+  }
+  std::vector<Pose2D> previousOf(const FootstepAction& a) const {
+    std::vector<Pose2D> previous = *fc_.previous;
+    const auto& extra = (*fc_.previous_extra)[static_cast<size_t>(a.apex_level)];
+    previous.insert(previous.end(), extra.begin(), extra.end());
+    return previous;
+  }
+
+  /// The walks (p, x@h, n) over the previous corners, each with its next corner, and the next steps that only the
+  /// down volume covers. False when a context is refused even pulled: the action is dropped.
+  bool coverContexts(const FootstepAction& a, VolumeAccum* down) {
+    const std::vector<Pose2D> previous = previousOf(a);
+    for (size_t pi = 0; pi < previous.size(); ++pi) {
+      const size_t ni = (static_cast<size_t>(a.apex_level) * fc_.previous->size() + pi) % next_.size();
+      if (!walkPulled(motion_, leadFor(pi), previous[pi], x_, a.apex_height, next_[ni], stance_, &w_, r_,
+                      fc_.next_fallback_apex))
+        return false;
+      addDown(2, nextLift(2), down);
+      addUp(ni, 3);
+    }
+    // Next steps that only the down volume covers; a context the gait refuses even pulled is one it never walks.
+    if (fc_.extra_next) {
+      for (size_t k = 0; k < fc_.extra_next->size(); ++k) {
+        const size_t pi = k % fc_.previous->size();
+        if (walkPulled(motion_, leadFor(pi), (*fc_.previous)[pi], x_, a.apex_height, (*fc_.extra_next)[k], stance_, &w_,
+                       r_))
+          addDown(2, nextLift(2), down);
+      }
+    }
+    return true;
+  }
+
+  /// x as the last step of a walk, which then ends at rest: the replanner's gait horizon cuts every walk so. The
+  /// CoM slowing down to stop moves the legs otherwise than in a walk that goes on (the waist stays back over the
+  /// support). After each previous corner, pulled towards the stance like its walk on; a stop the gait refuses even
+  /// at the stance never happens (the replanner then cuts the walk later), so it needs no volume.
+  void coverStops(const FootstepAction& a, VolumeAccum* down) {
+    const std::vector<Pose2D> previous = previousOf(a);
+    for (size_t pi = 0; pi < previous.size(); ++pi) {
+      const Lead l = leadFor(pi);
+      for (double f : {1.0, 0.5, 0.0}) {
+        ++r_->runs;
+        std::string why;
+        if (!walkSequence(motion_, Side::kLeft,
+                          {l.first, {lerpPose(stance_, previous[pi], f), l.p_apex}, {x_, a.apex_height}}, &w_, &why)) {
+          ++r_->failures;
+          r_->last_failure = why;
+          continue;
+        }
+        // As far as a check of a walk's last step reaches (stepSpan): one double support after the touch-down.
+        addDown(2, seconds(w_.traj, w_.traj.timing[2].swing_end) + motion_.double_support, down);
+        break;
+      }
+    }
+  }
+
+  /// x as the first step of a walk, from rest, followed by a next step at the first corner.
+  bool coverFromRest(const FootstepAction& a, VolumeAccum* down) {
+    ++r_->runs;
+    std::string why;
+    if (walkSequence(motion_, Side::kLeft, {{x_, a.apex_height}, next_[0], {stance_, 0.05}}, &w_, &why)) {
+      addDown(0, nextLift(0), down);
+      return true;
+    }
+    ++r_->failures;
+    r_->last_failure = why;
+    return false;
+  }
+
+  /// Next-step corners whose walk failed with another apex of x: walks them with a surviving one.
+  bool coverUncoveredNext(const FootstepAction& a) {
+    for (size_t ni = 0; ni < next_.size(); ++ni) {
+      if (n_covered_[ni]) continue;
+      if (!walkPulled(motion_, leadFor(0), (*fc_.previous)[0], x_, a.apex_height, next_[ni], stance_, &w_, r_,
+                      fc_.next_fallback_apex))
+        return false;
+      addUp(ni, 3);
+    }
+    return true;
+  }
+
+  /// The standing stance is also where every walk starts: its up volume covers first steps from rest.
+  void coverStandingStart() {
+    if (!(std::abs(stance_.x - x_.x) < 1e-6 && std::abs(stance_.y - x_.y) < 1e-6 &&
+          std::abs(wrapAngle(stance_.yaw - x_.yaw)) < 1e-6))
+      return;
+    for (const auto& n : next_) {
+      ++r_->runs;
+      std::string why;
+      if (!walkSequence(motion_, Side::kRight, {n, {x_, 0.05}, n}, &w_, &why)) {
+        ++r_->failures;
+        r_->last_failure = why;
+        continue;  // a first step the gait cannot walk from rest is not a context to cover
+      }
+      addUp(next_.size(), 0);
+    }
+  }
+
+  const RobotBodies& rb_;
+  const ActionSet& cand_;
+  const FamilyContexts& fc_;
+  const MotionSource& motion_;
+  const SweptVolumeParameters& params_;
+  PoseResult* r_;
+  HalfSampler sampler_;
+  HalfSamples samples_;
+  VolumeAccum up_;
+  const std::vector<std::pair<Pose2D, double>>& next_;
+  std::vector<bool> n_covered_;
+  const Pose2D& x_;
+  const bool crossing_;
+  const double max_phase_;
+  const double travel_;  ///< piece travel of the up and down volumes
+  const Pose2D stance_;
+  Walk w_;
 };
 
 void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const FamilyContexts& fc,
                const MotionSource& motion, const SweptVolumeParameters& params, PoseResult* r) {
-  HalfSampler sampler(rb);
-  HalfSamples samples;
-  VolumeAccum up;
-  const auto& next = *fc.next;
-  std::vector<bool> n_covered(next.size(), false);
-  const Pose2D& x = cand.poses()[static_cast<size_t>(pose)];
-  const std::vector<int>& ids = cand.actionsAtPose(pose);
-  Walk w;
-  // The crossing family passes a bar with a few cm to spare: finer windows.
-  const bool crossing = cand.poseKinds()[static_cast<size_t>(pose)] != ActionKind::kRegular;
-  const double max_phase = crossing ? kCrossingWindowPhase : 0.0;
-  auto addUp = [&](size_t ni, size_t step) {
-    const StepTiming& tn = w.traj.timing[step];
-    const double lift = seconds(w.traj, tn.swing_begin), mid = 0.5 * (lift + seconds(w.traj, tn.swing_end));
-    sampler.sample(w.traj, lift, mid, params.sample_period, w.supports[step].toIsometry(), true, lift, -1.0, &samples);
-    accumulate(rb, sampler, samples, crossing ? params.crossing_piece_travel : params.piece_travel, &up, max_phase);
-    if (ni < n_covered.size()) n_covered[ni] = true;
-  };
-  const WalkState rest = motion.standing(Pose2D());
-  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
-  // A regular x opens its walks with itself at the normal apex; a crossing x cannot (a long step at a low apex, or a
-  // trail step without its lead), so they open with a step in place.
-  auto leadFor = [&](size_t pi) {
-    Lead l;
-    l.first = fc.crossing_first ? std::make_pair(stance, 0.05) : std::make_pair(x, 0.05);
-    if (fc.previous_apex) l.p_apex = (*fc.previous_apex)[pi % fc.previous_apex->size()].second;
-    return l;
-  };
-  const double down_travel = crossing ? params.crossing_piece_travel : params.piece_travel;
-  // x's swing at step `k` of the walk into `down`: from its apex (from lift-off for a whole swing) until `until`.
-  auto addDown = [&](size_t k, double until, VolumeAccum* down) {
-    const StepTiming& tx = w.traj.timing[k];
-    const double lift = seconds(w.traj, tx.swing_begin), touchdown = seconds(w.traj, tx.swing_end);
-    sampler.sample(w.traj, fc.whole_swing ? lift : 0.5 * (lift + touchdown), until, params.sample_period,
-                   w.supports[k].toIsometry(), false, lift, touchdown, &samples);
-    accumulate(rb, sampler, samples, down_travel, down, max_phase);
-  };
-  auto nextLift = [&](size_t k) { return seconds(w.traj, w.traj.timing[k + 1].swing_begin); };
-  int surviving_level = -1;
-  for (size_t li = 0; li < ids.size(); ++li) {
-    const FootstepAction& a = cand.action(ids[li]);
-    VolumeAccum down;
-    bool ok = true;
-    std::vector<Pose2D> previous = *fc.previous;
-    const auto& extra = (*fc.previous_extra)[static_cast<size_t>(a.apex_level)];
-    previous.insert(previous.end(), extra.begin(), extra.end());
-    for (size_t pi = 0; pi < previous.size() && ok; ++pi) {
-      const size_t ni = (static_cast<size_t>(a.apex_level) * fc.previous->size() + pi) % next.size();
-      if (!walkPulled(motion, leadFor(pi), previous[pi], x, a.apex_height, next[ni], stance, &w, r,
-                      fc.next_fallback_apex)) {
-        ok = false;
-        break;
-      }
-      addDown(2, nextLift(2), &down);
-      addUp(ni, 3);
-    }
-    // Next steps that only the down volume covers; a context the gait refuses even pulled is one it never walks.
-    if (fc.extra_next) {
-      for (size_t k = 0; k < fc.extra_next->size() && ok; ++k) {
-        const size_t pi = k % fc.previous->size();
-        if (walkPulled(motion, leadFor(pi), (*fc.previous)[pi], x, a.apex_height, (*fc.extra_next)[k], stance, &w, r))
-          addDown(2, nextLift(2), &down);
-      }
-    }
-    // x as the last step of a walk, which then ends at rest: the replanner's gait horizon cuts every walk so. The
-    // CoM slowing down to stop moves the legs otherwise than in a walk that goes on (the waist stays back over the
-    // support). After each previous corner, pulled towards the stance like its walk on; a stop the gait refuses even
-    // at the stance never happens (the replanner then cuts the walk later), so it needs no volume.
-    for (size_t pi = 0; pi < previous.size() && ok; ++pi) {
-      const Lead l = leadFor(pi);
-      for (double f : {1.0, 0.5, 0.0}) {
-        ++r->runs;
-        std::string why;
-        if (!walkSequence(motion, Side::kLeft, {l.first, {lerp(stance, previous[pi], f), l.p_apex}, {x, a.apex_height}},
-                          &w, &why)) {
-          ++r->failures;
-          r->last_failure = why;
-          continue;
-        }
-        // As far as a check of a walk's last step reaches (stepSpan): one double support after the touch-down.
-        addDown(2, seconds(w.traj, w.traj.timing[2].swing_end) + motion.double_support, &down);
-        break;
-      }
-    }
-    // x as the first step of a walk, from rest, followed by a next step at the first corner.
-    if (ok && fc.from_rest) {
-      ++r->runs;
-      std::string why;
-      if (walkSequence(motion, Side::kLeft, {{x, a.apex_height}, next[0], {stance, 0.05}}, &w, &why)) {
-        addDown(0, nextLift(0), &down);
-      } else {
-        ok = false;
-        ++r->failures;
-        r->last_failure = why;
-      }
-    }
-    if (!ok) continue;
-    surviving_level = ids[li];
-    r->kept_actions.push_back(ids[li]);
-    r->down.push_back(finalize(rb, down, StepPhase::kDown, params, &r->allowance));
-  }
-  if (surviving_level < 0) return;
-  // Next-step corners whose walk failed with another apex of x: walk them with a surviving one.
-  const FootstepAction& a = cand.action(surviving_level);
-  for (size_t ni = 0; ni < next.size(); ++ni) {
-    if (n_covered[ni]) continue;
-    if (!walkPulled(motion, leadFor(0), (*fc.previous)[0], x, a.apex_height, next[ni], stance, &w, r,
-                    fc.next_fallback_apex)) {
-      r->kept_actions.clear();  // the up volume of this pose cannot be certified
-      r->down.clear();
-      return;
-    }
-    addUp(ni, 3);
-  }
-  // The standing stance is also where every walk starts: its up volume covers first steps from rest.
-  if (cand.poseKinds()[static_cast<size_t>(pose)] == ActionKind::kRegular && std::abs(stance.x - x.x) < 1e-6 &&
-      std::abs(stance.y - x.y) < 1e-6 && std::abs(wrapAngle(stance.yaw - x.yaw)) < 1e-6) {
-    for (const auto& n : next) {
-      ++r->runs;
-      std::string why;
-      if (!walkSequence(motion, Side::kRight, {n, {x, 0.05}, n}, &w, &why)) {
-        ++r->failures;
-        r->last_failure = why;
-        continue;  // a first step the gait cannot walk from rest is not a context to cover
-      }
-      addUp(next.size(), 0);
-    }
-  }
-  r->up = finalize(rb, up, StepPhase::kUp, params, &r->allowance);
-  r->up_ok = true;
-}
-
-/// For each of the 8 octants of the normalized x/y/θ range of `poses`, the pose indices ordered from the most
-/// extreme in that octant.
-std::vector<std::vector<int>> octantOrder(const std::vector<Pose2D>& poses) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30), hi = -lo;
-  for (const auto& p : poses) {
-    lo = lo.cwiseMin(Eigen::Vector3d(p.x, p.y, p.yaw));
-    hi = hi.cwiseMax(Eigen::Vector3d(p.x, p.y, p.yaw));
-  }
-  const Eigen::Vector3d mid = 0.5 * (lo + hi), range = (hi - lo).cwiseMax(1e-9);
-  std::vector<std::vector<int>> out(8);
-  for (int o = 0; o < 8; ++o) {
-    const Eigen::Vector3d d(o & 1 ? 1 : -1, o & 2 ? 1 : -1, o & 4 ? 1 : -1);
-    std::vector<std::pair<double, int>> order;
-    for (size_t i = 0; i < poses.size(); ++i) {
-      const Eigen::Vector3d u = (Eigen::Vector3d(poses[i].x, poses[i].y, poses[i].yaw) - mid).cwiseQuotient(range);
-      order.emplace_back(-d.dot(u), static_cast<int>(i));
-    }
-    std::sort(order.begin(), order.end());
-    for (const auto& e : order) out[static_cast<size_t>(o)].push_back(e.second);
-  }
-  return out;
-}
-
-/// Where x's motion switches along the segment from the stance to each of `corners` as previous step: bisection to
-/// 1e-4 of the segment, both sides kept; per apex level.
-std::vector<std::vector<Pose2D>> switchPoses(const ActionSet& cand, const MotionSource& motion, const Pose2D& stance,
-                                             const std::vector<Pose2D>& corners) {
-  auto variantAfter = [&](const Pose2D& p, double h) {
-    // x (a left swing) starts at the left sole; its stance is the right sole that p placed.
-    return motion.lowers_waist && motion.lowers_waist(Pose2D().compose(mirrorPose(p)), Pose2D(), h);
-  };
-  std::vector<std::vector<Pose2D>> extra(cand.apexLevels().size());
-  for (size_t l = 0; l < cand.apexLevels().size(); ++l) {
-    const double h = cand.apexLevels()[l];
-    for (const Pose2D& c : corners) {
-      const bool at_stance = variantAfter(stance, h);
-      if (variantAfter(c, h) == at_stance) continue;
-      double f_same = 0.0, f_other = 1.0;
-      while (f_other - f_same > 1e-4) {
-        const double f = 0.5 * (f_same + f_other);
-        (variantAfter(lerp(stance, c, f), h) == at_stance ? f_same : f_other) = f;
-      }
-      extra[l].push_back(lerp(stance, c, f_same));
-      extra[l].push_back(lerp(stance, c, f_other));
-    }
-  }
-  return extra;
+  PoseBuilder(rb, cand, pose, fc, motion, params, r).build(pose);
 }
 
 /// The 8 extreme regular poses of the candidate set (one per octant of their normalized x/y/θ range) that the gait
 /// can walk as a single step, the furthest first; and the crossing family's corners.
 bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* corners, size_t* runs,
                    std::string* error) {
-  std::vector<Pose2D> poses, lead_poses, trail_poses, prep_poses;
-  for (size_t i = 0; i < cand.poses().size(); ++i) {
-    const ActionKind k = cand.poseKinds()[i];
-    (k == ActionKind::kRegular        ? poses
-     : k == ActionKind::kCrossingLead ? lead_poses
-     : k == ActionKind::kCrossingPrep ? prep_poses
-                                      : trail_poses)
-        .push_back(cand.poses()[i]);
-  }
+  std::vector<Pose2D> poses;
+  for (size_t i = 0; i < cand.poses().size(); ++i)
+    if (cand.poseKinds()[i] == ActionKind::kRegular) poses.push_back(cand.poses()[i]);
   if (poses.empty()) {
     if (error) *error = "no regular action in the set";
     return false;
   }
   const double h_lo = cand.apexLevels().front(), h_hi = cand.apexLevels().back();
-  const WalkState rest = motion.standing(Pose2D());
-  const Pose2D stance = rest.feet[static_cast<int>(Side::kRight)].relative(rest.feet[static_cast<int>(Side::kLeft)]);
+  const Pose2D stance = standingStance(motion);
   const auto orders = octantOrder(poses);
   for (int o = 0; o < 8; ++o) {
     const auto& order = orders[static_cast<size_t>(o)];
@@ -590,7 +563,7 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
       bool walked = false;
       for (double f : {1.0, 0.5, 0.0}) {
         ++*runs;
-        high = lerp(stance, c, f);
+        high = lerpPose(stance, c, f);
         if ((walked = walk(motion, Lead{{c, 0.05}, 0.05}, c, c, h_lo, high, h_hi, &w, &why))) break;
       }
       if (!walked) continue;
@@ -605,52 +578,104 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
     }
   }
   corners->previous_extra = switchPoses(cand, motion, stance, corners->previous);
-  if (lead_poses.empty() || trail_poses.empty() || prep_poses.empty()) return true;
-  // The crossing family: its apex levels, the corners of its two pose families, and the box before a lead.
-  double c_lo = 1e30, c_hi = -1e30;
-  for (const auto& a : cand.actions())
-    if (a.kind == ActionKind::kCrossingLead || a.kind == ActionKind::kCrossingTrail) {
-      c_lo = std::min(c_lo, a.apex_height);
-      c_hi = std::max(c_hi, a.apex_height);
+  return chooseCrossingCorners(cand, motion, poses, stance, &corners->crossing, error);
+}
+
+/// Which contexts each pose's family covers, over the chosen corners: the regular family's, or the crossing family's
+/// (crossingContexts()).
+class ContextTable {
+ public:
+  ContextTable(const ActionSet& cand, const Corners& corners) : cand_(cand), corners_(corners) {}
+
+  FamilyContexts contextsOf(size_t i) const {
+    FamilyContexts fc;
+    fc.previous = &corners_.previous;
+    fc.previous_extra = &corners_.previous_extra;
+    fc.next = &corners_.next;
+    return crossingContexts(cand_, cand_.poseKinds()[i], cand_.poses()[i], corners_.crossing, fc);
+  }
+
+ private:
+  const ActionSet& cand_;
+  const Corners& corners_;
+};
+
+/// Builds every pose of `cand` on up to params.threads threads (the calling one included), each taking the next
+/// pose not yet taken; reports progress after each pose, serialized. Returns the number of threads used.
+int buildPoses(const RobotBodies& bodies, const ActionSet& cand, const ContextTable& contexts,
+               const MotionSource& motion, const SweptVolumeParameters& params, const BuildProgressCallback& progress,
+               std::chrono::steady_clock::time_point t_start, std::vector<PoseResult>* results) {
+  const size_t n_poses = cand.poses().size();
+  results->assign(n_poses, PoseResult());
+  // The crossing family passes a bar with a few cm to spare: its volumes bound the legs cut into segments.
+  const RobotBodies segmented = bodies.segmented(params.crossing_segment_length);
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex progress_mutex;
+  auto worker = [&]() {
+    for (size_t i = next++; i < n_poses; i = next++) {
+      buildPose(cand.poseKinds()[i] == ActionKind::kRegular ? bodies : segmented, cand, static_cast<int>(i),
+                contexts.contextsOf(i), motion, params, &(*results)[i]);
+      const size_t d = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        BuildProgress bp;
+        bp.done = d;
+        bp.total = n_poses;
+        bp.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        progress(bp);
+      }
     }
-  // Corners without repeats: a family flat along an axis (the preps: x and yaw) has fewer distinct ones.
-  auto addUnique = [](std::vector<Pose2D>* out, const Pose2D& c) {
-    for (const Pose2D& q : *out)
-      if (std::abs(q.x - c.x) < 1e-9 && std::abs(q.y - c.y) < 1e-9 && std::abs(q.yaw - c.yaw) < 1e-9) return false;
-    out->push_back(c);
-    return true;
   };
-  for (auto* fam : {&lead_poses, &trail_poses}) {
-    auto& out = fam == &lead_poses ? corners->lead : corners->trail;
-    const auto fam_orders = octantOrder(*fam);
-    for (size_t o = 0; o < fam_orders.size(); ++o)
-      out.emplace_back((*fam)[static_cast<size_t>(fam_orders[o].front())], o % 2 ? c_hi : c_lo);
+  const int n_threads = std::max(1, std::min<int>(params.threads, static_cast<int>(n_poses)));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n_threads; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  return n_threads;
+}
+
+/// The set of the kept actions with their volumes, re-indexing the poses that kept at least one action; sums the
+/// poses' gait runs into `report`.
+SweptVolumeStatus assembleSet(const RobotBodies& bodies, const ActionSet& cand, const SweptVolumeParameters& params,
+                              uint64_t content_hash, std::vector<PoseResult>* results, SweptVolumeSet* out,
+                              BuildReport* report, std::string* last_failure, std::string* error) {
+  const size_t n_poses = cand.poses().size();
+  std::vector<Pose2D> poses;
+  std::vector<std::pair<int, int>> acts;
+  std::vector<int> pose_of_result(n_poses, -1);
+  for (size_t i = 0; i < n_poses; ++i) {
+    const PoseResult& r = (*results)[i];
+    report->gait_runs += r.runs;
+    report->gait_failures += r.failures;
+    report->pulled_contexts += r.pulled;
+    report->sampling_allowance = std::max(report->sampling_allowance, r.allowance);
+    if (!r.last_failure.empty()) *last_failure = r.last_failure;
+    if (!r.up_ok || r.kept_actions.empty()) continue;
+    pose_of_result[i] = static_cast<int>(poses.size());
+    poses.push_back(cand.poses()[i]);
+    for (int id : r.kept_actions) acts.emplace_back(pose_of_result[i], cand.action(id).apex_level);
   }
-  for (const auto& order : octantOrder(prep_poses)) {
-    const Pose2D& c = prep_poses[static_cast<size_t>(order.front())];
-    if (addUnique(&corners->lead_from, c)) corners->prep.emplace_back(c, h_lo);
+  if (acts.empty()) {
+    if (error) *error = "the gait walked no action of the set (last failure: " + *last_failure + ")";
+    return SweptVolumeStatus::kGaitFailed;
   }
-  const CrossingRule& rule = cand.crossingRule();
-  for (int o = 0; o < 8; ++o)
-    addUnique(&corners->prep_from, Pose2D(o & 1 ? rule.from_x_max : rule.from_x_min, o & 2 ? rule.y_max : rule.y_min,
-                                          o & 4 ? rule.yaw_max : -rule.yaw_max));
-  corners->prep_from_extra = switchPoses(cand, motion, stance, corners->prep_from);
-  // After a trail: the extreme forward regular poses, at the lowest apex and (pulled towards the stance as far as the
-  // gait needs, like next) the highest.
-  std::vector<Pose2D> forward;
-  for (const Pose2D& p : poses)
-    if (p.x >= rule.after_trail_x_min - 1e-9) forward.push_back(p);
-  if (forward.empty()) {
-    if (error) *error = "no regular pose may follow a crossing trail (after_trail_x_min)";
-    return false;
+  std::vector<ActionKind> kinds;
+  for (size_t i = 0; i < n_poses; ++i)
+    if (pose_of_result[i] >= 0) kinds.push_back(cand.poseKinds()[i]);
+  const ActionSet kept = ActionSet::fromPoses(poses, cand.apexLevels(), acts, kinds, cand.crossingRule());
+  std::vector<std::string> names;
+  for (const auto& b : bodies.bodies()) names.push_back(b.name);
+  out->reset(kept, params, content_hash, names);
+  int action_id = 0;
+  for (size_t i = 0; i < n_poses; ++i) {
+    if (pose_of_result[i] < 0) continue;
+    PoseResult& r = (*results)[i];
+    out->setUpVolume(pose_of_result[i], out->addVolume(std::move(r.up)));
+    for (auto& d : r.down) out->setDownVolume(action_id++, out->addVolume(std::move(d)));
   }
-  for (const auto& order : octantOrder(forward)) {
-    const Pose2D& c = forward[static_cast<size_t>(order.front())];
-    corners->after_trail.emplace_back(c, h_lo);
-    corners->after_trail.emplace_back(c, h_hi);
-  }
-  corners->lead_from_extra = switchPoses(cand, motion, stance, corners->lead_from);
-  return true;
+  report->kept_actions = kept.size();
+  report->kept_poses = poses.size();
+  return SweptVolumeStatus::kOk;
 }
 
 }  // namespace
@@ -701,113 +726,13 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
   report->candidate_actions = cand.size();
   Corners corners;
   if (!chooseCorners(cand, motion, &corners, &report->gait_runs, error)) return SweptVolumeStatus::kGaitFailed;
-  std::vector<Pose2D> lead_previous;
-  for (const auto& l : corners.lead) lead_previous.push_back(l.first);
-
-  const size_t n_poses = cand.poses().size();
-  // Per family (action_set.h): a prep follows a regular step inside the crossing rule's box and is followed by a
-  // lead; a lead follows a prep and is followed by a trail; a trail follows a lead and is followed by forward regular
-  // steps; a regular pose inside the box may be followed by a prep (its down volume covers that).
-  const std::vector<std::vector<Pose2D>> no_extra(cand.apexLevels().size());
-  auto contextsOf = [&](size_t i) {
-    FamilyContexts fc;
-    fc.previous = &corners.previous;
-    fc.previous_extra = &corners.previous_extra;
-    fc.next = &corners.next;
-    switch (cand.poseKinds()[i]) {
-      case ActionKind::kRegular:
-        if (!corners.prep.empty() && cand.crossingRule().contains(cand.poses()[i])) fc.extra_next = &corners.prep;
-        break;
-      case ActionKind::kCrossingPrep:
-        fc.previous = &corners.prep_from;
-        fc.previous_extra = &corners.prep_from_extra;
-        fc.next = &corners.lead;
-        fc.whole_swing = true;
-        fc.from_rest = false;  // it follows a forward step, never the standing stance
-        break;
-      case ActionKind::kCrossingLead:
-        fc.previous = &corners.lead_from;
-        fc.previous_extra = &corners.lead_from_extra;
-        fc.next = &corners.trail;
-        fc.whole_swing = true;
-        fc.crossing_first = true;
-        fc.next_fallback_apex = corners.trail.front().second;  // the lowest crossing apex (octant 0)
-        break;
-      case ActionKind::kCrossingTrail:
-        fc.next = &corners.after_trail;
-        fc.previous = &lead_previous;
-        fc.previous_extra = &no_extra;
-        fc.previous_apex = &corners.lead;
-        fc.from_rest = false;
-        fc.crossing_first = true;
-        break;
-    }
-    return fc;
-  };
-  // The crossing family passes a bar with a few cm to spare: its volumes bound the legs cut into segments.
-  const RobotBodies segmented = bodies->segmented(params.crossing_segment_length);
-  std::vector<PoseResult> results(n_poses);
-  std::atomic<size_t> next{0}, done{0};
-  std::mutex progress_mutex;
-  auto worker = [&]() {
-    for (size_t i = next++; i < n_poses; i = next++) {
-      buildPose(cand.poseKinds()[i] == ActionKind::kRegular ? *bodies : segmented, cand, static_cast<int>(i),
-                contextsOf(i), motion, params, &results[i]);
-      const size_t d = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        BuildProgress bp;
-        bp.done = d;
-        bp.total = n_poses;
-        bp.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-        progress(bp);
-      }
-    }
-  };
-  const int n_threads = std::max(1, std::min<int>(params.threads, static_cast<int>(n_poses)));
-  std::vector<std::thread> threads;
-  for (int t = 1; t < n_threads; ++t) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  report->threads = n_threads;
-
-  // Assemble the kept actions, re-indexing the poses that kept at least one action.
-  std::vector<Pose2D> poses;
-  std::vector<std::pair<int, int>> acts;
-  std::vector<int> pose_of_result(n_poses, -1);
+  const ContextTable contexts(cand, corners);
+  std::vector<PoseResult> results;
+  report->threads = buildPoses(*bodies, cand, contexts, motion, params, progress, t_start, &results);
   std::string last_failure;
-  for (size_t i = 0; i < n_poses; ++i) {
-    const PoseResult& r = results[i];
-    report->gait_runs += r.runs;
-    report->gait_failures += r.failures;
-    report->pulled_contexts += r.pulled;
-    report->sampling_allowance = std::max(report->sampling_allowance, r.allowance);
-    if (!r.last_failure.empty()) last_failure = r.last_failure;
-    if (!r.up_ok || r.kept_actions.empty()) continue;
-    pose_of_result[i] = static_cast<int>(poses.size());
-    poses.push_back(cand.poses()[i]);
-    for (int id : r.kept_actions) acts.emplace_back(pose_of_result[i], cand.action(id).apex_level);
-  }
-  if (acts.empty()) {
-    if (error) *error = "the gait walked no action of the set (last failure: " + last_failure + ")";
-    return SweptVolumeStatus::kGaitFailed;
-  }
-  std::vector<ActionKind> kinds;
-  for (size_t i = 0; i < n_poses; ++i)
-    if (pose_of_result[i] >= 0) kinds.push_back(cand.poseKinds()[i]);
-  const ActionSet kept = ActionSet::fromPoses(poses, cand.apexLevels(), acts, kinds, cand.crossingRule());
-  std::vector<std::string> names;
-  for (const auto& b : bodies->bodies()) names.push_back(b.name);
-  out->reset(kept, params, content_hash, names);
-  int action_id = 0;
-  for (size_t i = 0; i < n_poses; ++i) {
-    if (pose_of_result[i] < 0) continue;
-    PoseResult& r = results[i];
-    out->setUpVolume(pose_of_result[i], out->addVolume(std::move(r.up)));
-    for (auto& d : r.down) out->setDownVolume(action_id++, out->addVolume(std::move(d)));
-  }
-  report->kept_actions = kept.size();
-  report->kept_poses = poses.size();
+  const SweptVolumeStatus st =
+      assembleSet(*bodies, cand, params, content_hash, &results, out, report, &last_failure, error);
+  if (st != SweptVolumeStatus::kOk) return st;
   report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (report->gait_failures > 0)
     kLog.info(

@@ -99,16 +99,16 @@ TEST_F(EnvironmentStepCheckerTest, AnObstacleOnTheLiftOffBlocksEveryStep) {
   int own = 0;
   for (int a = 0; a < checker_->actionCount(); ++a) {
     // A crossing prep or lead owns its lift-off: its own volume decides, whatever the stance's lift-off half says.
-    if (checker_->ownsLiftOff(a)) {
+    if (checker_->crossingRules()->ownsLiftOff(a)) {
       for (int prev = 0; prev < checker_->actionCount(); ++prev) {
-        if (!checker_->follows(prev, a)) continue;
+        if (!checker_->crossingRules()->follows(prev, a)) continue;
         ++own;
         const bool own_free =
             checker_->volumeChecker().checkLanding(support_.pose, support_.side, a) == StepCheck::kFree;
         EXPECT_EQ(checker_->checkStep(support_, prev, a).valid(), own_free) << "action " << a << " after " << prev;
         break;
       }
-    } else if (a % 97 == 0 && checker_->follows(standing_, a)) {
+    } else if (a % 97 == 0 && checker_->crossingRules()->follows(standing_, a)) {
       EXPECT_EQ(checker_->checkStep(support_, standing_, a).status, StepStatus::kCollision) << "action " << a;
     }
   }
@@ -136,9 +136,9 @@ TEST_F(EnvironmentStepCheckerTest, CrossingActionsPairUpOrAreUnreachable) {
   ASSERT_GE(lead, 0);
   ASSERT_GE(trail, 0);
   ASSERT_GE(prep, 0);
-  EXPECT_TRUE(checker_->isCrossing(lead));
-  EXPECT_TRUE(checker_->isCrossing(prep));
-  EXPECT_FALSE(checker_->isCrossing(forward_));
+  EXPECT_TRUE(checker_->crossingRules()->isCrossing(lead));
+  EXPECT_TRUE(checker_->crossingRules()->isCrossing(prep));
+  EXPECT_FALSE(checker_->crossingRules()->isCrossing(forward_));
   // On open floor: a long forward step, the prep beside, the lead, the trail, a forward step.
   EXPECT_TRUE(checker_->checkStep(support_, forward_, prep).valid());
   EXPECT_TRUE(checker_->checkStep(support_, prep, lead).valid());
@@ -152,11 +152,12 @@ TEST_F(EnvironmentStepCheckerTest, CrossingActionsPairUpOrAreUnreachable) {
   EXPECT_EQ(checker_->checkStep(support_, lead, forward_).status, StepStatus::kUnreachable);
   EXPECT_EQ(checker_->checkStep(support_, lead, lead).status, StepStatus::kUnreachable);
   EXPECT_EQ(checker_->checkStep(support_, standing_, trail).status, StepStatus::kUnreachable);
-  EXPECT_TRUE(checker_->follows(lead, trail));
+  EXPECT_TRUE(checker_->crossingRules()->follows(lead, trail));
   // The lead lands beyond every regular landing.
   double longest_regular = 0.0;
   for (int a = 0; a < checker_->actionCount(); ++a)
-    if (!checker_->isCrossing(a)) longest_regular = std::max(longest_regular, checker_->actions().action(a).landing.x);
+    if (!checker_->crossingRules()->isCrossing(a))
+      longest_regular = std::max(longest_regular, checker_->actions().action(a).landing.x);
   EXPECT_GT(checker_->actions().action(lead).landing.x, longest_regular + 0.05);
 }
 
@@ -181,7 +182,8 @@ TEST_F(EnvironmentStepCheckerTest, StanceActionRecoversTheActionThatLandedAFoot)
     s.side = side;
     s.pose = Pose2D(0.3, -0.2, 0.7);
     for (int a = 0; a < checker_->actionCount(); a += 97) {
-      if (checker_->isCrossing(a)) continue;  // a stance is described by the regular action nearest to it
+      if (checker_->crossingRules()->isCrossing(a))
+        continue;  // a stance is described by the regular action nearest to it
       const Footstep l = checker_->landing(s, a);
       const int back = checker_->stanceAction(l, s);
       const Pose2D want = checker_->actions().action(a).landing;
@@ -208,7 +210,8 @@ TEST_F(EnvironmentStepCheckerTest, APairWhoseSwingCutsThroughTheStanceSoleIsUnre
     // The left foot that `prev` landed the right support from, and every landing of the left foot from there.
     const Pose2D from = support_.pose.compose(set.relativeLanding(Side::kLeft, prev).relative(Pose2D()));
     for (int a = 0; a < static_cast<int>(set.size()); a += 11) {
-      if (!checker_->follows(prev, a)) {  // the crossing family's pairing, not the geometry, refuses these
+      if (!checker_->crossingRules()->follows(prev,
+                                              a)) {  // the crossing family's pairing, not the geometry, refuses these
         EXPECT_EQ(checker_->checkStep(support_, prev, a).status, StepStatus::kUnreachable);
         continue;
       }

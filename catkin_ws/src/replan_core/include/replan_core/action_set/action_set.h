@@ -7,9 +7,9 @@
 /// soles keep a clearance, and the swept-volume builder keeps only actions that the gait module walks without
 /// IK failure or joint-limit violation.
 ///
-/// Besides the grid ("regular" actions) the set holds a sparse crossing family for stepping over a bar: the
-/// regular landings stop at about one sole length ahead, so no regular step puts the swing sole beyond a bar in
-/// front of the support toe. A crossing is three actions:
+/// Besides the grid ("regular" actions) the set holds a sparse crossing family (crossing/crossing_family.h) for
+/// stepping over a bar: the regular landings stop at about one sole length ahead, so no regular step puts the swing
+/// sole beyond a bar in front of the support toe. A crossing is three actions:
 /// - a prep action brings the swing foot from behind to parallel beside the support foot, after a regular forward
 ///   step (the previous action's landing within CrossingRule's box);
 /// - a lead action then lands the other foot far ahead (about 1.5 sole lengths) at a high apex;
@@ -72,7 +72,7 @@ struct ActionSetParameters {
   double cross_yaw_max = 0.075, cross_yaw_step = 0.075;                ///< rad, both families
   /// m, CrossingRule::from_x_min (from_x_max is x_max): a prep follows a long forward step, so that its swing foot
   /// comes from behind and never reaches past the support toe towards the bar. Long steps only also keep the planner
-  /// from trying crossings after every short step near a wall (FootstepRrt::findCrossing).
+  /// from trying crossings after every short step near a wall (CrossingSearch::find).
   double approach_x_min = 0.18;
   /// rad, CrossingRule::yaw_max: straight (a turned approach swings the prep's start about the support).
   double approach_yaw_max = 0.0;
@@ -143,6 +143,9 @@ class ActionSet {
   std::vector<ActionKind> pose_kinds_;
   CrossingRule rule_;
 };
+
+/// lo, lo + step, ... up to hi (within 1e-9 of a step): the values of one axis of the grid.
+std::vector<double> gridValues(double lo, double hi, double step);
 
 /// True when the two sole rectangles, support at the origin and swing at `relative`, are at least `clearance`
 /// apart (separating-axis test on the rectangles inflated by clearance / 2).

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "replan_core/action_set/action_set.h"
+#include "replan_core/crossing/crossing_rules.h"
 #include "replan_core/environment/floor_zones.h"
 #include "replan_core/environment/occupancy_map.h"
 #include "replan_core/model/robot_config.h"
@@ -26,11 +27,8 @@ class ActionSetStepChecker : public StepChecker {
   /// Placement of both soles, and the standing legs (a box over each sole up to the waist) against the map.
   StepValidity checkStance(const Footstep& left, const Footstep& right) const override;
   int stanceAction(const Footstep& support, const Footstep& other) const override;
-  /// ActionSet::canFollow.
-  bool follows(int previous_action, int action) const override;
-  /// A crossing prep or lead action (its swept volume holds its whole swing).
-  bool ownsLiftOff(int action) const override;
-  bool isCrossing(int action) const override;
+  /// The action set's (a prep or lead action owns its lift-off: its swept volume holds its whole swing).
+  const CrossingRules* crossingRules() const override { return &crossing_rules_; }
   Eigen::AlignedBox2d floorBounds() const override { return floor_; }
   double feetSeparation() const override { return separation_; }
 
@@ -54,6 +52,7 @@ class ActionSetStepChecker : public StepChecker {
   double separation_;
   double leg_height_;  ///< standing waist height: the legs lie below it
   Eigen::AlignedBox2d floor_;
+  ActionSetCrossingRules crossing_rules_;
 };
 
 }  // namespace replan

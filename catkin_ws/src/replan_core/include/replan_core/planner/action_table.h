@@ -15,7 +15,7 @@ Pose2D stanceCentre(const Footstep& support, double separation);
 
 class ActionTable {
  public:
-  /// `crossing_step_cost`: what a crossing action (StepChecker::isCrossing) costs on top of 1.
+  /// `crossing_step_cost`: what a crossing action (CrossingRules::isCrossing) costs on top of 1.
   ActionTable(const StepChecker& checker, double separation, double crossing_step_cost = 0.0);
 
   int size() const { return static_cast<int>(landing_[0].size()); }
@@ -30,13 +30,14 @@ class ActionTable {
   const std::vector<int>& closingActions(Side support) const { return closing_[idx(support)]; }
   /// Largest stance-centre displacement of one step per unit of its cost (m): cost to go >= distance / this.
   double maxCentreAdvance() const { return max_advance_; }
+  /// The checker's CrossingRules, once per action (none without rules).
   bool isCrossing(int action) const { return crossing_[action] != 0; }
   bool ownsLiftOff(int action) const { return own_lift_off_[action] != 0; }
   /// Plan cost of one step: 1, plus the crossing cost for a crossing action.
   double stepCost(int action) const { return step_cost_[action]; }
   /// The actions that own their lift-off (may leave a stance whose lift-off collides).
   const std::vector<int>& ownLiftOffActions() const { return own_lift_off_actions_; }
-  /// Every crossing action (StepChecker::isCrossing), in index order.
+  /// Every crossing action (CrossingRules::isCrossing), in index order.
   const std::vector<int>& crossingActions() const { return crossing_actions_; }
 
  private:

@@ -32,7 +32,7 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
   /// invalid from this source; empty = none) and marks every action it checks. Returns the chosen action or -1.
   /// `lift_off_free`: the source's checkLiftOff() is known valid, so each step is checked without it.
   /// `own_lift_off_only`: the source's checkLiftOff() collides, so only actions that own their lift-off can leave it.
-  /// Actions that do not follow `previous_action` (StepChecker::follows) are skipped unchecked; crossing actions rank
+  /// Actions that do not follow `previous_action` (CrossingRules::follows) are skipped unchecked; crossing actions rank
   /// crossing_rank_penalty m behind.
   /// `landing_ok` (optional): called for each valid step; false passes it over like an invalid one (the planner's
   /// dead-end and duplicate landings), so that the next-ranked actions still get their checks.

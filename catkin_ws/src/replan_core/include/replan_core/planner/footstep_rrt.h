@@ -16,6 +16,7 @@
 #include <memory>
 #include <vector>
 
+#include "replan_core/crossing/crossing_search.h"
 #include "replan_core/planner/action_table.h"
 #include "replan_core/planner/footstep_control_sampler.h"
 #include "replan_core/planner/planner_parameters.h"
@@ -76,8 +77,6 @@ class FootstepRrt : public ompl::base::Planner {
     bool crossing_tried = false;  ///< extendCrossing() ran from here
   };
   double heuristicSteps(const Pose2D& centre) const;
-  /// After a landing by `action` whose checkLiftOff() collides: can an action that owns its lift-off still leave?
-  bool ownLiftOffFollows(int action) const;
   bool tryClose(int motion_index);
   /// Grows one tree until a solution improves the best (returns true) or a limit fires (sets *stop).
   bool growTree(const ompl::base::PlannerTerminationCondition& ptc, bool* stop);
@@ -91,24 +90,11 @@ class FootstepRrt : public ompl::base::Planner {
   double elapsed() const;
   /// One step from tree_[from] towards `target`: the new motion's index, or kFailed / kBlocked / kStalled / kSolved.
   int extend(int from, const Pose2D& target);
-  /// When no regular step leaves tree_[from] towards `target` ahead: a crossing (action_set.h) over what blocks, its
-  /// prep, lead and trail as three motions, or none. Directed sampling alone almost never strings them: the prep makes
-  /// no progress towards the target, and the lead has a window of a few cm.
-  /// Tried once per stance. Returns like extend().
+  /// When no regular step leaves tree_[from] towards `target` ahead: a crossing (CrossingSearch) over what blocks,
+  /// its prep, lead and trail as three motions, or none. Tried once per stance. Returns like extend().
   int extendCrossing(int from, const Pose2D& target);
-  /// The three steps of a crossing (action_set.h), with their landings.
-  struct CrossingSteps {
-    Footstep beside, over, after;  ///< landings of the prep, the lead and the trail
-    int prep = -1, lead = -1, trail = -1;
-  };
-  /// A crossing from `support` (landed by `previous`) towards `target` ahead whose three steps are valid and whose
-  /// trail landing regular steps can leave; the lead landing nearest the target first. Checks only: the tree is left
-  /// as it is.
+  /// CrossingSearch::find() from `support`, refusing trail landings the tree already holds.
   bool findCrossing(const Footstep& support, int previous, const Pose2D& target, CrossingSteps* out);
-  /// The actions of `candidates` that may follow `previous` from `from`, into `out` as (distance of their stance
-  /// centre from `target`, action), nearest first; at most `keep` of them are left.
-  void rankFollowers(const Footstep& from, int previous, const Pose2D& target, const std::vector<int>& candidates,
-                     size_t keep, std::vector<std::pair<double, int>>* out) const;
   /// Adds `c` after tree_[parent]; returns like extend().
   int addCrossing(int parent, const CrossingSteps& c);
   /// Does the tree already hold a stance of `landing`'s side within duplicate_distance of `centre`?
@@ -129,6 +115,7 @@ class FootstepRrt : public ompl::base::Planner {
   std::vector<Footstep> other_feet_;
   std::vector<int> root_actions_;
   FootstepControlSampler sampler_;
+  CrossingSearch crossing_;
   ompl::RNG rng_;
   std::vector<Motion> tree_;
   StanceGrid grid_;
@@ -136,8 +123,6 @@ class FootstepRrt : public ompl::base::Planner {
   /// not marked, instead of retrying the same dead end (cleared when every stance is marked).
   std::vector<char> goal_tried_;
   std::vector<std::pair<double, int>> closing_candidates_;  ///< closeFrom()'s scratch: (goal error, action)
-  std::vector<std::pair<double, int>> crossing_leads_;      ///< findCrossing()'s scratch: (distance, lead)
-  std::vector<std::pair<double, int>> crossing_trails_;     ///< findCrossing()'s scratch: (distance, trail)
   FootstepRrtStats stats_;
   std::vector<std::pair<Footstep, int>> best_steps_;
   double best_cost_ = 0.0;

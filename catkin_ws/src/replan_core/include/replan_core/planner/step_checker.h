@@ -11,6 +11,10 @@
 #include "replan_core/common/pose2d.h"
 
 namespace replan {
+class CrossingRules;
+}  // namespace replan
+
+namespace replan {
 
 /// Why a step or a stance is not allowed.
 enum class StepStatus {
@@ -56,26 +60,9 @@ class StepChecker {
   virtual StepValidity checkStepAfterLiftOff(const Footstep& support, int previous_action, int action) const {
     return checkStep(support, previous_action, action);
   }
-  /// May `action` be taken right after `previous_action` at all (a pairing rule of the action set, independent of the
-  /// world)? checkStep() refuses a pair that does not follow; the planner skips such pairs without checking them.
-  /// Real-time safe.
-  virtual bool follows(int previous_action, int action) const {
-    (void)previous_action;
-    (void)action;
-    return true;
-  }
-  /// Does `action` carry its own lift-off (its check does not use the stance's checkLiftOff() half)? Such an action
-  /// can leave a stance whose checkLiftOff() collides.
-  virtual bool ownsLiftOff(int action) const {
-    (void)action;
-    return false;
-  }
-  /// Is `action` one of the long crossing actions (action_set.h) that the planner uses only where regular steps are
-  /// blocked (PlannerParameters::crossing_step_cost, crossing_rank_penalty)?
-  virtual bool isCrossing(int action) const {
-    (void)action;
-    return false;
-  }
+  /// The rules of the set's crossing family (crossing/crossing_rules.h), or null without one: then every action is
+  /// regular and follows every other.
+  virtual const CrossingRules* crossingRules() const { return nullptr; }
   /// The action that best describes a stance: `support` having landed next to `other` (for the first step of a walk
   /// or a replan from a stance that no planned action produced).
   virtual int stanceAction(const Footstep& support, const Footstep& other) const = 0;
