@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "replan_bullet_sim/simulated_world.h"
+#include "replan_core/common/command_line.h"
 #include "replan_core/common/logger.h"
 #include "replan_core/gait/footstep_pattern.h"
 #include "replan_core/gait/walking_pattern_generator.h"
@@ -31,7 +32,11 @@ double percentileOf(std::vector<double> v, double q) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double seconds = argc > 1 ? std::atof(argv[1]) : 5.0;
+  double seconds = 5.0;
+  CommandLine cl("bench_physics_step",
+                 "Times one physics step of the simulated robot, standing and walking; prints JSON.");
+  cl.positional("SECONDS", &seconds, "simulated seconds per case", false);
+  if (const int status = cl.run(argc, argv); status >= 0) return status;
   setMinLogLevel(LogLevel::kWarn);
   std::string error;
   auto robot = loadRobotShared("hrp2c", &error);

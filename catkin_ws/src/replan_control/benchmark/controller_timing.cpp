@@ -30,6 +30,7 @@
 #include "replan_control/control_loop.h"
 #include "replan_control/spsc_ring.h"
 #include "replan_control/standing_posture.h"
+#include "replan_core/common/command_line.h"
 
 using namespace replan;
 using namespace replan::control;
@@ -137,13 +138,6 @@ struct ReferenceSleeper {
 
 volatile sig_atomic_t g_stop_load = 0;
 
-std::vector<std::string> args(int argc, char** argv, const char* name) {
-  std::vector<std::string> values;
-  for (int i = 1; i + 1 < argc; ++i)
-    if (std::strcmp(argv[i], name) == 0) values.push_back(argv[++i]);
-  return values;
-}
-
 /// Pins the calling process or thread to `cpu` (no-op for a negative cpu).
 void pinSelf(int cpu) {
   if (cpu < 0) return;
@@ -193,29 +187,35 @@ std::string jsonEscape(const std::string& s) {
   return out;
 }
 
-std::string arg(int argc, char** argv, const char* name, const std::string& fallback) {
-  for (int i = 1; i + 1 < argc; ++i)
-    if (std::strcmp(argv[i], name) == 0) return argv[i + 1];
-  return fallback;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double duration = std::atof(arg(argc, argv, "--duration", "600").c_str());
-  const int hogs = std::atoi(arg(argc, argv, "--hogs", std::to_string(std::thread::hardware_concurrency())).c_str());
-  const std::string robot_name = arg(argc, argv, "--robot", "hrp2c");
+  double duration = 600.0;
+  int hogs = static_cast<int>(std::thread::hardware_concurrency());
+  std::string robot_name = "hrp2c";
   ControlLoopConfig config;
-  config.realtime_priority = std::atoi(arg(argc, argv, "--priority", "80").c_str());
-  const bool reference = arg(argc, argv, "--reference", "true") == "true";
+  config.realtime_priority = 80;
+  bool reference = true, hogs_in_process = false, hog_only = false;
+  int cpu = -1;
+  int load_cpu = -1;
+  std::vector<std::string> load_commands;
+  CommandLine cl("bench_controller_timing", "Times the 200 Hz control loop under load; prints JSON.");
+  cl.option("--duration", &duration, "S", "measured time, s")
+      .option("--hogs", &hogs, "N", "CPU hog threads (default the number of cores)")
+      .option("--hogs-in-process", &hogs_in_process, "true|false", "hogs in this process, not a child")
+      .option("--priority", &config.realtime_priority, "P", "real-time priority of the loop")
+      .option("--cpu", &cpu, "C", "CPU of the loop, -1: any (default 1 with the reference, else -1)")
+      .option("--reference", &reference, "true|false", "an idle reference sleeper on the loop's CPU")
+      .option("--robot", &robot_name, "NAME", "robot name")
+      .option("--load-cpu", &load_cpu, "C", "CPU of the whole load (-1: any)")
+      .repeated("--load", &load_commands, "CMD", "shell command run over and over in the load process")
+      .option("--hog-only", &hog_only, "true|false", "be the load process (internal)");
+  if (const int status = cl.run(argc, argv); status >= 0) return status;
   // With the reference, both run on one CPU so that a stall of that CPU shows in both.
-  config.cpu = std::atoi(arg(argc, argv, "--cpu", reference ? "1" : "-1").c_str());
+  config.cpu = cl.given("--cpu") ? cpu : (reference ? 1 : -1);
   if (reference && config.cpu < 0) config.cpu = 0;
-  const bool hogs_in_process = arg(argc, argv, "--hogs-in-process", "false") == "true";
-  const int load_cpu = std::atoi(arg(argc, argv, "--load-cpu", "-1").c_str());
-  const std::vector<std::string> load_commands = args(argc, argv, "--load");
   std::string error;
-  if (arg(argc, argv, "--hog-only", "false") == "true") {
+  if (hog_only) {
     // Load generator alone: a separate process, so that neither the controller process's mlockall nor its fork()s
     // (which would stall every thread of a locked process while the page tables are copied) affect the loop.
     pinSelf(load_cpu);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "replan_core/common/command_line.h"
 #include "replan_core/common/logger.h"
 #include "replan_core/gait/footstep_pattern.h"
 #include "replan_core/gait/walk_timeline.h"
@@ -65,19 +66,12 @@ int main(int argc, char** argv) {
   int runs = 20;
   std::string robot_name = "hrp2c";
   bool only_generate = false;  // for profiling
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--runs" && i + 1 < argc) {
-      runs = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--robot" && i + 1 < argc) {
-      robot_name = argv[++i];
-    } else if (a == "--only-generate") {
-      only_generate = true;
-    } else {
-      std::fprintf(stderr, "usage: bench_gait [--runs N] [--robot NAME] [--only-generate]\n");
-      return 2;
-    }
-  }
+  CommandLine cl("bench_gait", "Times the walking pattern generator; prints JSON.");
+  cl.option("--runs", &runs, "N", "runs per measurement")
+      .option("--robot", &robot_name, "NAME", "robot name")
+      .flag("--only-generate", &only_generate, "time generate() alone (for profiling)");
+  if (const int status = cl.run(argc, argv); status >= 0) return status;
+  runs = std::max(1, runs);
   std::string error;
   setMinLogLevel(LogLevel::kWarn);
   const auto generator = loadWalkingPatternGenerator(robot_name, &error);

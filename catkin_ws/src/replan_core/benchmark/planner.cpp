@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "replan_core/common/command_line.h"
 #include "replan_core/common/logger.h"
 #include "replan_core/planner/astar_footstep_planner.h"
 #include "replan_core/planner/environment_step_checker.h"
@@ -66,29 +67,16 @@ int main(int argc, char** argv) {
   std::string json_path, md_path, only, methods_arg = "rrt,footprint,legbox,astar";
   int seeds = 20, baseline_seeds = 5;
   double budget = 1.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--scenes")
-      scenes_dir = v;
-    else if (a == "--seeds")
-      seeds = std::stoi(v);
-    else if (a == "--baseline-seeds")
-      baseline_seeds = std::stoi(v);
-    else if (a == "--budget")
-      budget = std::stod(v);
-    else if (a == "--json")
-      json_path = v;
-    else if (a == "--markdown")
-      md_path = v;
-    else if (a == "--only")
-      only = v;
-    else if (a == "--methods")
-      methods_arg = v;
-    else {
-      std::fprintf(stderr, "unknown option %s\n", a.c_str());
-      return 1;
-    }
-  }
+  CommandLine cl("bench_planner", "Plans every scene of the suite with several seeds and methods; prints JSON.");
+  cl.option("--scenes", &scenes_dir, "DIR", "scenario folder")
+      .option("--seeds", &seeds, "N", "seeds per scene")
+      .option("--baseline-seeds", &baseline_seeds, "N", "seeds per scene for the baselines")
+      .option("--budget", &budget, "S", "planning time limit in s")
+      .option("--json", &json_path, "OUT", "JSON result file")
+      .option("--markdown", &md_path, "OUT", "Markdown table file")
+      .option("--only", &only, "NAME", "only the scene of that name")
+      .option("--methods", &methods_arg, "LIST", "comma-separated methods");
+  if (const int status = cl.run(argc, argv, 1); status >= 0) return status;
   setMinLogLevel(LogLevel::kWarn);
   std::string error;
   PlanningSetup setup;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "replan_core/common/command_line.h"
 #include "replan_core/environment/occupancy_map.h"
 #include "replan_core/swept_volume/sampled_motion_checker.h"
 #include "replan_core/swept_volume/swept_volume_builder.h"
@@ -73,21 +74,12 @@ int main(int argc, char** argv) {
   std::string robot_name = "hrp2c", cache = defaultSweptVolumeCacheDir();
   int target_steps = 2000, repeats = 20;
   unsigned seed = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--robot" && i + 1 < argc)
-      robot_name = argv[++i];
-    else if (a == "--cache" && i + 1 < argc)
-      cache = argv[++i];
-    else if (a == "--steps" && i + 1 < argc)
-      target_steps = std::atoi(argv[++i]);
-    else if (a == "--seed" && i + 1 < argc)
-      seed = static_cast<unsigned>(std::atoi(argv[++i]));
-    else {
-      std::fprintf(stderr, "usage: %s [--robot NAME] [--cache DIR] [--steps N] [--seed S]\n", argv[0]);
-      return 2;
-    }
-  }
+  CommandLine cl("bench_swept_volume", "Times the swept-volume checks; prints JSON.");
+  cl.option("--robot", &robot_name, "NAME", "robot name")
+      .option("--cache", &cache, "DIR", "swept-volume cache folder")
+      .option("--steps", &target_steps, "N", "steps checked")
+      .option("--seed", &seed, "S", "RNG seed");
+  if (const int status = cl.run(argc, argv); status >= 0) return status;
   std::string error;
   auto robot = loadRobotShared(robot_name, &error);
   GaitParameters gait;

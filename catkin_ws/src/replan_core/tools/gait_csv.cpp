@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "replan_core/common/command_line.h"
 #include "replan_core/gait/footstep_pattern.h"
 #include "replan_core/gait/multibody_zmp.h"
 #include "replan_core/gait/walk_timeline.h"
@@ -22,15 +23,6 @@
 using namespace replan;
 
 namespace {
-
-int usage(const char* why) {
-  std::fprintf(stderr,
-               "%s\nusage: replan_gait_csv [--robot NAME|PATH] [--steps N] [--stride M] [--lateral M] [--turn RAD] "
-               "[--apex M] [--first auto|left|right] [--footsteps FILE] [--splice-at K --splice-stride M] "
-               "--out FILE.csv\n",
-               why);
-  return 2;
-}
 
 bool readFootsteps(const std::string& path, std::vector<Footstep>* steps, std::string* error) {
   std::ifstream in(path);
@@ -71,44 +63,21 @@ int main(int argc, char** argv) {
   RegularWalk walk;
   int64_t splice_at = -1;
   double splice_stride = 0.1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", name);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--robot")
-      robot_name = value("--robot");
-    else if (a == "--steps")
-      walk.steps = std::atoi(value("--steps"));
-    else if (a == "--stride")
-      walk.stride = std::atof(value("--stride"));
-    else if (a == "--lateral")
-      walk.lateral = std::atof(value("--lateral"));
-    else if (a == "--turn")
-      walk.turn = std::atof(value("--turn"));
-    else if (a == "--apex")
-      walk.apex_height = std::atof(value("--apex"));
-    else if (a == "--first")
-      first = value("--first");
-    else if (a == "--footsteps")
-      footstep_file = value("--footsteps");
-    else if (a == "--splice-at")
-      splice_at = std::atoll(value("--splice-at"));
-    else if (a == "--splice-stride")
-      splice_stride = std::atof(value("--splice-stride"));
-    else if (a == "--out")
-      out_path = value("--out");
-    else if (a == "-h" || a == "--help")
-      return usage("");
-    else
-      return usage(("unknown argument " + a).c_str());
-  }
-  if (out_path.empty()) return usage("--out is required");
-  if (walk.steps < 1) return usage("--steps must be >= 1");
+  CommandLine cl("replan_gait_csv", "Writes the lower-body trajectory of a walk as CSV (and its footsteps).");
+  cl.option("--robot", &robot_name, "NAME|PATH", "robot name or robot config file")
+      .option("--steps", &walk.steps, "N", "steps of the regular walk")
+      .option("--stride", &walk.stride, "M", "forward stride")
+      .option("--lateral", &walk.lateral, "M", "sideways stride")
+      .option("--turn", &walk.turn, "RAD", "turn per step")
+      .option("--apex", &walk.apex_height, "M", "swing apex height (0: the gait's default)")
+      .option("--first", &first, "auto|left|right", "first swing foot")
+      .option("--footsteps", &footstep_file, "FILE", "footsteps `side x y yaw [apex]` per line, instead of a walk")
+      .option("--splice-at", &splice_at, "K", "splice the walk at cycle K (-1: none)")
+      .option("--splice-stride", &splice_stride, "M", "stride of the spliced walk")
+      .option("--out", &out_path, "FILE.csv", "output CSV (required)");
+  if (const int status = cl.run(argc, argv); status >= 0) return status;
+  if (out_path.empty()) return cl.fail("--out is required");
+  if (walk.steps < 1) return cl.fail("--steps must be >= 1");
   walk.first = first == "left" ? RegularWalk::First::kLeft
                                : (first == "right" ? RegularWalk::First::kRight : RegularWalk::First::kAuto);
 

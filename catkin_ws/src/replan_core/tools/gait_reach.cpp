@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "replan_core/common/command_line.h"
 #include "replan_core/gait/walking_pattern_generator.h"
 
 using namespace replan;
@@ -52,27 +53,11 @@ int main(int argc, char** argv) {
   std::string robot_name = "hrp2c";
   std::vector<double> apexes = {0.05, 0.10, 0.15, 0.20, 0.25};
   double res = 0.005;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "usage: replan_gait_reach [--robot NAME] [--apex A,B,..] [--resolution M]\n");
-      return 2;
-    }
-    const std::string v = argv[++i];
-    if (a == "--robot") {
-      robot_name = v;
-    } else if (a == "--apex") {
-      apexes.clear();
-      std::stringstream ss(v);
-      std::string item;
-      while (std::getline(ss, item, ',')) apexes.push_back(std::atof(item.c_str()));
-    } else if (a == "--resolution") {
-      res = std::atof(v.c_str());
-    } else {
-      std::fprintf(stderr, "unknown option %s\n", a.c_str());
-      return 2;
-    }
-  }
+  CommandLine cl("replan_gait_reach", "Prints, per apex height, how far the gait reaches forward (JSON).");
+  cl.option("--robot", &robot_name, "NAME", "robot name")
+      .option("--apex", &apexes, "A,B,..", "apex heights, m")
+      .option("--resolution", &res, "M", "resolution of the reach scan");
+  if (const int status = cl.run(argc, argv); status >= 0) return status;
   std::string error;
   const auto generator = loadWalkingPatternGenerator(robot_name, &error);
   if (!generator) {

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <string>
 
+#include "replan_core/common/command_line.h"
 #include "replan_core/common/logger.h"
 #include "replan_core/planner/environment_step_checker.h"
 #include "replan_core/planner/footstep_planner.h"
@@ -23,17 +24,6 @@
 namespace {
 
 constexpr double kFloorMargin = 1.0;  // m around start, goal and obstacles
-
-void usage() {
-  std::fprintf(stderr,
-               "usage: replan_plan SCENE.yaml --json OUT [--seed N] [--budget S] [--improve S] [--cache DIR]\n"
-               "                   [--no-motion-check]\n"
-               "  --seed N           RNG seed (default 1)\n"
-               "  --budget S         planning time limit in s (default 1.0)\n"
-               "  --improve S        time spent improving after the first plan, s (default 0.25)\n"
-               "  --cache DIR        swept-volume cache folder (default $REPLAN_CACHE_DIR or ~/.cache/replan)\n"
-               "  --no-motion-check  skip the 1 ms sampled check of the plan's real motion\n");
-}
 
 std::string jsonString(const std::string& s) {
   std::string out = "\"";
@@ -56,51 +46,18 @@ int main(int argc, char** argv) {
   using namespace replan;
   std::string scene, json_path, cache;
   PlannerParameters params;
-  bool motion_check = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "replan_plan: %s needs a value\n", name);
-        std::exit(1);
-      }
-      return argv[++i];
-    };
-    try {
-      if (a == "--json")
-        json_path = value("--json");
-      else if (a == "--seed")
-        params.seed = static_cast<uint32_t>(std::stoul(value("--seed")));
-      else if (a == "--budget")
-        params.time_budget = std::stod(value("--budget"));
-      else if (a == "--improve")
-        params.improvement_time = std::stod(value("--improve"));
-      else if (a == "--cache")
-        cache = value("--cache");
-      else if (a == "--no-motion-check")
-        motion_check = false;
-      else if (a == "-h" || a == "--help") {
-        usage();
-        return 0;
-      } else if (!a.empty() && a[0] == '-') {
-        std::fprintf(stderr, "replan_plan: unknown option %s\n", a.c_str());
-        usage();
-        return 1;
-      } else if (scene.empty()) {
-        scene = a;
-      } else {
-        std::fprintf(stderr, "replan_plan: more than one scene given\n");
-        return 1;
-      }
-    } catch (const std::exception&) {
-      std::fprintf(stderr, "replan_plan: bad value for %s\n", a.c_str());
-      return 1;
-    }
-  }
-  if (scene.empty() || json_path.empty()) {
-    usage();
-    return 1;
-  }
+  bool no_motion_check = false;
+  CommandLine cl("replan_plan", "Plans a scenario's walk with the footstep planner and writes the result as JSON.");
+  cl.positional("SCENE.yaml", &scene, "the scenario")
+      .option("--json", &json_path, "OUT", "result file (required)")
+      .option("--seed", &params.seed, "N", "RNG seed")
+      .option("--budget", &params.time_budget, "S", "planning time limit in s")
+      .option("--improve", &params.improvement_time, "S", "time spent improving after the first plan, s")
+      .option("--cache", &cache, "DIR", "swept-volume cache folder (default $REPLAN_CACHE_DIR or ~/.cache/replan)")
+      .flag("--no-motion-check", &no_motion_check, "skip the 1 ms sampled check of the plan's real motion");
+  if (const int status = cl.run(argc, argv, 1); status >= 0) return status;
+  if (json_path.empty()) return cl.fail("--json is required", 1);
+  const bool motion_check = !no_motion_check;
   std::string error;
   if (!params.validate(&error)) {
     std::fprintf(stderr, "replan_plan: %s\n", error.c_str());

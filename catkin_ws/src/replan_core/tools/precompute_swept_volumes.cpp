@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "replan_core/common/command_line.h"
 #include "replan_core/common/logger.h"
 #include "replan_core/swept_volume/swept_volume_builder.h"
 
@@ -15,21 +16,13 @@ int main(int argc, char** argv) {
   std::string robot_name = "hrp2c", cache = defaultSweptVolumeCacheDir();
   SweptVolumeParameters params;
   bool force = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--robot" && i + 1 < argc)
-      robot_name = argv[++i];
-    else if (a == "--cache" && i + 1 < argc)
-      cache = argv[++i];
-    else if (a == "--threads" && i + 1 < argc)
-      params.threads = std::atoi(argv[++i]);
-    else if (a == "--force")
-      force = true;
-    else {
-      std::fprintf(stderr, "usage: %s [--robot NAME] [--cache DIR] [--threads N] [--force]\n", argv[0]);
-      return 2;
-    }
-  }
+  CommandLine cl("replan_precompute_swept_volumes",
+                 "Precomputes (or loads from the cache) the swept volumes of a robot's action set; prints JSON.");
+  cl.option("--robot", &robot_name, "NAME", "robot name")
+      .option("--cache", &cache, "DIR", "swept-volume cache folder")
+      .option("--threads", &params.threads, "N", "build threads")
+      .flag("--force", &force, "rebuild even when the cache holds the set");
+  if (const int status = cl.run(argc, argv); status >= 0) return status;
   std::string error;
   auto robot = loadRobotShared(robot_name, &error);
   if (!robot) {

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "replan_core/environment/obstacle_shape.h"
+#include "replan_core/gait/support_polygon.h"
+
 namespace replan {
 namespace server {
 
@@ -104,7 +107,7 @@ ValidationResult TrajectoryValidator::malformed(const TrajectoryCandidate& t) co
     if (!s.base_position.allFinite() || !s.base_orientation.coeffs().allFinite() || !s.com.allFinite() ||
         !s.zmp.allFinite())
       return bad("sample " + std::to_string(i) + ": base pose, CoM or ZMP is not finite");
-    if (std::abs(s.base_orientation.norm() - 1.0) > 1e-3)
+    if (std::abs(s.base_orientation.norm() - 1.0) > kQuaternionNormTolerance)
       return bad("sample " + std::to_string(i) + ": base orientation is not a unit quaternion");
     if (s.support > 2) return bad("sample " + std::to_string(i) + ": unknown support phase");
     // Step indices run consecutively: the same step, the next one, or standing (-1) in between.
@@ -241,35 +244,8 @@ ValidationResult TrajectoryValidator::validate(const TrajectoryCandidate& t, int
 
 bool insideConvexHull(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p, double margin) {
   if (points.size() < 3) return false;
-  // Andrew's monotone chain, counter-clockwise.
-  std::vector<Eigen::Vector2d> pts = points;
-  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Eigen::Vector2d> hull(2 * pts.size());
-  size_t k = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-    hull[k++] = pts[i];
-  }
-  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i - 1]) <= 0) --k;
-    hull[k++] = pts[i - 1];
-  }
-  hull.resize(k - 1);
-  if (hull.size() < 3) return false;
-  for (size_t i = 0; i < hull.size(); ++i) {
-    const Eigen::Vector2d& a = hull[i];
-    const Eigen::Vector2d& b = hull[(i + 1) % hull.size()];
-    const Eigen::Vector2d edge = b - a;
-    // Signed distance to the left of the edge (inside for a counter-clockwise hull).
-    const double distance = (edge.x() * (p.y() - a.y()) - edge.y() * (p.x() - a.x())) / edge.norm();
-    if (distance < margin) return false;
-  }
-  return true;
+  const std::vector<Eigen::Vector2d> hull = convexHull(points);
+  return hull.size() >= 3 && polygonMargin(hull, p) >= margin;
 }
 
 }  // namespace server

@@ -4,13 +4,15 @@
 #include <cmath>
 #include <sstream>
 
+#include "replan_core/environment/obstacle_shape.h"
 #include "replan_core/planner/footstep_planner.h"
 
 namespace replan {
 
 namespace {
-// Orthonormality of a rotation built from a quaternion of norm 1 ± 1e-3 (what the other inputs accept).
-constexpr double kRotationTolerance = 2e-3;
+// Orthonormality of a rotation built from a quaternion of norm 1 ± kQuaternionNormTolerance (what the other inputs
+// accept): its columns' norms are the quaternion's squared, so off by twice the tolerance at most.
+constexpr double kRotationTolerance = 2.0 * kQuaternionNormTolerance;
 }  // namespace
 
 bool MeasuredStanceParameters::validate(std::string* error) const {
