@@ -7,6 +7,7 @@
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>replan_core</depend>
+  <depend>replan_planner</depend>
   <depend>replan_server</depend>
   <depend>replan_control</depend>
   <depend>replan_bullet_sim</depend>

@@ -7,7 +7,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs replan_core sensor_msgs geometry_msgs std_msgs
+find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs replan_core replan_ros sensor_msgs geometry_msgs std_msgs
                                         visualization_msgs tf2_ros rosgraph_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(PkgConfig REQUIRED)

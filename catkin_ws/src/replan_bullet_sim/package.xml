@@ -9,6 +9,7 @@
   <depend>roscpp</depend>
   <depend>replan_msgs</depend>
   <depend>replan_core</depend>
+  <depend>replan_ros</depend>
   <depend>replan_description</depend>
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>

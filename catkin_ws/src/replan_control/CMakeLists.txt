@@ -7,14 +7,14 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs replan_core geometry_msgs sensor_msgs diagnostic_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs replan_core replan_ros geometry_msgs sensor_msgs diagnostic_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES replan_control replan_control_ros
-  CATKIN_DEPENDS roscpp replan_msgs replan_core geometry_msgs diagnostic_msgs
+  CATKIN_DEPENDS roscpp replan_msgs replan_core replan_ros geometry_msgs diagnostic_msgs
 )
 
 # ---- ROS-free controller library: buffer, hand-over, loop, statistics, robot interface, stabilizer hook. ----
@@ -26,7 +26,8 @@ target_link_libraries(replan_control PUBLIC ${catkin_LIBRARIES} Threads::Threads
 target_compile_options(replan_control PRIVATE ${REPLAN_WARNINGS})
 add_dependencies(replan_control ${catkin_EXPORTED_TARGETS})
 
-# ---- ROS glue: message conversions, the topic robot interface, parameter reading. ----
+# ---- ROS glue of the controller: its message conversions, the topic robot interface, the ROS cycle clock (the
+# shared ROS seam, replan_ros, comes through catkin). ----
 file(GLOB CONTROL_ROS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/*.cpp)
 add_library(replan_control_ros SHARED ${CONTROL_ROS_SOURCES})
 target_link_libraries(replan_control_ros PUBLIC replan_control ${catkin_LIBRARIES})

@@ -7,8 +7,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-# ROS packages: used by the planner node and tools only, never by the core library.
-find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs geometry_msgs sensor_msgs visualization_msgs std_msgs tf2 tf2_ros)
+# catkin only builds and exports the library: no ROS package is found here (the nodes live in replan_planner).
+find_package(catkin REQUIRED)
 find_package(Eigen3 REQUIRED)
 find_package(ompl REQUIRED)
 find_package(fcl REQUIRED)
@@ -20,8 +20,7 @@ find_package(Threads REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES replan_core replan_core_ros
-  CATKIN_DEPENDS replan_msgs
+  LIBRARIES replan_core
   DEPENDS EIGEN3 OMPL OCTOMAP
   CFG_EXTRAS replan_core-extras.cmake
 )
@@ -32,7 +31,6 @@ get_filename_component(REPLAN_DESCRIPTION_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../rep
 
 # ---- ROS-free core library: one folder per module under src/ (model, gait, environment, ...). ----
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(FILTER CORE_SOURCES EXCLUDE REGEX ".*/src/node/.*")
 add_library(replan_core SHARED ${CORE_SOURCES})
 target_include_directories(replan_core PUBLIC include)
 target_include_directories(replan_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS}
@@ -57,41 +55,8 @@ endforeach()
 # ---- Benchmarks: benchmark/<name>.cpp -> bench_<name>, print JSON. Not tests. ----
 replan_add_benchmarks(LINK replan_core DEFINITIONS REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")
 
-# ---- ROS nodes (thin): src/node/<name>_node.cpp. ----
-file(GLOB NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/node/*_node.cpp)
-file(GLOB NODE_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/node/*.cpp)
-list(FILTER NODE_SUPPORT EXCLUDE REGEX ".*_node\\.cpp$")
-if(NODE_SUPPORT)
-  add_library(replan_core_ros ${NODE_SUPPORT})
-  target_include_directories(replan_core_ros PUBLIC include ${catkin_INCLUDE_DIRS})
-  target_link_libraries(replan_core_ros replan_core ${catkin_LIBRARIES})
-  add_dependencies(replan_core_ros ${catkin_EXPORTED_TARGETS})
-  target_compile_options(replan_core_ros PRIVATE ${REPLAN_WARNINGS})
-endif()
-foreach(src ${NODE_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  string(REGEX REPLACE "_node$" "" exe ${name})
-  add_executable(${exe} ${src})
-  target_include_directories(${exe} PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(${exe} replan_core ${catkin_LIBRARIES})
-  if(NODE_SUPPORT)
-    target_link_libraries(${exe} replan_core_ros)
-  endif()
-  add_dependencies(${exe} ${catkin_EXPORTED_TARGETS})
-  target_compile_options(${exe} PRIVATE ${REPLAN_WARNINGS})
-  install(TARGETS ${exe} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endforeach()
-
 install(TARGETS replan_core LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/replan_core/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
-# ---- Tests: test/<module>/test_*.cpp -> one plain gtest executable each (no ROS); test/*.test -> rostests. ----
+# ---- Tests: test/<module>/test_*.cpp -> one plain gtest executable each (no ROS); no rostests. ----
 replan_add_tests(RECURSE LINK replan_core)
-# test/node/: helpers of the ROS side (replan_core_ros).
-while(REPLAN_GTESTS)
-  list(POP_FRONT REPLAN_GTESTS name src)
-  if(src MATCHES "/test/node/" AND TARGET replan_core_ros)
-    target_include_directories(${name} PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(${name} replan_core_ros ${catkin_LIBRARIES})
-  endif()
-endwhile()

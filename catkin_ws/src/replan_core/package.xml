@@ -4,20 +4,13 @@
   <version>0.1.0</version>
   <description>
     ROS-free core of Replan: robot model, walking pattern generator, 3D environment, swept volumes,
-    RRT footstep planner and replanner. Also the thin ROS planner node and command-line tools.
+    RRT footstep planner and replanner, and the command-line tools. No ROS: the nodes are in replan_planner and the
+    other node packages, their ROS seam in replan_ros.
   </description>
   <maintainer email="dev@replan.invalid">Replan developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
-  <depend>roscpp</depend>
-  <depend>replan_msgs</depend>
   <depend>replan_description</depend>
-  <depend>geometry_msgs</depend>
-  <depend>sensor_msgs</depend>
-  <depend>visualization_msgs</depend>
-  <depend>std_msgs</depend>
-  <depend>tf2</depend>
-  <depend>tf2_ros</depend>
   <depend>eigen</depend>
   <depend>ompl</depend>
   <depend>libfcl-dev</depend>
@@ -25,5 +18,4 @@
   <depend>urdfdom</depend>
   <depend>yaml-cpp</depend>
   <test_depend>gtest</test_depend>
-  <test_depend>rostest</test_depend>
 </package>

@@ -7,7 +7,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs replan_core replan_control geometry_msgs
+find_package(catkin REQUIRED COMPONENTS roscpp replan_msgs replan_core replan_control replan_ros geometry_msgs
                                         visualization_msgs diagnostic_msgs)
 find_package(Eigen3 REQUIRED)
 

@@ -17,7 +17,7 @@
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
   <group ns="$(arg ns)">
-    <node pkg="replan_core" type="planner" name="planner" output="screen" required="$(arg required)"
+    <node pkg="replan_planner" type="planner" name="planner" output="screen" required="$(arg required)"
           launch-prefix="$(arg launch_prefix)">
       <rosparam command="load" file="$(arg config)"/>
       <rosparam if="$(eval extra_config != '')" command="load" file="$(arg extra_config)"/>

@@ -62,7 +62,7 @@
   </group>
 
   <group ns="$(arg ns)" if="$(arg audit)">
-    <node pkg="replan_core" type="trajectory_audit" name="trajectory_audit" output="screen">
+    <node pkg="replan_planner" type="trajectory_audit" name="trajectory_audit" output="screen">
       <!-- the planner's map resolution and frame -->
       <rosparam command="load" file="$(find replan_bringup)/config/planner.yaml"/>
       <rosparam if="$(eval planner_config != '')" command="load" file="$(arg planner_config)"/>

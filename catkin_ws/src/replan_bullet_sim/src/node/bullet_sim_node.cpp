@@ -34,8 +34,10 @@
 #include "replan_bullet_sim/scene_loader.h"
 #include "replan_bullet_sim/standing_posture.h"
 #include "replan_core/common/logger.h"
-#include "replan_core/node/ros_log_sink.h"
-#include "ros_conversions.h"
+#include "replan_ros/geometry_conversions.h"
+#include "replan_ros/ros_log_sink.h"
+
+#include "obstacle_message.h"
 
 namespace replan {
 namespace sim {

@@ -11,11 +11,13 @@
 
 #include "replan_control/control_loop.h"
 #include "replan_control/ros/conversions.h"
-#include "replan_control/ros/parameters.h"
+#include "replan_ros/diagnostic_values.h"
+#include "replan_ros/header_checks.h"
+#include "replan_ros/parameter_reader.h"
 #include "replan_control/ros/ros_cycle_clock.h"
 #include "replan_control/ros/topic_robot_interface.h"
 #include "replan_control/standing_posture.h"
-#include "replan_core/node/ros_log_sink.h"
+#include "replan_ros/ros_log_sink.h"
 
 using namespace replan;
 using namespace replan::control;
@@ -119,8 +121,8 @@ class ControllerNode {
       reason = "joint names do not match the robot's leg joints";
     } else if (!(std::abs(msg->dt - loop_->config().dt) < 1e-9)) {
       reason = "dt " + std::to_string(msg->dt) + " is not the controller period";
-    } else if (!msg->header.frame_id.empty() && msg->header.frame_id != frame_id_) {
-      reason = "frame '" + msg->header.frame_id + "' is not '" + frame_id_ + "'";
+    } else if (!checkFrame(msg->header.frame_id, frame_id_, /*allow_empty=*/true, &reason)) {
+      // refused: checkFrame gave the reason
     } else if (msg->samples.empty()) {
       status = loop_->submitEmpty(msg->start_index, msg->id, &reason);
     } else if (fromMessage(*msg, &samples_, &reason)) {

@@ -17,8 +17,9 @@
 #include <map>
 
 #include "replan_control/ros/conversions.h"
-#include "replan_control/ros/parameters.h"
-#include "replan_core/node/ros_log_sink.h"
+#include "replan_ros/diagnostic_values.h"
+#include "replan_ros/parameter_reader.h"
+#include "replan_ros/ros_log_sink.h"
 #include "replan_server/trajectory_gate.h"
 
 using namespace replan;
@@ -40,7 +41,7 @@ class ServerNode {
  public:
   bool init() {
     installRosLogSink();
-    control::ParameterReader p(pnh_);
+    ParameterReader p(pnh_);
     const std::string robot_name = p.text("robot", "hrp2c");
     ValidatorConfig c;
     c.dt = p.number("dt", c.dt, 0.001, 0.05);
@@ -338,7 +339,7 @@ class ServerNode {
     d.hardware_id = robot_->config.name;
     d.level = gate_->timelineKnown() ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN;
     d.message = gate_->timelineKnown() ? "controller timeline known" : "no controller state received";
-    auto add = [&d](const std::string& key, const std::string& value) { control::addDiagnosticValue(&d, key, value); };
+    auto add = [&d](const std::string& key, const std::string& value) { addDiagnosticValue(&d, key, value); };
     add("accepted", std::to_string(gate_->accepted()));
     add("accepted walks from rest re-anchored", std::to_string(gate_->reanchored()));
     for (int v = 1; v < kNumVerdicts; ++v)

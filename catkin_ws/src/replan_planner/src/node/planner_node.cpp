@@ -1,0 +1,670 @@
+// The planner node (thin): parameters, message conversion and validation, and the core's OccupancyMap, floor
+// zones, footstep planner and replanner. See replan_bringup/launch/planner.launch for the topics.
+#include <geometry_msgs/PoseStamped.h>
+#include <replan_msgs/ControllerState.h>
+#include <replan_msgs/FloorZones.h>
+#include <replan_msgs/Footsteps.h>
+#include <replan_msgs/Goal.h>
+#include <replan_msgs/LowerBodyTrajectory.h>
+#include <replan_msgs/Obstacles3D.h>
+#include <replan_msgs/PlannerStatus.h>
+#include <replan_msgs/ServerStatus.h>
+#include <replan_msgs/StartSignal.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <array>
+#include <chrono>
+#include <set>
+
+#include "replan_core/common/logger.h"
+#include "replan_planner/cloud_transform.h"
+#include "replan_planner/environment_markers.h"
+#include "replan_planner/measured_soles.h"
+#include "replan_planner/obstacle_change_watch.h"
+#include "replan_planner/planner_conversions.h"
+#include "replan_core/planner/environment_step_checker.h"
+#include "replan_core/planner/planning_setup.h"
+#include "replan_core/replanner/replanner.h"
+#include "replan_ros/header_checks.h"
+#include "replan_ros/obstacle_conversions.h"
+#include "replan_ros/ros_log_sink.h"
+
+namespace replan {
+namespace {
+
+double wallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// When a message arrived, on the wall clock: roscpp stamps its receipt in ROS time before it waits in the callback
+/// queue (behind a planning query, say), and latencies count from there. Under use_sim_time the wait is measured in
+/// simulated time, which runs at most at real time.
+double receivedWall(const ros::Time& receipt) {
+  return wallSeconds() - std::max(0.0, (ros::Time::now() - receipt).toSec());
+}
+
+class PlannerNode {
+ public:
+  bool init() {
+    installRosLogSink();
+    if (!readParameters()) return false;
+    std::string error;
+    if (!loadPlanningSetup(robot_name_, cache_dir_, &setup_, &error)) {
+      ROS_FATAL("planner: %s", error.c_str());
+      return false;
+    }
+    OccupancyMapParameters mp;
+    mp.resolution = resolution_;
+    if (!mp.validate(&error)) {
+      ROS_FATAL("planner: %s", error.c_str());
+      return false;
+    }
+    map_ = std::make_shared<OccupancyMap>(mp);
+    zones_ = std::make_shared<FloorZones>();
+    checker_ = std::make_shared<EnvironmentStepChecker>(setup_.volumes, map_, zones_, setup_.robot->config, floor_);
+    replanner_ = std::make_unique<Replanner>(checker_, setup_.generator, planner_params_, replanner_params_);
+    Footstep l, r;
+    stanceAround(start_, setup_.robot->config.feet_separation, &l, &r);
+    replanner_->setStance(l, r);
+    joint_names_ = setup_.robot->legJointNames();
+    for (int s = 0; s < 2; ++s) sole_frames_[s] = setup_.robot->config.legs[s].sole_frame;
+    if (measured_stance_) {
+      ROS_INFO("planner: measuring the stance from tf: '%s' -> '%s', '%s'", frame_id_.c_str(), sole_frames_[0].c_str(),
+               sole_frames_[1].c_str());
+      ensureTfListener();
+    }
+
+    trajectory_pub_ = nh_.advertise<replan_msgs::LowerBodyTrajectory>("planner/trajectory", 2);
+    footsteps_pub_ = nh_.advertise<replan_msgs::Footsteps>("footsteps", 1, true);
+    status_pub_ = nh_.advertise<replan_msgs::PlannerStatus>("planner/status", 10, true);
+    volumes_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/swept_volumes", 1, true);
+    cells_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/occupied_cells", 1, true);
+    subs_.push_back(nh_.subscribe("obstacles_3d", 5, &PlannerNode::onObstacles, this));
+    subs_.push_back(nh_.subscribe("points", 1, &PlannerNode::onCloud, this));
+    subs_.push_back(nh_.subscribe("goal", 5, &PlannerNode::onGoal, this));
+    subs_.push_back(ros::NodeHandle().subscribe("/move_base_simple/goal", 5, &PlannerNode::onNavGoal, this));
+    subs_.push_back(nh_.subscribe("start", 5, &PlannerNode::onStart, this));
+    subs_.push_back(nh_.subscribe("controller/state", 5, &PlannerNode::onControllerState, this));
+    subs_.push_back(nh_.subscribe("server/status", 10, &PlannerNode::onServerStatus, this));
+    subs_.push_back(nh_.subscribe("obstacles_2d", 5, &PlannerNode::onFloorZones, this));
+    if (preempt_searches_) watchObstacles();
+    timer_ = nh_.createTimer(ros::Duration(1.0 / update_rate_), [this](const ros::TimerEvent&) { tick("periodic"); });
+    cells_timer_ =
+        nh_.createTimer(ros::Duration(1.0 / marker_rate_), [this](const ros::TimerEvent&) { publishCells(); });
+    search_timer_ = nh_.createTimer(
+        ros::Duration(0.001), [this](const ros::TimerEvent&) { tick("searching on after the reaction's stop"); },
+        /*oneshot=*/true, /*autostart=*/false);
+    publishStatus();
+    ROS_INFO("planner: ready, %d actions, floor [%.1f, %.1f] x [%.1f, %.1f]", checker_->actionCount(), floor_.min().x(),
+             floor_.max().x(), floor_.min().y(), floor_.max().y());
+    return true;
+  }
+
+ private:
+  template <typename T>
+  bool param(const char* name, T* value, T lo, T hi) {
+    pnh_.param(name, *value, *value);
+    if (!(*value >= lo && *value <= hi)) {
+      ROS_FATAL_STREAM("planner: parameter ~" << name << " = " << *value << " out of range [" << lo << ", " << hi
+                                              << "]");
+      return false;
+    }
+    ROS_INFO_STREAM("planner: ~" << name << " = " << *value);
+    return true;
+  }
+
+  bool readParameters() {
+    pnh_.param<std::string>("robot", robot_name_, "hrp2c");
+    pnh_.param<std::string>("cache_dir", cache_dir_, "");
+    pnh_.param<std::string>("frame_id", frame_id_, "map");
+    ROS_INFO("planner: ~robot = %s, ~cache_dir = '%s', ~frame_id = %s", robot_name_.c_str(), cache_dir_.c_str(),
+             frame_id_.c_str());
+    std::vector<double> floor = {-10.0, -10.0, 10.0, 10.0}, start = {0.0, 0.0, 0.0};
+    pnh_.param("floor_bounds", floor, floor);
+    pnh_.param("start", start, start);
+    if (floor.size() != 4 || !(floor[0] < floor[2]) || !(floor[1] < floor[3]) || start.size() != 3 ||
+        !std::isfinite(start[0]) || !std::isfinite(start[1]) || !std::isfinite(start[2])) {
+      ROS_FATAL("planner: ~floor_bounds must be [xmin, ymin, xmax, ymax] with min < max, ~start [x, y, yaw] finite");
+      return false;
+    }
+    floor_ = Eigen::AlignedBox2d(Eigen::Vector2d(floor[0], floor[1]), Eigen::Vector2d(floor[2], floor[3]));
+    start_ = Pose2D(start[0], start[1], start[2]);
+    ROS_INFO("planner: ~floor_bounds = [%.2f, %.2f, %.2f, %.2f], ~start = [%.2f, %.2f, %.2f]", floor[0], floor[1],
+             floor[2], floor[3], start[0], start[1], start[2]);
+    int seed = static_cast<int>(planner_params_.seed);
+    int committed = replanner_params_.committed_steps;
+    int horizon = replanner_params_.horizon_steps, extend_below = replanner_params_.extend_below;
+    int replan_horizon = replanner_params_.replan_horizon_steps;
+    pnh_.param("measured_stance", measured_stance_, measured_stance_);
+    ROS_INFO("planner: ~measured_stance = %s", measured_stance_ ? "true" : "false");
+    pnh_.param("preempt_searches", preempt_searches_, preempt_searches_);
+    ROS_INFO("planner: ~preempt_searches = %s", preempt_searches_ ? "true" : "false");
+    bool ok = param("resolution", &resolution_, 0.005, 0.2) && param("update_rate", &update_rate_, 0.5, 100.0) &&
+              param("marker_rate", &marker_rate_, 0.1, 30.0) && param("max_cloud_rate", &max_cloud_rate_, 0.1, 100.0) &&
+              param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
+              param("goal_tolerance_xy", &tolerance_xy_, 0.01, 2.0) &&
+              param("goal_tolerance_yaw", &tolerance_yaw_, 0.01, M_PI) &&
+              param("goal_allowance_xy", &replanner_params_.goal_allowance_xy, 0.0, 0.5) &&
+              param("goal_allowance_yaw", &replanner_params_.goal_allowance_yaw, 0.0, 0.5) &&
+              param("time_budget", &planner_params_.time_budget, 0.01, 60.0) &&
+              param("improvement_time", &planner_params_.improvement_time, 0.0, 60.0) &&
+              param("goal_bias", &planner_params_.goal_bias, 0.0, 1.0) && param("seed", &seed, 0, 1 << 30) &&
+              param("crossing_step_cost", &planner_params_.crossing_step_cost, 0.0, 100.0) &&
+              param("crossing_rank_penalty", &planner_params_.crossing_rank_penalty, 0.0, 10.0) &&
+              param("committed_steps", &committed, 1, 10) && param("horizon_steps", &horizon, 0, 1000) &&
+              param("extend_below", &extend_below, 1, 100) && param("replan_horizon_steps", &replan_horizon, 0, 1000) &&
+              param("reaction_budget", &replanner_params_.reaction_budget, 0.0, 10.0) &&
+              param("max_search_preemption", &replanner_params_.max_search_preemption, 0.0, 60.0) &&
+              param("server_margin", &replanner_params_.server_margin, 0.0, 2.0) &&
+              param("max_budget", &replanner_params_.max_budget, 0.01, 60.0) &&
+              param("improvement_budget", &replanner_params_.improvement_budget, 0.0, 10.0) &&
+              param("improvement_period", &replanner_params_.improvement_period, 0.1, 600.0) &&
+              param("shorter_plan_ratio", &replanner_params_.shorter_plan_ratio, 0.01, 1.0) &&
+              param("measured_stance_max_age", &measured_max_age_, 0.01, 10.0) &&
+              param("measured_max_sole_height", &measured_params_.max_sole_height, 1e-3, 1.0) &&
+              param("measured_max_sole_tilt", &measured_params_.max_sole_tilt, 1e-3, 1.5) &&
+              param("reanchor_xy", &replanner_params_.reanchor_xy, 1e-3, 1.0) &&
+              param("reanchor_yaw", &replanner_params_.reanchor_yaw, 1e-3, 1.0) &&
+              param("reanchor_max_xy", &replanner_params_.reanchor_max_xy, 1e-3, 10.0) &&
+              param("reanchor_max_feet_mismatch", &replanner_params_.reanchor_max_feet_mismatch, 1e-3, 0.5);
+    if (!ok) return false;
+    planner_params_.seed = static_cast<uint32_t>(seed);
+    replanner_params_.committed_steps = committed;
+    replanner_params_.horizon_steps = horizon;
+    replanner_params_.extend_below = extend_below;
+    replanner_params_.replan_horizon_steps = replan_horizon;
+    std::string error;
+    if (!planner_params_.validate(&error) || !replanner_params_.validate(&error) ||
+        !measured_params_.validate(&error)) {
+      ROS_FATAL("planner: %s", error.c_str());
+      return false;
+    }
+    return true;
+  }
+
+  void reject(const std::string& topic, const std::string& why) {
+    ++rejected_inputs_;
+    last_message_ = topic + ": rejected: " + why;
+    ROS_WARN_THROTTLE(1.0, "planner: %s (%lu rejected so far)", last_message_.c_str(),
+                      static_cast<unsigned long>(rejected_inputs_));
+    publishStatus();
+  }
+
+  /// The controller's cycle now, extrapolated from its last state.
+  int64_t currentCycle() const {
+    if (!have_state_) return 0;
+    if (state_mode_ == replan_msgs::ControllerState::MODE_IDLE) return state_cycle_;
+    // ROS time, not wall time: under use_sim_time the controller follows the simulator's clock.
+    return state_cycle_ + static_cast<int64_t>((ros::Time::now().toSec() - state_time_) / state_dt_);
+  }
+
+  void onObstacles(const ros::MessageEvent<const replan_msgs::Obstacles3D>& event) {
+    const replan_msgs::Obstacles3D::ConstPtr msg = event.getConstMessage();
+    const double t_received = receivedWall(event.getReceiptTime());
+    std::string why;
+    if (!checkHeader(msg->header, frame_id_, &last_obstacles_stamp_, &why)) return reject("obstacles_3d", why);
+    obstacle_watch_.taken(msg->header.stamp);  // stamps from here on only grow
+    // All or nothing: an obstacle missing from a frame is removed, so a frame with one bad entry is dropped whole
+    // rather than taken as "every other obstacle left".
+    std::vector<std::pair<ObstacleShape, ObstaclePose>> parsed(msg->obstacles.size());
+    std::set<std::string> seen;
+    for (size_t i = 0; i < msg->obstacles.size(); ++i) {
+      const auto& o = msg->obstacles[i];
+      if (!obstacleFromMsg(o, &parsed[i].first, &parsed[i].second, &why)) return reject("obstacles_3d", why);
+      if (!seen.insert(o.id).second) return reject("obstacles_3d", "obstacle id '" + o.id + "' appears twice");
+    }
+    last_obstacles_stamp_ = msg->header.stamp;
+    bool changed = false, teleported = false;
+    for (size_t i = 0; i < msg->obstacles.size(); ++i) {
+      const auto& o = msg->obstacles[i];
+      const ObstacleShape& shape = parsed[i].first;
+      const ObstaclePose& pose = parsed[i].second;
+      auto it = last_positions_.find(o.id);
+      if (it != last_positions_.end() && (it->second - pose.position).norm() < 1e-6 && map_->hasObstacle(o.id)) {
+        continue;  // unchanged: nothing to do
+      }
+      if (it != last_positions_.end() && (it->second - pose.position).norm() > teleport_distance_) {
+        teleported = true;
+        ++teleports_;
+        ROS_WARN_THROTTLE(1.0, "planner: obstacle '%s' jumped %.2f m in one update", o.id.c_str(),
+                          (it->second - pose.position).norm());
+      }
+      ObstacleUpdate update;
+      if (map_->setObstacle(o.id, shape, pose, &update, &why) != MapStatus::kOk) {
+        reject("obstacles_3d", "'" + o.id + "': " + why);
+        continue;
+      }
+      last_positions_[o.id] = pose.position;
+      changed = true;
+    }
+    for (const std::string& id : map_->obstacleIds()) {
+      if (seen.count(id)) continue;
+      map_->removeObstacle(id);
+      last_positions_.erase(id);
+      changed = true;
+    }
+    if (changed)
+      tick(teleported ? "obstacle teleported" : "obstacles moved", t_received,
+           replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
+  }
+
+  /// Clouds in a sensor frame go to the map frame through tf. The node subscribes to tf only once such a cloud
+  /// comes (a stack without one pays nothing for tf's traffic, which across a slow link is not nothing); for
+  /// kTfWarmUp after that, a frame tf does not know yet is waited for rather than rejected. The listener spins its own
+  /// thread, so tf keeps arriving while a planning query holds this one. A cloud whose transform has not arrived yet
+  /// waits in the message filter (its callback then runs on this thread) rather than blocking replanning in a lookup.
+  void ensureTfListener() {
+    if (tf_listener_) return;
+    tf_listening_since_ = wallSeconds();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_, nh_, true);
+  }
+
+  void listenToTf() {
+    if (cloud_filter_) return;
+    ROS_INFO("planner: a cloud in a sensor frame: listening to tf");
+    ensureTfListener();
+    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(tf_buffer_, frame_id_,
+                                                                                       kCloudsWaitingForTf, nh_);
+    cloud_filter_->registerCallback(&PlannerNode::onCloudTransformable, this);
+    cloud_filter_->registerFailureCallback(
+        [this](const sensor_msgs::PointCloud2::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason r) {
+          onCloudTransformFailed(msg, r);
+        });
+  }
+
+  void onCloud(const ros::MessageEvent<const sensor_msgs::PointCloud2>& event) {
+    const sensor_msgs::PointCloud2::ConstPtr msg = event.getConstMessage();
+    const double t_received = receivedWall(event.getReceiptTime());
+    std::string why;
+    if (!checkStamp(msg->header, &last_cloud_stamp_, &why)) return reject("points", why);
+    // A flood of clouds must not starve planning: integrate at most max_cloud_rate per second.
+    if (t_received - last_cloud_wall_ < 1.0 / max_cloud_rate_) {
+      ++clouds_dropped_;
+      return;
+    }
+    last_cloud_wall_ = t_received;
+    if (!inMapFrame(msg->header)) listenToTf();
+    Eigen::Isometry3d map_from_sensor;
+    CloudFrameStatus f = lookupSensorPose(tf_buffer_, frame_id_, msg->header, &map_from_sensor, &why);
+    if (f == CloudFrameStatus::kUnknownFrame && t_received - tf_listening_since_ < kTfWarmUp)
+      f = CloudFrameStatus::kWait;
+    if (f == CloudFrameStatus::kWait) {
+      ++clouds_waited_;
+      waiting_since_[msg.get()] = t_received;
+      cloud_filter_->add(msg);
+      return;
+    }
+    if (f != CloudFrameStatus::kOk) return reject("points", std::string(toString(f)) + ": " + why);
+    integrateCloud(*msg, map_from_sensor, t_received);
+  }
+
+  bool inMapFrame(const std_msgs::Header& h) const { return h.frame_id == frame_id_ || h.frame_id == "/" + frame_id_; }
+
+  /// When a cloud that waited for tf arrived (its latency counts from then), and forgets it.
+  double waitedSince(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    const double now = wallSeconds();
+    auto it = waiting_since_.find(msg.get());
+    if (it == waiting_since_.end()) return now;
+    const double t = it->second;
+    waiting_since_.erase(it);
+    max_tf_wait_ms_ = std::max(max_tf_wait_ms_, 1e3 * (now - t));
+    return t;
+  }
+
+  void onCloudTransformable(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    const double t_received = waitedSince(msg);
+    std::string why;
+    Eigen::Isometry3d map_from_sensor;
+    const CloudFrameStatus f = lookupSensorPose(tf_buffer_, frame_id_, msg->header, &map_from_sensor, &why);
+    if (f != CloudFrameStatus::kOk) return reject("points", std::string(toString(f)) + ": " + why);
+    integrateCloud(*msg, map_from_sensor, t_received);
+  }
+
+  void onCloudTransformFailed(const sensor_msgs::PointCloud2::ConstPtr& msg,
+                              tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+    waitedSince(msg);
+    // Pushed out of the wait by newer clouds (tf lags, or this thread was busy): newer data supersedes it, as with
+    // the rate limit. A drop, not bad input: a frame tf never knows is rejected on arrival (lookupSensorPose).
+    if (reason == tf2_ros::filter_failure_reasons::Unknown) {
+      ++clouds_replaced_;
+      return;
+    }
+    const std::string frame =
+        "'" + msg->header.frame_id + "' to '" + frame_id_ + "' at " + std::to_string(msg->header.stamp.toSec()) + " s";
+    reject("points", reason == tf2_ros::filter_failure_reasons::OutTheBack
+                         ? "no transform from " + frame + ": older than tf's buffer"
+                         : "no transform from " + frame + ": empty frame_id");
+  }
+
+  void integrateCloud(const sensor_msgs::PointCloud2& msg, const Eigen::Isometry3d& map_from_sensor,
+                      double t_received) {
+    std::string why;
+    // A cloud that waited for tf may be overtaken by one in the map frame: never integrate the past over the present.
+    if (!last_cloud_stamp_.isZero() && msg.header.stamp < last_cloud_stamp_) {
+      return reject("points", "stamp older than the last integrated cloud");
+    }
+    std::vector<Eigen::Vector3d> points;
+    size_t non_finite = 0;
+    if (!cloudPointsInMap(msg, map_from_sensor, &points, &non_finite, &why)) return reject("points", why);
+    last_cloud_stamp_ = msg.header.stamp;
+    // Rays start at the sensor. A cloud given in the map frame carries no sensor origin: its rays start above the
+    // robot's start.
+    const Eigen::Vector3d origin =
+        inMapFrame(msg.header) ? Eigen::Vector3d(start_.x, start_.y, 1.5) : map_from_sensor.translation();
+    CloudInsertion ins;
+    if (map_->insertPointCloud(points, origin, &ins, &why) != MapStatus::kOk) return reject("points", why);
+    ++clouds_integrated_;
+    cloud_points_used_ += ins.points_used;
+    cloud_points_non_finite_ += non_finite;
+    ROS_INFO_THROTTLE(10.0,
+                      "planner: clouds: %lu integrated (last: %zu points, %zu used, %zu non-finite dropped, %zu cells "
+                      "changed; %lu points used in all, %lu non-finite dropped), %lu waited for tf (at most %.1f ms), "
+                      "%lu over ~max_cloud_rate dropped, %lu replaced by newer ones while waiting for tf",
+                      static_cast<unsigned long>(clouds_integrated_), ins.points_in + non_finite, ins.points_used,
+                      non_finite, ins.cells_changed, static_cast<unsigned long>(cloud_points_used_),
+                      static_cast<unsigned long>(cloud_points_non_finite_), static_cast<unsigned long>(clouds_waited_),
+                      max_tf_wait_ms_, static_cast<unsigned long>(clouds_dropped_),
+                      static_cast<unsigned long>(clouds_replaced_));
+    if (ins.cells_changed > 0) tick("point cloud", t_received, replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
+  }
+
+  void setGoal(const Pose2D& goal, double tol_xy, double tol_yaw) {
+    // The replanner plans inside the tolerance by ~goal_allowance_xy/yaw, so that tracking error on the last steps
+    // does not carry a stance planned at the tolerance's edge outside it.
+    replanner_->setGoal(goal, tol_xy > 0.0 ? tol_xy : tolerance_xy_, tol_yaw > 0.0 ? tol_yaw : tolerance_yaw_);
+    ROS_INFO("planner: new goal (%.2f, %.2f, %.2f)", goal.x, goal.y, goal.yaw);
+    tick("goal changed", wallSeconds(), replan_msgs::PlannerStatus::LATENCY_GOAL);
+  }
+
+  void onGoal(const replan_msgs::Goal::ConstPtr& msg) {
+    std::string why;
+    Pose2D goal;
+    if (!checkHeader(msg->header, frame_id_, &last_goal_stamp_, &why) || !goalFromMsg(*msg, &goal, &why)) {
+      return reject("goal", why);
+    }
+    last_goal_stamp_ = msg->header.stamp;
+    setGoal(goal, msg->tolerance_xy, msg->tolerance_yaw);
+  }
+
+  void onNavGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+    std::string why;
+    Pose2D goal;
+    if (!checkHeader(msg->header, frame_id_, nullptr, &why) || !goalFromPoseMsg(msg->pose, &goal, &why)) {
+      return reject("move_base_simple/goal", why);
+    }
+    setGoal(goal, 0.0, 0.0);
+  }
+
+  void onStart(const replan_msgs::StartSignal::ConstPtr& msg) {
+    if (msg->command == replan_msgs::StartSignal::START) {
+      // Planning starts when the controller reports that it runs (onControllerState): before that the server
+      // rejects every trajectory ("the controller has not started") and each rejection would trigger a replan.
+      ROS_INFO("planner: start signal; planning once the controller runs");
+      publishStatus();
+    } else if (msg->command == replan_msgs::StartSignal::STOP) {
+      replanner_->clearGoal();
+      publishStatus();
+    } else {
+      reject("start", "unknown command " + std::to_string(msg->command));
+    }
+  }
+
+  void onControllerState(const replan_msgs::ControllerState::ConstPtr& msg) {
+    if (!(msg->dt > 0.0) || !std::isfinite(msg->dt) || msg->cycle < 0 || (have_state_ && msg->cycle < state_cycle_)) {
+      return reject("controller/state", "bad dt or cycle going backwards");
+    }
+    have_state_ = true;
+    state_cycle_ = msg->cycle;
+    state_dt_ = msg->dt;
+    state_mode_ = msg->mode;
+    // Age the state by its stamp, not by when this callback ran: while a planning query holds the node's only
+    // thread, states queue up, and dating them at processing time would put k_now behind the controller.
+    const double age = msg->header.stamp.isZero() ? 0.0 : (ros::Time::now() - msg->header.stamp).toSec();
+    state_time_ = ros::Time::now().toSec() - std::min(std::max(age, 0.0), 2.0);
+    if (!started_ && msg->mode != replan_msgs::ControllerState::MODE_IDLE) {
+      started_ = true;
+      tick("start", wallSeconds(), replan_msgs::PlannerStatus::LATENCY_GOAL);
+    }
+  }
+
+  void onServerStatus(const replan_msgs::ServerStatus::ConstPtr& msg) {
+    if (msg->verdict == replan_msgs::ServerStatus::ACCEPTED) {
+      replanner_->accepted(msg->trajectory_id);
+      return;
+    }
+    if (msg->trajectory_id != replanner_->trajectoryId()) return;
+    ++server_rejections_;
+    last_message_ = "server rejected trajectory " + std::to_string(msg->trajectory_id) + ": " + msg->reason;
+    ROS_WARN("planner: %s", last_message_.c_str());
+    replanner_->rejected(msg->trajectory_id);
+    tick("server rejected the last trajectory", wallSeconds(), replan_msgs::PlannerStatus::LATENCY_GOAL);
+  }
+
+  void onFloorZones(const ros::MessageEvent<const replan_msgs::FloorZones>& event) {
+    const replan_msgs::FloorZones::ConstPtr msg = event.getConstMessage();
+    const double t_received = receivedWall(event.getReceiptTime());
+    std::string why;
+    std::vector<FloorZone> zones;
+    if (!checkHeader(msg->header, frame_id_, &last_zones_stamp_, &why) || !floorZonesFromMsg(*msg, &zones, &why)) {
+      return reject("obstacles_2d", why);
+    }
+    FloorZones next;
+    for (const FloorZone& z : zones) {
+      if (next.setZone(z, &why) != MapStatus::kOk) return reject("obstacles_2d", "'" + z.id + "': " + why);
+    }
+    *zones_ = next;
+    last_zones_stamp_ = msg->header.stamp;
+    tick("floor zones changed", t_received, replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
+  }
+
+  /// The soles' poses from tf (recent, finite, flat on the floor) for the replanner, which plans from rest from
+  /// them when they disagree with its model; without them it plans from the model. While walking a sole is in the
+  /// air at every step: each status is logged the first time only, and counted.
+  void updateMeasuredStance() {
+    if (!measured_stance_) return;
+    Footstep l, r;
+    std::string why;
+    const SoleLookupStatus st = measuredStanceFromTf(tf_buffer_, frame_id_, sole_frames_, ros::Time::now(),
+                                                     measured_max_age_, measured_params_, &l, &r, &why);
+    const uint64_t n = ++measured_counts_[static_cast<size_t>(st)];
+    if (st == SoleLookupStatus::kOk) {
+      replanner_->setMeasuredStance(l, r);
+      if (n == 1)
+        ROS_INFO("planner: measured stance available (%s, %s)", sole_frames_[0].c_str(), sole_frames_[1].c_str());
+    } else {
+      replanner_->clearMeasuredStance();
+      if (n == 1)
+        ROS_WARN(
+            "planner: no measured stance (%s: %s): until there is one, planning from rest starts from the model's "
+            "feet (logged once)",
+            toString(st), why.c_str());
+    }
+  }
+
+  /// A second subscription to obstacles_3d, on a thread of its own, sees a frame that changes something while this
+  /// thread is in a planning query; the replanner's optional searches (a shorter plan, searching on after a stop)
+  /// then end, and the frame's reaction does not wait for their budget.
+  void watchObstacles() {
+    ros::SubscribeOptions so = ros::SubscribeOptions::create<replan_msgs::Obstacles3D>(
+        "obstacles_3d", 5,
+        [this](const replan_msgs::Obstacles3D::ConstPtr& m) { obstacle_watch_.observe(*m, wallSeconds()); },
+        ros::VoidPtr(), &watch_queue_);
+    watch_sub_ = nh_.subscribe(so);
+    watch_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &watch_queue_);
+    watch_spinner_->start();
+    replanner_->setPreemption([this] { return obstacle_watch_.waiting(wallSeconds()); });
+  }
+
+  /// Revalidates and replans; publishes what the replanner emits. `t_received`: when the update that triggers it
+  /// arrived (wall clock), `source`: what it was (PlannerStatus::LATENCY_*), for the latency of what it emits.
+  void tick(const std::string& trigger, double t_received = -1.0,
+            uint8_t source = replan_msgs::PlannerStatus::LATENCY_NONE) {
+    if (!started_) {
+      publishStatus();
+      return;
+    }
+    updateMeasuredStance();
+    const ReplanOutcome o = replanner_->update(currentCycle(), trigger);
+    if (o.replanned || o.reanchored) {
+      if (o.replanned) last_planning_ms_ = o.planning_ms;
+      if (!o.reason.empty()) last_reason_ = o.reason;
+    }
+    if (o.reanchored) ROS_INFO("planner: %s", o.reason.c_str());
+    if (!o.message.empty()) last_message_ = o.message;
+    if (o.emitted) {
+      replan_msgs::LowerBodyTrajectory msg;
+      const ros::Time stamp = ros::Time::now();
+      trajectoryToMsg(replanner_->trajectory(), o.id, joint_names_, frame_id_, stamp, &msg);
+      trajectory_pub_.publish(msg);
+      // A trajectory from a periodic tick (revalidation, shorter plan) answers no update: report no latency rather
+      // than the previous one again, which the run statistics would count once per replan. Nor does one from an
+      // environment update that left every step valid: it carries the periodic work that update ran (a shorter
+      // plan, or searching on after a stop, whose stop was the reaction and was counted).
+      const bool answered =
+          t_received > 0.0 && (source != replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT || o.invalid_step >= 0);
+      last_latency_ms_ = answered ? 1e3 * (wallSeconds() - t_received) : 0.0;
+      last_latency_source_ = answered ? source : static_cast<uint8_t>(replan_msgs::PlannerStatus::LATENCY_NONE);
+      publishFootsteps();
+      publishVolumes();
+    }
+    publishStatus();
+    // The reaction sent a stop: search on with the whole budget right after the callbacks waiting now (an obstacle
+    // update among them is taken into account first), not at the next periodic tick.
+    if (o.search_pending) {
+      search_timer_.stop();  // re-arms the one-shot timer, also from its own callback
+      search_timer_.start();
+    }
+  }
+
+  void publishFootsteps() {
+    if (!replanner_->hasTrajectory()) return;
+    replan_msgs::Footsteps msg;
+    const int64_t k = currentCycle();
+    std::vector<Footstep> pending;
+    for (const PlannedStep& p : replanner_->pending()) pending.push_back(p.foot);
+    footstepsToMsg(replanner_->trajectory(), replanner_->stepInProgress(k), replanner_->firstUncommitted(k),
+                   replanner_->trajectoryId(), frame_id_, ros::Time::now(), &msg, pending);
+    footsteps_pub_.publish(msg);
+  }
+
+  void publishVolumes() {
+    if (!replanner_->hasTrajectory() || volumes_pub_.getNumSubscribers() == 0) return;
+    const LowerBodyTrajectory& t = replanner_->trajectory();
+    const auto& actions = replanner_->actions();
+    const int from = replanner_->stepInProgress(currentCycle());
+    std::vector<std::vector<PieceHit>> steps;
+    Footstep last[2] = {t.footsteps[0], t.footsteps[1]};
+    int previous = -1;
+    for (size_t j = 0; j < t.timing.size(); ++j) {
+      const Footstep& f = t.footsteps[j + 2];
+      const Footstep& support = last[static_cast<int>(otherSide(f.side))];
+      if (static_cast<int>(j) >= from && static_cast<int>(j) < from + kVolumeMarkers) {
+        const int prev = previous >= 0 ? previous : checker_->stanceAction(support, last[static_cast<int>(f.side)]);
+        steps.emplace_back();
+        checker_->volumeChecker().stepPieces(support.pose, support.side, prev, actions[j], &steps.back());
+      }
+      last[static_cast<int>(f.side)] = f;
+      previous = actions[j];
+    }
+    volumes_pub_.publish(sweptVolumeMarkers(steps, kVolumeMarkers, frame_id_, ros::Time::now(), "swept_volumes"));
+  }
+
+  void publishCells() {
+    if (cells_pub_.getNumSubscribers() == 0 || map_->revision() == cells_revision_) return;
+    cells_revision_ = map_->revision();
+    cells_pub_.publish(occupiedCellMarkers(map_->octree(), frame_id_, ros::Time::now()));
+  }
+
+  void publishStatus() {
+    replan_msgs::PlannerStatus s;
+    s.header.stamp = ros::Time::now();
+    s.header.frame_id = frame_id_;
+    s.state = started_ ? static_cast<uint8_t>(replanner_->state())
+                       : static_cast<uint8_t>(replan_msgs::PlannerStatus::STATE_IDLE);
+    s.plan_id = replanner_->trajectoryId();
+    s.replan_reason = last_reason_;
+    s.message = last_message_;
+    s.planning_time_ms = last_planning_ms_;
+    s.replan_latency_ms = last_latency_ms_;
+    s.latency_source = last_latency_source_;
+    s.replans = static_cast<uint32_t>(replanner_->replans());
+    s.failures = static_cast<uint32_t>(replanner_->failures());
+    s.reanchors = static_cast<uint32_t>(replanner_->reanchors());
+    s.preemptions = static_cast<uint32_t>(replanner_->preemptions());
+    s.rejected_inputs = rejected_inputs_;
+    s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
+                                                          replanner_->stepInProgress(currentCycle())
+                                                    : 0;
+    status_pub_.publish(s);
+  }
+
+  // Swept volumes shown: the step in progress and the next. A step's volume is about 180 boxes; more steps drew a
+  // blue tangle over the robot, standing or walking slowly.
+  static constexpr int kVolumeMarkers = 2;
+  // Clouds waiting for their transform: the newest matter, an older one is dropped (and counted) when a third comes.
+  static constexpr uint32_t kCloudsWaitingForTf = 2;
+  static constexpr double kTfWarmUp = 1.0;  // s after subscribing to tf: /tf_static and the first /tf arrive
+
+  ros::NodeHandle nh_, pnh_{"~"};
+  std::vector<ros::Subscriber> subs_;
+  ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_;
+  ros::Timer timer_, cells_timer_, search_timer_;
+  tf2_ros::Buffer tf_buffer_;
+  bool measured_stance_ = true;
+  double measured_max_age_ = 0.5;  // s
+  MeasuredStanceParameters measured_params_;
+  std::string sole_frames_[2];
+  std::array<uint64_t, 5> measured_counts_{};  // by SoleLookupStatus
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
+  std::string robot_name_, cache_dir_, frame_id_;
+  double resolution_ = 0.02, update_rate_ = 5.0, marker_rate_ = 2.0, max_cloud_rate_ = 5.0, teleport_distance_ = 1.0;
+  double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15;
+  Eigen::AlignedBox2d floor_;
+  Pose2D start_;
+  PlannerParameters planner_params_;
+  ReplannerParameters replanner_params_;
+  PlanningSetup setup_;
+  std::shared_ptr<OccupancyMap> map_;
+  std::shared_ptr<FloorZones> zones_;
+  std::shared_ptr<EnvironmentStepChecker> checker_;
+  std::unique_ptr<Replanner> replanner_;
+  std::vector<std::string> joint_names_;
+  std::map<std::string, Eigen::Vector3d> last_positions_;
+  ros::Time last_obstacles_stamp_, last_cloud_stamp_, last_goal_stamp_, last_zones_stamp_;
+  double last_cloud_wall_ = -1e9;
+  bool started_ = false, have_state_ = false;
+  int64_t state_cycle_ = 0;
+  double state_dt_ = 0.005, state_time_ = 0.0;  // ROS time (s) at which the last controller state was current
+  uint8_t state_mode_ = 0;
+  uint64_t rejected_inputs_ = 0, teleports_ = 0, clouds_dropped_ = 0, server_rejections_ = 0, cells_revision_ = ~0ULL;
+  uint64_t clouds_integrated_ = 0, clouds_waited_ = 0, clouds_replaced_ = 0, cloud_points_used_ = 0,
+           cloud_points_non_finite_ = 0;
+  std::map<const sensor_msgs::PointCloud2*, double> waiting_since_;  // wall time each cloud waiting for tf arrived
+  double max_tf_wait_ms_ = 0.0, tf_listening_since_ = 0.0;
+  std::string last_reason_, last_message_;
+  double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0;
+  uint8_t last_latency_source_ = replan_msgs::PlannerStatus::LATENCY_NONE;
+  bool preempt_searches_ = true;
+  ObstacleChangeWatch obstacle_watch_;
+  ros::CallbackQueue watch_queue_;
+  ros::Subscriber watch_sub_;
+  std::unique_ptr<ros::AsyncSpinner> watch_spinner_;
+};
+
+}  // namespace
+}  // namespace replan
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "planner");
+  replan::PlannerNode node;
+  if (!node.init()) return 1;
+  ros::spin();
+  return 0;
+}
