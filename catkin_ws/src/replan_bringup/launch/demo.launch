@@ -44,14 +44,11 @@
     <arg name="shutdown_on_end" value="$(arg shutdown_on_end)"/>
   </include>
 
-  <!-- The simulator's motion capture is the localization that the server relays to the planner. -->
-  <group>
-    <remap from="/$(arg ns)/localization/obstacles_3d" to="/$(arg ns)/mocap/obstacles_3d"/>
-    <include file="$(find replan_bringup)/launch/server.launch">
-      <arg name="ns" value="$(arg ns)"/>
-      <arg name="robot" value="$(arg robot)"/>
-    </include>
-  </group>
+  <!-- The server relays the simulator's motion capture (mocap/obstacles_3d) to the planner. -->
+  <include file="$(find replan_bringup)/launch/server.launch">
+    <arg name="ns" value="$(arg ns)"/>
+    <arg name="robot" value="$(arg robot)"/>
+  </include>
 
   <include file="$(find replan_bringup)/launch/controller.launch">
     <arg name="ns" value="$(arg ns)"/>
@@ -61,21 +58,17 @@
     <arg name="start_yaw" value="$(arg start_yaw)"/>
   </include>
 
-  <!-- The planner reads the floor zones the simulator publishes and the head camera's cloud. -->
-  <group>
-    <remap from="/$(arg ns)/obstacles_2d" to="/$(arg ns)/floor_zones"/>
-    <remap from="/$(arg ns)/points" to="/$(arg ns)/sim/depth_points"/>
-    <include file="$(find replan_bringup)/launch/planner.launch">
-      <arg name="ns" value="$(arg ns)"/>
-      <arg name="robot" value="$(arg robot)"/>
-      <arg name="required" value="$(arg planner_required)"/>
-      <arg name="launch_prefix" value="$(arg planner_prefix)"/>
-      <arg name="extra_config" value="$(arg planner_config)"/>
-      <arg name="start_x" value="$(arg start_x)"/>
-      <arg name="start_y" value="$(arg start_y)"/>
-      <arg name="start_yaw" value="$(arg start_yaw)"/>
-    </include>
-  </group>
+  <!-- The planner reads the floor zones the simulator publishes and the head camera's cloud (points). -->
+  <include file="$(find replan_bringup)/launch/planner.launch">
+    <arg name="ns" value="$(arg ns)"/>
+    <arg name="robot" value="$(arg robot)"/>
+    <arg name="required" value="$(arg planner_required)"/>
+    <arg name="launch_prefix" value="$(arg planner_prefix)"/>
+    <arg name="extra_config" value="$(arg planner_config)"/>
+    <arg name="start_x" value="$(arg start_x)"/>
+    <arg name="start_y" value="$(arg start_y)"/>
+    <arg name="start_yaw" value="$(arg start_yaw)"/>
+  </include>
 
   <group ns="$(arg ns)">
     <node if="$(arg auto_start)" pkg="replan_bringup" type="send_start.py" name="starter" output="screen">

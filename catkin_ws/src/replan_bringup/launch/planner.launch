@@ -2,7 +2,7 @@
      Topics (namespace ns, default /replan):
        in:  obstacles_3d (Obstacles3D), points (PointCloud2, in any frame tf connects to the map), goal (Goal),
             /move_base_simple/goal (PoseStamped, rviz 2D Nav Goal), start (StartSignal), controller/state
-            (ControllerState), server/status (ServerStatus), obstacles_2d (FloorZones), /tf and /tf_static
+            (ControllerState), server/status (ServerStatus), floor_zones (FloorZones), /tf and /tf_static
        out: planner/trajectory (LowerBodyTrajectory, to the server), footsteps (Footsteps, latched),
             planner/status (PlannerStatus, latched), planner/swept_volumes and planner/occupied_cells (MarkerArray) -->
 <launch>

@@ -4,10 +4,11 @@
        roslaunch replan_bringup replay.launch bag:=/path/run.bag mode:=stack scenario:=/path/scene.yaml
 
      mode:=planner (default): the planner alone, on the bag's clock (/use_sim_time). The bag plays what the planner
-       read in the run: obstacles_3d, goal, start, floor zones, the controller's timeline (controller/state), rviz
-       goals (/move_base_simple/goal), and the depth camera's cloud with /tf and /tf_static (the planner puts the
-       cloud in the map through them) if they were recorded. The planner must start where the run started
-       (planner.yaml's start).
+       read in the run: obstacles_3d, goal, start, floor_zones, the controller's timeline (controller/state), rviz
+       goals (/move_base_simple/goal), and the depth camera's cloud (points) with /tf and /tf_static (the
+       planner puts the cloud in the map through them) if they were recorded. The planner must start where the run
+       started (planner.yaml's start). Bags recorded before the cloud's flow was named points carry it as
+       sim/depth_points: the player remaps it, so that old bags replay as they ran.
      mode:=stack: the whole stack of demo.launch in real time, on the run's scenario. The bag plays the start
        request, rviz goals, and the motion-capture poses of the obstacles as pose overrides of the simulator
        (sim/obstacle_override), so obstacles move as they did in the run, dragged ones included. The goal and
@@ -29,19 +30,18 @@
 
   <group unless="$(arg stack)">
     <param name="/use_sim_time" value="true"/>
-    <group>
-      <remap from="/$(arg ns)/obstacles_2d" to="/$(arg ns)/floor_zones"/>
-      <remap from="/$(arg ns)/points" to="/$(arg ns)/sim/depth_points"/>
-      <include file="$(find replan_bringup)/launch/planner.launch">
-        <arg name="ns" value="$(arg ns)"/>
-        <arg name="robot" value="$(arg robot)"/>
-        <arg name="extra_config" value="$(arg planner_config)"/>
-      </include>
-    </group>
+    <include file="$(find replan_bringup)/launch/planner.launch">
+      <arg name="ns" value="$(arg ns)"/>
+      <arg name="robot" value="$(arg robot)"/>
+      <arg name="extra_config" value="$(arg planner_config)"/>
+    </include>
+    <!-- sim/depth_points: the depth cloud's name in bags recorded before it was points (old bags) -->
     <node pkg="rosbag" type="play" name="player" output="screen" required="false"
           args="--clock -d $(arg delay) -r $(arg rate) $(arg bag) --topics /$(arg ns)/obstacles_3d /$(arg ns)/goal
-                /$(arg ns)/start /$(arg ns)/floor_zones /$(arg ns)/controller/state /$(arg ns)/sim/depth_points
-                /tf /tf_static /move_base_simple/goal"/>
+                /$(arg ns)/start /$(arg ns)/floor_zones /$(arg ns)/controller/state /$(arg ns)/points
+                /$(arg ns)/sim/depth_points /tf /tf_static /move_base_simple/goal">
+      <remap from="/$(arg ns)/sim/depth_points" to="/$(arg ns)/points"/>
+    </node>
   </group>
 
   <group if="$(arg stack)">

@@ -1,10 +1,10 @@
 <!-- The server alone: validates the planner's trajectories for the controller and relays the flows.
      Topics (namespace ns, default /replan):
        in:  planner/trajectory (LowerBodyTrajectory), controller/state (ControllerState),
-            localization/obstacles_3d (Obstacles3D, motion capture or simulator), start_request (StartSignal),
-            floor_zones (FloorZones), goal (Goal), footsteps (Footsteps)
+            mocap/obstacles_3d (Obstacles3D: motion capture, the simulator's, or a robot's localization of the
+            obstacles), start_request (StartSignal), floor_zones (FloorZones), goal (Goal), footsteps (Footsteps)
        out: trajectory (LowerBodyTrajectory, accepted only), server/status (ServerStatus, latched),
-            obstacles_3d (Obstacles3D), start (StartSignal, latched), timeline (ControllerState, for the planner),
+            obstacles_3d (Obstacles3D, for the planner), start (StartSignal, latched),
             server/markers (visualization_msgs/MarkerArray), /diagnostics -->
 <launch>
   <arg name="ns" default="replan"/>

@@ -6,7 +6,7 @@
        out: /joint_states (sensor_msgs/JointState, 100 Hz), tf map->odom->base_link (+ robot_state_publisher: links,
             soles), measured_state (replan_msgs/MeasuredState, 200 Hz), mocap/obstacles_3d (replan_msgs/Obstacles3D,
             100 Hz), sim/contacts (replan_msgs/Contacts, 50 Hz), goal (replan_msgs/Goal), floor_zones
-            (replan_msgs/FloorZones), sim/markers (visualization_msgs/MarkerArray), sim/depth_points
+            (replan_msgs/FloorZones), sim/markers (visualization_msgs/MarkerArray), points
             (sensor_msgs/PointCloud2, when the camera is on), /clock (lockstep only) -->
 <launch>
   <arg name="ns" default="replan"/>

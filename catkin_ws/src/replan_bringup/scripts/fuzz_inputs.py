@@ -180,14 +180,11 @@ class Fuzzer:
         return m
 
 
-# (topic relative to the namespace, message type, generator). In demo.launch the planner's points come from
-# sim/depth_points and its obstacles_2d from floor_zones; the server's localization from mocap/obstacles_3d.
+# (topic relative to the namespace, message type, generator): every input flow of the stack, by its one name.
 TOPICS = [
     ("obstacles_3d", Obstacles3D, Fuzzer.obstacles),
     ("mocap/obstacles_3d", Obstacles3D, Fuzzer.obstacles),
-    ("localization/obstacles_3d", Obstacles3D, Fuzzer.obstacles),
     ("points", PointCloud2, Fuzzer.points),
-    ("sim/depth_points", PointCloud2, Fuzzer.points),
     ("goal", Goal, Fuzzer.goal),
     ("/move_base_simple/goal", PoseStamped, Fuzzer.nav_goal),
     ("start", StartSignal, Fuzzer.start),
@@ -195,12 +192,10 @@ TOPICS = [
     ("trajectory", LowerBodyTrajectory, Fuzzer.trajectory),
     ("planner/trajectory", LowerBodyTrajectory, Fuzzer.trajectory),
     ("controller/state", ControllerState, Fuzzer.controller_state),
-    ("timeline", ControllerState, Fuzzer.controller_state),
     ("server/status", ServerStatus, Fuzzer.server_status),
     ("joint_command", JointCommand, Fuzzer.joint_command),
     ("measured_state", MeasuredState, Fuzzer.measured_state),
     ("floor_zones", FloorZones, Fuzzer.floor_zones),
-    ("obstacles_2d", FloorZones, Fuzzer.floor_zones),
     ("footsteps", Footsteps, Fuzzer.footsteps),
 ]
 

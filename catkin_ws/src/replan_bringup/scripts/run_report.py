@@ -27,7 +27,7 @@ TOPICS = {
     "planner": "/replan/planner/status",
     "controller": "/replan/controller/state",
     "obstacles": "/replan/obstacles_3d",
-    "zones": "/replan/obstacles_2d",
+    "zones": "/replan/floor_zones",
     "goal": "/replan/goal",
 }
 

@@ -11,6 +11,7 @@ import unittest
 import rospkg
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Point32
 from replan_msgs.msg import (ControllerState, FloorZone, FloorZones, Footstep, Footsteps, Goal, LowerBodyTrajectory,
                              Obstacle3D, Obstacles3D, ServerStatus, StartSignal)
@@ -20,6 +21,23 @@ sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("replan_control"), "te
 from replan_test_trajectories import ControllerMonitor, bend, leg_joint_names, wait_connected  # noqa: E402
 
 NS = "/replan"
+GATE = "replan_server: trajectory gate"
+
+
+def gate_value(diagnostics, key):
+    """The server's diagnostic value `key` of its trajectory gate, or None when this array has not the gate."""
+    for status in diagnostics.status:
+        if status.name == GATE:
+            return {kv.key: kv.value for kv in status.values}.get(key)
+    return None
+
+
+def knows_controller(diagnostics, running):
+    """The server's diagnostics say it knows the controller's timeline (and, if `running`, a cycle past idle)."""
+    gate = [s for s in diagnostics.status if s.name == GATE]
+    if not gate or gate[0].level != DiagnosticStatus.OK:
+        return False
+    return not running or int(gate_value(diagnostics, "controller cycle (estimated)")) > 0
 
 
 class Inbox:
@@ -55,17 +73,17 @@ class ServerNodeTest(unittest.TestCase):
         cls.status = Inbox(NS + "/server/status", ServerStatus)
         cls.relayed_obstacles = Inbox(NS + "/obstacles_3d", Obstacles3D)
         cls.relayed_start = Inbox(NS + "/start", StartSignal)
-        cls.timeline = Inbox(NS + "/timeline", ControllerState)
+        cls.diagnostics = Inbox("/diagnostics", DiagnosticArray)
         cls.markers = Inbox(NS + "/server/markers", MarkerArray)
         cls.traj_pub = rospy.Publisher(NS + "/planner/trajectory", LowerBodyTrajectory, queue_size=10)
         cls.start_pub = rospy.Publisher(NS + "/start_request", StartSignal, queue_size=10)
-        cls.obstacles_pub = rospy.Publisher(NS + "/localization/obstacles_3d", Obstacles3D, queue_size=10)
+        cls.obstacles_pub = rospy.Publisher(NS + "/mocap/obstacles_3d", Obstacles3D, queue_size=10)
         cls.goal_pub = rospy.Publisher(NS + "/goal", Goal, queue_size=10)
         cls.zones_pub = rospy.Publisher(NS + "/floor_zones", FloorZones, queue_size=10)
         cls.footsteps_pub = rospy.Publisher(NS + "/footsteps", Footsteps, queue_size=10)
         cls.names = leg_joint_names()
         cls.monitor.wait(lambda: cls.monitor.state is not None, 20.0, "the controller")
-        cls.timeline.wait(lambda m: True, 20.0, "the server's timeline")
+        cls.diagnostics.wait(lambda m: knows_controller(m, False), 20.0, "the server knowing the controller's timeline")
         wait_connected([cls.traj_pub, cls.start_pub, cls.obstacles_pub, cls.goal_pub, cls.zones_pub, cls.footsteps_pub])
 
     def verdict_of(self, traj_id):
@@ -86,7 +104,7 @@ class ServerNodeTest(unittest.TestCase):
         self.start_pub.publish(msg)
         self.relayed_start.wait(lambda m: m.command == StartSignal.START, 5.0, "the relayed start")
         self.monitor.wait(lambda: self.monitor.state.mode != ControllerState.MODE_IDLE, 5.0, "a running controller")
-        self.timeline.wait(lambda m: m.mode != ControllerState.MODE_IDLE, 5.0, "the timeline of a running controller")
+        self.diagnostics.wait(lambda m: knows_controller(m, True), 5.0, "the timeline of a running controller")
 
     def test_3_late_discontinuous_and_nan_are_rejected_and_the_current_trajectory_kept(self):
         m = self.monitor

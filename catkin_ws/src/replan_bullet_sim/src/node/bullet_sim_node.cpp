@@ -268,7 +268,7 @@ bool BulletSimNode::init(std::string* error) {
   goal_pub_ = nh_.advertise<replan_msgs::Goal>("goal", 1, true);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("sim/markers", 1, true);
   if (publish_floor_zones_) zones_pub_ = nh_.advertise<replan_msgs::FloorZones>("floor_zones", 1, true);
-  if (camera_) camera_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("sim/depth_points", 2);
+  if (camera_) camera_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("points", 2);
   if (lockstep_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
   static_tf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();

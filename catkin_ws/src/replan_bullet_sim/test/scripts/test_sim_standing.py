@@ -26,7 +26,7 @@ class SimStanding(unittest.TestCase):
         box0 = [o for o in first.obstacles if o.id == "box"][0].pose.position.y
         box1 = [o for o in later.obstacles if o.id == "box"][0].pose.position.y
         self.assertLess(box1, box0 - 0.2, "the scripted box does not move")
-        cloud = rospy.wait_for_message("/replan/sim/depth_points", PointCloud2, timeout=10)
+        cloud = rospy.wait_for_message("/replan/points", PointCloud2, timeout=10)
         self.assertEqual(cloud.header.frame_id, "head_camera")
         self.assertGreater(cloud.width * cloud.height, 0)
         buf = tf2_ros.Buffer()

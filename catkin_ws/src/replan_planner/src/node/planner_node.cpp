@@ -23,14 +23,14 @@
 #include <set>
 
 #include "replan_core/common/logger.h"
+#include "replan_core/planner/environment_step_checker.h"
+#include "replan_core/planner/planning_setup.h"
+#include "replan_core/replanner/replanner.h"
 #include "replan_planner/cloud_transform.h"
 #include "replan_planner/environment_markers.h"
 #include "replan_planner/measured_soles.h"
 #include "replan_planner/obstacle_change_watch.h"
 #include "replan_planner/planner_conversions.h"
-#include "replan_core/planner/environment_step_checker.h"
-#include "replan_core/planner/planning_setup.h"
-#include "replan_core/replanner/replanner.h"
 #include "replan_ros/header_checks.h"
 #include "replan_ros/obstacle_conversions.h"
 #include "replan_ros/ros_log_sink.h"
@@ -92,7 +92,7 @@ class PlannerNode {
     subs_.push_back(nh_.subscribe("start", 5, &PlannerNode::onStart, this));
     subs_.push_back(nh_.subscribe("controller/state", 5, &PlannerNode::onControllerState, this));
     subs_.push_back(nh_.subscribe("server/status", 10, &PlannerNode::onServerStatus, this));
-    subs_.push_back(nh_.subscribe("obstacles_2d", 5, &PlannerNode::onFloorZones, this));
+    subs_.push_back(nh_.subscribe("floor_zones", 5, &PlannerNode::onFloorZones, this));
     if (preempt_searches_) watchObstacles();
     timer_ = nh_.createTimer(ros::Duration(1.0 / update_rate_), [this](const ros::TimerEvent&) { tick("periodic"); });
     cells_timer_ =
@@ -452,11 +452,11 @@ class PlannerNode {
     std::string why;
     std::vector<FloorZone> zones;
     if (!checkHeader(msg->header, frame_id_, &last_zones_stamp_, &why) || !floorZonesFromMsg(*msg, &zones, &why)) {
-      return reject("obstacles_2d", why);
+      return reject("floor_zones", why);
     }
     FloorZones next;
     for (const FloorZone& z : zones) {
-      if (next.setZone(z, &why) != MapStatus::kOk) return reject("obstacles_2d", "'" + z.id + "': " + why);
+      if (next.setZone(z, &why) != MapStatus::kOk) return reject("floor_zones", "'" + z.id + "': " + why);
     }
     *zones_ = next;
     last_zones_stamp_ = msg->header.stamp;

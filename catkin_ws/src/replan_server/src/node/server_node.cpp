@@ -1,6 +1,6 @@
 // The server node: the hub between the planner (irregular rate) and the 200 Hz controller. It validates
-// trajectories (replan_server::TrajectoryGate), relays obstacles and the start signal, keeps the controller's
-// timeline for the planner and draws the visualization flows.
+// trajectories (replan_server::TrajectoryGate) against the controller's timeline (from controller/state, which
+// the planner reads itself), relays obstacles and the start signal and draws the visualization flows.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <replan_msgs/ControllerState.h>
 #include <replan_msgs/FloorZones.h>
@@ -81,12 +81,11 @@ class ServerNode {
     status_pub_ = nh_.advertise<replan_msgs::ServerStatus>("server/status", 10, true);
     obstacles_pub_ = nh_.advertise<replan_msgs::Obstacles3D>("obstacles_3d", 10);
     start_pub_ = nh_.advertise<replan_msgs::StartSignal>("start", 10, true);
-    timeline_pub_ = nh_.advertise<replan_msgs::ControllerState>("timeline", 10, true);
     markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("server/markers", 10, true);
     diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
     subs_.push_back(nh_.subscribe("planner/trajectory", 10, &ServerNode::onTrajectory, this));
     subs_.push_back(nh_.subscribe("controller/state", 10, &ServerNode::onControllerState, this));
-    subs_.push_back(nh_.subscribe("localization/obstacles_3d", 10, &ServerNode::onObstacles, this));
+    subs_.push_back(nh_.subscribe("mocap/obstacles_3d", 10, &ServerNode::onObstacles, this));
     subs_.push_back(nh_.subscribe("start_request", 10, &ServerNode::onStartRequest, this));
     subs_.push_back(nh_.subscribe("floor_zones", 10, &ServerNode::onFloorZones, this));
     subs_.push_back(nh_.subscribe("goal", 10, &ServerNode::onGoal, this));
@@ -168,7 +167,6 @@ class ServerNode {
     // Stamps from another host may be skewed; never extrapolate from a stamp in the future.
     state_stamp_ = std::min(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp, ros::Time::now());
     gate_->updateTimeline(t);
-    timeline_pub_.publish(msg);
   }
 
   void onObstacles(const replan_msgs::Obstacles3D::ConstPtr& msg) {
@@ -361,8 +359,7 @@ class ServerNode {
   ros::Time state_stamp_;
   std::map<std::string, uint64_t> rejected_inputs_;
   std::map<std::string, int> marker_counts_;
-  ros::Publisher trajectory_pub_, status_pub_, obstacles_pub_, start_pub_, timeline_pub_, markers_pub_,
-      diagnostics_pub_;
+  ros::Publisher trajectory_pub_, status_pub_, obstacles_pub_, start_pub_, markers_pub_, diagnostics_pub_;
   std::vector<ros::Subscriber> subs_;
   ros::Timer diagnostics_timer_;
 };
