@@ -67,6 +67,16 @@ bool obstacleFromMsg(const replan_msgs::Obstacle3D& o, ObstacleShape* shape, Obs
   return true;
 }
 
+bool obstacleFrameFromMsg(const replan_msgs::Obstacles3D& msg, ObstacleFrame* frame, std::string* why) {
+  frame->resize(msg.obstacles.size());
+  for (size_t i = 0; i < msg.obstacles.size(); ++i) {
+    ObstacleEntry& e = (*frame)[i];
+    e.id = msg.obstacles[i].id;
+    if (!obstacleFromMsg(msg.obstacles[i], &e.shape, &e.pose, why)) return false;
+  }
+  return true;
+}
+
 bool floorZonesFromMsg(const replan_msgs::FloorZones& msg, std::vector<FloorZone>* zones, std::string* why) {
   zones->clear();
   for (const auto& z : msg.zones) {

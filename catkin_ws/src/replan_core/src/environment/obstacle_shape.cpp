@@ -31,6 +31,8 @@ const char* toString(MapStatus s) {
       return "file not found";
     case MapStatus::kParseError:
       return "parse error";
+    case MapStatus::kDuplicateId:
+      return "duplicate obstacle id";
     case MapStatus::kBadParameters:
       return "bad parameters";
   }

@@ -141,6 +141,11 @@ MapStatus OccupancyMap::setObstacle(const std::string& id, const ObstacleShape& 
   return place(id, shape, pose, update, error);
 }
 
+const ObstaclePose* OccupancyMap::obstaclePose(const std::string& id) const {
+  const auto it = obstacles_.find(id);
+  return it == obstacles_.end() ? nullptr : &it->second.pose;
+}
+
 MapStatus OccupancyMap::moveObstacle(const std::string& id, const ObstaclePose& pose, ObstacleUpdate* update,
                                      std::string* error) {
   const auto it = obstacles_.find(id);

@@ -1,5 +1,9 @@
 #include "replan_core/planner/scenario_world.h"
 
+#include <limits>
+
+#include "replan_core/environment/world_update.h"
+
 namespace replan {
 
 MapStatus scenarioObstacleShape(const ScenarioObstacle& o, ObstacleShape* shape, std::string* error) {
@@ -41,27 +45,39 @@ Eigen::AlignedBox2d scenarioFloorBounds(const Scenario& s, double margin) {
   return box;
 }
 
+namespace {
+constexpr double kNoTeleportCheck = std::numeric_limits<double>::infinity();
+}  // namespace
+
 MapStatus buildScenarioWorld(const Scenario& s, double t, const OccupancyMapParameters& map_params, double floor_margin,
                              ScenarioWorld* world, std::string* error) {
   ScenarioWorld w;
   w.map = std::make_shared<OccupancyMap>(map_params);
   w.zones = std::make_shared<FloorZones>();
+  ObstacleFrame frame;
   for (const ScenarioObstacle& o : s.obstacles) {
-    ObstacleShape shape;
-    MapStatus st = scenarioObstacleShape(o, &shape, error);
+    ObstacleEntry e;
+    e.id = o.id;
+    const MapStatus st = scenarioObstacleShape(o, &e.shape, error);
     if (st != MapStatus::kOk) return st;
     const Eigen::Isometry3d pose = o.poseAt(t);
-    st = w.map->setObstacle(o.id, shape, ObstaclePose(pose.translation(), Eigen::Quaterniond(pose.linear())), nullptr,
-                            error);
-    if (st != MapStatus::kOk) {
-      if (error) *error = "obstacle '" + o.id + "': " + *error;
-      return st;
-    }
+    e.pose = ObstaclePose(pose.translation(), Eigen::Quaterniond(pose.linear()));
+    frame.push_back(std::move(e));
   }
-  for (const FloorZoneSpec& z : s.floor_zones) {
-    const MapStatus st = w.zones->setZone(FloorZone{z.id, z.polygon}, error);
-    if (st != MapStatus::kOk) return st;
+  // A new map: nothing to jump from, so no teleport distance applies.
+  const ObstacleFrameResult r = applyObstacleFrame(frame, kNoTeleportCheck, w.map.get());
+  if (r.status != MapStatus::kOk) {
+    if (error) *error = r.error;
+    return r.status;
   }
+  if (!r.unplaced.empty()) {
+    if (error) *error = "obstacle '" + r.unplaced[0].id + "': " + r.unplaced[0].error;
+    return r.unplaced[0].status;
+  }
+  std::vector<FloorZone> zones;
+  for (const FloorZoneSpec& z : s.floor_zones) zones.push_back(FloorZone{z.id, z.polygon});
+  const MapStatus st = applyFloorZones(zones, w.zones.get(), error);
+  if (st != MapStatus::kOk) return st;
   w.floor = scenarioFloorBounds(s, floor_margin);
   *world = std::move(w);
   return MapStatus::kOk;

@@ -20,9 +20,9 @@
 
 #include <array>
 #include <chrono>
-#include <set>
 
 #include "replan_core/common/logger.h"
+#include "replan_core/environment/world_update.h"
 #include "replan_core/planner/environment_step_checker.h"
 #include "replan_core/planner/planning_setup.h"
 #include "replan_core/replanner/replanner.h"
@@ -210,47 +210,19 @@ class PlannerNode {
     std::string why;
     if (!checkHeader(msg->header, frame_id_, &last_obstacles_stamp_, &why)) return reject("obstacles_3d", why);
     obstacle_watch_.taken(msg->header.stamp);  // stamps from here on only grow
-    // All or nothing: an obstacle missing from a frame is removed, so a frame with one bad entry is dropped whole
-    // rather than taken as "every other obstacle left".
-    std::vector<std::pair<ObstacleShape, ObstaclePose>> parsed(msg->obstacles.size());
-    std::set<std::string> seen;
-    for (size_t i = 0; i < msg->obstacles.size(); ++i) {
-      const auto& o = msg->obstacles[i];
-      if (!obstacleFromMsg(o, &parsed[i].first, &parsed[i].second, &why)) return reject("obstacles_3d", why);
-      if (!seen.insert(o.id).second) return reject("obstacles_3d", "obstacle id '" + o.id + "' appears twice");
-    }
+    // All or nothing (applyObstacleFrame): a frame with one bad entry is dropped whole, with the reason.
+    ObstacleFrame frame;
+    if (!obstacleFrameFromMsg(*msg, &frame, &why)) return reject("obstacles_3d", why);
+    const ObstacleFrameResult r = applyObstacleFrame(frame, teleport_distance_, map_.get());
+    if (r.status != MapStatus::kOk) return reject("obstacles_3d", r.error);
     last_obstacles_stamp_ = msg->header.stamp;
-    bool changed = false, teleported = false;
-    for (size_t i = 0; i < msg->obstacles.size(); ++i) {
-      const auto& o = msg->obstacles[i];
-      const ObstacleShape& shape = parsed[i].first;
-      const ObstaclePose& pose = parsed[i].second;
-      auto it = last_positions_.find(o.id);
-      if (it != last_positions_.end() && (it->second - pose.position).norm() < 1e-6 && map_->hasObstacle(o.id)) {
-        continue;  // unchanged: nothing to do
-      }
-      if (it != last_positions_.end() && (it->second - pose.position).norm() > teleport_distance_) {
-        teleported = true;
-        ++teleports_;
-        ROS_WARN_THROTTLE(1.0, "planner: obstacle '%s' jumped %.2f m in one update", o.id.c_str(),
-                          (it->second - pose.position).norm());
-      }
-      ObstacleUpdate update;
-      if (map_->setObstacle(o.id, shape, pose, &update, &why) != MapStatus::kOk) {
-        reject("obstacles_3d", "'" + o.id + "': " + why);
-        continue;
-      }
-      last_positions_[o.id] = pose.position;
-      changed = true;
+    for (const UnplacedObstacle& u : r.unplaced) reject("obstacles_3d", "'" + u.id + "': " + u.error);
+    for (const ObstacleJump& j : r.teleported) {
+      ++teleports_;
+      ROS_WARN_THROTTLE(1.0, "planner: obstacle '%s' jumped %.2f m in one update", j.id.c_str(), j.distance);
     }
-    for (const std::string& id : map_->obstacleIds()) {
-      if (seen.count(id)) continue;
-      map_->removeObstacle(id);
-      last_positions_.erase(id);
-      changed = true;
-    }
-    if (changed)
-      tick(teleported ? "obstacle teleported" : "obstacles moved", t_received,
+    if (r.changed)
+      tick(r.teleported.empty() ? "obstacles moved" : "obstacle teleported", t_received,
            replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
   }
 
@@ -451,14 +423,10 @@ class PlannerNode {
     const double t_received = receivedWall(event.getReceiptTime());
     std::string why;
     std::vector<FloorZone> zones;
-    if (!checkHeader(msg->header, frame_id_, &last_zones_stamp_, &why) || !floorZonesFromMsg(*msg, &zones, &why)) {
+    if (!checkHeader(msg->header, frame_id_, &last_zones_stamp_, &why) || !floorZonesFromMsg(*msg, &zones, &why) ||
+        applyFloorZones(zones, zones_.get(), &why) != MapStatus::kOk) {
       return reject("floor_zones", why);
     }
-    FloorZones next;
-    for (const FloorZone& z : zones) {
-      if (next.setZone(z, &why) != MapStatus::kOk) return reject("floor_zones", "'" + z.id + "': " + why);
-    }
-    *zones_ = next;
     last_zones_stamp_ = msg->header.stamp;
     tick("floor zones changed", t_received, replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
   }
@@ -636,7 +604,6 @@ class PlannerNode {
   std::shared_ptr<EnvironmentStepChecker> checker_;
   std::unique_ptr<Replanner> replanner_;
   std::vector<std::string> joint_names_;
-  std::map<std::string, Eigen::Vector3d> last_positions_;
   ros::Time last_obstacles_stamp_, last_cloud_stamp_, last_goal_stamp_, last_zones_stamp_;
   double last_cloud_wall_ = -1e9;
   bool started_ = false, have_state_ = false;

@@ -3,7 +3,8 @@
 //
 // Topics (relative, run it in the /replan namespace):
 //   in:  obstacles_3d (Obstacles3D), planner/trajectory (LowerBodyTrajectory)
-//   out: audit/summary (std_msgs/String, latched): JSON {"checked": n, "verdicts": {verdict: count}, "failures": [...]}
+//   out: audit/summary (std_msgs/String, latched): JSON {"checked": n, "obstacles": n, "obstacle_frames_rejected": n,
+//        "verdicts": {verdict: count}, "failures": [...]}
 // Parameters: ~robot, ~frame_id, ~resolution (m, as the planner's), ~period (s between collision samples),
 //   ~splice_joint_tolerance (rad), ~splice_base_tolerance (m), ~rest_base_tolerance (m), ~max_joint_step (rad),
 //   ~max_base_step (m).
@@ -12,9 +13,10 @@
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 
-#include <set>
+#include <limits>
 #include <sstream>
 
+#include "replan_core/environment/world_update.h"
 #include "replan_core/replanner/trajectory_audit.h"
 #include "replan_ros/geometry_conversions.h"
 #include "replan_ros/header_checks.h"
@@ -29,6 +31,8 @@ constexpr AuditVerdict kVerdicts[] = {
     AuditVerdict::kJump,         AuditVerdict::kStepIndexBackwards, AuditVerdict::kRewritesPast,
     AuditVerdict::kDiscontinuous};
 constexpr size_t kMaxFailuresListed = 20;
+// The audit checks trajectories against the world; it has no use for the planner's teleport warnings.
+constexpr double kNoTeleportCheck = std::numeric_limits<double>::infinity();
 
 std::string jsonString(const std::string& s) {
   std::string out = "\"";
@@ -86,27 +90,24 @@ class TrajectoryAuditNode {
   }
 
  private:
+  /// The planner's rule (applyObstacleFrame): a frame is taken whole or dropped whole, so that the audit and the
+  /// planner agree about the world.
   void onObstacles(const replan_msgs::Obstacles3D::ConstPtr& msg) {
     std::string why;
-    if (!checkHeader(msg->header, frame_id_, &last_obstacles_stamp_, &why)) {
-      ROS_WARN_THROTTLE(1.0, "trajectory_audit: obstacles_3d rejected: %s", why.c_str());
-      return;
-    }
-    std::set<std::string> seen;
-    for (const auto& o : msg->obstacles) {
-      ObstacleShape shape;
-      ObstaclePose pose;
-      ObstacleUpdate update;
-      if (!obstacleFromMsg(o, &shape, &pose, &why) ||
-          map_->setObstacle(o.id, shape, pose, &update, &why) != MapStatus::kOk) {
-        ROS_WARN_THROTTLE(1.0, "trajectory_audit: obstacle '%s' rejected: %s", o.id.c_str(), why.c_str());
-        continue;
+    ObstacleFrame frame;
+    if (checkHeader(msg->header, frame_id_, &last_obstacles_stamp_, &why) && obstacleFrameFromMsg(*msg, &frame, &why)) {
+      const ObstacleFrameResult r = applyObstacleFrame(frame, kNoTeleportCheck, map_.get());
+      if (r.status == MapStatus::kOk) {
+        last_obstacles_stamp_ = msg->header.stamp;
+        for (const UnplacedObstacle& u : r.unplaced)
+          ROS_WARN_THROTTLE(1.0, "trajectory_audit: obstacle '%s' not placed: %s", u.id.c_str(), u.error.c_str());
+        return;
       }
-      seen.insert(o.id);
+      why = r.error;
     }
-    for (const std::string& id : map_->obstacleIds()) {
-      if (!seen.count(id)) map_->removeObstacle(id);
-    }
+    ++frames_rejected_;
+    ROS_WARN_THROTTLE(1.0, "trajectory_audit: obstacles_3d frame rejected: %s (%lu so far)", why.c_str(),
+                      static_cast<unsigned long>(frames_rejected_));
   }
 
   bool fromMsg(const replan_msgs::LowerBodyTrajectory& msg, LowerBodyTrajectory* t, std::string* why) const {
@@ -164,7 +165,7 @@ class TrajectoryAuditNode {
   void publishSummary() {
     std::ostringstream os;
     os << "{\"checked\": " << audit_->checked() + unreadable_ << ", \"obstacles\": " << map_->obstacleIds().size()
-       << ", \"verdicts\": {";
+       << ", \"obstacle_frames_rejected\": " << frames_rejected_ << ", \"verdicts\": {";
     for (size_t i = 0; i < std::size(kVerdicts); ++i) {
       const uint64_t n = audit_->failures(kVerdicts[i]) + (kVerdicts[i] == AuditVerdict::kMalformed ? unreadable_ : 0);
       os << (i ? ", " : "") << jsonString(toString(kVerdicts[i])) << ": " << n;
@@ -186,7 +187,7 @@ class TrajectoryAuditNode {
   ros::Publisher summary_pub_;
   ros::Subscriber obstacles_sub_, trajectory_sub_;
   ros::Time last_obstacles_stamp_;
-  uint64_t unreadable_ = 0;
+  uint64_t unreadable_ = 0, frames_rejected_ = 0;
   std::vector<std::string> failures_;
 };
 

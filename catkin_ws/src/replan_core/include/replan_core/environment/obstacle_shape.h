@@ -22,6 +22,7 @@ enum class MapStatus {
   kFileNotFound,
   kParseError,
   kBadParameters,
+  kDuplicateId,  ///< one id twice in a frame that lists every obstacle once
 };
 const char* toString(MapStatus s);
 

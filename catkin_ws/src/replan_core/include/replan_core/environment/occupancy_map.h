@@ -65,6 +65,8 @@ class OccupancyMap {
                          std::string* error = nullptr);
   MapStatus removeObstacle(const std::string& id, ObstacleUpdate* update = nullptr);
   bool hasObstacle(const std::string& id) const { return obstacles_.count(id) > 0; }
+  /// The pose a tracked obstacle was last placed at; nullptr if unknown.
+  const ObstaclePose* obstaclePose(const std::string& id) const;
   std::vector<std::string> obstacleIds() const;
   /// Sorted packed keys (packKey) of the cells an obstacle occupies; nullptr if unknown.
   const std::vector<uint64_t>* obstacleCells(const std::string& id) const;
