@@ -41,4 +41,7 @@ install(TARGETS replan_planner LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINAT
 install(DIRECTORY include/replan_planner/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 # ---- Tests: test/test_*.cpp -> plain gtest (roscpp types and tf2 buffers, no master); test/*.test -> rostests. ----
+# The parameter docs' check reads and (REPLAN_WRITE_PARAMETER_DOCS=1) writes docs/PARAMETERS.md.
+set_source_files_properties(test/test_planner_parameter_docs.cpp PROPERTIES COMPILE_DEFINITIONS
+                            REPLAN_PARAMETER_DOCS="${CMAKE_CURRENT_SOURCE_DIR}/../../../docs/PARAMETERS.md")
 replan_add_tests(LINK replan_planner)

@@ -37,4 +37,7 @@ install(TARGETS server RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/replan_server/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 # ---- Tests: test/test_*.cpp -> plain gtest; test/*.test -> rostests of the node. ----
+# The parameter docs' check reads and (REPLAN_WRITE_PARAMETER_DOCS=1) writes docs/PARAMETERS.md.
+set_source_files_properties(test/test_server_parameter_docs.cpp PROPERTIES COMPILE_DEFINITIONS
+                            REPLAN_PARAMETER_DOCS="${CMAKE_CURRENT_SOURCE_DIR}/../../../docs/PARAMETERS.md")
 replan_add_tests(LINK replan_server)

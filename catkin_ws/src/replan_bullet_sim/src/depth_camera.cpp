@@ -7,17 +7,30 @@
 namespace replan {
 namespace sim {
 
+const ParameterTable<DepthCameraOptions>& DepthCameraOptions::parameterTable() {
+  using P = DepthCameraOptions;
+  using R = ParameterRange;
+  static const ParameterTable<P> table = {
+      {"width", &P::width, R::closed(1, 200000), "pixels", "image width (width * height at most 200000)"},
+      {"height", &P::height, R::closed(1, 200000), "pixels", "image height"},
+      {"horizontal_fov", &P::horizontal_fov, R{0.0, 3.0, true, true}, "rad", "horizontal field of view"},
+      {"vertical_fov", &P::vertical_fov, R{0.0, 3.0, true, true}, "rad", "vertical field of view"},
+      {"min_range", &P::min_range, R::closed(0.0, 100.0), "m", "nearer points are dropped (below max_range)"},
+      {"max_range", &P::max_range, R::openClosed(0.0, 100.0), "m", "farther points are dropped"},
+      {"rate", &P::rate_hz, R::openClosed(0.0, 60.0), "Hz", "clouds"},
+      {"include_ground", &P::include_ground, R(), "", "keep the floor's points"},
+  };
+  return table;
+}
+
 bool DepthCameraOptions::validate(std::string* error) const {
+  if (!validateTable(parameterTable(), *this, "camera", error)) return false;
   auto fail = [&](const char* m) {
     if (error) *error = m;
     return false;
   };
-  if (width < 1 || height < 1 || width * height > 200000) return fail("camera width*height must be in [1, 200000]");
-  if (!(horizontal_fov > 0.0 && horizontal_fov < 3.0) || !(vertical_fov > 0.0 && vertical_fov < 3.0))
-    return fail("camera fov must be in (0, 3) rad");
-  if (!(min_range >= 0.0 && max_range > min_range && max_range <= 100.0))
-    return fail("camera ranges must satisfy 0 <= min_range < max_range <= 100 m");
-  if (!(rate_hz > 0.0 && rate_hz <= 60.0)) return fail("camera rate_hz must be in (0, 60]");
+  if (width * height > 200000) return fail("camera width*height must be in [1, 200000]");
+  if (!(max_range > min_range)) return fail("camera ranges must satisfy 0 <= min_range < max_range <= 100 m");
   return true;
 }
 

@@ -5,20 +5,22 @@
 namespace replan {
 namespace sim {
 
-bool MocapOptions::validate(std::string* error) const {
-  auto fail = [&](const char* m) {
-    if (error) *error = m;
-    return false;
+const ParameterTable<MocapOptions>& MocapOptions::parameterTable() {
+  using P = MocapOptions;
+  using R = ParameterRange;
+  static const ParameterTable<P> table = {
+      {"rate", &P::rate_hz, R::openClosed(0.0, 1000.0), "Hz", "motion-capture frames"},
+      {"latency", &P::latency_s, R::closed(0.0, 1.0), "s", "from the capture instant to the frame's publication"},
+      {"position_noise", &P::position_noise_m, R::closed(0.0, 0.5), "m", "standard deviation per axis"},
+      {"orientation_noise", &P::orientation_noise_rad, R::closed(0.0, 1.0), "rad",
+       "standard deviation of a random rotation angle per axis"},
+      {"dropout_probability", &P::dropout_probability, R::closed(0.0, 1.0), "", "per obstacle and frame"},
+      {"seed", &P::seed, R::closed(0, 1 << 30), "", "of the noise and the dropouts"},
   };
-  if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) return fail("mocap.rate_hz must be in (0, 1000]");
-  if (!(latency_s >= 0.0 && latency_s <= 1.0)) return fail("mocap.latency_s must be in [0, 1]");
-  if (!(position_noise_m >= 0.0 && position_noise_m <= 0.5)) return fail("mocap.position_noise_m must be in [0, 0.5]");
-  if (!(orientation_noise_rad >= 0.0 && orientation_noise_rad <= 1.0))
-    return fail("mocap.orientation_noise_rad must be in [0, 1]");
-  if (!(dropout_probability >= 0.0 && dropout_probability <= 1.0))
-    return fail("mocap.dropout_probability must be in [0, 1]");
-  return true;
+  return table;
 }
+
+bool MocapOptions::validate(std::string* error) const { return validateTable(parameterTable(), *this, "mocap", error); }
 
 MocapEmulator::MocapEmulator(const MocapOptions& options) : options_(options), rng_(options.seed) {}
 

@@ -51,17 +51,29 @@ const char* toString(SubmitStatus s) {
   return "?";
 }
 
-bool ControlLoopConfig::validate(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    *error = m;
-    return false;
+const ParameterTable<ControlLoopConfig>& ControlLoopConfig::parameterTable() {
+  using P = ControlLoopConfig;
+  using R = ParameterRange;
+  static const ParameterTable<P> table = {
+      {"dt", &P::dt, R::closed(0.001, 0.05), "s", "the cycle period (the trajectory's sample period)"},
+      {"late_threshold_us", &P::late_threshold_us, R::closed(1.0, 50000.0), "us",
+       "a cycle waking later than this counts as late (at most dt)"},
+      {"buffer_duration", &P::buffer_duration, R::closed(1.0, 600.0), "s", "of samples one buffer holds"},
+      {"min_lead_cycles", &P::min_lead_cycles, R::closed(1, 1000), "",
+       "k0 must be at least this many cycles after the current one"},
+      {"realtime_priority", &P::realtime_priority, R::closed(0, 99), "", "SCHED_FIFO priority (0: do not ask)"},
+      {"lock_memory", &P::lock_memory, R(), "", "mlockall"},
+      {"cpu", &P::cpu, R::closed(-1, 1023), "", "pin the loop thread to this CPU (-1: not pinned)"},
   };
-  if (!(dt >= 0.001 && dt <= 0.05)) return fail("dt must be in [0.001, 0.05] s");
-  if (!(late_threshold_us > 0.0 && late_threshold_us <= dt * 1e6)) return fail("late_threshold_us must be in (0, dt]");
-  if (!(buffer_duration >= 1.0 && buffer_duration <= 600.0)) return fail("buffer_duration must be in [1, 600] s");
-  if (min_lead_cycles < 1 || min_lead_cycles > 1000) return fail("min_lead_cycles must be in [1, 1000]");
-  if (realtime_priority < 0 || realtime_priority > 99) return fail("realtime_priority must be in [0, 99]");
-  if (cpu < -1 || cpu > 1023) return fail("cpu must be -1 (not pinned) or a CPU index");
+  return table;
+}
+
+bool ControlLoopConfig::validate(std::string* error) const {
+  if (!validateTable(parameterTable(), *this, "controller", error)) return false;
+  if (late_threshold_us > dt * 1e6) {
+    *error = "controller parameter 'late_threshold_us' = " + std::to_string(late_threshold_us) + " above dt";
+    return false;
+  }
   return true;
 }
 

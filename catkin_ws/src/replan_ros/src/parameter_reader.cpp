@@ -9,6 +9,10 @@ void ParameterReader::logValue(const std::string& name, const std::string& value
 }
 
 double ParameterReader::number(const std::string& name, double fallback, double min, double max) {
+  return number(name, fallback, ParameterRange::closed(min, max));
+}
+
+double ParameterReader::number(const std::string& name, double fallback, const ParameterRange& range) {
   double value = fallback;
   const bool set = nh_.hasParam(name);
   if (set && !nh_.getParam(name, value)) {
@@ -20,9 +24,9 @@ double ParameterReader::number(const std::string& name, double fallback, double 
       return fallback;
     }
   }
-  if (!(value >= min && value <= max)) {
+  if (!range.contains(value)) {
     std::ostringstream os;
-    os << name << " = " << value << " outside [" << min << ", " << max << "]; ";
+    os << name << " = " << value << " outside " << range.toString() << "; ";
     errors_ += os.str();
     return fallback;
   }
@@ -33,15 +37,18 @@ double ParameterReader::number(const std::string& name, double fallback, double 
 }
 
 int ParameterReader::integer(const std::string& name, int fallback, int min, int max) {
+  return integer(name, fallback, ParameterRange::closed(min, max));
+}
+
+int ParameterReader::integer(const std::string& name, int fallback, const ParameterRange& range) {
   int value = fallback;
   const bool set = nh_.hasParam(name);
   if (set && !nh_.getParam(name, value)) {
     errors_ += name + ": not an integer; ";
     return fallback;
   }
-  if (value < min || value > max) {
-    errors_ +=
-        name + " = " + std::to_string(value) + " outside [" + std::to_string(min) + ", " + std::to_string(max) + "]; ";
+  if (!range.contains(value)) {
+    errors_ += name + " = " + std::to_string(value) + " outside " + range.toString() + "; ";
     return fallback;
   }
   logValue(name, std::to_string(value), !set);

@@ -30,38 +30,6 @@ const char* toString(Verdict v) {
   return "?";
 }
 
-bool ValidatorConfig::validate(std::string* error) const {
-  auto fail = [&](const char* m) {
-    *error = m;
-    return false;
-  };
-  if (!(dt >= 0.001 && dt <= 0.05)) return fail("dt must be in [0.001, 0.05] s");
-  if (frame_id.empty()) return fail("frame_id must not be empty");
-  if (start_margin_cycles < 1 || start_margin_cycles > 2000) return fail("start_margin_cycles must be in [1, 2000]");
-  if (!(continuity_tolerance > 0.0 && continuity_tolerance <= 0.5))
-    return fail("continuity_tolerance must be in (0, 0.5] rad");
-  if (!(base_continuity_tolerance > 0.0 && base_continuity_tolerance <= 0.5))
-    return fail("base_continuity_tolerance must be in (0, 0.5] m");
-  if (!(rest_base_continuity_tolerance >= base_continuity_tolerance && rest_base_continuity_tolerance <= 5.0))
-    return fail("rest_base_continuity_tolerance must be in [base_continuity_tolerance, 5] m");
-  if (!(base_orientation_continuity_tolerance > 0.0 && base_orientation_continuity_tolerance <= 0.5))
-    return fail("base_orientation_continuity_tolerance must be in (0, 0.5] rad");
-  if (!(rest_base_orientation_tolerance >= base_orientation_continuity_tolerance &&
-        rest_base_orientation_tolerance <= M_PI))
-    return fail("rest_base_orientation_tolerance must be in [base_orientation_continuity_tolerance, pi] rad");
-  if (!(limit_tolerance >= 0.0 && limit_tolerance <= 0.1)) return fail("limit_tolerance must be in [0, 0.1] rad");
-  if (rest_samples < 2 || rest_samples > 2000) return fail("rest_samples must be in [2, 2000]");
-  if (!(rest_joint_velocity > 0.0 && rest_joint_velocity <= 1.0))
-    return fail("rest_joint_velocity must be in (0, 1] rad/s");
-  if (!(rest_com_velocity > 0.0 && rest_com_velocity <= 0.5)) return fail("rest_com_velocity must be in (0, 0.5] m/s");
-  if (!(com_support_margin >= -0.1 && com_support_margin <= 0.1))
-    return fail("com_support_margin must be in [-0.1, 0.1] m");
-  if (!(rest_sole_height_difference > 0.0 && rest_sole_height_difference <= 0.1))
-    return fail("rest_sole_height_difference must be in (0, 0.1] m");
-  if (max_samples < 2) return fail("max_samples must be at least 2");
-  return true;
-}
-
 TrajectoryValidator::TrajectoryValidator(const Robot& robot, const ValidatorConfig& config)
     : robot_(robot), config_(config), joint_names_(robot.legJointNames()) {
   for (int s = 0; s < 2; ++s) {

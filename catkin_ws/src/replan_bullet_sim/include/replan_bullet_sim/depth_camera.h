@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "replan_bullet_sim/simulated_world.h"
+#include "replan_core/common/parameter_table.h"
 
 namespace replan {
 namespace sim {
@@ -21,7 +22,10 @@ struct DepthCameraOptions {
   double max_range = 5.0;       ///< m
   double rate_hz = 10.0;
   bool include_ground = false;  ///< floor points are usually removed before fusing into an OctoMap
+  /// The ranges of parameterTable(), then width * height and min_range < max_range.
   bool validate(std::string* error) const;
+  /// Name (the simulator's ~camera/<name>), range, unit and meaning of every field.
+  static const ParameterTable<DepthCameraOptions>& parameterTable();
 };
 
 class DepthCamera {

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "replan_core/common/parameter_table.h"
+
 namespace replan {
 namespace sim {
 
@@ -21,6 +23,8 @@ struct MocapOptions {
   double dropout_probability = 0.0;    ///< per obstacle and frame
   uint32_t seed = 1;
   bool validate(std::string* error) const;
+  /// Name (the simulator's ~mocap/<name>), range, unit and meaning of every field.
+  static const ParameterTable<MocapOptions>& parameterTable();
 };
 
 struct MocapFrame {

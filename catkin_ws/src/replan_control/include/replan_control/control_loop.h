@@ -23,6 +23,7 @@
 #include "replan_control/stabilizer.h"
 #include "replan_control/trajectory_handoff.h"
 #include "replan_core/common/logger.h"
+#include "replan_core/common/parameter_table.h"
 #include "replan_core/model/robot_config.h"
 
 namespace replan {
@@ -43,7 +44,10 @@ struct ControlLoopConfig {
   int cpu = -1;                       ///< pin the loop thread to this CPU; < 0 = not pinned
 
   size_t capacity() const { return static_cast<size_t>(buffer_duration / dt + 0.5) + 1; }
+  /// The ranges of parameterTable(), then late_threshold_us within one period.
   bool validate(std::string* error) const;
+  /// Name, range, unit and meaning of every field: validate(), the controller node's reader, docs/PARAMETERS.md.
+  static const ParameterTable<ControlLoopConfig>& parameterTable();
 };
 
 enum class SubmitStatus {

@@ -10,13 +10,14 @@
 #include <memory>
 
 #include "replan_control/control_loop.h"
+#include "replan_control/ros/controller_node_parameters.h"
 #include "replan_control/ros/conversions.h"
-#include "replan_ros/diagnostic_values.h"
-#include "replan_ros/header_checks.h"
-#include "replan_ros/parameter_reader.h"
 #include "replan_control/ros/ros_cycle_clock.h"
 #include "replan_control/ros/topic_robot_interface.h"
 #include "replan_control/standing_posture.h"
+#include "replan_ros/diagnostic_values.h"
+#include "replan_ros/header_checks.h"
+#include "replan_ros/parameter_reader.h"
 #include "replan_ros/ros_log_sink.h"
 
 using namespace replan;
@@ -35,17 +36,12 @@ class ControllerNode {
     ParameterReader p(pnh_);
     const std::string robot_name = p.text("robot", "hrp2c");
     ControlLoopConfig c;
-    c.dt = p.number("dt", c.dt, 0.001, 0.05);
-    c.late_threshold_us = p.number("late_threshold_us", c.late_threshold_us, 1.0, 50000.0);
-    c.buffer_duration = p.number("buffer_duration", c.buffer_duration, 1.0, 600.0);
-    c.min_lead_cycles = p.integer("min_lead_cycles", c.min_lead_cycles, 1, 1000);
-    c.realtime_priority = p.integer("realtime_priority", c.realtime_priority, 0, 99);
-    c.lock_memory = p.flag("lock_memory", c.lock_memory);
-    c.cpu = p.integer("cpu", c.cpu, -1, 1023);
-    const Pose2D start(p.number("start_x", 0.0, -1e4, 1e4), p.number("start_y", 0.0, -1e4, 1e4),
-                       p.number("start_yaw", 0.0, -M_PI, M_PI));
-    state_rate_ = p.number("state_rate", 5.0, 0.1, 50.0);
-    const double sim_connect_timeout = p.number("sim_connect_timeout", 30.0, 0.0, 600.0);
+    p.read(ControlLoopConfig::parameterTable(), &c);
+    ControllerNodeParameters np;
+    p.read(ControllerNodeParameters::parameterTable(), &np);
+    const Pose2D start(np.start_x, np.start_y, np.start_yaw);
+    state_rate_ = np.state_rate;
+    const double sim_connect_timeout = np.sim_connect_timeout;
     frame_id_ = p.text("frame_id", "map");
     std::string error;
     if (!p.ok() || !c.validate(&error)) {

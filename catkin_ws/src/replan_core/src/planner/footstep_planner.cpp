@@ -64,39 +64,41 @@ const char* toString(PlanStatus s) {
   return "?";
 }
 
-bool PlannerParameters::validate(std::string* error) const {
-  std::ostringstream e;
-  auto check = [&](bool ok, const char* name, double v, const char* range) {
-    if (!ok && e.tellp() == 0) e << "planner parameter '" << name << "' = " << v << " out of range " << range;
-    return ok;
+const ParameterTable<PlannerParameters>& PlannerParameters::parameterTable() {
+  using P = PlannerParameters;
+  using R = ParameterRange;
+  static const ParameterTable<P> table = {
+      {"time_budget", &P::time_budget, R::closed(0.01, 60.0), "s", "hard limit of one query"},
+      {"improvement_time", &P::improvement_time, R::closed(0.0, 60.0), "s",
+       "spent improving after the first solution (0: return the first solution)"},
+      {"max_iterations", &P::max_iterations, R::atLeast(0), "", "tree extensions per query (0: unlimited)"},
+      {"goal_bias", &P::goal_bias, R::closed(0.0, 1.0), "", "probability of extending towards the goal"},
+      {"yaw_weight", &P::yaw_weight, R::closed(0.0, 10.0), "m/rad", "in the distance between stances"},
+      {"checks_per_extension", &P::checks_per_extension, R::closed(1, 10000), "",
+       "best-ranked actions checked before an extension gives up"},
+      {"length_weight", &P::length_weight, R::closed(0.0, 100.0), "per m",
+       "plan cost = steps + length_weight * path length"},
+      {"min_improvement", &P::min_improvement, R::openClosed(0.0, 1.0), "",
+       "an anytime solution must cost less than this times the best so far"},
+      {"sampling_margin", &P::sampling_margin, R::closed(0.0, 100.0), "m",
+       "around the start and goal, added to the local sampling box"},
+      {"global_sampling", &P::global_sampling, R::closed(0.0, 1.0), "",
+       "probability of sampling the whole floor instead of the local box"},
+      {"duplicate_distance", &P::duplicate_distance, R::closed(0.0, 0.5), "m",
+       "a new stance this close to a known one is dropped"},
+      {"dynamic_domain", &P::dynamic_domain, R::closed(0.0, 100.0), "m",
+       "targets farther from a stance whose extension failed are skipped (0: off)"},
+      {"crossing_step_cost", &P::crossing_step_cost, R::closed(0.0, 100.0), "",
+       "added to the cost 1 of a crossing action"},
+      {"crossing_rank_penalty", &P::crossing_rank_penalty, R::closed(0.0, 10.0), "m",
+       "added to a crossing action's ranking distance in the directed sampler"},
+      {"seed", &P::seed, R::closed(0, 1 << 30), "", "RNG seed: the same seed and limits give the same plan"},
   };
-  bool ok = true;
-  ok &= check(std::isfinite(time_budget) && time_budget > 0.0 && time_budget <= 60.0, "time_budget", time_budget,
-              "(0, 60] s");
-  ok &= check(std::isfinite(improvement_time) && improvement_time >= 0.0 && improvement_time <= 60.0,
-              "improvement_time", improvement_time, "[0, 60] s");
-  ok &= check(max_iterations >= 0, "max_iterations", static_cast<double>(max_iterations), ">= 0");
-  ok &= check(goal_bias >= 0.0 && goal_bias <= 1.0, "goal_bias", goal_bias, "[0, 1]");
-  ok &= check(std::isfinite(yaw_weight) && yaw_weight >= 0.0 && yaw_weight <= 10.0, "yaw_weight", yaw_weight,
-              "[0, 10] m/rad");
-  ok &= check(checks_per_extension >= 1 && checks_per_extension <= 10000, "checks_per_extension", checks_per_extension,
-              "[1, 10000]");
-  ok &= check(std::isfinite(length_weight) && length_weight >= 0.0 && length_weight <= 100.0, "length_weight",
-              length_weight, "[0, 100] per m");
-  ok &= check(min_improvement > 0.0 && min_improvement <= 1.0, "min_improvement", min_improvement, "(0, 1]");
-  ok &= check(std::isfinite(sampling_margin) && sampling_margin >= 0.0 && sampling_margin <= 100.0, "sampling_margin",
-              sampling_margin, "[0, 100] m");
-  ok &= check(global_sampling >= 0.0 && global_sampling <= 1.0, "global_sampling", global_sampling, "[0, 1]");
-  ok &= check(std::isfinite(duplicate_distance) && duplicate_distance >= 0.0 && duplicate_distance <= 0.5,
-              "duplicate_distance", duplicate_distance, "[0, 0.5] m");
-  ok &= check(std::isfinite(dynamic_domain) && dynamic_domain >= 0.0 && dynamic_domain <= 100.0, "dynamic_domain",
-              dynamic_domain, "[0, 100] m");
-  ok &= check(std::isfinite(crossing_step_cost) && crossing_step_cost >= 0.0 && crossing_step_cost <= 100.0,
-              "crossing_step_cost", crossing_step_cost, "[0, 100]");
-  ok &= check(std::isfinite(crossing_rank_penalty) && crossing_rank_penalty >= 0.0 && crossing_rank_penalty <= 10.0,
-              "crossing_rank_penalty", crossing_rank_penalty, "[0, 10] m");
-  if (!ok && error) *error = e.str();
-  return ok;
+  return table;
+}
+
+bool PlannerParameters::validate(std::string* error) const {
+  return validateTable(parameterTable(), *this, "planner", error);
 }
 
 Pose2D feetCentre(const Footstep& a, const Footstep& b) {

@@ -13,15 +13,20 @@ namespace {
 constexpr double kRotationTolerance = 2e-3;
 }  // namespace
 
+const ParameterTable<MeasuredStanceParameters>& MeasuredStanceParameters::parameterTable() {
+  using P = MeasuredStanceParameters;
+  using R = ParameterRange;
+  static const ParameterTable<P> table = {
+      {"max_sole_height", &P::max_sole_height, R::closed(1e-3, 1.0), "m",
+       "a sole higher above the floor (z = 0) is not standing on it"},
+      {"max_sole_tilt", &P::max_sole_tilt, R::closed(1e-3, 1.5), "rad",
+       "a sole tilted more than this is not flat on the floor"},
+  };
+  return table;
+}
+
 bool MeasuredStanceParameters::validate(std::string* error) const {
-  std::ostringstream e;
-  if (!(max_sole_height > 0.0 && max_sole_height <= 1.0))
-    e << "measured stance: max_sole_height " << max_sole_height << " not in (0, 1] m";
-  else if (!(max_sole_tilt > 0.0 && max_sole_tilt <= 1.5))
-    e << "measured stance: max_sole_tilt " << max_sole_tilt << " not in (0, 1.5] rad";
-  if (e.str().empty()) return true;
-  if (error) *error = e.str();
-  return false;
+  return validateTable(parameterTable(), *this, "measured stance", error);
 }
 
 const char* toString(MeasuredStanceStatus s) {

@@ -52,48 +52,56 @@ const char* toString(ReplannerState s) {
   return "?";
 }
 
+const ParameterTable<ReplannerParameters>& ReplannerParameters::parameterTable() {
+  using P = ReplannerParameters;
+  using R = ParameterRange;
+  static const ParameterTable<P> table = {
+      {"committed_steps", &P::committed_steps, R::closed(1, 10), "", "the step being executed and the next ones"},
+      {"shorter_plan_ratio", &P::shorter_plan_ratio, R::closed(0.01, 1.0), "",
+       "take a new plan when its remaining cost is at most this times the current one"},
+      {"server_margin", &P::server_margin, R::closed(0.0, 2.0), "s",
+       "between the emission of a trajectory and its first sample (k0)"},
+      {"generation_reserve", &P::generation_reserve, R::closed(0.0, 1.0), "s",
+       "kept from the budget for splicing, checking and sending"},
+      {"max_budget", &P::max_budget, R::closed(0.01, 60.0), "s", "planning budget cap (also from standing)"},
+      {"improvement_budget", &P::improvement_budget, R::closed(0.0, 10.0), "s",
+       "budget of a search for a shorter plan while the current one is valid"},
+      {"improvement_period", &P::improvement_period, R::closed(0.1, 600.0), "s",
+       "between two searches for a shorter plan"},
+      {"horizon_steps", &P::horizon_steps, R::closed(0, 1000), "",
+       "uncommitted plan steps one generated trajectory walks (0: the whole plan)"},
+      {"extend_below", &P::extend_below, R::closed(1, 100), "",
+       "pending steps are spliced on below this many uncommitted steps (at most horizon_steps)"},
+      {"replan_horizon_steps", &P::replan_horizon_steps, R::closed(0, 1000), "",
+       "uncommitted steps the trajectory of a replan walks (0: horizon_steps; at most horizon_steps)"},
+      {"reaction_budget", &P::reaction_budget, R::closed(0.0, 10.0), "s",
+       "first query once a step became invalid; then a stop and the search goes on (0: the whole budget)"},
+      {"goal_allowance_xy", &P::goal_allowance_xy, R::closed(0.0, 0.5), "m",
+       "kept from the goal tolerance when planning (at most half of it)"},
+      {"goal_allowance_yaw", &P::goal_allowance_yaw, R::closed(0.0, 0.5), "rad",
+       "kept from the goal tolerance when planning (at most half of it)"},
+      {"reanchor_xy", &P::reanchor_xy, R::closed(1e-3, 1.0), "m",
+       "a measured feet centre off the model's by more re-anchors planning from rest"},
+      {"reanchor_yaw", &P::reanchor_yaw, R::closed(1e-3, 1.0), "rad", "the same for the heading"},
+      {"reanchor_max_xy", &P::reanchor_max_xy, R::closed(1e-3, 10.0), "m",
+       "a measured stance farther off is not believed (at least reanchor_xy)"},
+      {"reanchor_max_feet_mismatch", &P::reanchor_max_feet_mismatch, R::closed(1e-3, 0.5), "m",
+       "measured feet that disagree more with the model's placement of one foot to the other are not used"},
+      {"max_search_preemption", &P::max_search_preemption, R::closed(0.0, 60.0), "s",
+       "searches preempted this long in a row: the next runs to its end (0: never preempted)"},
+  };
+  return table;
+}
+
 bool ReplannerParameters::validate(std::string* error) const {
+  if (!validateTable(parameterTable(), *this, "replanner", error)) return false;
   std::ostringstream e;
-  if (committed_steps < 1 || committed_steps > 10)
-    e << "committed_steps " << committed_steps << " not in [1, 10]";
-  else if (!(shorter_plan_ratio > 0.0 && shorter_plan_ratio <= 1.0))
-    e << "shorter_plan_ratio not in (0, 1]";
-  else if (!(server_margin >= 0.0 && server_margin <= 2.0))
-    e << "server_margin not in [0, 2] s";
-  else if (!(generation_reserve >= 0.0 && generation_reserve <= 1.0))
-    e << "generation_reserve not in [0, 1] s";
-  else if (!(max_budget > 0.0 && max_budget <= 60.0))
-    e << "max_budget not in (0, 60] s";
-  else if (!(improvement_budget >= 0.0 && improvement_budget <= 10.0))
-    e << "improvement_budget not in [0, 10] s";
-  else if (!(improvement_period > 0.0 && improvement_period <= 600.0))
-    e << "improvement_period not in (0, 600] s";
-  else if (horizon_steps < 0 || horizon_steps > 1000)
-    e << "horizon_steps " << horizon_steps << " not in [0, 1000]";
-  else if (extend_below < 1 || extend_below > 100)
-    e << "extend_below " << extend_below << " not in [1, 100]";
-  else if (horizon_steps > 0 && extend_below > horizon_steps)
+  if (horizon_steps > 0 && extend_below > horizon_steps)
     e << "extend_below " << extend_below << " above horizon_steps " << horizon_steps;
-  else if (replan_horizon_steps < 0 || replan_horizon_steps > 1000)
-    e << "replan_horizon_steps " << replan_horizon_steps << " not in [0, 1000]";
   else if (horizon_steps > 0 && replan_horizon_steps > horizon_steps)
     e << "replan_horizon_steps " << replan_horizon_steps << " above horizon_steps " << horizon_steps;
-  else if (!(reaction_budget >= 0.0 && reaction_budget <= 10.0))
-    e << "reaction_budget not in [0, 10] s";
-  else if (!(goal_allowance_xy >= 0.0 && goal_allowance_xy <= 0.5))
-    e << "goal_allowance_xy not in [0, 0.5] m";
-  else if (!(goal_allowance_yaw >= 0.0 && goal_allowance_yaw <= 0.5))
-    e << "goal_allowance_yaw not in [0, 0.5] rad";
-  else if (!(reanchor_xy > 0.0 && reanchor_xy <= 1.0))
-    e << "reanchor_xy not in (0, 1] m";
-  else if (!(reanchor_yaw > 0.0 && reanchor_yaw <= 1.0))
-    e << "reanchor_yaw not in (0, 1] rad";
-  else if (!(reanchor_max_xy >= reanchor_xy && reanchor_max_xy <= 10.0))
-    e << "reanchor_max_xy not in [reanchor_xy, 10] m";
-  else if (!(reanchor_max_feet_mismatch > 0.0 && reanchor_max_feet_mismatch <= 0.5))
-    e << "reanchor_max_feet_mismatch not in (0, 0.5] m";
-  else if (!(max_search_preemption >= 0.0 && max_search_preemption <= 60.0))
-    e << "max_search_preemption not in [0, 60] s";
+  else if (reanchor_max_xy < reanchor_xy)
+    e << "reanchor_max_xy " << reanchor_max_xy << " below reanchor_xy " << reanchor_xy;
   if (e.tellp() == 0) return true;
   if (error) *error = "replanner parameter " + e.str();
   return false;

@@ -31,8 +31,10 @@
 #include "replan_planner/measured_soles.h"
 #include "replan_planner/obstacle_change_watch.h"
 #include "replan_planner/planner_conversions.h"
+#include "replan_planner/planner_node_parameters.h"
 #include "replan_ros/header_checks.h"
 #include "replan_ros/obstacle_conversions.h"
+#include "replan_ros/parameter_reader.h"
 #include "replan_ros/ros_log_sink.h"
 
 namespace replan {
@@ -60,7 +62,7 @@ class PlannerNode {
       return false;
     }
     OccupancyMapParameters mp;
-    mp.resolution = resolution_;
+    mp.resolution = node_params_.resolution;
     if (!mp.validate(&error)) {
       ROS_FATAL("planner: %s", error.c_str());
       return false;
@@ -74,7 +76,7 @@ class PlannerNode {
     replanner_->setStance(l, r);
     joint_names_ = setup_.robot->legJointNames();
     for (int s = 0; s < 2; ++s) sole_frames_[s] = setup_.robot->config.legs[s].sole_frame;
-    if (measured_stance_) {
+    if (node_params_.measured_stance) {
       ROS_INFO("planner: measuring the stance from tf: '%s' -> '%s', '%s'", frame_id_.c_str(), sole_frames_[0].c_str(),
                sole_frames_[1].c_str());
       ensureTfListener();
@@ -93,10 +95,11 @@ class PlannerNode {
     subs_.push_back(nh_.subscribe("controller/state", 5, &PlannerNode::onControllerState, this));
     subs_.push_back(nh_.subscribe("server/status", 10, &PlannerNode::onServerStatus, this));
     subs_.push_back(nh_.subscribe("floor_zones", 5, &PlannerNode::onFloorZones, this));
-    if (preempt_searches_) watchObstacles();
-    timer_ = nh_.createTimer(ros::Duration(1.0 / update_rate_), [this](const ros::TimerEvent&) { tick("periodic"); });
-    cells_timer_ =
-        nh_.createTimer(ros::Duration(1.0 / marker_rate_), [this](const ros::TimerEvent&) { publishCells(); });
+    if (node_params_.preempt_searches) watchObstacles();
+    timer_ = nh_.createTimer(ros::Duration(1.0 / node_params_.update_rate),
+                             [this](const ros::TimerEvent&) { tick("periodic"); });
+    cells_timer_ = nh_.createTimer(ros::Duration(1.0 / node_params_.marker_rate),
+                                   [this](const ros::TimerEvent&) { publishCells(); });
     search_timer_ = nh_.createTimer(
         ros::Duration(0.001), [this](const ros::TimerEvent&) { tick("searching on after the reaction's stop"); },
         /*oneshot=*/true, /*autostart=*/false);
@@ -107,24 +110,13 @@ class PlannerNode {
   }
 
  private:
-  template <typename T>
-  bool param(const char* name, T* value, T lo, T hi) {
-    pnh_.param(name, *value, *value);
-    if (!(*value >= lo && *value <= hi)) {
-      ROS_FATAL_STREAM("planner: parameter ~" << name << " = " << *value << " out of range [" << lo << ", " << hi
-                                              << "]");
-      return false;
-    }
-    ROS_INFO_STREAM("planner: ~" << name << " = " << *value);
-    return true;
-  }
-
+  /// Every parameter once: the node's own, the planner's, the replanner's and the measured stance's (~measured_*),
+  /// each read by its struct's ParameterTable (range and default) and logged once; then the structs' relations.
   bool readParameters() {
-    pnh_.param<std::string>("robot", robot_name_, "hrp2c");
-    pnh_.param<std::string>("cache_dir", cache_dir_, "");
-    pnh_.param<std::string>("frame_id", frame_id_, "map");
-    ROS_INFO("planner: ~robot = %s, ~cache_dir = '%s', ~frame_id = %s", robot_name_.c_str(), cache_dir_.c_str(),
-             frame_id_.c_str());
+    ParameterReader p(pnh_);
+    robot_name_ = p.text("robot", "hrp2c");
+    cache_dir_ = p.text("cache_dir", "");
+    frame_id_ = p.text("frame_id", "map");
     std::vector<double> floor = {-10.0, -10.0, 10.0, 10.0}, start = {0.0, 0.0, 0.0};
     pnh_.param("floor_bounds", floor, floor);
     pnh_.param("start", start, start);
@@ -137,52 +129,14 @@ class PlannerNode {
     start_ = Pose2D(start[0], start[1], start[2]);
     ROS_INFO("planner: ~floor_bounds = [%.2f, %.2f, %.2f, %.2f], ~start = [%.2f, %.2f, %.2f]", floor[0], floor[1],
              floor[2], floor[3], start[0], start[1], start[2]);
-    int seed = static_cast<int>(planner_params_.seed);
-    int committed = replanner_params_.committed_steps;
-    int horizon = replanner_params_.horizon_steps, extend_below = replanner_params_.extend_below;
-    int replan_horizon = replanner_params_.replan_horizon_steps;
-    pnh_.param("measured_stance", measured_stance_, measured_stance_);
-    ROS_INFO("planner: ~measured_stance = %s", measured_stance_ ? "true" : "false");
-    pnh_.param("preempt_searches", preempt_searches_, preempt_searches_);
-    ROS_INFO("planner: ~preempt_searches = %s", preempt_searches_ ? "true" : "false");
-    bool ok = param("resolution", &resolution_, 0.005, 0.2) && param("update_rate", &update_rate_, 0.5, 100.0) &&
-              param("marker_rate", &marker_rate_, 0.1, 30.0) && param("max_cloud_rate", &max_cloud_rate_, 0.1, 100.0) &&
-              param("teleport_distance", &teleport_distance_, 0.05, 100.0) &&
-              param("goal_tolerance_xy", &tolerance_xy_, 0.01, 2.0) &&
-              param("goal_tolerance_yaw", &tolerance_yaw_, 0.01, M_PI) &&
-              param("goal_allowance_xy", &replanner_params_.goal_allowance_xy, 0.0, 0.5) &&
-              param("goal_allowance_yaw", &replanner_params_.goal_allowance_yaw, 0.0, 0.5) &&
-              param("time_budget", &planner_params_.time_budget, 0.01, 60.0) &&
-              param("improvement_time", &planner_params_.improvement_time, 0.0, 60.0) &&
-              param("goal_bias", &planner_params_.goal_bias, 0.0, 1.0) && param("seed", &seed, 0, 1 << 30) &&
-              param("crossing_step_cost", &planner_params_.crossing_step_cost, 0.0, 100.0) &&
-              param("crossing_rank_penalty", &planner_params_.crossing_rank_penalty, 0.0, 10.0) &&
-              param("committed_steps", &committed, 1, 10) && param("horizon_steps", &horizon, 0, 1000) &&
-              param("extend_below", &extend_below, 1, 100) && param("replan_horizon_steps", &replan_horizon, 0, 1000) &&
-              param("reaction_budget", &replanner_params_.reaction_budget, 0.0, 10.0) &&
-              param("max_search_preemption", &replanner_params_.max_search_preemption, 0.0, 60.0) &&
-              param("server_margin", &replanner_params_.server_margin, 0.0, 2.0) &&
-              param("max_budget", &replanner_params_.max_budget, 0.01, 60.0) &&
-              param("improvement_budget", &replanner_params_.improvement_budget, 0.0, 10.0) &&
-              param("improvement_period", &replanner_params_.improvement_period, 0.1, 600.0) &&
-              param("shorter_plan_ratio", &replanner_params_.shorter_plan_ratio, 0.01, 1.0) &&
-              param("measured_stance_max_age", &measured_max_age_, 0.01, 10.0) &&
-              param("measured_max_sole_height", &measured_params_.max_sole_height, 1e-3, 1.0) &&
-              param("measured_max_sole_tilt", &measured_params_.max_sole_tilt, 1e-3, 1.5) &&
-              param("reanchor_xy", &replanner_params_.reanchor_xy, 1e-3, 1.0) &&
-              param("reanchor_yaw", &replanner_params_.reanchor_yaw, 1e-3, 1.0) &&
-              param("reanchor_max_xy", &replanner_params_.reanchor_max_xy, 1e-3, 10.0) &&
-              param("reanchor_max_feet_mismatch", &replanner_params_.reanchor_max_feet_mismatch, 1e-3, 0.5);
-    if (!ok) return false;
-    planner_params_.seed = static_cast<uint32_t>(seed);
-    replanner_params_.committed_steps = committed;
-    replanner_params_.horizon_steps = horizon;
-    replanner_params_.extend_below = extend_below;
-    replanner_params_.replan_horizon_steps = replan_horizon;
+    p.read(PlannerNodeParameters::parameterTable(), &node_params_);
+    p.read(PlannerParameters::parameterTable(), &planner_params_);
+    p.read(ReplannerParameters::parameterTable(), &replanner_params_);
+    p.read(MeasuredStanceParameters::parameterTable(), &measured_params_, "measured_");
     std::string error;
-    if (!planner_params_.validate(&error) || !replanner_params_.validate(&error) ||
+    if (!p.ok() || !planner_params_.validate(&error) || !replanner_params_.validate(&error) ||
         !measured_params_.validate(&error)) {
-      ROS_FATAL("planner: %s", error.c_str());
+      ROS_FATAL("planner: bad parameters: %s%s", p.errors().c_str(), error.c_str());
       return false;
     }
     return true;
@@ -213,7 +167,7 @@ class PlannerNode {
     // All or nothing (applyObstacleFrame): a frame with one bad entry is dropped whole, with the reason.
     ObstacleFrame frame;
     if (!obstacleFrameFromMsg(*msg, &frame, &why)) return reject("obstacles_3d", why);
-    const ObstacleFrameResult r = applyObstacleFrame(frame, teleport_distance_, map_.get());
+    const ObstacleFrameResult r = applyObstacleFrame(frame, node_params_.teleport_distance, map_.get());
     if (r.status != MapStatus::kOk) return reject("obstacles_3d", r.error);
     last_obstacles_stamp_ = msg->header.stamp;
     for (const UnplacedObstacle& u : r.unplaced) reject("obstacles_3d", "'" + u.id + "': " + u.error);
@@ -256,7 +210,7 @@ class PlannerNode {
     std::string why;
     if (!checkStamp(msg->header, &last_cloud_stamp_, &why)) return reject("points", why);
     // A flood of clouds must not starve planning: integrate at most max_cloud_rate per second.
-    if (t_received - last_cloud_wall_ < 1.0 / max_cloud_rate_) {
+    if (t_received - last_cloud_wall_ < 1.0 / node_params_.max_cloud_rate) {
       ++clouds_dropped_;
       return;
     }
@@ -310,8 +264,8 @@ class PlannerNode {
     const std::string frame =
         "'" + msg->header.frame_id + "' to '" + frame_id_ + "' at " + std::to_string(msg->header.stamp.toSec()) + " s";
     reject("points", reason == tf2_ros::filter_failure_reasons::OutTheBack
-                         ? "no transform from " + frame + ": older than tf's buffer"
-                         : "no transform from " + frame + ": empty frame_id");
+                               ? "no transform from " + frame + ": older than tf's buffer"
+                               : "no transform from " + frame + ": empty frame_id");
   }
 
   void integrateCloud(const sensor_msgs::PointCloud2& msg, const Eigen::Isometry3d& map_from_sensor,
@@ -349,7 +303,8 @@ class PlannerNode {
   void setGoal(const Pose2D& goal, double tol_xy, double tol_yaw) {
     // The replanner plans inside the tolerance by ~goal_allowance_xy/yaw, so that tracking error on the last steps
     // does not carry a stance planned at the tolerance's edge outside it.
-    replanner_->setGoal(goal, tol_xy > 0.0 ? tol_xy : tolerance_xy_, tol_yaw > 0.0 ? tol_yaw : tolerance_yaw_);
+    replanner_->setGoal(goal, tol_xy > 0.0 ? tol_xy : node_params_.goal_tolerance_xy,
+                        tol_yaw > 0.0 ? tol_yaw : node_params_.goal_tolerance_yaw);
     ROS_INFO("planner: new goal (%.2f, %.2f, %.2f)", goal.x, goal.y, goal.yaw);
     tick("goal changed", wallSeconds(), replan_msgs::PlannerStatus::LATENCY_GOAL);
   }
@@ -435,11 +390,12 @@ class PlannerNode {
   /// them when they disagree with its model; without them it plans from the model. While walking a sole is in the
   /// air at every step: each status is logged the first time only, and counted.
   void updateMeasuredStance() {
-    if (!measured_stance_) return;
+    if (!node_params_.measured_stance) return;
     Footstep l, r;
     std::string why;
-    const SoleLookupStatus st = measuredStanceFromTf(tf_buffer_, frame_id_, sole_frames_, ros::Time::now(),
-                                                     measured_max_age_, measured_params_, &l, &r, &why);
+    const SoleLookupStatus st =
+        measuredStanceFromTf(tf_buffer_, frame_id_, sole_frames_, ros::Time::now(),
+                             node_params_.measured_stance_max_age, measured_params_, &l, &r, &why);
     const uint64_t n = ++measured_counts_[static_cast<size_t>(st)];
     if (st == SoleLookupStatus::kOk) {
       replanner_->setMeasuredStance(l, r);
@@ -584,16 +540,13 @@ class PlannerNode {
   ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_;
   ros::Timer timer_, cells_timer_, search_timer_;
   tf2_ros::Buffer tf_buffer_;
-  bool measured_stance_ = true;
-  double measured_max_age_ = 0.5;  // s
+  PlannerNodeParameters node_params_;
   MeasuredStanceParameters measured_params_;
   std::string sole_frames_[2];
   std::array<uint64_t, 5> measured_counts_{};  // by SoleLookupStatus
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
   std::string robot_name_, cache_dir_, frame_id_;
-  double resolution_ = 0.02, update_rate_ = 5.0, marker_rate_ = 2.0, max_cloud_rate_ = 5.0, teleport_distance_ = 1.0;
-  double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15;
   Eigen::AlignedBox2d floor_;
   Pose2D start_;
   PlannerParameters planner_params_;
@@ -618,7 +571,6 @@ class PlannerNode {
   std::string last_reason_, last_message_;
   double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0;
   uint8_t last_latency_source_ = replan_msgs::PlannerStatus::LATENCY_NONE;
-  bool preempt_searches_ = true;
   ObstacleChangeWatch obstacle_watch_;
   ros::CallbackQueue watch_queue_;
   ros::Subscriber watch_sub_;

@@ -11,6 +11,7 @@
 
 #include "replan_control/control_sample.h"
 #include "replan_control/trajectory_buffer.h"
+#include "replan_core/common/parameter_table.h"
 #include "replan_core/model/robot_config.h"
 
 namespace replan {
@@ -62,7 +63,11 @@ struct ValidatorConfig {
   double rest_sole_height_difference = 0.01;  ///< m, both soles on the same floor at the end
   size_t max_samples = 24001;                 ///< longest trajectory the controller's buffer takes
 
+  /// The ranges of parameterTable(), then frame_id, the rest tolerances against the walking ones, max_samples.
   bool validate(std::string* error) const;
+  /// Name, range, unit and meaning of the numeric fields (not frame_id, max_samples): validate(), the server node's
+  /// reader and docs/PARAMETERS.md.
+  static const ParameterTable<ValidatorConfig>& parameterTable();
 };
 
 /// An incoming trajectory after message conversion.

@@ -20,6 +20,7 @@
 #include "replan_ros/diagnostic_values.h"
 #include "replan_ros/parameter_reader.h"
 #include "replan_ros/ros_log_sink.h"
+#include "replan_server/server_node_parameters.h"
 #include "replan_server/trajectory_gate.h"
 
 using namespace replan;
@@ -44,26 +45,12 @@ class ServerNode {
     ParameterReader p(pnh_);
     const std::string robot_name = p.text("robot", "hrp2c");
     ValidatorConfig c;
-    c.dt = p.number("dt", c.dt, 0.001, 0.05);
     c.frame_id = p.text("frame_id", c.frame_id);
-    c.start_margin_cycles = p.integer("start_margin_cycles", c.start_margin_cycles, 1, 2000);
-    c.continuity_tolerance = p.number("continuity_tolerance", c.continuity_tolerance, 1e-6, 0.5);
-    c.base_continuity_tolerance = p.number("base_continuity_tolerance", c.base_continuity_tolerance, 1e-6, 0.5);
-    c.rest_base_continuity_tolerance =
-        p.number("rest_base_continuity_tolerance", c.rest_base_continuity_tolerance, 1e-6, 5.0);
-    c.base_orientation_continuity_tolerance =
-        p.number("base_orientation_continuity_tolerance", c.base_orientation_continuity_tolerance, 1e-6, 0.5);
-    c.rest_base_orientation_tolerance =
-        p.number("rest_base_orientation_tolerance", c.rest_base_orientation_tolerance, 1e-6, M_PI);
-    c.limit_tolerance = p.number("limit_tolerance", c.limit_tolerance, 0.0, 0.1);
-    c.rest_samples = p.integer("rest_samples", c.rest_samples, 2, 2000);
-    c.rest_joint_velocity = p.number("rest_joint_velocity", c.rest_joint_velocity, 1e-6, 1.0);
-    c.rest_com_velocity = p.number("rest_com_velocity", c.rest_com_velocity, 1e-6, 0.5);
-    c.com_support_margin = p.number("com_support_margin", c.com_support_margin, -0.1, 0.1);
-    c.rest_sole_height_difference = p.number("rest_sole_height_difference", c.rest_sole_height_difference, 1e-6, 0.1);
-    const double buffer_duration = p.number("buffer_duration", 120.0, 1.0, 600.0);
-    c.max_samples = static_cast<size_t>(buffer_duration / c.dt + 0.5) + 1;
-    footstep_marker_height_ = p.number("footstep_marker_height", 0.01, 0.001, 0.2);
+    p.read(ValidatorConfig::parameterTable(), &c);
+    ServerNodeParameters np;
+    p.read(ServerNodeParameters::parameterTable(), &np);
+    c.max_samples = static_cast<size_t>(np.buffer_duration / c.dt + 0.5) + 1;
+    footstep_marker_height_ = np.footstep_marker_height;
     std::string error;
     if (!p.ok() || !c.validate(&error)) {
       ROS_FATAL("server: bad parameters: %s%s", p.errors().c_str(), error.c_str());

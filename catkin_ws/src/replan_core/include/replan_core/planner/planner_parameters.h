@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "replan_core/common/parameter_table.h"
+
 namespace replan {
 
 struct PlannerParameters {
@@ -34,8 +36,10 @@ struct PlannerParameters {
   double crossing_rank_penalty = 0.10;
   uint32_t seed = 1;  ///< RNG seed: the same seed and limits give the same plan
 
-  /// Checks every range; the error names the parameter.
+  /// Checks every range of parameterTable(); the error names the parameter.
   bool validate(std::string* error) const;
+  /// Name, range, unit and meaning of every field: validate(), the planner node's reader and docs/PARAMETERS.md.
+  static const ParameterTable<PlannerParameters>& parameterTable();
 };
 
 }  // namespace replan

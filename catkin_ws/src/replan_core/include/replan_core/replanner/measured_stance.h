@@ -7,15 +7,18 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "replan_core/common/parameter_table.h"
 #include "replan_core/common/pose2d.h"
 
 namespace replan {
 
 /// Bounds of a believable measurement of a robot standing on the floor.
 struct MeasuredStanceParameters {
-  double max_sole_height = 0.03;  ///< m, a sole higher above the floor (z = 0) is not standing on it, (0, 1]
-  double max_sole_tilt = 0.15;    ///< rad, a sole tilted more than this is not flat on the floor, (0, 1.5]
+  double max_sole_height = 0.03;  ///< m, a sole higher above the floor (z = 0) is not standing on it, [0.001, 1]
+  double max_sole_tilt = 0.15;    ///< rad, a sole tilted more than this is not flat on the floor, [0.001, 1.5]
   bool validate(std::string* error) const;
+  /// Name, range, unit and meaning of every field (the planner node reads them as ~measured_<name>).
+  static const ParameterTable<MeasuredStanceParameters>& parameterTable();
 };
 
 enum class MeasuredStanceStatus {

@@ -72,7 +72,11 @@ struct ReplannerParameters {
   /// obstacle slides into the path for a moment the searches give way to its updates; the one that runs to the end
   /// delays the reactions behind it by its budget.
   double max_search_preemption = 1.0;
+  /// The ranges of parameterTable(), then the fields' relations (extend_below and replan_horizon_steps within
+  /// horizon_steps, reanchor_max_xy at least reanchor_xy).
   bool validate(std::string* error) const;
+  /// Name, range, unit and meaning of every field: validate(), the planner node's reader and docs/PARAMETERS.md.
+  static const ParameterTable<ReplannerParameters>& parameterTable();
 };
 
 /// Matches replan_msgs/PlannerStatus states.

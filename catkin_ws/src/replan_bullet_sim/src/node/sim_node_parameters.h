@@ -1,0 +1,46 @@
+// The simulator node's own parameters (pacing and what it publishes), beside the option structs of the simulation
+// library it also reads (MocapOptions as ~mocap/*, DepthCameraOptions as ~camera/*).
+#pragma once
+
+#include "replan_core/common/parameter_table.h"
+
+namespace replan {
+namespace sim {
+
+struct SimNodeParameters {
+  bool lockstep = false;                     ///< publish /clock and wait for the controller's command every 5 ms
+  double lockstep_timeout = 1.0;             ///< wall s to wait for a command before advancing anyway
+  double lockstep_startup_timeout = 30.0;    ///< wall s a connected controller has for its first command
+  double lockstep_speed = 1.0;               ///< at most this times real time; 0 = as fast as the controller answers
+  bool wait_for_start = true;                ///< hold the robot until the start signal
+  bool publish_goal = true;                  ///< the scenario's goal and its changes on goal
+  bool publish_floor_zones = true;           ///< the scenario's floor zones on floor_zones (latched)
+  bool shutdown_on_end = true;               ///< exit 1 s after the run ends
+  bool publish_sole_tf = false;              ///< the soles' frames from the simulation itself
+  double fall_min_waist_height_ratio = 0.6;  ///< of the standing waist height: lower is a fall
+
+  static const ParameterTable<SimNodeParameters>& parameterTable() {
+    using P = SimNodeParameters;
+    using R = ParameterRange;
+    static const ParameterTable<P> table = {
+        {"lockstep", &P::lockstep, R(), "", "publish /clock and wait for the controller's command every 5 ms"},
+        {"lockstep_timeout", &P::lockstep_timeout, R::openClosed(0.0, 60.0), "s",
+         "of wall time to wait for a command before advancing anyway"},
+        {"lockstep_startup_timeout", &P::lockstep_startup_timeout, R::openClosed(0.0, 600.0), "s",
+         "of wall time a connected controller has for its first command"},
+        {"lockstep_speed", &P::lockstep_speed, R::closed(0.0, 100.0), "",
+         "at most this times real time (0: as fast as the controller answers)"},
+        {"wait_for_start", &P::wait_for_start, R(), "", "hold the robot until the start signal"},
+        {"publish_goal", &P::publish_goal, R(), "", "the scenario's goal and its changes on goal"},
+        {"publish_floor_zones", &P::publish_floor_zones, R(), "", "the scenario's floor zones on floor_zones"},
+        {"shutdown_on_end", &P::shutdown_on_end, R(), "", "exit 1 s after the run ends"},
+        {"publish_sole_tf", &P::publish_sole_tf, R(), "", "the soles' frames from the simulation itself"},
+        {"fall/min_waist_height_ratio", &P::fall_min_waist_height_ratio, R::closed(0.0, 2.0), "",
+         "of the standing waist height: a lower waist is a fall"},
+    };
+    return table;
+  }
+};
+
+}  // namespace sim
+}  // namespace replan
