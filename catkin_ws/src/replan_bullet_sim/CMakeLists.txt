@@ -53,4 +53,7 @@ install(TARGETS replan_bullet_sim LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTI
 install(DIRECTORY include/replan_bullet_sim/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 # ---- Tests: test/test_*.cpp -> plain gtest; test/*.test -> rostests of the node. ----
+# The parameter docs' check reads and (REPLAN_WRITE_PARAMETER_DOCS=1) writes docs/PARAMETERS.md.
+set_source_files_properties(test/test_sim_parameter_docs.cpp PROPERTIES COMPILE_DEFINITIONS
+                            REPLAN_PARAMETER_DOCS="${CMAKE_CURRENT_SOURCE_DIR}/../../../docs/PARAMETERS.md")
 replan_add_tests(LINK replan_bullet_sim DEFINITIONS REPLAN_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")

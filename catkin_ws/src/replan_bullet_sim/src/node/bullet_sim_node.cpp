@@ -37,9 +37,11 @@
 #include "replan_bullet_sim/step_pacer.h"
 #include "replan_core/common/logger.h"
 #include "replan_ros/geometry_conversions.h"
+#include "replan_ros/parameter_reader.h"
 #include "replan_ros/ros_log_sink.h"
 
 #include "obstacle_message.h"
+#include "sim_node_parameters.h"
 #include "ros_controller_link.h"
 #include "stack_processes.h"
 
@@ -206,13 +208,9 @@ bool BulletSimNode::readParameters(std::string* error) {
   wo.servo.max_velocity_scale = param(pnh_, "servo/max_velocity_scale", wo.servo.max_velocity_scale);
   wo.servo.extrapolation_horizon = param(pnh_, "servo/extrapolation_horizon", wo.servo.extrapolation_horizon);
 
-  MocapOptions& mo = p.mocap;
-  mo.rate_hz = param(pnh_, "mocap/rate", mo.rate_hz);
-  mo.latency_s = param(pnh_, "mocap/latency", mo.latency_s);
-  mo.position_noise_m = param(pnh_, "mocap/position_noise", mo.position_noise_m);
-  mo.orientation_noise_rad = param(pnh_, "mocap/orientation_noise", mo.orientation_noise_rad);
-  mo.dropout_probability = param(pnh_, "mocap/dropout_probability", mo.dropout_probability);
-  mo.seed = static_cast<uint32_t>(param(pnh_, "mocap/seed", static_cast<int>(mo.seed)));
+  // The tables' parameters: each read with its struct's default and range, logged once.
+  ParameterReader reader(pnh_);
+  reader.read(MocapOptions::parameterTable(), &p.mocap, "mocap/");
 
   // The camera: the scenario may ask for it; the launch argument (a string "", "true" or "false") overrides.
   // Given on the command line (_camera/enabled:=true) it arrives as a bool, from the launch file as a string.
@@ -229,42 +227,29 @@ bool BulletSimNode::readParameters(std::string* error) {
       return false;
     }
   }
-  DepthCameraOptions& co = p.camera;
-  co.width = param(pnh_, "camera/width", co.width);
-  co.height = param(pnh_, "camera/height", co.height);
-  co.horizontal_fov = param(pnh_, "camera/horizontal_fov", co.horizontal_fov);
-  co.vertical_fov = param(pnh_, "camera/vertical_fov", co.vertical_fov);
-  co.max_range = param(pnh_, "camera/max_range", co.max_range);
-  co.min_range = param(pnh_, "camera/min_range", co.min_range);
-  co.rate_hz = param(pnh_, "camera/rate", co.rate_hz);
-  co.include_ground = param(pnh_, "camera/include_ground", co.include_ground);
+  reader.read(DepthCameraOptions::parameterTable(), &p.camera, "camera/");
   p.camera_link = param<std::string>(pnh_, "camera/link", "head_link");
   pnh_.param("camera/offset", p.camera_offset, std::vector<double>{0.1, 0.0, 0.1, 0.0, 0.35, 0.0});
 
-  p.fall_min_waist_height_ratio = param(pnh_, "fall/min_waist_height_ratio", p.fall_min_waist_height_ratio);
-  p.fall_max_tilt = param(pnh_, "fall/max_tilt", p.fall_max_tilt);
-
-  lockstep_ = param(pnh_, "lockstep", false);
-  lockstep_timeout_ = param(pnh_, "lockstep_timeout", lockstep_timeout_);
-  lockstep_speed_ = param(pnh_, "lockstep_speed", lockstep_speed_);
-  lockstep_startup_timeout_ = param(pnh_, "lockstep_startup_timeout", lockstep_startup_timeout_);
-  if (!(lockstep_timeout_ > 0.0 && lockstep_timeout_ <= 60.0)) {
-    *error = "~lockstep_timeout must be in (0, 60] s";
+  SimNodeParameters np;
+  np.fall_min_waist_height_ratio = p.fall_min_waist_height_ratio;
+  np.fall_max_tilt = p.fall_max_tilt;
+  reader.read(SimNodeParameters::parameterTable(), &np);
+  if (!reader.ok()) {
+    *error = "bad parameters: " + reader.errors();
     return false;
   }
-  if (!(lockstep_startup_timeout_ > 0.0 && lockstep_startup_timeout_ <= 600.0)) {
-    *error = "~lockstep_startup_timeout must be in (0, 600] s";
-    return false;
-  }
-  if (!(lockstep_speed_ >= 0.0 && lockstep_speed_ <= 100.0)) {
-    *error = "~lockstep_speed must be in [0, 100] (0 = unpaced)";
-    return false;
-  }
-  wait_for_start_ = param(pnh_, "wait_for_start", wait_for_start_);
-  publish_goal_ = param(pnh_, "publish_goal", publish_goal_);
-  publish_floor_zones_ = param(pnh_, "publish_floor_zones", publish_floor_zones_);
-  shutdown_on_end_ = param(pnh_, "shutdown_on_end", shutdown_on_end_);
-  publish_sole_tf_ = param(pnh_, "publish_sole_tf", publish_sole_tf_);
+  p.fall_min_waist_height_ratio = np.fall_min_waist_height_ratio;
+  p.fall_max_tilt = np.fall_max_tilt;
+  lockstep_ = np.lockstep;
+  lockstep_timeout_ = np.lockstep_timeout;
+  lockstep_speed_ = np.lockstep_speed;
+  lockstep_startup_timeout_ = np.lockstep_startup_timeout;
+  wait_for_start_ = np.wait_for_start;
+  publish_goal_ = np.publish_goal;
+  publish_floor_zones_ = np.publish_floor_zones;
+  shutdown_on_end_ = np.shutdown_on_end;
+  publish_sole_tf_ = np.publish_sole_tf;
   result_path_ = param<std::string>(pnh_, "result_path", "");
   return true;
 }

@@ -2,6 +2,8 @@
 // library it also reads (MocapOptions as ~mocap/*, DepthCameraOptions as ~camera/*).
 #pragma once
 
+#include <cmath>
+
 #include "replan_core/common/parameter_table.h"
 
 namespace replan {
@@ -18,6 +20,7 @@ struct SimNodeParameters {
   bool shutdown_on_end = true;               ///< exit 1 s after the run ends
   bool publish_sole_tf = false;              ///< the soles' frames from the simulation itself
   double fall_min_waist_height_ratio = 0.6;  ///< of the standing waist height: lower is a fall
+  double fall_max_tilt = 0.6;                ///< rad between the base z axis and the vertical: more is a fall
 
   static const ParameterTable<SimNodeParameters>& parameterTable() {
     using P = SimNodeParameters;
@@ -37,6 +40,8 @@ struct SimNodeParameters {
         {"publish_sole_tf", &P::publish_sole_tf, R(), "", "the soles' frames from the simulation itself"},
         {"fall/min_waist_height_ratio", &P::fall_min_waist_height_ratio, R::closed(0.0, 2.0), "",
          "of the standing waist height: a lower waist is a fall"},
+        {"fall/max_tilt", &P::fall_max_tilt, R{0.0, M_PI, true, true}, "rad",
+         "between the base z axis and the vertical: more is a fall"},
     };
     return table;
   }
