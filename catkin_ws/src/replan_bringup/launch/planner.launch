@@ -2,7 +2,7 @@
      Topics (namespace ns, default /replan):
        in:  obstacles_3d (Obstacles3D), points (PointCloud2, in any frame tf connects to the map), goal (Goal),
             /move_base_simple/goal (PoseStamped, rviz 2D Nav Goal), start (StartSignal), controller/state
-            (ControllerState), server/status (ServerStatus), obstacles_2d (FloorZones), /tf and /tf_static
+            (ControllerState), server/status (ServerStatus), floor_zones (FloorZones), /tf and /tf_static
        out: planner/trajectory (LowerBodyTrajectory, to the server), footsteps (Footsteps, latched),
             planner/status (PlannerStatus, latched), planner/swept_volumes and planner/occupied_cells (MarkerArray) -->
 <launch>
@@ -17,7 +17,7 @@
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
   <group ns="$(arg ns)">
-    <node pkg="replan_core" type="planner" name="planner" output="screen" required="$(arg required)"
+    <node pkg="replan_planner" type="planner" name="planner" output="screen" required="$(arg required)"
           launch-prefix="$(arg launch_prefix)">
       <rosparam command="load" file="$(arg config)"/>
       <rosparam if="$(eval extra_config != '')" command="load" file="$(arg extra_config)"/>

@@ -1,6 +1,6 @@
 // The server node: the hub between the planner (irregular rate) and the 200 Hz controller. It validates
-// trajectories (replan_server::TrajectoryGate), relays obstacles and the start signal, keeps the controller's
-// timeline for the planner and draws the visualization flows.
+// trajectories (replan_server::TrajectoryGate) against the controller's timeline (from controller/state, which
+// the planner reads itself), relays obstacles and the start signal and draws the visualization flows.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <replan_msgs/ControllerState.h>
 #include <replan_msgs/FloorZones.h>
@@ -17,8 +17,10 @@
 #include <map>
 
 #include "replan_control/ros/conversions.h"
-#include "replan_control/ros/parameters.h"
-#include "replan_core/node/ros_log_sink.h"
+#include "replan_ros/diagnostic_values.h"
+#include "replan_ros/parameter_reader.h"
+#include "replan_ros/ros_log_sink.h"
+#include "replan_server/server_node_parameters.h"
 #include "replan_server/trajectory_gate.h"
 
 using namespace replan;
@@ -40,29 +42,15 @@ class ServerNode {
  public:
   bool init() {
     installRosLogSink();
-    control::ParameterReader p(pnh_);
+    ParameterReader p(pnh_);
     const std::string robot_name = p.text("robot", "hrp2c");
     ValidatorConfig c;
-    c.dt = p.number("dt", c.dt, 0.001, 0.05);
     c.frame_id = p.text("frame_id", c.frame_id);
-    c.start_margin_cycles = p.integer("start_margin_cycles", c.start_margin_cycles, 1, 2000);
-    c.continuity_tolerance = p.number("continuity_tolerance", c.continuity_tolerance, 1e-6, 0.5);
-    c.base_continuity_tolerance = p.number("base_continuity_tolerance", c.base_continuity_tolerance, 1e-6, 0.5);
-    c.rest_base_continuity_tolerance =
-        p.number("rest_base_continuity_tolerance", c.rest_base_continuity_tolerance, 1e-6, 5.0);
-    c.base_orientation_continuity_tolerance =
-        p.number("base_orientation_continuity_tolerance", c.base_orientation_continuity_tolerance, 1e-6, 0.5);
-    c.rest_base_orientation_tolerance =
-        p.number("rest_base_orientation_tolerance", c.rest_base_orientation_tolerance, 1e-6, M_PI);
-    c.limit_tolerance = p.number("limit_tolerance", c.limit_tolerance, 0.0, 0.1);
-    c.rest_samples = p.integer("rest_samples", c.rest_samples, 2, 2000);
-    c.rest_joint_velocity = p.number("rest_joint_velocity", c.rest_joint_velocity, 1e-6, 1.0);
-    c.rest_com_velocity = p.number("rest_com_velocity", c.rest_com_velocity, 1e-6, 0.5);
-    c.com_support_margin = p.number("com_support_margin", c.com_support_margin, -0.1, 0.1);
-    c.rest_sole_height_difference = p.number("rest_sole_height_difference", c.rest_sole_height_difference, 1e-6, 0.1);
-    const double buffer_duration = p.number("buffer_duration", 120.0, 1.0, 600.0);
-    c.max_samples = static_cast<size_t>(buffer_duration / c.dt + 0.5) + 1;
-    footstep_marker_height_ = p.number("footstep_marker_height", 0.01, 0.001, 0.2);
+    p.read(ValidatorConfig::parameterTable(), &c);
+    ServerNodeParameters np;
+    p.read(ServerNodeParameters::parameterTable(), &np);
+    c.max_samples = static_cast<size_t>(np.buffer_duration / c.dt + 0.5) + 1;
+    footstep_marker_height_ = np.footstep_marker_height;
     std::string error;
     if (!p.ok() || !c.validate(&error)) {
       ROS_FATAL("server: bad parameters: %s%s", p.errors().c_str(), error.c_str());
@@ -80,12 +68,11 @@ class ServerNode {
     status_pub_ = nh_.advertise<replan_msgs::ServerStatus>("server/status", 10, true);
     obstacles_pub_ = nh_.advertise<replan_msgs::Obstacles3D>("obstacles_3d", 10);
     start_pub_ = nh_.advertise<replan_msgs::StartSignal>("start", 10, true);
-    timeline_pub_ = nh_.advertise<replan_msgs::ControllerState>("timeline", 10, true);
     markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("server/markers", 10, true);
     diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
     subs_.push_back(nh_.subscribe("planner/trajectory", 10, &ServerNode::onTrajectory, this));
     subs_.push_back(nh_.subscribe("controller/state", 10, &ServerNode::onControllerState, this));
-    subs_.push_back(nh_.subscribe("localization/obstacles_3d", 10, &ServerNode::onObstacles, this));
+    subs_.push_back(nh_.subscribe("mocap/obstacles_3d", 10, &ServerNode::onObstacles, this));
     subs_.push_back(nh_.subscribe("start_request", 10, &ServerNode::onStartRequest, this));
     subs_.push_back(nh_.subscribe("floor_zones", 10, &ServerNode::onFloorZones, this));
     subs_.push_back(nh_.subscribe("goal", 10, &ServerNode::onGoal, this));
@@ -167,7 +154,6 @@ class ServerNode {
     // Stamps from another host may be skewed; never extrapolate from a stamp in the future.
     state_stamp_ = std::min(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp, ros::Time::now());
     gate_->updateTimeline(t);
-    timeline_pub_.publish(msg);
   }
 
   void onObstacles(const replan_msgs::Obstacles3D::ConstPtr& msg) {
@@ -338,7 +324,7 @@ class ServerNode {
     d.hardware_id = robot_->config.name;
     d.level = gate_->timelineKnown() ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN;
     d.message = gate_->timelineKnown() ? "controller timeline known" : "no controller state received";
-    auto add = [&d](const std::string& key, const std::string& value) { control::addDiagnosticValue(&d, key, value); };
+    auto add = [&d](const std::string& key, const std::string& value) { addDiagnosticValue(&d, key, value); };
     add("accepted", std::to_string(gate_->accepted()));
     add("accepted walks from rest re-anchored", std::to_string(gate_->reanchored()));
     for (int v = 1; v < kNumVerdicts; ++v)
@@ -360,8 +346,7 @@ class ServerNode {
   ros::Time state_stamp_;
   std::map<std::string, uint64_t> rejected_inputs_;
   std::map<std::string, int> marker_counts_;
-  ros::Publisher trajectory_pub_, status_pub_, obstacles_pub_, start_pub_, timeline_pub_, markers_pub_,
-      diagnostics_pub_;
+  ros::Publisher trajectory_pub_, status_pub_, obstacles_pub_, start_pub_, markers_pub_, diagnostics_pub_;
   std::vector<ros::Subscriber> subs_;
   ros::Timer diagnostics_timer_;
 };
