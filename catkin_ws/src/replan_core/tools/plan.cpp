@@ -1,4 +1,4 @@
-// replan_plan: plans a scenario at t = 0 from start to goal and writes DESIGN.md's `plan` result JSON.
+// replan_plan: plans a scenario at t = 0 from start to goal and writes the `plan` result JSON of docs/DESIGN.md ("Result files").
 //
 //   replan_plan SCENE.yaml --json OUT [--seed N] [--budget S] [--improve S] [--cache DIR] [--no-motion-check]
 //

@@ -1,5 +1,5 @@
 /// @file
-/// The `run` result of ../shared/DESIGN.md: what the simulator knows itself (goal reached, fall, contacts, zone
+/// The `run` result of docs/DESIGN.md ("Result files"): what the simulator knows itself (goal reached, fall, contacts, zone
 /// violations, steps, final error) and what it reads from the planner, server and controller status topics.
 #pragma once
 
@@ -35,7 +35,7 @@ struct RunResult {
   std::vector<double> replan_latencies_ms;
   ControllerSummary controller;
   double final_xy_error = 0.0, final_yaw_error = 0.0;
-  // Extras (DESIGN.md allows them).
+  // Extras (docs/DESIGN.md, "Result files", allows them).
   std::string end_reason;  ///< "goal reached", "fell: …", "time limit", "shutdown"
   std::string fall_reason;
   double sim_time_s = 0.0;
@@ -58,7 +58,7 @@ struct RunResult {
 double percentile(std::vector<double> values, double q);
 LatencySummary summarize(const std::vector<double>& values);
 
-/// The JSON document, fields named exactly as in DESIGN.md.
+/// The JSON document, fields named exactly as in docs/DESIGN.md.
 std::string toJson(const RunResult& r);
 /// Writes toJson(r) to `path`; false with the reason.
 bool writeRunResult(const RunResult& r, const std::string& path, std::string* error);

@@ -1,4 +1,4 @@
-// The scenario file contract of DESIGN.md: defaults, scripted motion, and errors naming file, line and key.
+// The scenario file contract of docs/DESIGN.md ("Scenario file"): defaults, scripted motion, and errors naming file, line and key.
 #include <gtest/gtest.h>
 
 #include <fstream>

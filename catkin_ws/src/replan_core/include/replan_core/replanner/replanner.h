@@ -3,7 +3,7 @@
 /// may still change whenever the world or the goal changes, replans from the first uncommitted step within the time
 /// the commit horizon leaves, splices the new steps into φⁿ through the gait module and emits φⁿ⁺¹.
 ///
-/// Commit horizon (DESIGN.md): the step being executed and the next one are committed; replanning starts at the
+/// Commit horizon (docs/DESIGN.md, "Timeline and trajectory replacement"): the step being executed and the next one are committed; replanning starts at the
 /// first uncommitted step u, and the splice index k0 lies between the lift-off of step u − 1 and that of step u.
 /// No plan in time (or an invalid goal) gives a stop: feet together after the committed steps, before the first
 /// invalid one. A trajectory whose steps fail the replanner's own step check is never emitted.

@@ -1,5 +1,5 @@
 /// @file
-/// The scenario file (DESIGN.md "Scenario file"): one walking task in one world, read by the planner CLI,
+/// The scenario file (docs/DESIGN.md, "Scenario file"): one walking task in one world, read by the planner CLI,
 /// the simulator and the tests alike.
 #pragma once
 
@@ -50,7 +50,7 @@ struct GoalChange {
   Pose2D goal;
 };
 
-/// Which sensors feed the map. Not in DESIGN.md's example; optional, defaults shown.
+/// Which sensors feed the map. Optional, defaults shown (docs/DESIGN.md, "Scenario file").
 struct ScenarioSensors {
   bool motion_capture = true;  ///< tracked obstacles' poses and shapes reach the planner
   bool depth_camera = false;   ///< the head camera's point cloud reaches the planner

@@ -9,7 +9,7 @@
 
 namespace replan {
 
-/// Which part of a step a piece belongs to (the half-step split of DESIGN.md).
+/// Which part of a step a piece belongs to (the half-step split, docs/DESIGN.md "Swept volumes").
 enum class StepPhase : uint8_t {
   kUp = 0,    ///< lift-off to swing apex; depends on the pose the previous action left the feet in
   kDown = 1,  ///< apex to touch-down and the double support after; depends on the action
