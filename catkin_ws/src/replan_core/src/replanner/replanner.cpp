@@ -124,9 +124,6 @@ void Replanner::setStance(const Footstep& left, const Footstep& right) {
   current_.reset();
   previous_.reset();
   accepted_.reset();
-  actions_.clear();
-  pending_.clear();
-  current_is_stop_ = false;
 }
 
 void Replanner::setMeasuredStance(const Footstep& left, const Footstep& right) {
@@ -175,7 +172,7 @@ void Replanner::setGoal(const Pose2D& goal, double tolerance_xy, double toleranc
   goal_ = goal;
   tolerance_xy_ = tolerance_xy;
   tolerance_yaw_ = tolerance_yaw;
-  ++goal_version_;
+  plan_goal_anew_ = true;
 }
 
 void Replanner::plannedTolerance(PlanRequest* request) const {
@@ -194,12 +191,22 @@ PlannerParameters Replanner::queryParameters(double budget, ReplanOutcome* out) 
 
 void Replanner::clearGoal() {
   goal_.reset();
-  ++goal_version_;
+  plan_goal_anew_ = true;
+}
+
+const std::vector<int>& Replanner::actions() const {
+  static const std::vector<int> kNone;
+  return current_ ? current_->actions : kNone;
+}
+
+const std::vector<PlannedStep>& Replanner::pending() const {
+  static const std::vector<PlannedStep> kNone;
+  return current_ ? current_->pending : kNone;
 }
 
 int Replanner::stepInProgress(int64_t k) const {
   if (!current_) return 0;
-  const auto& timing = current_->timing;
+  const auto& timing = current_->trajectory.timing;
   int i = 0;
   while (i < static_cast<int>(timing.size()) && timing[i].swing_end <= k) ++i;
   return i;
@@ -207,22 +214,23 @@ int Replanner::stepInProgress(int64_t k) const {
 
 int Replanner::firstUncommitted(int64_t k) const {
   if (!current_) return 0;
-  return std::min(stepInProgress(k) + params_.committed_steps, static_cast<int>(current_->timing.size()));
+  return std::min(stepInProgress(k) + params_.committed_steps, static_cast<int>(current_->trajectory.timing.size()));
 }
 
 int Replanner::plannedStepCount() const {
-  return current_ ? static_cast<int>(current_->timing.size() + pending_.size()) : 0;
+  return current_ ? static_cast<int>(current_->trajectory.timing.size() + current_->pending.size()) : 0;
 }
 
 PlannedStep Replanner::plannedStep(int j) const {
-  const int n = static_cast<int>(current_->timing.size());
-  if (j < n) return {current_->footsteps[static_cast<size_t>(j) + 2], actions_[static_cast<size_t>(j)]};
-  return pending_[static_cast<size_t>(j - n)];
+  const int n = static_cast<int>(current_->trajectory.timing.size());
+  if (j < n)
+    return {current_->trajectory.footsteps[static_cast<size_t>(j) + 2], current_->actions[static_cast<size_t>(j)]};
+  return current_->pending[static_cast<size_t>(j - n)];
 }
 
 Replanner::Stance Replanner::stanceBefore(int step) const {
   Stance s;
-  const auto& f = current_->footsteps;
+  const auto& f = current_->trajectory.footsteps;
   s.left = f[0];
   s.right = f[1];
   for (int j = 0; j < step; ++j) {
@@ -320,70 +328,57 @@ GaitStatus Replanner::walkHorizon(const std::vector<PlannedStep>& steps, int hor
   return g;
 }
 
-bool Replanner::emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, std::vector<PlannedStep>&& pending, bool stop,
+void Replanner::emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, std::vector<PlannedStep>&& pending, bool stop,
                      ReplanOutcome* out) {
   previous_ = std::move(current_);
-  previous_actions_ = std::move(actions_);
-  previous_pending_ = std::move(pending_);
-  previous_id_ = id_;
-  current_ = std::move(t);
-  actions_ = std::move(actions);
-  pending_ = std::move(pending);
-  ++id_;
-  current_is_stop_ = stop;
+  current_ = EmittedPlan{std::move(t), std::move(actions), std::move(pending), ++last_id_, stop};
   out->emitted = true;
   out->stop = stop;
-  out->id = id_;
-  return true;
+  out->id = last_id_;
+}
+
+void Replanner::recordQuery(const PlanResult& plan, ReplanOutcome* out) {
+  out->replanned = true;
+  ++replans_;
+  out->plan_status = plan.status;
+  out->planning_ms += plan.planning_time_ms;
+  out->plan_iterations += plan.iterations;
+  out->plan_step_checks += plan.step_checks;
 }
 
 void Replanner::accepted(uint32_t id) {
-  if (id == id_ && current_) {
+  if (current_ && id == current_->id) {
     accepted_ = current_;
-    accepted_actions_ = actions_;
-    accepted_pending_ = pending_;
-    accepted_is_stop_ = current_is_stop_;
-  } else if (id == previous_id_ && previous_) {
+  } else if (previous_ && id == previous_->id) {
     accepted_ = previous_;
-    accepted_actions_ = previous_actions_;
-    accepted_pending_ = previous_pending_;
-    accepted_is_stop_ = false;
+    accepted_->stop = false;  // a previous plan accepted late counts as a walk, even a stop
   }
 }
 
 void Replanner::rejected(uint32_t id) {
-  if (id != id_) return;
+  if (id != last_id_) return;
   if (accepted_) {
-    // The controller still plays the last accepted trajectory: make it ours again. Ids keep increasing.
+    // The controller still plays the last accepted plan: make it ours again. Ids keep increasing.
     current_ = accepted_;
-    actions_ = accepted_actions_;
-    pending_ = accepted_pending_;
-    current_is_stop_ = accepted_is_stop_;
   } else {
     // Nothing of this walk was accepted: the robot still stands at the stance. Plan again from there.
     current_.reset();
-    actions_.clear();
-    pending_.clear();
-    current_is_stop_ = false;
   }
   previous_.reset();
-  plan_goal_version_ = 0;  // whatever we planned did not happen: retry
+  plan_goal_anew_ = true;  // whatever we planned did not happen
 }
 
 void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanOutcome* out) {
-  const double dt = current_->dt;
-  const int n = static_cast<int>(current_->timing.size());
-  if (u >= n || (current_is_stop_ && (invalid < 0 || invalid >= n))) {
+  const int n = static_cast<int>(current_->trajectory.timing.size());
+  if (u >= n || (current_->stop && (invalid < 0 || invalid >= n))) {
     // Nothing left to walk, or already stopping on valid steps: the current trajectory ends at rest by itself.
     // Steps beyond it are not walked.
-    pending_.clear();
+    current_->pending.clear();
     state_ = ReplannerState::kStopping;
     return;
   }
-  const auto& timing = current_->timing;
-  const int64_t k_emit = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / dt));
-  const int64_t k0 = std::max(k_emit, u > 0 ? timing[u - 1].swing_begin + 1 : current_->start_index);
-  if (k0 > timing[u].swing_begin) {
+  const int64_t k0 = spliceStart(k_now, t0, u);
+  if (k0 > current_->trajectory.timing[u].swing_begin) {
     out->message += "; too late for a stop before step " + std::to_string(u);
     state_ = ReplannerState::kStopping;
     return;
@@ -422,7 +417,7 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanO
     LowerBodyTrajectory stop;
     std::string error;
     const double t_gait = clock_();
-    const GaitStatus g = generator_->splice(*current_, k0, feet, &stop, &error);
+    const GaitStatus g = generator_->splice(current_->trajectory, k0, feet, &stop, &error);
     out->splice_ms += 1e3 * elapsed(t_gait);
     if (g != GaitStatus::kOk || stop.timing.size() < static_cast<size_t>(u + keep)) {
       why = g != GaitStatus::kOk ? "stop failed: " + error : "stop kept an unexpected number of steps";
@@ -439,7 +434,7 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanO
       why = "the stop's closing step collides: not sent";
       continue;
     }
-    std::vector<int> actions(actions_.begin(), actions_.begin() + u);
+    std::vector<int> actions(current_->actions.begin(), current_->actions.begin() + u);
     for (const PlannedStep& p : walked) actions.push_back(p.action);
     emit(std::move(stop), std::move(actions), {}, true, out);
     state_ = ReplannerState::kStopping;
@@ -452,252 +447,283 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanO
 ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
   const double t0 = clock_();
   ReplanOutcome out;
-  auto finish = [&]() {
-    out.total_ms = 1e3 * elapsed(t0);
-    return out;
-  };
   if (!goal_) {
     if (!current_) state_ = ReplannerState::kIdle;
-    return finish();
+  } else {
+    const bool walk_ended = current_ && walkEnded(k_now);
+    if (walk_ended && endWalk(&out)) {
+      // Goal reached: nothing to plan.
+    } else if (!current_) {
+      planFromRest(k_now, t0, trigger, walk_ended, &out);
+    } else {
+      updateWalk(k_now, t0, trigger, &out);
+    }
   }
+  out.total_ms = 1e3 * elapsed(t0);
+  return out;
+}
+
+bool Replanner::walkEnded(int64_t k) const {
+  const LowerBodyTrajectory& t = current_->trajectory;
   const double dt = generator_->parameters().dt;
-  const bool goal_changed = goal_version_ != plan_goal_version_;
+  return stepInProgress(k) >= static_cast<int>(t.timing.size()) &&
+         k + static_cast<int64_t>(std::ceil(params_.server_margin / dt)) >= t.endIndex() - 1;
+}
 
-  bool reanchor_tried = false;
-  // A finished walk: the robot stands (or settles) at the final stance.
-  if (current_ && stepInProgress(k_now) >= static_cast<int>(current_->timing.size()) &&
-      k_now + static_cast<int64_t>(std::ceil(params_.server_margin / dt)) >= current_->endIndex() - 1) {
-    const Stance s = stanceBefore(static_cast<int>(current_->timing.size()));
-    const bool was_stop = current_is_stop_;
-    setStance(s.left, s.right);
-    // Reached or not, judged from where the robot really stands.
-    reanchor(&out);
-    reanchor_tried = true;
-    if (!goal_changed && !was_stop && goalReachedFrom(stance_left_, stance_right_)) {
-      state_ = ReplannerState::kGoalReached;
-      return finish();
-    }
-  }
-  if (!current_) {
-    // From rest: plan from the feet as measured when they disagree with the model (done above for a finished walk).
-    const bool reanchored = reanchor_tried ? out.reanchored : reanchor(&out);
-    if (!goal_changed && state_ == ReplannerState::kGoalReached &&
-        (!reanchored || goalReachedFrom(stance_left_, stance_right_))) {
-      return finish();
-    }
-    // From standing: the whole budget is ours, the robot waits.
-    PlanRequest req;
-    req.left = stance_left_;
-    req.right = stance_right_;
-    req.goal = *goal_;
-    plannedTolerance(&req);
-    const PlannerParameters pp = queryParameters(std::min(planner_params_.time_budget, params_.max_budget), &out);
-    out.budget_ms = 1e3 * pp.time_budget;
-    const std::string why = trigger.empty() ? "new goal" : trigger;
-    out.reason = reanchored ? out.reason + "; " + (goal_changed ? why : "correction walk") : why;
-    out.first_uncommitted = 0;
-    const PlanResult plan = FootstepPlanner(checker_, pp).plan(req);
-    out.replanned = true;
-    ++replans_;
-    out.plan_status = plan.status;
-    out.planning_ms = plan.planning_time_ms;
-    out.plan_iterations = plan.iterations;
-    out.plan_step_checks = plan.step_checks;
-    plan_goal_version_ = goal_version_;
-    if (plan.status == PlanStatus::kAlreadyAtGoal) {
-      state_ = ReplannerState::kGoalReached;
-      return finish();
-    }
-    if (plan.status != PlanStatus::kSolved) {
-      ++failures_;
-      out.message = planFailure(plan);
-      state_ = ReplannerState::kFailed;
-      plan_goal_version_ = goal_version_ - 1;  // keep trying on later updates
-      return finish();
-    }
-    Stance s;
-    s.left = stance_left_;
-    s.right = stance_right_;
-    if (!stepsValid(s, plan.steps)) {
-      ++own_check_rejections_;
-      out.message = kOwnCheckCollides;
-      state_ = ReplannerState::kFailed;
-      plan_goal_version_ = goal_version_ - 1;
-      return finish();
-    }
-    WalkState initial = generator_->standingState(feetCentre(stance_left_, stance_right_));
-    initial.feet[0] = stance_left_.pose;
-    initial.feet[1] = stance_right_.pose;
-    std::vector<int> actions;
-    std::vector<PlannedStep> pending;
-    const int64_t k0 = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / dt));
-    LowerBodyTrajectory t;
-    std::string error;
-    const double t_gait = clock_();
-    const GaitStatus g = walkHorizon(
-        plan.steps, params_.horizon_steps,
-        [&](const std::vector<Footstep>& feet, LowerBodyTrajectory* out_t, std::string* e) {
-          return generator_->generate(initial, feet, k0, out_t, e);
-        },
-        &t, &actions, &pending, &error);
-    out.splice_ms = 1e3 * elapsed(t_gait);
-    if (g != GaitStatus::kOk) {
-      ++failures_;
-      out.message = "gait: " + error;
-      state_ = ReplannerState::kFailed;
-      plan_goal_version_ = goal_version_ - 1;
-      return finish();
-    }
-    emit(std::move(t), std::move(actions), std::move(pending), false, &out);
-    state_ = ReplannerState::kExecuting;
-    return finish();
-  }
+bool Replanner::endWalk(ReplanOutcome* out) {
+  const Stance s = stanceBefore(static_cast<int>(current_->trajectory.timing.size()));
+  const bool was_stop = current_->stop;
+  setStance(s.left, s.right);
+  // Reached or not, judged from where the robot really stands.
+  reanchor(out);
+  if (plan_goal_anew_ || was_stop || !goalReachedFrom(stance_left_, stance_right_)) return false;
+  state_ = ReplannerState::kGoalReached;
+  return true;
+}
 
-  // Walking: revalidate what may still change.
-  const int n = static_cast<int>(current_->timing.size());
+void Replanner::planFromRest(int64_t k_now, double t0, const std::string& trigger, bool reanchor_tried,
+                             ReplanOutcome* out) {
+  // From rest: plan from the feet as measured when they disagree with the model (done by endWalk for a finished
+  // walk).
+  const bool reanchored = reanchor_tried ? out->reanchored : reanchor(out);
+  if (!plan_goal_anew_ && state_ == ReplannerState::kGoalReached &&
+      (!reanchored || goalReachedFrom(stance_left_, stance_right_))) {
+    return;
+  }
+  // From standing: the whole budget is ours, the robot waits.
+  PlanRequest req;
+  req.left = stance_left_;
+  req.right = stance_right_;
+  req.goal = *goal_;
+  plannedTolerance(&req);
+  const PlannerParameters pp = queryParameters(std::min(planner_params_.time_budget, params_.max_budget), out);
+  out->budget_ms = 1e3 * pp.time_budget;
+  const std::string why = trigger.empty() ? "new goal" : trigger;
+  out->reason = reanchored ? out->reason + "; " + (plan_goal_anew_ ? why : "correction walk") : why;
+  out->first_uncommitted = 0;
+  const PlanResult plan = FootstepPlanner(checker_, pp).plan(req);
+  recordQuery(plan, out);
+  if (plan.status == PlanStatus::kAlreadyAtGoal) {
+    plan_goal_anew_ = false;
+    state_ = ReplannerState::kGoalReached;
+    return;
+  }
+  if (plan.status != PlanStatus::kSolved) {
+    ++failures_;
+    out->message = planFailure(plan);
+  } else if (!stepsValid(Stance{stance_left_, stance_right_}, plan.steps)) {
+    ++own_check_rejections_;
+    out->message = kOwnCheckCollides;
+  } else {
+    startWalk(k_now, t0, plan, out);
+    return;
+  }
+  state_ = ReplannerState::kFailed;
+  plan_goal_anew_ = true;  // keep trying on later updates
+}
+
+void Replanner::startWalk(int64_t k_now, double t0, const PlanResult& plan, ReplanOutcome* out) {
+  WalkState initial = generator_->standingState(feetCentre(stance_left_, stance_right_));
+  initial.feet[0] = stance_left_.pose;
+  initial.feet[1] = stance_right_.pose;
+  std::vector<int> actions;
+  std::vector<PlannedStep> pending;
+  const double dt = generator_->parameters().dt;
+  const int64_t k0 = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / dt));
+  LowerBodyTrajectory t;
+  std::string error;
+  const double t_gait = clock_();
+  const GaitStatus g = walkHorizon(
+      plan.steps, params_.horizon_steps,
+      [&](const std::vector<Footstep>& feet, LowerBodyTrajectory* out_t, std::string* e) {
+        return generator_->generate(initial, feet, k0, out_t, e);
+      },
+      &t, &actions, &pending, &error);
+  out->splice_ms = 1e3 * elapsed(t_gait);
+  if (g != GaitStatus::kOk) {
+    ++failures_;
+    out->message = "gait: " + error;
+    state_ = ReplannerState::kFailed;
+    plan_goal_anew_ = true;  // keep trying on later updates
+    return;
+  }
+  emit(std::move(t), std::move(actions), std::move(pending), false, out);
+  plan_goal_anew_ = false;
+  state_ = ReplannerState::kExecuting;
+}
+
+void Replanner::updateWalk(int64_t k_now, double t0, const std::string& trigger, ReplanOutcome* out) {
+  // Revalidate what may still change.
+  const int n = static_cast<int>(current_->trajectory.timing.size());
   const int u = firstUncommitted(k_now);
-  out.first_uncommitted = u;
+  out->first_uncommitted = u;
   StepStatus why = StepStatus::kValid;
   const int invalid = firstInvalid(u, &why);
-  out.invalid_step = invalid;
-  const bool retry = state_ == ReplannerState::kStopping || state_ == ReplannerState::kFailed;
-  const bool need = invalid >= 0 || goal_changed || retry;
-  // The gait horizon runs short: walk on into the pending steps (no planning, they were just revalidated).
-  const bool extend = !need && !pending_.empty() && !current_is_stop_ && n - u < params_.extend_below;
-  const bool improve = !need && !extend && u < n && clock_() - last_improvement_ >= params_.improvement_period &&
-                       params_.improvement_budget > 0.0;
-  if (!need && !improve && !extend) return finish();
-  if (extend) {
-    out.reason = "walking on: " + std::to_string(pending_.size()) + " pending steps";
-    std::vector<PlannedStep> rest;
-    for (int j = u; j < plannedStepCount(); ++j) rest.push_back(plannedStep(j));
-    spliceFrom(k_now, t0, u, std::move(rest), false, params_.horizon_steps, -1, &out);
-    return finish();
+  out->invalid_step = invalid;
+  const bool after_failure = state_ == ReplannerState::kStopping || state_ == ReplannerState::kFailed;
+  if (invalid >= 0 || plan_goal_anew_ || after_failure) {
+    replanWalk(k_now, t0, u, invalid, why, trigger, after_failure, out);
+  } else if (!current_->pending.empty() && !current_->stop && n - u < params_.extend_below) {
+    // The gait horizon runs short: walk on into the pending steps (no planning, they were just revalidated).
+    walkOn(k_now, t0, u, out);
+  } else if (u < n && clock_() - last_improvement_ >= params_.improvement_period && params_.improvement_budget > 0.0) {
+    improveWalk(k_now, t0, u, out);
   }
-  if (invalid >= 0) {
-    out.reason = "step " + std::to_string(invalid) + " now " + toString(why);
-    if (!trigger.empty()) out.reason = trigger + ": " + out.reason;
-  } else if (goal_changed) {
-    out.reason = "goal changed";
-  } else if (retry) {
-    out.reason = "retry after failure";
-  } else {
-    out.reason = "looking for a shorter plan";
-  }
+}
 
-  const auto& timing = current_->timing;
-  const int64_t k_limit = u < n ? timing[u].swing_begin : current_->endIndex() - 1;
-  auto budgetLeft = [&]() {
-    const double b = (k_limit - k_now) * dt - params_.server_margin - params_.generation_reserve - elapsed(t0);
-    return std::min({b, params_.max_budget, improve ? params_.improvement_budget : 1e9});
-  };
-  double budget = budgetLeft();
+void Replanner::replanWalk(int64_t k_now, double t0, int u, int invalid, StepStatus why, const std::string& trigger,
+                           bool after_failure, ReplanOutcome* out) {
+  if (invalid >= 0) {
+    out->reason = "step " + std::to_string(invalid) + " now " + toString(why);
+    if (!trigger.empty()) out->reason = trigger + ": " + out->reason;
+  } else if (plan_goal_anew_) {
+    out->reason = "goal changed";
+  } else {
+    out->reason = "retry after failure";
+  }
+  double budget = budgetLeft(k_now, t0, u, 1e9);
   // A step became invalid: a short first query answers most cases at once. When it finds nothing, a stop goes out
   // within the reaction time and the next update() searches on with the whole budget.
   const bool reaction = invalid >= 0 && params_.reaction_budget > 0.0 && budget > params_.reaction_budget;
   if (reaction) budget = params_.reaction_budget;
-  out.budget_ms = 1e3 * budget;
-  // Neither query answers a change: an update waiting behind it may end it. A search on runs to the end now and
-  // then, or something that never stops moving would keep the robot standing.
-  const bool searching_on = retry && invalid < 0 && !goal_changed;
-  const bool search_on_preemptible =
-      params_.max_search_preemption > 0.0 &&
-      (preempted_in_row_ == 0 || clock_() - preempted_since_ < params_.max_search_preemption);
-  const bool preemptible = preemption_ && (improve || (searching_on && search_on_preemptible));
+  out->budget_ms = 1e3 * budget;
+  // A search on answers no change: an update waiting behind it may end it, but not always (searchOnPreemptible).
+  const bool searching_on = after_failure && invalid < 0 && !plan_goal_anew_;
+  const bool preemptible = preemption_ && searching_on && searchOnPreemptible();
   const Stance stance = stanceBefore(u);
   if (budget < kMinBudget) {
-    out.message = "no time left before step " + std::to_string(u);
-    if (need) {
-      ++failures_;
-      stopOrKeep(k_now, t0, u, invalid, &out);
-    }
-    return finish();
+    out->message = "no time left before step " + std::to_string(u);
+    ++failures_;
+    stopOrKeep(k_now, t0, u, invalid, out);
+    return;
   }
-  auto query = [&](double b) {
-    PlannerParameters pp = queryParameters(b, &out);
-    pp.improvement_time = improve ? b : std::min(pp.improvement_time, b);
-    if (improve) last_improvement_ = clock_();
-    const FootstepPlanner planner(checker_, pp);
-    const PlanRequest request = requestFrom(stance, u > 0);
-    const PlanResult r = preemptible ? planner.plan(request, ompl::base::PlannerTerminationCondition(preemption_))
-                                     : planner.plan(request);
-    out.replanned = true;
-    ++replans_;
-    out.plan_status = r.status;
-    out.planning_ms += r.planning_time_ms;
-    out.plan_iterations += r.iterations;
-    out.plan_step_checks += r.step_checks;
-    return r;
-  };
-  PlanResult plan = query(budget);
-  out.preempted = preemptible && preemption_();
-  if (out.preempted) ++preemptions_;
+  PlanResult plan = queryFrom(stance, u, budget, false, preemptible, out);
+  out->preempted = preemptible && preemption_();
+  if (out->preempted) ++preemptions_;
   if (searching_on) {
-    if (out.preempted && plan.status != PlanStatus::kSolved) {
+    if (out->preempted && plan.status != PlanStatus::kSolved) {
       if (preempted_in_row_++ == 0) preempted_since_ = t0;
-      out.message =
+      out->message =
           "searching on: preempted by an environment update (" + std::to_string(preempted_in_row_) + " in a row)";
-      out.search_pending = true;
-      return finish();
+      out->search_pending = true;
+      return;
     }
     preempted_in_row_ = 0;
   }
-  if (improve) {
-    // Preempted, a shorter plan found is dropped too: its splice would delay the waiting update, which may
-    // invalidate it, and the next search for a shorter plan comes soon.
-    if (plan.status != PlanStatus::kSolved || out.preempted ||
-        plan.cost > params_.shorter_plan_ratio * remainingCost(u)) {
-      out.reason.clear();  // nothing better: nothing happened
-      return finish();
-    }
-    out.reason = "shorter plan found";
-  }
   if (reaction && plan.status == PlanStatus::kTimeout) {
-    stopOrKeep(k_now, t0, u, invalid, &out);
-    if (out.emitted) {
-      out.message =
+    stopOrKeep(k_now, t0, u, invalid, out);
+    if (out->emitted) {
+      out->message =
           "no plan within the reaction budget: stop before step " + std::to_string(invalid) + ", searching on";
-      out.search_pending = true;
-      return finish();
+      out->search_pending = true;
+      return;
     }
     // No stop could go out (too late, or the gait or the check refused it): the invalid step is still in the
     // trajectory, so search on now with the whole budget, as without a reaction.
-    const double rest = budgetLeft();
+    const double rest = budgetLeft(k_now, t0, u, 1e9);
     if (rest >= kMinBudget) {
-      out.budget_ms += 1e3 * rest;
-      plan = query(rest);
+      out->budget_ms += 1e3 * rest;
+      plan = queryFrom(stance, u, rest, false, preemptible, out);
     }
   }
   if (plan.status != PlanStatus::kSolved) {
     ++failures_;
-    out.message = planFailure(plan);
-    if (goal_changed) plan_goal_version_ = goal_version_;
-    stopOrKeep(k_now, t0, u, invalid, &out);
+    out->message = planFailure(plan);
+    plan_goal_anew_ = false;  // answered: the stop's state carries the retry
+    stopOrKeep(k_now, t0, u, invalid, out);
     if (plan.status == PlanStatus::kGoalInvalid || plan.status == PlanStatus::kGoalOutsideMap ||
         plan.status == PlanStatus::kInvalidInput) {
       state_ = ReplannerState::kFailed;
     }
-    return finish();
+    return;
   }
+  takePlan(k_now, t0, u, invalid, stance, plan, out);
+}
+
+void Replanner::walkOn(int64_t k_now, double t0, int u, ReplanOutcome* out) {
+  out->reason = "walking on: " + std::to_string(current_->pending.size()) + " pending steps";
+  std::vector<PlannedStep> rest;
+  for (int j = u; j < plannedStepCount(); ++j) rest.push_back(plannedStep(j));
+  spliceFrom(k_now, t0, u, std::move(rest), false, params_.horizon_steps, -1, out);
+}
+
+void Replanner::improveWalk(int64_t k_now, double t0, int u, ReplanOutcome* out) {
+  out->reason = "looking for a shorter plan";
+  const double budget = budgetLeft(k_now, t0, u, params_.improvement_budget);
+  out->budget_ms = 1e3 * budget;
+  // Optional: an update waiting behind it may end it.
+  const bool preemptible = static_cast<bool>(preemption_);
+  const Stance stance = stanceBefore(u);
+  if (budget < kMinBudget) {
+    out->message = "no time left before step " + std::to_string(u);
+    return;
+  }
+  const PlanResult plan = queryFrom(stance, u, budget, true, preemptible, out);
+  out->preempted = preemptible && preemption_();
+  if (out->preempted) ++preemptions_;
+  // Preempted, a shorter plan found is dropped too: its splice would delay the waiting update, which may
+  // invalidate it, and the next search for a shorter plan comes soon.
+  if (plan.status != PlanStatus::kSolved || out->preempted ||
+      plan.cost > params_.shorter_plan_ratio * remainingCost(u)) {
+    out->reason.clear();  // nothing better: nothing happened
+    return;
+  }
+  out->reason = "shorter plan found";
+  takePlan(k_now, t0, u, -1, stance, plan, out);
+}
+
+double Replanner::budgetLeft(int64_t k_now, double t0, int u, double cap) const {
+  const double dt = generator_->parameters().dt;
+  const double b = (spliceLimit(u) - k_now) * dt - params_.server_margin - params_.generation_reserve - elapsed(t0);
+  return std::min({b, params_.max_budget, cap});
+}
+
+int64_t Replanner::spliceLimit(int u) const {
+  const LowerBodyTrajectory& t = current_->trajectory;
+  return u < static_cast<int>(t.timing.size()) ? t.timing[u].swing_begin : t.endIndex() - 1;
+}
+
+int64_t Replanner::spliceStart(int64_t k_now, double t0, int u) const {
+  const LowerBodyTrajectory& t = current_->trajectory;
+  const int64_t k_emit = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / t.dt));
+  return std::max(k_emit, u > 0 ? t.timing[u - 1].swing_begin + 1 : t.start_index);
+}
+
+bool Replanner::searchOnPreemptible() const {
+  // Now and then a search on runs to its end, or something that never stops moving would keep the robot standing.
+  return params_.max_search_preemption > 0.0 &&
+         (preempted_in_row_ == 0 || clock_() - preempted_since_ < params_.max_search_preemption);
+}
+
+PlanResult Replanner::queryFrom(const Stance& stance, int u, double budget, bool improvement, bool preemptible,
+                                ReplanOutcome* out) {
+  PlannerParameters pp = queryParameters(budget, out);
+  pp.improvement_time = improvement ? budget : std::min(pp.improvement_time, budget);
+  if (improvement) last_improvement_ = clock_();
+  const FootstepPlanner planner(checker_, pp);
+  const PlanRequest request = requestFrom(stance, u > 0);
+  const PlanResult r =
+      preemptible ? planner.plan(request, ompl::base::PlannerTerminationCondition(preemption_)) : planner.plan(request);
+  recordQuery(r, out);
+  return r;
+}
+
+void Replanner::takePlan(int64_t k_now, double t0, int u, int invalid, const Stance& stance, const PlanResult& plan,
+                         ReplanOutcome* out) {
   if (!stepsValid(stance, plan.steps)) {
     ++own_check_rejections_;
-    out.message = kOwnCheckCollides;
-    stopOrKeep(k_now, t0, u, invalid, &out);
-    return finish();
+    out->message = kOwnCheckCollides;
+    stopOrKeep(k_now, t0, u, invalid, out);
+    return;
   }
-  if (spliceFrom(k_now, t0, u, plan.steps, true, replanHorizon(), invalid, &out)) plan_goal_version_ = goal_version_;
-  return finish();
+  if (spliceFrom(k_now, t0, u, plan.steps, true, replanHorizon(), invalid, out)) plan_goal_anew_ = false;
 }
 
 bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedStep> steps, bool stop_on_failure,
                            int horizon, int invalid, ReplanOutcome* out) {
-  const double dt = current_->dt;
-  const auto& timing = current_->timing;
-  const int n = static_cast<int>(timing.size());
-  const int64_t k_limit = u < n ? timing[u].swing_begin : current_->endIndex() - 1;
-  const int64_t k_emit = k_now + static_cast<int64_t>(std::ceil((elapsed(t0) + params_.server_margin) / dt));
-  const int64_t k0 = std::max(k_emit, u > 0 ? timing[u - 1].swing_begin + 1 : current_->start_index);
-  if (k0 > k_limit || !current_->contains(k0)) {
+  const int64_t k_limit = spliceLimit(u);
+  const int64_t k0 = spliceStart(k_now, t0, u);
+  if (k0 > k_limit || !current_->trajectory.contains(k0)) {
     out->message = "plan found too late for step " + std::to_string(u);
     // Walking on can wait for the next step: the trajectory ends at rest by itself.
     if (!stop_on_failure) return false;
@@ -713,11 +739,11 @@ bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedS
   const GaitStatus g = walkHorizon(
       steps, horizon,
       [&](const std::vector<Footstep>& feet, LowerBodyTrajectory* out_t, std::string* e) {
-        return generator_->splice(*current_, k0, feet, out_t, e);
+        return generator_->splice(current_->trajectory, k0, feet, out_t, e);
       },
       &t, &walked, &pending, &error);
   out->splice_ms = 1e3 * elapsed(t_gait);
-  std::vector<int> actions(actions_.begin(), actions_.begin() + u);
+  std::vector<int> actions(current_->actions.begin(), current_->actions.begin() + u);
   actions.insert(actions.end(), walked.begin(), walked.end());
   if (g != GaitStatus::kOk || t.timing.size() != actions.size()) {
     ++failures_;
@@ -726,7 +752,7 @@ bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedS
       stopOrKeep(k_now, t0, u, invalid, out);
     } else {
       // The pending steps cannot be walked from here: stop at the trajectory's end and plan again.
-      pending_.clear();
+      current_->pending.clear();
       state_ = ReplannerState::kStopping;
     }
     return false;

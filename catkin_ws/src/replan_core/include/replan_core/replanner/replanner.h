@@ -3,10 +3,10 @@
 /// may still change whenever the world or the goal changes, replans from the first uncommitted step within the time
 /// the commit horizon leaves, splices the new steps into φⁿ through the gait module and emits φⁿ⁺¹.
 ///
-/// Commit horizon (docs/DESIGN.md, "Timeline and trajectory replacement"): the step being executed and the next one are committed; replanning starts at the
-/// first uncommitted step u, and the splice index k0 lies between the lift-off of step u − 1 and that of step u.
-/// No plan in time (or an invalid goal) gives a stop: feet together after the committed steps, before the first
-/// invalid one. A trajectory whose steps fail the replanner's own step check is never emitted.
+/// Commit horizon (docs/DESIGN.md, "Timeline and trajectory replacement"): the step being executed and the next one are
+/// committed; replanning starts at the first uncommitted step u, and the splice index k0 lies between the lift-off of
+/// step u − 1 and that of step u. No plan in time (or an invalid goal) gives a stop: feet together after the committed
+/// steps, before the first invalid one. A trajectory whose steps fail the replanner's own step check is never emitted.
 ///
 /// Gait horizon: the gait walks at most `horizon_steps` uncommitted steps of the plan, so that a splice costs the
 /// same on a 2 m and on a 20 m walk. The trajectory then ends at rest after its last step (safe if nothing follows);
@@ -143,7 +143,9 @@ class Replanner {
   /// on the thread of update() at every planner iteration: it must be cheap (an atomic load), and may be empty.
   using Preemption = std::function<bool()>;
   void setPreemption(Preemption preemption) { preemption_ = std::move(preemption); }
-  /// Revalidates, replans if needed, and emits. `k_now`: the controller's current cycle (an estimate).
+  /// Revalidates, replans if needed, and emits. `k_now`: the controller's current cycle (an estimate). From rest it
+  /// plans with the whole budget; while walking it replans from the first uncommitted step (a step became invalid, a
+  /// new goal, a search on after a stop or a failure), walks on into the pending steps, or looks for a shorter plan.
   ReplanOutcome update(int64_t k_now, const std::string& trigger);
   /// The server accepted trajectory `id`: the controller now plays it. Rejections fall back to the last one accepted.
   void accepted(uint32_t id);
@@ -153,16 +155,17 @@ class Replanner {
 
   ReplannerState state() const { return state_; }
   bool hasTrajectory() const { return current_.has_value(); }
-  const LowerBodyTrajectory& trajectory() const { return *current_; }
-  /// Action of each step of the current trajectory (footsteps[i + 2]).
-  const std::vector<int>& actions() const { return actions_; }
-  /// The planned steps after the current trajectory's last one (beyond the gait horizon), in order.
-  const std::vector<PlannedStep>& pending() const { return pending_; }
+  const LowerBodyTrajectory& trajectory() const { return current_->trajectory; }
+  /// Action of each step of the current trajectory (footsteps[i + 2]); empty without one.
+  const std::vector<int>& actions() const;
+  /// The planned steps after the current trajectory's last one (beyond the gait horizon), in order; empty without one.
+  const std::vector<PlannedStep>& pending() const;
   /// Number of steps of the whole plan: the trajectory's and the pending ones.
   int plannedStepCount() const;
   /// Step j of the whole plan (trajectory steps first, then pending ones); j < plannedStepCount().
   PlannedStep plannedStep(int j) const;
-  uint32_t trajectoryId() const { return id_; }
+  /// Id of the last trajectory emitted (a fallback after a rejection keeps it: ids only increase).
+  uint32_t trajectoryId() const { return last_id_; }
   /// First step of the current trajectory that replanning may change at cycle k.
   int firstUncommitted(int64_t k) const;
   /// Index of the first step of the current trajectory whose swing has not ended at cycle k.
@@ -179,6 +182,15 @@ class Replanner {
   uint64_t preemptions() const { return preemptions_; }
 
  private:
+  /// One emitted trajectory and the plan it walks: the current one, the one before it (the server may still accept
+  /// it) and the last one the server accepted (what the controller plays).
+  struct EmittedPlan {
+    LowerBodyTrajectory trajectory;
+    std::vector<int> actions;          ///< of each trajectory step (footsteps[i + 2])
+    std::vector<PlannedStep> pending;  ///< the plan's steps after the trajectory's last one, in order
+    uint32_t id = 0;                   ///< the id it was emitted under
+    bool stop = false;                 ///< the feet close at its end for want of a (valid) way on
+  };
   struct Stance {
     Footstep left, right;
     Side last_landed = Side::kLeft;  ///< the foot that landed last (the support for the next step)
@@ -207,8 +219,55 @@ class Replanner {
   bool stepsValid(const Stance& from, const std::vector<PlannedStep>& steps) const;
   double remainingCost(int first) const;
   double elapsed(double t0) const { return clock_() - t0; }
-  bool emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, std::vector<PlannedStep>&& pending, bool stop,
+  /// Makes `t` the current plan under the next id (the current one becomes the previous one) and reports it in `out`.
+  void emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, std::vector<PlannedStep>&& pending, bool stop,
             ReplanOutcome* out);
+  /// Counts a planning query and adds its figures to `out`.
+  void recordQuery(const PlanResult& plan, ReplanOutcome* out);
+
+  // The modes of update(), one per situation.
+  /// The current trajectory has ended at cycle k (the robot stands or settles at its final stance).
+  bool walkEnded(int64_t k) const;
+  /// A walk ended: its final stance becomes the model's, re-anchored on the measured one. Returns true when the goal
+  /// is reached from there (then state() says so).
+  bool endWalk(ReplanOutcome* out);
+  /// No trajectory: plans from the stance with the whole budget (the robot waits) and starts a walk.
+  /// `reanchor_tried`: endWalk() has just re-anchored (or not).
+  void planFromRest(int64_t k_now, double t0, const std::string& trigger, bool reanchor_tried, ReplanOutcome* out);
+  /// Generates the walk of `plan` from the stance and emits it.
+  void startWalk(int64_t k_now, double t0, const PlanResult& plan, ReplanOutcome* out);
+  /// Walking: revalidates the steps from the first uncommitted one and picks the mode below (or nothing).
+  void updateWalk(int64_t k_now, double t0, const std::string& trigger, ReplanOutcome* out);
+  /// A step is invalid, the goal is new or the last plan failed: replans from the first uncommitted step u within
+  /// the time left before its lift-off (first the reaction budget for an invalid step), else stops or keeps.
+  /// `after_failure`: a stop or a failure is current (state kStopping or kFailed); without a new goal or an invalid
+  /// step the query searches on.
+  void replanWalk(int64_t k_now, double t0, int u, int invalid, StepStatus why, const std::string& trigger,
+                  bool after_failure, ReplanOutcome* out);
+  /// The valid walk runs short of the gait horizon: splices the pending steps on (no planning).
+  void walkOn(int64_t k_now, double t0, int u, ReplanOutcome* out);
+  /// The valid walk: a search for a shorter plan with improvement_budget, taken when it costs at most
+  /// shorter_plan_ratio of the rest of the current plan.
+  void improveWalk(int64_t k_now, double t0, int u, ReplanOutcome* out);
+
+  /// The budget left for a query from step u: up to its lift-off (or the trajectory's end), less the server margin,
+  /// the generation reserve and the time the update took so far; at most max_budget and `cap`. Seconds.
+  double budgetLeft(int64_t k_now, double t0, int u, double cap) const;
+  /// The last cycle a splice from step u may start at: its lift-off, or the trajectory's end.
+  int64_t spliceLimit(int u) const;
+  /// The first cycle a splice from step u emitted now can start at: after the server margin, and after the lift-off
+  /// of step u - 1.
+  int64_t spliceStart(int64_t k_now, double t0, int u) const;
+  /// A search on after a stop may be preempted: searches on have not been preempted for max_search_preemption in a
+  /// row.
+  bool searchOnPreemptible() const;
+  /// A planning query from `stance` (step u) with `budget` s; `improvement`: a search for a shorter plan (it spends
+  /// the whole budget improving); `preemptible`: setPreemption() may end it.
+  PlanResult queryFrom(const Stance& stance, int u, double budget, bool improvement, bool preemptible,
+                       ReplanOutcome* out);
+  /// Takes the plan found from step u: the own check, then the splice (a stop or the trajectory kept on failure).
+  void takePlan(int64_t k_now, double t0, int u, int invalid, const Stance& stance, const PlanResult& plan,
+                ReplanOutcome* out);
   using GaitCall =
       std::function<GaitStatus(const std::vector<Footstep>& steps, LowerBodyTrajectory* out, std::string* error)>;
   /// Walks the plan `steps` up to `horizon` steps (0: all) through `gait` (a generate or a splice); the steps
@@ -239,18 +298,15 @@ class Replanner {
   std::optional<MeasuredFeet> measured_;
   std::optional<Pose2D> goal_;
   double tolerance_xy_ = 0.10, tolerance_yaw_ = 0.15;
-  uint64_t goal_version_ = 0, plan_goal_version_ = 0;
-  std::optional<LowerBodyTrajectory> current_, previous_;
-  // What the controller really plays: trajectories emitted after it may still be refused.
-  std::optional<LowerBodyTrajectory> accepted_;
-  std::vector<int> accepted_actions_;
-  std::vector<PlannedStep> accepted_pending_;
-  bool accepted_is_stop_ = false;
-  std::vector<int> actions_, previous_actions_;
-  std::vector<PlannedStep> pending_, previous_pending_;
-  uint32_t id_ = 0, previous_id_ = 0;
+  /// The next update() plans towards the goal as towards a new one: set by setGoal() and clearGoal(), and again when
+  /// a plan from rest fails or the server rejects what was emitted; cleared once a plan for the goal is emitted, or
+  /// once a query for it fails while walking (the stop's state kStopping or kFailed then carries the retry).
+  bool plan_goal_anew_ = false;
+  std::optional<EmittedPlan> current_, previous_;
+  // What the controller really plays: plans emitted after it may still be refused.
+  std::optional<EmittedPlan> accepted_;
+  uint32_t last_id_ = 0;  // of the last plan emitted
   ReplannerState state_ = ReplannerState::kIdle;
-  bool current_is_stop_ = false;
   double last_improvement_ = -1e9;
   Preemption preemption_;
   int preempted_in_row_ = 0;      // searches on preempted since the last one that ran to the end
