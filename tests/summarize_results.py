@@ -44,7 +44,12 @@ def file_seconds(tree):
 
 
 def print_times(times, root, most=12):
-    """Where the test time went: per package folder, and the slowest result files."""
+    """Where the test time went: per package folder, and the slowest result files. A rostest leaves two files, its
+    own (rostest-*) and its test node's (rosunit-*), whose time lies inside the first: a folder's rosunit files count
+    only when it has no rostest file."""
+    with_rostest = {os.path.dirname(p) for p, _ in times if os.path.basename(p).startswith("rostest-")}
+    times = [(p, t) for p, t in times
+             if not (os.path.basename(p).startswith("rosunit-") and os.path.dirname(p) in with_rostest)]
     if not times:
         return
     per_group = {}
