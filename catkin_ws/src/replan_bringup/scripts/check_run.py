@@ -5,7 +5,8 @@
   reach           the simulator's run result (~result_path, written when the run ends): goal reached, no fall,
                   no robot-obstacle contact, no floor-zone violation, and at most ~max_late_cycles controller
                   cycles later than 2.5 ms. In lockstep the controller's lateness is on the simulated clock, and
-                  the simulator must never have advanced without the controller's command. With ~min_reanchors,
+                  the simulator must never have advanced without the controller's command. With
+                  ~max_sim_behind_s (wall clock), the simulation may end at most that far behind real time. With ~min_reanchors,
                   the planner must have re-anchored on the measured stance at least that often (PlannerStatus).
   unreachable     the planner reports STATE_FAILED with a reason; the robot stays standing where it started.
   planner_killed  once the robot walks, the planner node (~planner_node) is killed; the robot comes to rest in
@@ -113,11 +114,13 @@ class EndToEnd(unittest.TestCase):
         rospy.loginfo("check_run: result %s", json.dumps(r, sort_keys=True))
         ctl = r.get("controller", {})
         summary = ("%s: reached_goal=%s fell=%s contacts=%s zones=%s late=%s lateness_max_us=%s clock=%s "
-                   "lockstep_timeouts=%s lockstep_from_s=%s final_error=%s end=%s") % (
+                   "lockstep_timeouts=%s lockstep_from_s=%s sim_lag_ms=%s sim_behind_real_time_s=%s final_error=%s "
+                   "end=%s") % (
             r.get("scenario"), r.get("reached_goal"), r.get("fell"), r.get("robot_obstacle_contacts"),
             r.get("floor_zone_violations"), ctl.get("late_cycles_over_2_5ms"),
             (ctl.get("lateness_us") or {}).get("max"), r.get("clock"), r.get("lockstep_timeouts"),
-            r.get("lockstep_from_s"), r.get("final_pose_error"), r.get("end_reason"))
+            r.get("lockstep_from_s"), r.get("sim_lag_ms"), r.get("sim_behind_real_time_s"), r.get("final_pose_error"),
+            r.get("end_reason"))
         print("check_run: " + summary)
         self.assertFalse(r["fell"], summary)
         self.assertTrue(r["reached_goal"], summary)
@@ -128,6 +131,10 @@ class EndToEnd(unittest.TestCase):
             # On the simulated clock a cycle is late only when the simulator went on without its command.
             self.assertEqual(r.get("lockstep_timeouts"), 0, "the simulator advanced without the controller: " + summary)
         self.assertLessEqual(ctl["late_cycles_over_2_5ms"], max_late, summary)
+        max_behind = float(rospy.get_param("~max_sim_behind_s", -1.0))
+        if max_behind >= 0.0:
+            # On the wall clock: the physics must keep up with the controller (resyncs leave it behind for good).
+            self.assertLessEqual(r.get("sim_behind_real_time_s", float("inf")), max_behind, summary)
         min_reanchors = int(rospy.get_param("~min_reanchors", 0))
         if min_reanchors > 0:
             p = self.obs.planner

@@ -81,7 +81,8 @@ std::string toJson(const RunResult& r) {
     << ", \"max\": " << number(goal.max) << "}"
     << ", \"goal_latency_samples\": " << r.goal_latencies_ms.size() << ", \"floor_zone_log\": [";
   for (size_t i = 0; i < r.floor_zone_log.size(); ++i) j << (i ? ", " : "") << quote(r.floor_zone_log[i]);
-  j << "], \"cpu\": " << (r.cpu_budget_json.empty() ? "null" : r.cpu_budget_json) << "}\n";
+  j << "], \"sim_lag_ms\": {\"p99\": " << number(r.sim_lag_p99_ms) << ", \"max\": " << number(r.sim_lag_max_ms)
+    << "}, \"sim_behind_real_time_s\": " << number(r.sim_behind_real_time_s) << ", \"cpu\": " << (r.cpu_budget_json.empty() ? "null" : r.cpu_budget_json) << "}\n";
   return j.str();
 }
 

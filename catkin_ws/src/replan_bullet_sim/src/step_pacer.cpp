@@ -1,5 +1,8 @@
 #include "replan_bullet_sim/step_pacer.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace replan {
 namespace sim {
 
@@ -42,11 +45,31 @@ CommandWaitResult StepPacer::awaitCommand(double t, ControllerLink* link) {
   return result;
 }
 
+void LagStatistics::record(int64_t lag_ns) {
+  if (lag_ns < 0) lag_ns = 0;
+  ++bins_[static_cast<size_t>(std::min<int64_t>(lag_ns / kBinNs, kBins - 1))];
+  ++count_;
+  max_ns_ = std::max(max_ns_, lag_ns);
+}
+
+double LagStatistics::percentileMs(double q) const {
+  if (count_ == 0) return 0.0;
+  const uint64_t rank = std::min<uint64_t>(count_, static_cast<uint64_t>(std::ceil(q * static_cast<double>(count_))));
+  uint64_t seen = 0;
+  for (int i = 0; i < kBins; ++i) {
+    seen += bins_[static_cast<size_t>(i)];
+    if (seen >= std::max<uint64_t>(rank, 1)) return i == kBins - 1 ? maxMs() : 1e-6 * kBinNs * (i + 1);
+  }
+  return maxMs();
+}
+
 bool StepPacer::paceStep() {
   if (period_ns_ <= 0) return false;
   next_ns_ += period_ns_;
   const int64_t now = clock_->nowNs();
+  lag_.record(now - next_ns_);
   if (now - next_ns_ > kMaxDebtNs) {  // drop the debt instead of running fast to catch up
+    dropped_ns_ += now - next_ns_;
     next_ns_ = now;
     ++resyncs_;
     return true;

@@ -120,6 +120,11 @@ TEST(StepPacer, ASmallDebtIsCaughtUpOnTheGrid) {
   pacedSteps(&pacer, &clock, 29);  // the next 19 steps run at once, then the grid paces again
   EXPECT_EQ(clock.nowNs(), start + 30 * kMs);
   EXPECT_EQ(pacer.resyncs(), 0u);
+  // The lag of the slow step and of the ones that caught up: 19, 18, ... 1 ms, then 0; none dropped for good.
+  EXPECT_EQ(pacer.lag().count(), 30u);
+  EXPECT_NEAR(pacer.lag().maxMs(), 19.0, 1e-9);
+  EXPECT_NEAR(pacer.lag().percentileMs(0.5), 4.1, 1e-9);  // 15th of 30 lags (0 x 11, 1..19): 4 ms, its bin's top
+  EXPECT_DOUBLE_EQ(pacer.behindRealTime(), 0.0);
 }
 
 TEST(StepPacer, FallingFarBehindSlowsDownInsteadOfRunningFastToCatchUp) {
@@ -135,6 +140,11 @@ TEST(StepPacer, FallingFarBehindSlowsDownInsteadOfRunningFastToCatchUp) {
   EXPECT_EQ(pacedSteps(&pacer, &clock, 100), 100 * kMs);
   EXPECT_EQ(clock.nowNs(), resynced + 100 * kMs);
   EXPECT_EQ(pacer.resyncs(), 1u);
+  // 199 ms late at that step (past the last bin's 100 ms, reported exactly) and behind real time for good.
+  EXPECT_NEAR(pacer.lag().maxMs(), 199.0, 1e-9);
+  EXPECT_NEAR(pacer.lag().percentileMs(1.0), 199.0, 1e-9);
+  EXPECT_NEAR(pacer.lag().percentileMs(0.99), 0.1, 1e-9);  // 110 steps, one late: p99 is on time (the 0 bin)
+  EXPECT_NEAR(pacer.behindRealTime(), 0.199, 1e-12);
 }
 
 TEST(StepPacer, NoWaitOutsideLockstepOrWithoutAController) {

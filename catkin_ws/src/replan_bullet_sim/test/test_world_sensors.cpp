@@ -214,6 +214,8 @@ TEST(RunReport, JsonHasTheDesignFields) {
   EXPECT_TRUE(j["final_pose_error"]["yaw"].IsDefined());
   r.time_to_goal_s = -1.0;
   EXPECT_TRUE(YAML::Load(toJson(r))["time_to_goal_s"].IsNull());
+  for (const char* key : {"p99", "max"}) EXPECT_TRUE(j["sim_lag_ms"][key].IsDefined()) << key;
+  EXPECT_TRUE(j["sim_behind_real_time_s"].IsDefined());
   // The CPU budget: null when not measured, else the nodes' figures as CpuBudget writes them.
   EXPECT_TRUE(j["cpu"].IsNull());
   CpuBudget budget;

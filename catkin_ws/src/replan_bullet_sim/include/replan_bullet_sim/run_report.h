@@ -50,6 +50,11 @@ struct RunResult {
   /// Goal, start signal or server rejection received -> trajectory published (a query for a new walk, from scratch
   /// or from the commit point): goal_latency_ms, apart from the replanning latency.
   std::vector<double> goal_latencies_ms;
+  /// How far the physics steps came after their wall-clock deadlines (real time, or lockstep_speed x real time),
+  /// ms, and how far the simulation stayed behind real time for good at the end (s): on the wall clock, the physics
+  /// lagging the controller. 0 when unpaced.
+  double sim_lag_p99_ms = 0.0, sim_lag_max_ms = 0.0;
+  double sim_behind_real_time_s = 0.0;
   /// The nodes' CPU time from the start signal to the end of the run (CpuBudget::toJson), "" when not measured.
   std::string cpu_budget_json;
 };

@@ -7,6 +7,7 @@
 /// (src/node/ros_controller_link.h).
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "replan_bullet_sim/pacing_clock.h"
@@ -54,6 +55,24 @@ struct CommandWaitResult {
   double timeout_s = 0.0;  ///< the timeout that applied
 };
 
+/// How far the physics steps fell behind their real-time deadlines: a histogram of 0.1 ms bins up to 100 ms (the
+/// last bin open-ended), preallocated. Real-time safe.
+class LagStatistics {
+ public:
+  static constexpr int kBins = 1001;
+  static constexpr int64_t kBinNs = 100000;
+  void record(int64_t lag_ns);
+  uint64_t count() const { return count_; }
+  double maxMs() const { return 1e-6 * static_cast<double>(max_ns_); }
+  /// Nearest-rank percentile (q in [0, 1]) at the bin's upper edge, ms; 0 with no sample.
+  double percentileMs(double q) const;
+
+ private:
+  std::array<uint64_t, kBins> bins_{};
+  uint64_t count_ = 0;
+  int64_t max_ns_ = 0;
+};
+
 class StepPacer {
  public:
   static constexpr int64_t kMaxDebtNs = 50000000;  ///< behind the grid by more than this: resync, not catch up
@@ -82,6 +101,11 @@ class StepPacer {
   double lockstepFrom() const { return lockstep_from_; }
   /// Wall ns per physics step (0 = unpaced).
   int64_t periodNs() const { return period_ns_; }
+  /// Per paced step: how late it came to its wall deadline (0 when early), the debt a resync dropped included.
+  const LagStatistics& lag() const { return lag_; }
+  /// Wall time since start() minus the simulated time paced since, s (> 0: behind real time for good, which only
+  /// resyncs leave; 0 when unpaced).
+  double behindRealTime() const { return 1e-9 * static_cast<double>(dropped_ns_); }
 
  private:
   PacingOptions options_;
@@ -91,6 +115,8 @@ class StepPacer {
   uint64_t timeouts_ = 0;
   uint64_t resyncs_ = 0;
   double lockstep_from_ = -1.0;
+  LagStatistics lag_;
+  int64_t dropped_ns_ = 0;
 };
 
 }  // namespace sim

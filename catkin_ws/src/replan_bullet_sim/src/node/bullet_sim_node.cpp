@@ -693,6 +693,9 @@ void BulletSimNode::finish(const std::string& reason) {
   r.clock = lockstep_ ? "lockstep" : "wall";
   r.lockstep_timeouts = pacer_->timeouts();
   r.lockstep_from = pacer_->lockstepFrom();
+  r.sim_lag_p99_ms = pacer_->lag().percentileMs(0.99);
+  r.sim_lag_max_ms = pacer_->lag().maxMs();
+  r.sim_behind_real_time_s = pacer_->behindRealTime();
   r.cpu_budget_json = closeCpuWindow();
   ROS_INFO(
       "bullet_sim: run ended (%s): reached_goal=%d fell=%d contacts=%lu zone_violations=%d steps=%d "
