@@ -5,9 +5,10 @@ robot: ""                    # non-empty: simulate this robot instead of the sce
 time_step: 0.001              # s, physics step (1 kHz), (1e-5, 0.01]
 solver_iterations: 30         # Bullet multibody solver iterations per step, [1, 1000]
 ground_friction: 1.0          # Coulomb coefficient of the floor, [0, 10]
-robot_friction: 1.0           # of the robot's links; Bullet multiplies the two
-collision_margin: 0.001       # m, [0, 0.05]
-self_collision: false         # link-vs-link collisions (parent/child pairs never collide)
+humanoid:
+  friction: 1.0               # of the robot's links; Bullet multiplies the two
+  collision_margin: 0.001     # m, [0, 0.05]
+  self_collision: false       # link-vs-link collisions (parent/child pairs never collide)
 servo:
   position_gain: 100.0        # 1/s, position loop of the joint servos (velocity loop implicit, effort-limited)
   max_velocity_scale: 1.0     # velocity command clamp, x URDF velocity limit (0 = none)

@@ -13,6 +13,18 @@
 
 namespace replan {
 namespace sim {
+
+const ParameterTable<HumanoidOptions>& HumanoidOptions::parameterTable() {
+  using P = HumanoidOptions;
+  using R = ParameterRange;
+  static const ParameterTable<P> table = {
+      {"friction", &P::friction, R::closed(0.0, 10.0), "", "Coulomb coefficient of every robot link"},
+      {"collision_margin", &P::collision_margin, R::closed(0.0, 0.05), "m",
+       "of the links' collision shapes (Bullet's default 0.04 would lift the feet visibly)"},
+      {"self_collision", &P::self_collision, R(), "", "link-vs-link collisions (parent/child pairs never collide)"},
+  };
+  return table;
+}
 namespace {
 
 // A rigid body of the multibody: model links welded together by fixed joints.

@@ -5,18 +5,25 @@
 namespace replan {
 namespace sim {
 
+const ParameterTable<ServoOptions>& ServoOptions::parameterTable() {
+  using P = ServoOptions;
+  using R = ParameterRange;
+  static const ParameterTable<P> table = {
+      {"position_gain", &P::position_gain, R{0.0, 1e6, true, false}, "1/s",
+       "position error to velocity command (time constant 1/k); k * time_step <= 0.5"},
+      {"max_velocity_scale", &P::max_velocity_scale, R::atLeast(0.0), "",
+       "velocity command clamp, x the URDF velocity limit (0: none)"},
+      {"extrapolation_horizon", &P::extrapolation_horizon, R::closed(0.0, 0.1), "s",
+       "the target moves on with the feed-forward velocity up to this long after a command"},
+  };
+  return table;
+}
+
 bool ServoOptions::validate(double time_step, std::string* error) const {
+  if (!validateTable(parameterTable(), *this, "servo", error)) return false;
   // The outer loop is explicit: k·dt must stay well below 1 or it overshoots every step.
-  if (!(position_gain > 0.0) || !(position_gain * time_step <= 0.5)) {
-    if (error) *error = "servo.position_gain must be > 0 with position_gain * time_step <= 0.5";
-    return false;
-  }
-  if (!(extrapolation_horizon >= 0.0 && extrapolation_horizon <= 0.1)) {
-    if (error) *error = "servo.extrapolation_horizon must be in [0, 0.1] s";
-    return false;
-  }
-  if (!(max_velocity_scale >= 0.0 && std::isfinite(max_velocity_scale))) {
-    if (error) *error = "servo.max_velocity_scale must be >= 0";
+  if (!(position_gain * time_step <= 0.5)) {
+    if (error) *error = "servo parameter 'position_gain' times time_step must be <= 0.5";
     return false;
   }
   return true;

@@ -30,20 +30,23 @@ const char* toString(WorldStatus s) {
   return "?";
 }
 
-bool WorldOptions::validate(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
+const ParameterTable<WorldOptions>& WorldOptions::parameterTable() {
+  using P = WorldOptions;
+  using R = ParameterRange;
+  static const ParameterTable<P> table = {
+      {"time_step", &P::time_step, R::openClosed(1e-5, 0.01), "s", "physics step"},
+      {"gravity", &P::gravity, R{0.0, 100.0, false, true}, "m/s^2", "downwards"},
+      {"ground_friction", &P::ground_friction, R::closed(0.0, 10.0), "",
+       "Coulomb coefficient of the floor (Bullet multiplies it with the links')"},
+      {"solver_iterations", &P::solver_iterations, R::closed(1, 1000), "", "of the multibody solver per step"},
   };
-  if (!(time_step > 1e-5 && time_step <= 0.01)) return fail("time_step must be in (1e-5, 0.01] s");
-  if (!(gravity >= 0.0 && gravity < 100.0)) return fail("gravity must be in [0, 100) m/s^2");
-  if (!(ground_friction >= 0.0 && ground_friction <= 10.0)) return fail("ground_friction must be in [0, 10]");
-  if (!servo.validate(time_step, error)) return false;
-  if (solver_iterations < 1 || solver_iterations > 1000) return fail("solver_iterations must be in [1, 1000]");
-  if (!(humanoid.collision_margin >= 0.0 && humanoid.collision_margin <= 0.05))
-    return fail("collision_margin must be in [0, 0.05] m");
-  if (!(humanoid.friction >= 0.0 && humanoid.friction <= 10.0)) return fail("robot friction must be in [0, 10]");
-  return true;
+  return table;
+}
+
+bool WorldOptions::validate(std::string* error) const {
+  return validateTable(parameterTable(), *this, "world", error) &&
+         validateTable(HumanoidOptions::parameterTable(), humanoid, "humanoid", error) &&
+         servo.validate(time_step, error);
 }
 
 SimulatedWorld::SimulatedWorld() = default;

@@ -5,6 +5,7 @@
 #include "../src/node/sim_node_parameters.h"
 #include "replan_bullet_sim/depth_camera.h"
 #include "replan_bullet_sim/mocap_emulator.h"
+#include "replan_bullet_sim/simulated_world.h"
 #include "replan_core/common/parameter_docs.h"
 
 using namespace replan;
@@ -13,10 +14,15 @@ using namespace replan::sim;
 TEST(ParameterDocs, TheSimulatorSectionIsGeneratedFromTheTables) {
   std::string body =
       "The simulator node (`replan_bullet_sim/bullet_sim`, `replan_bringup/config/sim.yaml`) also reads "
-      "`~scenario`, `~robot`, `~result_path`, `~camera/enabled`, `~camera/link`, `~camera/offset` and the physics "
-      "(`~time_step`, `~solver_iterations`, `~ground_friction`, `~robot_friction`, `~collision_margin`, "
-      "`~self_collision`, `~servo/*`), which WorldOptions::validate() checks.\n\nNode (SimNodeParameters):\n\n";
+      "`~scenario`, `~robot`, `~result_path`, `~camera/enabled`, `~camera/link` and `~camera/offset`.\n\n"
+      "Node (SimNodeParameters):\n\n";
   body += parameterMarkdown(SimNodeParameters::parameterTable(), SimNodeParameters());
+  body += "\nPhysics (WorldOptions):\n\n";
+  body += parameterMarkdown(WorldOptions::parameterTable(), WorldOptions());
+  body += "\nRobot bodies (HumanoidOptions):\n\n";
+  body += parameterMarkdown(HumanoidOptions::parameterTable(), HumanoidOptions(), "humanoid/");
+  body += "\nJoint servos (ServoOptions; position_gain x time_step <= 0.5):\n\n";
+  body += parameterMarkdown(ServoOptions::parameterTable(), ServoOptions(), "servo/");
   body += "\nMotion capture (MocapOptions):\n\n";
   body += parameterMarkdown(MocapOptions::parameterTable(), MocapOptions(), "mocap/");
   body += "\nDepth camera (DepthCameraOptions):\n\n";
@@ -36,4 +42,21 @@ TEST(ParameterDocs, SensorRangesComeFromTheTables) {
   EXPECT_TRUE(c.validate(&error)) << error;
   c.min_range = c.max_range;  // each in its range, but not below max_range
   EXPECT_FALSE(c.validate(&error));
+}
+
+TEST(ParameterDocs, PhysicsRangesComeFromTheTables) {
+  WorldOptions w;
+  std::string error;
+  EXPECT_TRUE(w.validate(&error)) << error;
+  w.humanoid.collision_margin = 0.06;  // [0, 0.05] m
+  EXPECT_FALSE(w.validate(&error));
+  EXPECT_NE(error.find("humanoid parameter 'collision_margin'"), std::string::npos) << error;
+  w = WorldOptions();
+  w.solver_iterations = 0;  // [1, 1000]
+  EXPECT_FALSE(w.validate(&error));
+  EXPECT_NE(error.find("'solver_iterations'"), std::string::npos) << error;
+  w = WorldOptions();
+  w.servo.position_gain = 600.0;  // in its range, but 600 x 0.001 s > 0.5
+  EXPECT_FALSE(w.validate(&error));
+  EXPECT_NE(error.find("times time_step"), std::string::npos) << error;
 }

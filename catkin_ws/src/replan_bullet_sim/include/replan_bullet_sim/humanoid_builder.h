@@ -3,6 +3,8 @@
 /// urdfdom): inertias, joint limits, effort limits, primitive collision shapes and mesh convex hulls (assimp).
 #pragma once
 
+#include "replan_core/common/parameter_table.h"
+
 #include <string>
 
 #include "replan_bullet_sim/simulated_humanoid.h"
@@ -15,6 +17,8 @@ struct HumanoidOptions {
   double friction = 1.0;            ///< Coulomb coefficient of every robot link
   bool self_collision = false;      ///< link-vs-link collisions other than parent/child
   std::string mesh_base_dir;        ///< for relative mesh paths in the URDF; empty = the URDF's folder
+  /// The numeric options (the node reads them as ~humanoid/<name>).
+  static const ParameterTable<HumanoidOptions>& parameterTable();
 };
 
 enum class BuildStatus { kOk, kBadMesh, kInvalidModel };

@@ -6,6 +6,8 @@
 /// explicit PD torque at the stiffness of a position-controlled joint is not at 1 kHz on light links.
 #pragma once
 
+#include "replan_core/common/parameter_table.h"
+
 #include <Eigen/Core>
 #include <atomic>
 #include <memory>
@@ -24,7 +26,9 @@ struct ServoOptions {
   /// s: between two commands (5 ms apart) the position target moves on with the feed-forward velocity, up to this
   /// long after the last command, so the servo does not lag half a control period behind a moving reference.
   double extrapolation_horizon = 0.01;
+  /// The ranges of the table, and position_gain * time_step <= 0.5.
   bool validate(double time_step, std::string* error) const;
+  static const ParameterTable<ServoOptions>& parameterTable();
 };
 
 class PdMotors {

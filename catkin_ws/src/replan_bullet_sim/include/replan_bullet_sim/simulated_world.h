@@ -3,6 +3,8 @@
 /// One step() is one physics step (1 ms by default). ROS-free.
 #pragma once
 
+#include "replan_core/common/parameter_table.h"
+
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <btBulletDynamicsCommon.h>
@@ -25,7 +27,10 @@ struct WorldOptions {
   int solver_iterations = 30;    ///< enough for 30 servos, 30 limits and the foot contacts at 1 kHz
   HumanoidOptions humanoid;
   ServoOptions servo;
+  /// Its own table's ranges, the humanoid's and the servos'.
   bool validate(std::string* error) const;
+  /// The world's own numeric options (the node reads them as ~<name>).
+  static const ParameterTable<WorldOptions>& parameterTable();
 };
 
 /// A rigid obstacle as the simulator sees it. Kinematic obstacles are moved by setObstaclePose() and push the robot.

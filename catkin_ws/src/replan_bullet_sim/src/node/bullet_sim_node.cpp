@@ -27,6 +27,7 @@
 #include <memory>
 #include <unordered_map>
 
+#include "obstacle_message.h"
 #include "replan_bullet_sim/depth_camera.h"
 #include "replan_bullet_sim/mocap_emulator.h"
 #include "replan_bullet_sim/obstacle_overrides.h"
@@ -39,10 +40,8 @@
 #include "replan_ros/geometry_conversions.h"
 #include "replan_ros/parameter_reader.h"
 #include "replan_ros/ros_log_sink.h"
-
-#include "obstacle_message.h"
-#include "sim_node_parameters.h"
 #include "ros_controller_link.h"
+#include "sim_node_parameters.h"
 #include "stack_processes.h"
 
 namespace replan {
@@ -197,19 +196,18 @@ bool BulletSimNode::readParameters(std::string* error) {
   // The scenario names its robot; ~robot overrides it (and names the robot when there is no scenario).
   p.robot_override = param<std::string>(pnh_, "robot", "");
 
-  WorldOptions& wo = p.world;
-  wo.time_step = param(pnh_, "time_step", wo.time_step);
-  wo.solver_iterations = param(pnh_, "solver_iterations", wo.solver_iterations);
-  wo.ground_friction = param(pnh_, "ground_friction", wo.ground_friction);
-  wo.humanoid.friction = param(pnh_, "robot_friction", wo.humanoid.friction);
-  wo.humanoid.collision_margin = param(pnh_, "collision_margin", wo.humanoid.collision_margin);
-  wo.humanoid.self_collision = param(pnh_, "self_collision", wo.humanoid.self_collision);
-  wo.servo.position_gain = param(pnh_, "servo/position_gain", wo.servo.position_gain);
-  wo.servo.max_velocity_scale = param(pnh_, "servo/max_velocity_scale", wo.servo.max_velocity_scale);
-  wo.servo.extrapolation_horizon = param(pnh_, "servo/extrapolation_horizon", wo.servo.extrapolation_horizon);
-
   // The tables' parameters: each read with its struct's default and range, logged once.
   ParameterReader reader(pnh_);
+  for (const char* moved : {"robot_friction", "collision_margin", "self_collision"}) {
+    if (pnh_.hasParam(moved)) {
+      *error = std::string("~") + moved + " is now ~humanoid/" +
+               (std::string(moved) == "robot_friction" ? "friction" : moved) + " (docs/PARAMETERS.md)";
+      return false;
+    }
+  }
+  reader.read(WorldOptions::parameterTable(), &p.world);
+  reader.read(HumanoidOptions::parameterTable(), &p.world.humanoid, "humanoid/");
+  reader.read(ServoOptions::parameterTable(), &p.world.servo, "servo/");
   reader.read(MocapOptions::parameterTable(), &p.mocap, "mocap/");
 
   // The camera: the scenario may ask for it; the launch argument (a string "", "true" or "false") overrides.
