@@ -7,21 +7,10 @@
 #include <iomanip>
 #include <sstream>
 
+#include "replan_core/common/json.h"
+
 namespace replan {
 namespace sim {
-
-namespace {
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-}  // namespace
 
 bool parseProcStat(const std::string& stat, double ticks_per_s, double* cpu_s, std::string* error) {
   // Fields after the command name, which ends at the last ')': state is field 3, utime 14, stime 15 (proc(5)).
@@ -101,12 +90,13 @@ std::string CpuBudget::toJson() const {
     << ", \"nodes\": {";
   bool first = true;
   for (const auto& [name, p] : processes_) {
-    j << (first ? "" : ", ") << quoted(name) << ": {\"pid\": " << p.pid;
+    j << (first ? "" : ", ") << jsonString(name) << ": {\"pid\": " << p.pid;
     if (p.measured)
       j << ", \"cpu_s\": " << p.cpu_end_s - p.cpu_start_s << ", \"core_share\": " << p.coreShare(window())
         << ", \"core_share_real_time\": " << p.coreShare(simWindow());
     else
-      j << ", \"cpu_s\": null, \"core_share\": null, \"core_share_real_time\": null, \"why_not\": " << quoted(p.why_not);
+      j << ", \"cpu_s\": null, \"core_share\": null, \"core_share_real_time\": null, \"why_not\": "
+        << jsonString(p.why_not);
     j << "}";
     first = false;
   }

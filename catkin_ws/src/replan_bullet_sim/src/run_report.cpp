@@ -6,26 +6,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "replan_core/common/json.h"
+
 namespace replan {
 namespace sim {
 namespace {
-
-std::string quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 std::string number(double v) {
   if (!std::isfinite(v)) return "null";
@@ -56,7 +41,7 @@ LatencySummary summarize(const std::vector<double>& values) {
 std::string toJson(const RunResult& r) {
   const LatencySummary lat = summarize(r.replan_latencies_ms), goal = summarize(r.goal_latencies_ms);
   std::ostringstream j;
-  j << "{\"scenario\": " << quote(r.scenario) << ", \"reached_goal\": " << (r.reached_goal ? "true" : "false")
+  j << "{\"scenario\": " << jsonString(r.scenario) << ", \"reached_goal\": " << (r.reached_goal ? "true" : "false")
     << ", \"fell\": " << (r.fell ? "true" : "false") << ", \"robot_obstacle_contacts\": " << r.robot_obstacle_contacts
     << ", \"floor_zone_violations\": " << r.floor_zone_violations
     << ", \"time_to_goal_s\": " << (r.time_to_goal_s >= 0.0 ? number(r.time_to_goal_s) : "null")
@@ -72,17 +57,18 @@ std::string toJson(const RunResult& r) {
     << "}, \"received\": " << (r.controller.received ? "true" : "false") << "}"
     << ", \"final_pose_error\": {\"xy\": " << number(r.final_xy_error) << ", \"yaw\": " << number(r.final_yaw_error)
     << "}";
-  j << ", \"end_reason\": " << quote(r.end_reason) << ", \"fall_reason\": " << quote(r.fall_reason)
+  j << ", \"end_reason\": " << jsonString(r.end_reason) << ", \"fall_reason\": " << jsonString(r.fall_reason)
     << ", \"sim_time_s\": " << number(r.sim_time_s) << ", \"max_contact_depth_m\": " << number(r.max_contact_depth_m)
-    << ", \"real_time_factor\": " << number(r.real_time_factor) << ", \"clock\": " << quote(r.clock)
+    << ", \"real_time_factor\": " << number(r.real_time_factor) << ", \"clock\": " << jsonString(r.clock)
     << ", \"lockstep_timeouts\": " << r.lockstep_timeouts << ", \"lockstep_from_s\": " << number(r.lockstep_from)
     << ", \"replan_latency_samples\": " << r.replan_latencies_ms.size()
     << ", \"goal_latency_ms\": {\"p50\": " << number(goal.p50) << ", \"p95\": " << number(goal.p95)
     << ", \"max\": " << number(goal.max) << "}"
     << ", \"goal_latency_samples\": " << r.goal_latencies_ms.size() << ", \"floor_zone_log\": [";
-  for (size_t i = 0; i < r.floor_zone_log.size(); ++i) j << (i ? ", " : "") << quote(r.floor_zone_log[i]);
+  for (size_t i = 0; i < r.floor_zone_log.size(); ++i) j << (i ? ", " : "") << jsonString(r.floor_zone_log[i]);
   j << "], \"sim_lag_ms\": {\"p99\": " << number(r.sim_lag_p99_ms) << ", \"max\": " << number(r.sim_lag_max_ms)
-    << "}, \"sim_behind_real_time_s\": " << number(r.sim_behind_real_time_s) << ", \"cpu\": " << (r.cpu_budget_json.empty() ? "null" : r.cpu_budget_json) << "}\n";
+    << "}, \"sim_behind_real_time_s\": " << number(r.sim_behind_real_time_s)
+    << ", \"cpu\": " << (r.cpu_budget_json.empty() ? "null" : r.cpu_budget_json) << "}\n";
   return j.str();
 }
 

@@ -13,20 +13,12 @@
 #include <vector>
 
 #include "replan_core/common/command_line.h"
+#include "replan_core/common/json.h"
 #include "replan_core/gait/walking_pattern_generator.h"
 
 using namespace replan;
 
 namespace {
-
-std::string jsonEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o;
-}
 
 // Longest landing x in [lo, hi] reached by a contiguous run of accepted steps from lo; why = the first refusal.
 double scan(const WalkingPatternGenerator& gen, double apex, bool behind, double lo, double hi, double res,
@@ -74,9 +66,9 @@ int main(int argc, char** argv) {
     const double behind = scan(gen, apexes[i], true, 0.10, 0.70, res, &why_behind);
     std::printf(
         "  {\"apex\": %.3f, \"from_beside\": %.3f, \"from_behind\": %.3f, \"gap_from_beside\": %.3f,\n"
-        "   \"beside_limit\": \"%s\",\n   \"behind_limit\": \"%s\"}%s\n",
-        apexes[i], beside, behind, beside - robot->config.sole_length, jsonEscape(why_beside).c_str(),
-        jsonEscape(why_behind).c_str(), i + 1 < apexes.size() ? "," : "");
+        "   \"beside_limit\": %s,\n   \"behind_limit\": %s}%s\n",
+        apexes[i], beside, behind, beside - robot->config.sole_length, jsonString(why_beside).c_str(),
+        jsonString(why_behind).c_str(), i + 1 < apexes.size() ? "," : "");
   }
   std::printf("]}\n");
   return 0;

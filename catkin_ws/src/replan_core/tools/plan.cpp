@@ -1,4 +1,5 @@
-// replan_plan: plans a scenario at t = 0 from start to goal and writes the `plan` result JSON of docs/DESIGN.md ("Result files").
+// replan_plan: plans a scenario at t = 0 from start to goal and writes the `plan` result JSON of docs/DESIGN.md
+// ("Result files").
 //
 //   replan_plan SCENE.yaml --json OUT [--seed N] [--budget S] [--improve S] [--cache DIR] [--no-motion-check]
 //
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "replan_core/common/command_line.h"
+#include "replan_core/common/json.h"
 #include "replan_core/common/logger.h"
 #include "replan_core/planner/environment_step_checker.h"
 #include "replan_core/planner/footstep_planner.h"
@@ -24,21 +26,6 @@
 namespace {
 
 constexpr double kFloorMargin = 1.0;  // m around start, goal and obstacles
-
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 }  // namespace
 

@@ -3,11 +3,10 @@
 /// urdfdom): inertias, joint limits, effort limits, primitive collision shapes and mesh convex hulls (assimp).
 #pragma once
 
-#include "replan_core/common/parameter_table.h"
-
 #include <string>
 
 #include "replan_bullet_sim/simulated_humanoid.h"
+#include "replan_core/common/parameter_table.h"
 
 namespace replan {
 namespace sim {

@@ -6,8 +6,6 @@
 /// explicit PD torque at the stiffness of a position-controlled joint is not at 1 kHz on light links.
 #pragma once
 
-#include "replan_core/common/parameter_table.h"
-
 #include <Eigen/Core>
 #include <atomic>
 #include <memory>
@@ -16,6 +14,7 @@
 
 #include "replan_bullet_sim/joint_velocity_constraint.h"
 #include "replan_bullet_sim/simulated_humanoid.h"
+#include "replan_core/common/parameter_table.h"
 
 namespace replan {
 namespace sim {

@@ -36,7 +36,6 @@ class CpuBudget {
   void start(const std::map<std::string, int>& pids, double t_s, double sim_s);
   /// Closes it: reads the processes again (those that started in between count from 0).
   void finish(const std::map<std::string, int>& pids, double t_s, double sim_s);
-  bool started() const { return t_start_ >= 0.0; }
   /// Wall-clock seconds of the window.
   double window() const { return t_end_ > t_start_ ? t_end_ - t_start_ : 0.0; }
   /// Simulated seconds of the window: a lockstep run slower than real time spends its CPU over more wall time, and

@@ -1,6 +1,6 @@
 /// @file
-/// The `run` result of docs/DESIGN.md ("Result files"): what the simulator knows itself (goal reached, fall, contacts, zone
-/// violations, steps, final error) and what it reads from the planner, server and controller status topics.
+/// The `run` result of docs/DESIGN.md ("Result files"): what the simulator knows itself (goal reached, fall, contacts,
+/// zone violations, steps, final error) and what it reads from the planner, server and controller status topics.
 #pragma once
 
 #include <cstdint>

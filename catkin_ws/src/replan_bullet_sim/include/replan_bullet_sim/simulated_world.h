@@ -3,8 +3,6 @@
 /// One step() is one physics step (1 ms by default). ROS-free.
 #pragma once
 
-#include "replan_core/common/parameter_table.h"
-
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <btBulletDynamicsCommon.h>
@@ -16,6 +14,7 @@
 
 #include "replan_bullet_sim/humanoid_builder.h"
 #include "replan_bullet_sim/pd_motors.h"
+#include "replan_core/common/parameter_table.h"
 
 namespace replan {
 namespace sim {

@@ -1,6 +1,7 @@
 /// @file
 /// The processes of the running ROS stack: every node the master knows, with its pid (the node's getPid), for the
-/// CPU budget of a run. Blocking XML-RPC calls: never on the physics loop.
+/// CPU budget of a run. Blocking XML-RPC calls: the window opens off the physics loop; it closes on it once the run
+/// has ended (the simulation then only shows the end).
 #pragma once
 
 #include <map>

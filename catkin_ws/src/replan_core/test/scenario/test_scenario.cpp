@@ -1,4 +1,5 @@
-// The scenario file contract of docs/DESIGN.md ("Scenario file"): defaults, scripted motion, and errors naming file, line and key.
+// The scenario file contract of docs/DESIGN.md ("Scenario file"): defaults, scripted motion, and errors naming file,
+// line and key.
 #include <gtest/gtest.h>
 
 #include <fstream>

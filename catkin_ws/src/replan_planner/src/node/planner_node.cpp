@@ -264,8 +264,8 @@ class PlannerNode {
     const std::string frame =
         "'" + msg->header.frame_id + "' to '" + frame_id_ + "' at " + std::to_string(msg->header.stamp.toSec()) + " s";
     reject("points", reason == tf2_ros::filter_failure_reasons::OutTheBack
-                               ? "no transform from " + frame + ": older than tf's buffer"
-                               : "no transform from " + frame + ": empty frame_id");
+                         ? "no transform from " + frame + ": older than tf's buffer"
+                         : "no transform from " + frame + ": empty frame_id");
   }
 
   void integrateCloud(const sensor_msgs::PointCloud2& msg, const Eigen::Isometry3d& map_from_sensor,

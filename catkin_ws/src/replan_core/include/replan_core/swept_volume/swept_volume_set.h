@@ -8,10 +8,10 @@
 ///   of the action set);
 /// - up(pose): the first half of the next swing, lift-off to apex, when the feet stand at `pose` — union
 ///   over next steps at the extremes of the action set and every apex level.
-/// This is the half-step split (docs/DESIGN.md, "Swept volumes") applied to our gait: each half depends on one relative foot pose.
-/// A crossing prep or lead action (action_set.h) is the exception: its down volume holds its whole swing, lift-off to
-/// the next lift-off, and its step is down(a) alone; the up volume of its pose covers only the actions that may follow
-/// it (a lead after a prep, a trail after a lead).
+/// This is the half-step split (docs/DESIGN.md, "Swept volumes") applied to our gait: each half depends on one relative
+/// foot pose. A crossing prep or lead action (action_set.h) is the exception: its down volume holds its whole swing,
+/// lift-off to the next lift-off, and its step is down(a) alone; the up volume of its pose covers only the actions that
+/// may follow it (a lead after a prep, a trail after a lead).
 #pragma once
 
 #include <cstdint>
