@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@
 #include "replan_core/common/command_line.h"
 #include "replan_core/common/logger.h"
 #include "replan_core/planner/astar_footstep_planner.h"
+#include "replan_core/planner/cost_to_go.h"
 #include "replan_core/planner/environment_step_checker.h"
 #include "replan_core/planner/footprint_step_checker.h"
 #include "replan_core/planner/leg_box_step_checker.h"
@@ -50,6 +52,8 @@ double percentile(std::vector<double> v, double p) {
 struct MethodStats {
   int runs = 0, solved = 0;
   std::vector<double> times_ms, steps;
+  std::vector<double> first_ms, lengths;
+  std::vector<PhaseSeconds> phases;          // thread CPU time by phase, per run
   int verified = 0, verified_colliding = 0;  // exact 1 ms check of the first plan(s)
   std::string first_failure;
 };
@@ -60,12 +64,83 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+// Random clutter: boxes between a start and a goal 5 m apart. A scene is kept when a 2D path with
+// kSolvableClearance from every box exists (the robot fits with room to spare); its reference is the 2D shortest
+// path (16-connected grid, a few percent above the Euclidean one) keeping kReferenceClearance (the feet centre from
+// the boxes: the arms' half span).
+constexpr double kSolvableClearance = 0.40;   // m
+constexpr double kReferenceClearance = 0.30;  // m
+constexpr double kReferenceCell = 0.05;       // m
+
+/// The 2D shortest path from `start` to `goal` keeping `clearance` from tall obstacles and zones; -1 if none.
+double shortestPath2d(const ScenarioWorld& w, const Pose2D& start, const Pose2D& goal, double clearance) {
+  FieldRaster raster;
+  raster.resize(w.floor, kReferenceCell);
+  rasterizeWorld(*w.map, w.zones.get(), 2.0, &raster);
+  CostToGoOptions o;
+  o.hard = true;
+  o.min_clearance = o.zone_clearance = o.body_clearance = clearance;
+  o.bar_cost = 1.0;
+  CostToGo field(o);
+  field.build(raster, goal.position());
+  const double v = field.value(start.position());
+  return std::isfinite(v) ? v : -1.0;
+}
+
+/// Scene `index` of the seeded generator: 6 to 12 boxes (0.2 to 0.9 m a side, 0.5 to 1.2 m high, any yaw) in
+/// front of the goal; redrawn until solvable. Sets *reference to its 2D shortest path (m).
+Scenario randomClutter(int index, uint32_t seed, double* reference) {
+  std::mt19937 rng(seed * 100003u + static_cast<uint32_t>(index));
+  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  while (true) {
+    Scenario sc;
+    sc.name = "random_" + std::to_string(index);
+    sc.start = Pose2D(0.0, 0.0, 0.0);
+    sc.goal = Pose2D(5.0, u(-1.5, 1.5), u(-1.5, 1.5));
+    const int n = 6 + static_cast<int>(u(0.0, 7.0));
+    for (int i = 0; i < n; ++i) {
+      ScenarioObstacle o;
+      o.id = "box" + std::to_string(i);
+      o.size = {u(0.2, 0.9), u(0.2, 0.9), u(0.5, 1.2)};
+      o.pose.position = Eigen::Vector3d(u(0.9, 4.1), u(-2.0, 2.0), 0.5 * o.size[2]);
+      o.pose.rpy.z() = u(-M_PI, M_PI);
+      sc.obstacles.push_back(o);
+    }
+    ScenarioWorld w;
+    std::string error;
+    if (buildScenarioWorld(sc, 0.0, OccupancyMapParameters(), 1.0, &w, &error) != MapStatus::kOk) continue;
+    if (shortestPath2d(w, sc.start, sc.goal, kSolvableClearance) < 0.0) continue;
+    *reference = shortestPath2d(w, sc.start, sc.goal, kReferenceClearance);
+    if (*reference > 0.0) return sc;
+  }
+}
+
+/// {"phase": median ms, ...} over the runs, plus "total".
+std::string phaseJson(const std::vector<PhaseSeconds>& runs) {
+  std::ostringstream o;
+  o << "{";
+  std::vector<double> total;
+  for (const PhaseSeconds& r : runs) {
+    double t = 0.0;
+    for (double v : r) t += v;
+    total.push_back(1e3 * t);
+  }
+  for (int p = 0; p < kPlannerPhaseCount; ++p) {
+    std::vector<double> v;
+    for (const PhaseSeconds& r : runs) v.push_back(1e3 * r[static_cast<size_t>(p)]);
+    o << "\"" << toString(static_cast<PlannerPhase>(p)) << "\": " << fmt("%.2f", percentile(v, 0.5)) << ", ";
+  }
+  o << "\"total\": " << fmt("%.2f", percentile(total, 0.5)) << "}";
+  return o.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scenes_dir = std::string(REPLAN_DESCRIPTION_DIR) + "/../../../tests/scenarios";
   std::string json_path, md_path, only, methods_arg = "rrt,footprint,legbox,astar";
-  int seeds = 20, baseline_seeds = 5;
+  int seeds = 20, baseline_seeds = 5, replanning = 1, random_scenes = 50, random_seed = 1, replan_guided = 1;
+  double improve = PlannerParameters().improvement_time;
   double budget = 1.0;
   CommandLine cl("bench_planner", "Plans every scene of the suite with several seeds and methods; prints JSON.");
   cl.option("--scenes", &scenes_dir, "DIR", "scenario folder")
@@ -74,6 +149,11 @@ int main(int argc, char** argv) {
       .option("--budget", &budget, "S", "planning time limit in s")
       .option("--json", &json_path, "OUT", "JSON result file")
       .option("--markdown", &md_path, "OUT", "Markdown table file")
+      .option("--random", &random_scenes, "N", "random clutter scenes after the suite's")
+      .option("--random-seed", &random_seed, "N", "seed of the random scenes")
+      .option("--improve", &improve, "S", "the RRT's improvement time after its first plan")
+      .option("--replanning", &replanning, "0|1", "the replanning-latency trials")
+      .option("--replan-guided", &replan_guided, "0|1", "the replanning trials with the cost-to-go field")
       .option("--only", &only, "NAME", "only the scene of that name")
       .option("--methods", &methods_arg, "LIST", "comma-separated methods");
   if (const int status = cl.run(argc, argv, 1); status >= 0) return status;
@@ -89,17 +169,39 @@ int main(int argc, char** argv) {
     if (e.path().extension() == ".yaml" && (only.empty() || e.path().stem() == only)) files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
+  std::vector<Scenario> scenes;
+  std::vector<double> references;  // m, the random scenes' 2D shortest path; -1 for the suite's
+  for (const std::string& f : files) {
+    Scenario sc;
+    if (loadScenario(f, &sc, &error) != ScenarioStatus::kOk) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return 1;
+    }
+    scenes.push_back(sc);
+    references.push_back(-1.0);
+  }
+  for (int i = 0; i < random_scenes && only.empty(); ++i) {
+    double ref = -1.0;
+    scenes.push_back(randomClutter(i, random_seed, &ref));
+    references.push_back(ref);
+  }
   std::vector<std::string> methods;
   {
     std::stringstream ss(methods_arg);
     for (std::string m; std::getline(ss, m, ',');) {
-      if (m != "rrt" && m != "footprint" && m != "legbox" && m != "astar") {
+      if (m != "rrt" && m != "unguided" && m != "footprint" && m != "legbox" && m != "astar") {
         std::fprintf(stderr, "unknown method %s\n", m.c_str());
         return 1;
       }
       methods.push_back(m);
     }
   }
+  // By "suite" or "random" and method: every run's outcome, for the summary.
+  struct Summary {
+    int runs = 0, solved = 0;
+    std::vector<double> first_ms, ms, ratio, cpu_ms;
+  };
+  std::map<std::string, std::map<std::string, Summary>> summary;
   std::ostringstream json, md;
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) < 0) load[0] = -1;
@@ -108,12 +210,8 @@ int main(int argc, char** argv) {
        << ", \"scenes\": [";
   md << "| scene | method | success | median ms | p95 ms | median steps | exact check (colliding/checked) |\n"
      << "|---|---|---|---|---|---|---|\n";
-  for (size_t si = 0; si < files.size(); ++si) {
-    Scenario sc;
-    if (loadScenario(files[si], &sc, &error) != ScenarioStatus::kOk) {
-      std::fprintf(stderr, "%s\n", error.c_str());
-      return 1;
-    }
+  for (size_t si = 0; si < scenes.size(); ++si) {
+    const Scenario& sc = scenes[si];
     ScenarioWorld w;
     if (buildScenarioWorld(sc, 0.0, OccupancyMapParameters(), 1.0, &w, &error) != MapStatus::kOk) {
       std::fprintf(stderr, "%s: %s\n", sc.name.c_str(), error.c_str());
@@ -123,6 +221,7 @@ int main(int argc, char** argv) {
     auto exact = std::make_shared<EnvironmentStepChecker>(setup.volumes, w.map, w.zones, setup.robot->config, w.floor);
     std::map<std::string, std::shared_ptr<StepChecker>> checkers = {
         {"rrt", exact},
+        {"unguided", exact},
         {"footprint", std::make_shared<FootprintStepChecker>(actions, w.map, w.zones, setup.robot->config, w.floor)},
         {"legbox", std::make_shared<LegBoxStepChecker>(actions, w.map, w.zones, setup.robot->config, w.floor)},
         {"astar", exact}};
@@ -145,16 +244,35 @@ int main(int argc, char** argv) {
         } else {
           PlannerParameters pp;
           pp.time_budget = budget;
-          pp.improvement_time = 0.0;
+          pp.improvement_time = m == "rrt" || m == "unguided" ? improve : 0.0;
           pp.seed = static_cast<uint32_t>(seed);
+          pp.guided = m != "unguided";
           r = FootstepPlanner(checkers[m], pp).plan(req);
         }
         ++st.runs;
+        ++summary[references[si] > 0.0 ? "random" : "suite"][m].runs;
+        if (getenv("BENCH_VERBOSE")) {
+          std::fprintf(stderr, "%s %s seed %d: %s, %.1f ms, %ld iterations, %ld checks, tree %zu, dead ends %ld\n",
+                       sc.name.c_str(), m.c_str(), seed, toString(r.status), r.planning_time_ms,
+                       static_cast<long>(r.iterations), static_cast<long>(r.step_checks), r.tree_size,
+                       static_cast<long>(r.dead_ends));
+        }
         if (r.status != PlanStatus::kSolved) {
           if (st.first_failure.empty()) st.first_failure = toString(r.status);
           continue;
         }
         ++st.solved;
+        Summary& sum = summary[references[si] > 0.0 ? "random" : "suite"][m];
+        ++sum.solved;
+        sum.first_ms.push_back(r.first_solution_ms);
+        sum.ms.push_back(r.planning_time_ms);
+        double cpu = 0.0;
+        for (double v : r.phase_cpu_s) cpu += 1e3 * v;
+        sum.cpu_ms.push_back(cpu);
+        if (references[si] > 0.0) sum.ratio.push_back(r.path_length / references[si]);
+        st.phases.push_back(r.phase_cpu_s);
+        st.first_ms.push_back(r.first_solution_ms);
+        st.lengths.push_back(r.path_length);
         st.times_ms.push_back(r.planning_time_ms);
         st.steps.push_back(static_cast<double>(r.steps.size()));
         if (st.verified < 1) {  // the exact 1 ms check of the real motion, on the first plan
@@ -173,8 +291,10 @@ int main(int argc, char** argv) {
       json << (mi ? ", " : "") << "\"" << m << "\": {\"runs\": " << st.runs << ", \"solved\": " << st.solved
            << ", \"success_rate\": " << rate << ", \"median_ms\": " << percentile(st.times_ms, 0.5)
            << ", \"p95_ms\": " << percentile(st.times_ms, 0.95) << ", \"median_steps\": " << percentile(st.steps, 0.5)
-           << ", \"exact_checked\": " << st.verified << ", \"exact_colliding\": " << st.verified_colliding
-           << ", \"note\": \"" << st.first_failure << "\"}";
+           << ", \"median_first_ms\": " << percentile(st.first_ms, 0.5)
+           << ", \"median_length_m\": " << percentile(st.lengths, 0.5) << ", \"reference_m\": " << references[si]
+           << ", \"phase_cpu_ms_median\": " << phaseJson(st.phases) << ", \"exact_checked\": " << st.verified
+           << ", \"exact_colliding\": " << st.verified_colliding << ", \"note\": \"" << st.first_failure << "\"}";
       md << "| " << sc.name << " | " << m << " | " << st.solved << "/" << st.runs << " | "
          << (st.solved ? fmt("%.0f", percentile(st.times_ms, 0.5)) : "-") << " | "
          << (st.solved ? fmt("%.0f", percentile(st.times_ms, 0.95)) : "-") << " | "
@@ -185,7 +305,22 @@ int main(int argc, char** argv) {
     }
     json << "}}";
   }
-  json << "]";
+  json << "], \"summary\": {";
+  for (auto it = summary.begin(); it != summary.end(); ++it) {
+    json << (it == summary.begin() ? "" : ", ") << "\"" << it->first << "\": {";
+    for (auto jt = it->second.begin(); jt != it->second.end(); ++jt) {
+      const Summary& v = jt->second;
+      json << (jt == it->second.begin() ? "" : ", ") << "\"" << jt->first << "\": {\"runs\": " << v.runs
+           << ", \"solved\": " << v.solved << ", \"success_rate\": " << (v.runs ? double(v.solved) / v.runs : 0.0)
+           << ", \"median_first_ms\": " << percentile(v.first_ms, 0.5)
+           << ", \"p95_first_ms\": " << percentile(v.first_ms, 0.95) << ", \"median_ms\": " << percentile(v.ms, 0.5)
+           << ", \"median_cpu_ms\": " << percentile(v.cpu_ms, 0.5)
+           << ", \"median_length_ratio\": " << percentile(v.ratio, 0.5)
+           << ", \"max_length_ratio\": " << percentile(v.ratio, 1.0) << "}";
+    }
+    json << "}";
+  }
+  json << "}";
 
   // Replanning latency: walk open floor, drop a block on the landing of the 5th uncommitted step.
   {
@@ -193,7 +328,7 @@ int main(int argc, char** argv) {
     const std::string open = scenes_dir + "/open_floor_4m.yaml";
     std::vector<double> latency, planning, splicing, cpu, walk_on;
     int emitted = 0, stops = 0, trials = 0, searched_on = 0, halted = 0;
-    if (loadScenario(open, &sc, &error) == ScenarioStatus::kOk) {
+    if (replanning && loadScenario(open, &sc, &error) == ScenarioStatus::kOk) {
       for (int trial = 0; trial < 20; ++trial) {
         ScenarioWorld w;
         buildScenarioWorld(sc, 0.0, OccupancyMapParameters(), 1.0, &w, &error);
@@ -203,6 +338,7 @@ int main(int argc, char** argv) {
         pp.time_budget = budget;
         pp.improvement_time = 0.0;
         pp.seed = static_cast<uint32_t>(trial + 1);
+        pp.guided = replan_guided != 0;
         ReplannerParameters rp;
         rp.improvement_budget = 0.0;
         Replanner rep(checker, setup.generator, pp, rp);

@@ -4,8 +4,19 @@
 #include <fcl/narrowphase/collision.h>
 
 #include "replan_core/gait/support_polygon.h"
+#include "replan_core/planner/cost_to_go.h"
 
 namespace replan {
+
+namespace {
+// The robot's top over its walking waist height (HRP-2: 1.54 m over 0.70 m): obstacles above it are overhead.
+constexpr double kBodyTopPerWaist = 2.2;
+}  // namespace
+
+bool ActionSetStepChecker::fieldRaster(FieldRaster* raster) const {
+  rasterizeWorld(*map_, zones_.get(), kBodyTopPerWaist * leg_height_, raster);
+  return true;
+}
 
 namespace {
 // Boxes standing on the floor start this far above it, so that cells of the floor itself never count.

@@ -10,6 +10,7 @@
 
 #include "replan_core/crossing/crossing_rules.h"
 #include "replan_core/planner/action_table.h"
+#include "replan_core/planner/cost_to_go.h"
 
 namespace replan {
 
@@ -73,10 +74,15 @@ PlanResult AstarFootstepPlanner::plan(const PlanRequest& request) const {
     return std::hypot(c.x - goal.x, c.y - goal.y) <= request.tolerance_xy &&
            std::abs(wrapAngle(c.yaw - goal.yaw)) <= request.tolerance_yaw;
   };
+  // The RRT's cost-to-go field: metres still to walk round what blocks (straight-line without one).
+  const std::shared_ptr<const CostToGo> field =
+      buildCostToGo(*checker_, params_.field, feetCentre(request.left, request.right), goal);
   auto heuristic = [&](const Pose2D& c) {
-    const double d = std::hypot(c.x - goal.x, c.y - goal.y) - request.tolerance_xy;
+    const double to_go = field ? field->value(c.position()) : std::hypot(c.x - goal.x, c.y - goal.y);
+    const double d = to_go - request.tolerance_xy;
     // Steps still to take, and the length still to walk (the feet centre moves at least the remaining distance).
-    return (d > 0.0 ? std::ceil(d / table_->maxCentreAdvance()) + params_.length_weight * d : 0.0) + 1.0;
+    // Not rounded up to whole steps: the plateaus of equal f would be searched breadth first.
+    return (d > 0.0 ? d / table_->maxCentreAdvance() + params_.length_weight * d : 0.0) + 1.0;
   };
   auto key = [&](const Footstep& f) {
     const Pose2D c = stanceCentre(f, sep);

@@ -33,6 +33,7 @@ FootstepControlSampler::FootstepControlSampler(const ompl::control::SpaceInforma
 int FootstepControlSampler::bestValidAction(const Footstep& source, int previous_action, const Pose2D& target_centre,
                                             std::vector<bool>* used, StepValidity* last_failure, bool lift_off_free,
                                             bool own_lift_off_only, const std::function<bool(int)>& landing_ok) {
+  PhaseProfile::Scope ranking(profile_, PlannerPhase::kRanking);
   // Rank in the support foot's frame: the table holds each action's stance centre there.
   const Pose2D t = source.pose.relative(target_centre);
   const int n = table_->size();
@@ -80,8 +81,12 @@ int FootstepControlSampler::bestValidAction(const Footstep& source, int previous
   for (const auto& r : head_) {
     const int a = r.second;
     ++checks_;
-    const StepValidity c = lift_off_free ? checker_->checkStepAfterLiftOff(source, previous_action, a)
-                                         : checker_->checkStep(source, previous_action, a);
+    StepValidity c;
+    {
+      PhaseProfile::Scope checking(profile_, PlannerPhase::kStepChecks);
+      c = lift_off_free ? checker_->checkStepAfterLiftOff(source, previous_action, a)
+                        : checker_->checkStep(source, previous_action, a);
+    }
     if (used) {
       if (used->empty()) used->assign(n, false);
       (*used)[a] = true;  // taken now, or invalid: never again from this source

@@ -9,6 +9,7 @@
 
 #include "replan_core/common/logger.h"
 #include "replan_core/planner/action_table.h"
+#include "replan_core/planner/cost_to_go.h"
 #include "replan_core/planner/footstep_goal.h"
 #include "replan_core/planner/footstep_rrt.h"
 #include "replan_core/planner/footstep_state_space.h"
@@ -92,6 +93,16 @@ const ParameterTable<PlannerParameters>& PlannerParameters::parameterTable() {
        "added to the cost 1 of a crossing action"},
       {"crossing_rank_penalty", &P::crossing_rank_penalty, R::closed(0.0, 10.0), "m",
        "added to a crossing action's ranking distance in the directed sampler"},
+      {"guided", &P::guided, R::closed(0, 1), "", "guide the search with a cost-to-go field over the map"},
+      {"field_cell", &P::field_cell, R::closed(0.02, 1.0), "m", "cell of the cost-to-go grid"},
+      {"field_margin", &P::field_margin, R::closed(0.0, 100.0), "m",
+       "around the start and goal covered by the cost-to-go field"},
+      {"guide_lookahead", &P::guide_lookahead, R::closed(0.05, 10.0), "m",
+       "down the field to the target of a goal-directed step"},
+      {"field_min_clearance", &P::field_min_clearance, R::closed(0.0, 10.0), "feet separations",
+       "stance centres nearer to a tall obstacle or a zone cost 50 per m in the field"},
+      {"field_body_clearance", &P::field_body_clearance, R::closed(0.0, 10.0), "feet separations",
+       "from a tall obstacle beyond which the field costs 1 per m"},
       {"seed", &P::seed, R::closed(0, 1 << 30), "", "RNG seed: the same seed and limits give the same plan"},
   };
   return table;
@@ -206,6 +217,28 @@ std::vector<PlanStart> planStarts(const StepChecker& checker, const PlanRequest&
   return starts;
 }
 
+std::shared_ptr<const CostToGo> buildCostToGo(const StepChecker& checker, const PlannerParameters& params,
+                                              const Pose2D& start, const Pose2D& goal) {
+  if (!params.guided) return nullptr;
+  Eigen::AlignedBox2d box;
+  box.extend(start.position());
+  box.extend(goal.position());
+  box.min().array() -= params.field_margin;
+  box.max().array() += params.field_margin;
+  box = box.intersection(checker.floorBounds());
+  if (box.isEmpty()) return nullptr;
+  FieldRaster raster;
+  raster.resize(box, params.field_cell);
+  if (!checker.fieldRaster(&raster)) return nullptr;
+  CostToGoOptions options;
+  const double sep = checker.feetSeparation();
+  options.min_clearance = options.zone_clearance = params.field_min_clearance * sep;
+  options.body_clearance = std::max(options.min_clearance, params.field_body_clearance * sep);
+  auto field = std::make_shared<CostToGo>(options);
+  field->build(raster, goal.position());
+  return field;
+}
+
 PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTerminationCondition& ptc) const {
   const auto t0 = ompl::time::now();
   PlanResult result;
@@ -241,10 +274,16 @@ PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTe
   }
   pdef->setGoal(std::make_shared<FootstepGoal>(si, request.goal, request.tolerance_xy, request.tolerance_yaw, sep));
 
-  FootstepRrt rrt(si, checker_, table_, params_, box, floor, others, root_actions);
+  // The field's build counts in the query's budget (the replanner's reaction budget is short).
+  const auto budget = ob::timedPlannerTerminationCondition(params_.time_budget);
+  PhaseProfile field_profile;
+  field_profile.start();
+  field_profile.switchTo(PlannerPhase::kField);
+  const std::shared_ptr<const CostToGo> field = buildCostToGo(*checker_, params_, start_centre, request.goal);
+  field_profile.switchTo(PlannerPhase::kOther);
+  FootstepRrt rrt(si, checker_, table_, params_, box, floor, others, root_actions, field);
   rrt.setProblemDefinition(pdef);
   rrt.setup();
-  const auto budget = ob::timedPlannerTerminationCondition(params_.time_budget);
   const ob::PlannerStatus status = rrt.solve(ob::plannerOrTerminationCondition(ptc, budget));
   const FootstepRrtStats& st = rrt.stats();
   result.iterations = st.iterations;
@@ -253,6 +292,9 @@ PlanResult FootstepPlanner::plan(const PlanRequest& request, const ob::PlannerTe
   result.restarts = st.restarts;
   result.tree_size = st.tree_size;
   result.dead_ends = st.dead_ends;
+  result.phase_cpu_s = st.phase_cpu_s;
+  result.phase_cpu_s[static_cast<size_t>(PlannerPhase::kField)] +=
+      field_profile.seconds()[static_cast<size_t>(PlannerPhase::kField)];
   result.first_solution_ms = st.first_solution_s >= 0.0 ? 1e3 * st.first_solution_s : -1.0;
   result.best_solution_ms = st.best_solution_s >= 0.0 ? 1e3 * st.best_solution_s : -1.0;
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {

@@ -19,6 +19,9 @@ namespace {
 constexpr double kHeadingTowardsTarget = 0.7;
 constexpr double kGridCell = 0.25;  // m
 constexpr int kMaxConnectSteps = 100;
+// The walk down the cost-to-go field pursues points this far apart along the field's path.
+constexpr double kFieldWaypointSpacing = 0.25;  // m
+constexpr size_t kMaxFieldWaypoints = 400;
 // extend() results besides a new motion's index.
 constexpr int kFailed = -1;
 constexpr int kStalled = -2;
@@ -32,10 +35,12 @@ Pose2D midpoint(const Footstep& a, const Footstep& b) {
 // Far from a target the robot should face its way there; close to it, take the target's own heading.
 constexpr double kFaceTravelBeyond = 0.6;  // m
 
-Pose2D travelTarget(const Pose2D& from, const Pose2D& target) {
+// `forwards`: face the way of travel, never walk backwards (a target down a long path: the back steps are short).
+Pose2D travelTarget(const Pose2D& from, const Pose2D& target, bool forwards = false) {
   const double d = std::hypot(target.x - from.x, target.y - from.y);
   if (d <= kFaceTravelBeyond) return target;
   const double heading = std::atan2(target.y - from.y, target.x - from.x);
+  if (forwards) return Pose2D(target.x, target.y, heading);
   // Walking backwards is allowed when the target faces away (a goal behind): keep the closer of the two headings.
   const double back = wrapAngle(heading + M_PI);
   const double yaw =
@@ -47,7 +52,8 @@ Pose2D travelTarget(const Pose2D& from, const Pose2D& target) {
 FootstepRrt::FootstepRrt(const oc::SpaceInformationPtr& si, std::shared_ptr<const StepChecker> checker,
                          std::shared_ptr<const ActionTable> table, const PlannerParameters& params,
                          const Eigen::AlignedBox2d& sampling_box, const Eigen::AlignedBox2d& floor,
-                         std::vector<Footstep> other_feet, std::vector<int> root_actions)
+                         std::vector<Footstep> other_feet, std::vector<int> root_actions,
+                         std::shared_ptr<const CostToGo> cost_to_go)
     : ob::Planner(si, "FootstepRRT"),
       csi_(si.get()),
       checker_(checker),
@@ -60,7 +66,9 @@ FootstepRrt::FootstepRrt(const oc::SpaceInformationPtr& si, std::shared_ptr<cons
       sampler_(si.get(), checker, table, params.yaw_weight, params.checks_per_extension, params.crossing_rank_penalty),
       crossing_(checker, table),
       rng_(params.seed),
-      grid_(kGridCell, params.yaw_weight) {
+      grid_(kGridCell, params.yaw_weight),
+      cost_to_go_(std::move(cost_to_go)) {
+  sampler_.setProfile(&profile_);
   specs_.approximateSolutions = false;
   specs_.directed = true;
   specs_.multithreaded = false;
@@ -71,6 +79,7 @@ void FootstepRrt::clear() {
   tree_.clear();
   grid_.clear();
   goal_tried_.clear();
+  by_cost_to_go_ = decltype(by_cost_to_go_)();
   best_steps_.clear();
   have_solution_ = false;
   stats_ = FootstepRrtStats();
@@ -82,6 +91,37 @@ double FootstepRrt::heuristicSteps(const Pose2D& centre) const {
   const double d = std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) - goal_->toleranceXy();
   // Every plan ends with the closing step.
   return (d > 0.0 ? std::ceil(d / table_->maxCentreAdvance()) : 0.0) + 1.0;
+}
+
+Pose2D FootstepRrt::goalTarget(const Pose2D& centre, bool guided) const {
+  if (!guided) return goal_->goal();
+  const Eigen::Vector2d p = cost_to_go_->descentPoint(centre.position(), params_.guide_lookahead);
+  const Pose2D& g = goal_->goal();
+  if ((p - g.position()).norm() < 1e-9) return g;
+  return Pose2D(p.x(), p.y(), std::atan2(p.y() - centre.y, p.x() - centre.x));
+}
+
+int FootstepRrt::goalConnectFrom(bool guided) {
+  PhaseProfile::Scope scope(&profile_, PlannerPhase::kNearest);
+  auto tried = [&](int id) { return static_cast<size_t>(id) < goal_tried_.size() && goal_tried_[id]; };
+  if (!guided) {
+    int near = grid_.nearest(goal_->goal(), nullptr, &goal_tried_);
+    if (near < 0) {
+      std::fill(goal_tried_.begin(), goal_tried_.end(), 0);
+      near = grid_.nearest(goal_->goal(), nullptr);
+    }
+    return near;
+  }
+  while (!by_cost_to_go_.empty() && tried(by_cost_to_go_.top().second)) by_cost_to_go_.pop();
+  if (by_cost_to_go_.empty()) {
+    // Every stance tried: start over from all of them.
+    std::fill(goal_tried_.begin(), goal_tried_.end(), 0);
+    const double sep = table_->separation();
+    for (size_t i = 0; i < tree_.size(); ++i) {
+      by_cost_to_go_.emplace(cost_to_go_->value(stanceCentre(tree_[i].support, sep).position()), static_cast<int>(i));
+    }
+  }
+  return by_cost_to_go_.top().second;
 }
 
 void FootstepRrt::recordSolution(int motion_index, const Footstep& closing, int closing_action, double cost,
@@ -142,6 +182,7 @@ bool FootstepRrt::closeFrom(const Footstep& support, int previous_action, double
     const double cost = step_cost + table_->stepCost(a) + params_.length_weight * l;
     if (have_solution_ && cost >= best_cost_ * params_.min_improvement) continue;
     ++stats_.step_checks;
+    PhaseProfile::Scope scope(&profile_, PlannerPhase::kStepChecks);
     if (!checker_->checkStep(support, previous_action, a).valid()) continue;
     *closing = c;
     *action = a;
@@ -159,13 +200,40 @@ bool FootstepRrt::smoothBest(double lookahead) {
   std::vector<Pose2D> waypoints;
   for (const auto& st : best_steps_) waypoints.push_back(stanceCentre(st.first, sep));
   waypoints.back() = goal_->goal();
-  Footstep support = roots_[best_root_];
-  int previous = root_actions_[best_root_];
-  Pose2D mid = midpoint(support, other_feet_[best_root_]);
+  return pursue(best_root_, waypoints, lookahead, best_steps_.size());
+}
+
+bool FootstepRrt::walkDownField() {
+  if (!cost_to_go_) return false;
+  const double sep = table_->separation();
+  bool found = false;
+  for (size_t r = 0; r < roots_.size(); ++r) {
+    std::vector<Pose2D> waypoints;
+    Eigen::Vector2d p = stanceCentre(roots_[r], sep).position();
+    for (size_t i = 0; i < kMaxFieldWaypoints; ++i) {
+      const Eigen::Vector2d next = cost_to_go_->descentPoint(p, kFieldWaypointSpacing);
+      if ((next - goal_->goal().position()).norm() < 1e-9) break;
+      waypoints.emplace_back(next.x(), next.y(), std::atan2(next.y() - p.y(), next.x() - p.x()));
+      p = next;
+    }
+    waypoints.push_back(goal_->goal());
+    // Room for a walk of short steps along the field's path (every step advances a third of the longest one).
+    const size_t max_steps =
+        static_cast<size_t>(3.0 * waypoints.size() * kFieldWaypointSpacing / table_->maxCentreAdvance()) + 8;
+    found = pursue(static_cast<int>(r), waypoints, params_.guide_lookahead, max_steps, true) || found;
+  }
+  return found;
+}
+
+bool FootstepRrt::pursue(int root, const std::vector<Pose2D>& waypoints, double lookahead, size_t max_steps,
+                         bool forwards) {
+  const double sep = table_->separation();
+  Footstep support = roots_[root];
+  int previous = root_actions_[root];
+  Pose2D mid = midpoint(support, other_feet_[root]);
   double length = 0.0, step_cost = 0.0;
   std::vector<std::pair<Footstep, int>> steps;
   size_t k = 0;
-  const size_t max_steps = best_steps_.size();
   while (steps.size() + 1 < max_steps) {
     const Pose2D centre = stanceCentre(support, sep);
     if (std::hypot(centre.x - goal_->goal().x, centre.y - goal_->goal().y) <= goal_->toleranceXy() + 0.02) {
@@ -174,7 +242,7 @@ bool FootstepRrt::smoothBest(double lookahead) {
       double cost = 0.0, l = 0.0;
       if (closeFrom(support, previous, step_cost, length, mid, &closing, &a, &cost, &l)) {
         steps.emplace_back(closing, a);
-        storeSolution(best_root_, steps, cost, l);
+        storeSolution(root, steps, cost, l);
         return true;
       }
     }
@@ -186,10 +254,11 @@ bool FootstepRrt::smoothBest(double lookahead) {
     bool own_only = false;
     if (crossing_.ownLiftOffFollows(previous)) {
       ++stats_.step_checks;
+      PhaseProfile::Scope scope(&profile_, PlannerPhase::kStepChecks);
       own_only = !checker_->checkLiftOff(support, previous).valid();
     }
-    const int a = sampler_.bestValidAction(support, previous, travelTarget(centre, waypoints[k]), nullptr, nullptr,
-                                           false, own_only);
+    const int a = sampler_.bestValidAction(support, previous, travelTarget(centre, waypoints[k], forwards), nullptr,
+                                           nullptr, false, own_only);
     stats_.step_checks += sampler_.checks() - checks_before;
     if (a < 0) return false;
     step_cost += table_->stepCost(a);
@@ -220,6 +289,7 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
   tree_.clear();
   grid_.clear();
   goal_tried_.clear();
+  by_cost_to_go_ = decltype(by_cost_to_go_)();
   const double sep = table_->separation();
   for (size_t i = 0; i < roots_.size(); ++i) {
     Motion root;
@@ -227,10 +297,12 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
     root.mid = midpoint(roots_[i], other_feet_[i]);
     root.action = root_actions_[i];
     ++stats_.step_checks;
-    root.lift_off_free = checker_->checkLiftOff(roots_[i], root.action).valid();
+    {
+      PhaseProfile::Scope scope(&profile_, PlannerPhase::kStepChecks);
+      root.lift_off_free = checker_->checkLiftOff(roots_[i], root.action).valid();
+    }
     root.own_lift_off_only = !root.lift_off_free && crossing_.ownLiftOffFollows(root.action);
-    tree_.push_back(root);
-    grid_.add(stanceCentre(roots_[i], sep), static_cast<int>(tree_.size()) - 1);
+    pushMotion(std::move(root), stanceCentre(roots_[i], sep));
   }
   for (size_t i = 0; i < roots_.size(); ++i) {
     if (tryClose(static_cast<int>(i))) return true;
@@ -250,16 +322,21 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
     }
     Pose2D target;
     const bool towards_goal = rng_.uniform01() < params_.goal_bias;
-    if (towards_goal) {
-      target = goal_->goal();
-    } else {
+    if (!towards_goal) {
+      PhaseProfile::Scope scope(&profile_, PlannerPhase::kSampling);
       const Eigen::AlignedBox2d& box = rng_.uniform01() < params_.global_sampling ? floor_ : box_;
       target = Pose2D(rng_.uniformReal(box.min().x(), box.max().x()), rng_.uniformReal(box.min().y(), box.max().y()),
                       rng_.uniformReal(-M_PI, M_PI));
     }
-    int near = grid_.nearest(target, nullptr, towards_goal ? &goal_tried_ : nullptr);
-    if (near < 0 && towards_goal) {
-      std::fill(goal_tried_.begin(), goal_tried_.end(), 0);
+    // Guided, goal-directed connects alternate between the field's descent and the straight line to the goal: the
+    // field sees bars as costly floor, and where it leads into a crossing the swept volumes refuse, the straight
+    // connect still tries the crossings the unguided planner finds.
+    const bool guided = cost_to_go_ && towards_goal && (guided_turn_ = !guided_turn_);
+    int near = -1;
+    if (towards_goal) {
+      near = goalConnectFrom(guided);
+    } else {
+      PhaseProfile::Scope scope(&profile_, PlannerPhase::kNearest);
       near = grid_.nearest(target, nullptr);
     }
     const Pose2D c = stanceCentre(tree_[near].support, sep);
@@ -279,7 +356,8 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
     int from = near;
     const int max_steps = towards_goal ? kMaxConnectSteps : 1;
     for (int k = 0; k < max_steps; ++k) {
-      const int next = extend(from, target);
+      if (towards_goal) target = goalTarget(stanceCentre(tree_[from].support, sep), guided);
+      const int next = extend(from, target, guided);
       if (next == kSolved) {
         if (params_.improvement_time <= 0.0 || best_steps_.size() <= lower_bound_steps_) *stop = true;
         return true;
@@ -287,7 +365,9 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
       if (next < 0) {
         // Only the world blocks a stance; duplicates and the anytime bound say nothing about its surroundings.
         if (next == kBlocked) tree_[static_cast<size_t>(from)].bounded = true;
-        if (towards_goal && (next == kBlocked || next == kFailed) && k == 0) {
+        // Guided, every stance a connect stops at is passed over next time: the lowest stance on the field would
+        // otherwise draw every goal-directed connect, each trying its next-ranked actions into the same wall.
+        if (towards_goal && (guided || ((next == kBlocked || next == kFailed) && k == 0))) {
           if (goal_tried_.size() < tree_.size()) goal_tried_.resize(tree_.size(), 0);
           goal_tried_[static_cast<size_t>(from)] = 1;
           ++stats_.goal_exhausted;
@@ -299,11 +379,11 @@ bool FootstepRrt::growTree(const ob::PlannerTerminationCondition& ptc, bool* sto
   }
 }
 
-int FootstepRrt::extend(int from_index, const Pose2D& target) {
+int FootstepRrt::extend(int from_index, const Pose2D& target, bool forwards) {
   const double sep = table_->separation();
   const int64_t checks_before = sampler_.checks();
   const Pose2D from_centre = stanceCentre(tree_[from_index].support, sep);
-  const Pose2D aim = travelTarget(from_centre, target);
+  const Pose2D aim = travelTarget(from_centre, target, forwards);
   // A landing the tree already holds, or one no step can leave (it would be the nearest stance of many later
   // targets, each extension from it failing), is passed over for the next-ranked action.
   bool blocked = false;
@@ -317,7 +397,12 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
     if (holds(landing, centre)) return false;
     ++stats_.step_checks;
     own_lift_off_only = false;
-    if (!checker_->checkLiftOff(landing, action).valid()) {
+    bool lift_off_free;
+    {
+      PhaseProfile::Scope scope(&profile_, PlannerPhase::kStepChecks);
+      lift_off_free = checker_->checkLiftOff(landing, action).valid();
+    }
+    if (!lift_off_free) {
       // Right behind a bar only a crossing leaves: kept with it, or not at all (a stance that only a crossing could
       // leave would be the nearest of many later targets, and most of them lie behind walls, not bars).
       if (crossing_.ownLiftOffFollows(action) && findCrossing(landing, action, target, &crossing)) {
@@ -353,7 +438,8 @@ int FootstepRrt::extend(int from_index, const Pose2D& target) {
   return closer ? id : kStalled;
 }
 
-bool FootstepRrt::holds(const Footstep& landing, const Pose2D& centre) const {
+bool FootstepRrt::holds(const Footstep& landing, const Pose2D& centre) {
+  PhaseProfile::Scope scope(&profile_, PlannerPhase::kNearest);
   double d_known = 0.0;
   const int known = grid_.nearest(centre, &d_known);
   return known >= 0 && d_known < params_.duplicate_distance && tree_[known].support.side == landing.side;
@@ -378,6 +464,7 @@ int FootstepRrt::pushMotion(Motion&& m, const Pose2D& centre) {
   tree_.push_back(std::move(m));
   const int id = static_cast<int>(tree_.size()) - 1;
   grid_.add(centre, id);
+  if (cost_to_go_) by_cost_to_go_.emplace(cost_to_go_->value(centre.position()), id);
   stats_.tree_size = std::max(stats_.tree_size, tree_.size());
   return id;
 }
@@ -397,6 +484,7 @@ int FootstepRrt::extendCrossing(int from_index, const Pose2D& target) {
 }
 
 bool FootstepRrt::findCrossing(const Footstep& support, int previous, const Pose2D& target, CrossingSteps* out) {
+  PhaseProfile::Scope scope(&profile_, PlannerPhase::kCrossings);
   const double sep = table_->separation();
   return crossing_.find(
       support, previous, target, [&](const Footstep& after) { return holds(after, stanceCentre(after, sep)); },
@@ -428,6 +516,7 @@ ob::PlannerStatus FootstepRrt::solve(const ob::PlannerTerminationCondition& ptc)
     return ob::PlannerStatus::INVALID_START;
 
   start_time_ = ompl::time::now();
+  profile_.start();
   rng_.setLocalSeed(params_.seed);
   stats_ = FootstepRrtStats();
   best_steps_.clear();
@@ -436,11 +525,18 @@ ob::PlannerStatus FootstepRrt::solve(const ob::PlannerTerminationCondition& ptc)
   for (const Footstep& r : roots_) {
     lower_bound_steps_ = std::min(lower_bound_steps_, heuristicSteps(stanceCentre(r, table_->separation())));
   }
+  // The field's own path first: on open floor and in clutter a walk down it is a plan at once.
   bool stop = false;
+  if (!ptc() && walkDownField()) {
+    for (double lookahead : {1.0, 0.6, 0.3}) smoothBest(lookahead);
+    if (params_.improvement_time <= 0.0 || best_steps_.size() <= lower_bound_steps_) stop = true;
+  }
   while (!stop) {
     const bool improved = growTree(ptc, &stop);
     if (improved && !stop) ++stats_.restarts;
   }
+  profile_.switchTo(PlannerPhase::kOther);
+  stats_.phase_cpu_s = profile_.seconds();
   if (!have_solution_) return ob::PlannerStatus::TIMEOUT;
   return ob::PlannerStatus::EXACT_SOLUTION;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "replan_core/action_set/action_set.h"
+#include "replan_core/planner/cost_to_go.h"
 #include "replan_core/planner/step_checker.h"
 
 namespace replan {
@@ -67,6 +68,8 @@ class GridStepChecker : public StepChecker {
   StepValidity checkStep(const Footstep& support, int /*previous*/, int a) const override {
     ++checks;
     if (liftOffBlocked(support)) return {StepStatus::kCollision, 0};
+    // The support leg stands through the step (the real volumes hold it): an obstacle on its sole collides.
+    if (!placement(support).valid()) return {StepStatus::kCollision, 0};
     const Footstep l = landing(support, a);
     StepValidity c = placement(l);
     if (!c.valid()) return c;
@@ -88,6 +91,27 @@ class GridStepChecker : public StepChecker {
     return c.valid() ? placement(right) : c;
   }
   Eigen::AlignedBox2d floorBounds() const override { return floor_; }
+  /// Each cell holds the highest box it overlaps (zones: the zone flag).
+  bool fieldRaster(FieldRaster* raster) const override {
+    for (int iy = 0; iy < raster->ny; ++iy) {
+      for (int ix = 0; ix < raster->nx; ++ix) {
+        const Eigen::Vector2d c = raster->centre(ix, iy), h(0.5 * raster->cell, 0.5 * raster->cell);
+        const Eigen::AlignedBox2d cell(c - h, c + h);
+        const size_t i = static_cast<size_t>(raster->index(ix, iy));
+        raster->top[i] = 0.0f;
+        raster->zone[i] = 0;
+        for (const FloorBox& b : boxes) {
+          if (!b.box.intersects(cell)) continue;
+          if (b.zone) {
+            raster->zone[i] = 1;
+          } else {
+            raster->top[i] = std::max(raster->top[i], static_cast<float>(b.height));
+          }
+        }
+      }
+    }
+    return true;
+  }
   double feetSeparation() const override { return 0.19; }
 
   StepValidity placement(const Footstep& f) const {

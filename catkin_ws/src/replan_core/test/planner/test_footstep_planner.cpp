@@ -187,8 +187,9 @@ TEST(FootstepPlanner, WalksStraightAcrossOpenFloor) {
   const PlanRequest req = requestFrom(Pose2D(-2, 0, 0), Pose2D(2, 0, 0));
   const PlanResult res = planner.plan(req);
   expectConsistentPlan(*checker, req, res);
-  // 4 m at <= 0.25 m per step: at least 16 steps; an RRT wanders, but not by a factor of 3.
-  EXPECT_GE(res.steps.size(), 16u);
+  // 4 m less the tolerance at most the set's largest advance per step; an RRT wanders, but not by a factor of 3.
+  const double advance = ActionTable(*checker, checker->feetSeparation(), 1.0).maxCentreAdvance();
+  EXPECT_GE(res.steps.size(), static_cast<size_t>(std::ceil((4.0 - req.tolerance_xy) / advance)));
   EXPECT_LE(res.steps.size(), 48u);
   EXPECT_GE(res.path_length, 3.9);
 }
@@ -227,6 +228,7 @@ TEST(FootstepPlanner, DropsDeadEndStancesAndWalksANarrowCorridor) {
     PlannerParameters p = fastParameters(seed);
     p.time_budget = 60.0;
     p.max_iterations = 4000;
+    p.guided = false;  // the field's walk down the corridor's middle never lands on a dead end
     FootstepPlanner planner(checker, p);
     const PlanRequest req = requestFrom(Pose2D(0, 0, 0), Pose2D(3.0, 0, 0));
     const PlanResult res = planner.plan(req);
@@ -247,6 +249,32 @@ TEST(FootstepPlanner, StepsOverALowBarWithAHighApex) {
   int high = 0;
   for (const auto& s : res.steps) high += s.foot.apex_height > 0.2;
   EXPECT_GE(high, 1);  // both feet must cross, but one crossing is the minimum to assert
+}
+
+// A cup open away from the goal: the straight line to the goal runs into its bottom, the way out is behind the
+// start. The cost-to-go leads out of the cup and round it; without it the goal-directed connects hit the bottom
+// and only the random samples find the way out. Same seeds, same iteration limit.
+TEST(FootstepPlanner, TheCostToGoLeadsOutOfACupTheUnguidedSearchIsStuckIn) {
+  auto checker = std::make_shared<GridStepChecker>();
+  checker->boxes.push_back(block(1.0, -1.5, 1.2, 1.5, 1.5));  // the bottom, between the start and the goal
+  checker->boxes.push_back(block(-1.5, 1.3, 1.2, 1.5, 1.5));  // the sides
+  checker->boxes.push_back(block(-1.5, -1.5, 1.2, -1.3, 1.5));
+  const PlanRequest req = requestFrom(Pose2D(0, 0, 0), Pose2D(3.0, 0, 0));
+  int guided = 0, unguided = 0;
+  for (uint32_t seed = 1; seed <= 5; ++seed) {
+    PlannerParameters p = fastParameters(seed);
+    p.time_budget = 60.0;
+    p.max_iterations = 150;
+    const PlanResult with_field = FootstepPlanner(checker, p).plan(req);
+    if (with_field.status == PlanStatus::kSolved) {
+      expectConsistentPlan(*checker, req, with_field);
+      ++guided;
+    }
+    p.guided = false;
+    unguided += FootstepPlanner(checker, p).plan(req).status == PlanStatus::kSolved;
+  }
+  EXPECT_EQ(guided, 5);
+  EXPECT_LE(unguided, 1);
 }
 
 TEST(FootstepPlanner, AWallAcrossTheFloorMakesTheGoalUnreachable) {
@@ -312,6 +340,7 @@ TEST(FootstepPlanner, AnytimeImprovesOnTheFirstSolution) {
   double best = 1e9, worst = 0.0;
   for (uint32_t seed = 1; seed <= 5; ++seed) {
     PlannerParameters first = fastParameters(seed);
+    first.guided = false;  // the walk down the cost-to-go field is near the best plan at once
     PlannerParameters anytime = first;
     anytime.improvement_time = 60.0;  // bounded by the iteration limit below
     anytime.max_iterations = 6000;
@@ -353,7 +382,7 @@ TEST(FootstepPlanner, ReplanFromAMidWalkStanceSwingsTheRequestedFoot) {
   EXPECT_EQ(res.steps.front().foot.side, Side::kRight);
 }
 
-TEST(AstarFootstepPlanner, FindsAPlanNoLongerThanTheRrts) {
+TEST(AstarFootstepPlanner, FindsAPlanAsShortAsTheRrts) {
   auto checker = std::make_shared<GridStepChecker>();
   checker->boxes.push_back(block(0.4, -0.6, 0.8, 0.6));
   const PlanRequest req = requestFrom(Pose2D(-0.5, 0, 0), Pose2D(1.6, 0, 0));
@@ -366,7 +395,8 @@ TEST(AstarFootstepPlanner, FindsAPlanNoLongerThanTheRrts) {
   expectConsistentPlan(*checker, req, astar);
   const PlanResult rrt = FootstepPlanner(checker, fastParameters()).plan(req);
   ASSERT_EQ(rrt.status, PlanStatus::kSolved);
-  EXPECT_LE(astar.steps.size(), rrt.steps.size());
+  // Weighted A* with the field (not admissible: it charges clearance) is near the RRT's anytime plan, not below it.
+  EXPECT_LE(astar.path_length, 1.15 * rrt.path_length);
   // Exhausts a closed pen instead of searching forever.
   auto closed =
       std::make_shared<GridStepChecker>(Eigen::AlignedBox2d(Eigen::Vector2d(-0.9, -0.5), Eigen::Vector2d(1, 0.5)));

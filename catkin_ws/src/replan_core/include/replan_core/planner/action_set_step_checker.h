@@ -30,6 +30,8 @@ class ActionSetStepChecker : public StepChecker {
   /// The action set's (a prep or lead action owns its lift-off: its swept volume holds its whole swing).
   const CrossingRules* crossingRules() const override { return &crossing_rules_; }
   Eigen::AlignedBox2d floorBounds() const override { return floor_; }
+  /// The map's columns up to the body's top (kBodyTopPerWaist times the standing waist height) and the zones.
+  bool fieldRaster(FieldRaster* raster) const override;
   double feetSeparation() const override { return separation_; }
 
   void setFloorBounds(const Eigen::AlignedBox2d& bounds) { floor_ = bounds; }

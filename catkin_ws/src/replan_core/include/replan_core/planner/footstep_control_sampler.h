@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "replan_core/planner/action_table.h"
+#include "replan_core/planner/phase_profile.h"
 #include "replan_core/planner/step_checker.h"
 
 namespace replan {
@@ -41,6 +42,8 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
                       const std::function<bool(int)>& landing_ok = nullptr);
 
   int64_t checks() const { return checks_; }
+  /// Ranking and checks are timed into `profile` (null: not timed).
+  void setProfile(PhaseProfile* profile) { profile_ = profile; }
 
  private:
   unsigned int sampleFrom(ompl::control::Control* control, int previous_action, const ompl::base::State* source,
@@ -52,6 +55,7 @@ class FootstepControlSampler : public ompl::control::DirectedControlSampler {
   int checks_per_extension_;
   double crossing_rank_penalty_;
   int64_t checks_ = 0;
+  PhaseProfile* profile_ = nullptr;
   std::vector<std::pair<double, int>> ranked_;  ///< preallocated ranking buffer (long heads only)
   std::vector<std::pair<double, int>> head_;    ///< the best-ranked entries, in order (preallocated)
 };

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "replan_core/common/pose2d.h"
+#include "replan_core/planner/phase_profile.h"
 #include "replan_core/planner/planner_parameters.h"
 #include "replan_core/planner/step_checker.h"
 
@@ -65,9 +66,10 @@ struct PlanResult {
   int solutions = 0;  ///< improving solutions found
   int restarts = 0;
   size_t tree_size = 0;
-  int64_t dead_ends = 0;     ///< landings dropped because no step could leave them (FootstepRrtStats::dead_ends)
-  StepValidity start_check;  ///< why the start was rejected (kStartInvalid)
-  StepValidity goal_check;   ///< why the goal was rejected (kGoalInvalid, kGoalOutsideMap)
+  PhaseSeconds phase_cpu_s{};  ///< thread CPU time of the query by phase (PhaseProfile); the field's build included
+  int64_t dead_ends = 0;       ///< landings dropped because no step could leave them (FootstepRrtStats::dead_ends)
+  StepValidity start_check;    ///< why the start was rejected (kStartInvalid)
+  StepValidity goal_check;     ///< why the goal was rejected (kGoalInvalid, kGoalOutsideMap)
 };
 
 /// Checks a request before planning: finite poses, sane tolerances, goal inside the map and valid, start valid, not
@@ -85,6 +87,12 @@ std::vector<PlanStart> planStarts(const StepChecker& checker, const PlanRequest&
 
 /// Feet-centre path length of a stance followed by steps (m): the polyline through the midpoints of consecutive soles.
 double footstepPathLength(const Footstep& left, const Footstep& right, const std::vector<PlannedStep>& steps);
+
+class CostToGo;
+/// The cost-to-go field of a query (planner/cost_to_go.h) over the start and goal grown by params.field_margin,
+/// from the checker's fieldRaster(); null when unguided or the checker has no map to show.
+std::shared_ptr<const CostToGo> buildCostToGo(const StepChecker& checker, const PlannerParameters& params,
+                                              const Pose2D& start, const Pose2D& goal);
 
 class FootstepPlanner {
  public:

@@ -14,11 +14,14 @@
 #include <ompl/util/Time.h>
 
 #include <memory>
+#include <queue>
 #include <vector>
 
 #include "replan_core/crossing/crossing_search.h"
 #include "replan_core/planner/action_table.h"
+#include "replan_core/planner/cost_to_go.h"
 #include "replan_core/planner/footstep_control_sampler.h"
+#include "replan_core/planner/phase_profile.h"
 #include "replan_core/planner/planner_parameters.h"
 #include "replan_core/planner/stance_grid.h"
 #include "replan_core/planner/step_checker.h"
@@ -40,6 +43,7 @@ struct FootstepRrtStats {
   double best_solution_s = -1.0;
   double best_cost = 0.0;
   double best_length = 0.0;
+  PhaseSeconds phase_cpu_s{};  ///< thread CPU time of solve() by phase (PhaseProfile)
 };
 
 class FootstepRrt : public ompl::base::Planner {
@@ -49,7 +53,8 @@ class FootstepRrt : public ompl::base::Planner {
   FootstepRrt(const ompl::control::SpaceInformationPtr& si, std::shared_ptr<const StepChecker> checker,
               std::shared_ptr<const ActionTable> table, const PlannerParameters& params,
               const Eigen::AlignedBox2d& sampling_box, const Eigen::AlignedBox2d& floor,
-              std::vector<Footstep> other_feet, std::vector<int> root_actions);
+              std::vector<Footstep> other_feet, std::vector<int> root_actions,
+              std::shared_ptr<const CostToGo> cost_to_go = nullptr);
 
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
@@ -77,6 +82,11 @@ class FootstepRrt : public ompl::base::Planner {
     bool crossing_tried = false;  ///< extendCrossing() ran from here
   };
   double heuristicSteps(const Pose2D& centre) const;
+  /// The goal-directed connect's next target from `centre`: down the cost-to-go, or the goal when unguided.
+  Pose2D goalTarget(const Pose2D& centre, bool guided) const;
+  /// The stance a goal-directed connect starts from: the lowest cost-to-go not yet tried (guided), or the one
+  /// nearest the goal not yet tried.
+  int goalConnectFrom(bool guided);
   bool tryClose(int motion_index);
   /// Grows one tree until a solution improves the best (returns true) or a limit fires (sets *stop).
   bool growTree(const ompl::base::PlannerTerminationCondition& ptc, bool* stop);
@@ -87,9 +97,16 @@ class FootstepRrt : public ompl::base::Planner {
                  Footstep* closing, int* action, double* cost, double* length_out);
   /// Re-steers the best plan by pursuing its stance centres `lookahead` m ahead; keeps the result if it is cheaper.
   bool smoothBest(double lookahead);
+  /// From each root, pursues the cost-to-go field's path to the goal; true if that gave a (better) plan.
+  bool walkDownField();
+  /// Steps from roots_[root] pursuing `waypoints` `lookahead` m ahead (the best valid action towards each), closing
+  /// at the goal within `max_steps`; stores the plan when it is the best so far. `forwards` as in extend().
+  bool pursue(int root, const std::vector<Pose2D>& waypoints, double lookahead, size_t max_steps,
+              bool forwards = false);
   double elapsed() const;
   /// One step from tree_[from] towards `target`: the new motion's index, or kFailed / kBlocked / kStalled / kSolved.
-  int extend(int from, const Pose2D& target);
+  /// `forwards`: face the way to the target (no walking backwards).
+  int extend(int from, const Pose2D& target, bool forwards = false);
   /// When no regular step leaves tree_[from] towards `target` ahead: a crossing (CrossingSearch) over what blocks,
   /// its prep, lead and trail as three motions, or none. Tried once per stance. Returns like extend().
   int extendCrossing(int from, const Pose2D& target);
@@ -98,7 +115,7 @@ class FootstepRrt : public ompl::base::Planner {
   /// Adds `c` after tree_[parent]; returns like extend().
   int addCrossing(int parent, const CrossingSteps& c);
   /// Does the tree already hold a stance of `landing`'s side within duplicate_distance of `centre`?
-  bool holds(const Footstep& landing, const Pose2D& centre) const;
+  bool holds(const Footstep& landing, const Pose2D& centre);
   /// The motion of `action` landing `support` after tree_[parent] (steps, cost and length carried on); not added.
   Motion makeMotion(int parent, const Footstep& support, int action, bool lift_off_free) const;
   /// Adds `m` (stance centre `centre`) to the tree and the grid; returns its index.
@@ -130,6 +147,11 @@ class FootstepRrt : public ompl::base::Planner {
   std::vector<Footstep> roots_;
   int best_root_ = 0;
   const class FootstepGoal* goal_ = nullptr;
+  std::shared_ptr<const CostToGo> cost_to_go_;  ///< null: unguided
+  /// Guided: (cost-to-go, motion) of every stance, lowest first; goal-tried ones are dropped when they come up.
+  std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> by_cost_to_go_;
+  PhaseProfile profile_;
+  bool guided_turn_ = false;  ///< the next goal-directed connect follows the field
   ompl::time::point start_time_;
   double lower_bound_steps_ = 0.0;
 };

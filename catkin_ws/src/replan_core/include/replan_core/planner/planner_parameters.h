@@ -34,6 +34,18 @@ struct PlannerParameters {
   /// on open floor take regular steps and reach the crossing actions once the regular ones towards the target are
   /// used up (blocked).
   double crossing_rank_penalty = 0.10;
+  /// Guide the search with a cost-to-go field over the map (planner/cost_to_go.h): goal-directed connects start
+  /// from the stance lowest on the field and head down it. false: towards the goal in a straight line.
+  bool guided = true;
+  double field_cell = 0.10;      ///< m, cell of the cost-to-go grid
+  double field_margin = 3.0;     ///< m around the start and goal covered by the field (clipped to the map)
+  double guide_lookahead = 1.0;  ///< m down the field to the target of a goal-directed step
+  /// Stance centres nearer than this many feet separations to a tall obstacle or a zone cost 50 per m in the field
+  /// (HRP-2: 0.23 m, the soles' half width and the swing foot's room).
+  double field_min_clearance = 1.2;
+  /// Feet separations from a tall obstacle beyond which the field costs 1 per m (HRP-2: 0.46 m, the arms' half span
+  /// and the room the swept volumes keep).
+  double field_body_clearance = 2.4;
   uint32_t seed = 1;  ///< RNG seed: the same seed and limits give the same plan
 
   /// Checks every range of parameterTable(); the error names the parameter.

@@ -12,6 +12,7 @@
 
 namespace replan {
 class CrossingRules;
+struct FieldRaster;
 }  // namespace replan
 
 namespace replan {
@@ -68,6 +69,13 @@ class StepChecker {
   virtual int stanceAction(const Footstep& support, const Footstep& other) const = 0;
   /// Can the robot stand with its soles at `left` and `right` (placement and standing legs)?
   virtual StepValidity checkStance(const Footstep& left, const Footstep& right) const = 0;
+  /// The world column by column for the planner's cost-to-go (planner/cost_to_go.h): fills `raster` (sized by the
+  /// caller) and returns true, or returns false when the implementation has no map to show (the planner then runs
+  /// unguided).
+  virtual bool fieldRaster(FieldRaster* raster) const {
+    (void)raster;
+    return false;
+  }
   /// The region of the floor the map covers (map frame); footsteps outside it are never valid.
   virtual Eigen::AlignedBox2d floorBounds() const = 0;
   /// Lateral distance between sole centres when standing with parallel feet (m).
