@@ -12,3 +12,10 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(${t})
   endforeach()
 endif()
+
+# The rviz view test's frame counter: preloaded into rviz, it logs every glXSwapBuffers (test/src/frame_counter.c).
+if(CATKIN_ENABLE_TESTING)
+  add_library(replan_frame_counter MODULE test/src/frame_counter.c)
+  target_link_libraries(replan_frame_counter ${CMAKE_DL_LIBS})
+  set_target_properties(replan_frame_counter PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
+endif()

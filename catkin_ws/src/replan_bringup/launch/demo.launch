@@ -32,6 +32,7 @@
   <arg name="planner_config" default=""/>        <!-- a YAML of planner parameters over config/planner.yaml -->
   <arg name="planner_prefix" default=""/>        <!-- launch-prefix of the planner (another host, a netns) -->
   <arg name="interactive" default="true"/>       <!-- interactive markers that drag the obstacles in rviz -->
+  <arg name="rviz_args" default="--disable-anti-aliasing"/>  <!-- more rviz command-line options -->
 
   <include file="$(find replan_bringup)/launch/sim.launch">
     <arg name="ns" value="$(arg ns)"/>
@@ -76,16 +77,17 @@
     </node>
     <node pkg="replan_bringup" type="monitor_markers.py" name="monitor_markers">
       <param name="robot_config" value="$(find replan_description)/config/$(arg robot).yaml"/>
-      <!-- the status text floats at the top left of demo.rviz's view, clear of the walk -->
-      <param name="text_x" value="5.5"/>
-      <param name="text_y" value="3.0"/>
-      <param name="text_z" value="1.5"/>
+      <!-- the status text floats above the robot's head (base frame), in demo.rviz's view that follows the robot -->
+      <param name="text_z" value="1.3"/>
     </node>
     <!-- Dragging an obstacle in rviz overrides its pose in the simulator; the planner replans on it. -->
     <node if="$(arg interactive)" pkg="replan_bringup" type="obstacle_markers.py" name="obstacle_markers"/>
   </group>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find replan_bringup)/../../../rviz_configs/demo.rviz"/>
+  <!-- Anti-aliasing multiplies the pixels a software renderer (Mesa's llvmpipe: no GPU, Xvfb) fills per frame; off, rviz
+       draws the demo twice as fast there. A GPU does not need it off: rviz_args:="". -->
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find replan_bringup)/../../../rviz_configs/demo.rviz $(arg rviz_args)"/>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder"
         args="-O $(arg bag) /tf /tf_static /joint_states /diagnostics /move_base_simple/goal

@@ -3,22 +3,29 @@
 
 - the planned CoM and ZMP paths of the accepted trajectory (server -> controller), and the support polygon
   now (the weight-bearing soles from tf, in the support phase of the sample the controller plays now);
-- the planner, server and controller status as text above the robot.
+- the planner, server and controller status as text above the robot (in its base frame, so that it stays in a view
+  that follows the robot).
+
+The paths go out once per accepted trajectory on their own latched topic: rviz rebuilds a line strip on every
+message, and the text and the polygon change 5 times a second. tf comes in at the joint-state rate (200 Hz in
+lockstep) with some 30 transforms a message; deserializing each into a tf buffer costs this Python node a fifth of a
+core, so it keeps the latest raw messages of each tf publisher and reads them only when it draws (LatestTransforms).
 
 Subscribes (relative names, run it in the /replan namespace): trajectory (LowerBodyTrajectory),
 planner/status (PlannerStatus), server/status (ServerStatus), controller/state (ControllerState, its timeline),
-and tf.
-Publishes monitor/markers (visualization_msgs/MarkerArray, latched).
-Parameters: ~robot_config (the robot config YAML: sole frames and size), ~path_stride (samples between path points, >= 1),
-~text_x, ~text_y, ~text_z (where the status text floats, map frame).
+/tf and /tf_static.
+Publishes monitor/markers (the status text and the support polygon) and monitor/paths (the CoM and ZMP paths),
+visualization_msgs/MarkerArray, latched.
+Parameters: ~robot_config (the robot config YAML: base and sole frames, sole size), ~path_stride (samples between
+path points, >= 1), ~text_x, ~text_y, ~text_z (where the status text floats, m in the robot's base frame).
 """
 import math
 
 import rospy
-import tf2_ros
 import yaml
 from geometry_msgs.msg import Point
 from replan_msgs.msg import ControllerState, LowerBodySample, LowerBodyTrajectory, PlannerStatus, ServerStatus
+from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
 PLANNER_STATES = {0: "idle", 1: "planning", 2: "executing", 3: "stopping", 4: "goal reached", 5: "failed"}
@@ -49,7 +56,76 @@ def convex_hull(points):
 
 
 def yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+    """Yaw (rad) of the quaternion q = (x, y, z, w)."""
+    x, y, z, w = q
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def compose(a, b):
+    """The rigid transform a * b; a transform is ((x, y, z), (qx, qy, qz, qw))."""
+    (ax, ay, az), (x1, y1, z1, w1) = a
+    (bx, by, bz), (x2, y2, z2, w2) = b
+    # b's translation turned by a's rotation: v + w t + q x t, t = 2 q x v.
+    tx, ty, tz = 2.0 * (y1 * bz - z1 * by), 2.0 * (z1 * bx - x1 * bz), 2.0 * (x1 * by - y1 * bx)
+    rx = bx + w1 * tx + y1 * tz - z1 * ty
+    ry = by + w1 * ty + z1 * tx - x1 * tz
+    rz = bz + w1 * tz + x1 * ty - y1 * tx
+    q = (w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2, w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+         w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2, w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2)
+    return (ax + rx, ay + ry, az + rz), q
+
+
+class LatestTransforms:
+    """The latest transform of every frame, read from /tf only when asked (lookup()).
+
+    /tf arrives as raw messages (rospy.AnyMsg: not deserialized); the latest few of each publisher are kept, since a
+    publisher may send different frames in turn (the simulator its base, robot_state_publisher the joints). /tf_static
+    is read as it comes (latched, rare)."""
+
+    KEPT = 4  # raw messages kept per publisher
+
+    def __init__(self):
+        self.raw = {}  # callerid -> latest raw /tf messages, oldest first
+        self.static = {}  # child frame -> (parent frame, transform)
+        rospy.Subscriber("/tf", rospy.AnyMsg, self.on_tf, queue_size=50, tcp_nodelay=True)
+        rospy.Subscriber("/tf_static", TFMessage, self.on_static, queue_size=10)
+
+    def on_tf(self, msg):
+        kept = self.raw.setdefault(msg._connection_header.get("callerid", ""), [])
+        kept.append(msg._buff)
+        del kept[:-self.KEPT]
+
+    def on_static(self, msg):
+        for t in msg.transforms:
+            self.static[t.child_frame_id] = (t.header.frame_id, t.transform)
+
+    def tree(self):
+        tree = dict(self.static)
+        for kept in list(self.raw.values()):
+            for buff in list(kept):
+                for t in TFMessage().deserialize(buff).transforms:
+                    tree[t.child_frame_id] = (t.header.frame_id, t.transform)
+        return tree
+
+    def lookup(self, target, frames):
+        """The transforms from `target` to each of `frames` (latest of each link of the chain), or None when a chain
+        does not reach `target` or a transform is not finite."""
+        tree = self.tree()
+        out = []
+        for frame in frames:
+            pose, seen = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)), set()
+            while frame != target:
+                if frame not in tree or frame in seen:
+                    return None
+                seen.add(frame)
+                parent, t = tree[frame]
+                link = ((t.translation.x, t.translation.y, t.translation.z),
+                        (t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w))
+                pose, frame = compose(link, pose), parent.lstrip("/")
+            if not all(math.isfinite(v) for v in pose[0] + pose[1]):
+                return None
+            out.append(pose)
+        return out
 
 
 def clip(text, width=100):
@@ -65,26 +141,27 @@ class Monitor:
             robot = yaml.safe_load(f)
         self.sole = (float(robot["sole"]["length"]), float(robot["sole"]["width"]))
         self.soles = [robot["legs"]["left"]["sole_frame"], robot["legs"]["right"]["sole_frame"]]
+        self.base_frame = robot["base_link"]
         # The support phase the controller plays now, from the accepted trajectories and its timeline (the 200 Hz
         # joint commands would say it too, at a cost this node does not need to pay 5 times a second).
         self.played = []  # (start_index, supports) of the accepted trajectories, newest last
         self.timeline = None  # (cycle, stamp, dt, mode) of the last controller state
-        self.path_markers = []
         self.stride = int(rospy.get_param("~path_stride", 4))
-        self.text_pos = (rospy.get_param("~text_x", 0.0), rospy.get_param("~text_y", -1.5),
-                         rospy.get_param("~text_z", 2.0))
+        self.text_pos = (rospy.get_param("~text_x", 0.0), rospy.get_param("~text_y", 0.0),
+                         rospy.get_param("~text_z", 1.3))
         if min(self.sole) <= 0 or self.stride < 1 or not all(math.isfinite(v) for v in self.text_pos):
             raise ValueError("monitor_markers: the sole size must be > 0 and ~path_stride >= 1")
-        rospy.loginfo("monitor_markers: sole %.3f x %.3f m, path stride %d", self.sole[0], self.sole[1], self.stride)
+        rospy.loginfo("monitor_markers: sole %.3f x %.3f m, path stride %d, status text at %s in %s", self.sole[0],
+                      self.sole[1], self.stride, self.text_pos, self.base_frame)
         self.pub = rospy.Publisher("monitor/markers", MarkerArray, queue_size=2, latch=True)
+        self.paths_pub = rospy.Publisher("monitor/paths", MarkerArray, queue_size=2, latch=True)
         self.texts = {"planner": "planner: no status yet", "server": "server: no status yet",
                       "controller": "controller: no state yet"}
         rospy.Subscriber("trajectory", LowerBodyTrajectory, self.on_trajectory, queue_size=2)
         rospy.Subscriber("planner/status", PlannerStatus, self.on_planner, queue_size=5)
         rospy.Subscriber("server/status", ServerStatus, self.on_server, queue_size=5)
         rospy.Subscriber("controller/state", ControllerState, self.on_controller, queue_size=5)
-        self.tf_buffer = tf2_ros.Buffer()
-        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.tf = LatestTransforms()
         rospy.Timer(rospy.Duration(0.2), lambda _: self.publish())
 
     def marker(self, ns, mid, mtype, frame="map"):
@@ -110,8 +187,7 @@ class Monitor:
             if all(math.isfinite(v) for v in (s.com.x, s.com.y, s.zmp.x, s.zmp.y)):
                 com.points.append(Point(s.com.x, s.com.y, 0.01))
                 zmp.points.append(Point(s.zmp.x, s.zmp.y, 0.005))
-        self.path_markers = [com, zmp]
-        self.publish()
+        self.paths_pub.publish(MarkerArray(markers=[com, zmp]))
 
     def on_accepted(self, msg):
         supports = [s.support for s in msg.samples]
@@ -142,17 +218,16 @@ class Monitor:
             return None
         frames = {LowerBodySample.SUPPORT_LEFT: [self.soles[0]], LowerBodySample.SUPPORT_RIGHT: [self.soles[1]]}.get(
             support, self.soles)
+        poses = self.tf.lookup("map", frames)
+        if poses is None:
+            return None
         corners = []
-        for frame in frames:
-            try:
-                t = self.tf_buffer.lookup_transform("map", frame, rospy.Time(0)).transform
-            except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
-                return None
-            yaw = yaw_of(t.rotation)
+        for (x, y, _), q in poses:
+            yaw = yaw_of(q)
             c, s = math.cos(yaw), math.sin(yaw)
             for dx, dy in ((1, 1), (-1, 1), (-1, -1), (1, -1)):
                 px, py = 0.5 * self.sole[0] * dx, 0.5 * self.sole[1] * dy
-                corners.append((t.translation.x + c * px - s * py, t.translation.y + s * px + c * py))
+                corners.append((x + c * px - s * py, y + s * px + c * py))
         hull = convex_hull(corners)
         marker.points = [Point(x, y, 0.004) for x, y in hull + hull[:1]]
         return marker
@@ -178,16 +253,16 @@ class Monitor:
             "" if m.realtime_scheduling else " (no SCHED_FIFO)")
 
     def publish(self):
-        t = self.marker("status_text", 0, Marker.TEXT_VIEW_FACING)
+        t = self.marker("status_text", 0, Marker.TEXT_VIEW_FACING, self.base_frame)
+        t.header.stamp = rospy.Time(0)  # drawn at the latest base pose, whatever the stamp of this message
         t.pose.position.x, t.pose.position.y, t.pose.position.z = self.text_pos
-        t.scale.z = 0.12
+        t.scale.z = 0.07
         t.color.r = t.color.g = t.color.b = 1.0
         t.text = "\n".join(self.texts[k] for k in ("planner", "server", "controller"))
-        markers = self.path_markers + [t]
+        markers = [t]
         support = self.support_marker()
         if support is not None:
             markers.append(support)
-        # One latched array with every namespace, so that a late rviz still gets all of them.
         self.pub.publish(MarkerArray(markers=markers))
 
 

@@ -8,7 +8,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Pose
 from replan_msgs.msg import Obstacle3D, Obstacles3D
-from visualization_msgs.msg import InteractiveMarkerFeedback, InteractiveMarkerUpdate
+from visualization_msgs.msg import InteractiveMarkerFeedback, InteractiveMarkerInit
 
 
 def pose(x, y, z, yaw=0.0, qscale=1.0):
@@ -80,15 +80,21 @@ class ObstacleDrag(unittest.TestCase):
         self.assertEqual(sorted(o.id for o in self.latest.obstacles), ["ball", "box"])
 
     def test_4_interactive_marker_drag_moves_the_obstacle(self):
-        update = rospy.wait_for_message("/replan/obstacle_markers/update_full", rospy.AnyMsg, timeout=10)
-        self.assertIsNotNone(update)
+        update = rospy.wait_for_message("/replan/obstacle_markers/update_full", InteractiveMarkerInit, timeout=10)
+        handle = [m for m in update.markers if m.name == "ball"]
+        self.assertTrue(handle, "no drag handle for the ball")
+        # The handle (0.3 m) floats over the ball's top: dragged, the ball goes where it went, lowered by as much.
+        ball = self.obstacle("ball")
+        lift = handle[0].pose.position.z - ball.pose.position.z
+        self.assertGreater(lift, ball.size[0] + 0.15, "the handle is not above the ball")
+        self.assertLess(handle[0].scale, 0.5, "the handle is not of the fixed size")
         deadline = time.time() + 10
         while self.feedback.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.1)
         for event, x in ((InteractiveMarkerFeedback.MOUSE_DOWN, 2.0), (InteractiveMarkerFeedback.POSE_UPDATE, 1.8),
                          (InteractiveMarkerFeedback.MOUSE_UP, 1.6)):
             fb = InteractiveMarkerFeedback(client_id="test", marker_name="ball", control_name="drag_xy",
-                                           event_type=event, pose=pose(x, -0.4, 0.5, 1.0))
+                                           event_type=event, pose=pose(x, -0.4, 0.5 + lift, 1.0))
             fb.header.frame_id = "map"
             fb.header.stamp = rospy.Time.now()
             self.feedback.publish(fb)

@@ -2,17 +2,24 @@
 """rviz with rviz_configs/demo.rviz on the running stack, under Xvfb.
 
 - every enabled display's topic in the config is published;
-- a screenshot shows the robot where the view puts it and the footsteps in their left and right colours;
+- a screenshot shows the robot where the view puts it and the footsteps in their left and right colours, and the
+  obstacles' drag handles (the interactive markers' blue rings and arrows) cover little of the view;
+- rviz draws frames steadily and cheaply while the robot walks: the frame rate and rviz's CPU time per frame, read
+  from a frame counter preloaded into rviz (libreplan_frame_counter.so, test/src/frame_counter.c);
 - dragging an obstacle (interactive-marker feedback, as rviz sends it) onto a planned footstep moves it in the
   simulator and the planner replans.
 
 The robot's expected place in the image is computed from the config's orbit view (focal point, distance, yaw,
-pitch, field of view) and the robot's pose from tf, so a wrong view, a robot that is not drawn or footsteps that are
-not drawn all fail the test. Parameters: ~config (the .rviz file), ~screenshot (where the PNG goes), ~walk_time
-(s of walking before the screenshot).
+pitch, field of view; the focal point moves with the view's target frame, the robot's base) and the robot's pose from
+tf, so a wrong view, a robot that is not drawn or footsteps that are not drawn all fail the test. Parameters:
+~config (the .rviz file), ~screenshot (where the PNG goes), ~walk_time (s of walking before the screenshot),
+~rviz_args (more rviz options, as demo.launch gives them), ~max_handle_share (the largest share of the render panel
+the handles may cover), ~min_fps (frames per second at least), ~max_cpu_ms_per_frame (rviz's CPU time per frame at
+most, ms: it does not depend on how busy the machine is as the frame rate does).
 """
 import math
 import os
+import shlex
 import shutil
 import subprocess
 import tempfile
@@ -27,7 +34,7 @@ import yaml
 from PIL import Image
 from geometry_msgs.msg import Pose
 from replan_msgs.msg import Footsteps, Obstacles3D, PlannerStatus
-from visualization_msgs.msg import InteractiveMarkerFeedback
+from visualization_msgs.msg import InteractiveMarkerFeedback, InteractiveMarkerInit
 
 
 def display_topics(displays):
@@ -63,6 +70,29 @@ def orbit_projection(view, width, height):
     return project, focal / dist
 
 
+def find_library(name):
+    """The path of library `name` in LD_LIBRARY_PATH (the workspace's devel/lib is on it), or None."""
+    for d in os.environ.get("LD_LIBRARY_PATH", "").split(":"):
+        if d and os.path.isfile(os.path.join(d, name)):
+            return os.path.join(d, name)
+    return None
+
+
+def cpu_seconds(pid):
+    """User and system CPU time (s) of process pid so far."""
+    with open("/proc/%d/stat" % pid) as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def frame_times(path):
+    """The CLOCK_MONOTONIC times (s) of the frames the counter logged."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return [float(line) for line in f if line.strip()]
+
+
 def longest_run(flags):
     """[begin, end) of the longest run of True."""
     best, start = (0, 0), None
@@ -93,6 +123,10 @@ class RvizView(unittest.TestCase):
         cls.config_path = rospy.get_param("~config")
         cls.shot = rospy.get_param("~screenshot", "/tmp/replan_rviz_view.png")
         cls.walk_time = rospy.get_param("~walk_time", 12.0)
+        cls.rviz_args = shlex.split(rospy.get_param("~rviz_args", "--disable-anti-aliasing"))
+        cls.max_handle_share = rospy.get_param("~max_handle_share", 0.03)
+        cls.min_fps = rospy.get_param("~min_fps", 3.0)
+        cls.max_cpu_ms_per_frame = rospy.get_param("~max_cpu_ms_per_frame", 80.0)
         with open(cls.config_path) as f:
             cls.config = yaml.safe_load(f)
         cls.tmp = tempfile.mkdtemp(prefix="replan_rviz_")
@@ -115,8 +149,14 @@ class RvizView(unittest.TestCase):
         else:
             raise AssertionError("Xvfb did not come up on " + display)
         cls.rviz_log = open(os.path.join(cls.tmp, "rviz.log"), "w")
-        cls.procs.append(subprocess.Popen(["rosrun", "rviz", "rviz", "-d", cls.config_path, "__name:=rviz_under_test"],
-                                          env=cls.env, stdout=cls.rviz_log, stderr=subprocess.STDOUT))
+        counter = find_library("libreplan_frame_counter.so")
+        assert counter, "libreplan_frame_counter.so is not in LD_LIBRARY_PATH (is the workspace built with tests?)"
+        cls.frame_log = os.path.join(cls.tmp, "frames.log")
+        rviz_env = dict(cls.env, LD_PRELOAD=counter, REPLAN_FRAME_LOG=cls.frame_log)
+        # rosrun execs rviz: the process is rviz itself (its CPU time is read from /proc).
+        cls.procs.append(subprocess.Popen(["rosrun", "rviz", "rviz", "-d", cls.config_path] + cls.rviz_args +
+                                          ["__name:=rviz_under_test"], env=rviz_env, stdout=cls.rviz_log,
+                                          stderr=subprocess.STDOUT))
 
     @classmethod
     def tearDownClass(cls):
@@ -149,8 +189,11 @@ class RvizView(unittest.TestCase):
     def test_3_screenshot_shows_robot_and_footsteps(self):
         footsteps = rospy.wait_for_message("/replan/footsteps", Footsteps, timeout=60)
         self.assertGreater(len(footsteps.steps), 2)
+        rviz = self.procs[-1]
+        cpu0, frames0, wall0 = cpu_seconds(rviz.pid), len(frame_times(self.frame_log)), time.time()
         time.sleep(self.walk_time)  # walking: the footsteps are drawn, the robot is between them
-        self.assertIsNone(self.procs[-1].poll(), "rviz exited; see its log")
+        self.assertIsNone(rviz.poll(), "rviz exited; see its log")
+        cpu1, frames1, wall1 = cpu_seconds(rviz.pid), len(frame_times(self.frame_log)), time.time()
         buf = tf2_ros.Buffer()
         tf2_ros.TransformListener(buf)
         base = buf.lookup_transform("map", "base_link", rospy.Time(0), rospy.Duration(10.0)).transform.translation
@@ -170,7 +213,14 @@ class RvizView(unittest.TestCase):
         self.assertGreater(int(green.sum()), 30, "no left (green) footsteps in the screenshot")
         self.assertGreater(int(red.sum()), 30, "no right (red) footsteps in the screenshot")
         # The robot: white, grey and dark links, around where the view projects the base.
-        project, px_per_m = orbit_projection(self.config["Visualization Manager"]["Views"]["Current"], x1 - x0, y1 - y0)
+        view = dict(self.config["Visualization Manager"]["Views"]["Current"])
+        if view.get("Target Frame", options.get("Fixed Frame")) != options.get("Fixed Frame"):
+            # The view follows its target frame: the focal point is relative to where that frame is now.
+            target = buf.lookup_transform(options["Fixed Frame"], view["Target Frame"], rospy.Time(0),
+                                          rospy.Duration(5.0)).transform.translation
+            f = view["Focal Point"]
+            view["Focal Point"] = {"X": f["X"] + target.x, "Y": f["Y"] + target.y, "Z": f["Z"] + target.z}
+        project, px_per_m = orbit_projection(view, x1 - x0, y1 - y0)
         u, v = project([base.x, base.y, base.z])
         u_feet, v_feet = project([base.x, base.y, 0.0])
         half = max(8, int(0.6 * px_per_m))  # the robot's reach around its base, standing or fallen
@@ -184,8 +234,22 @@ class RvizView(unittest.TestCase):
         robot_pixels = int((neutral & (box.mean(axis=2) > 125)).sum())
         self.assertGreater(robot_pixels, 150, "no robot where the view projects its base (%d, %d): %d bright grey "
                            "pixels in %s" % (u, v, robot_pixels, box.shape[:2]))
+        # The drag handles: rviz draws the rings and arrows of controls about and along the vertical in translucent
+        # blue. Nothing else in the view is of that colour but a band of the occupied cells' height colours.
+        handles = (b > 100) & (b > 2.5 * r) & (b > 1.8 * g)
+        handle_share = float(handles.mean())
+        self.assertLess(handle_share, self.max_handle_share, "the drag handles cover %.1f %% of the view"
+                        % (100 * handle_share))
+        # The frame rate while walking, and what a frame costs rviz.
+        fps = (frames1 - frames0) / (wall1 - wall0)
+        cpu_ms = 1e3 * (cpu1 - cpu0) / max(1, frames1 - frames0)
+        rospy.loginfo("rviz view: %.1f frames per second over %.0f s of walking, %.0f ms of rviz CPU per frame (%.0f %% "
+                      "of a core)", fps, wall1 - wall0, cpu_ms, 100 * (cpu1 - cpu0) / (wall1 - wall0))
+        self.assertGreater(fps, self.min_fps, "rviz drew %.1f frames per second" % fps)
+        self.assertLess(cpu_ms, self.max_cpu_ms_per_frame, "a frame costs rviz %.0f ms of CPU" % cpu_ms)
         rospy.loginfo("rviz view: render panel %s, robot at (%d, %d) with %d grey pixels, %d green and %d red "
-                      "footstep pixels, screenshot %s", area, u, v, robot_pixels, green.sum(), red.sum(), self.shot)
+                      "footstep pixels, handles %.2f %% of the view, screenshot %s", area, u, v, robot_pixels,
+                      green.sum(), red.sum(), 100 * handle_share, self.shot)
 
     def test_2_dragging_an_obstacle_onto_the_path_makes_the_planner_replan(self):
         # While the robot walks a plan with steps to go (the footsteps are latched: they may be of a finished walk).
@@ -204,8 +268,15 @@ class RvizView(unittest.TestCase):
         deadline = time.time() + 10
         while pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.1)
+        # The handle floats above the box: drag it at its height (the box lands on the floor, under it).
+        handles = rospy.wait_for_message("/replan/obstacle_markers/update_full", InteractiveMarkerInit, timeout=10)
+        handle = [m for m in handles.markers if m.name == "box"]
+        self.assertTrue(handle, "no drag handle for the box")
+        mocap = rospy.wait_for_message("/replan/mocap/obstacles_3d", Obstacles3D, timeout=5)
+        box_z = [o for o in mocap.obstacles if o.id == "box"][0].pose.position.z
+        self.assertGreater(handle[0].pose.position.z, box_z + 0.15, "the box's handle is not above its top")
         p = Pose()
-        p.position.x, p.position.y, p.position.z = target.x, target.y, 0.3
+        p.position.x, p.position.y, p.position.z = target.x, target.y, handle[0].pose.position.z
         p.orientation.w = 1.0
         for event in (InteractiveMarkerFeedback.MOUSE_DOWN, InteractiveMarkerFeedback.POSE_UPDATE,
                       InteractiveMarkerFeedback.MOUSE_UP):
@@ -217,16 +288,18 @@ class RvizView(unittest.TestCase):
             time.sleep(0.2)
         deadline = time.time() + 20
         moved = avoided = False
+        box = None
         while time.time() < deadline and not (moved and avoided):
             mocap = rospy.wait_for_message("/replan/mocap/obstacles_3d", Obstacles3D, timeout=5)
             box = [o for o in mocap.obstacles if o.id == "box"][0].pose.position
-            moved = moved or math.hypot(box.x - target.x, box.y - target.y) < 1e-3
+            moved = moved or (math.hypot(box.x - target.x, box.y - target.y) < 1e-3 and abs(box.z - box_z) < 1e-3)
             latest = rospy.wait_for_message("/replan/footsteps", Footsteps, timeout=5)
             # A new plan whose feet keep off the box (0.3 m square): the planner replanned around it.
             avoided = latest.plan_id != footsteps.plan_id and all(
                 max(abs(s.x - target.x), abs(s.y - target.y)) > 0.15 for s in latest.steps)
         status = rospy.wait_for_message("/replan/planner/status", PlannerStatus, timeout=5)
-        self.assertTrue(moved, "the dragged box is not where it was dropped (%.2f %.2f)" % (target.x, target.y))
+        self.assertTrue(moved, "the dragged box is not where it was dropped (%.2f %.2f, at its height %.2f): at %s"
+                        % (target.x, target.y, box_z, box))
         self.assertTrue(avoided, "no new plan around the box dropped on step (%.2f %.2f) of plan %d (%d steps, first "
                         "uncommitted %d); latest plan %d; planner: state %d, %d replans, %s %s"
                         % (target.x, target.y, footsteps.plan_id, len(footsteps.steps), footsteps.first_uncommitted,
