@@ -64,6 +64,28 @@ visualization_msgs::Marker marker(const std::string& frame_id, const ros::Time& 
   return m;
 }
 
+/// Whether the leaf at `it` has a face that can be seen: a finest-resolution cell just across one of its six faces
+/// is free, unknown or outside the tree (a coarse leaf's face is checked cell by cell).
+bool exposed(const octomap::OcTree& tree, const octomap::OcTree::leaf_iterator& it) {
+  const double res = tree.getResolution(), size = it.getSize();
+  const int n = std::max(1, static_cast<int>(std::lround(size / res)));
+  const octomap::point3d c = it.getCoordinate();
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (int sign = -1; sign <= 1; sign += 2)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          octomap::point3d q = c;
+          q(axis) += static_cast<float>(sign * 0.5 * (size + res));
+          q(u) += static_cast<float>((i + 0.5) * res - 0.5 * size);
+          q(v) += static_cast<float>((j + 0.5) * res - 0.5 * size);
+          const octomap::OcTreeNode* node = tree.search(q);
+          if (node == nullptr || !tree.isNodeOccupied(node)) return true;
+        }
+  }
+  return false;
+}
+
 }  // namespace
 
 visualization_msgs::MarkerArray occupiedCellMarkers(const octomap::OcTree& tree, const std::string& frame_id,
@@ -78,7 +100,7 @@ visualization_msgs::MarkerArray occupiedCellMarkers(const octomap::OcTree& tree,
     z_max = std::max(z_max, static_cast<double>(it.getZ()));
   }
   for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
+    if (!tree.isNodeOccupied(*it) || !exposed(tree, it)) continue;
     auto& m = out.markers[it.getDepth()];
     m.points.push_back(toPointMsg(Eigen::Vector3d(it.getX(), it.getY(), it.getZ())));
     m.colors.push_back(heightColour(it.getZ(), z_min, z_max));

@@ -5,7 +5,7 @@
 
 using namespace replan;
 
-TEST(EnvironmentMarkers, OneCubeListPerDepthHoldingEveryOccupiedCell) {
+TEST(EnvironmentMarkers, OneCubeListPerDepthHoldingEveryVisibleOccupiedCell) {
   OccupancyMap map;
   ASSERT_EQ(
       map.setObstacle("box", ObstacleShape::box(0.16, 0.16, 0.16), ObstaclePose::fromXyzRpy(0.08, 0.08, 0.08, 0, 0, 0)),
@@ -29,6 +29,7 @@ TEST(EnvironmentMarkers, OneCubeListPerDepthHoldingEveryOccupiedCell) {
     volume += m.points.size() * m.scale.x * m.scale.y * m.scale.z;
     for (const auto& p : m.points) EXPECT_GT(std::abs(p.x - 1.0), 0.05) << "no ghost of the bar at x = 1";
   }
+  // The 16 cm box prunes into 8 cm leaves, all on its surface; the bar is one cell thick: every cell is drawn.
   EXPECT_NEAR(volume, map.numOccupiedCells() * 0.02 * 0.02 * 0.02, 1e-9);
   // The 16 cm box aligned on the grid prunes into coarser leaves: at least two depths are used.
   int used = 0;
@@ -78,4 +79,40 @@ TEST(EnvironmentMarkers, SweptVolumesOfFewerStepsThanSlotsDeleteTheRest) {
   ASSERT_EQ(none.markers.size(), 2u);
   EXPECT_EQ(none.markers[0].action, visualization_msgs::Marker::DELETE);
   EXPECT_EQ(none.markers[1].action, visualization_msgs::Marker::DELETE);
+}
+
+TEST(EnvironmentMarkers, CellsInsideAnObstacleAreLeftOut) {
+  // A 30 cm cube off the grid's 16 cm blocks: 15 cells a side, most of them inside.
+  OccupancyMap map;
+  ASSERT_EQ(
+      map.setObstacle("crate", ObstacleShape::box(0.3, 0.3, 0.3), ObstaclePose::fromXyzRpy(0.51, 0.51, 0.51, 0, 0, 0)),
+      MapStatus::kOk);
+  const octomap::OcTree& tree = map.octree();
+  const auto markers = occupiedCellMarkers(tree, "map", ros::Time(0));
+  double drawn = 0.0;
+  for (size_t d = 0; d < markers.markers.size(); ++d) {
+    const auto& m = markers.markers[d];
+    drawn += m.points.size() * m.scale.x * m.scale.y * m.scale.z;
+    for (const auto& p : m.points) {
+      // Each drawn cell touches the crate's outside (it spans 0.36 to 0.66 m on each axis).
+      const double half = 0.5 * m.scale.x;
+      bool outside = false;
+      for (double x : {p.x, p.y, p.z}) outside = outside || x - half < 0.36 + 1e-6 || x + half > 0.66 - 1e-6;
+      EXPECT_TRUE(outside) << "a cell inside the crate is drawn at " << p.x << " " << p.y << " " << p.z;
+    }
+  }
+  const double all = map.numOccupiedCells() * 0.02 * 0.02 * 0.02;
+  EXPECT_LT(drawn, 0.6 * all) << "the crate's inside is drawn";
+  // Every cell of the crate's faces is drawn: each surface point lies in a drawn cell.
+  for (double u = 0.37; u < 0.65; u += 0.02)
+    for (double v = 0.37; v < 0.65; v += 0.02) {
+      const octomap::point3d top(u, v, 0.65);
+      bool covered = false;
+      for (const auto& m : markers.markers)
+        for (const auto& p : m.points)
+          covered = covered || (std::abs(p.x - top.x()) <= 0.5 * m.scale.x + 1e-9 &&
+                                std::abs(p.y - top.y()) <= 0.5 * m.scale.y + 1e-9 &&
+                                std::abs(p.z - top.z()) <= 0.5 * m.scale.z + 1e-9);
+      EXPECT_TRUE(covered) << "the crate's top at " << u << " " << v << " is not drawn";
+    }
 }

@@ -126,7 +126,7 @@ class RvizView(unittest.TestCase):
         cls.rviz_args = shlex.split(rospy.get_param("~rviz_args", "--disable-anti-aliasing"))
         cls.max_handle_share = rospy.get_param("~max_handle_share", 0.03)
         cls.min_fps = rospy.get_param("~min_fps", 3.0)
-        cls.max_cpu_ms_per_frame = rospy.get_param("~max_cpu_ms_per_frame", 80.0)
+        cls.max_cpu_ms_per_frame = rospy.get_param("~max_cpu_ms_per_frame", 50.0)
         with open(cls.config_path) as f:
             cls.config = yaml.safe_load(f)
         cls.tmp = tempfile.mkdtemp(prefix="replan_rviz_")

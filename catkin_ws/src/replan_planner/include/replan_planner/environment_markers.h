@@ -13,8 +13,10 @@
 
 namespace replan {
 
-/// The occupied cells of `tree`, one CUBE_LIST marker per octree depth (id = depth), coloured by height like
-/// octomap_server. Depths without cells get a DELETE marker so that stale cubes disappear in rviz.
+/// The occupied cells of `tree` that can be seen, one CUBE_LIST marker per octree depth (id = depth), coloured by
+/// height like octomap_server. A cell whose six face neighbours are all occupied lies inside an obstacle and is left
+/// out: drawing it costs rviz as much as a visible one (a software renderer most). Depths without cells get a DELETE
+/// marker so that stale cubes disappear in rviz.
 visualization_msgs::MarkerArray occupiedCellMarkers(const octomap::OcTree& tree, const std::string& frame_id,
                                                     const ros::Time& stamp, const std::string& ns = "occupied_cells");
 
