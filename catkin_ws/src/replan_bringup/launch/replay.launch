@@ -71,5 +71,5 @@
   </group>
 
   <node if="$(eval str(rviz).lower() in ('true', '1') and mode != 'stack')" pkg="rviz" type="rviz" name="rviz"
-        args="-d $(find replan_bringup)/../../../rviz_configs/demo.rviz"/>
+        args="-d $(find replan_bringup)/../../../rviz_configs/demo.rviz --disable-anti-aliasing"/>
 </launch>
