@@ -153,10 +153,28 @@ class RvizView(unittest.TestCase):
         assert counter, "libreplan_frame_counter.so is not in LD_LIBRARY_PATH (is the workspace built with tests?)"
         cls.frame_log = os.path.join(cls.tmp, "frames.log")
         rviz_env = dict(cls.env, LD_PRELOAD=counter, REPLAN_FRAME_LOG=cls.frame_log)
+        cls.view_origin = cls.target_frame_at_load()
         # rosrun execs rviz: the process is rviz itself (its CPU time is read from /proc).
         cls.procs.append(subprocess.Popen(["rosrun", "rviz", "rviz", "-d", cls.config_path] + cls.rviz_args +
                                           ["__name:=rviz_under_test"], env=rviz_env, stdout=cls.rviz_log,
                                           stderr=subprocess.STDOUT))
+
+    @classmethod
+    def target_frame_at_load(cls):
+        """Where the view's target frame is as rviz loads the config, (0, 0, 0) for a view on the fixed frame.
+
+        rviz's orbit view moves its focal point by minus the target frame's position when the frame is set while tf
+        has it (as the view keeps the camera in place): the config's focal point is then relative to where the frame
+        was at load time. rviz is started only once tf has the frame, so that it is always so; the robot has not
+        walked far (a few steps at most) when rviz loads, well inside the tolerance around the projected base."""
+        view = cls.config["Visualization Manager"]["Views"]["Current"]
+        fixed = cls.config["Visualization Manager"]["Global Options"]["Fixed Frame"]
+        if view.get("Target Frame", fixed) == fixed:
+            return np.zeros(3)
+        cls.tf = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf)
+        t = cls.tf.lookup_transform(fixed, view["Target Frame"], rospy.Time(0), rospy.Duration(60.0)).transform
+        return np.array([t.translation.x, t.translation.y, t.translation.z])
 
     @classmethod
     def tearDownClass(cls):
@@ -215,11 +233,12 @@ class RvizView(unittest.TestCase):
         # The robot: white, grey and dark links, around where the view projects the base.
         view = dict(self.config["Visualization Manager"]["Views"]["Current"])
         if view.get("Target Frame", options.get("Fixed Frame")) != options.get("Fixed Frame"):
-            # The view follows its target frame: the focal point is relative to where that frame is now.
+            # The view follows its target frame: the focal point moves with it from where it was at load time.
             target = buf.lookup_transform(options["Fixed Frame"], view["Target Frame"], rospy.Time(0),
                                           rospy.Duration(5.0)).transform.translation
-            f = view["Focal Point"]
-            view["Focal Point"] = {"X": f["X"] + target.x, "Y": f["Y"] + target.y, "Z": f["Z"] + target.z}
+            f = np.array([view["Focal Point"][k] for k in "XYZ"], dtype=float) - self.view_origin
+            f += [target.x, target.y, target.z]
+            view["Focal Point"] = dict(zip("XYZ", f))
         project, px_per_m = orbit_projection(view, x1 - x0, y1 - y0)
         u, v = project([base.x, base.y, base.z])
         u_feet, v_feet = project([base.x, base.y, 0.0])
