@@ -1,0 +1,207 @@
+// The obstacle motion estimator: velocities from noisy 100 Hz poses, turns, dropouts, stops, outliers and jumps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "replan_core/environment/obstacle_motion.h"
+
+using namespace replan;
+
+namespace {
+
+constexpr double kPeriod = 0.01;  // s, 100 Hz motion capture
+
+/// Measured poses of a true motion with Gaussian noise (seeded).
+class Mocap {
+ public:
+  Mocap(double position_noise, double orientation_noise, unsigned seed = 7)
+      : pn_(position_noise), on_(orientation_noise), rng_(seed) {}
+  ObstaclePose measure(const Eigen::Vector3d& p, double yaw) {
+    ObstaclePose m;
+    m.position = p + pn_ * Eigen::Vector3d(n_(rng_), n_(rng_), n_(rng_));
+    const Eigen::Vector3d noise = on_ * Eigen::Vector3d(n_(rng_), n_(rng_), n_(rng_));
+    m.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(noise.norm(), noise.normalized())) *
+                    Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    m.orientation.normalize();
+    return m;
+  }
+
+ private:
+  double pn_, on_;
+  std::mt19937 rng_;
+  std::normal_distribution<double> n_{0.0, 1.0};
+};
+
+ObstacleMotion estimate(const ObstacleMotionEstimator& e, const std::string& id, double now) {
+  ObstacleMotion m;
+  EXPECT_TRUE(e.at(id, now, &m));
+  return m;
+}
+
+}  // namespace
+
+TEST(ObstacleMotion, ConstantVelocityIsEstimatedAndPredicted) {
+  ObstacleMotionEstimator est;
+  Mocap mocap(0.002, 0.005);
+  const Eigen::Vector3d p0(1.0, 2.0, 0.3), v(1.0, -0.5, 0.0);
+  double t = 0.0;
+  for (int i = 0; i <= 100; ++i, t = i * kPeriod) {
+    const MotionUpdate u = est.update("crate", t, mocap.measure(p0 + t * v, 0.2));
+    EXPECT_EQ(u, i == 0 ? MotionUpdate::kStarted : MotionUpdate::kUpdated) << i;
+  }
+  const ObstacleMotion m = estimate(est, "crate", 1.0);
+  EXPECT_FALSE(m.still);
+  EXPECT_NEAR(m.velocity.x(), 1.0, 0.05);
+  EXPECT_NEAR(m.velocity.y(), -0.5, 0.05);
+  EXPECT_NEAR(m.velocity.z(), 0.0, 0.05);
+  EXPECT_LT(m.angular_velocity.norm(), 1e-12);  // within its noise: reported as none
+  // One second ahead: where the crate will be, within the predicted uncertainty.
+  const Eigen::Vector3d truth = p0 + 2.0 * v;
+  const double err = (m.predict(1.0).position - truth).norm();
+  EXPECT_LT(err, 0.08);
+  EXPECT_LT(err, 3.0 * m.positionSigma(1.0));
+  // The uncertainty grows with the prediction time.
+  EXPECT_LT(m.positionSigma(0.0), m.positionSigma(0.5));
+  EXPECT_LT(m.positionSigma(0.5), m.positionSigma(1.5));
+  EXPECT_LT(m.positionSigma(0.0), 0.005);
+}
+
+TEST(ObstacleMotion, TurningObstacleGivesItsAngularVelocity) {
+  ObstacleMotionEstimator est;
+  Mocap mocap(0.002, 0.005);
+  const double w = 0.8, r = 1.0;  // rad/s on a circle of 1 m: 0.8 m/s
+  for (int i = 0; i <= 150; ++i) {
+    const double t = i * kPeriod, a = w * t;
+    est.update("cart", t, mocap.measure(Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.5), a + M_PI / 2));
+  }
+  const double t = 1.5, a = w * t;
+  const ObstacleMotion m = estimate(est, "cart", t);
+  EXPECT_NEAR(m.angular_velocity.z(), w, 0.05);
+  EXPECT_NEAR(m.angular_velocity.head<2>().norm(), 0.0, 0.05);
+  const Eigen::Vector3d tangent(-std::sin(a), std::cos(a), 0.0);
+  EXPECT_NEAR(m.velocity.dot(tangent), w * r, 0.08);
+  // The predicted heading a quarter second on follows the turn.
+  const Eigen::Quaterniond q = m.predict(0.25).orientation;
+  const double yaw = std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+  EXPECT_NEAR(std::remainder(yaw - (a + 0.25 * w + M_PI / 2), 2.0 * M_PI), 0.0, 0.03);
+}
+
+TEST(ObstacleMotion, NoiseOnAStaticObstacleIsNoMotion) {
+  ObstacleMotionEstimator est;
+  Mocap mocap(0.003, 0.01, 11);
+  int moving = 0;
+  for (int i = 0; i <= 300; ++i) {
+    est.update("box", i * kPeriod, mocap.measure(Eigen::Vector3d(3.0, 0.0, 0.25), 0.0));
+    if (i > 20 && !estimate(est, "box", i * kPeriod).still) ++moving;
+  }
+  EXPECT_EQ(moving, 0);
+  const ObstacleMotion m = estimate(est, "box", 3.0);
+  EXPECT_EQ(m.velocity.norm(), 0.0);
+  EXPECT_NEAR(m.position.x(), 3.0, 0.003);
+  EXPECT_EQ(est.outliers(), 0u);
+}
+
+TEST(ObstacleMotion, DropoutsAreBridgedAndTheEstimateGoesStale) {
+  ObstacleMotionParameters params;
+  ObstacleMotionEstimator est(params);
+  Mocap mocap(0.002, 0.005, 3);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d v(0.0, 1.2, 0.0);
+  double last = 0.0;
+  for (int i = 0; i <= 100; ++i) {
+    const double t = i * kPeriod;
+    if (i > 0 && u(rng) < 0.5) continue;  // half the frames dropped
+    est.update("crate", t, mocap.measure(t * v, 0.0));
+    last = t;
+  }
+  ObstacleMotion m = estimate(est, "crate", last);
+  EXPECT_NEAR(m.velocity.y(), 1.2, 0.06);
+  // A 0.3 s gap: the prediction bridges it, the next measurement is fused, not refused.
+  const double after = last + 0.3;
+  EXPECT_LT((m.predict(0.3).position - after * v).norm(), 0.03);
+  EXPECT_GT(m.positionSigma(0.3), 2.0 * m.positionSigma(0.0));
+  EXPECT_EQ(est.update("crate", after, mocap.measure(after * v, 0.0)), MotionUpdate::kUpdated);
+  // Not seen for longer than stale_after: the motion is no longer believed.
+  m = estimate(est, "crate", after + params.stale_after + 0.01);
+  EXPECT_TRUE(m.stale);
+  EXPECT_TRUE(m.still);
+  EXPECT_EQ(m.velocity.norm(), 0.0);
+  EXPECT_FALSE(estimate(est, "crate", after + 0.1).stale);
+}
+
+TEST(ObstacleMotion, AnObstacleThatStopsIsSoonStill) {
+  ObstacleMotionEstimator est;
+  Mocap mocap(0.002, 0.005, 9);
+  const double v = 1.3, t_stop = 1.5;  // slides 1.95 m in 1.5 s, then stands
+  auto x = [&](double t) { return v * std::min(t, t_stop); };
+  double still_since = -1.0;
+  for (int i = 0; i <= 250; ++i) {
+    const double t = i * kPeriod;
+    est.update("crate", t, mocap.measure(Eigen::Vector3d(x(t), 0.0, 0.35), 0.0));
+    const ObstacleMotion m = estimate(est, "crate", t);
+    if (t < t_stop - 0.05 && t > 0.3) {
+      EXPECT_FALSE(m.still) << t;
+    }
+    if (t >= t_stop && still_since < 0.0 && m.still) still_since = t;
+  }
+  ASSERT_GE(still_since, t_stop);
+  EXPECT_LT(still_since - t_stop, 0.3);
+  const ObstacleMotion m = estimate(est, "crate", 2.5);
+  EXPECT_TRUE(m.still);
+  EXPECT_NEAR(m.position.x(), v * t_stop, 0.01);
+  // Stopped: the prediction stays where it stands.
+  EXPECT_NEAR(m.predict(1.0).position.x(), v * t_stop, 0.01);
+}
+
+TEST(ObstacleMotion, AGlitchIsRefusedAndARealJumpRestarts) {
+  ObstacleMotionParameters params;
+  params.jump_after = 3;
+  ObstacleMotionEstimator est(params);
+  Mocap mocap(0.002, 0.005, 13);
+  int i = 0;
+  for (; i <= 50; ++i) est.update("box", i * kPeriod, mocap.measure(Eigen::Vector3d(1.0, 1.0, 0.2), 0.0));
+  // One frame 0.5 m off (a marker swap): refused, the estimate keeps its place.
+  EXPECT_EQ(est.update("box", i * kPeriod, mocap.measure(Eigen::Vector3d(1.5, 1.0, 0.2), 0.0)), MotionUpdate::kOutlier);
+  EXPECT_NEAR(estimate(est, "box", i * kPeriod).position.x(), 1.0, 0.005);
+  ++i;
+  EXPECT_EQ(est.update("box", i * kPeriod, mocap.measure(Eigen::Vector3d(1.0, 1.0, 0.2), 0.0)), MotionUpdate::kUpdated);
+  // Carried away for real: the same new place three frames in a row restarts the estimate there.
+  MotionUpdate u = MotionUpdate::kUpdated;
+  for (int k = 0; k < 3; ++k)
+    u = est.update("box", (++i) * kPeriod, mocap.measure(Eigen::Vector3d(3.0, 1.0, 0.2), 0.0));
+  EXPECT_EQ(u, MotionUpdate::kJumped);
+  EXPECT_NEAR(estimate(est, "box", i * kPeriod).position.x(), 3.0, 0.005);
+  EXPECT_EQ(est.outliers(), 3u);
+  EXPECT_EQ(est.jumps(), 1u);
+}
+
+TEST(ObstacleMotion, BadInputIsRefusedAndCounted) {
+  ObstacleMotionEstimator est;
+  ObstaclePose p;
+  EXPECT_EQ(est.update("a", 1.0, p), MotionUpdate::kStarted);
+  EXPECT_EQ(est.update("a", 1.0, p), MotionUpdate::kNotMonotonic);
+  EXPECT_EQ(est.update("a", 0.5, p), MotionUpdate::kNotMonotonic);
+  ObstaclePose nan = p;
+  nan.position.x() = std::nan("");
+  EXPECT_EQ(est.update("a", 2.0, nan), MotionUpdate::kInvalidPose);
+  ObstaclePose unnormalized = p;
+  unnormalized.orientation.coeffs() *= 1.5;
+  EXPECT_EQ(est.update("a", 2.0, unnormalized), MotionUpdate::kInvalidPose);
+  EXPECT_EQ(est.update("a", std::nan(""), p), MotionUpdate::kInvalidPose);
+  EXPECT_EQ(est.refused(), 5u);
+  EXPECT_EQ(est.update("a", 2.0, p), MotionUpdate::kUpdated);
+  est.remove("a");
+  ObstacleMotion m;
+  EXPECT_FALSE(est.at("a", 2.0, &m));
+}
+
+TEST(ObstacleMotion, ParametersAreValidatedByTheirTable) {
+  ObstacleMotionParameters p;
+  std::string error;
+  EXPECT_TRUE(p.validate(&error)) << error;
+  p.position_noise = 0.0;
+  EXPECT_FALSE(p.validate(&error));
+  EXPECT_NE(error.find("position_noise"), std::string::npos) << error;
+}
