@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "replan_core/common/parameter_docs.h"
+#include "replan_core/environment/obstacle_motion.h"
 #include "replan_core/planner/planner_parameters.h"
 #include "replan_core/replanner/measured_stance.h"
 #include "replan_core/replanner/replanner.h"
@@ -22,6 +23,8 @@ TEST(ParameterDocs, ThePlannerSectionIsGeneratedFromTheTables) {
   body += parameterMarkdown(ReplannerParameters::parameterTable(), ReplannerParameters());
   body += "\nMeasured stance (replan_core MeasuredStanceParameters, read as `~measured_<name>`):\n\n";
   body += parameterMarkdown(MeasuredStanceParameters::parameterTable(), MeasuredStanceParameters(), "measured_");
+  body += "\nObstacle motion estimates (replan_core ObstacleMotionParameters, read as `~motion_<name>`):\n\n";
+  body += parameterMarkdown(ObstacleMotionParameters::parameterTable(), ObstacleMotionParameters(), "motion_");
   std::string why;
   EXPECT_TRUE(checkParameterDoc(REPLAN_PARAMETER_DOCS, "planner", body, &why)) << why;
 }

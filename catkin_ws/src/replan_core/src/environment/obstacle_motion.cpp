@@ -218,6 +218,10 @@ MotionUpdate ObstacleMotionEstimator::update(const std::string& id, double stamp
     ++refused_;
     return MotionUpdate::kNotMonotonic;
   }
+  if (stamp - t.m.stamp > params_.stale_after) {  // its motion since is unknown: no gate to hold it to
+    start(&t, stamp, pose);
+    return MotionUpdate::kStarted;
+  }
   if (withinGate(t, stamp, pose)) {
     t.outliers_in_row = 0;
     fuse(&t, stamp, pose);
@@ -230,6 +234,31 @@ MotionUpdate ObstacleMotionEstimator::update(const std::string& id, double stamp
   ++jumps_;
   start(&t, stamp, pose);
   return MotionUpdate::kJumped;
+}
+
+MotionFrameResult ObstacleMotionEstimator::update(const ObstacleFrame& frame, double stamp) {
+  MotionFrameResult r;
+  for (const ObstacleEntry& e : frame) {
+    switch (update(e.id, stamp, e.pose)) {
+      case MotionUpdate::kStarted:
+        ++r.started;
+        break;
+      case MotionUpdate::kUpdated:
+        ++r.updated;
+        break;
+      case MotionUpdate::kOutlier:
+        ++r.outliers;
+        break;
+      case MotionUpdate::kJumped:
+        ++r.jumped;
+        break;
+      case MotionUpdate::kNotMonotonic:
+      case MotionUpdate::kInvalidPose:
+        ++r.refused;
+        break;
+    }
+  }
+  return r;
 }
 
 void ObstacleMotionEstimator::remove(const std::string& id) { tracks_.erase(id); }

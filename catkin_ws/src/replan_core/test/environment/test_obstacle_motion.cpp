@@ -185,16 +185,16 @@ TEST(ObstacleMotion, BadInputIsRefusedAndCounted) {
   EXPECT_EQ(est.update("a", 0.5, p), MotionUpdate::kNotMonotonic);
   ObstaclePose nan = p;
   nan.position.x() = std::nan("");
-  EXPECT_EQ(est.update("a", 2.0, nan), MotionUpdate::kInvalidPose);
+  EXPECT_EQ(est.update("a", 1.2, nan), MotionUpdate::kInvalidPose);
   ObstaclePose unnormalized = p;
   unnormalized.orientation.coeffs() *= 1.5;
-  EXPECT_EQ(est.update("a", 2.0, unnormalized), MotionUpdate::kInvalidPose);
+  EXPECT_EQ(est.update("a", 1.2, unnormalized), MotionUpdate::kInvalidPose);
   EXPECT_EQ(est.update("a", std::nan(""), p), MotionUpdate::kInvalidPose);
   EXPECT_EQ(est.refused(), 5u);
-  EXPECT_EQ(est.update("a", 2.0, p), MotionUpdate::kUpdated);
+  EXPECT_EQ(est.update("a", 1.2, p), MotionUpdate::kUpdated);
   est.remove("a");
   ObstacleMotion m;
-  EXPECT_FALSE(est.at("a", 2.0, &m));
+  EXPECT_FALSE(est.at("a", 1.2, &m));
 }
 
 TEST(ObstacleMotion, ParametersAreValidatedByTheirTable) {
@@ -204,4 +204,33 @@ TEST(ObstacleMotion, ParametersAreValidatedByTheirTable) {
   p.position_noise = 0.0;
   EXPECT_FALSE(p.validate(&error));
   EXPECT_NE(error.find("position_noise"), std::string::npos) << error;
+}
+
+TEST(ObstacleMotion, FramesAreFusedAndAStaleObstacleStartsAnew) {
+  ObstacleMotionEstimator est;
+  ObstacleFrame frame(2);
+  frame[0].id = "a";
+  frame[1].id = "b";
+  frame[1].pose.position = Eigen::Vector3d(2.0, 0.0, 0.0);
+  MotionFrameResult r = est.update(frame, 0.0);
+  EXPECT_EQ(r.started, 2);
+  for (int i = 1; i <= 20; ++i) {
+    frame[0].pose.position.x() = 0.5 * i * kPeriod;
+    r = est.update(frame, i * kPeriod);
+    EXPECT_EQ(r.updated, 2);
+  }
+  EXPECT_NEAR(estimate(est, "a", 0.2).velocity.x(), 0.5, 1e-6);
+  EXPECT_TRUE(estimate(est, "b", 0.2).still);
+  // "b" drops out of the frames; "a" goes on. Back after longer than stale_after, 3 m away: a new start, not an
+  // outlier.
+  frame.pop_back();
+  for (int i = 21; i <= 100; ++i) {
+    frame[0].pose.position.x() = 0.5 * i * kPeriod;
+    est.update(frame, i * kPeriod);
+  }
+  EXPECT_TRUE(estimate(est, "b", 1.0).stale);
+  EXPECT_EQ(est.update("b", 1.01, ObstaclePose(Eigen::Vector3d(5.0, 0.0, 0.0), Eigen::Quaterniond::Identity())),
+            MotionUpdate::kStarted);
+  EXPECT_NEAR(estimate(est, "b", 1.01).position.x(), 5.0, 1e-9);
+  EXPECT_EQ(est.outliers(), 0u);
 }

@@ -30,6 +30,7 @@
 #include "replan_planner/environment_markers.h"
 #include "replan_planner/measured_soles.h"
 #include "replan_planner/obstacle_change_watch.h"
+#include "replan_planner/obstacle_motion_msgs.h"
 #include "replan_planner/planner_conversions.h"
 #include "replan_planner/planner_node_parameters.h"
 #include "replan_ros/header_checks.h"
@@ -87,6 +88,8 @@ class PlannerNode {
     status_pub_ = nh_.advertise<replan_msgs::PlannerStatus>("planner/status", 10, true);
     volumes_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/swept_volumes", 1, true);
     cells_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/occupied_cells", 1, true);
+    motion_pub_ = nh_.advertise<replan_msgs::ObstacleMotions>("planner/obstacle_motion", 5);
+    motion_markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/obstacle_motion_markers", 1, true);
     subs_.push_back(nh_.subscribe("obstacles_3d", 5, &PlannerNode::onObstacles, this));
     subs_.push_back(nh_.subscribe("points", 1, &PlannerNode::onCloud, this));
     subs_.push_back(nh_.subscribe("goal", 5, &PlannerNode::onGoal, this));
@@ -133,12 +136,15 @@ class PlannerNode {
     p.read(PlannerParameters::parameterTable(), &planner_params_);
     p.read(ReplannerParameters::parameterTable(), &replanner_params_);
     p.read(MeasuredStanceParameters::parameterTable(), &measured_params_, "measured_");
+    ObstacleMotionParameters motion_params;
+    p.read(ObstacleMotionParameters::parameterTable(), &motion_params, "motion_");
     std::string error;
     if (!p.ok() || !planner_params_.validate(&error) || !replanner_params_.validate(&error) ||
-        !measured_params_.validate(&error)) {
+        !measured_params_.validate(&error) || !motion_params.validate(&error)) {
       ROS_FATAL("planner: bad parameters: %s%s", p.errors().c_str(), error.c_str());
       return false;
     }
+    motion_ = ObstacleMotionEstimator(motion_params);
     return true;
   }
 
@@ -175,9 +181,28 @@ class PlannerNode {
       ++teleports_;
       ROS_WARN_THROTTLE(1.0, "planner: obstacle '%s' jumped %.2f m in one update", j.id.c_str(), j.distance);
     }
+    updateMotion(frame, msg->header.stamp);
     if (r.changed)
       tick(r.teleported.empty() ? "obstacles moved" : "obstacle teleported", t_received,
            replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
+  }
+
+  /// The obstacles' motion estimates from the frame's poses at its capture time; published at most at kMotionRate.
+  void updateMotion(const ObstacleFrame& frame, const ros::Time& stamp) {
+    const MotionFrameResult m = motion_.update(frame, stamp.toSec());
+    if (m.outliers > 0 || m.refused > 0)
+      ROS_WARN_THROTTLE(1.0, "planner: obstacle motion: %d outliers, %d refused in one frame (%lu outliers so far)",
+                        m.outliers, m.refused, static_cast<unsigned long>(motion_.outliers()));
+    for (const std::string& id : motion_.ids())
+      if (!map_->obstacleCells(id)) motion_.remove(id);  // gone from the map: its motion no longer matters
+    if ((stamp - last_motion_published_).toSec() < 1.0 / kMotionRate) return;
+    last_motion_published_ = stamp;
+    replan_msgs::ObstacleMotions msg;
+    obstacleMotionsToMsg(motion_, stamp.toSec(), frame_id_, stamp, &msg);
+    motion_pub_.publish(msg);
+    visualization_msgs::MarkerArray arrows;
+    obstacleMotionMarkers(msg, &arrows);
+    motion_markers_pub_.publish(arrows);
   }
 
   /// Clouds in a sensor frame go to the map frame through tf. The node subscribes to tf only once such a cloud
@@ -537,7 +562,11 @@ class PlannerNode {
 
   ros::NodeHandle nh_, pnh_{"~"};
   std::vector<ros::Subscriber> subs_;
-  ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_;
+  ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_, motion_pub_,
+      motion_markers_pub_;
+  static constexpr double kMotionRate = 20.0;  // Hz, obstacle motion estimates published at most
+  ObstacleMotionEstimator motion_;
+  ros::Time last_motion_published_;
   ros::Timer timer_, cells_timer_, search_timer_;
   tf2_ros::Buffer tf_buffer_;
   PlannerNodeParameters node_params_;

@@ -24,6 +24,7 @@
 
 #include "replan_core/common/parameter_table.h"
 #include "replan_core/environment/obstacle_shape.h"
+#include "replan_core/environment/world_update.h"
 
 namespace replan {
 
@@ -85,6 +86,11 @@ struct ObstacleMotion {
   double rotationSigma(double t) const;
 };
 
+/// What a frame of measurements did (ObstacleMotionEstimator::update(const ObstacleFrame&, double)).
+struct MotionFrameResult {
+  int started = 0, updated = 0, outliers = 0, jumped = 0, refused = 0;
+};
+
 class ObstacleMotionEstimator {
  public:
   explicit ObstacleMotionEstimator(const ObstacleMotionParameters& params = ObstacleMotionParameters());
@@ -92,6 +98,9 @@ class ObstacleMotionEstimator {
   const ObstacleMotionParameters& parameters() const { return params_; }
   /// Fuses the pose of obstacle `id` measured at `stamp` (s).
   MotionUpdate update(const std::string& id, double stamp, const ObstaclePose& pose);
+  /// Fuses every entry of a frame measured at `stamp` (s). Obstacles the frame does not list keep their estimate (a
+  /// dropout) until it goes stale; one seen again after that starts anew.
+  MotionFrameResult update(const ObstacleFrame& frame, double stamp);
   /// The obstacle left the scene: its estimate is dropped.
   void remove(const std::string& id);
   void clear();

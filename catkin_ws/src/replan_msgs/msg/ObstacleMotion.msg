@@ -1,0 +1,9 @@
+# The motion estimate of one tracked obstacle (replan_core ObstacleMotionEstimator), in the frame of its message.
+string id
+geometry_msgs/Pose pose        # filtered, at the message's stamp
+geometry_msgs/Twist twist      # linear (m/s) and angular (rad/s) velocity in that frame; zero when still
+float64 position_sigma         # m, standard deviation of the position now
+float64 velocity_sigma         # m/s, of the velocity
+float64 position_sigma_1s      # m, of the position predicted 1 s ahead (grows with the prediction time)
+bool still                     # within its noise: the planner checks it as a static obstacle
+bool stale                     # not measured for a while: its motion is no longer believed
