@@ -188,7 +188,11 @@ TEST(RunReport, JsonHasTheDesignFields) {
   r.time_to_goal_s = 31.5;
   r.replan_latencies_ms = {1, 2, 3, 4, 100};
   r.controller.cycles = 6300;
+  r.committed_steps_saved = 2;
+  r.committed_steps_lost = 1;
   const YAML::Node j = YAML::Load(toJson(r));
+  EXPECT_EQ(j["committed_steps_saved"].as<int>(), 2);
+  EXPECT_EQ(j["committed_steps_lost"].as<int>(), 1);
   EXPECT_EQ(j["scenario"].as<std::string>(), "bar \"quoted\"");
   EXPECT_TRUE(j["reached_goal"].as<bool>());
   EXPECT_FALSE(j["fell"].as<bool>());

@@ -24,3 +24,5 @@ uint64 rejected_inputs
 int32 steps_remaining
 uint32 reanchors               # plans from rest that started from the measured stance, off the plan's (drift)
 uint32 preemptions             # optional searches ended early: an obstacle update that changes something waited
+uint32 committed_saved         # committed steps that became invalid and were changed in time (stop or new way)
+uint32 committed_lost          # committed steps that became invalid and could not be changed: the robot takes them

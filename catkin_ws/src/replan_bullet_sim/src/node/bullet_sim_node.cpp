@@ -446,6 +446,8 @@ void BulletSimNode::onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg) {
     last_plan_id_ = msg->plan_id;
   }
   status_.replans = msg->replans;
+  status_.committed_steps_saved = msg->committed_saved;
+  status_.committed_steps_lost = msg->committed_lost;
 }
 
 void BulletSimNode::onServer(const replan_msgs::ServerStatus::ConstPtr& msg) {

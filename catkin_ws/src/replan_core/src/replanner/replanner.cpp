@@ -255,8 +255,8 @@ PlanRequest Replanner::requestFrom(const Stance& s, bool fixed_swing) const {
   return r;
 }
 
-int Replanner::firstInvalid(int first, StepStatus* status) const {
-  const int n = plannedStepCount();
+int Replanner::firstInvalid(int first, StepStatus* status, int end) const {
+  const int n = end < 0 ? plannedStepCount() : std::min(end, plannedStepCount());
   if (first >= n) return -1;
   Stance s = stanceBefore(first);
   for (int j = first; j < n; ++j) {
@@ -553,6 +553,8 @@ void Replanner::startWalk(int64_t k_now, double t0, const PlanResult& plan, Repl
 }
 
 void Replanner::updateWalk(int64_t k_now, double t0, const std::string& trigger, ReplanOutcome* out) {
+  if (reactInsideCommitHorizon(k_now, t0, trigger, out)) return;
+  const std::string lost = out->committed_lost ? out->message : "";  // said first, whatever happens below
   // Revalidate what may still change.
   const int n = static_cast<int>(current_->trajectory.timing.size());
   const int u = firstUncommitted(k_now);
@@ -569,6 +571,7 @@ void Replanner::updateWalk(int64_t k_now, double t0, const std::string& trigger,
   } else if (u < n && clock_() - last_improvement_ >= params_.improvement_period && params_.improvement_budget > 0.0) {
     improveWalk(k_now, t0, u, out);
   }
+  if (!lost.empty() && out->message != lost) out->message = lost + (out->message.empty() ? "" : "; " + out->message);
 }
 
 void Replanner::replanWalk(int64_t k_now, double t0, int u, int invalid, StepStatus why, const std::string& trigger,
@@ -638,6 +641,53 @@ void Replanner::replanWalk(int64_t k_now, double t0, int u, int invalid, StepSta
     return;
   }
   takePlan(k_now, t0, u, invalid, stance, plan, out);
+}
+
+bool Replanner::reactInsideCommitHorizon(int64_t k_now, double t0, const std::string& trigger, ReplanOutcome* out) {
+  const int i = stepInProgress(k_now), u = firstUncommitted(k_now);
+  StepStatus why = StepStatus::kValid;
+  const int c = i < u ? firstInvalid(i, &why, u) : -1;
+  if (c < 0) return false;
+  out->committed_invalid = c;
+  const std::string what = "committed step " + std::to_string(c) + " now " + toString(why);
+  const LowerBodyTrajectory& t = current_->trajectory;
+  if (k_now >= t.timing[c].swing_begin) {
+    // In the air already: its landing cannot change. The steps after it still can.
+    reportLost(c, what + ": its swing is under way", out);
+    return false;
+  }
+  if (spliceStart(k_now, t0, c) > spliceLimit(c)) {
+    reportLost(c,
+               what + ": too late to change, its lift-off is " +
+                   std::to_string(static_cast<int>(1e3 * (t.timing[c].swing_begin - k_now) * t.dt)) + " ms away",
+               out);
+    return false;
+  }
+  // The earliest step a splice reaches: replan from it as from an invalid first uncommitted step (reaction budget,
+  // then feet together before it).
+  const uint32_t id = last_id_;
+  replanWalk(k_now, t0, c, c, why, trigger, false, out);
+  out->reason = (trigger.empty() ? "" : trigger + ": ") + what;
+  if (out->emitted && last_id_ != id) {  // emitted from stanceBefore(c): step c is replaced, its steps checked
+    out->committed_saved = true;
+    ++committed_saved_;
+    out->reason += out->stop ? ", stopping before it" : ", changed";
+  } else {
+    reportLost(c, what + ": no change could be sent" + (out->message.empty() ? "" : " (" + out->message + ")"), out);
+  }
+  return true;
+}
+
+void Replanner::reportLost(int step, const std::string& why, ReplanOutcome* out) {
+  out->committed_lost = true;
+  out->message = why;
+  const Footstep landing = plannedStep(step).foot;
+  const bool same = lost_landing_ && lost_landing_->side == landing.side &&
+                    std::hypot(lost_landing_->pose.x - landing.pose.x, lost_landing_->pose.y - landing.pose.y) < 1e-9;
+  if (same) return;
+  lost_landing_ = landing;
+  ++committed_lost_;
+  kLog.warn("%s", why.c_str());
 }
 
 void Replanner::walkOn(int64_t k_now, double t0, int u, ReplanOutcome* out) {

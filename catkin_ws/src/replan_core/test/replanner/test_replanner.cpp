@@ -547,26 +547,66 @@ TEST_F(ReplannerTest, ANonFiniteOrCollidingGoalMidWalkStopsWithAReason) {
   EXPECT_EQ(replanner_->state(), ReplannerState::kFailed);
 }
 
-TEST_F(ReplannerTest, AnObstacleTeleportingOntoTheCommittedStanceStopsBeforeTheNextStep) {
+// Something lands on the last committed step while the step before it swings: that step's lift-off is still more
+// than the server margin away, so it is changed there (the earliest splice the server accepts), not walked into.
+TEST_F(ReplannerTest, AnObstacleOnACommittedStepIsAvoidedFromThatStep) {
   replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
   ASSERT_TRUE(replanner_->update(0, "").emitted);
-  const int64_t k = replanner_->trajectory().timing[1].swing_begin + 10;
+  const LowerBodyTrajectory before = replanner_->trajectory();
+  const int64_t k = before.timing[1].swing_begin + 10;
   const int u = replanner_->firstUncommitted(k);
-  // An obstacle jumps onto the landing of the last committed step: the stance replanning starts from collides.
-  const Footstep stance = replanner_->plannedStep(u - 1).foot;
+  ASSERT_EQ(u, 3);
+  const Footstep landing = replanner_->plannedStep(u - 1).foot;
   checker_->boxes.push_back(
-      block(stance.pose.x - 0.05, stance.pose.y - 0.05, stance.pose.x + 0.05, stance.pose.y + 0.05));
+      block(landing.pose.x - 0.05, landing.pose.y - 0.05, landing.pose.x + 0.05, landing.pose.y + 0.05));
   const ReplanOutcome o = replanner_->update(k, "obstacle teleported");
-  EXPECT_TRUE(o.replanned);
-  EXPECT_EQ(o.plan_status, PlanStatus::kStartInvalid);
-  EXPECT_NE(o.message.find("start"), std::string::npos) << o.message;
-  EXPECT_NE(o.reason.find("obstacle teleported"), std::string::npos) << o.reason;
-  // Nothing that walks on past the committed steps is emitted: a stop, or the trajectory as it was.
-  EXPECT_FALSE(o.emitted && !o.stop);
-  if (o.emitted) {
-    EXPECT_LE(replanner_->trajectory().timing.size(), static_cast<size_t>(u) + 1);
-    EXPECT_TRUE(replanner_->pending().empty());
+  ASSERT_TRUE(o.emitted) << o.message;
+  EXPECT_EQ(o.committed_invalid, u - 1);
+  EXPECT_TRUE(o.committed_saved);
+  EXPECT_FALSE(o.committed_lost) << o.message;
+  EXPECT_EQ(replanner_->committedSaved(), 1u);
+  EXPECT_NE(o.reason.find("committed step 2"), std::string::npos) << o.reason;
+  const LowerBodyTrajectory& after = replanner_->trajectory();
+  // Spliced before the lift-off of step 2, continuous with the trajectory the controller plays.
+  ASSERT_TRUE(before.contains(after.start_index));
+  EXPECT_GT(after.start_index, k);
+  EXPECT_LE(after.start_index, before.timing[u - 1].swing_begin);
+  for (int q = 0; q < 12; ++q) EXPECT_NEAR(after.samples[0].q[q], before.at(after.start_index).q[q], 1e-9);
+  // Steps 0 and 1 are kept; from step 2 on every landing avoids the block.
+  for (int j = 0; j < u - 1; ++j)
+    EXPECT_EQ(after.footsteps[static_cast<size_t>(j) + 2].pose.x, before.footsteps[static_cast<size_t>(j) + 2].pose.x);
+  for (int j = u - 1; j < replanner_->plannedStepCount(); ++j)
+    EXPECT_TRUE(checker_->placement(replanner_->plannedStep(j).foot).valid()) << "step " << j;
+  if (!o.stop) {
+    const Pose2D c = finalCentre();
+    EXPECT_LE(std::hypot(c.x - 3.0, c.y), 0.1);
   }
+}
+
+// Too late to change a committed step (its lift-off within the server margin), or its swing under way: the robot
+// will take it, and the replanner says so, once.
+TEST_F(ReplannerTest, ACommittedStepThatCannotBeChangedIsReportedLostOnce) {
+  replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  const LowerBodyTrajectory before = replanner_->trajectory();
+  const int64_t k = before.timing[2].swing_begin - 5;  // 25 ms before the lift-off of step 2 (margin: 100 ms)
+  ASSERT_EQ(replanner_->stepInProgress(k), 2);
+  const Footstep landing = replanner_->plannedStep(2).foot;
+  checker_->boxes.push_back(
+      block(landing.pose.x - 0.05, landing.pose.y - 0.05, landing.pose.x + 0.05, landing.pose.y + 0.05));
+  ReplanOutcome o = replanner_->update(k, "obstacle moved");
+  EXPECT_EQ(o.committed_invalid, 2);
+  EXPECT_TRUE(o.committed_lost);
+  EXPECT_FALSE(o.committed_saved);
+  EXPECT_NE(o.message.find("too late"), std::string::npos) << o.message;
+  EXPECT_EQ(replanner_->committedLost(), 1u);
+  // The same step, later in its swing: reported again in the outcome, counted once.
+  o = replanner_->update(before.timing[2].swing_begin + 20, "periodic");
+  EXPECT_EQ(o.committed_invalid, 2);
+  EXPECT_TRUE(o.committed_lost);
+  EXPECT_NE(o.message.find("swing is under way"), std::string::npos) << o.message;
+  EXPECT_EQ(replanner_->committedLost(), 1u);
+  EXPECT_EQ(replanner_->committedSaved(), 0u);
 }
 
 // ---- Measured stance: planning from rest starts where the robot really stands. ----

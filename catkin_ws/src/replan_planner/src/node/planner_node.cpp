@@ -546,6 +546,8 @@ class PlannerNode {
     s.failures = static_cast<uint32_t>(replanner_->failures());
     s.reanchors = static_cast<uint32_t>(replanner_->reanchors());
     s.preemptions = static_cast<uint32_t>(replanner_->preemptions());
+    s.committed_saved = static_cast<uint32_t>(replanner_->committedSaved());
+    s.committed_lost = static_cast<uint32_t>(replanner_->committedLost());
     s.rejected_inputs = rejected_inputs_;
     s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
                                                           replanner_->stepInProgress(currentCycle())

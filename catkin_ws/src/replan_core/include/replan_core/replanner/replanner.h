@@ -8,6 +8,12 @@
 /// step u − 1 and that of step u. No plan in time (or an invalid goal) gives a stop: feet together after the committed
 /// steps, before the first invalid one. A trajectory whose steps fail the replanner's own step check is never emitted.
 ///
+/// Inside the commit horizon: the committed steps are revalidated too. One that became invalid (something moved onto
+/// it) is changed at the earliest step the server still accepts a splice for, the invalid step itself while its
+/// lift-off lies beyond the server margin: a new way on from the stance before it, else feet together there. A
+/// committed step that cannot be changed (in the air already, too late, or the gait or the check refuse every change)
+/// is reported as lost (ReplanOutcome::committed_lost, committedLost()), once per step.
+///
 /// Gait horizon: the gait walks at most `horizon_steps` uncommitted steps of the plan, so that a splice costs the
 /// same on a 2 m and on a 20 m walk. The trajectory then ends at rest after its last step (safe if nothing follows);
 /// the rest of the plan is pending and is spliced on, step chunk by step chunk, while the robot walks. Revalidation
@@ -113,6 +119,12 @@ struct ReplanOutcome {
   bool search_pending = false;
   /// Planning from rest re-anchored the model's stance on the measured one (`reason` says by how much).
   bool reanchored = false;
+  /// A committed step found invalid in this update (trajectory step index), -1 if none; then either it was changed
+  /// (committed_saved: the emitted trajectory replaces it, or stops before it) or it is lost (committed_lost: the
+  /// robot will take it; `message` says why nothing could change it).
+  int committed_invalid = -1;
+  bool committed_saved = false;
+  bool committed_lost = false;
   /// The query ended early: an environment update was waiting (setPreemption). A search on that found nothing goes
   /// on after it (search_pending), and no failure is counted.
   bool preempted = false;
@@ -180,6 +192,9 @@ class Replanner {
   uint64_t measurementsRefused() const { return measurements_refused_; }
   /// Queries that ended early for an environment update (setPreemption).
   uint64_t preemptions() const { return preemptions_; }
+  /// Committed steps that became invalid and were changed in time, and those that could not be (each counted once).
+  uint64_t committedSaved() const { return committed_saved_; }
+  uint64_t committedLost() const { return committed_lost_; }
 
  private:
   /// One emitted trajectory and the plan it walks: the current one, the one before it (the server may still accept
@@ -214,8 +229,8 @@ class Replanner {
   /// The planner parameters of the next query with `budget`: each query takes the next seed, so that a retry on an
   /// unchanged world searches anew instead of repeating the failure, and a replayed run draws the same seeds.
   PlannerParameters queryParameters(double budget, ReplanOutcome* out) const;
-  /// The steps of the current trajectory from `first` on, checked; the first failing index or -1.
-  int firstInvalid(int first, StepStatus* status) const;
+  /// The planned steps from `first` on (up to `end`, exclusive; -1: all), checked; the first failing index or -1.
+  int firstInvalid(int first, StepStatus* status, int end = -1) const;
   bool stepsValid(const Stance& from, const std::vector<PlannedStep>& steps) const;
   double remainingCost(int first) const;
   double elapsed(double t0) const { return clock_() - t0; }
@@ -236,7 +251,8 @@ class Replanner {
   void planFromRest(int64_t k_now, double t0, const std::string& trigger, bool reanchor_tried, ReplanOutcome* out);
   /// Generates the walk of `plan` from the stance and emits it.
   void startWalk(int64_t k_now, double t0, const PlanResult& plan, ReplanOutcome* out);
-  /// Walking: revalidates the steps from the first uncommitted one and picks the mode below (or nothing).
+  /// Walking: revalidates the committed steps (reactInsideCommitHorizon), then the steps from the first uncommitted
+  /// one, and picks the mode below (or nothing).
   void updateWalk(int64_t k_now, double t0, const std::string& trigger, ReplanOutcome* out);
   /// A step is invalid, the goal is new or the last plan failed: replans from the first uncommitted step u within
   /// the time left before its lift-off (first the reaction budget for an invalid step), else stops or keeps.
@@ -244,6 +260,11 @@ class Replanner {
   /// step the query searches on.
   void replanWalk(int64_t k_now, double t0, int u, int invalid, StepStatus why, const std::string& trigger,
                   bool after_failure, ReplanOutcome* out);
+  /// A committed step became invalid: changes it at the earliest step a splice still reaches, or reports it lost.
+  /// Returns true when it handled the update (a committed step was invalid and could be worked on).
+  bool reactInsideCommitHorizon(int64_t k_now, double t0, const std::string& trigger, ReplanOutcome* out);
+  /// Reports committed step `step` of the current trajectory lost (once per step), with `why`.
+  void reportLost(int step, const std::string& why, ReplanOutcome* out);
   /// The valid walk runs short of the gait horizon: splices the pending steps on (no planning).
   void walkOn(int64_t k_now, double t0, int u, ReplanOutcome* out);
   /// The valid walk: a search for a shorter plan with improvement_budget, taken when it costs at most
@@ -313,6 +334,10 @@ class Replanner {
   double preempted_since_ = 0.0;  // clock_() of the first of them
   uint64_t preemptions_ = 0;
   uint64_t replans_ = 0, failures_ = 0, own_check_rejections_ = 0, reanchors_ = 0, measurements_refused_ = 0;
+  uint64_t committed_saved_ = 0, committed_lost_ = 0;
+  // The landing of the last committed step reported lost (map frame): the same step is counted once, whichever
+  // trajectory carries it.
+  std::optional<Footstep> lost_landing_;
 };
 
 }  // namespace replan
