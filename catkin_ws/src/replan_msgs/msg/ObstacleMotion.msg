@@ -4,6 +4,6 @@ geometry_msgs/Pose pose        # filtered, at the message's stamp
 geometry_msgs/Twist twist      # linear (m/s) and angular (rad/s) velocity in that frame; zero when still
 float64 position_sigma         # m, standard deviation of the position now
 float64 velocity_sigma         # m/s, of the velocity
-float64 position_sigma_1s      # m, of the position predicted 1 s ahead (grows with the prediction time)
+float64 position_sigma_1s      # m, of the position predicted 1 s ahead, with the allowance for acceleration
 bool still                     # within its noise: the planner checks it as a static obstacle
 bool stale                     # not measured for a while: its motion is no longer believed

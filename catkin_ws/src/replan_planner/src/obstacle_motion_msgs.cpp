@@ -19,7 +19,7 @@ void obstacleMotionsToMsg(const ObstacleMotionEstimator& estimator, double now, 
     o.twist.angular = toVectorMsg(m.angular_velocity);
     o.position_sigma = m.position_sigma;
     o.velocity_sigma = m.velocity_sigma;
-    o.position_sigma_1s = m.positionSigma(1.0);
+    o.position_sigma_1s = m.positionSigma(1.0) + m.positionAllowance(1.0);
     o.still = m.still;
     o.stale = m.stale;
     msg->obstacles.push_back(o);

@@ -41,9 +41,11 @@ void MovingObstacles::sweptBox(const MovingObstacle& o, double t_begin, double t
   const Eigen::Vector3d travel = (pose->linear().transpose() * m.velocity).cwiseAbs() * half_span;
   // The box turns by at most this from its middle pose (plus its uncertainty); no point of it moves farther than its
   // radius times that angle.
-  const double turn = std::min(M_PI, m.angular_velocity.norm() * half_span + sigmas_ * m.rotationSigma(b));
+  const double turn =
+      std::min(M_PI, m.angular_velocity.norm() * half_span + sigmas_ * m.rotationSigma(b) + m.rotationAllowance(b));
   const double reach = o.half_extents.norm() * 2.0 * std::sin(0.5 * turn);
-  *half = o.half_extents + travel + Eigen::Vector3d::Constant(reach + sigmas_ * m.positionSigma(b));
+  *half = o.half_extents + travel +
+          Eigen::Vector3d::Constant(reach + sigmas_ * m.positionSigma(b) + m.positionAllowance(b));
 }
 
 bool MovingObstacles::boxMayTouch(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half, double t_begin,

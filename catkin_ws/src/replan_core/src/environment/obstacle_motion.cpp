@@ -128,12 +128,10 @@ ObstaclePose ObstacleMotion::predict(double t) const {
   return p;
 }
 
-double ObstacleMotion::positionSigma(double t) const {
-  return std::hypot(position_sigma, velocity_sigma * t) + 0.5 * prediction_acceleration * t * t;
-}
+double ObstacleMotion::positionSigma(double t) const { return std::hypot(position_sigma, velocity_sigma * t); }
 
 double ObstacleMotion::rotationSigma(double t) const {
-  return std::hypot(rotation_sigma, angular_velocity_sigma * t) + 0.5 * prediction_angular_acceleration * t * t;
+  return turning ? std::hypot(rotation_sigma, angular_velocity_sigma * t) : rotation_sigma;
 }
 
 ObstacleMotionEstimator::ObstacleMotionEstimator(const ObstacleMotionParameters& params) : params_(params) {}
@@ -198,6 +196,7 @@ void ObstacleMotionEstimator::classify(ObstacleMotion* m, const Eigen::Vector3d&
   const bool still_w = angular_velocity.norm() < params_.still_angular_speed ||
                        angular_velocity.cwiseAbs().maxCoeff() < params_.still_sigmas * m->angular_velocity_sigma;
   m->still = still_v && still_w;
+  m->turning = !still_w;
   m->velocity = still_v ? Eigen::Vector3d::Zero() : velocity;
   m->angular_velocity = still_w ? Eigen::Vector3d::Zero() : angular_velocity;
 }
@@ -272,6 +271,7 @@ bool ObstacleMotionEstimator::at(const std::string& id, double now, ObstacleMoti
   if (now - motion->stamp > params_.stale_after) {
     motion->stale = true;
     motion->still = true;
+    motion->turning = false;
     motion->velocity.setZero();
     motion->angular_velocity.setZero();
   }

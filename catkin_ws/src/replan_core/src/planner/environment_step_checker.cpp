@@ -1,5 +1,7 @@
 #include "replan_core/planner/environment_step_checker.h"
 
+#include <limits>
+
 namespace replan {
 
 namespace {
@@ -29,12 +31,65 @@ EnvironmentStepChecker::EnvironmentStepChecker(std::shared_ptr<const SweptVolume
                                                const Eigen::AlignedBox2d& floor_bounds)
     : ActionSetStepChecker(actionsOf(volumes), map, std::move(zones), robot, floor_bounds),
       volumes_(std::move(volumes)),
-      checker_(volumes_, map->fclTree()) {}
+      checker_(volumes_, map->fclTree()) {
+  // Bounds of every piece, for the quick rejection of moving obstacles far from a step.
+  Eigen::Vector3d corners[8];
+  for (const VolumePiece& p : volumes_->pieces()) {
+    pieceCorners(p, corners);
+    for (const Eigen::Vector3d& c : corners) reach_ = std::max(reach_, c.head<2>().norm());
+    step_time_ = std::max(step_time_, static_cast<double>(p.t_end));
+  }
+}
+
+void EnvironmentStepChecker::setMovingObstacles(std::shared_ptr<const MovingObstacles> moving, double from,
+                                                double to) {
+  moving_ = std::move(moving);
+  moving_from_ = from;
+  moving_to_ = std::max(from, to);
+}
+
+bool EnvironmentStepChecker::meetsMovingObstacle(const Footstep& support, int previous_action, int action,
+                                                 double lift_off) const {
+  const bool timed = std::isfinite(lift_off);
+  const double from = timed ? lift_off : moving_from_, to = timed ? lift_off + step_time_ : moving_to_;
+  // Quick rejection: no obstacle's box over the whole window comes within the step's reach.
+  bool near = false;
+  for (const MovingObstacle& o : moving_->obstacles()) {
+    Eigen::Isometry3d pose;
+    Eigen::Vector3d half;
+    moving_->sweptBox(o, from, to, &pose, &half);
+    near = near || (pose.translation().head<2>() - support.pose.position()).norm() <= reach_ + half.norm();
+  }
+  if (!near) return false;
+  std::vector<PieceHit> pieces;
+  checker_.stepPieces(support.pose, support.side, previous_action, action, &pieces);
+  for (const PieceHit& p : pieces) {
+    const double a = timed ? lift_off + p.t_begin : from, b = timed ? lift_off + p.t_end : to;
+    if (moving_->boxMayTouch(p.pose, p.half_extents, a, b)) return true;
+  }
+  return false;
+}
+
+StepValidity EnvironmentStepChecker::withMoving(StepValidity v, const Footstep& support, int previous_action,
+                                                int action, double lift_off) const {
+  if (!v.valid() || !moving_ || moving_->empty()) return v;
+  if (meetsMovingObstacle(support, previous_action, action, lift_off)) return {StepStatus::kMovingObstacle, -1};
+  return v;
+}
 
 StepValidity EnvironmentStepChecker::checkStep(const Footstep& support, int previous_action, int action) const {
   const StepValidity pre = checkStepPreconditions(support, previous_action, action);
   if (!pre.valid()) return pre;
-  return validityOf(checker_.check(support.pose, support.side, previous_action, action));
+  return withMoving(validityOf(checker_.check(support.pose, support.side, previous_action, action)), support,
+                    previous_action, action, std::numeric_limits<double>::quiet_NaN());
+}
+
+StepValidity EnvironmentStepChecker::checkStepAt(const Footstep& support, int previous_action, int action,
+                                                 double lift_off) const {
+  const StepValidity pre = checkStepPreconditions(support, previous_action, action);
+  if (!pre.valid()) return pre;
+  return withMoving(validityOf(checker_.check(support.pose, support.side, previous_action, action)), support,
+                    previous_action, action, lift_off);
 }
 
 StepValidity EnvironmentStepChecker::checkLiftOff(const Footstep& support, int previous_action) const {
@@ -45,7 +100,8 @@ StepValidity EnvironmentStepChecker::checkStepAfterLiftOff(const Footstep& suppo
                                                            int action) const {
   const StepValidity pre = checkStepPreconditions(support, previous_action, action);
   if (!pre.valid()) return pre;
-  return validityOf(checker_.checkLanding(support.pose, support.side, action));
+  return withMoving(validityOf(checker_.checkLanding(support.pose, support.side, action)), support, previous_action,
+                    action, std::numeric_limits<double>::quiet_NaN());
 }
 
 bool EnvironmentStepChecker::collidingPiece(const Footstep& support, int previous_action, int action,

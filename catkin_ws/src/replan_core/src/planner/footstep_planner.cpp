@@ -40,6 +40,8 @@ const char* toString(StepStatus s) {
       return "unreachable";
     case StepStatus::kNonFinite:
       return "non-finite pose";
+    case StepStatus::kMovingObstacle:
+      return "in the way of a moving obstacle";
   }
   return "?";
 }

@@ -266,7 +266,8 @@ int Replanner::firstInvalid(int first, StepStatus* status, int end) const {
     const Footstep& other = step.side == Side::kLeft ? s.left : s.right;
     const int previous =
         s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
-    const StepValidity v = checker_->checkStep(support, previous, p.action);
+    const StepValidity v = cycle_clock_ ? checker_->checkStepAt(support, previous, p.action, cycle_clock_(liftOffCycle(j)))
+                                        : checker_->checkStep(support, previous, p.action);
     if (!v.valid()) {
       if (status) *status = v.status;
       return j;
@@ -276,14 +277,30 @@ int Replanner::firstInvalid(int first, StepStatus* status, int end) const {
   return -1;
 }
 
-bool Replanner::stepsValid(const Stance& from, const std::vector<PlannedStep>& steps) const {
+int64_t Replanner::liftOffCycle(int j) const {
+  const auto& timing = current_->trajectory.timing;
+  const int n = static_cast<int>(timing.size());
+  if (j < n) return timing[static_cast<size_t>(j)].swing_begin;
+  const GaitParameters& g = generator_->parameters();
+  const int64_t period = static_cast<int64_t>(std::lround((g.single_support + g.double_support) / g.dt));
+  const int64_t last = n > 0 ? timing.back().swing_begin : current_->trajectory.start_index;
+  return last + (j - n + 1) * period;
+}
+
+bool Replanner::stepsValid(const Stance& from, const std::vector<PlannedStep>& steps,
+                           const std::vector<int64_t>& lift_offs) const {
+  const bool timed = cycle_clock_ && lift_offs.size() == steps.size();
   Stance s = from;
-  for (const PlannedStep& p : steps) {
+  for (size_t i = 0; i < steps.size(); ++i) {
+    const PlannedStep& p = steps[i];
     const Footstep& support = p.foot.side == Side::kLeft ? s.right : s.left;
     const Footstep& other = p.foot.side == Side::kLeft ? s.left : s.right;
     const int previous =
         s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
-    if (p.action < 0 || !checker_->checkStep(support, previous, p.action).valid()) return false;
+    if (p.action < 0) return false;
+    const StepValidity v = timed ? checker_->checkStepAt(support, previous, p.action, cycle_clock_(lift_offs[i]))
+                                 : checker_->checkStep(support, previous, p.action);
+    if (!v.valid()) return false;
     s.land(p);
   }
   return true;
@@ -429,7 +446,10 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanO
       walked.push_back({f, checker_->stanceAction(f, f.side == Side::kLeft ? s.right : s.left)});
       s.land(walked.back());
     }
-    if (!stepsValid(from, walked)) {
+    // The stop's steps have their times: checked at them (a moving obstacle that will have passed does not refuse it).
+    std::vector<int64_t> lift_offs;
+    for (size_t j = static_cast<size_t>(u); j < stop.timing.size(); ++j) lift_offs.push_back(stop.timing[j].swing_begin);
+    if (!stepsValid(from, walked, lift_offs)) {
       ++own_check_rejections_;
       why = "the stop's closing step collides: not sent";
       continue;

@@ -60,7 +60,7 @@ TEST(ObstacleMotion, ConstantVelocityIsEstimatedAndPredicted) {
   const Eigen::Vector3d truth = p0 + 2.0 * v;
   const double err = (m.predict(1.0).position - truth).norm();
   EXPECT_LT(err, 0.08);
-  EXPECT_LT(err, 3.0 * m.positionSigma(1.0));
+  EXPECT_LT(err, 3.0 * m.positionSigma(1.0) + m.positionAllowance(1.0));
   // The uncertainty grows with the prediction time.
   EXPECT_LT(m.positionSigma(0.0), m.positionSigma(0.5));
   EXPECT_LT(m.positionSigma(0.5), m.positionSigma(1.5));
@@ -121,7 +121,8 @@ TEST(ObstacleMotion, DropoutsAreBridgedAndTheEstimateGoesStale) {
   // A 0.3 s gap: the prediction bridges it, the next measurement is fused, not refused.
   const double after = last + 0.3;
   EXPECT_LT((m.predict(0.3).position - after * v).norm(), 0.03);
-  EXPECT_GT(m.positionSigma(0.3), 2.0 * m.positionSigma(0.0));
+  EXPECT_GT(m.positionSigma(0.3), m.positionSigma(0.0));
+  EXPECT_GT(m.positionSigma(0.3) + m.positionAllowance(0.3), 2.0 * m.positionSigma(0.0));
   EXPECT_EQ(est.update("crate", after, mocap.measure(after * v, 0.0)), MotionUpdate::kUpdated);
   // Not seen for longer than stale_after: the motion is no longer believed.
   m = estimate(est, "crate", after + params.stale_after + 0.01);

@@ -294,5 +294,36 @@ TEST_F(EnvironmentStepCheckerTest, PlannerWalksAroundAWallWithTheEnvironmentChec
   }
 }
 
+// Moving obstacles are met where they will be when the step sweeps its volume (checkStepAt), and anywhere over the
+// planning window when the step's time is not known (checkStep). The test volumes' pieces are swept at lift-off.
+TEST_F(EnvironmentStepCheckerTest, AMovingObstacleIsMetWhereItWillBeWhenTheStepSweeps) {
+  const Footstep landing = checker_->landing(support_, forward_);
+  auto crate = [&](double y0, double vy) {
+    MovingObstacle o;
+    o.id = "crate";
+    o.half_extents = Eigen::Vector3d(0.15, 0.15, 0.3);
+    o.motion.position = Eigen::Vector3d(landing.pose.x, y0, 0.3);
+    o.motion.velocity = Eigen::Vector3d(0.0, vy, 0.0);
+    o.motion.still = false;
+    auto m = std::make_shared<MovingObstacles>();
+    m->set({o});
+    return m;
+  };
+  // Coming at 1 m/s from 1 m to the left of the landing: free now, in the way 1 s on.
+  checker_->setMovingObstacles(crate(landing.pose.y + 1.0, -1.0), 0.0, 2.0);
+  EXPECT_TRUE(checker_->checkStepAt(support_, standing_, forward_, 0.0).valid());
+  EXPECT_EQ(checker_->checkStepAt(support_, standing_, forward_, 1.0).status, StepStatus::kMovingObstacle);
+  EXPECT_EQ(checker_->checkStep(support_, standing_, forward_).status, StepStatus::kMovingObstacle);
+  // On the landing now, leaving at 1 m/s: in the way now, free once it has gone.
+  checker_->setMovingObstacles(crate(landing.pose.y, 1.0), 0.0, 0.5);
+  EXPECT_EQ(checker_->checkStepAt(support_, standing_, forward_, 0.0).status, StepStatus::kMovingObstacle);
+  EXPECT_TRUE(checker_->checkStepAt(support_, standing_, forward_, 1.5).valid());
+  // Gone from the planning window: a new step is free.
+  checker_->setMovingObstacles(crate(landing.pose.y + 3.0, 1.0), 0.0, 2.0);
+  EXPECT_TRUE(checker_->checkStep(support_, standing_, forward_).valid());
+  checker_->setMovingObstacles(nullptr, 0.0, 0.0);
+  EXPECT_TRUE(checker_->checkStep(support_, standing_, forward_).valid());
+}
+
 }  // namespace
 }  // namespace replan

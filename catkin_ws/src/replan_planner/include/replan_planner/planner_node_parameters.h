@@ -20,6 +20,9 @@ struct PlannerNodeParameters {
   double measured_stance_max_age = 0.5;  ///< s, older soles' transforms are not a measurement
   bool measured_stance = true;           ///< false: plan from the model's feet only
   bool preempt_searches = true;          ///< an obstacle frame that changes something ends the optional searches
+  /// Obstacles estimated moving are checked where they will be (space and time), not in the map where they are now.
+  bool motion_prediction = true;
+  double motion_horizon = 2.0;  ///< s, a new step is kept clear of where a moving obstacle may be within this
 
   static const ParameterTable<PlannerNodeParameters>& parameterTable() {
     using P = PlannerNodeParameters;
@@ -39,6 +42,10 @@ struct PlannerNodeParameters {
         {"measured_stance", &P::measured_stance, R(), "", "false: plan from the model's feet only, no tf"},
         {"preempt_searches", &P::preempt_searches, R(), "",
          "an obstacle frame that changes something ends the optional searches"},
+        {"motion_prediction", &P::motion_prediction, R(), "",
+         "obstacles estimated moving are checked where they will be, in space and time, not in the map"},
+        {"motion_horizon", &P::motion_horizon, R::closed(0.0, 30.0), "s",
+         "a newly planned step is kept clear of where a moving obstacle may be within this"},
     };
     return table;
   }

@@ -19,6 +19,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <array>
+#include <set>
 #include <chrono>
 
 #include "replan_core/common/logger.h"
@@ -72,6 +73,8 @@ class PlannerNode {
     zones_ = std::make_shared<FloorZones>();
     checker_ = std::make_shared<EnvironmentStepChecker>(setup_.volumes, map_, zones_, setup_.robot->config, floor_);
     replanner_ = std::make_unique<Replanner>(checker_, setup_.generator, planner_params_, replanner_params_);
+    // The controller's cycles on ROS time, the clock of the obstacles' motion estimates (their capture stamps).
+    replanner_->setCycleClock([this](int64_t k) { return state_time_ + (k - state_cycle_) * state_dt_; });
     Footstep l, r;
     stanceAround(start_, setup_.robot->config.feet_separation, &l, &r);
     replanner_->setStance(l, r);
@@ -173,7 +176,11 @@ class PlannerNode {
     // All or nothing (applyObstacleFrame): a frame with one bad entry is dropped whole, with the reason.
     ObstacleFrame frame;
     if (!obstacleFrameFromMsg(*msg, &frame, &why)) return reject("obstacles_3d", why);
-    const ObstacleFrameResult r = applyObstacleFrame(frame, node_params_.teleport_distance, map_.get());
+    // The motion first: the obstacles estimated moving go to the space-time check, the still ones to the map.
+    const bool moving_before = checker_->movingObstacles() && !checker_->movingObstacles()->empty();
+    const ObstacleFrame still = updateMotion(frame, msg->header.stamp);
+    const bool moving_now = checker_->movingObstacles() && !checker_->movingObstacles()->empty();
+    const ObstacleFrameResult r = applyObstacleFrame(still, node_params_.teleport_distance, map_.get());
     if (r.status != MapStatus::kOk) return reject("obstacles_3d", r.error);
     last_obstacles_stamp_ = msg->header.stamp;
     for (const UnplacedObstacle& u : r.unplaced) reject("obstacles_3d", "'" + u.id + "': " + u.error);
@@ -181,20 +188,43 @@ class PlannerNode {
       ++teleports_;
       ROS_WARN_THROTTLE(1.0, "planner: obstacle '%s' jumped %.2f m in one update", j.id.c_str(), j.distance);
     }
-    updateMotion(frame, msg->header.stamp);
-    if (r.changed)
+    if (r.changed || moving_now || moving_before)
       tick(r.teleported.empty() ? "obstacles moved" : "obstacle teleported", t_received,
            replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
   }
 
   /// The obstacles' motion estimates from the frame's poses at its capture time; published at most at kMotionRate.
-  void updateMotion(const ObstacleFrame& frame, const ros::Time& stamp) {
+  /// Returns the frame's still obstacles (all of them without ~motion_prediction); the moving ones are handed to the
+  /// checker with their predictions, over [stamp, stamp + ~motion_horizon] for new steps.
+  ObstacleFrame updateMotion(const ObstacleFrame& frame, const ros::Time& stamp) {
     const MotionFrameResult m = motion_.update(frame, stamp.toSec());
     if (m.outliers > 0 || m.refused > 0)
       ROS_WARN_THROTTLE(1.0, "planner: obstacle motion: %d outliers, %d refused in one frame (%lu outliers so far)",
                         m.outliers, m.refused, static_cast<unsigned long>(motion_.outliers()));
+    std::set<std::string> listed;
+    for (const ObstacleEntry& e : frame) listed.insert(e.id);
     for (const std::string& id : motion_.ids())
-      if (!map_->obstacleCells(id)) motion_.remove(id);  // gone from the map: its motion no longer matters
+      if (!listed.count(id) && !map_->obstacleCells(id)) motion_.remove(id);  // gone: its motion no longer matters
+    ObstacleFrame still;
+    std::vector<MovingObstacle> moving;
+    for (const ObstacleEntry& e : frame) {
+      MovingObstacle o;
+      if (!node_params_.motion_prediction || !motion_.at(e.id, stamp.toSec(), &o.motion) || o.motion.still) {
+        still.push_back(e);
+        continue;
+      }
+      o.id = e.id;
+      o.half_extents = e.shape.localHalfExtents();
+      moving.push_back(std::move(o));
+    }
+    auto set = std::make_shared<MovingObstacles>();
+    set->set(std::move(moving));
+    checker_->setMovingObstacles(set, stamp.toSec(), stamp.toSec() + node_params_.motion_horizon);
+    publishMotion(stamp);
+    return still;
+  }
+
+  void publishMotion(const ros::Time& stamp) {
     if ((stamp - last_motion_published_).toSec() < 1.0 / kMotionRate) return;
     last_motion_published_ = stamp;
     replan_msgs::ObstacleMotions msg;

@@ -35,7 +35,7 @@ struct ObstacleMotionParameters {
   double gate = 6.0;   ///< standard deviations: a measurement beyond this from the prediction is an outlier
   int jump_after = 3;  ///< outliers in a row after which the obstacle is taken to have jumped (restart)
   /// m/s², the acceleration a prediction allows for beyond the estimate's own uncertainty: the obstacle may brake,
-  /// speed up or turn. Half of it times the squared prediction time is added to the position's standard deviation.
+  /// speed up or turn. Half of it times the squared prediction time bounds how far it strays.
   double prediction_acceleration = 0.2;
   double prediction_angular_acceleration = 0.5;  ///< rad/s², the same for the rotation
   double still_speed = 0.05;                     ///< m/s: slower counts as still
@@ -74,16 +74,24 @@ struct ObstacleMotion {
   double prediction_acceleration = 0.0;          ///< m/s², from the parameters
   double prediction_angular_acceleration = 0.0;  ///< rad/s²
   bool still = true;   ///< speed and angular speed within their noise: check it as a static obstacle
+  /// The angular speed is beyond its noise. An obstacle that moves without turning is predicted to keep its
+  /// heading: its rotation's uncertainty does not grow with the time (the allowance for acceleration still does).
+  bool turning = false;
   bool stale = false;  ///< no measurement for stale_after at the time asked (see ObstacleMotionEstimator::at())
   int samples = 0;     ///< measurements in the window
 
   /// The pose predicted `t` seconds after `stamp` (t >= 0), extrapolating the velocities. Real-time safe.
   ObstaclePose predict(double t) const;
-  /// m, the standard deviation of the predicted position `t` s after `stamp`: the estimate's own, plus what
-  /// prediction_acceleration allows. Real-time safe.
+  /// m, the standard deviation of the predicted position `t` s after `stamp`, from the estimate's own uncertainty
+  /// (position and velocity). Real-time safe.
   double positionSigma(double t) const;
   /// rad, the same for the rotation. Real-time safe.
   double rotationSigma(double t) const;
+  /// m, how far the obstacle may stray from the prediction in `t` s by accelerating at prediction_acceleration
+  /// (braking, speeding up, turning): a bound, added to the sigmas. Real-time safe.
+  double positionAllowance(double t) const { return 0.5 * prediction_acceleration * t * t; }
+  /// rad, the same for the rotation.
+  double rotationAllowance(double t) const { return 0.5 * prediction_angular_acceleration * t * t; }
 };
 
 /// What a frame of measurements did (ObstacleMotionEstimator::update(const ObstacleFrame&, double)).

@@ -24,6 +24,7 @@ enum class StepStatus {
   kOffFloor,     ///< a sole is not fully on free floor (outside the map, or the floor under it is occupied)
   kUnreachable,  ///< the action is not in the set, or the feet would overlap
   kNonFinite,    ///< NaN or inf in a pose
+  kMovingObstacle,  ///< the legs' swept volume meets where a moving obstacle may be while the step sweeps it
 };
 const char* toString(StepStatus s);
 
@@ -47,6 +48,13 @@ class StepChecker {
   /// Is the whole step (swing of the other foot, then landing) allowed when `action` is taken from `support`, the
   /// feet standing as `previous_action` (the action that landed `support`) left them?
   virtual StepValidity checkStep(const Footstep& support, int previous_action, int action) const = 0;
+  /// checkStep() for a step whose swing lifts off at `lift_off` (s, on the clock of the world's motion estimates):
+  /// moving obstacles are met only where they may be while each part of the step is swept. The default ignores
+  /// the time (a world without moving obstacles).
+  virtual StepValidity checkStepAt(const Footstep& support, int previous_action, int action, double lift_off) const {
+    (void)lift_off;
+    return checkStep(support, previous_action, action);
+  }
   /// Can any step at all leave `support` (feet placed by `previous_action`)? Checks what every next step shares,
   /// so that the planner drops dead-end stances when it lands on them instead of failing every extension from
   /// them. The default answers yes: the full check of each step still decides.

@@ -155,6 +155,11 @@ class Replanner {
   /// on the thread of update() at every planner iteration: it must be cheap (an atomic load), and may be empty.
   using Preemption = std::function<bool()>;
   void setPreemption(Preemption preemption) { preemption_ = std::move(preemption); }
+  /// Maps a controller cycle to the clock of the world's motion estimates (s), so that revalidation checks each
+  /// planned step at its own time (StepChecker::checkStepAt): moving obstacles are met only where they may be while
+  /// the step sweeps its volume. Empty (the default): steps are checked without their time.
+  using CycleClock = std::function<double(int64_t)>;
+  void setCycleClock(CycleClock clock) { cycle_clock_ = std::move(clock); }
   /// Revalidates, replans if needed, and emits. `k_now`: the controller's current cycle (an estimate). From rest it
   /// plans with the whole budget; while walking it replans from the first uncommitted step (a step became invalid, a
   /// new goal, a search on after a stop or a failure), walks on into the pending steps, or looks for a shorter plan.
@@ -229,9 +234,15 @@ class Replanner {
   /// The planner parameters of the next query with `budget`: each query takes the next seed, so that a retry on an
   /// unchanged world searches anew instead of repeating the failure, and a replayed run draws the same seeds.
   PlannerParameters queryParameters(double budget, ReplanOutcome* out) const;
-  /// The planned steps from `first` on (up to `end`, exclusive; -1: all), checked; the first failing index or -1.
+  /// The planned steps from `first` on (up to `end`, exclusive; -1: all), checked at their times; the first failing
+  /// index or -1.
   int firstInvalid(int first, StepStatus* status, int end = -1) const;
-  bool stepsValid(const Stance& from, const std::vector<PlannedStep>& steps) const;
+  /// The cycle at which planned step j lifts off: the trajectory's timing, extrapolated for the pending steps.
+  int64_t liftOffCycle(int j) const;
+  /// The steps from `from` on, checked; at their lift-off cycles when given (parallel to `steps`) and a cycle clock
+  /// is set, else without their time.
+  bool stepsValid(const Stance& from, const std::vector<PlannedStep>& steps,
+                  const std::vector<int64_t>& lift_offs = {}) const;
   double remainingCost(int first) const;
   double elapsed(double t0) const { return clock_() - t0; }
   /// Makes `t` the current plan under the next id (the current one becomes the previous one) and reports it in `out`.
@@ -330,6 +341,7 @@ class Replanner {
   ReplannerState state_ = ReplannerState::kIdle;
   double last_improvement_ = -1e9;
   Preemption preemption_;
+  CycleClock cycle_clock_;
   int preempted_in_row_ = 0;      // searches on preempted since the last one that ran to the end
   double preempted_since_ = 0.0;  // clock_() of the first of them
   uint64_t preemptions_ = 0;
