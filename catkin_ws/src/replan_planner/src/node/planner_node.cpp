@@ -19,6 +19,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <array>
+#include <set>
 #include <chrono>
 
 #include "replan_core/common/logger.h"
@@ -30,6 +31,7 @@
 #include "replan_planner/environment_markers.h"
 #include "replan_planner/measured_soles.h"
 #include "replan_planner/obstacle_change_watch.h"
+#include "replan_planner/obstacle_motion_msgs.h"
 #include "replan_planner/planner_conversions.h"
 #include "replan_planner/planner_node_parameters.h"
 #include "replan_ros/header_checks.h"
@@ -71,6 +73,8 @@ class PlannerNode {
     zones_ = std::make_shared<FloorZones>();
     checker_ = std::make_shared<EnvironmentStepChecker>(setup_.volumes, map_, zones_, setup_.robot->config, floor_);
     replanner_ = std::make_unique<Replanner>(checker_, setup_.generator, planner_params_, replanner_params_);
+    // The controller's cycles on ROS time, the clock of the obstacles' motion estimates (their capture stamps).
+    replanner_->setCycleClock([this](int64_t k) { return state_time_ + (k - state_cycle_) * state_dt_; });
     Footstep l, r;
     stanceAround(start_, setup_.robot->config.feet_separation, &l, &r);
     replanner_->setStance(l, r);
@@ -87,6 +91,8 @@ class PlannerNode {
     status_pub_ = nh_.advertise<replan_msgs::PlannerStatus>("planner/status", 10, true);
     volumes_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/swept_volumes", 1, true);
     cells_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/occupied_cells", 1, true);
+    motion_pub_ = nh_.advertise<replan_msgs::ObstacleMotions>("planner/obstacle_motion", 5);
+    motion_markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/obstacle_motion_markers", 1, true);
     subs_.push_back(nh_.subscribe("obstacles_3d", 5, &PlannerNode::onObstacles, this));
     subs_.push_back(nh_.subscribe("points", 1, &PlannerNode::onCloud, this));
     subs_.push_back(nh_.subscribe("goal", 5, &PlannerNode::onGoal, this));
@@ -133,12 +139,15 @@ class PlannerNode {
     p.read(PlannerParameters::parameterTable(), &planner_params_);
     p.read(ReplannerParameters::parameterTable(), &replanner_params_);
     p.read(MeasuredStanceParameters::parameterTable(), &measured_params_, "measured_");
+    ObstacleMotionParameters motion_params;
+    p.read(ObstacleMotionParameters::parameterTable(), &motion_params, "motion_");
     std::string error;
     if (!p.ok() || !planner_params_.validate(&error) || !replanner_params_.validate(&error) ||
-        !measured_params_.validate(&error)) {
+        !measured_params_.validate(&error) || !motion_params.validate(&error)) {
       ROS_FATAL("planner: bad parameters: %s%s", p.errors().c_str(), error.c_str());
       return false;
     }
+    motion_ = ObstacleMotionEstimator(motion_params);
     return true;
   }
 
@@ -167,7 +176,11 @@ class PlannerNode {
     // All or nothing (applyObstacleFrame): a frame with one bad entry is dropped whole, with the reason.
     ObstacleFrame frame;
     if (!obstacleFrameFromMsg(*msg, &frame, &why)) return reject("obstacles_3d", why);
-    const ObstacleFrameResult r = applyObstacleFrame(frame, node_params_.teleport_distance, map_.get());
+    // The motion first: the obstacles estimated moving go to the space-time check, the still ones to the map.
+    const bool moving_before = checker_->movingObstacles() && !checker_->movingObstacles()->empty();
+    const ObstacleFrame still = updateMotion(frame, msg->header.stamp);
+    const bool moving_now = checker_->movingObstacles() && !checker_->movingObstacles()->empty();
+    const ObstacleFrameResult r = applyObstacleFrame(still, node_params_.teleport_distance, map_.get());
     if (r.status != MapStatus::kOk) return reject("obstacles_3d", r.error);
     last_obstacles_stamp_ = msg->header.stamp;
     for (const UnplacedObstacle& u : r.unplaced) reject("obstacles_3d", "'" + u.id + "': " + u.error);
@@ -175,9 +188,51 @@ class PlannerNode {
       ++teleports_;
       ROS_WARN_THROTTLE(1.0, "planner: obstacle '%s' jumped %.2f m in one update", j.id.c_str(), j.distance);
     }
-    if (r.changed)
+    if (r.changed || moving_now || moving_before)
       tick(r.teleported.empty() ? "obstacles moved" : "obstacle teleported", t_received,
            replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT);
+  }
+
+  /// The obstacles' motion estimates from the frame's poses at its capture time; published at most at kMotionRate.
+  /// Returns the frame's still obstacles (all of them without ~motion_prediction); the moving ones are handed to the
+  /// checker with their predictions, over [stamp, stamp + ~motion_horizon] for new steps.
+  ObstacleFrame updateMotion(const ObstacleFrame& frame, const ros::Time& stamp) {
+    const MotionFrameResult m = motion_.update(frame, stamp.toSec());
+    if (m.outliers > 0 || m.refused > 0)
+      ROS_WARN_THROTTLE(1.0, "planner: obstacle motion: %d outliers, %d refused in one frame (%lu outliers so far)",
+                        m.outliers, m.refused, static_cast<unsigned long>(motion_.outliers()));
+    std::set<std::string> listed;
+    for (const ObstacleEntry& e : frame) listed.insert(e.id);
+    for (const std::string& id : motion_.ids())
+      if (!listed.count(id) && !map_->obstacleCells(id)) motion_.remove(id);  // gone: its motion no longer matters
+    ObstacleFrame still;
+    std::vector<MovingObstacle> moving;
+    for (const ObstacleEntry& e : frame) {
+      MovingObstacle o;
+      if (!node_params_.motion_prediction || !motion_.at(e.id, stamp.toSec(), &o.motion) || o.motion.still) {
+        still.push_back(e);
+        continue;
+      }
+      o.id = e.id;
+      o.half_extents = e.shape.localHalfExtents();
+      moving.push_back(std::move(o));
+    }
+    auto set = std::make_shared<MovingObstacles>();
+    set->set(std::move(moving));
+    checker_->setMovingObstacles(set, stamp.toSec(), stamp.toSec() + node_params_.motion_horizon);
+    publishMotion(stamp);
+    return still;
+  }
+
+  void publishMotion(const ros::Time& stamp) {
+    if ((stamp - last_motion_published_).toSec() < 1.0 / kMotionRate) return;
+    last_motion_published_ = stamp;
+    replan_msgs::ObstacleMotions msg;
+    obstacleMotionsToMsg(motion_, stamp.toSec(), frame_id_, stamp, &msg);
+    motion_pub_.publish(msg);
+    visualization_msgs::MarkerArray arrows;
+    obstacleMotionMarkers(msg, &arrows);
+    motion_markers_pub_.publish(arrows);
   }
 
   /// Clouds in a sensor frame go to the map frame through tf. The node subscribes to tf only once such a cloud
@@ -521,6 +576,8 @@ class PlannerNode {
     s.failures = static_cast<uint32_t>(replanner_->failures());
     s.reanchors = static_cast<uint32_t>(replanner_->reanchors());
     s.preemptions = static_cast<uint32_t>(replanner_->preemptions());
+    s.committed_saved = static_cast<uint32_t>(replanner_->committedSaved());
+    s.committed_lost = static_cast<uint32_t>(replanner_->committedLost());
     s.rejected_inputs = rejected_inputs_;
     s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
                                                           replanner_->stepInProgress(currentCycle())
@@ -537,7 +594,11 @@ class PlannerNode {
 
   ros::NodeHandle nh_, pnh_{"~"};
   std::vector<ros::Subscriber> subs_;
-  ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_;
+  ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_, motion_pub_,
+      motion_markers_pub_;
+  static constexpr double kMotionRate = 20.0;  // Hz, obstacle motion estimates published at most
+  ObstacleMotionEstimator motion_;
+  ros::Time last_motion_published_;
   ros::Timer timer_, cells_timer_, search_timer_;
   tf2_ros::Buffer tf_buffer_;
   PlannerNodeParameters node_params_;
