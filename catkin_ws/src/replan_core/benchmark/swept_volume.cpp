@@ -1,10 +1,13 @@
 // Benchmark of the swept-volume step check in a 10 m x 10 m cluttered room at 2 cm, against the 15 ms
-// sampled leg-link check of the original HRP-2 planner and the exact 1 ms sampled check, in one process.
-// Prints JSON. Usage: bench_swept_volume [--robot hrp2c] [--cache DIR] [--steps N] [--seed S]
+// sampled leg-link check of the original HRP-2 planner and the exact 1 ms sampled check, in one process; and the
+// same on stances 0.2 to 0.6 m from one obstacle (a crate, a wall, a corner or a pillar). Counts which half of the
+// check (lift-off or landing) refuses the steps the exact check finds free. Prints JSON. Usage: bench_swept_volume
+// [--robot hrp2c] [--cache DIR] [--steps N] [--seed S]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -68,6 +71,209 @@ void buildRoom(OccupancyMap* map, std::mt19937* rng) {
   }
 }
 
+/// What the checks answered over a set of steps, against the exact 1 ms check.
+struct StepStats {
+  std::vector<double> sv_us, base_us, exact_us, sv_free_us, sv_hit_us;
+  int steps = 0, exact_hits = 0, sv_hits = 0, base_hits = 0;
+  int sv_false_free = 0, sv_false_collision = 0, base_false_free = 0, base_false_collision = 0;
+  /// Steps the exact check finds free that each half of the swept volumes refuses (both may)
+  int false_collision_up = 0, false_collision_down = 0;
+  /// Those steps by the half and link of their earliest colliding piece ("up r_hand_link")
+  std::map<std::string, int> false_collision_pieces;
+};
+
+/// One random walk's steps: the support soles, their sides, the actions, and the gait's trajectory of them.
+struct Walk {
+  std::vector<Pose2D> supports;
+  std::vector<Side> sides;
+  std::vector<int> ids;
+  LowerBodyTrajectory traj;
+};
+
+/// Walks `n` random actions from standing at `centre`; false when the gait refuses the walk.
+bool randomWalk(const WalkingPatternGenerator& generator, const ActionSet& actions, const Pose2D& centre, int n,
+                std::mt19937* rng, Walk* w) {
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(actions.size()) - 1);
+  const WalkState start = generator.standingState(centre);
+  Pose2D feet[2] = {start.feet[0], start.feet[1]};
+  Side support = Side::kRight;
+  std::vector<Footstep> footsteps;
+  *w = Walk();
+  for (int i = 0; i < n; ++i) {
+    const int a = pick(*rng);
+    const Footstep f = actions.apply(feet[static_cast<int>(support)], support, a);
+    w->supports.push_back(feet[static_cast<int>(support)]);
+    w->sides.push_back(support);
+    w->ids.push_back(a);
+    footsteps.push_back(f);
+    feet[static_cast<int>(f.side)] = f.pose;
+    support = f.side;
+  }
+  std::string error;
+  return generator.generate(start, footsteps, 0, &w->traj, &error) == GaitStatus::kOk;
+}
+
+/// Checks step `i` of `w` with the swept volumes (timed over `repeats`), the 15 ms baseline and the exact check.
+void measureStep(const SweptVolumeChecker& checker, const SampledMotionChecker& sampled, double double_support,
+                 int stand, const Walk& w, size_t i, int repeats, StepStats* st) {
+  const SweptVolumeSet& set = checker.set();
+  const ActionSet& actions = set.actions();
+  double t0, t1;
+  stepSpan(w.traj, i, double_support, &t0, &t1);
+  const int prev = i == 0 ? stand : w.ids[i - 1], a = w.ids[i];
+  StepCheck c = StepCheck::kFree;
+  const auto a0 = Clock::now();
+  for (int r = 0; r < repeats; ++r) c = checker.check(w.supports[i], w.sides[i], prev, a);
+  const auto a1 = Clock::now();
+  const bool base = sampled.collides(w.traj, t0, t1, 0.015, false);
+  const auto a2 = Clock::now();
+  const bool exact = sampled.collides(w.traj, t0, t1, 0.001, true);
+  const auto a3 = Clock::now();
+  const double us = micros(a0, a1) / repeats;
+  st->sv_us.push_back(us);
+  st->base_us.push_back(micros(a1, a2));
+  st->exact_us.push_back(micros(a2, a3));
+  const bool sv = c == StepCheck::kCollision;
+  (sv ? st->sv_hit_us : st->sv_free_us).push_back(us);
+  // The halves on their own: the lift-off half of the stance (none for a crossing prep or lead), the landing half.
+  const bool up = !actions.ownsLiftOff(a) &&
+                  checker.collides(set.upVolume(actions.action(prev).pose_index), w.supports[i], w.sides[i]);
+  const bool down = checker.collides(set.downVolume(a), w.supports[i], w.sides[i]);
+  ++st->steps;
+  st->exact_hits += exact;
+  st->sv_hits += sv;
+  st->base_hits += base;
+  st->sv_false_free += exact && !sv;
+  st->sv_false_collision += sv && !exact;
+  st->false_collision_up += up && !exact;
+  st->false_collision_down += down && !exact;
+  if (sv && !exact) {
+    PieceHit hit;
+    checker.check(w.supports[i], w.sides[i], prev, a, &hit);
+    ++st->false_collision_pieces[std::string(toString(hit.phase)) + " " + hit.link];
+  }
+  st->base_false_free += exact && !base;
+  st->base_false_collision += base && !exact;
+}
+
+/// Free steps (under the exact check) that the swept volumes refuse, as a fraction.
+double refusedRate(int false_collisions, int steps, int exact_hits) {
+  return steps > exact_hits ? static_cast<double>(false_collisions) / (steps - exact_hits) : 0.0;
+}
+
+/// The `n` most frequent entries of `counts`, as a JSON object.
+std::string topCounts(const std::map<std::string, int>& counts, size_t n) {
+  std::vector<std::pair<int, std::string>> v;
+  for (const auto& e : counts) v.emplace_back(-e.second, e.first);
+  std::sort(v.begin(), v.end());
+  std::string out = "{";
+  for (size_t i = 0; i < v.size() && i < n; ++i)
+    out += (i ? ", \"" : "\"") + v[i].second + "\": " + std::to_string(-v[i].first);
+  return out + "}";
+}
+
+void printCheck(const char* name, const StepStats& st, const char* tail) {
+  double total = 0.0;
+  for (double t : st.sv_us) total += t;
+  std::printf(
+      "  \"%s\": {\"steps\": %d, \"exact_collisions\": %d, \"median_us\": %.2f, \"p95_us\": %.2f,"
+      " \"max_us\": %.2f, \"checks_per_s\": %.0f, \"median_free_us\": %.2f, \"median_collision_us\": %.2f,"
+      " \"collisions\": %d, \"false_free\": %d, \"false_collision\": %d, \"free_refused_rate\": %.4f,"
+      " \"false_collision_up_half\": %d, \"false_collision_down_half\": %d, \"false_collision_first_piece\": %s}%s\n",
+      name, st.steps, st.exact_hits, percentile(st.sv_us, 0.5), percentile(st.sv_us, 0.95), percentile(st.sv_us, 1.0),
+      1e6 * st.sv_us.size() / std::max(1e-9, total), percentile(st.sv_free_us, 0.5), percentile(st.sv_hit_us, 0.5),
+      st.sv_hits, st.sv_false_free, st.sv_false_collision, refusedRate(st.sv_false_collision, st.steps, st.exact_hits),
+      st.false_collision_up, st.false_collision_down, topCounts(st.false_collision_pieces, 6).c_str(), tail);
+}
+
+/// One obstacle of the near case, and the distance (m) from a floor point to its footprint.
+struct NearObstacle {
+  std::vector<std::pair<ObstacleShape, ObstaclePose>> parts;
+  std::vector<Eigen::Vector3d> boxes;  ///< per part: half x, half y of its footprint, and radius (> 0: a cylinder)
+  std::vector<Pose2D> frames;
+  double distance(double x, double y) const {
+    double d = 1e30;
+    for (size_t i = 0; i < boxes.size(); ++i) {
+      const Pose2D l = frames[i].relative(Pose2D(x, y, 0.0));
+      if (boxes[i].z() > 0.0) {
+        d = std::min(d, std::hypot(l.x, l.y) - boxes[i].z());
+      } else {
+        const double dx = std::max(0.0, std::abs(l.x) - boxes[i].x()), dy = std::max(0.0, std::abs(l.y) - boxes[i].y());
+        d = std::min(d, std::hypot(dx, dy));
+      }
+    }
+    return d;
+  }
+  void add(const ObstacleShape& shape, double x, double y, double z, double yaw, double hx, double hy, double r) {
+    parts.emplace_back(shape, ObstaclePose::fromXyzRpy(x, y, z, 0, 0, yaw));
+    boxes.emplace_back(hx, hy, r);
+    frames.emplace_back(x, y, yaw);
+  }
+};
+
+/// A crate, a wall, a corner of two walls or a pillar at the origin, turned at random.
+NearObstacle nearObstacle(int kind, std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  NearObstacle o;
+  const double yaw = M_PI * (2.0 * u(*rng) - 1.0);
+  switch (kind % 4) {
+    case 0: {
+      const double sx = 0.3 + 0.5 * u(*rng), sy = 0.3 + 0.5 * u(*rng), h = 0.3 + 0.9 * u(*rng);
+      o.add(ObstacleShape::box(sx, sy, h), 0.0, 0.0, 0.5 * h, yaw, 0.5 * sx, 0.5 * sy, 0.0);
+      break;
+    }
+    case 1:
+      o.add(ObstacleShape::box(3.0, 0.1, 2.0), 0.0, 0.0, 1.0, yaw, 1.5, 0.05, 0.0);
+      break;
+    case 2: {
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      o.add(ObstacleShape::box(2.0, 0.1, 2.0), 1.0 * c, 1.0 * s, 1.0, yaw, 1.0, 0.05, 0.0);
+      o.add(ObstacleShape::box(0.1, 2.0, 2.0), -1.0 * s, 1.0 * c, 1.0, yaw, 0.05, 1.0, 0.0);
+      break;
+    }
+    default: {
+      const double r = 0.05 + 0.15 * u(*rng), h = 0.5 + 1.5 * u(*rng);
+      o.add(ObstacleShape::cylinder(r, h), 0.0, 0.0, 0.5 * h, 0.0, 0.0, 0.0, r);
+      break;
+    }
+  }
+  return o;
+}
+
+/// Steps from stances whose feet centre lies 0.2 to 0.6 m from one obstacle: walks of two random actions from a
+/// stance drawn at that distance with a random heading; each step whose stance centre lies in the band is counted.
+void measureNearObstacles(const WalkingPatternGenerator& generator, const std::shared_ptr<const SweptVolumeSet>& set,
+                          const std::shared_ptr<const RobotBodies>& bodies, double double_support, int stand,
+                          int target_steps, int repeats, std::mt19937* rng, StepStats* st, int* walks_refused) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const ActionSet& actions = set->actions();
+  for (int trial = 0; st->steps < target_steps; ++trial) {
+    const NearObstacle o = nearObstacle(trial, rng);
+    Pose2D centre;
+    do {
+      centre = Pose2D(4.0 * u(*rng) - 2.0, 4.0 * u(*rng) - 2.0, M_PI * (2.0 * u(*rng) - 1.0));
+    } while (o.distance(centre.x, centre.y) < 0.2 || o.distance(centre.x, centre.y) > 0.6);
+    OccupancyMap map;
+    for (size_t k = 0; k < o.parts.size(); ++k)
+      map.setObstacle("near" + std::to_string(k), o.parts[k].first, o.parts[k].second);
+    const SweptVolumeChecker checker(set, map.fclTree());
+    const SampledMotionChecker sampled(bodies, map.fclTree());
+    Walk w;
+    if (!randomWalk(generator, actions, centre, 2, rng, &w)) {
+      ++*walks_refused;
+      continue;
+    }
+    for (size_t i = 0; i < w.ids.size() && st->steps < target_steps; ++i) {
+      const Pose2D& s = w.supports[i];
+      const Pose2D other =
+          i == 0 ? generator.standingState(centre).feet[static_cast<int>(otherSide(w.sides[i]))] : w.supports[i - 1];
+      const double d = o.distance(0.5 * (s.x + other.x), 0.5 * (s.y + other.y));
+      if (d < 0.2 || d > 0.6) continue;
+      measureStep(checker, sampled, double_support, stand, w, i, repeats, st);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -112,64 +318,25 @@ int main(int argc, char** argv) {
   const ActionSet& actions = set->actions();
   const int stand = actions.standingAction(robot->config.feet_separation);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::uniform_int_distribution<int> pick(0, static_cast<int>(actions.size()) - 1);
 
-  std::vector<double> sv_us, base_us, exact_us, sv_free_us, sv_hit_us;
-  int steps = 0, exact_hits = 0, sv_hits = 0, base_hits = 0;
-  int sv_false_free = 0, sv_false_collision = 0, base_false_free = 0, base_false_collision = 0, refused = 0;
-  while (steps < target_steps) {
+  StepStats room;
+  int refused = 0;
+  while (room.steps < target_steps) {
     // A random walk of 10 steps from a random stance in the room.
     const Pose2D centre(1.0 + 8.0 * u(rng), 1.0 + 8.0 * u(rng), M_PI * (2.0 * u(rng) - 1.0));
-    const WalkState start = generator->standingState(centre);
-    Pose2D feet[2] = {start.feet[0], start.feet[1]};
-    Side support = Side::kRight;
-    std::vector<Footstep> footsteps;
-    std::vector<Pose2D> supports;
-    std::vector<Side> sides;
-    std::vector<int> ids;
-    for (int i = 0; i < 10; ++i) {
-      const int a = pick(rng);
-      const Footstep f = actions.apply(feet[static_cast<int>(support)], support, a);
-      supports.push_back(feet[static_cast<int>(support)]);
-      sides.push_back(support);
-      ids.push_back(a);
-      footsteps.push_back(f);
-      feet[static_cast<int>(f.side)] = f.pose;
-      support = f.side;
-    }
-    LowerBodyTrajectory traj;
-    if (generator->generate(start, footsteps, 0, &traj, &error) != GaitStatus::kOk) {
+    Walk w;
+    if (!randomWalk(*generator, actions, centre, 10, &rng, &w)) {
       ++refused;
       continue;
     }
-    for (size_t i = 0; i < ids.size() && steps < target_steps; ++i, ++steps) {
-      double t0, t1;
-      stepSpan(traj, i, gait.double_support, &t0, &t1);
-      const int prev = i == 0 ? stand : ids[i - 1];
-      StepCheck c = StepCheck::kFree;
-      const auto a0 = Clock::now();
-      for (int r = 0; r < repeats; ++r) c = checker.check(supports[i], sides[i], prev, ids[i]);
-      const auto a1 = Clock::now();
-      const bool base = sampled.collides(traj, t0, t1, 0.015, false);
-      const auto a2 = Clock::now();
-      const bool exact = sampled.collides(traj, t0, t1, 0.001, true);
-      const auto a3 = Clock::now();
-      sv_us.push_back(micros(a0, a1) / repeats);
-      base_us.push_back(micros(a1, a2));
-      exact_us.push_back(micros(a2, a3));
-      const bool sv = c == StepCheck::kCollision;
-      (sv ? sv_hit_us : sv_free_us).push_back(sv_us.back());
-      exact_hits += exact;
-      sv_hits += sv;
-      base_hits += base;
-      sv_false_free += exact && !sv;
-      sv_false_collision += sv && !exact;
-      base_false_free += exact && !base;
-      base_false_collision += base && !exact;
-    }
+    for (size_t i = 0; i < w.ids.size() && room.steps < target_steps; ++i)
+      measureStep(checker, sampled, gait.double_support, stand, w, i, repeats, &room);
   }
-  double sv_total = 0.0;
-  for (double t : sv_us) sv_total += t;
+  std::mt19937 near_rng(seed + 1000);
+  StepStats near;
+  int near_refused = 0;
+  measureNearObstacles(*generator, set, bodies, gait.double_support, stand, std::max(1, target_steps / 2), repeats,
+                       &near_rng, &near, &near_refused);
 
   // Moving one tracked 0.5 m box: 2 cm per update (a mocap rate at walking speeds), and 1 m jumps.
   ObstacleShape box = ObstacleShape::box(0.5, 0.5, 0.5);
@@ -190,7 +357,7 @@ int main(int argc, char** argv) {
     jump_us.push_back(micros(m0, Clock::now()));
   }
 
-  const double sv_median = percentile(sv_us, 0.5), base_median = percentile(base_us, 0.5);
+  const double sv_median = percentile(room.sv_us, 0.5), base_median = percentile(room.base_us, 0.5);
   std::printf("{\n  \"benchmark\": \"swept_volume\", \"robot\": \"%s\", \"seed\": %u,\n", robot->config.name.c_str(),
               seed);
   std::printf(
@@ -202,20 +369,17 @@ int main(int argc, char** argv) {
       " \"load_or_build_s\": %.2f, \"built\": %s, \"build_threads\": %d, \"margin_m\": %.3f},\n",
       actions.size(), actions.poses().size(), set->pieces().size(), set->memoryUsage() / 1e6, load_or_build_s,
       report.gait_runs > 0 ? "true" : "false", report.threads, set->parameters().margin);
-  std::printf("  \"steps\": %d, \"walks_refused_by_gait\": %d, \"exact_collisions\": %d,\n", steps, refused,
-              exact_hits);
-  std::printf(
-      "  \"swept_volume_check\": {\"median_us\": %.2f, \"p95_us\": %.2f, \"max_us\": %.2f, \"checks_per_s\": %.0f,"
-      " \"median_free_us\": %.2f, \"median_collision_us\": %.2f, \"collisions\": %d, \"false_free\": %d,"
-      " \"false_collision\": %d},\n",
-      sv_median, percentile(sv_us, 0.95), percentile(sv_us, 1.0), 1e6 * sv_us.size() / sv_total,
-      percentile(sv_free_us, 0.5), percentile(sv_hit_us, 0.5), sv_hits, sv_false_free, sv_false_collision);
+  std::printf("  \"steps\": %d, \"walks_refused_by_gait\": %d, \"exact_collisions\": %d,\n", room.steps, refused,
+              room.exact_hits);
+  printCheck("swept_volume_check", room, ",");
+  std::printf("  \"near_obstacle_walks_refused_by_gait\": %d,\n", near_refused);
+  printCheck("near_obstacle_check", near, ",");
   std::printf(
       "  \"sampled_15ms_check\": {\"median_us\": %.2f, \"p95_us\": %.2f, \"collisions\": %d, \"false_free\": %d,"
       " \"false_collision\": %d},\n",
-      base_median, percentile(base_us, 0.95), base_hits, base_false_free, base_false_collision);
-  std::printf("  \"exact_1ms_check\": {\"median_us\": %.2f, \"p95_us\": %.2f},\n", percentile(exact_us, 0.5),
-              percentile(exact_us, 0.95));
+      base_median, percentile(room.base_us, 0.95), room.base_hits, room.base_false_free, room.base_false_collision);
+  std::printf("  \"exact_1ms_check\": {\"median_us\": %.2f, \"p95_us\": %.2f},\n", percentile(room.exact_us, 0.5),
+              percentile(room.exact_us, 0.95));
   std::printf("  \"speedup_vs_15ms_median\": %.1f,\n", base_median / std::max(1e-9, sv_median));
   std::printf(
       "  \"move_tracked_box_0_5m\": {\"step_m\": 0.02, \"median_us\": %.1f, \"p95_us\": %.1f, \"max_us\": %.1f,"

@@ -321,6 +321,11 @@ StepCheck SweptVolumeChecker::checkLanding(const Pose2D& support, Side support_s
   return StepCheck::kCollision;
 }
 
+bool SweptVolumeChecker::collides(const VolumeRange& volume, const Pose2D& support, Side support_side) const {
+  if (!support.isFinite()) return true;
+  return volumeCollides(volume, support.toIsometry(0.0), support_side == Side::kLeft, nullptr);
+}
+
 void SweptVolumeChecker::stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
                                     std::vector<PieceHit>* out) const {
   out->clear();

@@ -467,6 +467,72 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
   EXPECT_GT(crossing_collisions, 50);
 }
 
+// Beside a crate, a wall or a pillar 0.2 to 0.6 m from the feet centre, where the lift-off half of every step from the
+// stance meets the obstacle: the check stays conservative there too.
+TEST(SweptVolumes, ConservativeNextToLargeObstacles) {
+  const Volumes& v = Volumes::get();
+  ASSERT_TRUE(v.set) << v.error;
+  const ActionSet& set = v.set->actions();
+  const int stand = set.standingAction(v.robot->config.feet_separation);
+  std::mt19937 rng(20261221u);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(set.size()) - 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int steps = 0, exact_collisions = 0, false_free = 0, false_collision = 0;
+  std::string first_false_free;
+  while (steps < 900) {
+    std::vector<int> actions;
+    for (int i = 0; i < 3; ++i) {
+      int a = pick(rng);
+      while (!set.canFollow(i == 0 ? stand : actions.back(), a) || set.isCrossing(a)) a = pick(rng);
+      actions.push_back(a);
+    }
+    Walk w;
+    if (!walkActions(v, actions, &w)) continue;
+    // The obstacle's near face (or surface) `d` from the feet centre at the origin, along a random bearing.
+    const double d = 0.2 + 0.4 * u(rng), bearing = M_PI * (2.0 * u(rng) - 1.0);
+    const double c = std::cos(bearing), s = std::sin(bearing);
+    OccupancyMap map;
+    switch (rng() % 3) {
+      case 0: {  // a crate, its face towards the robot
+        const double half = 0.15 + 0.25 * u(rng), h = 0.3 + 0.9 * u(rng);
+        map.setObstacle("crate", ObstacleShape::box(2.0 * half, 2.0 * half, h),
+                        ObstaclePose::fromXyzRpy((d + half) * c, (d + half) * s, 0.5 * h, 0, 0, bearing));
+        break;
+      }
+      case 1:  // a wall across the bearing
+        map.setObstacle("wall", ObstacleShape::box(0.1, 3.0, 2.0),
+                        ObstaclePose::fromXyzRpy((d + 0.05) * c, (d + 0.05) * s, 1.0, 0, 0, bearing));
+        break;
+      default: {  // a pillar
+        const double r = 0.05 + 0.15 * u(rng);
+        map.setObstacle("pillar", ObstacleShape::cylinder(r, 2.0),
+                        ObstaclePose::fromXyzRpy((d + r) * c, (d + r) * s, 1.0, 0, 0, 0));
+        break;
+      }
+    }
+    SweptVolumeChecker checker(v.set, map.fclTree());
+    SampledMotionChecker exact(v.bodies, map.fclTree());
+    for (size_t i = 0; i < actions.size(); ++i, ++steps) {
+      double t0, t1, t_hit = 0.0;
+      stepSpan(w.traj, i, v.gait.double_support, &t0, &t1);
+      std::string body;
+      const bool hit = exact.collides(w.traj, t0, t1, 0.001, true, &t_hit, &body);
+      const int prev = i == 0 ? stand : actions[i - 1];
+      const bool sv = checker.check(w.supports[i], w.support_sides[i], prev, actions[i]) == StepCheck::kCollision;
+      exact_collisions += hit;
+      false_collision += sv && !hit;
+      if (hit && !sv && false_free++ == 0)
+        first_false_free = "step " + std::to_string(i) + " action " + std::to_string(actions[i]) + " body " + body +
+                           outside(v, w, i, t_hit, body);
+    }
+  }
+  std::printf("near obstacles: %d steps, %d exact collisions, false free %d, false collisions %d\n", steps,
+              exact_collisions, false_free, false_collision);
+  EXPECT_EQ(false_free, 0) << first_false_free;
+  EXPECT_GT(exact_collisions, 100);          // the obstacles are close enough to matter
+  EXPECT_GT(steps - exact_collisions, 100);  // and leave free steps
+}
+
 // A 1 cm bar that the legs touch only between two 15 ms samples: the sampled check misses it, the swept
 // volume does not. A long straight step at both apex levels: the normal step moves fast, the obstacle step (lift,
 // traverse, lower) slowly, so that most of the bar positions missed at 15 ms come from the normal one.

@@ -59,6 +59,10 @@ class SweptVolumeChecker {
   /// checkLiftOff() was free on the current map. Same allocation and threading contract as check().
   StepCheck checkLanding(const Pose2D& support, Side support_side, int action) const;
 
+  /// Does one volume of the set, placed on `support`, touch an occupied cell? True for a non-finite support.
+  /// For benchmarks and tests that look at one half of a step; same contract as check(), counters aside.
+  bool collides(const VolumeRange& volume, const Pose2D& support, Side support_side) const;
+
   /// The world boxes of a step's volume (both halves), for visualization.
   void stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
                   std::vector<PieceHit>* pieces) const;
