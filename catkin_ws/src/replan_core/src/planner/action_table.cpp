@@ -49,7 +49,9 @@ ActionTable::ActionTable(const StepChecker& checker, double separation, double c
       apex[a] = l.apex_height;
       max_advance_ = std::max(
           max_advance_, std::hypot(centre[a].x - support_centre.x, centre[a].y - support_centre.y) / step_cost_[a]);
-      if (std::hypot(l.pose.x - beside.x, l.pose.y - beside.y) <= kClosingPositionTolerance &&
+      // A crossing prep lands beside too, but its volume holds its swing only after a long forward step, and a lead
+      // must follow it: never a closing step.
+      if (!crossing_[a] && std::hypot(l.pose.x - beside.x, l.pose.y - beside.y) <= kClosingPositionTolerance &&
           std::abs(wrapAngle(l.pose.yaw)) <= kClosingYawTolerance) {
         const double error = std::hypot(l.pose.x - beside.x, l.pose.y - beside.y) + std::abs(wrapAngle(l.pose.yaw));
         closing.emplace_back(apex[a] + 1e-3 * error, a);

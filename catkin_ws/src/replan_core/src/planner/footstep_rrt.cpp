@@ -257,8 +257,12 @@ bool FootstepRrt::pursue(int root, const std::vector<Pose2D>& waypoints, double 
       PhaseProfile::Scope scope(&profile_, PlannerPhase::kStepChecks);
       own_only = !checker_->checkLiftOff(support, previous).valid();
     }
+    // A crossing only where nothing regular can leave (own_only) or to go on with one begun: a prep that ranks well on
+    // open floor (it brings the feet parallel) would string a crossing where there is no bar.
+    const bool crossing_ok = own_only || table_->isCrossing(previous);
     const int a = sampler_.bestValidAction(support, previous, travelTarget(centre, waypoints[k], forwards), nullptr,
-                                           nullptr, false, own_only);
+                                           nullptr, false, own_only,
+                                           [&](int action) { return crossing_ok || !table_->isCrossing(action); });
     stats_.step_checks += sampler_.checks() - checks_before;
     if (a < 0) return false;
     step_cost += table_->stepCost(a);

@@ -751,6 +751,8 @@ TEST(SweptVolumes, PlannerPrefersRegularStepsOnOpenFloor) {
     pp.seed = seed;
     const PlannedWalk w = planAndWalk(v, map, floor, Pose2D(2.0, 0.0, 0.0), pp);
     ASSERT_EQ(w.plan.status, PlanStatus::kSolved) << w.plan.message;
-    for (int a : w.actions) EXPECT_FALSE(set.isCrossing(a)) << "seed " << seed << ": " << toString(set.kind(a));
+    for (size_t i = 0; i < w.actions.size(); ++i)
+      EXPECT_FALSE(set.isCrossing(w.actions[i]))
+          << "seed " << seed << ": step " << i << " of " << w.actions.size() << " " << toString(set.kind(w.actions[i]));
   }
 }
