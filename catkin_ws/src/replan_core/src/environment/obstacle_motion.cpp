@@ -109,6 +109,8 @@ const ParameterTable<ObstacleMotionParameters>& ObstacleMotionParameters::parame
       {"still_speed", &P::still_speed, R::closed(0.0, 10.0), "m/s", "a speed below this counts as still"},
       {"still_angular_speed", &P::still_angular_speed, R::closed(0.0, 10.0), "rad/s",
        "an angular speed below this counts as still"},
+      {"min_moving_samples", &P::min_moving_samples, R::closed(2, 10000), "",
+       "measurements in the window before an obstacle can count as moving"},
       {"still_sigmas", &P::still_sigmas, R::closed(0.0, 100.0), "sigma",
        "a speed within this many standard deviations of its estimate counts as still"},
       {"stale_after", &P::stale_after, R::openClosed(0.0, 60.0), "s",
@@ -195,10 +197,11 @@ void ObstacleMotionEstimator::classify(ObstacleMotion* m, const Eigen::Vector3d&
                        velocity.cwiseAbs().maxCoeff() < params_.still_sigmas * m->velocity_sigma;
   const bool still_w = angular_velocity.norm() < params_.still_angular_speed ||
                        angular_velocity.cwiseAbs().maxCoeff() < params_.still_sigmas * m->angular_velocity_sigma;
-  m->still = still_v && still_w;
-  m->turning = !still_w;
-  m->velocity = still_v ? Eigen::Vector3d::Zero() : velocity;
-  m->angular_velocity = still_w ? Eigen::Vector3d::Zero() : angular_velocity;
+  const bool settled = m->samples >= params_.min_moving_samples;
+  m->still = (still_v && still_w) || !settled;
+  m->turning = settled && !still_w;
+  m->velocity = still_v || !settled ? Eigen::Vector3d::Zero() : velocity;
+  m->angular_velocity = still_w || !settled ? Eigen::Vector3d::Zero() : angular_velocity;
 }
 
 MotionUpdate ObstacleMotionEstimator::update(const std::string& id, double stamp, const ObstaclePose& pose) {

@@ -266,8 +266,9 @@ int Replanner::firstInvalid(int first, StepStatus* status, int end) const {
     const Footstep& other = step.side == Side::kLeft ? s.left : s.right;
     const int previous =
         s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
-    const StepValidity v = cycle_clock_ ? checker_->checkStepAt(support, previous, p.action, cycle_clock_(liftOffCycle(j)))
-                                        : checker_->checkStep(support, previous, p.action);
+    const StepValidity v = cycle_clock_
+                               ? checker_->checkStepAt(support, previous, p.action, cycle_clock_(liftOffCycle(j)))
+                               : checker_->checkStep(support, previous, p.action);
     if (!v.valid()) {
       if (status) *status = v.status;
       return j;
@@ -287,8 +288,8 @@ int64_t Replanner::liftOffCycle(int j) const {
   return last + (j - n + 1) * period;
 }
 
-bool Replanner::stepsValid(const Stance& from, const std::vector<PlannedStep>& steps,
-                           const std::vector<int64_t>& lift_offs) const {
+StepStatus Replanner::stepsStatus(const Stance& from, const std::vector<PlannedStep>& steps,
+                                  const std::vector<int64_t>& lift_offs) const {
   const bool timed = cycle_clock_ && lift_offs.size() == steps.size();
   Stance s = from;
   for (size_t i = 0; i < steps.size(); ++i) {
@@ -297,13 +298,13 @@ bool Replanner::stepsValid(const Stance& from, const std::vector<PlannedStep>& s
     const Footstep& other = p.foot.side == Side::kLeft ? s.left : s.right;
     const int previous =
         s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
-    if (p.action < 0) return false;
+    if (p.action < 0) return StepStatus::kUnreachable;
     const StepValidity v = timed ? checker_->checkStepAt(support, previous, p.action, cycle_clock_(lift_offs[i]))
                                  : checker_->checkStep(support, previous, p.action);
-    if (!v.valid()) return false;
+    if (!v.valid()) return v.status;
     s.land(p);
   }
-  return true;
+  return StepStatus::kValid;
 }
 
 double Replanner::remainingCost(int first) const {
@@ -448,12 +449,17 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanO
     }
     // The stop's steps have their times: checked at them (a moving obstacle that will have passed does not refuse it).
     std::vector<int64_t> lift_offs;
-    for (size_t j = static_cast<size_t>(u); j < stop.timing.size(); ++j) lift_offs.push_back(stop.timing[j].swing_begin);
-    if (!stepsValid(from, walked, lift_offs)) {
+    for (size_t j = static_cast<size_t>(u); j < stop.timing.size(); ++j)
+      lift_offs.push_back(stop.timing[j].swing_begin);
+    const StepStatus stop_status = stepsStatus(from, walked, lift_offs);
+    // Refused only by where a moving obstacle may be: the stop still ends the walk before the invalid step the
+    // current trajectory goes on to, so it is the better of the two (the prediction's margins refuse both).
+    if (stop_status != StepStatus::kValid && stop_status != StepStatus::kMovingObstacle) {
       ++own_check_rejections_;
       why = "the stop's closing step collides: not sent";
       continue;
     }
+    if (stop_status == StepStatus::kMovingObstacle) out->message += "; the stop is in a moving obstacle's margins";
     std::vector<int> actions(current_->actions.begin(), current_->actions.begin() + u);
     for (const PlannedStep& p : walked) actions.push_back(p.action);
     emit(std::move(stop), std::move(actions), {}, true, out);

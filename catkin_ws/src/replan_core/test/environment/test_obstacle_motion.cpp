@@ -235,3 +235,15 @@ TEST(ObstacleMotion, FramesAreFusedAndAStaleObstacleStartsAnew) {
   EXPECT_NEAR(estimate(est, "b", 1.01).position.x(), 5.0, 1e-9);
   EXPECT_EQ(est.outliers(), 0u);
 }
+
+TEST(ObstacleMotion, AVelocityFromAFewFramesIsNotPredictedWith) {
+  ObstacleMotionParameters params;
+  ObstacleMotionEstimator est(params);
+  int first_moving = -1;
+  for (int i = 0; i < 30 && first_moving < 0; ++i) {
+    est.update("crate", i * kPeriod,
+               ObstaclePose(Eigen::Vector3d(1.0 * i * kPeriod, 0, 0.3), Eigen::Quaterniond::Identity()));
+    if (!estimate(est, "crate", i * kPeriod).still) first_moving = i;
+  }
+  EXPECT_EQ(first_moving + 1, params.min_moving_samples);  // the frame that fills the window enough
+}

@@ -42,6 +42,10 @@ struct ObstacleMotionParameters {
   double still_angular_speed = 0.05;             ///< rad/s
   /// Velocities within this many standard deviations of zero on every axis count as still too.
   double still_sigmas = 4.0;
+  /// Measurements in the window before an obstacle can count as moving: a velocity from a few frames is too uncertain
+  /// to predict with (3 sigma of it over a second covers a metre after four frames at 100 Hz); until then the obstacle
+  /// is still, checked where it is.
+  int min_moving_samples = 10;
   /// s without a measurement after which the motion is no longer believed (the estimate is kept as still)
   double stale_after = 0.5;
   bool validate(std::string* error) const;
@@ -73,7 +77,7 @@ struct ObstacleMotion {
   double angular_velocity_sigma = 0.0;           ///< rad/s
   double prediction_acceleration = 0.0;          ///< m/s², from the parameters
   double prediction_angular_acceleration = 0.0;  ///< rad/s²
-  bool still = true;   ///< speed and angular speed within their noise: check it as a static obstacle
+  bool still = true;  ///< speed and angular speed within their noise: check it as a static obstacle
   /// The angular speed is beyond its noise. An obstacle that moves without turning is predicted to keep its
   /// heading: its rotation's uncertainty does not grow with the time (the allowance for acceleration still does).
   bool turning = false;

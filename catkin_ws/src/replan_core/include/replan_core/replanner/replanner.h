@@ -242,7 +242,12 @@ class Replanner {
   /// The steps from `from` on, checked; at their lift-off cycles when given (parallel to `steps`) and a cycle clock
   /// is set, else without their time.
   bool stepsValid(const Stance& from, const std::vector<PlannedStep>& steps,
-                  const std::vector<int64_t>& lift_offs = {}) const;
+                  const std::vector<int64_t>& lift_offs = {}) const {
+    return stepsStatus(from, steps, lift_offs) == StepStatus::kValid;
+  }
+  /// The same, with why the first failing step fails (kValid when none does).
+  StepStatus stepsStatus(const Stance& from, const std::vector<PlannedStep>& steps,
+                         const std::vector<int64_t>& lift_offs = {}) const;
   double remainingCost(int first) const;
   double elapsed(double t0) const { return clock_() - t0; }
   /// Makes `t` the current plan under the next id (the current one becomes the previous one) and reports it in `out`.
