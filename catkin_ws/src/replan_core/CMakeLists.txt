@@ -16,6 +16,7 @@ find_package(octomap REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(assimp REQUIRED)
+find_package(Qhull REQUIRED)
 find_package(Threads REQUIRED)
 
 catkin_package(
@@ -36,7 +37,7 @@ target_include_directories(replan_core PUBLIC include)
 target_include_directories(replan_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS}
                            ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(replan_core PUBLIC ${OMPL_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${urdfdom_LIBRARIES} yaml-cpp
-                      assimp::assimp Threads::Threads)
+                      assimp::assimp Qhull::qhull_r Threads::Threads)
 # Only the file that resolves robot names needs the source path; the other objects stay the same in any checkout.
 set_source_files_properties(src/model/robot_config.cpp PROPERTIES
                             COMPILE_DEFINITIONS REPLAN_DESCRIPTION_DIR="${REPLAN_DESCRIPTION_DIR}")

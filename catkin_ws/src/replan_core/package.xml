@@ -17,5 +17,7 @@
   <depend>octomap</depend>
   <depend>urdfdom</depend>
   <depend>yaml-cpp</depend>
+  <depend>assimp</depend>
+  <depend>libqhull</depend>
   <test_depend>gtest</test_depend>
 </package>

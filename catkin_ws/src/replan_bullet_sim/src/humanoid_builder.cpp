@@ -198,8 +198,9 @@ BuildStatus HumanoidBuilder::build(std::shared_ptr<const Robot> robot, const Hum
             break;
           case CollisionGeometry::Type::kMesh: {
             std::vector<Eigen::Vector3d> vertices;
-            const std::string path = resolveMeshPath(g.mesh_filename, mesh_dir);
-            std::string mesh_error;
+            std::string path = g.mesh_path, mesh_error;
+            if (!options.mesh_base_dir.empty() || path.empty())
+              resolveMeshUri(g.mesh_filename, mesh_dir, packageSearchPath(), &path, &mesh_error);
             const MeshStatus ms = loadMeshVertices(path, g.mesh_scale, &vertices, &mesh_error);
             if (ms != MeshStatus::kOk) {
               if (error) *error = "link '" + model.links()[m].name + "': " + mesh_error;

@@ -18,8 +18,13 @@ void JointVelocityConstraint::finalizeMultiDof() {
 }
 
 int JointVelocityConstraint::getIslandIdA() const {
-  const btMultiBodyLinkCollider* collider =
-      m_linkA < 0 ? m_bodyA->getBaseCollider() : m_bodyA->getLink(m_linkA).m_collider;
+  // A link without collision geometry (JVRC-1's hip and ankle links between two joints) has no collider: take the
+  // nearest ancestor's, the multibody's links all share one island. With none, the solver would skip this row.
+  const btMultiBodyLinkCollider* collider = nullptr;
+  for (int link = m_linkA; !collider; link = m_bodyA->getParent(link)) {
+    collider = link < 0 ? m_bodyA->getBaseCollider() : m_bodyA->getLink(link).m_collider;
+    if (link < 0) break;
+  }
   return collider ? collider->getIslandTag() : -1;
 }
 

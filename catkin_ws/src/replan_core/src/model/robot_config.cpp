@@ -76,6 +76,52 @@ bool readString(const std::string& file, const YAML::Node& parent, const std::st
   return true;
 }
 
+// A list of three finite numbers (m or rad), absent = zeros.
+bool readVector3(const std::string& file, const YAML::Node& parent, const std::string& context, const std::string& key,
+                 Eigen::Vector3d* out, std::string* error) {
+  const YAML::Node n = parent[key];
+  *out = Eigen::Vector3d::Zero();
+  if (!n) return true;
+  if (!n.IsSequence() || n.size() != 3) {
+    *error = where(file, n, context + "." + key) + ": must list 3 numbers";
+    return false;
+  }
+  for (size_t i = 0; i < 3; ++i) {
+    double v = NAN;
+    try {
+      v = n[i].as<double>();
+    } catch (const YAML::Exception&) {
+    }
+    if (!std::isfinite(v) || std::abs(v) > 10.0) {
+      *error = where(file, n, context + "." + key) + ": not 3 finite numbers within ±10";
+      return false;
+    }
+    (*out)[static_cast<int>(i)] = v;
+  }
+  return true;
+}
+
+// `sole_frame`: a link of the URDF by name, or {name, parent, xyz, rpy}: a frame fixed to a link of the URDF.
+bool readSoleFrame(const std::string& file, const YAML::Node& leg, const std::string& context, LegConfig* out,
+                   std::string* error) {
+  const YAML::Node n = leg["sole_frame"];
+  if (!n || !n.IsMap()) return readString(file, leg, "sole_frame", &out->sole_frame, error);
+  const std::string here = context + ".sole_frame";
+  Eigen::Vector3d xyz, rpy;
+  if (!checkKeys(file, n, {"name", "parent", "xyz", "rpy"}, here, error) ||
+      !readString(file, n, "name", &out->sole_frame, error) ||
+      !readString(file, n, "parent", &out->sole_parent, error) || !readVector3(file, n, here, "xyz", &xyz, error) ||
+      !readVector3(file, n, here, "rpy", &rpy, error))
+    return false;
+  out->sole_offset = Eigen::Isometry3d::Identity();
+  out->sole_offset.translation() = xyz;
+  out->sole_offset.linear() =
+      (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  return true;
+}
+
 }  // namespace
 
 const char* toString(ConfigStatus s) {
@@ -144,7 +190,7 @@ ConfigStatus loadRobotConfig(const std::string& path, RobotConfig* config, std::
       return ConfigStatus::kInvalid;
     }
     if (!checkKeys(path, leg, {"sole_frame", "joints"}, "legs." + side, error) ||
-        !readString(path, leg, "sole_frame", &c.legs[s].sole_frame, error))
+        !readSoleFrame(path, leg, "legs." + side, &c.legs[s], error))
       return ConfigStatus::kInvalid;
     const YAML::Node joints = leg["joints"];
     if (!joints || !joints.IsSequence() || joints.size() != 6) {
@@ -222,6 +268,14 @@ ConfigStatus loadRobot(const std::string& name_or_path, Robot* robot, std::strin
   if (r.model.linkIndex(r.config.base_link) < 0) {
     *error = path + ": base_link '" + r.config.base_link + "' is not a link of " + r.config.urdf_path;
     return ConfigStatus::kInvalid;
+  }
+  for (int s = 0; s < 2; ++s) {
+    const LegConfig& leg = r.config.legs[s];
+    std::string why;
+    if (!leg.sole_parent.empty() && !r.model.addFixedFrame(leg.sole_frame, leg.sole_parent, leg.sole_offset, &why)) {
+      *error = path + ": legs." + (s == 0 ? "left" : "right") + ".sole_frame: " + why + " of " + r.config.urdf_path;
+      return ConfigStatus::kInvalid;
+    }
   }
   for (int s = 0; s < 2; ++s) {
     std::string why;

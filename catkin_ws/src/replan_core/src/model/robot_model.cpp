@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "replan_core/model/collision_mesh.h"
+
 namespace replan {
 namespace {
 
@@ -75,8 +77,23 @@ ModelStatus RobotModel::fromUrdfFile(const std::string& path, RobotModel* model,
   }
   std::stringstream ss;
   ss << in.rdbuf();
-  const ModelStatus status = fromUrdfString(ss.str(), model, error);
-  if (status != ModelStatus::kOk && error) *error = path + ": " + *error;
+  ModelStatus status = fromUrdfString(ss.str(), model, error);
+  const std::string dir = path.find('/') == std::string::npos ? "." : path.substr(0, path.find_last_of('/'));
+  const std::vector<std::string> search_path = packageSearchPath();
+  for (Link& link : model->links_) {
+    for (CollisionGeometry& g : link.collisions) {
+      if (status != ModelStatus::kOk || g.type != CollisionGeometry::Type::kMesh) continue;
+      std::string why;
+      if (!resolveMeshUri(g.mesh_filename, dir, search_path, &g.mesh_path, &why)) {
+        if (error) *error = "link '" + link.name + "': " + why;
+        status = ModelStatus::kFileNotFound;
+      }
+    }
+  }
+  if (status != ModelStatus::kOk) {
+    *model = RobotModel();
+    if (error) *error = path + ": " + *error;
+  }
   return status;
 }
 
@@ -174,6 +191,31 @@ ModelStatus RobotModel::fromUrdfString(const std::string& xml, RobotModel* model
   }
   *model = std::move(m);
   return ModelStatus::kOk;
+}
+
+bool RobotModel::addFixedFrame(const std::string& name, const std::string& parent, const Eigen::Isometry3d& offset,
+                               std::string* error) {
+  const int parent_link = linkIndex(parent);
+  if (parent_link < 0 || linkIndex(name) >= 0 || jointIndex(name + "_fixed") >= 0) {
+    if (error) *error = parent_link < 0 ? "'" + parent + "' is not a link" : "'" + name + "' is already a link";
+    return false;
+  }
+  // Appended last: its parent comes before it, so the topological order holds.
+  Joint j;
+  j.name = name + "_fixed";
+  j.type = Joint::Type::kFixed;
+  j.parent_link = parent_link;
+  j.child_link = static_cast<int>(links_.size());
+  j.origin = offset;
+  Link link;
+  link.name = name;
+  link.parent_joint = static_cast<int>(joints_.size());
+  links_[static_cast<size_t>(parent_link)].child_joints.push_back(link.parent_joint);
+  joint_index_[j.name] = link.parent_joint;
+  link_index_[name] = j.child_link;
+  joints_.push_back(j);
+  links_.push_back(link);
+  return true;
 }
 
 int RobotModel::linkIndex(const std::string& name) const {

@@ -1,6 +1,7 @@
 #include "replan_core/swept_volume/robot_bodies.h"
 
 #include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 
@@ -8,7 +9,34 @@
 #include <cmath>
 #include <limits>
 
+#include "replan_core/model/collision_mesh.h"
+#include "replan_core/model/convex_hull.h"
+
 namespace replan {
+namespace {
+
+// A mesh as its convex hull (an FCL convex in the mesh's frame) and the tight box of the hull (`box_frame`, `half`).
+bool meshShape(const CollisionGeometry& g, std::shared_ptr<fcl::CollisionGeometry<double>>* shape,
+               Eigen::Isometry3d* box_frame, Eigen::Vector3d* half, std::string* error) {
+  std::string why;
+  std::vector<Eigen::Vector3d> points;
+  ConvexHull hull;
+  if (g.mesh_path.empty()) {
+    why = "mesh '" + g.mesh_filename + "' was not resolved to a file";
+  } else if (loadMeshVertices(g.mesh_path, g.mesh_scale, &points, &why) == MeshStatus::kOk &&
+             convexHull(points, &hull, &why)) {
+    tightBox(points, hull, box_frame, half);
+    auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(hull.vertices);
+    auto faces = std::make_shared<std::vector<int>>();
+    for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+    *shape = std::make_shared<fcl::Convex<double>>(vertices, static_cast<int>(hull.triangles.size()), faces);
+    return true;
+  }
+  if (error) *error = why;
+  return false;
+}
+
+}  // namespace
 
 bool RobotBodies::fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out, std::string* error) {
   RobotBodies b;
@@ -35,6 +63,7 @@ bool RobotBodies::fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out
     body.source = static_cast<int>(b.bodies_.size());
     for (const auto& g : link.collisions) {
       Eigen::Vector3d half = Eigen::Vector3d::Zero();
+      Eigen::Isometry3d box_frame = g.origin;
       switch (g.type) {
         case CollisionGeometry::Type::kBox:
           half = 0.5 * g.size;
@@ -48,14 +77,23 @@ bool RobotBodies::fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out
           half = Eigen::Vector3d::Constant(g.size.x());
           body.shapes.push_back(std::make_shared<fcl::Sphere<double>>(g.size.x()));
           break;
-        case CollisionGeometry::Type::kMesh:
-          if (error) *error = "link '" + link.name + "': mesh collision geometry is not supported by swept volumes";
-          return false;
+        case CollisionGeometry::Type::kMesh: {
+          Eigen::Isometry3d in_mesh;
+          std::shared_ptr<fcl::CollisionGeometry<double>> shape;
+          if (!meshShape(g, &shape, &in_mesh, &half, error)) {
+            if (error) *error = "link '" + link.name + "': " + *error;
+            return false;
+          }
+          body.shapes.push_back(std::move(shape));
+          box_frame = g.origin * in_mesh;
+          break;
+        }
       }
       body.shape_origins.push_back(g.origin);
+      body.box_frames.push_back(box_frame);
       for (int i = 0; i < 8; ++i)
-        body.corners.push_back(g.origin * Eigen::Vector3d(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(),
-                                                          i & 4 ? half.z() : -half.z()));
+        body.corners.push_back(box_frame * Eigen::Vector3d(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(),
+                                                           i & 4 ? half.z() : -half.z()));
     }
     b.bodies_.push_back(std::move(body));
   }
@@ -100,7 +138,7 @@ RobotBodies RobotBodies::segmented(double max_length) const {
     bool cut = false;
     std::vector<RobotBody> pieces;
     for (size_t first = 0; first + 8 <= body.corners.size(); first += 8) {
-      const Eigen::Isometry3d& origin = body.shape_origins[first / 8];
+      const Eigen::Isometry3d& origin = body.box_frames[first / 8];
       const Eigen::Vector3d half = (origin.inverse() * body.corners[first + 7]).cwiseAbs();
       int axis = 0;
       half.maxCoeff(&axis);
@@ -117,6 +155,7 @@ RobotBodies RobotBodies::segmented(double max_length) const {
         Eigen::Vector3d lo = -half, hi = half;
         lo[axis] = -half[axis] + 2.0 * half[axis] * k / n;
         hi[axis] = -half[axis] + 2.0 * half[axis] * (k + 1) / n;
+        seg.box_frames.push_back(origin * Eigen::Translation3d(0.5 * (lo + hi)));
         for (int i = 0; i < 8; ++i)
           seg.corners.push_back(
               origin * Eigen::Vector3d(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z()));

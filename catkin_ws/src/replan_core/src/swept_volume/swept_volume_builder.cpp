@@ -687,6 +687,10 @@ uint64_t sweptVolumeContentHash(const Robot& robot, const GaitParameters& g, con
   h.number(static_cast<double>(sizeof(VolumePiece)));
   h.file(robot.config.urdf_path);
   h.file(robot.config.source_path);
+  // A mesh robot's link geometry is in its mesh files (none for a robot of primitives: its hash stays the same).
+  for (const Link& link : robot.model.links())
+    for (const CollisionGeometry& c : link.collisions)
+      if (c.type == CollisionGeometry::Type::kMesh) h.file(c.mesh_path);
   for (double v : {g.dt, g.single_support, g.double_support, g.initial_double_support, g.final_settle,
                    g.preview_horizon, g.com_height, g.default_apex_height, g.max_apex_height, g.obstacle_apex,
                    g.obstacle_single_support, g.obstacle_double_support, g.obstacle_waist_drop, g.obstacle_waist_ramp,

@@ -17,6 +17,10 @@ namespace replan {
 
 struct LegConfig {
   std::string sole_frame;
+  /// When the URDF has no sole frame: the link it is fixed to, and its pose in that link's frame (the config's
+  /// `sole_frame: {name, parent, xyz, rpy}`). Empty: `sole_frame` is a link of the URDF.
+  std::string sole_parent;
+  Eigen::Isometry3d sole_offset = Eigen::Isometry3d::Identity();
   std::vector<std::string> joints;  ///< the six actuated joints, base to sole
 };
 

@@ -19,6 +19,7 @@ struct CollisionGeometry {
   /// kBox: full extents x y z; kCylinder: (radius, length, 0) along local z; kSphere: (radius, 0, 0).
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   std::string mesh_filename;  ///< kMesh only, as written in the URDF
+  std::string mesh_path;      ///< kMesh only: the file it resolved to (fromUrdfFile), empty when not resolved
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< in the link frame
 };
@@ -53,7 +54,8 @@ const char* toString(ModelStatus s);
 /// single forward pass computes all link poses.
 class RobotModel {
  public:
-  /// Loads and validates a URDF file. On failure `error` says why and the model is left empty.
+  /// Loads and validates a URDF file and resolves its collision meshes (packageSearchPath(), then next to the URDF:
+  /// collision_mesh.h); a mesh that is not found is an error. On failure `error` says why and the model is left empty.
   static ModelStatus fromUrdfFile(const std::string& path, RobotModel* model, std::string* error);
   static ModelStatus fromUrdfString(const std::string& xml, RobotModel* model, std::string* error);
 
@@ -67,6 +69,11 @@ class RobotModel {
   int jointIndex(const std::string& name) const;  ///< -1 if absent
   int rootLink() const { return 0; }
   double totalMass() const { return total_mass_; }
+
+  /// Adds a frame the URDF does not have: a massless link without geometry, fixed to `parent` at `offset` (in the
+  /// parent link's frame). Returns false if the name is taken or the parent is not a link.
+  bool addFixedFrame(const std::string& name, const std::string& parent, const Eigen::Isometry3d& offset,
+                     std::string* error);
 
   /// Path of joints from link `from` down to its descendant `to`, root first. Empty if `to` is not below `from`.
   std::vector<int> jointPath(int from_link, int to_link) const;

@@ -21,16 +21,20 @@ struct RobotBody {
   std::string name;
   bool lower_body = false;  ///< base link or a leg chain link; the rest is the upper body at fixed posture
   int source = -1;          ///< index of the whole body this one is part of (RobotBodies::segmented), else its own
-  /// Corners of each collision primitive's bounding box, link frame: their convex hull holds the link.
+  /// Corners of each collision primitive's bounding box, link frame: their convex hull holds the link. A mesh's box
+  /// is the tight oriented box of its convex hull (tightBox).
   std::vector<Eigen::Vector3d> corners;
-  /// The exact primitives as FCL shapes, with their poses in the link frame.
+  /// Centre and axes of each of those boxes (8 corners each, in order), link frame.
+  std::vector<Eigen::Isometry3d> box_frames;
+  /// The exact primitives as FCL shapes (a mesh: its convex hull, fcl::Convex), with their poses in the link frame.
   std::vector<std::shared_ptr<fcl::CollisionGeometry<double>>> shapes;
   std::vector<Eigen::Isometry3d> shape_origins;
 };
 
 class RobotBodies {
  public:
-  /// Every link with collision geometry. Mesh geometry is not supported and makes `error` say so.
+  /// Every link with collision geometry. A mesh (its resolved file: CollisionGeometry::mesh_path) counts as its
+  /// convex hull; a mesh that cannot be read or has no volume makes `error` say so.
   static bool fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out, std::string* error);
 
   /// The bodies the swept volumes bound: every lower-body primitive longer than `max_length` along an axis of its
