@@ -7,6 +7,7 @@
      (and the robot's own interface in place of sim.launch). -->
 <launch>
   <arg name="scenario" default="$(find replan_bringup)/scenarios/demo.yaml"/>
+  <!-- A robot name or config path, for every node; ./replan run passes the scenario's robot: -->
   <arg name="robot" default="hrp2c"/>
   <arg name="headless" default="true"/>          <!-- false: a display is there; rviz starts unless rviz:=false -->
   <arg name="rviz" default="$(eval str(headless).lower() in ('false', '0'))"/>
@@ -37,6 +38,7 @@
     <arg name="ns" value="$(arg ns)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="robot" value="$(arg robot)"/>
+    <arg name="robot_override" value="$(arg robot)"/>
     <arg name="camera" value="$(arg camera)"/>
     <arg name="result" value="$(arg result)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
@@ -75,7 +77,7 @@
       <param name="delay" value="$(arg start_delay)"/>
     </node>
     <node pkg="replan_bringup" type="monitor_markers.py" name="monitor_markers">
-      <param name="robot_config" value="$(find replan_description)/config/$(arg robot).yaml"/>
+      <param name="robot_config" command="$(find replan_description)/scripts/robot_description.py --config-path $(arg robot)"/>
       <!-- the status text floats at the top left of demo.rviz's view, clear of the walk -->
       <param name="text_x" value="5.5"/>
       <param name="text_y" value="3.0"/>

@@ -22,7 +22,8 @@
   <arg name="result" default=""/>              <!-- path of the run result JSON -->
   <arg name="robot_state_publisher" default="true"/>
   <param if="$(arg lockstep)" name="/use_sim_time" value="true"/>
-  <param name="robot_description" textfile="$(find replan_description)/urdf/$(arg robot).urdf"/>
+  <!-- The robot's URDF with the sole frames its config adds; a name or a robot config path -->
+  <param name="robot_description" command="$(find replan_description)/scripts/robot_description.py $(arg robot)"/>
   <group ns="$(arg ns)">
     <node pkg="replan_bullet_sim" type="bullet_sim" name="bullet_sim" output="screen" required="true">
       <rosparam command="load" file="$(arg config)"/>

@@ -64,7 +64,9 @@ class Monitor:
         with open(config) as f:
             robot = yaml.safe_load(f)
         self.sole = (float(robot["sole"]["length"]), float(robot["sole"]["width"]))
-        self.soles = [robot["legs"]["left"]["sole_frame"], robot["legs"]["right"]["sole_frame"]]
+        # A sole frame is a URDF link's name, or {name, parent, xyz, rpy} where the config adds it.
+        frames = [robot["legs"][side]["sole_frame"] for side in ("left", "right")]
+        self.soles = [f["name"] if isinstance(f, dict) else f for f in frames]
         # The support phase the controller plays now, from the accepted trajectories and its timeline (the 200 Hz
         # joint commands would say it too, at a cost this node does not need to pay 5 times a second).
         self.played = []  # (start_index, supports) of the accepted trajectories, newest last

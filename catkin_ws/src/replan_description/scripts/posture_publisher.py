@@ -25,6 +25,7 @@ def main():
     # Straight-leg height of the base above the soles: sum of the z offsets of the left leg's joints.
     by_child = {j.find("child").get("link"): j for j in urdf.findall("joint")}
     link, height = config["legs"]["left"]["sole_frame"], 0.0
+    link = link["name"] if isinstance(link, dict) else link  # a frame the config adds: robot_description has it
     while link in by_child:
         j = by_child[link]
         origin = j.find("origin")

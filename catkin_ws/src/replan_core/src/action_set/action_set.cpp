@@ -11,6 +11,58 @@ namespace {
 
 Pose2D mirror(const Pose2D& p) { return {p.x, -p.y, -p.yaw}; }
 
+// One `action_set` override of a robot config; what cannot apply goes to p->override_error.
+void applyOverride(const std::string& name, const std::vector<double>& values, ActionSetParameters* p) {
+  using P = ActionSetParameters;
+  static const std::pair<const char*, double P::*> kScalars[] = {
+      {"x_min", &P::x_min},
+      {"x_max", &P::x_max},
+      {"x_step", &P::x_step},
+      {"y_min", &P::y_min},
+      {"y_max", &P::y_max},
+      {"y_step", &P::y_step},
+      {"yaw_min", &P::yaw_min},
+      {"yaw_max", &P::yaw_max},
+      {"yaw_step", &P::yaw_step},
+      {"sole_clearance", &P::sole_clearance},
+      {"cross_x_min", &P::cross_x_min},
+      {"cross_x_max", &P::cross_x_max},
+      {"cross_x_step", &P::cross_x_step},
+      {"trail_x_min", &P::trail_x_min},
+      {"trail_x_max", &P::trail_x_max},
+      {"cross_y_min", &P::cross_y_min},
+      {"cross_y_max", &P::cross_y_max},
+      {"cross_y_step", &P::cross_y_step},
+      {"cross_yaw_max", &P::cross_yaw_max},
+      {"cross_yaw_step", &P::cross_yaw_step},
+      {"approach_x_min", &P::approach_x_min},
+      {"approach_yaw_max", &P::approach_yaw_max},
+      {"after_trail_x_min", &P::after_trail_x_min},
+      {"prep_x_max", &P::prep_x_max},
+      {"prep_x_step", &P::prep_x_step},
+      {"cross_apex_min", &P::cross_apex_min},
+  };
+  auto fail = [&](const char* why) {
+    if (p->override_error.empty()) p->override_error = "robot config action_set." + name + ": " + why;
+  };
+  if (name == "apex_levels") {
+    p->apex_levels = values;
+    return;
+  }
+  if (values.size() != 1) return fail("takes one number");
+  if (name == "crossing") {
+    if (values[0] != 0.0 && values[0] != 1.0) return fail("is 0 or 1");
+    p->crossing = values[0] == 1.0;
+    return;
+  }
+  for (const auto& s : kScalars)
+    if (name == s.first) {
+      p->*s.second = values[0];
+      return;
+    }
+  fail("unknown parameter");
+}
+
 }  // namespace
 
 std::vector<double> gridValues(double lo, double hi, double step) {
@@ -48,6 +100,7 @@ ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
   for (double& h : p.apex_levels) h *= std::min(1.0, k);
   p.sole_clearance *= k;
   scaleCrossingParameters(k, &p);
+  for (const auto& kv : config.action_set) applyOverride(kv.first, kv.second, &p);
   return p;
 }
 
@@ -56,6 +109,10 @@ bool ActionSetParameters::validate(std::string* error) const {
     if (error) *error = what;
     return false;
   };
+  if (!override_error.empty()) {
+    if (error) *error = override_error;
+    return false;
+  }
   const double vals[] = {x_min, x_max, x_step, y_min, y_max, y_step, yaw_min, yaw_max, yaw_step, sole_clearance};
   for (double v : vals)
     if (!std::isfinite(v)) return fail("action set parameters must be finite");

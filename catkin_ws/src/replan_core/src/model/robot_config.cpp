@@ -122,6 +122,36 @@ bool readSoleFrame(const std::string& file, const YAML::Node& leg, const std::st
   return true;
 }
 
+// `action_set`: name: number, or name: [numbers] (finite; their meaning and ranges are the action set's).
+bool readActionSet(const std::string& file, const YAML::Node& root, std::map<std::string, std::vector<double>>* out,
+                   std::string* error) {
+  const YAML::Node n = root["action_set"];
+  if (!n) return true;
+  if (!n.IsMap()) {
+    *error = where(file, n, "action_set") + ": must be a map of name: value or name: [values]";
+    return false;
+  }
+  for (const auto& kv : n) {
+    const std::string key = kv.first.as<std::string>();
+    std::vector<double> values;
+    bool ok = kv.second.IsScalar() || (kv.second.IsSequence() && kv.second.size() > 0);
+    try {
+      if (kv.second.IsScalar()) values.push_back(kv.second.as<double>());
+      if (kv.second.IsSequence())
+        for (const auto& v : kv.second) values.push_back(v.as<double>());
+    } catch (const YAML::Exception&) {
+      ok = false;
+    }
+    for (double v : values) ok = ok && std::isfinite(v);
+    if (!ok) {
+      *error = where(file, kv.second, "action_set." + key) + ": not a finite number or list of numbers";
+      return false;
+    }
+    (*out)[key] = values;
+  }
+  return true;
+}
+
 }  // namespace
 
 const char* toString(ConfigStatus s) {
@@ -168,7 +198,8 @@ ConfigStatus loadRobotConfig(const std::string& path, RobotConfig* config, std::
   }
   RobotConfig c;
   c.source_path = path;
-  if (!checkKeys(path, root, {"name", "urdf", "base_link", "legs", "sole", "standing", "upper_body_posture", "gait"},
+  if (!checkKeys(path, root,
+                 {"name", "urdf", "base_link", "legs", "sole", "standing", "upper_body_posture", "gait", "action_set"},
                  "", error))
     return ConfigStatus::kInvalid;
   std::string urdf;
@@ -237,6 +268,7 @@ ConfigStatus loadRobotConfig(const std::string& path, RobotConfig* config, std::
       target[key] = v;
     }
   }
+  if (!readActionSet(path, root, &c.action_set, error)) return ConfigStatus::kInvalid;
   *config = std::move(c);
   return ConfigStatus::kOk;
 }

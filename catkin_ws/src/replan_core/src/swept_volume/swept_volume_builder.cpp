@@ -552,6 +552,7 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
   for (int o = 0; o < 8; ++o) {
     const auto& order = orders[static_cast<size_t>(o)];
     bool found = false;
+    std::string last_why;  // the gait's reason for the furthest pose, for the error
     for (size_t k = 0; k < order.size() && k < 40 && !found; ++k) {
       const Pose2D& c = poses[static_cast<size_t>(order[k])];
       // The corner must be walkable as previous step and as next step at the lowest apex; as a next step at the
@@ -566,14 +567,22 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
         high = lerpPose(stance, c, f);
         if ((walked = walk(motion, Lead{{c, 0.05}, 0.05}, c, c, h_lo, high, h_hi, &w, &why))) break;
       }
-      if (!walked) continue;
+      if (!walked) {
+        if (last_why.empty()) {
+          char pose[64];
+          std::snprintf(pose, sizeof(pose), "(%.3f, %.3f, %.3f): ", c.x, c.y, c.yaw);
+          last_why = pose + why;
+        }
+        continue;
+      }
       found = true;
       corners->previous.push_back(c);
       corners->next.emplace_back(c, h_lo);
       corners->next.emplace_back(high, h_hi);
     }
     if (!found) {
-      if (error) *error = "no walkable corner pose in octant " + std::to_string(o) + " of the action set";
+      if (error)
+        *error = "no walkable corner pose in octant " + std::to_string(o) + " of the action set; furthest " + last_why;
       return false;
     }
   }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 
 #include "replan_core/action_set/action_set.h"
 
@@ -167,4 +169,31 @@ TEST(ActionSet, ParametersAreValidated) {
   EXPECT_FALSE(p.validate(&error));
   p.crossing = false;
   EXPECT_TRUE(p.validate(&error)) << error;
+}
+
+// A robot config's action_set section overrides the scaled defaults by name; a name the action set does not have, or
+// a list where a number belongs, makes the parameters invalid.
+TEST(ActionSet, RobotConfigOverridesByName) {
+  RobotConfig c;
+  std::string error;
+  const std::string path = "/tmp/replan_test_action_set_overrides.yaml";
+  {
+    std::ifstream in(resolveRobotConfigPath("hrp2c"));
+    std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(path) << yaml << "action_set:\n  apex_levels: [0.06, 0.12]\n  x_max: 0.21\n  crossing: 0\n";
+  }
+  ASSERT_EQ(loadRobotConfig(path, &c, &error), ConfigStatus::kOk) << error;
+  std::remove(path.c_str());
+  ActionSetParameters p = ActionSetParameters::forRobot(c);
+  ASSERT_TRUE(p.validate(&error)) << error;
+  EXPECT_EQ(p.apex_levels, (std::vector<double>{0.06, 0.12}));
+  EXPECT_DOUBLE_EQ(p.x_max, 0.21);
+  EXPECT_FALSE(p.crossing);
+  EXPECT_DOUBLE_EQ(p.x_min, ActionSetParameters().x_min);  // the rest as before (hrp2c: scale 1)
+  c.action_set = {{"x_maximum", {0.2}}};
+  EXPECT_FALSE(ActionSetParameters::forRobot(c).validate(&error));
+  EXPECT_NE(error.find("action_set.x_maximum: unknown parameter"), std::string::npos) << error;
+  c.action_set = {{"x_max", {0.2, 0.3}}};
+  EXPECT_FALSE(ActionSetParameters::forRobot(c).validate(&error));
+  EXPECT_NE(error.find("action_set.x_max: takes one number"), std::string::npos) << error;
 }

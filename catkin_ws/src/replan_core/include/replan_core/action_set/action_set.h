@@ -82,7 +82,11 @@ struct ActionSetParameters {
   /// behind: the lead's swing foot would start closer to the bar.
   double prep_x_max = 0.015, prep_x_step = 0.015;
   double cross_apex_min = 0.15;  ///< m, crossing actions take the apex levels from this one up
-  /// The defaults scaled to a robot: ranges in proportion to its feet separation (hrp2c: 0.19 m).
+  /// The robot config's `action_set` overrides that forRobot could not apply (unknown name, or a list where a number
+  /// belongs), as "name: reason"; validate() refuses parameters that have one.
+  std::string override_error;
+  /// The defaults scaled to a robot: ranges in proportion to its feet separation (hrp2c: 0.19 m), then the config's
+  /// `action_set` overrides by name (any scalar field above; apex_levels a list; crossing 0 or 1).
   static ActionSetParameters forRobot(const RobotConfig& config);
   bool validate(std::string* error) const;
   /// The rule a prep action's previous landing obeys, from the parameters above.

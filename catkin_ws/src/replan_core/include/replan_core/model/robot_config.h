@@ -38,6 +38,9 @@ struct RobotConfig {
   std::map<std::string, double> upper_body_posture;
   /// Optional per-robot overrides of gait parameters, by name (validated by the gait module).
   std::map<std::string, double> gait;
+  /// Optional per-robot overrides of action-set parameters, by name: one number, or a list (apex_levels). Applied and
+  /// validated by the action-set module (ActionSetParameters::forRobot, validate).
+  std::map<std::string, std::vector<double>> action_set;
 };
 
 enum class ConfigStatus { kOk, kFileNotFound, kParseError, kInvalid };
