@@ -7,6 +7,7 @@
      (and the robot's own interface in place of sim.launch). -->
 <launch>
   <arg name="scenario" default="$(find replan_bringup)/scenarios/demo.yaml"/>
+  <!-- A robot name or config path, for every node; ./replan run passes the scenario's robot: -->
   <arg name="robot" default="hrp2c"/>
   <arg name="headless" default="true"/>          <!-- false: a display is there; rviz starts unless rviz:=false -->
   <arg name="rviz" default="$(eval str(headless).lower() in ('false', '0'))"/>
@@ -38,6 +39,7 @@
     <arg name="ns" value="$(arg ns)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="robot" value="$(arg robot)"/>
+    <arg name="robot_override" value="$(arg robot)"/>
     <arg name="camera" value="$(arg camera)"/>
     <arg name="result" value="$(arg result)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
@@ -76,7 +78,7 @@
       <param name="delay" value="$(arg start_delay)"/>
     </node>
     <node pkg="replan_bringup" type="monitor_markers.py" name="monitor_markers">
-      <param name="robot_config" value="$(find replan_description)/config/$(arg robot).yaml"/>
+      <param name="robot_config" command="$(find replan_description)/scripts/robot_description.py --config-path $(arg robot)"/>
       <!-- the status text floats above the robot's head (base frame), in demo.rviz's view that follows the robot -->
       <param name="text_z" value="1.3"/>
     </node>

@@ -17,6 +17,10 @@ namespace replan {
 
 struct LegConfig {
   std::string sole_frame;
+  /// When the URDF has no sole frame: the link it is fixed to, and its pose in that link's frame (the config's
+  /// `sole_frame: {name, parent, xyz, rpy}`). Empty: `sole_frame` is a link of the URDF.
+  std::string sole_parent;
+  Eigen::Isometry3d sole_offset = Eigen::Isometry3d::Identity();
   std::vector<std::string> joints;  ///< the six actuated joints, base to sole
 };
 
@@ -34,6 +38,9 @@ struct RobotConfig {
   std::map<std::string, double> upper_body_posture;
   /// Optional per-robot overrides of gait parameters, by name (validated by the gait module).
   std::map<std::string, double> gait;
+  /// Optional per-robot overrides of action-set parameters, by name: one number, or a list (apex_levels). Applied and
+  /// validated by the action-set module (ActionSetParameters::forRobot, validate).
+  std::map<std::string, std::vector<double>> action_set;
 };
 
 enum class ConfigStatus { kOk, kFileNotFound, kParseError, kInvalid };
