@@ -41,8 +41,7 @@ EnvironmentStepChecker::EnvironmentStepChecker(std::shared_ptr<const SweptVolume
   }
 }
 
-void EnvironmentStepChecker::setMovingObstacles(std::shared_ptr<const MovingObstacles> moving, double from,
-                                                double to) {
+void EnvironmentStepChecker::setMovingObstacles(std::shared_ptr<const MovingObstacles> moving, double from, double to) {
   moving_ = std::move(moving);
   moving_from_ = from;
   moving_to_ = std::max(from, to);

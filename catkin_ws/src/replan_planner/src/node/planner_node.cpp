@@ -19,8 +19,8 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <array>
-#include <set>
 #include <chrono>
+#include <set>
 
 #include "replan_core/common/logger.h"
 #include "replan_core/environment/world_update.h"

@@ -20,11 +20,11 @@ namespace replan {
 /// Why a step or a stance is not allowed.
 enum class StepStatus {
   kValid,
-  kCollision,    ///< the legs' swept volume (or the standing legs) intersect an occupied cell
-  kFloorZone,    ///< a sole touches a floor zone
-  kOffFloor,     ///< a sole is not fully on free floor (outside the map, or the floor under it is occupied)
-  kUnreachable,  ///< the action is not in the set, or the feet would overlap
-  kNonFinite,    ///< NaN or inf in a pose
+  kCollision,       ///< the legs' swept volume (or the standing legs) intersect an occupied cell
+  kFloorZone,       ///< a sole touches a floor zone
+  kOffFloor,        ///< a sole is not fully on free floor (outside the map, or the floor under it is occupied)
+  kUnreachable,     ///< the action is not in the set, or the feet would overlap
+  kNonFinite,       ///< NaN or inf in a pose
   kMovingObstacle,  ///< the legs' swept volume meets where a moving obstacle may be while the step sweeps it
 };
 const char* toString(StepStatus s);
