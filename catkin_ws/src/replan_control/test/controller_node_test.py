@@ -61,6 +61,21 @@ class ControllerNodeTest(unittest.TestCase):
         for j, name in enumerate(self.names):
             self.assertAlmostEqual(m.joint(k, name), hold.leg_positions[j], 9)
 
+    def test_2b_a_trajectory_in_no_frame_or_another_is_refused(self):
+        m = self.monitor
+        hold, state = self.held()
+        applied = state.trajectories_applied
+        for i, frame in enumerate(["", "odom"]):
+            msg = bend(hold, m.now_cycle() + 40, 100, 0.3, 150 + i)
+            msg.header.frame_id = frame
+            self.send(msg)
+        rospy.sleep(0.8)
+        state = m.fresh_state()
+        self.assertEqual(state.trajectories_applied, applied)
+        self.assertEqual(state.mode, ControllerState.MODE_HOLDING)
+        knee = self.names[3]
+        self.assertAlmostEqual(m.joint(m.latest_cycle(), knee), hold.leg_positions[3], 9)
+
     def test_3_replacement_keeps_the_past(self):
         m = self.monitor
         hold, _ = self.held()

@@ -2,14 +2,14 @@
 
 namespace replan {
 
-bool checkFrame(const std::string& frame, const std::string& frame_id, bool allow_empty, std::string* why) {
-  if (frame == frame_id || (allow_empty && frame.empty())) return true;
+bool checkFrame(const std::string& frame, const std::string& frame_id, std::string* why) {
+  if (frame == frame_id) return true;
   *why = "frame_id '" + frame + "' is not '" + frame_id + "'";
   return false;
 }
 
 bool checkHeader(const std_msgs::Header& h, const std::string& frame_id, const ros::Time* last, std::string* why) {
-  return checkFrame(h.frame_id, frame_id, false, why) && checkStamp(h, last, why);
+  return checkFrame(h.frame_id, frame_id, why) && checkStamp(h, last, why);
 }
 
 bool checkStamp(const std_msgs::Header& h, const ros::Time* last, std::string* why) {

@@ -32,9 +32,9 @@ TEST(HeaderChecks, FarFutureStampsAndForeignFramesAreRejected) {
   std::string why;
   EXPECT_FALSE(checkStamp(h, nullptr, &why));
   EXPECT_NE(why.find("future"), std::string::npos) << why;
-  EXPECT_TRUE(checkFrame("", "map", true, &why));
-  why.clear();
-  EXPECT_FALSE(checkFrame("", "map", false, &why));
-  EXPECT_FALSE(checkFrame("odom", "map", true, &why));
+  EXPECT_TRUE(checkFrame("map", "map", &why));
+  EXPECT_FALSE(checkFrame("", "map", &why));
+  EXPECT_NE(why.find("''"), std::string::npos) << why;
+  EXPECT_FALSE(checkFrame("odom", "map", &why));
   EXPECT_NE(why.find("odom"), std::string::npos) << why;
 }

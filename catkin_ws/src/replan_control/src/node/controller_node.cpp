@@ -120,7 +120,7 @@ class ControllerNode {
       reason = "joint names do not match the robot's leg joints";
     } else if (!(std::abs(msg->dt - loop_->config().dt) < 1e-9)) {
       reason = "dt " + std::to_string(msg->dt) + " is not the controller period";
-    } else if (!checkFrame(msg->header.frame_id, frame_id_, /*allow_empty=*/true, &reason)) {
+    } else if (!checkFrame(msg->header.frame_id, frame_id_, &reason)) {
       // refused: checkFrame gave the reason
     } else if (msg->samples.empty()) {
       status = loop_->submitEmpty(msg->start_index, msg->id, &reason);

@@ -19,7 +19,8 @@ bool checkHeader(const std_msgs::Header& h, const std::string& frame_id, const r
 /// The stamp must not go backwards from `last` (null or zero: no previous stamp) nor lie more than kMaxStampFuture
 /// ahead of now. For messages whose frame is resolved through tf (point clouds).
 bool checkStamp(const std_msgs::Header& h, const ros::Time* last, std::string* why);
-/// The frame check of checkHeader alone: `frame` must be `frame_id`; an empty one passes when `allow_empty`.
-bool checkFrame(const std::string& frame, const std::string& frame_id, bool allow_empty, std::string* why);
+/// The frame check of checkHeader alone: `frame` must be `frame_id`. An empty frame is refused like any other: a
+/// message that names no frame cannot be told from garbage.
+bool checkFrame(const std::string& frame, const std::string& frame_id, std::string* why);
 
 }  // namespace replan
