@@ -60,6 +60,7 @@ std::string toJson(const RunResult& r) {
   j << ", \"end_reason\": " << jsonString(r.end_reason) << ", \"fall_reason\": " << jsonString(r.fall_reason)
     << ", \"sim_time_s\": " << number(r.sim_time_s) << ", \"max_contact_depth_m\": " << number(r.max_contact_depth_m)
     << ", \"real_time_factor\": " << number(r.real_time_factor) << ", \"clock\": " << jsonString(r.clock)
+    << ", \"sim_realtime_scheduling\": " << (r.sim_realtime_scheduling ? "true" : "false")
     << ", \"lockstep_timeouts\": " << r.lockstep_timeouts << ", \"lockstep_from_s\": " << number(r.lockstep_from)
     << ", \"replan_latency_samples\": " << r.replan_latencies_ms.size()
     << ", \"goal_latency_ms\": {\"p50\": " << number(goal.p50) << ", \"p95\": " << number(goal.p95)

@@ -57,6 +57,7 @@ struct RunResult {
   /// lagging the controller. 0 when unpaced.
   double sim_lag_p99_ms = 0.0, sim_lag_max_ms = 0.0;
   double sim_behind_real_time_s = 0.0;
+  bool sim_realtime_scheduling = false;  ///< the physics thread ran SCHED_FIFO (wall clock, when granted)
   /// The nodes' CPU time from the start signal to the end of the run (CpuBudget::toJson), "" when not measured.
   std::string cpu_budget_json;
 };

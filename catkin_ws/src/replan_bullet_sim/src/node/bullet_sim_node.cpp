@@ -37,6 +37,7 @@
 #include "replan_bullet_sim/standing_posture.h"
 #include "replan_bullet_sim/step_pacer.h"
 #include "replan_core/common/logger.h"
+#include "replan_core/common/realtime_setup.h"
 #include "replan_ros/geometry_conversions.h"
 #include "replan_ros/parameter_reader.h"
 #include "replan_ros/ros_log_sink.h"
@@ -147,6 +148,8 @@ class BulletSimNode {
   double lockstep_timeout_ = 1.0;
   double lockstep_startup_timeout_ = 30.0;  // wall s for a connected controller's first command
   double lockstep_speed_ = 1.0;             // at most this times real time; 0 = as fast as the controller answers
+  int realtime_priority_ = 70;              // SCHED_FIFO for the physics thread on the wall clock
+  RealtimeSetup realtime_;
   bool wait_for_start_ = true;
   bool publish_goal_ = true;
   bool publish_floor_zones_ = true;
@@ -243,6 +246,7 @@ bool BulletSimNode::readParameters(std::string* error) {
   lockstep_timeout_ = np.lockstep_timeout;
   lockstep_speed_ = np.lockstep_speed;
   lockstep_startup_timeout_ = np.lockstep_startup_timeout;
+  realtime_priority_ = np.realtime_priority;
   wait_for_start_ = np.wait_for_start;
   publish_goal_ = np.publish_goal;
   publish_floor_zones_ = np.publish_floor_zones;
@@ -696,6 +700,7 @@ void BulletSimNode::finish(const std::string& reason) {
   r.sim_lag_p99_ms = pacer_->lag().percentileMs(0.99);
   r.sim_lag_max_ms = pacer_->lag().maxMs();
   r.sim_behind_real_time_s = pacer_->behindRealTime();
+  r.sim_realtime_scheduling = realtime_.realtime_scheduling;
   r.cpu_budget_json = closeCpuWindow();
   ROS_INFO(
       "bullet_sim: run ended (%s): reached_goal=%d fell=%d contacts=%lu zone_violations=%d steps=%d "
@@ -717,6 +722,7 @@ void BulletSimNode::finish(const std::string& reason) {
 void BulletSimNode::openCpuWindow() {
   // The master and the nodes answer over XML-RPC, which may take a while: not on the physics loop.
   cpu_window_ = std::async(std::launch::async, [sim_s = world_.time()] {
+    setNormalScheduling();  // a helper of the physics thread, not part of its real-time work
     auto budget = std::make_unique<CpuBudget>();
     budget->start(stackProcesses(), ros::WallTime::now().toSec(), sim_s);
     return budget;
@@ -762,6 +768,16 @@ void BulletSimNode::run() {
 }
 
 void BulletSimNode::startRun() {
+  // On the wall clock the physics stands for the world, which never waits for the planner's search or the Python
+  // nodes (docs/DESIGN.md, "Simulation and clocks"). Lockstep waits for the controller anyway.
+  setRealtimePriority(lockstep_ ? 0 : realtime_priority_, &realtime_);
+  if (lockstep_) realtime_.scheduling_message = "lockstep: the physics keeps the default scheduler";
+  if (realtime_.realtime_scheduling || lockstep_) {
+    ROS_INFO("bullet_sim: physics thread: %s", realtime_.scheduling_message.c_str());
+  } else {
+    ROS_WARN("bullet_sim: physics thread: %s; on the wall clock it may fall behind real time under load",
+             realtime_.scheduling_message.c_str());
+  }
   const double dt = world_.timeStep();
   control_steps_ = std::max(1, static_cast<int>(std::lround(0.005 / dt)));
   publish_steps_ = std::max(1, static_cast<int>(std::lround(0.01 / dt)));

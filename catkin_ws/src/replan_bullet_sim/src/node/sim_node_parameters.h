@@ -10,10 +10,13 @@ namespace replan {
 namespace sim {
 
 struct SimNodeParameters {
-  bool lockstep = false;                     ///< publish /clock and wait for the controller's command every 5 ms
-  double lockstep_timeout = 1.0;             ///< wall s to wait for a command before advancing anyway
-  double lockstep_startup_timeout = 30.0;    ///< wall s a connected controller has for its first command
-  double lockstep_speed = 1.0;               ///< at most this times real time; 0 = as fast as the controller answers
+  bool lockstep = false;                   ///< publish /clock and wait for the controller's command every 5 ms
+  double lockstep_timeout = 1.0;           ///< wall s to wait for a command before advancing anyway
+  double lockstep_startup_timeout = 30.0;  ///< wall s a connected controller has for its first command
+  double lockstep_speed = 1.0;             ///< at most this times real time; 0 = as fast as the controller answers
+  /// SCHED_FIFO priority of the physics thread on the wall clock; 0 = do not ask. Below the controller's (80): the
+  /// world must keep real time like the robot it stands for, or the walk it plays lags the controller's clock.
+  int realtime_priority = 70;
   bool wait_for_start = true;                ///< hold the robot until the start signal
   bool publish_goal = true;                  ///< the scenario's goal and its changes on goal
   bool publish_floor_zones = true;           ///< the scenario's floor zones on floor_zones (latched)
@@ -33,6 +36,8 @@ struct SimNodeParameters {
          "of wall time a connected controller has for its first command"},
         {"lockstep_speed", &P::lockstep_speed, R::closed(0.0, 100.0), "",
          "at most this times real time (0: as fast as the controller answers)"},
+        {"realtime_priority", &P::realtime_priority, R::closed(0, 99), "",
+         "SCHED_FIFO priority of the physics thread on the wall clock, below the controller's (0: do not ask)"},
         {"wait_for_start", &P::wait_for_start, R(), "", "hold the robot until the start signal"},
         {"publish_goal", &P::publish_goal, R(), "", "the scenario's goal and its changes on goal"},
         {"publish_floor_zones", &P::publish_floor_zones, R(), "", "the scenario's floor zones on floor_zones"},

@@ -18,7 +18,7 @@
 #include "replan_control/control_sample.h"
 #include "replan_control/cycle_clock.h"
 #include "replan_control/lateness_statistics.h"
-#include "replan_control/realtime_setup.h"
+#include "replan_core/common/realtime_setup.h"
 #include "replan_control/robot_interface.h"
 #include "replan_control/stabilizer.h"
 #include "replan_control/trajectory_handoff.h"

@@ -1,12 +1,12 @@
 /// @file
-/// Asking the system for real-time behaviour: SCHED_FIFO for the loop thread, mlockall for the process.
-/// Either may be refused (no CAP_SYS_NICE, RLIMIT_RTPRIO 0, RLIMIT_MEMLOCK); the caller logs it and runs on.
+/// Asking the system for real-time behaviour: SCHED_FIFO for a thread that must keep the wall clock (the controller's
+/// loop, the simulator's physics), mlockall for the process. Either may be refused (no CAP_SYS_NICE, RLIMIT_RTPRIO 0,
+/// RLIMIT_MEMLOCK); the caller logs it and runs on.
 #pragma once
 
 #include <string>
 
 namespace replan {
-namespace control {
 
 struct RealtimeSetup {
   bool memory_locked = false;
@@ -22,8 +22,9 @@ struct RealtimeSetup {
 void lockMemory(bool lock, size_t stack_bytes, RealtimeSetup* result);
 /// SCHED_FIFO at `priority` (1..99) for the calling thread; priority 0 leaves the scheduler alone.
 void setRealtimePriority(int priority, RealtimeSetup* result);
+/// SCHED_OTHER for the calling thread: for a helper started from a real-time thread, which inherits its policy.
+void setNormalScheduling();
 /// Pins the calling thread to `cpu` (< 0: not pinned).
 void pinToCpu(int cpu, RealtimeSetup* result);
 
-}  // namespace control
 }  // namespace replan

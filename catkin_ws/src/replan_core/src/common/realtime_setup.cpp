@@ -1,4 +1,4 @@
-#include "replan_control/realtime_setup.h"
+#include "replan_core/common/realtime_setup.h"
 
 #include <alloca.h>
 #include <pthread.h>
@@ -9,7 +9,6 @@
 #include <cstring>
 
 namespace replan {
-namespace control {
 
 void lockMemory(bool lock, size_t stack_bytes, RealtimeSetup* result) {
   if (!lock) {
@@ -50,6 +49,12 @@ void setRealtimePriority(int priority, RealtimeSetup* result) {
   }
 }
 
+void setNormalScheduling() {
+  sched_param param{};
+  param.sched_priority = 0;
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &param);
+}
+
 void pinToCpu(int cpu, RealtimeSetup* result) {
   if (cpu < 0) {
     result->cpu_pinned = false;
@@ -65,5 +70,4 @@ void pinToCpu(int cpu, RealtimeSetup* result) {
                                 : "pinning to CPU " + std::to_string(cpu) + " refused: " + std::strerror(rc);
 }
 
-}  // namespace control
 }  // namespace replan
