@@ -2,25 +2,11 @@
 // through hold, playback, a hand-over and a stop.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "replan_control/control_loop.h"
 #include "replan_control/standing_posture.h"
+#include "replan_core/testing/allocation_counter.h"
 
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-
-void* operator new(size_t n) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
+REPLAN_COUNT_ALLOCATIONS_IN_THIS_BINARY()
 
 using namespace replan;
 using namespace replan::control;
@@ -54,21 +40,12 @@ TEST(ControlLoop, AStepAllocatesNothing) {
   for (size_t i = 100; i < 200; ++i) walk[i].support = 1;
 
   auto counted_steps = [&](int n) {
-    allocations = 0;
-    counting = true;
-    for (int i = 0; i < n; ++i) loop.step();
-    counting = false;
-    return allocations.load();
+    return countAllocations([&] {
+      for (int i = 0; i < n; ++i) loop.step();
+    });
   };
-  {
-    // The counter sees allocations (the check below would pass vacuously otherwise).
-    allocations = 0;
-    counting = true;
-    std::vector<double>* v = new std::vector<double>(3);
-    counting = false;
-    delete v;
-    EXPECT_GE(allocations.load(), 2);
-  }
+  // The counter sees allocations (the check below would pass vacuously otherwise).
+  EXPECT_GE(countAllocations([] { delete new std::vector<double>(3); }), 2);
   EXPECT_EQ(counted_steps(5), 0);  // idle
   loop.requestStart();
   EXPECT_EQ(counted_steps(5), 0);  // start, underrun

@@ -60,13 +60,24 @@ bool EnvironmentStepChecker::meetsMovingObstacle(const Footstep& support, int pr
     near = near || (pose.translation().head<2>() - support.pose.position()).norm() <= reach_ + half.norm();
   }
   if (!near) return false;
-  std::vector<PieceHit> pieces;
-  checker_.stepPieces(support.pose, support.side, previous_action, action, &pieces);
-  for (const PieceHit& p : pieces) {
-    const double a = timed ? lift_off + p.t_begin : from, b = timed ? lift_off + p.t_end : to;
-    if (moving_->boxMayTouch(p.pose, p.half_extents, a, b)) return true;
-  }
-  return false;
+  // Each piece over its own instants when the step is timed, over the whole window otherwise.
+  class MovingTest : public PieceTest {
+   public:
+    MovingTest(const MovingObstacles& moving, double lift_off, double from, double to)
+        : moving_(moving), lift_off_(lift_off), from_(from), to_(to) {}
+    bool touches(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents, double t_begin,
+                 double t_end) const override {
+      const bool timed = std::isfinite(lift_off_);
+      return moving_.boxMayTouch(pose, half_extents, timed ? lift_off_ + t_begin : from_,
+                                 timed ? lift_off_ + t_end : to_);
+    }
+
+   private:
+    const MovingObstacles& moving_;
+    double lift_off_, from_, to_;
+  };
+  return checker_.anyStepPiece(support.pose, support.side, previous_action, action,
+                               MovingTest(*moving_, lift_off, from, to));
 }
 
 StepValidity EnvironmentStepChecker::withMoving(StepValidity v, const Footstep& support, int previous_action,

@@ -326,17 +326,42 @@ bool SweptVolumeChecker::collides(const VolumeRange& volume, const Pose2D& suppo
   return volumeCollides(volume, support.toIsometry(0.0), support_side == Side::kLeft, nullptr);
 }
 
+bool SweptVolumeChecker::stepVolumes(int previous_action, int action, const VolumeRange** up,
+                                     const VolumeRange** down) const {
+  static const VolumeRange kNone;
+  const ActionSet& actions = set_->actions();
+  if (!actions.valid(action) || !actions.valid(previous_action)) return false;
+  *up = actions.ownsLiftOff(action) ? &kNone : &set_->upVolume(actions.action(previous_action).pose_index);
+  *down = &set_->downVolume(action);
+  return true;
+}
+
+bool SweptVolumeChecker::anyStepPiece(const Pose2D& support, Side support_side, int previous_action, int action,
+                                      const PieceTest& test) const {
+  const VolumeRange *up = nullptr, *down = nullptr;
+  if (!support.isFinite() || !stepVolumes(previous_action, action, &up, &down)) return false;
+  const Eigen::Isometry3d s = support.toIsometry(0.0);
+  const bool mirror = support_side == Side::kLeft;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (const VolumeRange* r : {up, down}) {
+    for (uint32_t i = 0; i < r->piece_count; ++i) {
+      const VolumePiece& p = set_->pieces()[r->first_piece + i];
+      pose.linear() = s.linear() * mirrored(p.rotation(), mirror);
+      pose.translation() = s * mirrored(p.centre(), mirror);
+      if (test.touches(pose, p.halfExtents(), p.t_begin, p.t_end)) return true;
+    }
+  }
+  return false;
+}
+
 void SweptVolumeChecker::stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
                                     std::vector<PieceHit>* out) const {
   out->clear();
-  const ActionSet& actions = set_->actions();
-  if (!actions.valid(action) || !actions.valid(previous_action) || !support.isFinite()) return;
+  const VolumeRange *up = nullptr, *down = nullptr;
+  if (!support.isFinite() || !stepVolumes(previous_action, action, &up, &down)) return;
   const Eigen::Isometry3d s = support.toIsometry(0.0);
   const bool mirror = support_side == Side::kLeft;
-  const VolumeRange none;
-  const VolumeRange* up =
-      actions.ownsLiftOff(action) ? &none : &set_->upVolume(actions.action(previous_action).pose_index);
-  for (const VolumeRange* r : {up, &set_->downVolume(action)})
+  for (const VolumeRange* r : {up, down})
     for (uint32_t i = 0; i < r->piece_count; ++i)
       out->push_back(worldPiece(set_->pieces()[r->first_piece + i], s, mirror));
 }

@@ -2,14 +2,20 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <new>
 
 #include "replan_core/action_set/action_set.h"
 #include "replan_core/gait/support_polygon.h"
 #include "replan_core/gait/walking_pattern_generator.h"
 #include "replan_core/planner/environment_step_checker.h"
 #include "replan_core/planner/footstep_planner.h"
+#include "replan_core/testing/allocation_counter.h"
+
+REPLAN_COUNT_ALLOCATIONS_IN_THIS_BINARY()
 
 namespace replan {
 namespace {
@@ -323,6 +329,36 @@ TEST_F(EnvironmentStepCheckerTest, AMovingObstacleIsMetWhereItWillBeWhenTheStepS
   EXPECT_TRUE(checker_->checkStep(support_, standing_, forward_).valid());
   checker_->setMovingObstacles(nullptr, 0.0, 0.0);
   EXPECT_TRUE(checker_->checkStep(support_, standing_, forward_).valid());
+}
+
+// The search checks every step near a moving obstacle against it: that check allocates nothing, timed or not, on
+// top of what the map's check of the same steps allocates (FCL's octree query).
+TEST_F(EnvironmentStepCheckerTest, TheMovingObstacleCheckAllocatesNothing) {
+  const Footstep landing = checker_->landing(support_, forward_);
+  MovingObstacle o;
+  o.id = "crate";
+  o.half_extents = Eigen::Vector3d(0.15, 0.15, 0.3);
+  o.motion.position = Eigen::Vector3d(landing.pose.x, landing.pose.y + 1.0, 0.3);
+  o.motion.velocity = Eigen::Vector3d(0.0, -1.0, 0.0);
+  o.motion.still = false;
+  auto moving = std::make_shared<MovingObstacles>();
+  moving->set({o});
+  auto counted = [&](int* met) {
+    return countAllocations([&] {
+      for (int i = 0; i < 50; ++i) {
+        *met += checker_->checkStepAt(support_, standing_, forward_, 1.0).status == StepStatus::kMovingObstacle;
+        *met += checker_->checkStepAt(support_, standing_, forward_, 0.0).valid();
+        *met += checker_->checkStep(support_, standing_, forward_).status == StepStatus::kMovingObstacle;
+      }
+    });
+  };
+  int met = 0, met_without = 0;
+  const long without = counted(&met_without);
+  checker_->setMovingObstacles(moving, 0.0, 2.0);
+  const long with = counted(&met);
+  EXPECT_EQ(met, 150);  // the moving crate was met where it is in the way, and only there
+  EXPECT_EQ(met_without, 50);
+  EXPECT_EQ(with, without);
 }
 
 }  // namespace

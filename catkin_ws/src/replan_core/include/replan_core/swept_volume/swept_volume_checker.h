@@ -30,6 +30,15 @@ struct PieceHit {
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
 };
 
+/// A test of one placed piece of a step's volume against something other than the map (moving obstacles): the box
+/// (world frame) and the time window it holds its link over, s since the step's lift-off.
+class PieceTest {
+ public:
+  virtual ~PieceTest() = default;
+  virtual bool touches(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents, double t_begin,
+                       double t_end) const = 0;
+};
+
 /// Counters, readable from any thread.
 struct CheckCounters {
   uint64_t checks = 0, collisions = 0, fcl_queries = 0;
@@ -63,6 +72,11 @@ class SweptVolumeChecker {
   /// For benchmarks and tests that look at one half of a step; same contract as check(), counters aside.
   bool collides(const VolumeRange& volume, const Pose2D& support, Side support_side) const;
 
+  /// Does `test` accept any piece of the step's volume (both halves, as check() takes them) placed on `support`?
+  /// Stops at the first. No allocation; same threading contract as check().
+  bool anyStepPiece(const Pose2D& support, Side support_side, int previous_action, int action,
+                    const PieceTest& test) const;
+
   /// The world boxes of a step's volume (both halves), for visualization.
   void stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
                   std::vector<PieceHit>* pieces) const;
@@ -74,6 +88,9 @@ class SweptVolumeChecker {
   /// FCL's answer for one piece (world pose).
   bool pieceCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents) const;
   PieceHit worldPiece(const VolumePiece& p, const Eigen::Isometry3d& support, bool mirror) const;
+  /// The two volumes a step sweeps, as check() takes them (a crossing prep or lead: its own volume alone); false for
+  /// an unknown action.
+  bool stepVolumes(int previous_action, int action, const VolumeRange** up, const VolumeRange** down) const;
 
   std::shared_ptr<const SweptVolumeSet> set_;
   std::shared_ptr<const fcl::OcTree<double>> tree_;
