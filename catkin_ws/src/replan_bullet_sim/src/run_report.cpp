@@ -67,7 +67,8 @@ std::string toJson(const RunResult& r) {
     << ", \"max\": " << number(goal.max) << "}"
     << ", \"goal_latency_samples\": " << r.goal_latencies_ms.size()
     << ", \"committed_steps_saved\": " << r.committed_steps_saved
-    << ", \"committed_steps_lost\": " << r.committed_steps_lost << ", \"floor_zone_log\": [";
+    << ", \"committed_steps_lost\": " << r.committed_steps_lost << ", \"escape_steps\": " << r.escape_steps
+    << ", \"floor_zone_log\": [";
   for (size_t i = 0; i < r.floor_zone_log.size(); ++i) j << (i ? ", " : "") << jsonString(r.floor_zone_log[i]);
   j << "], \"sim_lag_ms\": {\"p99\": " << number(r.sim_lag_p99_ms) << ", \"max\": " << number(r.sim_lag_max_ms)
     << "}, \"sim_behind_real_time_s\": " << number(r.sim_behind_real_time_s)

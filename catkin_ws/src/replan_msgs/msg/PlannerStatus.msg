@@ -26,3 +26,4 @@ uint32 reanchors               # plans from rest that started from the measured 
 uint32 preemptions             # optional searches ended early: an obstacle update that changes something waited
 uint32 committed_saved         # committed steps that became invalid and were changed in time (stop or new way)
 uint32 committed_lost          # committed steps that became invalid and could not be changed: the robot takes them
+uint32 escapes                 # escape steps: no first step left the stance at rest, one step checked on its real motion

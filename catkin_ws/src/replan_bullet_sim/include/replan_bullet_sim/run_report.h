@@ -32,6 +32,7 @@ struct RunResult {
   uint32_t replans = 0;
   /// Committed steps that became invalid: changed in time by the planner, and lost (taken as they were).
   uint32_t committed_steps_saved = 0, committed_steps_lost = 0;
+  uint32_t escape_steps = 0;  ///< the planner's escape steps (no first step left a stance at rest)
   uint64_t trajectories_rejected = 0;
   /// Obstacle, point-cloud and floor-zone update received -> trajectory published: replan_latency_ms.
   std::vector<double> replan_latencies_ms;

@@ -451,6 +451,7 @@ void BulletSimNode::onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg) {
   }
   status_.replans = msg->replans;
   status_.committed_steps_saved = msg->committed_saved;
+  status_.escape_steps = msg->escapes;
   status_.committed_steps_lost = msg->committed_lost;
 }
 

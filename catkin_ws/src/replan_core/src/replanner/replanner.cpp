@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "replan_core/common/logger.h"
+#include "replan_core/planner/escape_step.h"
 
 namespace replan {
 
@@ -89,6 +90,8 @@ const ParameterTable<ReplannerParameters>& ReplannerParameters::parameterTable()
        "measured feet that disagree more with the model's placement of one foot to the other are not used"},
       {"max_search_preemption", &P::max_search_preemption, R::closed(0.0, 60.0), "s",
        "searches preempted this long in a row: the next runs to its end (0: never preempted)"},
+      {"escape_budget", &P::escape_budget, R::closed(0.0, 60.0), "s",
+       "search for an escape step when no first step leaves the stance at rest (0: no escape steps)"},
   };
   return table;
 }
@@ -534,9 +537,11 @@ void Replanner::planFromRest(int64_t k_now, double t0, const std::string& trigge
     state_ = ReplannerState::kGoalReached;
     return;
   }
+  const bool dead_start = plan.status == PlanStatus::kTimeout && plan.tree_size <= planStarts(*checker_, req).size();
+  if (dead_start && escapeFromRest(k_now, t0, req, out)) return;
   if (plan.status != PlanStatus::kSolved) {
     ++failures_;
-    out->message = planFailure(plan);
+    out->message = planFailure(plan) + (out->message.empty() ? "" : "; " + out->message);
   } else if (!stepsValid(Stance{stance_left_, stance_right_}, plan.steps)) {
     ++own_check_rejections_;
     out->message = kOwnCheckCollides;
@@ -546,6 +551,31 @@ void Replanner::planFromRest(int64_t k_now, double t0, const std::string& trigge
   }
   state_ = ReplannerState::kFailed;
   plan_goal_anew_ = true;  // keep trying on later updates
+}
+
+bool Replanner::escapeFromRest(int64_t k_now, double t0, const PlanRequest& request, ReplanOutcome* out) {
+  if (!escape_ || params_.escape_budget <= 0.0) return false;
+  PlannerParameters pp = planner_params_;
+  const auto field = buildCostToGo(*checker_, pp, feetCentre(request.left, request.right), request.goal);
+  const EscapeStepResult e =
+      escape_->find(request, field.get(), ompl::base::timedPlannerTerminationCondition(params_.escape_budget));
+  if (!e.found) {
+    out->message = "no escape step either (" + std::to_string(e.checked) + " of " + std::to_string(e.candidates) +
+                   " candidates walked, the last touches " + e.hit_body + ")";
+    return false;
+  }
+  PlanResult plan;
+  plan.status = PlanStatus::kSolved;
+  plan.steps = {e.step};
+  startWalk(k_now, t0, plan, out);
+  if (!out->emitted) return false;
+  current_->escape = true;
+  current_->escape_map_revision = escape_->mapRevision();
+  ++escapes_;
+  out->escape = true;
+  out->reason += "; no first step: escape step (" + std::to_string(e.checked) + " walked, " +
+                 std::to_string(static_cast<int>(e.time_ms)) + " ms)";
+  return true;
 }
 
 void Replanner::startWalk(int64_t k_now, double t0, const PlanResult& plan, ReplanOutcome* out) {
@@ -579,6 +609,16 @@ void Replanner::startWalk(int64_t k_now, double t0, const PlanResult& plan, Repl
 }
 
 void Replanner::updateWalk(int64_t k_now, double t0, const std::string& trigger, ReplanOutcome* out) {
+  if (current_->escape) {
+    // One step, committed at once and refused by the swept volumes by construction: walked to its end, its motion
+    // checked again whenever the map changed (a step that now collides cannot be changed any more: lost).
+    if (escape_->mapRevision() != current_->escape_map_revision) {
+      current_->escape_map_revision = escape_->mapRevision();
+      const Stance s = stanceBefore(0);
+      if (!escape_->stillFree(s.left, s.right, plannedStep(0))) reportLost(0, "escape step now collides", out);
+    }
+    return;
+  }
   if (reactInsideCommitHorizon(k_now, t0, trigger, out)) return;
   const std::string lost = out->committed_lost ? out->message : "";  // said first, whatever happens below
   // Revalidate what may still change.

@@ -25,6 +25,7 @@
 #include "replan_core/common/logger.h"
 #include "replan_core/environment/world_update.h"
 #include "replan_core/planner/environment_step_checker.h"
+#include "replan_core/planner/escape_step.h"
 #include "replan_core/planner/planning_setup.h"
 #include "replan_core/replanner/replanner.h"
 #include "replan_planner/cloud_transform.h"
@@ -75,6 +76,8 @@ class PlannerNode {
     replanner_ = std::make_unique<Replanner>(checker_, setup_.generator, planner_params_, replanner_params_);
     // The controller's cycles on ROS time, the clock of the obstacles' motion estimates (their capture stamps).
     replanner_->setCycleClock([this](int64_t k) { return state_time_ + (k - state_cycle_) * state_dt_; });
+    // A dead start next to an obstacle: one step checked on its real motion (planner/escape_step.h).
+    replanner_->setEscape(std::make_shared<EscapeStepFinder>(checker_, setup_.generator, setup_.bodies, map_));
     Footstep l, r;
     stanceAround(start_, setup_.robot->config.feet_separation, &l, &r);
     replanner_->setStance(l, r);
@@ -578,6 +581,7 @@ class PlannerNode {
     s.preemptions = static_cast<uint32_t>(replanner_->preemptions());
     s.committed_saved = static_cast<uint32_t>(replanner_->committedSaved());
     s.committed_lost = static_cast<uint32_t>(replanner_->committedLost());
+    s.escapes = static_cast<uint32_t>(replanner_->escapes());
     s.rejected_inputs = rejected_inputs_;
     s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
                                                           replanner_->stepInProgress(currentCycle())

@@ -78,6 +78,9 @@ struct ReplannerParameters {
   /// obstacle slides into the path for a moment the searches give way to its updates; the one that runs to the end
   /// delays the reactions behind it by its budget.
   double max_search_preemption = 1.0;
+  /// s: budget of the search for an escape step (planner/escape_step.h) when planning from rest finds no first step
+  /// at all (a dead start next to an obstacle); 0: no escape steps. Needs setEscape().
+  double escape_budget = 1.0;
   /// The ranges of parameterTable(), then the fields' relations (extend_below and replan_horizon_steps within
   /// horizon_steps, reanchor_max_xy at least reanchor_xy).
   bool validate(std::string* error) const;
@@ -128,6 +131,8 @@ struct ReplanOutcome {
   /// The query ended early: an environment update was waiting (setPreemption). A search on that found nothing goes
   /// on after it (search_pending), and no failure is counted.
   bool preempted = false;
+  /// Planning from rest found no first step and an escape step was emitted instead (setEscape).
+  bool escape = false;
 };
 
 class Replanner {
@@ -160,6 +165,10 @@ class Replanner {
   /// the step sweeps its volume. Empty (the default): steps are checked without their time.
   using CycleClock = std::function<double(int64_t)>;
   void setCycleClock(CycleClock clock) { cycle_clock_ = std::move(clock); }
+  /// Planning from rest that finds no first step at all takes an escape step from `escape` instead (one step whose
+  /// motion alone passes the exact check; escape_budget), walked to its end without the swept-volume revalidation
+  /// that refused it, and plans again from the stance it leaves. Null: none (the default).
+  void setEscape(std::shared_ptr<const class EscapeStepFinder> escape) { escape_ = std::move(escape); }
   /// Revalidates, replans if needed, and emits. `k_now`: the controller's current cycle (an estimate). From rest it
   /// plans with the whole budget; while walking it replans from the first uncommitted step (a step became invalid, a
   /// new goal, a search on after a stop or a failure), walks on into the pending steps, or looks for a shorter plan.
@@ -200,6 +209,8 @@ class Replanner {
   /// Committed steps that became invalid and were changed in time, and those that could not be (each counted once).
   uint64_t committedSaved() const { return committed_saved_; }
   uint64_t committedLost() const { return committed_lost_; }
+  /// Escape steps taken (setEscape).
+  uint64_t escapes() const { return escapes_; }
 
  private:
   /// One emitted trajectory and the plan it walks: the current one, the one before it (the server may still accept
@@ -210,6 +221,9 @@ class Replanner {
     std::vector<PlannedStep> pending;  ///< the plan's steps after the trajectory's last one, in order
     uint32_t id = 0;                   ///< the id it was emitted under
     bool stop = false;                 ///< the feet close at its end for want of a (valid) way on
+    /// One escape step from rest, checked on its real motion, not by the swept volumes (setEscape).
+    bool escape = false;
+    uint64_t escape_map_revision = 0;  ///< the map it was last found free on
   };
   struct Stance {
     Footstep left, right;
@@ -265,6 +279,8 @@ class Replanner {
   /// No trajectory: plans from the stance with the whole budget (the robot waits) and starts a walk.
   /// `reanchor_tried`: endWalk() has just re-anchored (or not).
   void planFromRest(int64_t k_now, double t0, const std::string& trigger, bool reanchor_tried, ReplanOutcome* out);
+  /// Planning from rest found no first step: looks for an escape step and walks it (true when one was emitted).
+  bool escapeFromRest(int64_t k_now, double t0, const PlanRequest& request, ReplanOutcome* out);
   /// Generates the walk of `plan` from the stance and emits it.
   void startWalk(int64_t k_now, double t0, const PlanResult& plan, ReplanOutcome* out);
   /// Walking: revalidates the committed steps (reactInsideCommitHorizon), then the steps from the first uncommitted
@@ -347,6 +363,8 @@ class Replanner {
   double last_improvement_ = -1e9;
   Preemption preemption_;
   CycleClock cycle_clock_;
+  std::shared_ptr<const EscapeStepFinder> escape_;
+  uint64_t escapes_ = 0;
   int preempted_in_row_ = 0;      // searches on preempted since the last one that ran to the end
   double preempted_since_ = 0.0;  // clock_() of the first of them
   uint64_t preemptions_ = 0;
