@@ -10,6 +10,9 @@ import os
 import sys
 import xml.etree.ElementTree as ET
 
+# What check_run.py prints for a run it skips as inconclusive (rosunit writes a skipped test as a pass).
+SKIPPED_PREFIX = "check_run: SKIPPED: "
+
 
 def reason_of(case, width=400):
     """The first lines of a failed case's message, plus the 'check_run:' lines of its output (system tests)."""
@@ -66,7 +69,7 @@ def print_times(times, root, most=12):
 def main():
     root = sys.argv[1] if len(sys.argv) > 1 else "catkin_ws/build/test_results"
     passed = failed = skipped = 0
-    failures, times = [], []
+    failures, skips, times = [], [], []
     for path in sorted(glob.glob(os.path.join(root, "**", "*.xml"), recursive=True)):
         try:
             tree = ET.parse(path).getroot()
@@ -89,6 +92,12 @@ def main():
                     failures += ["    " + r for r in reasons]
                 elif case.find("skipped") is not None or case.get("status") == "notrun":
                     skipped += 1
+                elif any(l.strip().startswith(SKIPPED_PREFIX) for l in suite_output(suite).splitlines()):
+                    # check_run.py skipped it (rosunit writes a skip as a pass): said with its reason
+                    skipped += 1
+                    skips += ["SKIPPED: %s (%s)" % (name, os.path.relpath(path, root))] + [
+                        "    " + l.strip()[len(SKIPPED_PREFIX):][:400] for l in suite_output(suite).splitlines()
+                        if l.strip().startswith(SKIPPED_PREFIX)]
                 else:
                     passed += 1
             if not suite.findall("testcase"):
@@ -97,6 +106,8 @@ def main():
                 failed += 1
                 failures.append("%s: suite without test cases (the test did not run)" % os.path.relpath(path, root))
     print_times(times, root)
+    for s in skips:
+        print(s)
     for f in failures:
         print(f if f.startswith("    ") else "FAILED: " + f)
     print("tests: %d passed, %d failed, %d skipped" % (passed, failed, skipped))

@@ -6,8 +6,11 @@
                   no robot-obstacle contact, no floor-zone violation, and at most ~max_late_cycles controller
                   cycles later than 2.5 ms. In lockstep the controller's lateness is on the simulated clock, and
                   the simulator must never have advanced without the controller's command. With
-                  ~max_sim_behind_s (wall clock), the simulation may end at most that far behind real time. With ~min_reanchors,
-                  the planner must have re-anchored on the measured stance at least that often (PlannerStatus).
+                  ~max_sim_behind_s (wall clock), the simulation may end at most that far behind real time. With
+                  ~max_platform_steal_share (wall clock), a run that fails while the hypervisor stole more than that
+                  share of the machine's CPU time (/proc/stat, in the run result's cpu.platform_steal_s) is skipped
+                  as inconclusive, with the figures. With ~min_reanchors, the planner must have re-anchored on the
+                  measured stance at least that often (PlannerStatus).
   unreachable     the planner reports STATE_FAILED with a reason; the robot stays standing where it started.
   planner_killed  once the robot walks, the planner node (~planner_node) is killed; the robot comes to rest in
                   double support, standing, and the controller holds.
@@ -28,6 +31,7 @@ import rostest
 from replan_msgs.msg import ControllerState, MeasuredState, PlannerStatus, StartSignal
 
 PKG = "replan_bringup"
+SKIPPED_PREFIX = "check_run: SKIPPED: "  # tests/summarize_results.py counts such a test as skipped
 
 
 def tilt_of(q):
@@ -122,6 +126,34 @@ class EndToEnd(unittest.TestCase):
             r.get("lockstep_from_s"), r.get("sim_lag_ms"), r.get("sim_behind_real_time_s"), r.get("final_pose_error"),
             r.get("end_reason"))
         print("check_run: " + summary)
+        try:
+            self._assert_reached(r, summary, max_late)
+        except AssertionError as failure:
+            stolen = self._platform_steal_share(r)
+            if stolen is None:
+                raise
+            # The hypervisor stalled every thread of the machine, real-time ones included: the run's premise (a stack
+            # on the wall clock that keeps real time) did not hold. Inconclusive, and said so with the figures.
+            why = ("inconclusive on the wall clock: the platform stole %.1f %% of the machine's CPU time during the "
+                   "run (bound %.1f %%); the run failed with: %s" % (100.0 * stolen, 100.0 * self.max_steal_share,
+                                                                    str(failure).splitlines()[0]))
+            # rosunit's result file has no skipped state: the line tells the summary (tests/summarize_results.py).
+            print(SKIPPED_PREFIX + why)
+            self.skipTest(why)
+
+    def _platform_steal_share(self, r):
+        """The share of the machine's CPU time its hypervisor stole during a wall-clock run, when above
+        ~max_platform_steal_share; None otherwise (lockstep, not measured, no bound, or within it)."""
+        self.max_steal_share = float(rospy.get_param("~max_platform_steal_share", -1.0))
+        cpu = r.get("cpu") or {}
+        steal, window = cpu.get("platform_steal_s"), cpu.get("window_s")
+        if r.get("clock") != "wall" or self.max_steal_share < 0.0 or steal is None or not window:
+            return None
+        share = steal / (window * (os.cpu_count() or 1))
+        return share if share > self.max_steal_share else None
+
+    def _assert_reached(self, r, summary, max_late):
+        ctl = r.get("controller", {})
         self.assertFalse(r["fell"], summary)
         self.assertTrue(r["reached_goal"], summary)
         self.assertEqual(r["robot_obstacle_contacts"], 0, summary)

@@ -48,11 +48,41 @@ bool processCpuSeconds(int pid, double* cpu_s, std::string* error) {
   return parseProcStat(stat, static_cast<double>(sysconf(_SC_CLK_TCK)), cpu_s, error);
 }
 
+bool parseStealTicks(const std::string& cpu_line, double ticks_per_s, double* steal_s, std::string* error) {
+  std::istringstream fields(cpu_line);
+  std::string name;
+  double v[8];
+  if (!(fields >> name) || name != "cpu" || !(ticks_per_s > 0.0)) {
+    if (error) *error = "not the cpu line of /proc/stat";
+    return false;
+  }
+  for (double& x : v) {
+    if (!(fields >> x)) {
+      if (error) *error = "the cpu line of /proc/stat has no steal column";
+      return false;
+    }
+  }
+  *steal_s = v[7] / ticks_per_s;
+  return true;
+}
+
+bool machineStealSeconds(double* steal_s, std::string* error) {
+  std::ifstream in("/proc/stat");
+  std::string line;
+  if (!in || !std::getline(in, line)) {
+    if (error) *error = "no /proc/stat";
+    return false;
+  }
+  return parseStealTicks(line, static_cast<double>(sysconf(_SC_CLK_TCK)), steal_s, error);
+}
+
 void CpuBudget::start(const std::map<std::string, int>& pids, double t_s, double sim_s) {
   processes_.clear();
   t_start_ = t_s;
   t_end_ = -1.0;
   sim_start_ = sim_end_ = sim_s;
+  if (!machineStealSeconds(&steal_start_, nullptr)) steal_start_ = -1.0;
+  steal_end_ = -1.0;
   for (const auto& [name, pid] : pids) {
     ProcessCpu& p = processes_[name];
     p.pid = pid;
@@ -63,6 +93,7 @@ void CpuBudget::start(const std::map<std::string, int>& pids, double t_s, double
 void CpuBudget::finish(const std::map<std::string, int>& pids, double t_s, double sim_s) {
   t_end_ = t_s;
   sim_end_ = sim_s;
+  if (!machineStealSeconds(&steal_end_, nullptr)) steal_end_ = -1.0;
   for (const auto& [name, pid] : pids) {
     ProcessCpu& p = processes_[name];
     if (p.pid >= 0 && p.pid != pid) {
@@ -100,7 +131,13 @@ std::string CpuBudget::toJson() const {
     j << "}";
     first = false;
   }
-  j << "}}";
+  j << "}, \"platform_steal_s\": ";
+  if (platformSteal() >= 0.0) {
+    j << platformSteal();
+  } else {
+    j << "null";
+  }
+  j << "}";
   return j.str();
 }
 

@@ -42,6 +42,23 @@ TEST(ProcessCpu, RejectsWhatIsNotAStatLine) {
   EXPECT_FALSE(parseProcStat("1 (x) S 1 1 1 0 -1 0 0 0 0 0 5 5", 0.0, &cpu, &error));
 }
 
+TEST(ProcessCpu, StealIsTheEighthFigureOfTheCpuLine) {
+  double steal = -1.0;
+  std::string error;
+  ASSERT_TRUE(parseStealTicks("cpu  2692004 286535 595550 1018066 2486 0 46420 25332 0 0", 100.0, &steal, &error))
+      << error;
+  EXPECT_DOUBLE_EQ(steal, 253.32);
+  EXPECT_FALSE(parseStealTicks("cpu0 1 2 3 4 5 6 7 8", 100.0, &steal, &error));  // one CPU's line, not the total
+  EXPECT_FALSE(parseStealTicks("cpu 1 2 3 4 5 6 7", 100.0, &steal, &error));     // a kernel without the column
+  EXPECT_NE(error.find("steal"), std::string::npos) << error;
+  // This machine's kernel reports it, and it never goes backwards.
+  double a = -1.0, b = -1.0;
+  ASSERT_TRUE(machineStealSeconds(&a, &error)) << error;
+  ASSERT_TRUE(machineStealSeconds(&b, &error)) << error;
+  EXPECT_GE(a, 0.0);
+  EXPECT_GE(b, a);
+}
+
 TEST(ProcessCpu, MissingProcessSaysSo) {
   double cpu = 0.0;
   std::string error;
@@ -67,6 +84,8 @@ TEST(CpuBudget, CountsTheCpuUsedInsideTheWindow) {
   // Half as fast as real time: the share at real time is twice the wall-clock one.
   EXPECT_NEAR(me.coreShare(budget.simWindow()), 2.0 * me.coreShare(budget.window()), 1e-12);
   EXPECT_NE(json.find("\"/gone\": {\"pid\": -7, \"cpu_s\": null"), std::string::npos) << json;
+  EXPECT_GE(budget.platformSteal(), 0.0);
+  EXPECT_NE(json.find("\"platform_steal_s\": "), std::string::npos) << json;
 }
 
 TEST(CpuBudget, AProcessRestartedOrEndedInTheWindowIsNotMeasured) {

@@ -19,6 +19,12 @@ bool processCpuSeconds(int pid, double* cpu_s, std::string* error);
 /// sysconf(_SC_CLK_TCK) gives them.
 bool parseProcStat(const std::string& stat, double ticks_per_s, double* cpu_s, std::string* error);
 
+/// CPU seconds the hypervisor has stolen from this machine's vCPUs so far, all CPUs together (the steal column of
+/// /proc/stat's first line); false with the reason where the kernel does not report it.
+bool machineStealSeconds(double* steal_s, std::string* error);
+/// Parses the first line of /proc/stat ("cpu user nice system idle iowait irq softirq steal ...").
+bool parseStealTicks(const std::string& cpu_line, double ticks_per_s, double* steal_s, std::string* error);
+
 /// One process of the stack at the two ends of the window.
 struct ProcessCpu {
   int pid = -1;
@@ -42,14 +48,18 @@ class CpuBudget {
   /// the share of a core the stack needs to keep real time is the CPU time per simulated second.
   double simWindow() const { return sim_end_ > sim_start_ ? sim_end_ - sim_start_ : 0.0; }
   const std::map<std::string, ProcessCpu>& processes() const { return processes_; }
+  /// CPU seconds stolen from the machine by its hypervisor over the window, < 0 when not known. On the wall clock
+  /// the stack cannot keep real time through it: every thread of the machine, real-time ones included, stalls.
+  double platformSteal() const { return steal_end_ >= 0.0 && steal_start_ >= 0.0 ? steal_end_ - steal_start_ : -1.0; }
   /// {"window_s": …, "sim_window_s": …, "nodes": {"/replan/planner": {"pid": …, "cpu_s": …, "core_share": …,
-  /// "core_share_real_time": …}, …}} (null figures for a process not measured, with "why_not"). core_share is per
-  /// wall-clock second, core_share_real_time per simulated second.
+  /// "core_share_real_time": …}, …}, "platform_steal_s": …} (null figures for a process not measured, with "why_not").
+  /// core_share is per wall-clock second, core_share_real_time per simulated second.
   std::string toJson() const;
 
  private:
   std::map<std::string, ProcessCpu> processes_;
   double t_start_ = -1.0, t_end_ = -1.0, sim_start_ = 0.0, sim_end_ = 0.0;
+  double steal_start_ = -1.0, steal_end_ = -1.0;
 };
 
 }  // namespace sim
