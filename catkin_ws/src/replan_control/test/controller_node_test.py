@@ -103,13 +103,16 @@ class ControllerNodeTest(unittest.TestCase):
         applied_before = state.trajectories_applied
         first = m.latest_cycle()
         start = hold
+        # Each splice starts LEAD cycles ahead: 0.5 s, so that a host stalling this process or the controller for a
+        # while (vCPU steal) does not make it arrive after its start, which is the controller's refusal, not a loss.
+        lead = 100
         for i in range(30):
-            k0 = m.now_cycle() + 30
+            k0 = m.now_cycle() + lead
             msg = bend(start, k0, 200, 0.05 * (1 + i % 3), 200 + i)
             self.send(msg)
             rospy.sleep(0.05)
             # The next one continues this one where it will start (about 10 cycles later).
-            start = msg.samples[min(len(msg.samples) - 1, m.now_cycle() + 30 - k0)]
+            start = msg.samples[min(len(msg.samples) - 1, m.now_cycle() + lead - k0)]
         last = m.latest_cycle()
         m.wait(lambda: m.arrival[-1] > last + 400, 10.0, "the end of the splices")
         with m.lock:
