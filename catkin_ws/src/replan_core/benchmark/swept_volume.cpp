@@ -1,7 +1,8 @@
 // Benchmark of the swept-volume step check in a 10 m x 10 m cluttered room at 2 cm, against the 15 ms
 // sampled leg-link check of the original HRP-2 planner and the exact 1 ms sampled check, in one process; and the
 // same on stances 0.2 to 0.6 m from one obstacle (a crate, a wall, a corner or a pillar). Counts which half of the
-// check (lift-off or landing) refuses the steps the exact check finds free. Prints JSON. Usage: bench_swept_volume
+// check (lift-off or landing) refuses the steps the exact check finds free; and the cost of the check against moving
+// obstacles (three crates crossing near each step), untimed and timed. Prints JSON. Usage: bench_swept_volume
 // [--robot hrp2c] [--cache DIR] [--steps N] [--seed S]
 #include <algorithm>
 #include <chrono>
@@ -13,7 +14,10 @@
 #include <vector>
 
 #include "replan_core/common/command_line.h"
+#include "replan_core/environment/floor_zones.h"
+#include "replan_core/environment/moving_obstacles.h"
 #include "replan_core/environment/occupancy_map.h"
+#include "replan_core/planner/environment_step_checker.h"
 #include "replan_core/swept_volume/sampled_motion_checker.h"
 #include "replan_core/swept_volume/swept_volume_builder.h"
 #include "replan_core/swept_volume/swept_volume_checker.h"
@@ -276,6 +280,69 @@ void measureNearObstacles(const WalkingPatternGenerator& generator, const std::s
 
 }  // namespace
 
+struct MovingCheckStats {
+  std::vector<double> static_us, untimed_us, timed_us;  ///< per check
+  int steps = 0, met_untimed = 0, met_timed = 0;
+};
+
+/// Three 0.5 m crates within 1.5 m of the support, each crossing at 0.5 to 1.5 m/s in a random direction.
+std::shared_ptr<MovingObstacles> crossingCrates(const Pose2D& near, std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<MovingObstacle> crates(3);
+  for (size_t i = 0; i < crates.size(); ++i) {
+    MovingObstacle& o = crates[i];
+    o.id = "crate_" + std::to_string(i);
+    o.half_extents = Eigen::Vector3d(0.25, 0.25, 0.3);
+    const double r = 0.5 + 1.0 * u(*rng), a = 2.0 * M_PI * u(*rng), heading = 2.0 * M_PI * u(*rng);
+    const double speed = 0.5 + u(*rng);
+    o.motion.position = Eigen::Vector3d(near.x + r * std::cos(a), near.y + r * std::sin(a), 0.3);
+    o.motion.velocity = Eigen::Vector3d(speed * std::cos(heading), speed * std::sin(heading), 0.0);
+    o.motion.still = false;
+  }
+  auto moving = std::make_shared<MovingObstacles>();
+  moving->set(std::move(crates));
+  return moving;
+}
+
+/// The planner's step check (EnvironmentStepChecker) on steps the room leaves free, with and without crossing crates:
+/// untimed (anywhere over a 2 s planning window, as for the planner's new steps) and timed (each piece over its own
+/// instants after a lift-off within that window, as the replanner revalidates). Each figure is the mean of `repeats`.
+MovingCheckStats measureMovingChecks(const std::shared_ptr<const SweptVolumeSet>& set, const RobotConfig& config,
+                                     int stand, int steps, int repeats, std::mt19937* rng) {
+  auto map = std::make_shared<OccupancyMap>();
+  buildRoom(map.get(), rng);
+  EnvironmentStepChecker checker(set, map, std::make_shared<FloorZones>(), config,
+                                 Eigen::AlignedBox2d(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(10.0, 10.0)));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n_actions = static_cast<int>(set->actions().size());
+  MovingCheckStats st;
+  auto timed = [&](auto&& check) {
+    const auto t0 = Clock::now();
+    bool met = false;
+    for (int r = 0; r < repeats; ++r) met = check().status == StepStatus::kMovingObstacle;
+    return std::make_pair(micros(t0, Clock::now()) / repeats, met);
+  };
+  for (int tries = 0; st.steps < steps && tries < 100 * steps; ++tries) {
+    Footstep support;
+    support.side = u(*rng) < 0.5 ? Side::kLeft : Side::kRight;
+    support.pose = Pose2D(1.0 + 8.0 * u(*rng), 1.0 + 8.0 * u(*rng), M_PI * (2.0 * u(*rng) - 1.0));
+    const int a = std::min(n_actions - 1, static_cast<int>(u(*rng) * n_actions));
+    checker.setMovingObstacles(nullptr, 0.0, 0.0);
+    if (!checker.checkStep(support, stand, a).valid()) continue;  // the moving check runs on statically free steps
+    st.static_us.push_back(timed([&] { return checker.checkStep(support, stand, a); }).first);
+    checker.setMovingObstacles(crossingCrates(support.pose, rng), 0.0, 2.0);
+    const auto untimed = timed([&] { return checker.checkStep(support, stand, a); });
+    const double lift_off = 2.0 * u(*rng);
+    const auto at = timed([&] { return checker.checkStepAt(support, stand, a, lift_off); });
+    st.untimed_us.push_back(untimed.first);
+    st.timed_us.push_back(at.first);
+    st.met_untimed += untimed.second;
+    st.met_timed += at.second;
+    ++st.steps;
+  }
+  return st;
+}
+
 int main(int argc, char** argv) {
   std::string robot_name = "hrp2c", cache = defaultSweptVolumeCacheDir();
   int target_steps = 2000, repeats = 20;
@@ -338,6 +405,10 @@ int main(int argc, char** argv) {
   measureNearObstacles(*generator, set, bodies, gait.double_support, stand, std::max(1, target_steps / 2), repeats,
                        &near_rng, &near, &near_refused);
 
+  std::mt19937 moving_rng(seed + 2000);
+  const MovingCheckStats moving =
+      measureMovingChecks(set, robot->config, stand, std::max(1, target_steps / 2), repeats, &moving_rng);
+
   // Moving one tracked 0.5 m box: 2 cm per update (a mocap rate at walking speeds), and 1 m jumps.
   ObstacleShape box = ObstacleShape::box(0.5, 0.5, 0.5);
   map.setObstacle("tracked", box, ObstaclePose::fromXyzRpy(5.0, 5.0, 0.25, 0, 0, 0));
@@ -381,6 +452,13 @@ int main(int argc, char** argv) {
   std::printf("  \"exact_1ms_check\": {\"median_us\": %.2f, \"p95_us\": %.2f},\n", percentile(room.exact_us, 0.5),
               percentile(room.exact_us, 0.95));
   std::printf("  \"speedup_vs_15ms_median\": %.1f,\n", base_median / std::max(1e-9, sv_median));
+  std::printf(
+      "  \"moving_obstacle_check\": {\"steps\": %d, \"crates\": 3, \"static_median_us\": %.2f,"
+      " \"untimed_median_us\": %.2f, \"timed_median_us\": %.2f, \"untimed_p95_us\": %.2f, \"timed_p95_us\": %.2f,"
+      " \"met_untimed\": %d, \"met_timed\": %d},\n",
+      moving.steps, percentile(moving.static_us, 0.5), percentile(moving.untimed_us, 0.5),
+      percentile(moving.timed_us, 0.5), percentile(moving.untimed_us, 0.95), percentile(moving.timed_us, 0.95),
+      moving.met_untimed, moving.met_timed);
   std::printf(
       "  \"move_tracked_box_0_5m\": {\"step_m\": 0.02, \"median_us\": %.1f, \"p95_us\": %.1f, \"max_us\": %.1f,"
       " \"cells\": %zu, \"mean_cells_cleared\": %.0f, \"jump_1m_median_us\": %.1f}\n}\n",
