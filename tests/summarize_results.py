@@ -10,8 +10,9 @@ import os
 import sys
 import xml.etree.ElementTree as ET
 
-# What check_run.py prints for a run it skips as inconclusive (rosunit writes a skipped test as a pass).
-SKIPPED_PREFIX = "check_run: SKIPPED: "
+# What a rostest prints for a check it skips as inconclusive (check_run.py, test_rviz_view.py), followed by the
+# test's name and the reason: rosunit writes a skipped test as a pass.
+SKIPPED_PREFIX = "SKIPPED (inconclusive) "
 
 
 def reason_of(case, width=400):
@@ -92,12 +93,14 @@ def main():
                     failures += ["    " + r for r in reasons]
                 elif case.find("skipped") is not None or case.get("status") == "notrun":
                     skipped += 1
-                elif any(l.strip().startswith(SKIPPED_PREFIX) for l in suite_output(suite).splitlines()):
-                    # check_run.py skipped it (rosunit writes a skip as a pass): said with its reason
+                elif any(l.strip().startswith(SKIPPED_PREFIX + case.get("name", "?") + ": ")
+                         for l in suite_output(suite).splitlines()):
+                    # the test skipped it as inconclusive (rosunit writes a skip as a pass): said with its reason
+                    mark = SKIPPED_PREFIX + case.get("name", "?") + ": "
                     skipped += 1
                     skips += ["SKIPPED: %s (%s)" % (name, os.path.relpath(path, root))] + [
-                        "    " + l.strip()[len(SKIPPED_PREFIX):][:400] for l in suite_output(suite).splitlines()
-                        if l.strip().startswith(SKIPPED_PREFIX)]
+                        "    " + l.strip()[len(mark):][:400] for l in suite_output(suite).splitlines()
+                        if l.strip().startswith(mark)]
                 else:
                     passed += 1
             if not suite.findall("testcase"):

@@ -31,7 +31,9 @@ import rostest
 from replan_msgs.msg import ControllerState, MeasuredState, PlannerStatus, StartSignal
 
 PKG = "replan_bringup"
-SKIPPED_PREFIX = "check_run: SKIPPED: "  # tests/summarize_results.py counts such a test as skipped
+# What a test prints for a check it skips as inconclusive, followed by the test's name and the reason: rosunit writes
+# a skipped test as a pass, and tests/summarize_results.py counts it as skipped from this line.
+SKIPPED_PREFIX = "SKIPPED (inconclusive) "
 
 
 def tilt_of(q):
@@ -138,7 +140,7 @@ class EndToEnd(unittest.TestCase):
                    "run (bound %.1f %%); the run failed with: %s" % (100.0 * stolen, 100.0 * self.max_steal_share,
                                                                     str(failure).splitlines()[0]))
             # rosunit's result file has no skipped state: the line tells the summary (tests/summarize_results.py).
-            print(SKIPPED_PREFIX + why)
+            print(SKIPPED_PREFIX + "test_run: " + why)
             self.skipTest(why)
 
     def _platform_steal_share(self, r):

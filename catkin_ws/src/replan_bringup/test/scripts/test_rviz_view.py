@@ -15,7 +15,9 @@ tf, so a wrong view, a robot that is not drawn or footsteps that are not drawn a
 ~config (the .rviz file), ~screenshot (where the PNG goes), ~walk_time (s of walking before the screenshot),
 ~rviz_args (more rviz options, as demo.launch gives them), ~max_handle_share (the largest share of the render panel
 the handles may cover), ~min_fps (frames per second at least), ~max_cpu_ms_per_frame (rviz's CPU time per frame at
-most, ms: it does not depend on how busy the machine is as the frame rate does).
+most, ms: it depends less on how busy the machine is than the frame rate, but on the host's speed),
+~max_platform_steal_share (a frame rate or cost out of bounds while the hypervisor stole more than this share of the
+machine's CPU skips those two checks as inconclusive).
 """
 import math
 import os
@@ -85,6 +87,18 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
+def machine_steal_seconds():
+    """CPU seconds the hypervisor has stolen from this machine so far, all CPUs (/proc/stat); None if not reported."""
+    with open("/proc/stat") as f:
+        fields = f.readline().split()
+    return int(fields[8]) / os.sysconf("SC_CLK_TCK") if fields[0] == "cpu" and len(fields) > 8 else None
+
+
+# What a test prints for a check it skips as inconclusive, followed by the test's name and the reason: rosunit writes
+# a skipped test as a pass, and tests/summarize_results.py counts it as skipped from this line.
+SKIPPED_PREFIX = "SKIPPED (inconclusive) "
+
+
 def frame_times(path):
     """The CLOCK_MONOTONIC times (s) of the frames the counter logged."""
     if not os.path.exists(path):
@@ -127,6 +141,7 @@ class RvizView(unittest.TestCase):
         cls.max_handle_share = rospy.get_param("~max_handle_share", 0.03)
         cls.min_fps = rospy.get_param("~min_fps", 3.0)
         cls.max_cpu_ms_per_frame = rospy.get_param("~max_cpu_ms_per_frame", 50.0)
+        cls.max_steal_share = rospy.get_param("~max_platform_steal_share", 0.02)
         with open(cls.config_path) as f:
             cls.config = yaml.safe_load(f)
         cls.tmp = tempfile.mkdtemp(prefix="replan_rviz_")
@@ -209,9 +224,11 @@ class RvizView(unittest.TestCase):
         self.assertGreater(len(footsteps.steps), 2)
         rviz = self.procs[-1]
         cpu0, frames0, wall0 = cpu_seconds(rviz.pid), len(frame_times(self.frame_log)), time.time()
+        steal0 = machine_steal_seconds()
         time.sleep(self.walk_time)  # walking: the footsteps are drawn, the robot is between them
         self.assertIsNone(rviz.poll(), "rviz exited; see its log")
         cpu1, frames1, wall1 = cpu_seconds(rviz.pid), len(frame_times(self.frame_log)), time.time()
+        steal1 = machine_steal_seconds()
         buf = tf2_ros.Buffer()
         tf2_ros.TransformListener(buf)
         base = buf.lookup_transform("map", "base_link", rospy.Time(0), rospy.Duration(10.0)).transform.translation
@@ -264,8 +281,18 @@ class RvizView(unittest.TestCase):
         cpu_ms = 1e3 * (cpu1 - cpu0) / max(1, frames1 - frames0)
         rospy.loginfo("rviz view: %.1f frames per second over %.0f s of walking, %.0f ms of rviz CPU per frame (%.0f %% "
                       "of a core)", fps, wall1 - wall0, cpu_ms, 100 * (cpu1 - cpu0) / (wall1 - wall0))
-        self.assertGreater(fps, self.min_fps, "rviz drew %.1f frames per second" % fps)
-        self.assertLess(cpu_ms, self.max_cpu_ms_per_frame, "a frame costs rviz %.0f ms of CPU" % cpu_ms)
+        steal = (steal1 - steal0) / ((wall1 - wall0) * (os.cpu_count() or 1)) if steal0 is not None else 0.0
+        try:
+            self.assertGreater(fps, self.min_fps, "rviz drew %.1f frames per second" % fps)
+            self.assertLess(cpu_ms, self.max_cpu_ms_per_frame, "a frame costs rviz %.0f ms of CPU" % cpu_ms)
+        except AssertionError as failure:
+            if self.max_steal_share < 0.0 or steal <= self.max_steal_share:
+                raise
+            # A contended host stalls rviz and makes the same frame cost more CPU time: the figures say nothing then.
+            why = ("the platform stole %.1f %% of the machine's CPU time while rviz was measured (bound %.1f %%): %s"
+                   % (100.0 * steal, 100.0 * self.max_steal_share, failure))
+            print(SKIPPED_PREFIX + "test_3_screenshot_shows_robot_and_footsteps: " + why)
+            self.skipTest(why)
         rospy.loginfo("rviz view: render panel %s, robot at (%d, %d) with %d grey pixels, %d green and %d red "
                       "footstep pixels, handles %.2f %% of the view, screenshot %s", area, u, v, robot_pixels,
                       green.sum(), red.sum(), 100 * handle_share, self.shot)
