@@ -18,12 +18,12 @@
 #include "replan_control/control_sample.h"
 #include "replan_control/cycle_clock.h"
 #include "replan_control/lateness_statistics.h"
-#include "replan_core/common/realtime_setup.h"
 #include "replan_control/robot_interface.h"
 #include "replan_control/stabilizer.h"
 #include "replan_control/trajectory_handoff.h"
 #include "replan_core/common/logger.h"
 #include "replan_core/common/parameter_table.h"
+#include "replan_core/common/realtime_setup.h"
 #include "replan_core/model/robot_config.h"
 
 namespace replan {

@@ -555,8 +555,7 @@ void Replanner::planFromRest(int64_t k_now, double t0, const std::string& trigge
 
 bool Replanner::escapeFromRest(int64_t k_now, double t0, const PlanRequest& request, ReplanOutcome* out) {
   if (!escape_ || params_.escape_budget <= 0.0) return false;
-  PlannerParameters pp = planner_params_;
-  const auto field = buildCostToGo(*checker_, pp, feetCentre(request.left, request.right), request.goal);
+  const auto field = buildCostToGo(*checker_, planner_params_, feetCentre(request.left, request.right), request.goal);
   const EscapeStepResult e =
       escape_->find(request, field.get(), ompl::base::timedPlannerTerminationCondition(params_.escape_budget));
   if (!e.found) {
