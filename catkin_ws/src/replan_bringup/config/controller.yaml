@@ -8,6 +8,7 @@ min_lead_cycles: 2          # a trajectory must start at least this many cycles 
 realtime_priority: 80       # SCHED_FIFO priority, 0 = do not ask, [0, 99]
 lock_memory: true           # mlockall(MCL_CURRENT | MCL_FUTURE)
 cpu: -1                     # pin the loop thread to this CPU, -1 = not pinned
+continuity_tolerance: 0.1   # rad, refuse a trajectory moving a leg joint further at k0 (guard behind the server), [0.001, 3.2]
 start_x: 0.0                # m, feet centre of the standing posture held before the first trajectory
 start_y: 0.0
 start_yaw: 0.0              # rad, [-pi, pi]

@@ -47,6 +47,8 @@ const char* toString(SubmitStatus s) {
       return "splice failed";
     case SubmitStatus::kMalformed:
       return "malformed";
+    case SubmitStatus::kDiscontinuous:
+      return "discontinuous";
   }
   return "?";
 }
@@ -64,6 +66,9 @@ const ParameterTable<ControlLoopConfig>& ControlLoopConfig::parameterTable() {
       {"realtime_priority", &P::realtime_priority, R::closed(0, 99), "", "SCHED_FIFO priority (0: do not ask)"},
       {"lock_memory", &P::lock_memory, R(), "", "mlockall"},
       {"cpu", &P::cpu, R::closed(-1, 1023), "", "pin the loop thread to this CPU (-1: not pinned)"},
+      {"continuity_tolerance", &P::continuity_tolerance, R::closed(1e-3, 3.2), "rad",
+       "refuse a trajectory whose first sample moves a leg joint further than this from what the buffer plays at k0 "
+       "(a guard behind the server's check)"},
   };
   return table;
 }
@@ -270,6 +275,18 @@ SubmitStatus ControlLoop::submit(int64_t k0, const std::vector<ControlSample>& s
     if (!finite(samples[i])) {
       *reason = "sample " + std::to_string(i) + " is not finite";
       return SubmitStatus::kMalformed;
+    }
+  }
+  const TrajectoryBuffer& base = handoff_.latest();
+  if (!base.empty() && k0 >= base.beginIndex()) {
+    double gap = 0.0;
+    const int j = largestJointGap(base.playedAt(k0, baseEnd()), samples.front(), &gap);
+    if (gap > config_.continuity_tolerance) {
+      *reason = "at k0 = " + std::to_string(k0) + " " +
+                layout_.joint_names[static_cast<size_t>(layout_.leg_index[static_cast<size_t>(j)])] + " jumps " +
+                std::to_string(gap) + " rad from the buffer (tolerance " +
+                std::to_string(config_.continuity_tolerance) + ")";
+      return SubmitStatus::kDiscontinuous;
     }
   }
   TrajectoryBuffer* spare = handoff_.acquireSpare();

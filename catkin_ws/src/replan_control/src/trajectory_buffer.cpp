@@ -55,12 +55,8 @@ SpliceStatus TrajectoryBuffer::splice(const TrajectoryBuffer& base, int64_t keep
   // The kept part, unchanged; past the base's end its last posture is held (zero velocity) up to k0.
   size_t count = 0;
   for (int64_t k = first; k < k0; ++k) {
-    if (k < end) {
-      samples_[count] = base.at(k);
-    } else {
-      samples_[count] = base.at(end - 1);
-      samples_[count].v.fill(0.0);
-    }
+    samples_[count] = base.playedAt(k, end);
+    if (k >= end) samples_[count].v.fill(0.0);
     ++count;
   }
   for (size_t i = 0; i < n; ++i) {

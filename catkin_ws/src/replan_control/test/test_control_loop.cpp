@@ -132,6 +132,37 @@ TEST(ControlLoop, ReplacementFromK0KeepsWhatWasPlannedBeforeK0) {
   EXPECT_EQ(f.loop->status().trajectories_applied, 2u);
 }
 
+TEST(ControlLoop, RefusesATrajectoryWhoseLegsJumpFromWhatTheBufferPlaysAtK0) {
+  Fixture f;
+  f.loop->requestStart();
+  f.steps(1);
+  std::string reason;
+  const auto first = bump(f.standing, 200, 0.1);  // cycles 5..204, then held at rest
+  ASSERT_EQ(f.loop->submit(5, first, 1, &reason), SubmitStatus::kAccepted) << reason;
+  f.steps(20);
+  const double tolerance = f.config.continuity_tolerance;
+  // A trajectory that starts from the standing posture while the buffer plays first[95] at k0 = 100: every leg
+  // joint jumps by about 0.1 rad, over the guard only when the offset below is added.
+  auto shifted = [&](const ControlSample& from, double offset) {
+    std::vector<ControlSample> t = bump(from, 50, 0.0);
+    for (ControlSample& s : t) s.q[3] += offset;
+    return t;
+  };
+  EXPECT_EQ(f.loop->submit(100, shifted(first[95], 1.5 * tolerance), 2, &reason), SubmitStatus::kDiscontinuous);
+  EXPECT_NE(reason.find(f.loop->layout().joint_names[f.loop->layout().leg_index[3]]), std::string::npos) << reason;
+  const auto third = shifted(first[95], 0.5 * tolerance);
+  EXPECT_EQ(f.loop->submit(100, third, 3, &reason), SubmitStatus::kAccepted) << reason;
+  // Past the buffer's end the loop holds trajectory 3's last sample, and k0 continues that one.
+  const int64_t after_end = 100 + 50 + 40;
+  EXPECT_EQ(f.loop->submit(after_end, shifted(third.back(), 1.5 * tolerance), 4, &reason),
+            SubmitStatus::kDiscontinuous);
+  f.steps(200);
+  // The refused ones changed nothing: trajectory 3 played from k0 = 100, then its end held.
+  EXPECT_EQ(f.loop->status().trajectories_applied, 2u);
+  EXPECT_EQ(f.loop->status().active_trajectory_id, 3u);
+  EXPECT_NEAR(f.leg(f.recorder.last(), 3), first[95].q[3] + 0.5 * tolerance, 1e-12);
+}
+
 TEST(ControlLoop, RefusesTrajectoriesStartingTooCloseToTheCurrentCycle) {
   Fixture f;
   f.loop->requestStart();

@@ -108,17 +108,10 @@ ValidationResult TrajectoryValidator::continuity(const TrajectoryCandidate& t,
   if (buffer.empty()) return {};
   const int64_t k0 = t.start_index;
   // Past the buffer's end the controller holds its last sample: that is what k0 continues.
-  const ControlSample& old = buffer.contains(k0) ? buffer.at(k0) : buffer.last();
+  const ControlSample& old = k0 < buffer.beginIndex() ? buffer.last() : buffer.playedAt(k0);
   const ControlSample& next = t.samples.front();
-  size_t worst = 0;
   double worst_gap = 0.0;
-  for (size_t j = 0; j < static_cast<size_t>(kLegJoints); ++j) {
-    const double gap = std::abs(next.q[j] - old.q[j]);
-    if (gap > worst_gap) {
-      worst_gap = gap;
-      worst = j;
-    }
-  }
+  const int worst = largestJointGap(old, next, &worst_gap);
   std::ostringstream os;
   if (worst_gap > config_.continuity_tolerance) {
     os << "at k0 = " << k0 << " " << joint_names_[worst] << " jumps " << worst_gap << " rad from the buffer (tolerance "

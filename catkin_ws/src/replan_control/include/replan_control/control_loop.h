@@ -42,6 +42,9 @@ struct ControlLoopConfig {
   int realtime_priority = 80;         ///< SCHED_FIFO priority; 0 = do not ask
   bool lock_memory = true;            ///< mlockall
   int cpu = -1;                       ///< pin the loop thread to this CPU; < 0 = not pinned
+  /// rad: the controller's own continuity guard, behind the server's (its continuity_tolerance, 0.02 rad), so that
+  /// a trajectory from any other publisher cannot make the legs jump
+  double continuity_tolerance = 0.1;
 
   size_t capacity() const { return static_cast<size_t>(buffer_duration / dt + 0.5) + 1; }
   /// The ranges of parameterTable(), then late_threshold_us within one period.
@@ -56,8 +59,9 @@ enum class SubmitStatus {
   kStopped,     ///< a stop was requested; a start signal re-enables trajectories
   kTooLate,     ///< k0 not at least min_lead_cycles after the current cycle
   kPoolExhausted,
-  kSpliceFailed,  ///< does not fit in the buffer, or inconsistent
-  kMalformed,     ///< empty or non-finite samples
+  kSpliceFailed,   ///< does not fit in the buffer, or inconsistent
+  kMalformed,      ///< empty or non-finite samples
+  kDiscontinuous,  ///< a leg joint jumps more than continuity_tolerance from what the buffer plays at k0
 };
 const char* toString(SubmitStatus s);
 

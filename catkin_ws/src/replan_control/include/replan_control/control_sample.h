@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace replan {
@@ -27,6 +28,22 @@ struct ControlSample {
   int32_t step_index = -1;     ///< step in progress, -1 while standing
   uint32_t trajectory_id = 0;  ///< n of the trajectory this sample came from (0: the initial posture)
 };
+
+/// The leg joint (index into ControlSample::q) whose position differs most between `a` and `b`, and that difference
+/// in rad (`gap`). The continuity rule of a trajectory spliced at k0: the server's validator and the controller's
+/// own guard both measure the jump with it, each against its own tolerance. Real-time safe.
+inline int largestJointGap(const ControlSample& a, const ControlSample& b, double* gap) {
+  int worst = 0;
+  *gap = 0.0;
+  for (int j = 0; j < kLegJoints; ++j) {
+    const double d = std::abs(a.q[static_cast<size_t>(j)] - b.q[static_cast<size_t>(j)]);
+    if (d > *gap) {
+      *gap = d;
+      worst = j;
+    }
+  }
+  return worst;
+}
 
 /// q = [x, q_lower, q_upper] of one cycle, for every actuated joint in RobotModel order.
 struct JointCommandData {

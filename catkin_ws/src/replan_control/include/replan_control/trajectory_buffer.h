@@ -8,6 +8,7 @@
 /// playing is never written: the ROS thread fills a spare buffer and hands it over (trajectory_handoff.h).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -44,6 +45,12 @@ class TrajectoryBuffer {
   const ControlSample& at(int64_t k) const { return samples_[static_cast<size_t>(k - begin_)]; }
   /// Real-time safe. Precondition: !empty().
   const ControlSample& last() const { return samples_[size_ - 1]; }
+  /// The sample the buffer plays at cycle `k`: past its end, or past `end` when that comes first (the loop stopped
+  /// playing it there), its last one is held. Real-time safe. Precondition: !empty() and k >= beginIndex().
+  const ControlSample& playedAt(int64_t k, int64_t end = INT64_MAX) const {
+    const int64_t last = std::max(std::min(end, endIndex()), begin_ + 1) - 1;
+    return at(std::min(k, last));
+  }
   /// k0 of the splice that produced this buffer (its beginIndex() after reset()).
   int64_t spliceIndex() const { return splice_index_; }
   /// Id of the trajectory spliced in last (0 after reset()).
