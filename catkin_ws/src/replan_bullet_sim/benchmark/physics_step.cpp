@@ -1,5 +1,6 @@
-// Cost of one physics step of the simulated hrp2c (1 kHz, 30 servos, foot contacts): standing and walking.
+// Cost of one physics step of the simulated hrp2c (1 kHz, the leg servos, foot contacts): standing and walking.
 // Prints JSON with the median and p99 CPU time per step. Usage: bench_physics_step [seconds_per_case]
+// [--weld-upper-body false]
 #include <time.h>
 
 #include <algorithm>
@@ -35,7 +36,10 @@ int main(int argc, char** argv) {
   double seconds = 5.0;
   CommandLine cl("bench_physics_step",
                  "Times one physics step of the simulated robot, standing and walking; prints JSON.");
+  WorldOptions options;
   cl.positional("SECONDS", &seconds, "simulated seconds per case", false);
+  cl.option("--weld-upper-body", &options.humanoid.weld_upper_body, "BOOL",
+            "weld the joints that are not leg joints (false: a servo on each, as before the welds)");
   if (const int status = cl.run(argc, argv); status >= 0) return status;
   setMinLogLevel(LogLevel::kWarn);
   std::string error;
@@ -54,10 +58,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
-  std::printf("{\"benchmark\": \"physics_step\", \"robot\": \"hrp2c\", \"time_step_s\": 0.001, \"cases\": [");
+  std::printf(
+      "{\"benchmark\": \"physics_step\", \"robot\": \"hrp2c\", \"time_step_s\": 0.001, \"weld_upper_body\": %s, "
+      "\"cases\": [",
+      options.humanoid.weld_upper_body ? "true" : "false");
   for (int c = 0; c < 2; ++c) {
     SimulatedWorld world;
-    if (world.init(robot, WorldOptions(), &error) != WorldStatus::kOk) return 1;
+    if (world.init(robot, options, &error) != WorldStatus::kOk) return 1;
     std::vector<double> step_us;
     const int64_t cycles = static_cast<int64_t>(seconds / 0.005);
     for (int64_t k = 0; k < cycles; ++k) {
@@ -68,7 +75,7 @@ int main(int argc, char** argv) {
         r[i] = s.q[6 + i];
       }
       const Eigen::VectorXd q = robot->composeConfiguration(l, r);
-      if (k == 0) world.humanoid().setState(s.base, q);
+      if (k == 0 && !world.humanoid().setState(s.base, q)) return 1;
       world.motors().setTargets(q, Eigen::VectorXd::Zero(q.size()));
       for (int i = 0; i < 5; ++i) {
         const double t0 = cpuNow();

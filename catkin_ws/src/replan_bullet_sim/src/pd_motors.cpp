@@ -33,7 +33,9 @@ PdMotors::~PdMotors() { release(); }
 
 void PdMotors::release() {
   if (world_) {
-    for (auto& m : motors_) world_->removeMultiBodyConstraint(m.get());
+    for (auto& m : motors_) {
+      if (m) world_->removeMultiBodyConstraint(m.get());
+    }
   }
   motors_.clear();
 }
@@ -48,11 +50,12 @@ void PdMotors::configure(SimulatedHumanoid* humanoid, btMultiBodyDynamicsWorld* 
   const int n = humanoid->numJoints();
   const RobotModel& model = humanoid->robot().model;
   velocity_limit_ = Eigen::VectorXd::Constant(n, 1e9);
+  motors_.resize(n);  // a welded joint has none
   for (int i = 0; i < n; ++i) {
-    auto motor = std::make_unique<JointVelocityConstraint>(humanoid->multibody(), humanoid->jointBody(i),
+    if (humanoid->isWelded(i)) continue;
+    motors_[i] = std::make_unique<JointVelocityConstraint>(humanoid->multibody(), humanoid->jointBody(i),
                                                            humanoid->effortLimit(i) * time_step);
-    world->addMultiBodyConstraint(motor.get());
-    motors_.push_back(std::move(motor));
+    world->addMultiBodyConstraint(motors_[i].get());
     const double v = model.joints()[model.actuatedJoints()[i]].velocity;
     if (v > 0.0 && options.max_velocity_scale > 0.0) velocity_limit_[i] = v * options.max_velocity_scale;
   }
@@ -66,6 +69,7 @@ void PdMotors::configure(SimulatedHumanoid* humanoid, btMultiBodyDynamicsWorld* 
 
 bool PdMotors::setTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   if (q.size() != q_ref_.size() || qd.size() != q_ref_.size() || !q.allFinite() || !qd.allFinite()) return false;
+  if (humanoid_->weldViolation(q, &qd) >= 0) return false;
   q_ref_ = q;
   qd_ref_ = qd;
   since_command_ = 0.0;
@@ -77,6 +81,7 @@ void PdMotors::apply() {
   const double lead = std::min(since_command_, options_.extrapolation_horizon);
   since_command_ += time_step_;
   for (int i = 0; i < q_.size(); ++i) {
+    if (!motors_[i]) continue;
     const double target = q_ref_[i] + qd_ref_[i] * lead;
     double v = qd_ref_[i] + options_.position_gain * (target - q_[i]);
     v = std::max(-velocity_limit_[i], std::min(velocity_limit_[i], v));
@@ -87,6 +92,7 @@ void PdMotors::apply() {
 void PdMotors::readTorques() {
   uint64_t saturated = 0;
   for (int i = 0; i < tau_.size(); ++i) {
+    if (!motors_[i]) continue;  // welded: no servo, τ stays 0
     tau_[i] = motors_[i]->getAppliedImpulse(0) / time_step_;
     if (std::abs(tau_[i]) >= humanoid_->effortLimit(i) * (1.0 - 1e-6)) ++saturated;
   }

@@ -1,5 +1,7 @@
 #include "replan_bullet_sim/simulated_humanoid.h"
 
+#include <cmath>
+
 #include "replan_bullet_sim/bullet_conversions.h"
 
 namespace replan {
@@ -12,17 +14,35 @@ SimulatedHumanoid::~SimulatedHumanoid() {
   if (multibody_) world_->removeMultiBody(multibody_.get());
 }
 
-void SimulatedHumanoid::setState(const Eigen::Isometry3d& base, const Eigen::VectorXd& q) {
+int SimulatedHumanoid::numWelded() const {
+  int n = 0;
+  for (char w : welded_) n += w ? 1 : 0;
+  return n;
+}
+
+int SimulatedHumanoid::weldViolation(const Eigen::VectorXd& q, const Eigen::VectorXd* qd) const {
+  for (int i = 0; i < numJoints() && i < q.size(); ++i) {
+    if (!welded_[i]) continue;
+    if (!(std::abs(q[i] - weld_q_[i]) <= kWeldTolerance)) return i;
+    if (qd && i < qd->size() && !(std::abs((*qd)[i]) <= kWeldTolerance)) return i;
+  }
+  return -1;
+}
+
+bool SimulatedHumanoid::setState(const Eigen::Isometry3d& base, const Eigen::VectorXd& q) {
+  if (q.size() != numJoints() || weldViolation(q, nullptr) >= 0) return false;
   const int root = robot_->model.rootLink();
   // The multibody base frame is the root body's frame: root link pose composed with the link's place in its body.
   multibody_->setBaseWorldTransform(toBt(base * bindings_[root].body_to_link.inverse()));
   multibody_->setBaseVel(btVector3(0, 0, 0));
   multibody_->setBaseOmega(btVector3(0, 0, 0));
-  for (int i = 0; i < numJoints() && i < q.size(); ++i) {
+  for (int i = 0; i < numJoints(); ++i) {
+    if (joint_body_[i] < 0) continue;
     multibody_->setJointPos(joint_body_[i], q[i]);
     multibody_->setJointVel(joint_body_[i], 0.0);
   }
   updateKinematics();
+  return true;
 }
 
 void SimulatedHumanoid::updateKinematics() {
@@ -51,12 +71,12 @@ Eigen::Vector3d SimulatedHumanoid::baseLinearVelocity() const {
 
 void SimulatedHumanoid::jointPositions(Eigen::VectorXd* q) const {
   if (q->size() != numJoints()) q->resize(numJoints());
-  for (int i = 0; i < numJoints(); ++i) (*q)[i] = multibody_->getJointPos(joint_body_[i]);
+  for (int i = 0; i < numJoints(); ++i) (*q)[i] = welded_[i] ? weld_q_[i] : multibody_->getJointPos(joint_body_[i]);
 }
 
 void SimulatedHumanoid::jointVelocities(Eigen::VectorXd* qd) const {
   if (qd->size() != numJoints()) qd->resize(numJoints());
-  for (int i = 0; i < numJoints(); ++i) (*qd)[i] = multibody_->getJointVel(joint_body_[i]);
+  for (int i = 0; i < numJoints(); ++i) (*qd)[i] = welded_[i] ? 0.0 : multibody_->getJointVel(joint_body_[i]);
 }
 
 Eigen::Vector3d SimulatedHumanoid::centerOfMass() const {
@@ -73,6 +93,14 @@ int SimulatedHumanoid::colliderLink(const btCollisionObject* object) const {
   const btMultiBodyLinkCollider* collider = btMultiBodyLinkCollider::upcast(object);
   if (!collider || collider->m_multiBody != multibody_.get()) return -1;
   return body_head_link_[collider->m_link + 1];
+}
+
+int SimulatedHumanoid::colliderLink(const btCollisionObject* object, int child) const {
+  const btMultiBodyLinkCollider* collider = btMultiBodyLinkCollider::upcast(object);
+  if (!collider || collider->m_multiBody != multibody_.get()) return -1;
+  const std::vector<int>& links = shape_link_[collider->m_link + 1];
+  // Bullet names the compound's child of a contact point (m_index0/1); anything else falls back to the body.
+  return child >= 0 && child < static_cast<int>(links.size()) ? links[child] : body_head_link_[collider->m_link + 1];
 }
 
 }  // namespace sim

@@ -188,24 +188,21 @@ void SimulatedWorld::collectContacts() {
     const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
     const btCollisionObject* a = manifold->getBody0();
     const btCollisionObject* b = manifold->getBody1();
-    int link = humanoid_.colliderLink(a);
-    bool robot_is_a = true;
-    const btCollisionObject* other = b;
-    if (link < 0) {
-      link = humanoid_.colliderLink(b);
-      robot_is_a = false;
-      other = a;
-    }
-    if (link < 0) continue;
+    const bool robot_is_a = humanoid_.colliderLink(a) >= 0;
+    const btCollisionObject* robot = robot_is_a ? a : b;
+    const btCollisionObject* other = robot_is_a ? b : a;
+    if (humanoid_.colliderLink(robot) < 0) continue;
+    if (humanoid_.colliderLink(other) >= 0) continue;  // self-collision: not an obstacle contact
     const int other_index = other->getUserIndex();
     const int obstacle = other_index == kGroundUserIndex ? -1 : other_index;
-    if (humanoid_.colliderLink(other) >= 0) continue;  // self-collision: not an obstacle contact
-    const int body = humanoid_.binding(link).body;
+    const int body = humanoid_.binding(humanoid_.colliderLink(robot)).body;
     for (int p = 0; p < manifold->getNumContacts(); ++p) {
       const btManifoldPoint& pt = manifold->getContactPoint(p);
       // Bullet keeps points up to its breaking threshold; a point bears load when the solver applied an impulse,
       // and it touches when it is within the collision margins.
       if (pt.getDistance() > kTouchDistance && pt.m_appliedImpulse <= 0.0) continue;
+      // The compound's child that touched names the link (a body holds several links when joints are welded).
+      const int link = humanoid_.colliderLink(robot, robot_is_a ? pt.m_index0 : pt.m_index1);
       RobotContact c;
       c.link = link;
       c.obstacle = obstacle;

@@ -1,4 +1,5 @@
-// The multibody built from the URDF against replan_core's model: kinematics, mass, limits, and standing in physics.
+// The multibody built from the URDF against replan_core's model: kinematics, mass, limits, welds, contacts, and
+// standing in physics.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -18,103 +19,211 @@ std::shared_ptr<const Robot> loadShared(const std::string& name) {
   return robot;
 }
 
-Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937* rng) {
+// Uniform within the limits; a welded joint at its weld.
+Eigen::VectorXd randomConfiguration(const SimulatedHumanoid& humanoid, std::mt19937* rng) {
+  const RobotModel& model = humanoid.robot().model;
   Eigen::VectorXd q(model.numActuated());
   for (int i = 0; i < model.numActuated(); ++i) {
     const Joint& j = model.joints()[model.actuatedJoints()[i]];
-    q[i] = std::uniform_real_distribution<double>(j.lower, j.upper)(*rng);
+    q[i] = humanoid.isWelded(i) ? humanoid.weldedPosition(i)
+                                : std::uniform_real_distribution<double>(j.lower, j.upper)(*rng);
   }
   return q;
 }
 
-class HumanoidBuilderTest : public ::testing::TestWithParam<std::string> {};
+// A robot, with or without the upper body welded.
+class HumanoidBuilderTest : public ::testing::TestWithParam<std::tuple<std::string, bool>> {
+ protected:
+  void SetUp() override {
+    robot_ = loadShared(std::get<0>(GetParam()));
+    ASSERT_TRUE(robot_);
+    WorldOptions options;
+    options.humanoid.weld_upper_body = std::get<1>(GetParam());
+    std::string error;
+    ASSERT_EQ(world_.init(robot_, options, &error), WorldStatus::kOk) << error;
+  }
+  bool welding() const { return std::get<1>(GetParam()); }
+  std::shared_ptr<const Robot> robot_;
+  SimulatedWorld world_;
+};
 
 TEST_P(HumanoidBuilderTest, LinkPosesMatchTheModelKinematics) {
-  auto robot = loadShared(GetParam());
-  SimulatedWorld world;
-  std::string error;
-  ASSERT_EQ(world.init(robot, WorldOptions(), &error), WorldStatus::kOk) << error;
   std::mt19937 rng(7);
   for (int trial = 0; trial < 5; ++trial) {
-    const Eigen::VectorXd q = randomConfiguration(robot->model, &rng);
+    const Eigen::VectorXd q = randomConfiguration(world_.humanoid(), &rng);
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
     base.translation() = Eigen::Vector3d(0.3 * trial, -0.2, 1.0);
     base.linear() = Eigen::AngleAxisd(0.4 * trial, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-    world.humanoid().setState(base, q);
+    ASSERT_TRUE(world_.humanoid().setState(base, q));
     std::vector<Eigen::Isometry3d> expected;
-    robot->model.forwardKinematics(base, q, &expected);
+    robot_->model.forwardKinematics(base, q, &expected);
     for (size_t l = 0; l < expected.size(); ++l) {
-      const Eigen::Isometry3d got = world.humanoid().linkPose(static_cast<int>(l));
-      EXPECT_NEAR((got.translation() - expected[l].translation()).norm(), 0.0, 1e-9) << robot->model.links()[l].name;
-      EXPECT_NEAR((got.linear() - expected[l].linear()).norm(), 0.0, 1e-9) << robot->model.links()[l].name;
+      const Eigen::Isometry3d got = world_.humanoid().linkPose(static_cast<int>(l));
+      EXPECT_NEAR((got.translation() - expected[l].translation()).norm(), 0.0, 1e-9) << robot_->model.links()[l].name;
+      EXPECT_NEAR((got.linear() - expected[l].linear()).norm(), 0.0, 1e-9) << robot_->model.links()[l].name;
     }
     Eigen::VectorXd q_back;
-    world.humanoid().jointPositions(&q_back);
+    world_.humanoid().jointPositions(&q_back);
     EXPECT_NEAR((q_back - q).norm(), 0.0, 1e-12);
-    EXPECT_NEAR((world.humanoid().centerOfMass() - robot->model.centerOfMass(expected)).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((world_.humanoid().centerOfMass() - robot_->model.centerOfMass(expected)).norm(), 0.0, 1e-9);
   }
 }
 
-TEST_P(HumanoidBuilderTest, StandsOnTheFloorWithItsWeightOnTheSoles) {
-  auto robot = loadShared(GetParam());
-  SimulatedWorld world;
-  std::string error;
-  ASSERT_EQ(world.init(robot, WorldOptions(), &error), WorldStatus::kOk) << error;
+TEST_P(HumanoidBuilderTest, WeldsEveryJointButTheLegsAtTheConfigPosture) {
+  const SimulatedHumanoid& h = world_.humanoid();
+  const Eigen::VectorXd posture = robot_->composeConfiguration(Vector6d::Zero(), Vector6d::Zero());
+  std::vector<bool> leg(robot_->model.numActuated(), false);
+  for (const LegChain& chain : robot_->legs) {
+    for (int i : chain.qIndices()) leg[i] = true;
+  }
+  int movable = 0;
+  for (int i = 0; i < h.numJoints(); ++i) {
+    const std::string& name = robot_->model.joints()[robot_->model.actuatedJoints()[i]].name;
+    EXPECT_EQ(h.isWelded(i), welding() && !leg[i]) << name;
+    EXPECT_EQ(h.jointBody(i) < 0, h.isWelded(i)) << name;
+    if (h.isWelded(i)) {
+      EXPECT_EQ(h.weldedPosition(i), posture[i]) << name;
+    }
+    movable += h.isWelded(i) ? 0 : 1;
+  }
+  EXPECT_EQ(h.numWelded(), h.numJoints() - movable);
+  // One degree of freedom per movable joint besides the free flyer, and no servo on a welded joint.
+  EXPECT_EQ(h.multibody()->getNumDofs(), movable);
+  if (welding()) {
+    EXPECT_EQ(movable, 12);
+  }
+}
+
+TEST_P(HumanoidBuilderTest, RefusesStatesAndTargetsThatMoveAWeldedJoint) {
+  SimulatedHumanoid& h = world_.humanoid();
+  if (h.numWelded() == 0) GTEST_SKIP() << "nothing welded";
+  int w = 0;
+  while (!h.isWelded(w)) ++w;
   Eigen::Isometry3d base;
   Eigen::VectorXd q;
-  ASSERT_TRUE(standingPosture(*robot, Pose2D(0.5, -0.2, 0.3), &base, &q, &error)) << error;
-  world.humanoid().setState(base, q);
-  ASSERT_TRUE(world.motors().setTargets(q, Eigen::VectorXd::Zero(q.size())));
-  for (int i = 0; i < 3000; ++i) world.step();
-  const Eigen::Isometry3d end = world.humanoid().basePose();
+  std::string error;
+  ASSERT_TRUE(standingPosture(*robot_, Pose2D(), &base, &q, &error)) << error;
+  ASSERT_TRUE(h.setState(base, q));
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q.size());
+  Eigen::VectorXd off = q;
+  off[w] += 0.01;
+  EXPECT_EQ(h.weldViolation(off, nullptr), w);
+  Eigen::Isometry3d moved = base;
+  moved.translation().x() += 1.0;
+  EXPECT_FALSE(h.setState(moved, off));
+  EXPECT_NEAR((h.basePose().translation() - base.translation()).norm(), 0.0, 1e-12);  // unchanged
+  EXPECT_FALSE(world_.motors().setTargets(off, zero));
+  Eigen::VectorXd qd = zero;
+  qd[w] = 0.1;
+  EXPECT_FALSE(world_.motors().setTargets(q, qd));
+  EXPECT_EQ(world_.motors().targetPositions()[w], q[w]);
+  // Within the tolerance is at the weld (a value through a float32 field).
+  off[w] = q[w] + 0.1 * SimulatedHumanoid::kWeldTolerance;
+  EXPECT_TRUE(world_.motors().setTargets(off, zero));
+  EXPECT_TRUE(h.setState(moved, off));
+}
+
+TEST_P(HumanoidBuilderTest, StandsOnTheFloorWithItsWeightOnTheSoles) {
+  Eigen::Isometry3d base;
+  Eigen::VectorXd q;
+  std::string error;
+  ASSERT_TRUE(standingPosture(*robot_, Pose2D(0.5, -0.2, 0.3), &base, &q, &error)) << error;
+  ASSERT_TRUE(world_.humanoid().setState(base, q));
+  ASSERT_TRUE(world_.motors().setTargets(q, Eigen::VectorXd::Zero(q.size())));
+  for (int i = 0; i < 3000; ++i) world_.step();
+  const Eigen::Isometry3d end = world_.humanoid().basePose();
   EXPECT_NEAR((end.translation() - base.translation()).head<2>().norm(), 0.0, 0.005);
   EXPECT_NEAR(end.translation().z(), base.translation().z(), 0.01);
-  const FootForces& f = world.footForces();
-  const double weight = robot->model.totalMass() * 9.81;
+  const FootForces& f = world_.footForces();
+  const double weight = robot_->model.totalMass() * 9.81;
   EXPECT_NEAR(f.total(), weight, 0.02 * weight);
   EXPECT_NEAR(f.normal_force[0], f.normal_force[1], 0.2 * weight);
   // The measured ZMP lies between the soles, under the CoM (static: CoP = CoM projection).
-  const Eigen::Vector3d com = world.humanoid().centerOfMass();
+  const Eigen::Vector3d com = world_.humanoid().centerOfMass();
   EXPECT_NEAR((f.zmp - com).head<2>().norm(), 0.0, 0.01);
   EXPECT_NEAR(f.zmp.z(), 0.0, 0.002);
   for (int s = 0; s < 2; ++s) {
-    const Eigen::Isometry3d sole = world.humanoid().linkPose(world.soleLink(static_cast<Side>(s)));
+    const Eigen::Isometry3d sole = world_.humanoid().linkPose(world_.soleLink(static_cast<Side>(s)));
     EXPECT_NEAR(sole.translation().z(), 0.0, 0.003);
   }
 }
 
 TEST_P(HumanoidBuilderTest, MotorTorquesStayWithinTheEffortLimitsAndJointsWithinTheirLimits) {
   // JVRC-1's finger links weigh grams against 100 N·m motors: Bullet's limit constraint lets them pass their limits
-  // by up to 1.8 rad here (issue 14, item 5: the simulator on JVRC-1).
-  if (GetParam() == std::string("jvrc1")) GTEST_SKIP() << "finger joints pass their limits (issue 14, item 5)";
-  auto robot = loadShared(GetParam());
-  SimulatedWorld world;
-  std::string error;
-  ASSERT_EQ(world.init(robot, WorldOptions(), &error), WorldStatus::kOk) << error;
+  // by up to 1.8 rad here (issue 14, item 5: the simulator on JVRC-1). Welded, they have neither motor nor limit.
+  if (std::get<0>(GetParam()) == "jvrc1" && !welding()) GTEST_SKIP() << "finger joints pass their limits (issue 14)";
   Eigen::Isometry3d base;
   Eigen::VectorXd q;
-  ASSERT_TRUE(standingPosture(*robot, Pose2D(), &base, &q, &error)) << error;
+  std::string error;
+  ASSERT_TRUE(standingPosture(*robot_, Pose2D(), &base, &q, &error)) << error;
   base.translation().z() += 1.0;  // in the air: nothing but the motors and the limits act on the joints
-  world.humanoid().setState(base, q);
-  // Targets far beyond the upper limits: the PD saturates, the limit constraint holds.
+  ASSERT_TRUE(world_.humanoid().setState(base, q));
+  // Targets far beyond the upper limits: the PD saturates, the limit constraint holds. Welded joints stay welded.
+  const SimulatedHumanoid& h = world_.humanoid();
   Eigen::VectorXd target(q.size());
-  for (int i = 0; i < q.size(); ++i) target[i] = robot->model.joints()[robot->model.actuatedJoints()[i]].upper + 0.5;
-  ASSERT_TRUE(world.motors().setTargets(target, Eigen::VectorXd::Zero(q.size())));
+  for (int i = 0; i < q.size(); ++i)
+    target[i] = h.isWelded(i) ? q[i] : robot_->model.joints()[robot_->model.actuatedJoints()[i]].upper + 0.5;
+  ASSERT_TRUE(world_.motors().setTargets(target, Eigen::VectorXd::Zero(q.size())));
   Eigen::VectorXd qm;
   for (int step = 0; step < 300; ++step) {
-    world.step();
-    const Eigen::VectorXd& tau = world.motors().torques();
-    for (int i = 0; i < q.size(); ++i) ASSERT_LE(std::abs(tau[i]), world.humanoid().effortLimit(i) + 1e-9);
+    world_.step();
+    const Eigen::VectorXd& tau = world_.motors().torques();
+    for (int i = 0; i < q.size(); ++i) ASSERT_LE(std::abs(tau[i]), h.effortLimit(i) + 1e-9);
   }
-  EXPECT_GT(world.motors().saturations(), 0u);
-  world.humanoid().jointPositions(&qm);
+  EXPECT_GT(world_.motors().saturations(), 0u);
+  h.jointPositions(&qm);
   for (int i = 0; i < q.size(); ++i) {
-    const Joint& j = robot->model.joints()[robot->model.actuatedJoints()[i]];
+    const Joint& j = robot_->model.joints()[robot_->model.actuatedJoints()[i]];
     EXPECT_LE(qm[i], j.upper + 0.02) << j.name;
+    if (h.isWelded(i)) {
+      EXPECT_EQ(qm[i], q[i]) << j.name;
+    }
   }
-  EXPECT_FALSE(world.motors().setTargets(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3)));
+  EXPECT_FALSE(world_.motors().setTargets(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3)));
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, HumanoidBuilderTest, ::testing::Values("hrp2c", "mini_biped", "jvrc1"));
+// A box against the outside of the left hand: the contact names the hand's link, welded to the chest or not.
+TEST_P(HumanoidBuilderTest, ReportsAContactOnTheLinkItTouches) {
+  if (std::get<0>(GetParam()) != "hrp2c") GTEST_SKIP() << "the hand's geometry is hrp2c's";
+  const int hand = robot_->model.linkIndex("l_hand_link");
+  ASSERT_GE(hand, 0);
+  Eigen::Isometry3d base;
+  Eigen::VectorXd q;
+  std::string error;
+  ASSERT_TRUE(standingPosture(*robot_, Pose2D(), &base, &q, &error)) << error;
+  ASSERT_TRUE(world_.humanoid().setState(base, q));
+  ASSERT_TRUE(world_.motors().setTargets(q, Eigen::VectorXd::Zero(q.size())));
+  const CollisionGeometry& g = robot_->model.links()[hand].collisions.at(0);
+  ObstacleBody box;
+  box.id = "box";
+  box.size = Eigen::Vector3d(0.1, 0.1, 0.04);  // 4 cm along the hand: clear of the wrist
+  // Beside the hand's box along its y axis (out of the body), overlapping it by 1 cm.
+  box.pose = world_.humanoid().linkPose(hand) * g.origin;
+  box.pose.translation() += box.pose.linear().col(1) * (0.5 * g.size.y() + 0.5 * box.size.y() - 0.01);
+  ASSERT_EQ(world_.addObstacle(box, &error), 0) << error;
+  int on_hand = 0;
+  std::string elsewhere;
+  for (int i = 0; i < 20; ++i) {
+    world_.step();
+    for (const RobotContact& c : world_.contacts()) {
+      if (c.obstacle != 0) continue;
+      if (c.link == hand) {
+        ++on_hand;
+      } else {
+        elsewhere += " " + robot_->model.links()[c.link].name;
+      }
+    }
+  }
+  EXPECT_GT(on_hand, 0);
+  EXPECT_EQ(elsewhere, "");
+}
+
+std::string caseName(const ::testing::TestParamInfo<std::tuple<std::string, bool>>& info) {
+  return std::get<0>(info.param) + (std::get<1>(info.param) ? "_welded" : "_every_joint_free");
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, HumanoidBuilderTest,
+                         ::testing::Combine(::testing::Values("hrp2c", "mini_biped", "jvrc1"), ::testing::Bool()),
+                         caseName);
 
 }  // namespace

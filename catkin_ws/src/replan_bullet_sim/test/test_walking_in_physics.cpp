@@ -113,7 +113,7 @@ class WalkingInPhysics : public ::testing::Test {
       return robot_->composeConfiguration(l, r);
     };
     const LowerBodySample& s0 = sampleAt(first.start_index);
-    world_.humanoid().setState(s0.base, legs(s0));
+    EXPECT_TRUE(world_.humanoid().setState(s0.base, legs(s0)));
     FallDetector fall(FallOptions{0.6 * robot_->config.standing_waist_height, 0.6});
     ContactMonitor contacts(static_cast<int>(robot_->model.links().size()), world_.numObstacles());
     RunMonitor steps(Scenario(), world_, RunMonitorOptions());

@@ -36,7 +36,7 @@ struct StandingWorld {
     EXPECT_TRUE(robot) << error;
     EXPECT_EQ(world.init(robot, WorldOptions(), &error), WorldStatus::kOk) << error;
     EXPECT_TRUE(standingPosture(*robot, Pose2D(), &base, &q, &error)) << error;
-    world.humanoid().setState(base, q);
+    EXPECT_TRUE(world.humanoid().setState(base, q));
     world.motors().setTargets(q, Eigen::VectorXd::Zero(q.size()));
   }
 };

@@ -37,13 +37,14 @@ class PdMotors {
   PdMotors(const PdMotors&) = delete;
   PdMotors& operator=(const PdMotors&) = delete;
 
-  /// Creates one motor per actuated joint of `humanoid` in `world`; targets start at the current joint positions.
+  /// Creates one motor per actuated joint of `humanoid` that is not welded, in `world`; targets start at the current
+  /// joint positions.
   void configure(SimulatedHumanoid* humanoid, btMultiBodyDynamicsWorld* world, double time_step,
                  const ServoOptions& options);
   const ServoOptions& options() const { return options_; }
 
-  /// New targets; sizes must equal the number of actuated joints and values be finite (false otherwise).
-  /// Real-time safe.
+  /// New targets; sizes must equal the number of actuated joints, values be finite and welded joints be at their weld
+  /// with zero velocity (SimulatedHumanoid::weldViolation); false otherwise, the targets unchanged. Real-time safe.
   bool setTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
   const Eigen::VectorXd& targetPositions() const { return q_ref_; }
   const Eigen::VectorXd& targetVelocities() const { return qd_ref_; }
@@ -52,7 +53,7 @@ class PdMotors {
   void apply();
   /// Reads the torques the solver applied, after a physics step. Real-time safe.
   void readTorques();
-  /// Joint torques of the last step (N m), |τ| ≤ effort limit.
+  /// Joint torques of the last step (N m), |τ| ≤ effort limit; 0 for a welded joint (no servo holds it).
   const Eigen::VectorXd& torques() const { return tau_; }
   /// Physics steps × joints whose torque reached the effort limit.
   uint64_t saturations() const { return saturations_.load(std::memory_order_relaxed); }
@@ -63,7 +64,7 @@ class PdMotors {
   btMultiBodyDynamicsWorld* world_ = nullptr;
   double time_step_ = 0.001;
   ServoOptions options_;
-  std::vector<std::unique_ptr<JointVelocityConstraint>> motors_;
+  std::vector<std::unique_ptr<JointVelocityConstraint>> motors_;  ///< by q_index; nullptr for a welded joint
   Eigen::VectorXd q_ref_, qd_ref_, tau_, q_, qd_, velocity_limit_;
   double since_command_ = 0.0;
   std::atomic<uint64_t> saturations_{0};

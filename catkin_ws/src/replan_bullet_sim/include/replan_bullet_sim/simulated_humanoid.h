@@ -45,16 +45,26 @@ class SimulatedHumanoid {
   btMultiBody* multibody() { return multibody_.get(); }
   const btMultiBody* multibody() const { return multibody_.get(); }
   int numJoints() const { return static_cast<int>(joint_body_.size()); }
-  /// Multibody link index of actuated joint `q_index`.
+  /// Multibody link index of actuated joint `q_index`; -1 when the joint is welded.
   int jointBody(int q_index) const { return joint_body_[q_index]; }
+  /// Welded joints (HumanoidOptions::weld_upper_body) have no degree of freedom: they stay at weldedPosition().
+  bool isWelded(int q_index) const { return welded_[q_index] != 0; }
+  double weldedPosition(int q_index) const { return weld_q_[q_index]; }
+  int numWelded() const;
+  /// rad (m) and rad/s: how far a position or velocity of a welded joint may be from its weld to count as at it.
+  static constexpr double kWeldTolerance = 1e-6;
+  /// The first welded joint (q_index) that `q` puts off its weld, or whose velocity in `qd` (when given) is not
+  /// zero, beyond kWeldTolerance; -1 when none. Real-time safe.
+  int weldViolation(const Eigen::VectorXd& q, const Eigen::VectorXd* qd) const;
   double effortLimit(int q_index) const { return effort_[q_index]; }
   const LinkBinding& binding(int model_link) const { return bindings_[model_link]; }
   /// Multibody body (-1 base) → the model link that heads it (its parent joint is not fixed).
   int bodyHeadLink(int body) const { return body_head_link_[body + 1]; }
   int numBodies() const { return static_cast<int>(body_head_link_.size()); }
 
-  /// Puts the robot at `base` (pose of the model's root link) with joint positions `q`, all velocities zero.
-  void setState(const Eigen::Isometry3d& base, const Eigen::VectorXd& q);
+  /// Puts the robot at `base` (pose of the model's root link) with joint positions `q` (every actuated joint), all
+  /// velocities zero. False, and nothing changed, when `q` has the wrong size or moves a welded joint off its weld.
+  [[nodiscard]] bool setState(const Eigen::Isometry3d& base, const Eigen::VectorXd& q);
   /// Recomputes the cached link transforms; SimulatedWorld calls it after every step. Real-time safe.
   void updateKinematics();
 
@@ -65,7 +75,8 @@ class SimulatedHumanoid {
   /// Linear velocity of the root link origin and angular velocity, world frame.
   Eigen::Vector3d baseLinearVelocity() const;
   Eigen::Vector3d baseAngularVelocity() const;
-  /// Actuated joint positions / velocities in q_index order. Real-time safe when the output is sized.
+  /// Actuated joint positions / velocities in q_index order (welded joints: their weld, zero velocity). Real-time
+  /// safe when the output is sized.
   void jointPositions(Eigen::VectorXd* q) const;
   void jointVelocities(Eigen::VectorXd* qd) const;
   /// Whole-body centre of mass, world frame.
@@ -73,6 +84,9 @@ class SimulatedHumanoid {
 
   /// The model link heading the body of a collision object, or -1 if it is not part of the robot.
   int colliderLink(const btCollisionObject* object) const;
+  /// The model link a contact on child shape `child` of the object's compound is reported on: the nearest link at or
+  /// above the shape's link whose URDF parent joint is not fixed (welded links keep their own). -1 if not the robot.
+  int colliderLink(const btCollisionObject* object, int child) const;
 
  private:
   friend class HumanoidBuilder;
@@ -85,6 +99,9 @@ class SimulatedHumanoid {
   std::vector<LinkBinding> bindings_;         ///< by model link
   std::vector<int> joint_body_;               ///< by q_index
   std::vector<double> effort_;                ///< by q_index
+  std::vector<char> welded_;                  ///< by q_index
+  Eigen::VectorXd weld_q_;                    ///< by q_index: the weld of a welded joint, 0 otherwise
+  std::vector<std::vector<int>> shape_link_;  ///< by body + 1, by compound child: the link contacts name
   std::vector<int> body_head_link_;           ///< by body + 1
   std::vector<double> body_mass_;             ///< by body + 1
   std::vector<Eigen::Isometry3d> body_pose_;  ///< by body + 1, world, cached

@@ -23,7 +23,7 @@ struct WorldOptions {
   double time_step = 0.001;      ///< s
   double gravity = 9.81;         ///< m/s²
   double ground_friction = 1.0;  ///< combined with the links' friction by Bullet (product)
-  int solver_iterations = 30;    ///< enough for 30 servos, 30 limits and the foot contacts at 1 kHz
+  int solver_iterations = 30;    ///< enough for the servos, the limits and the foot contacts at 1 kHz
   HumanoidOptions humanoid;
   ServoOptions servo;
   /// Its own table's ranges, the humanoid's and the servos'.
@@ -46,8 +46,8 @@ struct ObstacleBody {
 
 /// One contact point of the robot from the last step.
 struct RobotContact {
-  int link = -1;                                       ///< model link heading the robot body in contact
-  int obstacle = -1;                                   ///< obstacle index, -1 for the ground
+  int link = -1;      ///< model link in contact (SimulatedHumanoid::colliderLink(object, child))
+  int obstacle = -1;  ///< obstacle index, -1 for the ground
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< world, on the robot
   double depth = 0.0;                                  ///< m, positive when penetrating
   double normal_force = 0.0;                           ///< N, from the solver's impulse

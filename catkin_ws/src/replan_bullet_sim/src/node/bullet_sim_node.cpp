@@ -273,8 +273,10 @@ bool BulletSimNode::buildWorld(std::string* error) {
   Eigen::Isometry3d base;
   Eigen::VectorXd q;
   if (!standingPosture(*robot_, scene_.start, &base, &q, error)) return false;
-  world_.humanoid().setState(base, q);
-  world_.motors().setTargets(q, Eigen::VectorXd::Zero(q.size()));
+  if (!world_.humanoid().setState(base, q) || !world_.motors().setTargets(q, Eigen::VectorXd::Zero(q.size()))) {
+    *error = "the standing posture moves a welded joint";  // the posture and the welds both come from the config
+    return false;
+  }
 
   const RobotModel& model = robot_->model;
   for (int i = 0; i < model.numActuated(); ++i) joint_index_[model.joints()[model.actuatedJoints()[i]].name] = i;
@@ -414,6 +416,17 @@ void BulletSimNode::onCommand(const replan_msgs::JointCommand::ConstPtr& msg) {
     ROS_WARN_THROTTLE(
         1.0, "bullet_sim: rejected a joint command (sizes, unknown joint, non-finite or old cycle); %lu so far",
         static_cast<unsigned long>(rejected_commands_));
+    return;
+  }
+  // A welded joint cannot follow: the whole command is refused rather than played without it.
+  if (const int w = world_.humanoid().weldViolation(q_, &qd_); w >= 0) {
+    ++rejected_commands_;
+    ROS_WARN_THROTTLE(1.0,
+                      "bullet_sim: rejected a joint command: joint '%s' is welded at %.6f rad (~humanoid/"
+                      "weld_upper_body), commanded %.6f rad, %.6f rad/s; %lu rejected so far",
+                      robot_->model.joints()[robot_->model.actuatedJoints()[w]].name.c_str(),
+                      world_.humanoid().weldedPosition(w), q_[w], qd_[w],
+                      static_cast<unsigned long>(rejected_commands_));
     return;
   }
   cmd_q_ = q_;
