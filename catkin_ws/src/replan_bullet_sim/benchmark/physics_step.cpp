@@ -83,10 +83,13 @@ int main(int argc, char** argv) {
         step_us.push_back(1e6 * (cpuNow() - t0));
       }
     }
+    // The final base position to the last bit: two builds that compute the same physics print the same digits.
+    const Eigen::Vector3d end = world.humanoid().basePose().translation();
     std::printf(
-        "%s{\"case\": \"%s\", \"steps\": %zu, \"cpu_us_per_step\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f}}",
+        "%s{\"case\": \"%s\", \"steps\": %zu, \"cpu_us_per_step\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f}, "
+        "\"final_base_position_m\": [%.17g, %.17g, %.17g]}",
         c ? ", " : "", c == 0 ? "standing" : "walking", step_us.size(), percentileOf(step_us, 0.5),
-        percentileOf(step_us, 0.99), *std::max_element(step_us.begin(), step_us.end()));
+        percentileOf(step_us, 0.99), *std::max_element(step_us.begin(), step_us.end()), end.x(), end.y(), end.z());
   }
   std::printf("]}\n");
   return 0;
