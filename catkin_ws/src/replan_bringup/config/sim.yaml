@@ -9,6 +9,7 @@ humanoid:
   friction: 1.0               # of the robot's links; Bullet multiplies the two
   collision_margin: 0.001     # m, [0, 0.05]
   self_collision: false       # link-vs-link collisions (parent/child pairs never collide)
+  weld_upper_body: true       # the non-leg joints welded at the config posture (false: a servo each, commands move them)
 servo:
   position_gain: 100.0        # 1/s, position loop of the joint servos (velocity loop implicit, effort-limited)
   max_velocity_scale: 1.0     # velocity command clamp, x URDF velocity limit (0 = none)
