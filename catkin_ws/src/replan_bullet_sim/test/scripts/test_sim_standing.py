@@ -1,19 +1,25 @@
 #!/usr/bin/python3
 """The simulator alone: the robot stands on its weight, the scripted box moves on the motion-capture flow, the
-depth camera sees the obstacles, tf has map -> odom -> base_link."""
+depth camera sees the obstacles, tf has map -> odom -> base_link; a command that moves a welded joint is refused."""
 import math
 import unittest
 
 import rospy
 import rostest
 import tf2_ros
-from replan_msgs.msg import MeasuredState, Obstacles3D
-from sensor_msgs.msg import PointCloud2
+from replan_msgs.msg import JointCommand, MeasuredState, Obstacles3D
+from sensor_msgs.msg import JointState, PointCloud2
+
+WELDED = "l_elbow"  # hrp2c's upper body is welded at the config's posture (~humanoid/weld_upper_body, default on)
+MOVED = "l_knee"
 
 
 class SimStanding(unittest.TestCase):
-    def test_flows(self):
+    @classmethod
+    def setUpClass(cls):
         rospy.init_node("test_sim_standing")
+
+    def test_flows(self):
         state = rospy.wait_for_message("/replan/measured_state", MeasuredState, timeout=20)
         total = state.left_normal_force + state.right_normal_force
         self.assertAlmostEqual(total, 57.8 * 9.81, delta=0.05 * 57.8 * 9.81)
@@ -34,6 +40,31 @@ class SimStanding(unittest.TestCase):
         t = buf.lookup_transform("map", "base_link", rospy.Time(0), rospy.Duration(10.0))
         self.assertAlmostEqual(t.transform.translation.z, 0.70, delta=0.02)
         self.assertTrue(math.isfinite(t.transform.rotation.w))
+
+    def test_welded_joint_commands(self):
+        # After test_flows (alphabetical order): the knee target moves 0.03 rad, first with the elbow off its weld.
+        start = rospy.wait_for_message("/joint_states", JointState, timeout=20)
+        q = dict(zip(start.name, start.position))
+        pub = rospy.Publisher("/replan/joint_command", JointCommand, queue_size=10, latch=True)
+        rospy.sleep(1.0)  # the simulator subscribes
+
+        def send(cycle, elbow_offset):
+            cmd = JointCommand()
+            cmd.header.stamp = rospy.Time.now()
+            cmd.cycle = cycle
+            cmd.name = list(start.name)
+            cmd.position = [q[n] + (0.03 if n == MOVED else elbow_offset if n == WELDED else 0.0) for n in cmd.name]
+            cmd.velocity = [0.0] * len(cmd.name)
+            pub.publish(cmd)
+            rospy.sleep(1.0)
+            return dict(zip(cmd.name, rospy.wait_for_message("/joint_states", JointState, timeout=10).position))
+
+        refused = send(1, 0.1)
+        self.assertAlmostEqual(refused[MOVED], q[MOVED], delta=0.005, msg="a command moving a welded joint was played")
+        self.assertEqual(refused[WELDED], q[WELDED])
+        accepted = send(2, 0.0)
+        self.assertAlmostEqual(accepted[MOVED], q[MOVED] + 0.03, delta=0.005)
+        self.assertEqual(accepted[WELDED], q[WELDED])
 
 
 if __name__ == "__main__":
