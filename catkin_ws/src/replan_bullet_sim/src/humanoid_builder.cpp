@@ -206,7 +206,10 @@ BuildStatus HumanoidBuilder::build(std::shared_ptr<const Robot> robot, const Hum
   }
   if (!setUpLinks(&b, error)) return BuildStatus::kInvalidModel;
   world->addMultiBody(b.mb.get());
-  if (const BuildStatus s = addColliders(&b, world, error); s != BuildStatus::kOk) return s;
+  if (const BuildStatus s = addColliders(&b, world, error); s != BuildStatus::kOk) {
+    world->removeMultiBody(b.mb.get());  // the colliders added so far go with `out`
+    return s;
+  }
   addLimits(&b, world);
   out->multibody_ = std::move(b.mb);
   out->body_pose_.assign(b.bodies.size(), Eigen::Isometry3d::Identity());
