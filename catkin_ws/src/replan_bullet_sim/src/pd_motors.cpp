@@ -1,5 +1,6 @@
 #include "replan_bullet_sim/pd_motors.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace replan {
@@ -67,12 +68,13 @@ void PdMotors::configure(SimulatedHumanoid* humanoid, btMultiBodyDynamicsWorld* 
   saturations_.store(0, std::memory_order_relaxed);
 }
 
-bool PdMotors::setTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+bool PdMotors::setTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double age) {
   if (q.size() != q_ref_.size() || qd.size() != q_ref_.size() || !q.allFinite() || !qd.allFinite()) return false;
   if (humanoid_->weldViolation(q, &qd) >= 0) return false;
+  if (!std::isfinite(age)) return false;
   q_ref_ = q;
   qd_ref_ = qd;
-  since_command_ = 0.0;
+  since_command_ = std::max(0.0, age);
   return true;
 }
 

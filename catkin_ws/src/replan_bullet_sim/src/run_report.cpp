@@ -72,6 +72,8 @@ std::string toJson(const RunResult& r) {
   for (size_t i = 0; i < r.floor_zone_log.size(); ++i) j << (i ? ", " : "") << jsonString(r.floor_zone_log[i]);
   j << "], \"sim_lag_ms\": {\"p99\": " << number(r.sim_lag_p99_ms) << ", \"max\": " << number(r.sim_lag_max_ms)
     << "}, \"sim_behind_real_time_s\": " << number(r.sim_behind_real_time_s)
+    << ", \"command_age_ms\": {\"p99\": " << number(r.command_age_p99_ms)
+    << ", \"max\": " << number(r.command_age_max_ms) << "}, \"servo_saturations\": " << r.servo_saturations
     << ", \"cpu\": " << (r.cpu_budget_json.empty() ? "null" : r.cpu_budget_json) << "}\n";
   return j.str();
 }

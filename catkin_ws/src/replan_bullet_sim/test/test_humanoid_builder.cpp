@@ -2,6 +2,7 @@
 // standing in physics.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "replan_bullet_sim/simulated_world.h"
@@ -146,6 +147,48 @@ TEST_P(HumanoidBuilderTest, StandsOnTheFloorWithItsWeightOnTheSoles) {
     const Eigen::Isometry3d sole = world_.humanoid().linkPose(world_.soleLink(static_cast<Side>(s)));
     EXPECT_NEAR(sole.translation().z(), 0.0, 0.003);
   }
+}
+
+// A command taken `age` after the instant it is stamped for starts that far along its feed-forward velocity: the
+// servos then move exactly as for the command of that later instant taken on time, so delivery delay on the wall
+// clock does not become a jump of the target.
+TEST_P(HumanoidBuilderTest, ALateCommandStartsAlongItsVelocityAsIfTakenOnTime) {
+  Eigen::Isometry3d base;
+  Eigen::VectorXd q;
+  std::string error;
+  ASSERT_TRUE(standingPosture(*robot_, Pose2D(), &base, &q, &error)) << error;
+  Eigen::VectorXd qd = Eigen::VectorXd::Zero(q.size());
+  for (int i = 0; i < q.size(); ++i)
+    if (!world_.humanoid().isWelded(i)) qd[i] = 0.2 * ((i % 3) - 1.0);  // rad/s, a slow bend of every leg joint
+  const double age = 0.003;
+  SimulatedWorld on_time;
+  WorldOptions options;
+  options.humanoid.weld_upper_body = welding();
+  ASSERT_EQ(on_time.init(robot_, options, &error), WorldStatus::kOk) << error;
+  Eigen::VectorXd q_now = q + age * qd;
+  for (int i = 0; i < q.size(); ++i)
+    if (world_.humanoid().isWelded(i)) q_now[i] = q[i];
+  for (SimulatedWorld* w : {&world_, &on_time}) ASSERT_TRUE(w->humanoid().setState(base, q));
+  ASSERT_TRUE(world_.motors().setTargets(q, qd, age));
+  ASSERT_TRUE(on_time.motors().setTargets(q_now, qd, 0.0));
+  for (int i = 0; i < 5; ++i) {
+    world_.step();
+    on_time.step();
+  }
+  Eigen::VectorXd late_q, on_time_q;
+  world_.humanoid().jointPositions(&late_q);
+  on_time.humanoid().jointPositions(&on_time_q);
+  EXPECT_LT((late_q - on_time_q).cwiseAbs().maxCoeff(), 1e-5);  // rad: the solver's rounding, not the lag below
+  // The same command taken with no age lags behind by the velocity times the age.
+  SimulatedWorld no_age;
+  ASSERT_EQ(no_age.init(robot_, options, &error), WorldStatus::kOk) << error;
+  ASSERT_TRUE(no_age.humanoid().setState(base, q));
+  ASSERT_TRUE(no_age.motors().setTargets(q, qd, 0.0));
+  for (int i = 0; i < 5; ++i) no_age.step();
+  Eigen::VectorXd no_age_q;
+  no_age.humanoid().jointPositions(&no_age_q);
+  EXPECT_GT((no_age_q - on_time_q).cwiseAbs().maxCoeff(), 0.2 * age * qd.cwiseAbs().maxCoeff());
+  EXPECT_FALSE(world_.motors().setTargets(q, qd, std::nan("")));
 }
 
 TEST_P(HumanoidBuilderTest, MotorTorquesStayWithinTheEffortLimitsAndJointsWithinTheirLimits) {

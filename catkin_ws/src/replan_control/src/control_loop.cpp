@@ -152,6 +152,7 @@ void ControlLoop::threadMain() {
       woke = clock_->nowNs();
     }
     if (quit_.load(std::memory_order_relaxed)) break;
+    deadline_ns_ = deadline;
     step();
     const int64_t done = clock_->nowNs();
     // A late cycle is never skipped: the next deadlines stay on the grid and the loop catches up.
@@ -162,6 +163,7 @@ void ControlLoop::threadMain() {
 
 void ControlLoop::compose(const ControlSample& sample, int64_t cycle) {
   command_.cycle = cycle;
+  command_.deadline_ns = deadline_ns_ >= 0 ? deadline_ns_ : clock_->nowNs();
   const int n = command_.num_joints;
   for (int i = 0; i < n; ++i) {
     command_.position[static_cast<size_t>(i)] = posture_template_[static_cast<size_t>(i)];

@@ -51,6 +51,12 @@ class ControllerNodeTest(unittest.TestCase):
         m.wait(lambda: len(m.arrival) > 50, 5.0, "started commands")
         self.assertEqual(m.arrival[0], 0)
         self.assertEqual(m.arrival[:50], list(range(50)))
+        # Each command is stamped with its cycle's deadline, not with the instant the publisher thread sent it: the
+        # stamps lie on the 5 ms grid (the simulator extrapolates a late command over its age).
+        with m.lock:
+            stamps = [m.commands[k].header.stamp.to_sec() for k in range(50)]
+        off_grid = max(abs(s - stamps[0] - 0.005 * k) for k, s in enumerate(stamps))
+        self.assertLess(off_grid, 20e-6)
 
     def test_2_empty_buffer_holds_and_counts_underruns(self):
         m = self.monitor

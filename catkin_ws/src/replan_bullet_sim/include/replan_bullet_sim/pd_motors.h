@@ -44,8 +44,10 @@ class PdMotors {
   const ServoOptions& options() const { return options_; }
 
   /// New targets; sizes must equal the number of actuated joints, values be finite and welded joints be at their weld
-  /// with zero velocity (SimulatedHumanoid::weldViolation); false otherwise, the targets unchanged. Real-time safe.
-  bool setTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  /// with zero velocity (SimulatedHumanoid::weldViolation); false otherwise, the targets unchanged. `age` (s, >= 0) is
+  /// how long ago the command was meant to act (its stamp): the target starts that far along its feed-forward
+  /// velocity, so that a command's delivery delay does not become a jump of the target. Real-time safe.
+  bool setTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double age = 0.0);
   const Eigen::VectorXd& targetPositions() const { return q_ref_; }
   const Eigen::VectorXd& targetVelocities() const { return qd_ref_; }
 

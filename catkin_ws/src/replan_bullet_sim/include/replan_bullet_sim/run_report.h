@@ -58,6 +58,12 @@ struct RunResult {
   /// lagging the controller. 0 when unpaced.
   double sim_lag_p99_ms = 0.0, sim_lag_max_ms = 0.0;
   double sim_behind_real_time_s = 0.0;
+  /// How old the controller's commands were when the physics took them (ms since the instant each is stamped for):
+  /// transport and scheduling delay; the servos extrapolate over it up to ServoOptions::extrapolation_horizon.
+  double command_age_p99_ms = 0.0, command_age_max_ms = 0.0;
+  /// Physics steps x joints whose servo torque reached the URDF effort limit (PdMotors::saturations): a walk that
+  /// tracks its plan keeps this near 0; jumps of the targets or a robot fighting an obstacle raise it.
+  uint64_t servo_saturations = 0;
   bool sim_realtime_scheduling = false;  ///< the physics thread ran SCHED_FIFO (wall clock, when granted)
   /// The nodes' CPU time from the start signal to the end of the run (CpuBudget::toJson), "" when not measured.
   std::string cpu_budget_json;

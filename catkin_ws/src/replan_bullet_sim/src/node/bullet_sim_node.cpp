@@ -149,6 +149,7 @@ class BulletSimNode {
   double lockstep_startup_timeout_ = 30.0;  // wall s for a connected controller's first command
   double lockstep_speed_ = 1.0;             // at most this times real time; 0 = as fast as the controller answers
   int realtime_priority_ = 70;              // SCHED_FIFO for the physics thread on the wall clock
+  LagStatistics command_age_;               // accepted commands: physics time of arrival - stamp
   RealtimeSetup realtime_;
   bool wait_for_start_ = true;
   bool publish_goal_ = true;
@@ -433,7 +434,11 @@ void BulletSimNode::onCommand(const replan_msgs::JointCommand::ConstPtr& msg) {
   cmd_qd_ = qd_;
   last_cycle_ = msg->cycle;
   link_->accepted(msg->header.stamp);
-  world_.motors().setTargets(cmd_q_, cmd_qd_);
+  // On the wall clock a command reaches the physics some time after the instant it is stamped for (transport, and
+  // the step at which the callbacks run); the servo target is extrapolated over that age. Lockstep: age 0.
+  const double age = (stamp() - msg->header.stamp).toSec();
+  command_age_.record(static_cast<int64_t>(std::max(0.0, age) * 1e9));
+  world_.motors().setTargets(cmd_q_, cmd_qd_, lockstep_ ? 0.0 : age);
   if (start_time_ < 0.0 && !wait_for_start_) {
     start_time_ = world_.time();
     openCpuWindow();
@@ -714,6 +719,9 @@ void BulletSimNode::finish(const std::string& reason) {
   r.sim_lag_p99_ms = pacer_->lag().percentileMs(0.99);
   r.sim_lag_max_ms = pacer_->lag().maxMs();
   r.sim_behind_real_time_s = pacer_->behindRealTime();
+  r.command_age_p99_ms = command_age_.percentileMs(0.99);
+  r.command_age_max_ms = command_age_.maxMs();
+  r.servo_saturations = world_.motors().saturations();
   r.sim_realtime_scheduling = realtime_.realtime_scheduling;
   r.cpu_budget_json = closeCpuWindow();
   ROS_INFO(
@@ -762,9 +770,13 @@ void BulletSimNode::run() {
   std::string end_reason = "shutdown";
   while (ros::ok()) {
     const int64_t k = world_.steps();
+    // Lockstep serves the callbacks at the control boundaries, where it waits for the cycle's command; on the wall
+    // clock every physics step does, so that a command acts within one step of its arrival, not of the next boundary.
     if (k % control_steps_ == 0) {
       ros::spinOnce();
       awaitCommand();
+    } else if (!lockstep_) {
+      ros::spinOnce();
     }
     const double rt = runTime();
     moveObstacles(rt);

@@ -152,6 +152,7 @@ class ControlLoop {
   bool has_measured_ = false;
   ControlSample hold_;
   int64_t k_ = 0;
+  int64_t deadline_ns_ = -1;  ///< the deadline of the cycle the thread runs; -1: step() driven by a test, now
   int64_t play_end_ = 0;
   ControlMode mode_ = ControlMode::kIdle;
   bool stopping_ = false;

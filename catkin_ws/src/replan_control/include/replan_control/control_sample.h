@@ -48,6 +48,8 @@ inline int largestJointGap(const ControlSample& a, const ControlSample& b, doubl
 /// q = [x, q_lower, q_upper] of one cycle, for every actuated joint in RobotModel order.
 struct JointCommandData {
   int64_t cycle = -1;  ///< k; -1 before the start signal
+  /// ns on the loop's clock (CycleClock): the cycle's deadline, the instant the command is meant to act at
+  int64_t deadline_ns = 0;
   int num_joints = 0;
   std::array<double, kMaxJoints> position{};
   std::array<double, kMaxJoints> velocity{};

@@ -3,6 +3,7 @@
 #include <replan_msgs/JointCommand.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 
@@ -85,7 +86,9 @@ void TopicRobotInterface::publisherMain() {
     if (sem_timedwait(&available_, &deadline) != 0) continue;
     while (commands_.pop(&command)) {
       toMessage(command, &msg);
-      msg.header.stamp = ros::Time::now();
+      // The deadline on the loop's clock, as ROS time: now, less the time that passed since it on that clock.
+      const int64_t since_deadline = std::max<int64_t>(0, clock_.load()->nowNs() - command.deadline_ns);
+      msg.header.stamp = ros::Time::now() - ros::Duration().fromNSec(since_deadline);
       publisher_.publish(msg);
       published_.fetch_add(1, std::memory_order_relaxed);
     }

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "replan_control/cycle_clock.h"
 #include "replan_control/robot_interface.h"
 #include "replan_control/spsc_ring.h"
 
@@ -32,6 +33,11 @@ class TopicRobotInterface : public RobotInterface {
   /// Real-time safe: the newest measured state received since the last call.
   bool readMeasured(MeasuredStateData* measured) override;
 
+  /// The loop's clock (default CLOCK_MONOTONIC), which JointCommandData::deadline_ns is on: each command is stamped
+  /// with its cycle's deadline in ROS time, not with the instant the publisher thread sends it, so that the robot
+  /// side can tell how old a command is. Call before the loop starts; `clock` must outlive the interface.
+  void setClock(CycleClock* clock) { clock_.store(clock ? clock : &monotonic_clock_); }
+
   /// Waits (wall time, not real-time safe) until a subscriber is connected to the command topic or `timeout_s`
   /// passes, or ROS shuts down. True when connected.
   bool waitForSubscriber(double timeout_s) const;
@@ -48,6 +54,8 @@ class TopicRobotInterface : public RobotInterface {
   ros::Subscriber subscriber_;
   std::vector<std::string> joint_names_;
   std::string frame_id_;
+  MonotonicCycleClock monotonic_clock_;
+  std::atomic<CycleClock*> clock_{&monotonic_clock_};
   SpscRing<JointCommandData, 128> commands_;
   SpscRing<MeasuredStateData, 8> measured_;
   sem_t available_;
