@@ -22,6 +22,13 @@ std::string number(double v) {
 
 }  // namespace
 
+std::string warningJson(const std::vector<double>& warnings_s) {
+  if (warnings_s.empty()) return "{\"min\": null, \"p50\": null, \"max\": null}";
+  return "{\"min\": " + number(*std::min_element(warnings_s.begin(), warnings_s.end())) +
+         ", \"p50\": " + number(percentile(warnings_s, 0.5)) +
+         ", \"max\": " + number(*std::max_element(warnings_s.begin(), warnings_s.end())) + "}";
+}
+
 double percentile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -68,7 +75,8 @@ std::string toJson(const RunResult& r) {
     << ", \"goal_latency_samples\": " << r.goal_latencies_ms.size()
     << ", \"committed_steps_saved\": " << r.committed_steps_saved
     << ", \"committed_steps_lost\": " << r.committed_steps_lost << ", \"escape_steps\": " << r.escape_steps
-    << ", \"floor_zone_log\": [";
+    << ", \"warning_time_s\": " << warningJson(r.warning_times_s)
+    << ", \"warning_time_samples\": " << r.warning_times_s.size() << ", \"floor_zone_log\": [";
   for (size_t i = 0; i < r.floor_zone_log.size(); ++i) j << (i ? ", " : "") << jsonString(r.floor_zone_log[i]);
   j << "], \"sim_lag_ms\": {\"p99\": " << number(r.sim_lag_p99_ms) << ", \"max\": " << number(r.sim_lag_max_ms)
     << "}, \"sim_behind_real_time_s\": " << number(r.sim_behind_real_time_s)

@@ -211,6 +211,15 @@ TEST(RunReport, JsonHasTheDesignFields) {
   EXPECT_DOUBLE_EQ(g["goal_latency_ms"]["p50"].as<double>(), 40.0);
   EXPECT_DOUBLE_EQ(g["goal_latency_ms"]["max"].as<double>(), 250.0);
   EXPECT_DOUBLE_EQ(g["replan_latency_ms"]["max"].as<double>(), 100.0);
+  // No reaction had a warning time: nulls, not a figure; then the smallest, the median and the largest.
+  EXPECT_EQ(j["warning_time_samples"].as<int>(), 0);
+  EXPECT_TRUE(j["warning_time_s"]["min"].IsNull());
+  r.warning_times_s = {1.2, 0.35, 2.0};
+  const YAML::Node w = YAML::Load(toJson(r));
+  EXPECT_EQ(w["warning_time_samples"].as<int>(), 3);
+  EXPECT_DOUBLE_EQ(w["warning_time_s"]["min"].as<double>(), 0.35);
+  EXPECT_DOUBLE_EQ(w["warning_time_s"]["p50"].as<double>(), 1.2);
+  EXPECT_DOUBLE_EQ(w["warning_time_s"]["max"].as<double>(), 2.0);
   EXPECT_EQ(j["controller"]["cycles"].as<int>(), 6300);
   for (const char* key : {"p50", "p99", "p999", "max"}) EXPECT_TRUE(j["controller"]["lateness_us"][key].IsDefined());
   EXPECT_TRUE(j["controller"]["late_cycles_over_2_5ms"].IsDefined());

@@ -27,3 +27,5 @@ uint32 preemptions             # optional searches ended early: an obstacle upda
 uint32 committed_saved         # committed steps that became invalid and were changed in time (stop or new way)
 uint32 committed_lost          # committed steps that became invalid and could not be changed: the robot takes them
 uint32 escapes                 # escape steps: no first step left the stance at rest, one step checked on its real motion
+float64 warning_time_s         # last reaction's warning: first update that found its collision -> the collision's time
+uint32 warning_time_samples    # reactions with a warning time (one per collision answered); counts warning_time_s

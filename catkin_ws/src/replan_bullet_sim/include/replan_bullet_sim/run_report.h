@@ -36,6 +36,9 @@ struct RunResult {
   uint64_t trajectories_rejected = 0;
   /// Obstacle, point-cloud and floor-zone update received -> trajectory published: replan_latency_ms.
   std::vector<double> replan_latencies_ms;
+  /// s, per reaction to a collision (a step found invalid, predicted or in the map): from the first update that found
+  /// it to the collision's time (replan_core/replanner/collision_warnings.h): warning_time_s.
+  std::vector<double> warning_times_s;
   ControllerSummary controller;
   double final_xy_error = 0.0, final_yaw_error = 0.0;
   // Extras (docs/DESIGN.md, "Result files", allows them).
@@ -67,6 +70,8 @@ struct RunResult {
 double percentile(std::vector<double> values, double q);
 LatencySummary summarize(const std::vector<double>& values);
 
+/// warning_time_s of the run result: min, p50 and max (s); nulls without a sample.
+std::string warningJson(const std::vector<double>& warnings_s);
 /// The JSON document, fields named exactly as in docs/DESIGN.md.
 std::string toJson(const RunResult& r);
 /// Writes toJson(r) to `path`; false with the reason.

@@ -174,6 +174,7 @@ class BulletSimNode {
 
   RunResult status_;  // the fields read from the planner, server and controller
   uint32_t last_plan_id_ = 0;
+  uint32_t last_warning_time_samples_ = 0;  // of the last planner status
 
   ros::Subscriber command_sub_, start_sub_, planner_sub_, server_sub_, controller_sub_, override_sub_;
   ros::Publisher zones_pub_, joint_state_pub_, measured_pub_, contacts_pub_, mocap_pub_, goal_pub_, markers_pub_,
@@ -448,6 +449,11 @@ void BulletSimNode::onPlanner(const replan_msgs::PlannerStatus::ConstPtr& msg) {
         status_.goal_latencies_ms.push_back(msg->replan_latency_ms);
     }
     last_plan_id_ = msg->plan_id;
+  }
+  // A warning-time sample per reaction that has one: the count says when the status carries a new one.
+  if (msg->warning_time_samples > last_warning_time_samples_ && std::isfinite(msg->warning_time_s)) {
+    status_.warning_times_s.push_back(msg->warning_time_s);
+    last_warning_time_samples_ = msg->warning_time_samples;
   }
   status_.replans = msg->replans;
   status_.committed_steps_saved = msg->committed_saved;

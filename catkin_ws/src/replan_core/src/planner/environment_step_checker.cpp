@@ -48,7 +48,7 @@ void EnvironmentStepChecker::setMovingObstacles(std::shared_ptr<const MovingObst
 }
 
 bool EnvironmentStepChecker::meetsMovingObstacle(const Footstep& support, int previous_action, int action,
-                                                 double lift_off) const {
+                                                 double lift_off, double* after) const {
   const bool timed = std::isfinite(lift_off);
   const double from = timed ? lift_off : moving_from_, to = timed ? lift_off + step_time_ : moving_to_;
   // Quick rejection: no obstacle's box over the whole window comes within the step's reach.
@@ -63,28 +63,34 @@ bool EnvironmentStepChecker::meetsMovingObstacle(const Footstep& support, int pr
   // Each piece over its own instants when the step is timed, over the whole window otherwise.
   class MovingTest : public PieceTest {
    public:
-    MovingTest(const MovingObstacles& moving, double lift_off, double from, double to)
-        : moving_(moving), lift_off_(lift_off), from_(from), to_(to) {}
+    MovingTest(const MovingObstacles& moving, double lift_off, double from, double to, double* after)
+        : moving_(moving), lift_off_(lift_off), from_(from), to_(to), after_(after) {}
     bool touches(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents, double t_begin,
                  double t_end) const override {
       const bool timed = std::isfinite(lift_off_);
-      return moving_.boxMayTouch(pose, half_extents, timed ? lift_off_ + t_begin : from_,
-                                 timed ? lift_off_ + t_end : to_);
+      const bool hit =
+          moving_.boxMayTouch(pose, half_extents, timed ? lift_off_ + t_begin : from_, timed ? lift_off_ + t_end : to_);
+      if (hit && after_) *after_ = t_begin;  // the search stops at this piece
+      return hit;
     }
 
    private:
     const MovingObstacles& moving_;
     double lift_off_, from_, to_;
+    double* after_;
   };
   return checker_.anyStepPiece(support.pose, support.side, previous_action, action,
-                               MovingTest(*moving_, lift_off, from, to));
+                               MovingTest(*moving_, lift_off, from, to, after));
 }
 
 StepValidity EnvironmentStepChecker::withMoving(StepValidity v, const Footstep& support, int previous_action,
                                                 int action, double lift_off) const {
   if (!v.valid() || !moving_ || moving_->empty()) return v;
-  if (meetsMovingObstacle(support, previous_action, action, lift_off)) return {StepStatus::kMovingObstacle, -1};
-  return v;
+  double after = std::numeric_limits<double>::quiet_NaN();
+  if (!meetsMovingObstacle(support, previous_action, action, lift_off, &after)) return v;
+  StepValidity moving{StepStatus::kMovingObstacle, -1};
+  if (std::isfinite(lift_off)) moving.collision_after_s = after;
+  return moving;
 }
 
 StepValidity EnvironmentStepChecker::checkStep(const Footstep& support, int previous_action, int action) const {

@@ -258,7 +258,7 @@ PlanRequest Replanner::requestFrom(const Stance& s, bool fixed_swing) const {
   return r;
 }
 
-int Replanner::firstInvalid(int first, StepStatus* status, int end) const {
+int Replanner::firstInvalid(int first, StepValidity* validity, int end) const {
   const int n = end < 0 ? plannedStepCount() : std::min(end, plannedStepCount());
   if (first >= n) return -1;
   Stance s = stanceBefore(first);
@@ -273,12 +273,29 @@ int Replanner::firstInvalid(int first, StepStatus* status, int end) const {
                                ? checker_->checkStepAt(support, previous, p.action, cycle_clock_(liftOffCycle(j)))
                                : checker_->checkStep(support, previous, p.action);
     if (!v.valid()) {
-      if (status) *status = v.status;
+      if (validity) *validity = v;
       return j;
     }
     s.land(p);
   }
   return -1;
+}
+
+void Replanner::noteCollision(int j, const StepValidity& v, int64_t k_now) {
+  const double dt = generator_->parameters().dt;
+  const int64_t after = std::isfinite(v.collision_after_s) ? std::lround(v.collision_after_s / dt) : 0;
+  warnings_.found(plannedStep(j).foot, k_now, liftOffCycle(j) + after);
+}
+
+void Replanner::noteAnswer(const Footstep& landing, ReplanOutcome* out) {
+  if (!out->emitted) return;
+  const std::optional<int64_t> cycles = warnings_.answered(landing);
+  if (!cycles) return;
+  out->warning_time_s = static_cast<double>(*cycles) * generator_->parameters().dt;
+  ++warning_time_samples_;
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(2) << " (warning " << out->warning_time_s << " s)";
+  out->reason += os.str();
 }
 
 int64_t Replanner::liftOffCycle(int j) const {
@@ -618,18 +635,25 @@ void Replanner::updateWalk(int64_t k_now, double t0, const std::string& trigger,
     }
     return;
   }
+  warnings_.forgetBefore(k_now);
   if (reactInsideCommitHorizon(k_now, t0, trigger, out)) return;
   const std::string lost = out->committed_lost ? out->message : "";  // said first, whatever happens below
   // Revalidate what may still change.
   const int n = static_cast<int>(current_->trajectory.timing.size());
   const int u = firstUncommitted(k_now);
   out->first_uncommitted = u;
-  StepStatus why = StepStatus::kValid;
-  const int invalid = firstInvalid(u, &why);
+  StepValidity v;
+  const int invalid = firstInvalid(u, &v);
   out->invalid_step = invalid;
   const bool after_failure = state_ == ReplannerState::kStopping || state_ == ReplannerState::kFailed;
   if (invalid >= 0 || plan_goal_anew_ || after_failure) {
-    replanWalk(k_now, t0, u, invalid, why, trigger, after_failure, out);
+    Footstep landing;
+    if (invalid >= 0) {
+      noteCollision(invalid, v, k_now);
+      landing = plannedStep(invalid).foot;  // before the reaction replaces the trajectory
+    }
+    replanWalk(k_now, t0, u, invalid, v.status, trigger, after_failure, out);
+    if (invalid >= 0) noteAnswer(landing, out);
   } else if (!current_->pending.empty() && !current_->stop && n - u < params_.extend_below) {
     // The gait horizon runs short: walk on into the pending steps (no planning, they were just revalidated).
     walkOn(k_now, t0, u, out);
@@ -710,10 +734,13 @@ void Replanner::replanWalk(int64_t k_now, double t0, int u, int invalid, StepSta
 
 bool Replanner::reactInsideCommitHorizon(int64_t k_now, double t0, const std::string& trigger, ReplanOutcome* out) {
   const int i = stepInProgress(k_now), u = firstUncommitted(k_now);
-  StepStatus why = StepStatus::kValid;
-  const int c = i < u ? firstInvalid(i, &why, u) : -1;
+  StepValidity v;
+  const int c = i < u ? firstInvalid(i, &v, u) : -1;
   if (c < 0) return false;
   out->committed_invalid = c;
+  noteCollision(c, v, k_now);
+  const Footstep landing = plannedStep(c).foot;  // before the reaction replaces the trajectory
+  const StepStatus why = v.status;
   const std::string what = "committed step " + std::to_string(c) + " now " + toString(why);
   const LowerBodyTrajectory& t = current_->trajectory;
   if (k_now >= t.timing[c].swing_begin) {
@@ -737,6 +764,7 @@ bool Replanner::reactInsideCommitHorizon(int64_t k_now, double t0, const std::st
     out->committed_saved = true;
     ++committed_saved_;
     out->reason += out->stop ? ", stopping before it" : ", changed";
+    noteAnswer(landing, out);
   } else {
     reportLost(c, what + ": no change could be sent" + (out->message.empty() ? "" : " (" + out->message + ")"), out);
   }

@@ -21,8 +21,9 @@ namespace replan {
 namespace {
 
 // Volumes for the test, not from the gait: up(pose) is a box over the standing swing foot, down(a) a box over the
-// landing, both up to the apex. Enough to tell the adapter's plumbing (frames, mirroring, placement) apart.
-std::shared_ptr<SweptVolumeSet> boxVolumes(const RobotConfig& config) {
+// landing, both up to the apex. Enough to tell the adapter's plumbing (frames, mirroring, placement) apart. The down
+// box is swept from `down_begin` (s after lift-off) on, the up box at lift-off.
+std::shared_ptr<SweptVolumeSet> boxVolumes(const RobotConfig& config, double down_begin = 0.0) {
   const ActionSet actions = ActionSet::enumerate(config, ActionSetParameters::forRobot(config));
   auto set = std::make_shared<SweptVolumeSet>();
   set->reset(actions, SweptVolumeParameters(), 0, {"foot"});
@@ -40,7 +41,10 @@ std::shared_ptr<SweptVolumeSet> boxVolumes(const RobotConfig& config) {
   }
   for (size_t a = 0; a < actions.size(); ++a) {
     const FootstepAction& act = actions.action(static_cast<int>(a));
-    set->setDownVolume(static_cast<int>(a), set->addVolume({piece(act.landing, act.apex_height, StepPhase::kDown)}));
+    VolumePiece down = piece(act.landing, act.apex_height, StepPhase::kDown);
+    down.t_begin = static_cast<float>(down_begin);
+    down.t_end = static_cast<float>(down_begin);
+    set->setDownVolume(static_cast<int>(a), set->addVolume({down}));
   }
   return set;
 }
@@ -329,6 +333,37 @@ TEST_F(EnvironmentStepCheckerTest, AMovingObstacleIsMetWhereItWillBeWhenTheStepS
   EXPECT_TRUE(checker_->checkStep(support_, standing_, forward_).valid());
   checker_->setMovingObstacles(nullptr, 0.0, 0.0);
   EXPECT_TRUE(checker_->checkStep(support_, standing_, forward_).valid());
+}
+
+// A timed check says when the collision it predicts begins: the begin of the piece that meets the obstacle, after the
+// step's lift-off (the warning time of a reaction runs to it); an untimed check knows no time.
+TEST_F(EnvironmentStepCheckerTest, ATimedCheckSaysWhenThePredictedCollisionBegins) {
+  constexpr double kDownBegin = 0.45;  // s after lift-off
+  const auto checker =
+      std::make_shared<EnvironmentStepChecker>(boxVolumes(robot_.config, kDownBegin), map_, zones_, robot_.config,
+                                               Eigen::AlignedBox2d(Eigen::Vector2d(-3, -3), Eigen::Vector2d(3, 3)));
+  const Footstep landing = checker->landing(support_, forward_);
+  MovingObstacle o;
+  o.id = "crate";
+  o.half_extents = Eigen::Vector3d(0.1, 0.1, 0.3);
+  o.motion.position = Eigen::Vector3d(landing.pose.x + 0.1, landing.pose.y, 0.3);  // on the landing only
+  o.motion.velocity = Eigen::Vector3d(0.0, 0.01, 0.0);
+  o.motion.still = false;
+  auto moving = std::make_shared<MovingObstacles>();
+  moving->set({o});
+  checker->setMovingObstacles(moving, 0.0, 2.0);
+  const StepValidity timed = checker->checkStepAt(support_, standing_, forward_, 0.2);
+  ASSERT_EQ(timed.status, StepStatus::kMovingObstacle);
+  EXPECT_NEAR(timed.collision_after_s, kDownBegin, 1e-6);
+  const StepValidity untimed = checker->checkStep(support_, standing_, forward_);
+  ASSERT_EQ(untimed.status, StepStatus::kMovingObstacle);
+  EXPECT_TRUE(std::isnan(untimed.collision_after_s));
+  // The standing leg's box, over the swing foot at lift-off: met at once.
+  o.motion.position = Eigen::Vector3d(0.0, support_.pose.y + robot_.config.feet_separation, 0.3);
+  moving->set({o});
+  const StepValidity at_once = checker->checkStepAt(support_, standing_, forward_, 0.2);
+  ASSERT_EQ(at_once.status, StepStatus::kMovingObstacle);
+  EXPECT_NEAR(at_once.collision_after_s, 0.0, 1e-6);
 }
 
 // The search checks every step near a moving obstacle against it: that check allocates nothing, timed or not, on

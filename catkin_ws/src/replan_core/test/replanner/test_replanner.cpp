@@ -40,6 +40,19 @@ class ReplannerTest : public ::testing::Test {
     replanner_->setStance(l, r);
     replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
   }
+  // Walking to the goal 3 m ahead, during step 1's swing (cycle *k, first uncommitted step *u): a block lands on the
+  // landing of step u + 1 and the replanner updates. `before`: the trajectory it had.
+  ReplanOutcome blockUncommittedStep(LowerBodyTrajectory* before, int64_t* k, int* u) {
+    replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+    EXPECT_TRUE(replanner_->update(0, "").emitted);
+    *before = replanner_->trajectory();
+    *k = before->timing[1].swing_begin + 10;
+    *u = replanner_->firstUncommitted(*k);
+    const Footstep target = before->footsteps[static_cast<size_t>(*u) + 3];
+    checker_->boxes.push_back(
+        block(target.pose.x - 0.1, target.pose.y - 0.1, target.pose.x + 0.1, target.pose.y + 0.1));
+    return replanner_->update(*k, "obstacle moved");
+  }
   // The landing of trajectory step j.
   const Footstep& step(int j) const { return replanner_->trajectory().footsteps[static_cast<size_t>(j) + 2]; }
   // Feet centre after the whole plan: the trajectory's steps, then the pending ones beyond the gait horizon.
@@ -118,16 +131,11 @@ TEST_F(ReplannerTest, EachQueryTakesTheNextSeed) {
 }
 
 TEST_F(ReplannerTest, AnObstacleOnAnUncommittedStepIsAvoidedAndCommittedStepsAreKept) {
-  replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
-  ASSERT_TRUE(replanner_->update(0, "").emitted);
-  const LowerBodyTrajectory before = replanner_->trajectory();
-  const int64_t k = before.timing[1].swing_begin + 10;  // during step 1's swing
-  const int u = replanner_->firstUncommitted(k);
+  LowerBodyTrajectory before;
+  int64_t k = 0;
+  int u = 0;
+  const ReplanOutcome o = blockUncommittedStep(&before, &k, &u);
   ASSERT_EQ(u, 3);
-  // A block on the landing of step u + 1.
-  const Footstep target = before.footsteps[static_cast<size_t>(u) + 3];
-  checker_->boxes.push_back(block(target.pose.x - 0.1, target.pose.y - 0.1, target.pose.x + 0.1, target.pose.y + 0.1));
-  const ReplanOutcome o = replanner_->update(k, "obstacle moved");
   ASSERT_TRUE(o.emitted) << o.message;
   EXPECT_FALSE(o.stop) << o.message << " / " << toString(o.plan_status) << " budget " << o.budget_ms;
   EXPECT_EQ(o.invalid_step, u + 1);
@@ -607,6 +615,69 @@ TEST_F(ReplannerTest, ACommittedStepThatCannotBeChangedIsReportedLostOnce) {
   EXPECT_NE(o.message.find("swing is under way"), std::string::npos) << o.message;
   EXPECT_EQ(replanner_->committedLost(), 1u);
   EXPECT_EQ(replanner_->committedSaved(), 0u);
+}
+
+// ---- Warning time: from the first update that found a collision to the collision's time. ----
+
+// A block lands on an uncommitted step: the reaction's warning runs from that update to the step's lift-off (the map
+// says no more of when the step meets it), and it is given once, not again by the updates after it.
+TEST_F(ReplannerTest, AReactionToABlockedStepHasTheWarningUpToItsLiftOff) {
+  LowerBodyTrajectory before;
+  int64_t k = 0;
+  int u = 0;
+  const ReplanOutcome o = blockUncommittedStep(&before, &k, &u);
+  ASSERT_TRUE(o.emitted) << o.message;
+  ASSERT_EQ(o.invalid_step, u + 1);
+  EXPECT_NEAR(o.warning_time_s, (before.timing[static_cast<size_t>(u) + 1].swing_begin - k) * before.dt, 1e-9);
+  EXPECT_NE(o.reason.find("warning"), std::string::npos) << o.reason;
+  EXPECT_EQ(replanner_->warningTimeSamples(), 1u);
+  const ReplanOutcome later = replanner_->update(k + 4, "periodic");
+  EXPECT_TRUE(std::isnan(later.warning_time_s));
+  EXPECT_EQ(replanner_->warningTimeSamples(), 1u);
+}
+
+// A checker that predicts a moving obstacle on one landing from a given time on: a timed check of a step landing there
+// and lifting off then says the collision begins `after` s after its lift-off; untimed checks (the search's) see no
+// obstacle.
+class PredictingStepChecker : public GridStepChecker {
+ public:
+  using GridStepChecker::GridStepChecker;
+  Footstep target;
+  double from = 0.0, after = 0.3;  // s
+  StepValidity checkStepAt(const Footstep& support, int previous, int action, double lift_off) const override {
+    const Footstep l = landing(support, action);
+    if (l.side == target.side && std::hypot(l.pose.x - target.pose.x, l.pose.y - target.pose.y) < 1e-6 &&
+        lift_off >= from) {
+      StepValidity v{StepStatus::kMovingObstacle, -1};
+      v.collision_after_s = after;
+      return v;
+    }
+    return checkStep(support, previous, action);
+  }
+};
+
+// The prediction finds a collision on a committed step, ahead of its lift-off: the change sent there has the warning
+// from that update to the predicted collision, the step's lift-off plus the piece's begin.
+TEST_F(ReplannerTest, AReactionToAPredictedCollisionHasTheWarningUpToThePredictedTime) {
+  auto predicting = std::make_shared<PredictingStepChecker>(
+      Eigen::AlignedBox2d(Eigen::Vector2d(-3, -3), Eigen::Vector2d(6, 3)), 0.20, 0.20);
+  checker_ = predicting;
+  restart();
+  const double dt = generator_->parameters().dt;
+  replanner_->setCycleClock([dt](int64_t k) { return k * dt; });
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  const LowerBodyTrajectory before = replanner_->trajectory();
+  const int64_t k = before.timing[1].swing_begin + 10;
+  const int u = replanner_->firstUncommitted(k);
+  predicting->target = replanner_->plannedStep(u - 1).foot;  // the last committed step
+  predicting->from = 0.0;
+  const ReplanOutcome o = replanner_->update(k, "obstacles moved");
+  ASSERT_TRUE(o.emitted) << o.message;
+  ASSERT_EQ(o.committed_invalid, u - 1);
+  ASSERT_TRUE(o.committed_saved) << o.message;
+  const int64_t collision = before.timing[static_cast<size_t>(u) - 1].swing_begin + std::lround(predicting->after / dt);
+  EXPECT_NEAR(o.warning_time_s, (collision - k) * dt, 1e-9);
+  EXPECT_EQ(replanner_->warningTimeSamples(), 1u);
 }
 
 // ---- Measured stance: planning from rest starts where the robot really stands. ----

@@ -499,6 +499,7 @@ class PlannerNode {
     }
     if (o.reanchored) ROS_INFO("planner: %s", o.reason.c_str());
     if (!o.message.empty()) last_message_ = o.message;
+    if (std::isfinite(o.warning_time_s)) last_warning_time_s_ = o.warning_time_s;
     if (o.emitted) {
       replan_msgs::LowerBodyTrajectory msg;
       const ros::Time stamp = ros::Time::now();
@@ -582,6 +583,8 @@ class PlannerNode {
     s.committed_saved = static_cast<uint32_t>(replanner_->committedSaved());
     s.committed_lost = static_cast<uint32_t>(replanner_->committedLost());
     s.escapes = static_cast<uint32_t>(replanner_->escapes());
+    s.warning_time_s = last_warning_time_s_;
+    s.warning_time_samples = static_cast<uint32_t>(replanner_->warningTimeSamples());
     s.rejected_inputs = rejected_inputs_;
     s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
                                                           replanner_->stepInProgress(currentCycle())
@@ -634,7 +637,7 @@ class PlannerNode {
   std::map<const sensor_msgs::PointCloud2*, double> waiting_since_;  // wall time each cloud waiting for tf arrived
   double max_tf_wait_ms_ = 0.0, tf_listening_since_ = 0.0;
   std::string last_reason_, last_message_;
-  double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0;
+  double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0, last_warning_time_s_ = 0.0;
   uint8_t last_latency_source_ = replan_msgs::PlannerStatus::LATENCY_NONE;
   ObstacleChangeWatch obstacle_watch_;
   ros::CallbackQueue watch_queue_;

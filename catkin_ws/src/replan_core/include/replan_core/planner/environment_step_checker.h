@@ -38,8 +38,10 @@ class EnvironmentStepChecker : public ActionSetStepChecker {
 
  private:
   /// The step's pieces against the moving obstacles: each over its own window after `lift_off`, or over the whole
-  /// [from, to] when `lift_off` is NaN. Allocates nothing: it runs for every step the search takes near one.
-  bool meetsMovingObstacle(const Footstep& support, int previous_action, int action, double lift_off) const;
+  /// [from, to] when `lift_off` is NaN. Allocates nothing: it runs for every step the search takes near one. On a
+  /// meeting, `after` (when given) is set to the begin of the piece found (s after lift-off).
+  bool meetsMovingObstacle(const Footstep& support, int previous_action, int action, double lift_off,
+                           double* after = nullptr) const;
   StepValidity withMoving(StepValidity v, const Footstep& support, int previous_action, int action,
                           double lift_off) const;
 

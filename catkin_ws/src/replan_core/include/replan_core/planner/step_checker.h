@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <limits>
 
 #include "replan_core/common/pose2d.h"
 
@@ -32,6 +33,9 @@ const char* toString(StepStatus s);
 struct StepValidity {
   StepStatus status = StepStatus::kValid;
   int piece = -1;  ///< first colliding piece of the swept volume on kCollision (for markers and status), else -1
+  /// s after the step's lift-off: on kMovingObstacle from a timed check (checkStepAt), when the first piece found to
+  /// meet the obstacle begins to be swept (the collision's predicted time); NaN otherwise.
+  double collision_after_s = std::numeric_limits<double>::quiet_NaN();
   bool valid() const { return status == StepStatus::kValid; }
 };
 

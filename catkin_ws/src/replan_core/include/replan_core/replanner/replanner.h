@@ -29,6 +29,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -36,6 +37,7 @@
 
 #include "replan_core/gait/walking_pattern_generator.h"
 #include "replan_core/planner/footstep_planner.h"
+#include "replan_core/replanner/collision_warnings.h"
 #include "replan_core/replanner/measured_stance.h"
 
 namespace replan {
@@ -133,6 +135,10 @@ struct ReplanOutcome {
   bool preempted = false;
   /// Planning from rest found no first step and an escape step was emitted instead (setEscape).
   bool escape = false;
+  /// s: the warning time of the reaction emitted by this update (collision_warnings.h): from the first update that
+  /// found the invalid step it answers to that step's predicted collision. NaN when it answered no collision, or one
+  /// answered before.
+  double warning_time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 class Replanner {
@@ -211,6 +217,8 @@ class Replanner {
   uint64_t committedLost() const { return committed_lost_; }
   /// Escape steps taken (setEscape).
   uint64_t escapes() const { return escapes_; }
+  /// Reactions with a warning time (ReplanOutcome::warning_time_s), one per collision answered.
+  uint64_t warningTimeSamples() const { return warning_time_samples_; }
 
  private:
   /// One emitted trajectory and the plan it walks: the current one, the one before it (the server may still accept
@@ -249,8 +257,13 @@ class Replanner {
   /// unchanged world searches anew instead of repeating the failure, and a replayed run draws the same seeds.
   PlannerParameters queryParameters(double budget, ReplanOutcome* out) const;
   /// The planned steps from `first` on (up to `end`, exclusive; -1: all), checked at their times; the first failing
-  /// index or -1.
-  int firstInvalid(int first, StepStatus* status, int end = -1) const;
+  /// index (its check in `validity`) or -1.
+  int firstInvalid(int first, StepValidity* validity, int end = -1) const;
+  /// Planned step j was found invalid (`v`) by the update at cycle k_now: tracks its collision for the warning time.
+  void noteCollision(int j, const StepValidity& v, int64_t k_now);
+  /// The update emitted a change answering the collision of the step landing at `landing`: its warning time into
+  /// `out` (and the reason), the first time only.
+  void noteAnswer(const Footstep& landing, ReplanOutcome* out);
   /// The cycle at which planned step j lifts off: the trajectory's timing, extrapolated for the pending steps.
   int64_t liftOffCycle(int j) const;
   /// The steps from `from` on, checked; at their lift-off cycles when given (parallel to `steps`) and a cycle clock
@@ -370,6 +383,8 @@ class Replanner {
   uint64_t preemptions_ = 0;
   uint64_t replans_ = 0, failures_ = 0, own_check_rejections_ = 0, reanchors_ = 0, measurements_refused_ = 0;
   uint64_t committed_saved_ = 0, committed_lost_ = 0;
+  CollisionWarnings warnings_;
+  uint64_t warning_time_samples_ = 0;
   // The landing of the last committed step reported lost (map frame): the same step is counted once, whichever
   // trajectory carries it.
   std::optional<Footstep> lost_landing_;
