@@ -35,6 +35,9 @@ Eigen::AlignedBox2d scenarioFloorBounds(const Scenario& s, double margin) {
     const double r = shape.localHalfExtents().norm();  // any orientation
     std::vector<Eigen::Isometry3d> poses = {o.pose.toIsometry()};
     for (const ObstacleWaypoint& w : o.trajectory) poses.push_back(w.pose.toIsometry());
+    if (o.swing) {
+      for (double a : {-o.swing->amplitude, o.swing->amplitude}) poses.push_back(o.swing->turned(poses[0], a));
+    }
     for (const Eigen::Isometry3d& p : poses) {
       box.extend(p.translation().head<2>() + Eigen::Vector2d(r, r));
       box.extend(p.translation().head<2>() - Eigen::Vector2d(r, r));

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -97,7 +98,7 @@ class Parser {
 
   ScenarioObstacle obstacle(const YAML::Node& n, size_t index) const {
     const std::string ctx = "obstacles[" + std::to_string(index) + "]";
-    allowKeys(n, {"id", "shape", "size", "pose", "trajectory", "file", "scale"}, ctx);
+    allowKeys(n, {"id", "shape", "size", "pose", "trajectory", "swing", "file", "scale"}, ctx);
     ScenarioObstacle o;
     o.id = string(n, "id", ctx, true);
     const std::string c = "obstacles." + o.id;
@@ -158,7 +159,28 @@ class Parser {
         o.trajectory.push_back(w);
       }
     }
+    if (const YAML::Node swing = n["swing"]) {
+      if (n["trajectory"]) fail(swing, c + ".swing", "an obstacle takes 'trajectory' or 'swing', not both");
+      o.swing = obstacleSwing(swing, c + ".swing");
+    }
     return o;
+  }
+
+  ObstacleSwing obstacleSwing(const YAML::Node& n, const std::string& c) const {
+    allowKeys(n, {"pivot", "axis_yaw", "amplitude", "period", "phase", "start", "damping"}, c);
+    ObstacleSwing s;
+    const YAML::Node pivot = n["pivot"];
+    if (!pivot) fail(n, c + ".pivot", "missing");
+    allowKeys(pivot, {"x", "y", "z"}, c + ".pivot");
+    s.pivot = Eigen::Vector3d(number(pivot, "x", c + ".pivot", 0.0, true), number(pivot, "y", c + ".pivot", 0.0, true),
+                              number(pivot, "z", c + ".pivot", 0.0, true));
+    s.axis_yaw = number(n, "axis_yaw", c, 0.0, false, -10.0, 10.0);
+    s.amplitude = number(n, "amplitude", c, 0.0, true, 1e-3, 0.5 * M_PI);
+    s.period = number(n, "period", c, 2.0, true, 0.1, 1e4);
+    s.phase = number(n, "phase", c, 0.0, false, -10.0, 10.0);
+    s.start = number(n, "start", c, 0.0, false, 0.0, 1e6);
+    s.damping = number(n, "damping", c, 0.0, false, 0.1, 1e6);  // absent: undamped
+    return s;
   }
 
   FloorZoneSpec floorZone(const YAML::Node& n, size_t index) const {
@@ -283,7 +305,22 @@ Eigen::Isometry3d ScenarioPose::toIsometry() const {
   return t;
 }
 
+double ObstacleSwing::angleAt(double t) const {
+  const double since = std::max(t, start) - start;
+  const double decay = damping > 0.0 ? std::exp(-since / damping) : 1.0;
+  return amplitude * decay * std::sin(2.0 * M_PI * since / period + phase);
+}
+
+Eigen::Isometry3d ObstacleSwing::turned(const Eigen::Isometry3d& rest, double angle) const {
+  const Eigen::Vector3d axis(std::cos(axis_yaw), std::sin(axis_yaw), 0.0);
+  Eigen::Isometry3d about = Eigen::Isometry3d::Identity();
+  about.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  about.translation() = pivot - about.linear() * pivot;
+  return about * rest;
+}
+
 Eigen::Isometry3d ScenarioObstacle::poseAt(double t) const {
+  if (swing) return swing->turned(pose.toIsometry(), swing->angleAt(t));
   if (trajectory.empty() || t <= 0.0) return pose.toIsometry();
   double t0 = 0.0;
   ScenarioPose p0 = pose;

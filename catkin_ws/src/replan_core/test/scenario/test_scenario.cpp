@@ -2,6 +2,7 @@
 // line and key.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "replan_core/scenario/scenario.h"
@@ -34,6 +35,17 @@ obstacles:
     trajectory:
       - {t: 6.0, x: 3.2, y: 1.2, z: 0.3}
       - {t: 9.0, x: 3.2, y: 0.0, z: 0.3}
+  - id: pendulum
+    shape: box
+    size: [0.08, 0.08, 1.2]
+    pose: {x: 4.5, y: 0.0, z: 1.6}
+    swing:
+      pivot: {x: 4.5, y: 0.0, z: 2.2}
+      axis_yaw: 0.0
+      amplitude: 0.9
+      period: 4.0
+      phase: 0.0
+      start: 0.0
   - id: chair
     shape: mesh
     file: meshes/chair.stl
@@ -72,10 +84,12 @@ TEST_F(ScenarioTest, DesignExampleLoads) {
   EXPECT_EQ(s.name, "bar_then_sliding_box");
   EXPECT_EQ(s.robot, "hrp2c");
   EXPECT_DOUBLE_EQ(s.goal.x, 5.0);
-  ASSERT_EQ(s.obstacles.size(), 3u);
+  ASSERT_EQ(s.obstacles.size(), 4u);
   EXPECT_EQ(s.obstacles[0].size, (std::vector<double>{0.05, 1.5, 0.05}));
-  EXPECT_EQ(s.obstacles[2].shape, ScenarioObstacle::Shape::kMesh);
-  EXPECT_EQ(s.obstacles[2].mesh_file, ::testing::TempDir() + "/meshes/chair.stl");
+  ASSERT_TRUE(s.obstacles[2].swing.has_value());
+  EXPECT_DOUBLE_EQ(s.obstacles[2].swing->period, 4.0);
+  EXPECT_EQ(s.obstacles[3].shape, ScenarioObstacle::Shape::kMesh);
+  EXPECT_EQ(s.obstacles[3].mesh_file, ::testing::TempDir() + "/meshes/chair.stl");
   ASSERT_EQ(s.floor_zones.size(), 1u);
   EXPECT_EQ(s.floor_zones[0].polygon.size(), 4u);
   ASSERT_EQ(s.goal_changes.size(), 1u);
@@ -126,6 +140,73 @@ TEST_F(ScenarioTest, WaypointsInheritOmittedFieldsAndRotate) {
   const Eigen::Isometry3d mid = o.poseAt(1.0);
   EXPECT_NEAR(Eigen::AngleAxisd(mid.linear()).angle(), 0.5, 1e-9);
   EXPECT_NEAR(o.poseAt(3.0).translation().x(), 2.0, 1e-12);
+}
+
+// A swing turns the obstacle about its pivot's axis from the rest pose: across y for axis_yaw 0, a quarter period
+// after its start at the amplitude, held at its start pose before it; the bar's end stays at its distance from the
+// pivot.
+TEST_F(ScenarioTest, ASwingTurnsAboutThePivotFromTheRestPose) {
+  const std::string body =
+      "name: p\nstart: {x: 0, y: 0}\ngoal: {x: 4, y: 0}\nobstacles:\n"
+      "  - id: bar\n    shape: box\n    size: [0.1, 0.1, 1.0]\n    pose: {x: 2.0, y: 0.0, z: 1.5}\n"
+      "    swing: {pivot: {x: 2.0, y: 0.0, z: 2.0}, amplitude: 0.8, period: 4.0, start: 1.0}\n";
+  Scenario s;
+  std::string error;
+  ASSERT_EQ(loadScenario(writeFile("swing.yaml", body), &s, &error), ScenarioStatus::kOk) << error;
+  const ScenarioObstacle& bar = s.obstacles[0];
+  ASSERT_TRUE(bar.swing.has_value());
+  EXPECT_TRUE(bar.moves());
+  EXPECT_NEAR(bar.poseAt(0.0).translation().y(), 0.0, 1e-12);  // before its start: the start's pose, at rest here
+  EXPECT_NEAR(bar.poseAt(1.0).translation().z(), 1.5, 1e-12);
+  // A quarter period on: turned by +0.8 rad about +x, the centre 0.5 m below the pivot swung to +y.
+  const Eigen::Isometry3d top = bar.poseAt(2.0);
+  EXPECT_NEAR(top.translation().x(), 2.0, 1e-12);
+  EXPECT_NEAR(top.translation().y(), 0.5 * std::sin(0.8), 1e-12);
+  EXPECT_NEAR(top.translation().z(), 2.0 - 0.5 * std::cos(0.8), 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(top.linear()).angle(), 0.8, 1e-9);
+  // Half a period on, back through the rest pose; three quarters, on the other side.
+  EXPECT_NEAR(bar.poseAt(3.0).translation().y(), 0.0, 1e-9);
+  EXPECT_NEAR(bar.poseAt(4.0).translation().y(), -0.5 * std::sin(0.8), 1e-9);
+  for (double t : {1.3, 2.7, 4.4}) EXPECT_NEAR((bar.poseAt(t).translation() - bar.swing->pivot).norm(), 0.5, 1e-12);
+  // axis_yaw turns the axis: about +y, the bar swings along x (to -x first).
+  const std::string along_y =
+      "name: p\nstart: {x: 0, y: 0}\ngoal: {x: 4, y: 0}\nobstacles:\n"
+      "  - {id: bar, shape: box, size: [0.1, 0.1, 1.0], pose: {x: 2.0, z: 1.5}, swing: {pivot: {x: 2.0, y: 0.0, "
+      "z: 2.0}, axis_yaw: 1.5707963267948966, amplitude: 0.8, period: 4.0}}\n";
+  ASSERT_EQ(loadScenario(writeFile("swing_y.yaml", along_y), &s, &error), ScenarioStatus::kOk) << error;
+  EXPECT_NEAR(s.obstacles[0].poseAt(1.0).translation().x(), 2.0 - 0.5 * std::sin(0.8), 1e-9);
+  EXPECT_NEAR(s.obstacles[0].poseAt(1.0).translation().y(), 0.0, 1e-9);
+  // Damped: the amplitude decays by e over `damping` s.
+  ObstacleSwing damped = *bar.swing;
+  damped.damping = 3.0;
+  EXPECT_NEAR(damped.angleAt(2.0), 0.8 * std::exp(-1.0 / 3.0), 1e-12);
+  EXPECT_NEAR(damped.angleAt(6.0), 0.8 * std::exp(-5.0 / 3.0), 1e-12);
+  EXPECT_NEAR(bar.swing->angleAt(6.0), 0.8, 1e-12);
+}
+
+TEST_F(ScenarioTest, ASwingIsValidated) {
+  const std::string head =
+      "name: x\nstart: {x: 0, y: 0}\ngoal: {x: 1, y: 0}\nobstacles:\n  - {id: a, shape: sphere, size: [0.1], pose: "
+      "{z: 1}, ";
+  std::string e = expectError(head + "swing: {amplitude: 0.5, period: 2}}\n");
+  EXPECT_NE(e.find("obstacles.a.swing.pivot"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing"), std::string::npos) << e;
+  e = expectError(head + "swing: {pivot: {x: 0, y: 0, z: 2}, amplitude: 2.0, period: 2}}\n");
+  EXPECT_NE(e.find("obstacles.a.swing.amplitude"), std::string::npos) << e;
+  e = expectError(head + "swing: {pivot: {x: 0, y: 0, z: 2}, amplitude: 0.5}}\n");
+  EXPECT_NE(e.find("obstacles.a.swing.period"), std::string::npos) << e;
+  e = expectError(head + "swing: {pivot: {x: 0, y: 0, z: 2}, amplitude: 0.5, period: 0}}\n");
+  EXPECT_NE(e.find("obstacles.a.swing.period"), std::string::npos) << e;
+  e = expectError(head + "swing: {pivot: {x: 0, y: 0, z: .inf}, amplitude: 0.5, period: 2}}\n");
+  EXPECT_NE(e.find("obstacles.a.swing.pivot.z"), std::string::npos) << e;
+  e = expectError(head + "swing: {pivot: {x: 0, y: 0, z: 2}, amplitude: 0.5, period: 2, damping: 0}}\n");
+  EXPECT_NE(e.find("obstacles.a.swing.damping"), std::string::npos) << e;
+  e = expectError(head + "swing: {pivot: {x: 0, y: 0, z: 2}, amplitude: 0.5, period: 2, decay: 3}}\n");
+  EXPECT_NE(e.find("obstacles.a.swing.decay"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+  e = expectError(head +
+                  "trajectory: [{t: 1, x: 1}], swing: {pivot: {x: 0, y: 0, z: 2}, amplitude: 0.5, period: 2}}\n");
+  EXPECT_NE(e.find("not both"), std::string::npos) << e;
 }
 
 TEST_F(ScenarioTest, UnknownKeyNamesFileLineAndKey) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,23 @@ struct ObstacleWaypoint {
   ScenarioPose pose;
 };
 
+/// A pendulum's swing (scenario key `swing`): the obstacle turns about a horizontal axis through `pivot` by the angle
+/// amplitude · e^(−(t − start) / damping) · sin(2π (t − start) / period + phase) from its `pose`, which is its rest
+/// pose (hanging straight down from the pivot, say). Before `start` it holds the pose it has at `start`.
+struct ObstacleSwing {
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  ///< m, map frame
+  double axis_yaw = 0.0;   ///< rad: heading of the axis in the floor plane (0: along x, the obstacle swings across y)
+  double amplitude = 0.0;  ///< rad, the largest angle from the rest pose, in (0, π/2]
+  double period = 2.0;     ///< s, of a whole swing there and back
+  double phase = 0.0;      ///< rad
+  double start = 0.0;      ///< s since the start signal
+  double damping = 0.0;    ///< s, time constant of the amplitude's decay; 0: undamped
+  /// The angle at time t (s since the start signal), rad.
+  double angleAt(double t) const;
+  /// `rest` turned by `angle` (rad) about the axis.
+  Eigen::Isometry3d turned(const Eigen::Isometry3d& rest, double angle) const;
+};
+
 struct ScenarioObstacle {
   enum class Shape { kBox, kCylinder, kSphere, kMesh };
   std::string id;
@@ -34,9 +52,11 @@ struct ScenarioObstacle {
   ScenarioPose pose;      ///< the pose at t = 0 (centre of the shape)
   /// Optional scripted motion: linear between waypoints, `pose` acting as the waypoint at t = 0, held after the last.
   std::vector<ObstacleWaypoint> trajectory;
+  /// Optional swing instead (never both): `pose` is its rest pose.
+  std::optional<ObstacleSwing> swing;
 
-  bool moves() const { return !trajectory.empty(); }
-  /// Pose at time t (s): interpolates position linearly and orientation by slerp.
+  bool moves() const { return !trajectory.empty() || swing.has_value(); }
+  /// Pose at time t (s): interpolates position linearly and orientation by slerp, or swings.
   Eigen::Isometry3d poseAt(double t) const;
 };
 
