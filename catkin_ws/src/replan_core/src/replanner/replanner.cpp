@@ -758,9 +758,12 @@ bool Replanner::reactInsideCommitHorizon(int64_t k_now, double t0, const std::st
   // The earliest step a splice reaches: replan from it as from an invalid first uncommitted step (reaction budget,
   // then feet together before it).
   const uint32_t id = last_id_;
+  std::optional<EmittedPlan> later = spliceIntoPrevious(k_now, t0, c);
   replanWalk(k_now, t0, c, c, why, trigger, false, out);
   out->reason = (trigger.empty() ? "" : trigger + ": ") + what;
-  if (out->emitted && last_id_ != id) {  // emitted from stanceBefore(c): step c is replaced, its steps checked
+  const bool sent = out->emitted && last_id_ != id;
+  if (later && !sent) current_ = std::move(later);  // nothing replaces it: the controller still plays it
+  if (sent) {  // emitted from stanceBefore(c): step c is replaced, its steps checked
     out->committed_saved = true;
     ++committed_saved_;
     out->reason += out->stop ? ", stopping before it" : ", changed";
@@ -769,6 +772,20 @@ bool Replanner::reactInsideCommitHorizon(int64_t k_now, double t0, const std::st
     reportLost(c, what + ": no change could be sent" + (out->message.empty() ? "" : " (" + out->message + ")"), out);
   }
   return true;
+}
+
+std::optional<Replanner::EmittedPlan> Replanner::spliceIntoPrevious(int64_t k_now, double t0, int c) {
+  const int64_t k0 = spliceStart(k_now, t0, c);
+  if (current_->trajectory.contains(k0) || !previous_ || !previous_->trajectory.contains(k0) ||
+      previous_->trajectory.timing.size() <= static_cast<size_t>(c))
+    return std::nullopt;
+  const Footstep& mine = current_->trajectory.footsteps[static_cast<size_t>(c) + 2];
+  const Footstep& theirs = previous_->trajectory.footsteps[static_cast<size_t>(c) + 2];
+  if (mine.side != theirs.side || std::hypot(mine.pose.x - theirs.pose.x, mine.pose.y - theirs.pose.y) > 1e-9)
+    return std::nullopt;
+  std::optional<EmittedPlan> later = std::move(current_);
+  current_ = previous_;
+  return later;
 }
 
 void Replanner::reportLost(int step, const std::string& why, ReplanOutcome* out) {

@@ -617,6 +617,44 @@ TEST_F(ReplannerTest, ACommittedStepThatCannotBeChangedIsReportedLostOnce) {
   EXPECT_EQ(replanner_->committedSaved(), 0u);
 }
 
+// A walk-on spliced from after the lift-off of the last committed step starts later than a change of that step must:
+// until its first sample the controller plays the trajectory before it, and the change is spliced into that one.
+TEST_F(ReplannerTest, ACommittedStepIsChangedBeforeAWalkOnThatStartsAfterIt) {
+  replanner_->setGoal(Pose2D(4.0, 0.0, 0.0), 0.1, 0.15);  // beyond the gait horizon: the walk goes on by walk-ons
+  ASSERT_TRUE(replanner_->update(0, "").emitted);
+  LowerBodyTrajectory played = replanner_->trajectory();
+  int64_t kw = -1;
+  for (int64_t k = 40; k < 200 * 40 && kw < 0; k += 40) {
+    const LowerBodyTrajectory before = replanner_->trajectory();
+    const ReplanOutcome o = replanner_->update(k, "periodic");
+    if (o.emitted) {
+      kw = k;
+      played = before;
+    }
+  }
+  ASSERT_GE(kw, 0) << "no walk-on";
+  const LowerBodyTrajectory walk_on = replanner_->trajectory();
+  const int c = replanner_->firstUncommitted(kw) - 1;  // the last committed step
+  ASSERT_GT(walk_on.start_index, kw + 20);
+  ASSERT_LT(walk_on.timing[static_cast<size_t>(c)].swing_begin, walk_on.start_index);
+  const Footstep landing = replanner_->plannedStep(c).foot;
+  checker_->boxes.push_back(
+      block(landing.pose.x - 0.05, landing.pose.y - 0.05, landing.pose.x + 0.05, landing.pose.y + 0.05));
+  const int64_t k = kw + 5;
+  const ReplanOutcome o = replanner_->update(k, "obstacle teleported");
+  ASSERT_EQ(o.committed_invalid, c);
+  ASSERT_TRUE(o.committed_saved) << o.message;
+  EXPECT_FALSE(o.committed_lost) << o.message;
+  const LowerBodyTrajectory& after = replanner_->trajectory();
+  // Spliced into the trajectory the controller plays before the walk-on, before the lift-off of step c.
+  EXPECT_LT(after.start_index, walk_on.start_index);
+  EXPECT_GT(after.start_index, k);
+  ASSERT_TRUE(played.contains(after.start_index));
+  for (int q = 0; q < 12; ++q) EXPECT_NEAR(after.samples[0].q[q], played.at(after.start_index).q[q], 1e-9);
+  for (int j = c; j < replanner_->plannedStepCount(); ++j)
+    EXPECT_TRUE(checker_->placement(replanner_->plannedStep(j).foot).valid()) << "step " << j;
+}
+
 // ---- Warning time: from the first update that found a collision to the collision's time. ----
 
 // A block lands on an uncommitted step: the reaction's warning runs from that update to the step's lift-off (the map

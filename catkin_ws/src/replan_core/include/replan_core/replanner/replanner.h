@@ -308,6 +308,11 @@ class Replanner {
   /// A committed step became invalid: changes it at the earliest step a splice still reaches, or reports it lost.
   /// Returns true when it handled the update (a committed step was invalid and could be worked on).
   bool reactInsideCommitHorizon(int64_t k_now, double t0, const std::string& trigger, ReplanOutcome* out);
+  /// The current trajectory starts after the splice a change of committed step c needs (a walk-on or a replan from
+  /// after c's lift-off, its first sample still ahead): until then the controller plays the previous one, which
+  /// carries step c too. Makes the previous one current and returns the later one (to be restored when nothing
+  /// replaces it); empty when the current trajectory holds the splice, or the previous one does not.
+  std::optional<EmittedPlan> spliceIntoPrevious(int64_t k_now, double t0, int c);
   /// Reports committed step `step` of the current trajectory lost (once per step), with `why`.
   void reportLost(int step, const std::string& why, ReplanOutcome* out);
   /// The valid walk runs short of the gait horizon: splices the pending steps on (no planning).
