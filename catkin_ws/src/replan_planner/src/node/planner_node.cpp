@@ -508,9 +508,10 @@ class PlannerNode {
       // A trajectory from a periodic tick (revalidation, shorter plan) answers no update: report no latency rather
       // than the previous one again, which the run statistics would count once per replan. Nor does one from an
       // environment update that left every step valid: it carries the periodic work that update ran (a shorter
-      // plan, or searching on after a stop, whose stop was the reaction and was counted).
-      const bool answered =
-          t_received > 0.0 && (source != replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT || o.invalid_step >= 0);
+      // plan, or searching on after a stop, whose stop was the reaction and was counted). A committed step changed
+      // in time is a step that update invalidated.
+      const bool answered = t_received > 0.0 && (source != replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT ||
+                                                 o.invalid_step >= 0 || o.committed_saved);
       last_latency_ms_ = answered ? 1e3 * (wallSeconds() - t_received) : 0.0;
       last_latency_source_ = answered ? source : static_cast<uint8_t>(replan_msgs::PlannerStatus::LATENCY_NONE);
       publishFootsteps();
