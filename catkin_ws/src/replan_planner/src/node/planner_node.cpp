@@ -499,6 +499,7 @@ class PlannerNode {
     }
     if (o.reanchored) ROS_INFO("planner: %s", o.reason.c_str());
     if (!o.message.empty()) last_message_ = o.message;
+    if (std::isfinite(o.warning_time_s)) last_warning_time_s_ = o.warning_time_s;
     if (o.emitted) {
       replan_msgs::LowerBodyTrajectory msg;
       const ros::Time stamp = ros::Time::now();
@@ -507,9 +508,10 @@ class PlannerNode {
       // A trajectory from a periodic tick (revalidation, shorter plan) answers no update: report no latency rather
       // than the previous one again, which the run statistics would count once per replan. Nor does one from an
       // environment update that left every step valid: it carries the periodic work that update ran (a shorter
-      // plan, or searching on after a stop, whose stop was the reaction and was counted).
-      const bool answered =
-          t_received > 0.0 && (source != replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT || o.invalid_step >= 0);
+      // plan, or searching on after a stop, whose stop was the reaction and was counted). A committed step changed
+      // in time is a step that update invalidated.
+      const bool answered = t_received > 0.0 && (source != replan_msgs::PlannerStatus::LATENCY_ENVIRONMENT ||
+                                                 o.invalid_step >= 0 || o.committed_saved);
       last_latency_ms_ = answered ? 1e3 * (wallSeconds() - t_received) : 0.0;
       last_latency_source_ = answered ? source : static_cast<uint8_t>(replan_msgs::PlannerStatus::LATENCY_NONE);
       publishFootsteps();
@@ -582,6 +584,8 @@ class PlannerNode {
     s.committed_saved = static_cast<uint32_t>(replanner_->committedSaved());
     s.committed_lost = static_cast<uint32_t>(replanner_->committedLost());
     s.escapes = static_cast<uint32_t>(replanner_->escapes());
+    s.warning_time_s = last_warning_time_s_;
+    s.warning_time_samples = static_cast<uint32_t>(replanner_->warningTimeSamples());
     s.rejected_inputs = rejected_inputs_;
     s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
                                                           replanner_->stepInProgress(currentCycle())
@@ -634,7 +638,7 @@ class PlannerNode {
   std::map<const sensor_msgs::PointCloud2*, double> waiting_since_;  // wall time each cloud waiting for tf arrived
   double max_tf_wait_ms_ = 0.0, tf_listening_since_ = 0.0;
   std::string last_reason_, last_message_;
-  double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0;
+  double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0, last_warning_time_s_ = 0.0;
   uint8_t last_latency_source_ = replan_msgs::PlannerStatus::LATENCY_NONE;
   ObstacleChangeWatch obstacle_watch_;
   ros::CallbackQueue watch_queue_;
