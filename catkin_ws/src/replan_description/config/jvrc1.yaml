@@ -22,3 +22,9 @@ upper_body_posture:
   L_ELBOW_P: -0.52
   R_SHOULDER_R: -0.17
   R_ELBOW_P: -0.52
+# Slower steps than the gait's defaults (0.7 s swing, 0.1 s double support, hrp2c's): the URDF limits every JVRC-1
+# joint to 100 N m, and at the default timing the hip pitch, knees and hip roll reach that limit from the second step
+# on and the robot falls on open floor; at 1.0 / 0.2 s it walks (docs/BENCHMARKS.md, JVRC-1).
+gait:
+  single_support: 1.0   # s
+  double_support: 0.2   # s
