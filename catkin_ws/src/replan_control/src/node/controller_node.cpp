@@ -19,6 +19,7 @@
 #include "replan_ros/header_checks.h"
 #include "replan_ros/parameter_reader.h"
 #include "replan_ros/ros_log_sink.h"
+#include "replan_ros/steady_timer.h"
 
 using namespace replan;
 using namespace replan::control;
@@ -83,9 +84,8 @@ class ControllerNode {
     trajectory_sub_ = nh_.subscribe("trajectory", 10, &ControllerNode::onTrajectory, this);
     start_sub_ = nh_.subscribe("start", 10, &ControllerNode::onStart, this);
     loop_->start();
-    collect_timer_ = nh_.createTimer(ros::Duration(0.05), [this](const ros::TimerEvent&) { loop_->collect(); });
-    state_timer_ =
-        nh_.createTimer(ros::Duration(1.0 / state_rate_), [this](const ros::TimerEvent&) { publishState(); });
+    collect_timer_ = createSteadyTimer(nh_, 0.05, [this] { loop_->collect(); });
+    state_timer_ = createSteadyTimer(nh_, 1.0 / state_rate_, [this] { publishState(); });
     ROS_INFO("controller: %s, %d actuated joints, holding the standing posture until the start signal",
              robot_name.c_str(), robot_->model.numActuated());
     return true;
@@ -216,7 +216,7 @@ class ControllerNode {
   std::vector<ControlSample> samples_;
   ros::Publisher state_pub_, diagnostics_pub_;
   ros::Subscriber trajectory_sub_, start_sub_;
-  ros::Timer collect_timer_, state_timer_;
+  ros::SteadyTimer collect_timer_, state_timer_;
   double state_rate_ = 5.0;
   std::string frame_id_;
   uint64_t rejected_inputs_ = 0;

@@ -39,6 +39,7 @@
 #include "replan_ros/obstacle_conversions.h"
 #include "replan_ros/parameter_reader.h"
 #include "replan_ros/ros_log_sink.h"
+#include "replan_ros/steady_timer.h"
 
 namespace replan {
 namespace {
@@ -105,13 +106,10 @@ class PlannerNode {
     subs_.push_back(nh_.subscribe("server/status", 10, &PlannerNode::onServerStatus, this));
     subs_.push_back(nh_.subscribe("floor_zones", 5, &PlannerNode::onFloorZones, this));
     if (node_params_.preempt_searches) watchObstacles();
-    timer_ = nh_.createTimer(ros::Duration(1.0 / node_params_.update_rate),
-                             [this](const ros::TimerEvent&) { tick("periodic"); });
-    cells_timer_ = nh_.createTimer(ros::Duration(1.0 / node_params_.marker_rate),
-                                   [this](const ros::TimerEvent&) { publishCells(); });
-    search_timer_ = nh_.createTimer(
-        ros::Duration(0.001), [this](const ros::TimerEvent&) { tick("searching on after the reaction's stop"); },
-        /*oneshot=*/true, /*autostart=*/false);
+    timer_ = createSteadyTimer(nh_, 1.0 / node_params_.update_rate, [this] { tick("periodic"); });
+    cells_timer_ = createSteadyTimer(nh_, 1.0 / node_params_.marker_rate, [this] { publishCells(); });
+    search_timer_ = createSteadyTimer(
+        nh_, 0.001, [this] { tick("searching on after the reaction's stop"); }, /*oneshot=*/true, /*autostart=*/false);
     publishStatus();
     ROS_INFO("planner: ready, %d actions, floor [%.1f, %.1f] x [%.1f, %.1f]", checker_->actionCount(), floor_.min().x(),
              floor_.max().x(), floor_.min().y(), floor_.max().y());
@@ -607,7 +605,7 @@ class PlannerNode {
   static constexpr double kMotionRate = 20.0;  // Hz, obstacle motion estimates published at most
   ObstacleMotionEstimator motion_;
   ros::Time last_motion_published_;
-  ros::Timer timer_, cells_timer_, search_timer_;
+  ros::SteadyTimer timer_, cells_timer_, search_timer_;
   tf2_ros::Buffer tf_buffer_;
   PlannerNodeParameters node_params_;
   MeasuredStanceParameters measured_params_;

@@ -20,6 +20,7 @@
 #include "replan_ros/diagnostic_values.h"
 #include "replan_ros/parameter_reader.h"
 #include "replan_ros/ros_log_sink.h"
+#include "replan_ros/steady_timer.h"
 #include "replan_server/server_node_parameters.h"
 #include "replan_server/trajectory_gate.h"
 
@@ -77,7 +78,7 @@ class ServerNode {
     subs_.push_back(nh_.subscribe("floor_zones", 10, &ServerNode::onFloorZones, this));
     subs_.push_back(nh_.subscribe("goal", 10, &ServerNode::onGoal, this));
     subs_.push_back(nh_.subscribe("footsteps", 10, &ServerNode::onFootsteps, this));
-    diagnostics_timer_ = nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { publishDiagnostics(); });
+    diagnostics_timer_ = createSteadyTimer(nh_, 1.0, [this] { publishDiagnostics(); });
     ROS_INFO("server: validating trajectories for %s (start margin %d cycles, continuity %.3f rad)", robot_name.c_str(),
              c.start_margin_cycles, c.continuity_tolerance);
     return true;
@@ -348,7 +349,7 @@ class ServerNode {
   std::map<std::string, int> marker_counts_;
   ros::Publisher trajectory_pub_, status_pub_, obstacles_pub_, start_pub_, markers_pub_, diagnostics_pub_;
   std::vector<ros::Subscriber> subs_;
-  ros::Timer diagnostics_timer_;
+  ros::SteadyTimer diagnostics_timer_;
 };
 
 }  // namespace
