@@ -7,6 +7,7 @@
 #include <string>
 
 #include "replan_core/common/command_line.h"
+#include "replan_core/common/json.h"
 #include "replan_core/common/logger.h"
 #include "replan_core/swept_volume/swept_volume_builder.h"
 
@@ -64,10 +65,11 @@ int main(int argc, char** argv) {
       "{\"robot\": \"%s\", \"content_hash\": \"%016llx\", \"built\": %s, \"wall_s\": %.2f, \"threads\": %d,\n"
       " \"candidate_actions\": %zu, \"actions\": %zu, \"landing_poses\": %zu, \"apex_levels\": %zu,\n"
       " \"gait_runs\": %zu, \"gait_failures\": %zu, \"pieces\": %zu, \"nodes\": %zu, \"memory_mb\": %.2f,\n"
-      " \"margin_m\": %.4f, \"sampling_allowance_m\": %.5f}\n",
+      " \"margin_m\": %.4f, \"sampling_allowance_m\": %.5f, \"range_fit\": %s}\n",
       robot->config.name.c_str(), static_cast<unsigned long long>(set.contentHash()),
       report.gait_runs > 0 ? "true" : "false", wall, report.threads, report.candidate_actions, set.actions().size(),
       set.actions().poses().size(), set.actions().apexLevels().size(), report.gait_runs, report.gait_failures,
-      set.pieces().size(), set.nodes().size(), set.memoryUsage() / 1e6, params.margin, report.sampling_allowance);
+      set.pieces().size(), set.nodes().size(), set.memoryUsage() / 1e6, params.margin, report.sampling_allowance,
+      jsonString(report.range_fit).c_str());
   return 0;
 }

@@ -1,6 +1,7 @@
 #include "replan_core/action_set/action_set.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "replan_core/crossing/crossing_family.h"
@@ -102,6 +103,28 @@ ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
   scaleCrossingParameters(k, &p);
   for (const auto& kv : config.action_set) applyOverride(kv.first, kv.second, &p);
   return p;
+}
+
+ActionSetParameters ActionSetParameters::pulledIn(int octant, double fraction) const {
+  ActionSetParameters p = *this;
+  auto pull = [fraction](bool max_end, double* lo, double* hi) {
+    const double d = fraction * (*hi - *lo);
+    if (max_end)
+      *hi -= d;
+    else
+      *lo += d;
+  };
+  pull(octant & 1, &p.x_min, &p.x_max);
+  pull(octant & 2, &p.y_min, &p.y_max);
+  pull(octant & 4, &p.yaw_min, &p.yaw_max);
+  return p;
+}
+
+std::string ActionSetParameters::rangesText() const {
+  char text[128];
+  std::snprintf(text, sizeof(text), "x [%.3f, %.3f] m, y [%.3f, %.3f] m, yaw [%.3f, %.3f] rad", x_min, x_max, y_min,
+                y_max, yaw_min, yaw_max);
+  return text;
 }
 
 bool ActionSetParameters::validate(std::string* error) const {

@@ -535,10 +535,24 @@ void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const Fam
   PoseBuilder(rb, cand, pose, fc, motion, params, r).build(pose);
 }
 
+/// The highest apex level the gait walks a step in place at (the lowest if none): the levels above it are beyond the
+/// legs of a smaller robot, and the pose builds drop their actions, so no corner context needs them.
+double highestWalkableApex(const ActionSet& cand, const MotionSource& motion, const Pose2D& stance, size_t* runs) {
+  const auto& levels = cand.apexLevels();
+  for (size_t i = levels.size(); i-- > 1;) {
+    Walk w;
+    std::string why;
+    ++*runs;
+    if (walk(motion, Lead{{stance, 0.05}, 0.05}, stance, stance, levels.front(), stance, levels[i], &w, &why))
+      return levels[i];
+  }
+  return levels.front();
+}
+
 /// The 8 extreme regular poses of the candidate set (one per octant of their normalized x/y/θ range) that the gait
 /// can walk as a single step, the furthest first; and the crossing family's corners.
 bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* corners, size_t* runs,
-                   std::string* error) {
+                   int* failed_octant, std::string* error) {
   std::vector<Pose2D> poses;
   for (size_t i = 0; i < cand.poses().size(); ++i)
     if (cand.poseKinds()[i] == ActionKind::kRegular) poses.push_back(cand.poses()[i]);
@@ -546,8 +560,9 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
     if (error) *error = "no regular action in the set";
     return false;
   }
-  const double h_lo = cand.apexLevels().front(), h_hi = cand.apexLevels().back();
+  const double h_lo = cand.apexLevels().front();
   const Pose2D stance = standingStance(motion);
+  const double h_hi = highestWalkableApex(cand, motion, stance, runs);
   const auto orders = octantOrder(poses);
   for (int o = 0; o < 8; ++o) {
     const auto& order = orders[static_cast<size_t>(o)];
@@ -581,6 +596,7 @@ bool chooseCorners(const ActionSet& cand, const MotionSource& motion, Corners* c
       corners->next.emplace_back(high, h_hi);
     }
     if (!found) {
+      *failed_octant = o;
       if (error)
         *error = "no walkable corner pose in octant " + std::to_string(o) + " of the action set; furthest " + last_why;
       return false;
@@ -738,7 +754,8 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
   }
   report->candidate_actions = cand.size();
   Corners corners;
-  if (!chooseCorners(cand, motion, &corners, &report->gait_runs, error)) return SweptVolumeStatus::kGaitFailed;
+  if (!chooseCorners(cand, motion, &corners, &report->gait_runs, &report->failed_octant, error))
+    return SweptVolumeStatus::kGaitFailed;
   const ContextTable contexts(cand, corners);
   std::vector<PoseResult> results;
   report->threads = buildPoses(*bodies, cand, contexts, motion, params, progress, t_start, &results);
@@ -755,6 +772,44 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
         report->candidate_actions - report->kept_actions, report->candidate_actions);
   return SweptVolumeStatus::kOk;
 }
+
+namespace {
+
+/// buildSweptVolumes over the candidates of `action_params`, pulled in at the ends of each octant the gait walks no
+/// corner of, until it builds (or the ranges have shrunk to half, kGaitFailed then). A failed round stops at the
+/// corners, before any volume is built, so it costs a few hundred walks.
+SweptVolumeStatus buildFittedToReach(std::shared_ptr<const RobotBodies> bodies,
+                                     const ActionSetParameters& action_params, const MotionSource& motion,
+                                     const SweptVolumeParameters& params, uint64_t content_hash,
+                                     const BuildProgressCallback& progress, SweptVolumeSet* out, BuildReport* report,
+                                     std::string* error) {
+  constexpr double kPull = 0.1;  // of a range's width per round
+  constexpr int kMaxRounds = 10;
+  const Robot& robot = bodies->robot();
+  ActionSetParameters fitted = action_params;
+  std::string first_error;
+  size_t runs = 0;
+  for (int round = 0;; ++round) {
+    const ActionSet cand = ActionSet::enumerate(robot.config, fitted);
+    const SweptVolumeStatus st =
+        buildSweptVolumes(bodies, cand, motion, params, content_hash, progress, out, report, error);
+    runs += report->gait_runs;
+    if (st != SweptVolumeStatus::kGaitFailed || report->failed_octant < 0 || round == kMaxRounds) {
+      report->gait_runs = runs;
+      if (round > 0 && st == SweptVolumeStatus::kOk) {
+        report->range_fit = action_params.rangesText() + " -> " + fitted.rangesText() + " (" + first_error + ")";
+        kLog.warn("swept volumes: the action set's ranges pulled in to the legs' reach: %s", report->range_fit.c_str());
+      }
+      return st;
+    }
+    if (first_error.empty() && error) first_error = *error;
+    fitted = fitted.pulledIn(report->failed_octant, kPull);
+    kLog.info("swept volumes: %s; pulling the ranges in at that octant: %s", error ? error->c_str() : "",
+              fitted.rangesText().c_str());
+  }
+}
+
+}  // namespace
 
 std::string defaultSweptVolumeCacheDir() {
   if (const char* d = std::getenv("REPLAN_CACHE_DIR"); d && *d) return d;
@@ -790,8 +845,8 @@ SweptVolumeStatus loadOrBuildSweptVolumes(std::shared_ptr<const RobotBodies> bod
     }
     if (progress) progress(p);
   };
-  const ActionSet cand = ActionSet::enumerate(robot.config, action_params);
-  const SweptVolumeStatus b = buildSweptVolumes(bodies, cand, motion, params, hash, log_progress, out, report, error);
+  const SweptVolumeStatus b =
+      buildFittedToReach(bodies, action_params, motion, params, hash, log_progress, out, report, error);
   if (b != SweptVolumeStatus::kOk) return b;
   std::error_code ec;
   std::filesystem::create_directories(cache_dir, ec);

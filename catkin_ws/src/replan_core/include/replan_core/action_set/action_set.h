@@ -89,6 +89,12 @@ struct ActionSetParameters {
   /// `action_set` overrides by name (any scalar field above; apex_levels a list; crossing 0 or 1).
   static ActionSetParameters forRobot(const RobotConfig& config);
   bool validate(std::string* error) const;
+  /// These parameters with the regular grid's x, y and θ ranges pulled towards their middles by `fraction` of their
+  /// widths at the ends that `octant` points to (as octantOrder() numbers them: bit 0 x, bit 1 y, bit 2 θ; a set bit
+  /// the max end, a clear one the min end). For a robot whose legs cannot walk that octant's corners.
+  ActionSetParameters pulledIn(int octant, double fraction) const;
+  /// "x [min, max] m, y [min, max] m, yaw [min, max] rad" of the regular grid.
+  std::string rangesText() const;
   /// The rule a prep action's previous landing obeys, from the parameters above.
   CrossingRule crossingRule() const;
 };

@@ -51,6 +51,12 @@ struct BuildReport {
   double sampling_allowance = 0.0;  ///< m, largest point travel between two fine samples (added to every piece)
   double seconds = 0.0;
   int threads = 1;
+  /// The octant (octantOrder()) of the candidates' x/y/θ range in which the gait walked no corner pose, when the
+  /// build failed there (kGaitFailed); -1 otherwise.
+  int failed_octant = -1;
+  /// How loadOrBuildSweptVolumes pulled the action set's ranges in to the legs' reach (empty when it did not):
+  /// the ranges before and after.
+  std::string range_fit;
 };
 
 /// The content hash of everything the volumes depend on: URDF and robot-config file contents, gait and
@@ -69,7 +75,9 @@ SweptVolumeStatus buildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, c
 std::string defaultSweptVolumeCacheDir();
 
 /// Loads the set from `cache_dir` when a file for this content hash exists, else builds and stores it.
-/// Logs which one happened and how long it took.
+/// Logs which one happened and how long it took. A build whose candidates leave an octant with no corner the gait
+/// walks (a range beyond the robot's legs) is not given up: the ranges are pulled in at that octant's ends, a tenth
+/// of their widths at a time, until every octant has one (report->range_fit says how far).
 SweptVolumeStatus loadOrBuildSweptVolumes(std::shared_ptr<const RobotBodies> bodies, const GaitParameters& gait,
                                           const ActionSetParameters& action_params, const MotionSource& motion,
                                           const SweptVolumeParameters& params, const std::string& cache_dir,
