@@ -223,6 +223,13 @@ class RvizView(unittest.TestCase):
         footsteps = rospy.wait_for_message("/replan/footsteps", Footsteps, timeout=60)
         self.assertGreater(len(footsteps.steps), 2)
         rviz = self.procs[-1]
+        # The window measures rviz drawing the walk, not rviz starting: it opens once rviz has drawn a few frames
+        # (on a loaded machine rviz takes longer than the window to load its displays).
+        deadline = time.time() + 90.0
+        while len(frame_times(self.frame_log)) < 5 and time.time() < deadline and rviz.poll() is None:
+            time.sleep(0.2)
+        self.assertGreaterEqual(len(frame_times(self.frame_log)), 5,
+                                "rviz drew fewer than 5 frames in 90 s; it said: %s" % self.rviz_said())
         cpu0, frames0, wall0 = cpu_seconds(rviz.pid), len(frame_times(self.frame_log)), time.time()
         steal0 = machine_steal_seconds()
         time.sleep(self.walk_time)  # walking: the footsteps are drawn, the robot is between them
