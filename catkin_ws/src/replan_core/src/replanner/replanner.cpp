@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "replan_core/common/logger.h"
+#include "replan_core/crossing/crossing_rules.h"
 #include "replan_core/planner/escape_step.h"
 
 namespace replan {
@@ -22,6 +23,13 @@ constexpr int kHorizonRetryExtra = 2;
 // Feet closer than this to the parallel stance need no closing step (the gait's own rule for a stop).
 constexpr double kSideBySide = 0.01;     // m
 constexpr double kSideBySideYaw = 0.02;  // rad
+// Landings nearest the planned one come first among the changed landings: m of distance per rad of heading (about a
+// sole's half length per rad, so that a turn counts as much as the toe's travel).
+constexpr double kLandingYawWeight = 0.12;  // m/rad
+// A landing change checks at most this many candidate steps alone, and walks (splices) at most this many of those
+// that pass: each splice costs a few milliseconds of the reaction.
+constexpr int kLandingChecks = 64;
+constexpr int kLandingSplices = 2;
 
 // The status text of a failed query (e.g. "goal stance invalid: ..." for an unreachable goal): one wording for the
 // query from standing and the replan while walking.
@@ -29,6 +37,11 @@ std::string planFailure(const PlanResult& plan) {
   return std::string(toString(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
 }
 constexpr const char* kOwnCheckCollides = "own check: a planned step collides; not sent";
+
+// Adds "kind: why" to the changes the reaction could not make.
+void addRefusal(StepChange kind, const std::string& why, ReplanOutcome* out) {
+  out->refused += (out->refused.empty() ? "" : "; ") + std::string(toString(kind)) + ": " + why;
+}
 
 double steadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -49,6 +62,24 @@ const char* toString(ReplannerState s) {
       return "goal reached";
     case ReplannerState::kFailed:
       return "failed";
+  }
+  return "?";
+}
+
+const char* toString(StepChange c) {
+  switch (c) {
+    case StepChange::kNone:
+      return "no change";
+    case StepChange::kWayOn:
+      return "new way on";
+    case StepChange::kShorterLanding:
+      return "shorter landing";
+    case StepChange::kTurnedLanding:
+      return "turned landing";
+    case StepChange::kStop:
+      return "stop with the feet together";
+    case StepChange::kStepBack:
+      return "step back";
   }
   return "?";
 }
@@ -264,11 +295,8 @@ int Replanner::firstInvalid(int first, StepValidity* validity, int end) const {
   Stance s = stanceBefore(first);
   for (int j = first; j < n; ++j) {
     const PlannedStep p = plannedStep(j);
-    const Footstep& step = p.foot;
-    const Footstep& support = step.side == Side::kLeft ? s.right : s.left;
-    const Footstep& other = step.side == Side::kLeft ? s.left : s.right;
-    const int previous =
-        s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
+    const Footstep& support = p.foot.side == Side::kLeft ? s.right : s.left;
+    const int previous = previousAction(s, support);
     const StepValidity v = cycle_clock_
                                ? checker_->checkStepAt(support, previous, p.action, cycle_clock_(liftOffCycle(j)))
                                : checker_->checkStep(support, previous, p.action);
@@ -315,9 +343,7 @@ StepStatus Replanner::stepsStatus(const Stance& from, const std::vector<PlannedS
   for (size_t i = 0; i < steps.size(); ++i) {
     const PlannedStep& p = steps[i];
     const Footstep& support = p.foot.side == Side::kLeft ? s.right : s.left;
-    const Footstep& other = p.foot.side == Side::kLeft ? s.left : s.right;
-    const int previous =
-        s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
+    const int previous = previousAction(s, support);
     if (p.action < 0) return StepStatus::kUnreachable;
     const StepValidity v = timed ? checker_->checkStepAt(support, previous, p.action, cycle_clock_(lift_offs[i]))
                                  : checker_->checkStep(support, previous, p.action);
@@ -406,7 +432,9 @@ void Replanner::rejected(uint32_t id) {
   plan_goal_anew_ = true;  // whatever we planned did not happen
 }
 
-void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanOutcome* out) {
+void Replanner::changeOrKeep(int64_t k_now, double t0, int u, int invalid, const std::string& no_way_on,
+                             ReplanOutcome* out) {
+  if (invalid >= 0) addRefusal(StepChange::kWayOn, no_way_on, out);
   const int n = static_cast<int>(current_->trajectory.timing.size());
   if (u >= n || (current_->stop && (invalid < 0 || invalid >= n))) {
     // Nothing left to walk, or already stopping on valid steps: the current trajectory ends at rest by itself.
@@ -415,12 +443,34 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanO
     state_ = ReplannerState::kStopping;
     return;
   }
-  const int64_t k0 = spliceStart(k_now, t0, u);
-  if (k0 > current_->trajectory.timing[u].swing_begin) {
+  if (spliceStart(k_now, t0, u) > current_->trajectory.timing[u].swing_begin) {
     out->message += "; too late for a stop before step " + std::to_string(u);
+    if (invalid >= 0) addRefusal(StepChange::kNone, "too late for any change before step " + std::to_string(u), out);
     state_ = ReplannerState::kStopping;
     return;
   }
+  // The landing changes need the plan's steps up to the invalid one walked first: within the replan horizon.
+  const int h = replanHorizon();
+  const bool graded = invalid >= u && invalid < plannedStepCount() && (h <= 0 || invalid - u <= h);
+  bool margins_refused = false;
+  if (graded && changeLanding(k_now, t0, u, invalid, out)) return;
+  if (changeStop(k_now, t0, u, invalid, false, &margins_refused, out)) return;
+  if (graded && changeStepBack(k_now, t0, u, invalid, out)) return;
+  // Refused only by where a moving obstacle may be: the stop still ends the walk before the invalid step the
+  // current trajectory goes on to, so it is the better of the two (the prediction's margins refuse both).
+  if (margins_refused && changeStop(k_now, t0, u, invalid, true, nullptr, out)) return;
+  state_ = ReplannerState::kStopping;
+}
+
+bool Replanner::changeLanding(int64_t k_now, double t0, int u, int invalid, ReplanOutcome* out) {
+  for (StepChange kind : {StepChange::kShorterLanding, StepChange::kTurnedLanding}) {
+    if (tryLandings(k_now, t0, u, invalid, landingCandidates(invalid, kind), kind, out)) return true;
+  }
+  return false;
+}
+
+bool Replanner::changeStop(int64_t k_now, double t0, int u, int invalid, bool in_margins, bool* margins_refused,
+                           ReplanOutcome* out) {
   // Walking the valid steps before the invalid one keeps the robot going (and leaves the search more time before
   // the stop's closing step must be sent); feet together right after the committed steps is the fallback.
   const int h = replanHorizon();
@@ -428,66 +478,182 @@ void Replanner::stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanO
   if (h > 0) valid = std::min(valid, h);
   std::vector<int> keeps = {valid};
   if (valid > 0) keeps.push_back(0);
-  const Stance from = stanceBefore(u);
   std::string why;
   for (int keep : keeps) {
-    std::vector<PlannedStep> walked;
-    std::vector<Footstep> feet;
-    Stance s = from;
-    for (int j = u; j < u + keep; ++j) {
-      walked.push_back(plannedStep(j));
-      feet.push_back(walked.back().foot);
-      s.land(walked.back());
-    }
-    if (keep > 0) {
-      // The gait ends a walk at rest where its last step leaves the feet: bring the trailing foot beside the other
-      // one, as it does for a stop right after the committed steps.
-      const Footstep& lead = s.last_landed == Side::kLeft ? s.left : s.right;
-      const Footstep& trailing = s.last_landed == Side::kLeft ? s.right : s.left;
-      Footstep closing;
-      closing.side = trailing.side;
-      closing.pose = lead.pose.compose(Pose2D(0.0, sideSign(trailing.side) * checker_->feetSeparation(), 0.0));
-      closing.apex_height = generator_->parameters().default_apex_height;
-      const Pose2D rel = closing.pose.relative(trailing.pose);
-      if (std::abs(rel.x) > kSideBySide || std::abs(rel.y) > kSideBySide || std::abs(rel.yaw) > kSideBySideYaw)
-        feet.push_back(closing);
-    }
-    LowerBodyTrajectory stop;
-    std::string error;
-    const double t_gait = clock_();
-    const GaitStatus g = generator_->splice(current_->trajectory, k0, feet, &stop, &error);
-    out->splice_ms += 1e3 * elapsed(t_gait);
-    if (g != GaitStatus::kOk || stop.timing.size() < static_cast<size_t>(u + keep)) {
-      why = g != GaitStatus::kOk ? "stop failed: " + error : "stop kept an unexpected number of steps";
-      continue;
-    }
-    // The steps the gait adds to bring the feet together take the action that describes where they land.
-    for (size_t j = static_cast<size_t>(u + keep); j < stop.timing.size(); ++j) {
-      const Footstep& f = stop.footsteps[j + 2];
-      walked.push_back({f, checker_->stanceAction(f, f.side == Side::kLeft ? s.right : s.left)});
-      s.land(walked.back());
-    }
-    // The stop's steps have their times: checked at them (a moving obstacle that will have passed does not refuse it).
-    std::vector<int64_t> lift_offs;
-    for (size_t j = static_cast<size_t>(u); j < stop.timing.size(); ++j)
-      lift_offs.push_back(stop.timing[j].swing_begin);
-    const StepStatus stop_status = stepsStatus(from, walked, lift_offs);
-    // Refused only by where a moving obstacle may be: the stop still ends the walk before the invalid step the
-    // current trajectory goes on to, so it is the better of the two (the prediction's margins refuse both).
-    if (stop_status != StepStatus::kValid && stop_status != StepStatus::kMovingObstacle) {
-      ++own_check_rejections_;
-      why = "the stop's closing step collides: not sent";
-      continue;
-    }
-    if (stop_status == StepStatus::kMovingObstacle) out->message += "; the stop is in a moving obstacle's margins";
-    std::vector<int> actions(current_->actions.begin(), current_->actions.begin() + u);
-    for (const PlannedStep& p : walked) actions.push_back(p.action);
-    emit(std::move(stop), std::move(actions), {}, true, out);
-    state_ = ReplannerState::kStopping;
-    return;
+    std::vector<PlannedStep> steps;
+    for (int j = u; j < u + keep; ++j) steps.push_back(plannedStep(j));
+    if (spliceStop(k_now, t0, u, std::move(steps), StepChange::kStop, in_margins, &why, margins_refused, out))
+      return true;
   }
   out->message += "; " + why;
+  addRefusal(StepChange::kStop, (in_margins ? "in a moving obstacle's margins too: " : "") + why, out);
+  return false;
+}
+
+bool Replanner::changeStepBack(int64_t k_now, double t0, int u, int invalid, ReplanOutcome* out) {
+  return tryLandings(k_now, t0, u, invalid, landingCandidates(invalid, StepChange::kStepBack), StepChange::kStepBack,
+                     out);
+}
+
+std::vector<int> Replanner::landingCandidates(int invalid, StepChange kind) const {
+  const Stance s = stanceBefore(invalid);
+  const PlannedStep planned = plannedStep(invalid);
+  const Footstep& support = planned.foot.side == Side::kLeft ? s.right : s.left;
+  const double sign = sideSign(planned.foot.side), separation = checker_->feetSeparation();
+  // In the support foot's frame, the swing side's lateral offset positive, as the action set describes a landing.
+  auto relative = [&](const Footstep& f) {
+    const Pose2D r = support.pose.relative(f.pose);
+    return Pose2D(r.x, sign * r.y, sign * r.yaw);
+  };
+  const Pose2D want = relative(planned.foot);
+  const CrossingRules* rules = checker_->crossingRules();
+  std::vector<std::pair<double, int>> ranked;
+  for (int a = 0; a < checker_->actionCount(); ++a) {
+    if (a == planned.action || (rules && rules->isCrossing(a))) continue;
+    const Pose2D r = relative(checker_->landing(support, a));
+    const double dyaw = std::abs(wrapAngle(r.yaw - want.yaw));
+    // Beside the stance foot is the stop's landing, not a change of the step.
+    if (std::abs(r.x) <= kSideBySide && std::abs(r.y - separation) <= kSideBySide && std::abs(r.yaw) <= kSideBySideYaw)
+      continue;
+    bool fits = false;
+    if (kind == StepChange::kShorterLanding) {
+      fits = r.x > kSideBySide && r.x < want.x - kSideBySide;
+    } else if (kind == StepChange::kTurnedLanding) {
+      fits = std::abs(r.x - want.x) <= kSideBySide && (dyaw > kSideBySideYaw || std::abs(r.y - want.y) > kSideBySide);
+    } else if (kind == StepChange::kStepBack) {
+      fits = r.x < -kSideBySide;
+    }
+    // The planned apex first among the actions landing on one pose (a tie-break, well under a grid cell).
+    const double apex = std::abs(checker_->landing(support, a).apex_height - planned.foot.apex_height);
+    if (fits) ranked.emplace_back(std::hypot(r.x - want.x, r.y - want.y) + kLandingYawWeight * dyaw + 1e-3 * apex, a);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // One action per landing pose: its other apexes land on the same spot, and the checks are better spent elsewhere.
+  std::vector<int> actions;
+  std::vector<Pose2D> poses;
+  for (const auto& r : ranked) {
+    const Pose2D p = checker_->landing(support, r.second).pose;
+    const bool seen = std::any_of(poses.begin(), poses.end(), [&](const Pose2D& q) {
+      return std::hypot(p.x - q.x, p.y - q.y) < 1e-6 && std::abs(wrapAngle(p.yaw - q.yaw)) < 1e-6;
+    });
+    if (seen) continue;
+    poses.push_back(p);
+    actions.push_back(r.second);
+  }
+  return actions;
+}
+
+bool Replanner::tryLandings(int64_t k_now, double t0, int u, int invalid, const std::vector<int>& candidates,
+                            StepChange kind, ReplanOutcome* out) {
+  if (candidates.empty()) {
+    addRefusal(kind, "none in the action set", out);
+    return false;
+  }
+  const Stance s = stanceBefore(invalid);
+  const Footstep support = plannedStep(invalid).foot.side == Side::kLeft ? s.right : s.left;
+  const int previous = previousAction(s, support);
+  const int64_t lift_off = liftOffCycle(invalid);
+  std::vector<PlannedStep> prefix;
+  for (int j = u; j < invalid; ++j) prefix.push_back(plannedStep(j));
+  int checked = 0, spliced = 0;
+  std::string why;
+  for (int a : candidates) {
+    if (checked == kLandingChecks || spliced == kLandingSplices) break;
+    ++checked;
+    // The step alone at its planned lift-off: cheap, and most candidates near an obstacle fail here.
+    const StepValidity v = cycle_clock_ ? checker_->checkStepAt(support, previous, a, cycle_clock_(lift_off))
+                                        : checker_->checkStep(support, previous, a);
+    if (!v.valid()) continue;
+    ++spliced;
+    std::vector<PlannedStep> steps = prefix;
+    steps.push_back({checker_->landing(support, a), a});
+    if (spliceStop(k_now, t0, u, std::move(steps), kind, false, &why, nullptr, out)) return true;
+  }
+  std::ostringstream os;
+  os << checked << " of " << candidates.size() << " landings checked, " << spliced << " free";
+  if (spliced > 0) os << ", then " << why;
+  addRefusal(kind, os.str(), out);
+  return false;
+}
+
+bool Replanner::spliceStop(int64_t k_now, double t0, int u, std::vector<PlannedStep> steps, StepChange kind,
+                           bool in_margins, std::string* why, bool* margins_refused, ReplanOutcome* out) {
+  const int64_t k0 = spliceStart(k_now, t0, u);
+  if (k0 > current_->trajectory.timing[u].swing_begin) {
+    *why = "too late before step " + std::to_string(u);
+    return false;
+  }
+  const Stance from = stanceBefore(u);
+  Stance s = from;
+  std::vector<Footstep> feet;
+  for (const PlannedStep& p : steps) {
+    feet.push_back(p.foot);
+    s.land(p);
+  }
+  // The gait ends a walk at rest where its last step leaves the feet: bring the trailing foot beside the other one,
+  // as it does itself for a stop right after the committed steps.
+  if (!steps.empty()) {
+    if (const std::optional<Footstep> closing = closingStep(s)) feet.push_back(*closing);
+  }
+  LowerBodyTrajectory stop;
+  std::string error;
+  const double t_gait = clock_();
+  const GaitStatus g = generator_->splice(current_->trajectory, k0, feet, &stop, &error);
+  out->splice_ms += 1e3 * elapsed(t_gait);
+  const size_t kept = static_cast<size_t>(u) + steps.size();
+  if (g != GaitStatus::kOk || stop.timing.size() < kept) {
+    *why = g != GaitStatus::kOk ? "the gait refuses it: " + error : "the gait kept an unexpected number of steps";
+    return false;
+  }
+  // The steps the gait adds to bring the feet together take the action that describes where they land.
+  for (size_t j = kept; j < stop.timing.size(); ++j) {
+    const Footstep& f = stop.footsteps[j + 2];
+    steps.push_back({f, checker_->stanceAction(f, f.side == Side::kLeft ? s.right : s.left)});
+    s.land(steps.back());
+  }
+  // Its steps have their times: checked at them (a moving obstacle that will have passed does not refuse it).
+  std::vector<int64_t> lift_offs;
+  for (size_t j = static_cast<size_t>(u); j < stop.timing.size(); ++j) lift_offs.push_back(stop.timing[j].swing_begin);
+  const StepStatus status = stepsStatus(from, steps, lift_offs);
+  const bool margins = status == StepStatus::kMovingObstacle;
+  if (status != StepStatus::kValid && !(in_margins && margins)) {
+    if (kind == StepChange::kStop) ++own_check_rejections_;
+    if (margins && margins_refused) *margins_refused = true;
+    *why = margins ? std::string("a step of it is in a moving obstacle's margins")
+                   : std::string("a step of it fails the check: ") + toString(status);
+    return false;
+  }
+  if (margins) out->message += "; the stop is in a moving obstacle's margins";
+  std::vector<int> actions(current_->actions.begin(), current_->actions.begin() + u);
+  for (const PlannedStep& p : steps) actions.push_back(p.action);
+  emit(std::move(stop), std::move(actions), {}, true, out);
+  out->change = kind;
   state_ = ReplannerState::kStopping;
+  return true;
+}
+
+std::optional<Footstep> Replanner::closingStep(const Stance& s) const {
+  const Footstep& lead = s.last_landed == Side::kLeft ? s.left : s.right;
+  const Footstep& trailing = s.last_landed == Side::kLeft ? s.right : s.left;
+  Footstep closing;
+  closing.side = trailing.side;
+  closing.pose = lead.pose.compose(Pose2D(0.0, sideSign(trailing.side) * checker_->feetSeparation(), 0.0));
+  closing.apex_height = generator_->parameters().default_apex_height;
+  const Pose2D rel = closing.pose.relative(trailing.pose);
+  if (std::abs(rel.x) <= kSideBySide && std::abs(rel.y) <= kSideBySide && std::abs(rel.yaw) <= kSideBySideYaw)
+    return std::nullopt;
+  return closing;
+}
+
+int Replanner::previousAction(const Stance& s, const Footstep& support) const {
+  const Footstep& other = support.side == Side::kLeft ? s.right : s.left;
+  return s.last_action >= 0 && s.last_landed == support.side ? s.last_action : checker_->stanceAction(support, other);
+}
+
+void Replanner::describeChange(ReplanOutcome* out) {
+  if (out->changed_step < 0) return;
+  out->reason += out->change == StepChange::kNone ? std::string(", nothing could be changed")
+                                                  : std::string(", change: ") + toString(out->change);
 }
 
 ReplanOutcome Replanner::update(int64_t k_now, const std::string& trigger) {
@@ -653,7 +819,10 @@ void Replanner::updateWalk(int64_t k_now, double t0, const std::string& trigger,
       landing = plannedStep(invalid).foot;  // before the reaction replaces the trajectory
     }
     replanWalk(k_now, t0, u, invalid, v.status, trigger, after_failure, out);
-    if (invalid >= 0) noteAnswer(landing, out);
+    if (invalid >= 0) {
+      describeChange(out);
+      noteAnswer(landing, out);
+    }
   } else if (!current_->pending.empty() && !current_->stop && n - u < params_.extend_below) {
     // The gait horizon runs short: walk on into the pending steps (no planning, they were just revalidated).
     walkOn(k_now, t0, u, out);
@@ -666,6 +835,7 @@ void Replanner::updateWalk(int64_t k_now, double t0, const std::string& trigger,
 void Replanner::replanWalk(int64_t k_now, double t0, int u, int invalid, StepStatus why, const std::string& trigger,
                            bool after_failure, ReplanOutcome* out) {
   if (invalid >= 0) {
+    out->changed_step = invalid;
     out->reason = "step " + std::to_string(invalid) + " now " + toString(why);
     if (!trigger.empty()) out->reason = trigger + ": " + out->reason;
   } else if (plan_goal_anew_) {
@@ -686,7 +856,7 @@ void Replanner::replanWalk(int64_t k_now, double t0, int u, int invalid, StepSta
   if (budget < kMinBudget) {
     out->message = "no time left before step " + std::to_string(u);
     ++failures_;
-    stopOrKeep(k_now, t0, u, invalid, out);
+    changeOrKeep(k_now, t0, u, invalid, out->message, out);
     return;
   }
   PlanResult plan = queryFrom(stance, u, budget, false, preemptible, out);
@@ -703,15 +873,17 @@ void Replanner::replanWalk(int64_t k_now, double t0, int u, int invalid, StepSta
     preempted_in_row_ = 0;
   }
   if (reaction && plan.status == PlanStatus::kTimeout) {
-    stopOrKeep(k_now, t0, u, invalid, out);
+    changeOrKeep(k_now, t0, u, invalid, "no plan within the reaction budget", out);
     if (out->emitted) {
-      out->message =
-          "no plan within the reaction budget: stop before step " + std::to_string(invalid) + ", searching on";
+      out->message = std::string("no plan within the reaction budget: ") + toString(out->change) + " at step " +
+                     std::to_string(invalid) + ", searching on";
       out->search_pending = true;
       return;
     }
-    // No stop could go out (too late, or the gait or the check refused it): the invalid step is still in the
-    // trajectory, so search on now with the whole budget, as without a reaction.
+    // No change could go out (too late, or the gait or the check refused them): the invalid step is still in the
+    // trajectory, so search on now with the whole budget, as without a reaction; what it finds or tries is what
+    // counts.
+    out->refused.clear();
     const double rest = budgetLeft(k_now, t0, u, 1e9);
     if (rest >= kMinBudget) {
       out->budget_ms += 1e3 * rest;
@@ -722,7 +894,7 @@ void Replanner::replanWalk(int64_t k_now, double t0, int u, int invalid, StepSta
     ++failures_;
     out->message = planFailure(plan);
     plan_goal_anew_ = false;  // answered: the stop's state carries the retry
-    stopOrKeep(k_now, t0, u, invalid, out);
+    changeOrKeep(k_now, t0, u, invalid, out->message, out);
     if (plan.status == PlanStatus::kGoalInvalid || plan.status == PlanStatus::kGoalOutsideMap ||
         plan.status == PlanStatus::kInvalidInput) {
       state_ = ReplannerState::kFailed;
@@ -766,10 +938,13 @@ bool Replanner::reactInsideCommitHorizon(int64_t k_now, double t0, const std::st
   if (sent) {  // emitted from stanceBefore(c): step c is replaced, its steps checked
     out->committed_saved = true;
     ++committed_saved_;
-    out->reason += out->stop ? ", stopping before it" : ", changed";
+    describeChange(out);
     noteAnswer(landing, out);
   } else {
-    reportLost(c, what + ": no change could be sent" + (out->message.empty() ? "" : " (" + out->message + ")"), out);
+    out->change = StepChange::kNone;
+    describeChange(out);
+    const std::string why = out->refused.empty() ? out->message : out->refused;
+    reportLost(c, what + ": no change could be sent" + (why.empty() ? "" : " (" + why + ")"), out);
   }
   return true;
 }
@@ -873,7 +1048,7 @@ void Replanner::takePlan(int64_t k_now, double t0, int u, int invalid, const Sta
   if (!stepsValid(stance, plan.steps)) {
     ++own_check_rejections_;
     out->message = kOwnCheckCollides;
-    stopOrKeep(k_now, t0, u, invalid, out);
+    changeOrKeep(k_now, t0, u, invalid, kOwnCheckCollides, out);
     return;
   }
   if (spliceFrom(k_now, t0, u, plan.steps, true, replanHorizon(), invalid, out)) plan_goal_anew_ = false;
@@ -888,7 +1063,7 @@ bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedS
     // Walking on can wait for the next step: the trajectory ends at rest by itself.
     if (!stop_on_failure) return false;
     ++failures_;
-    stopOrKeep(k_now, t0, u, invalid, out);
+    changeOrKeep(k_now, t0, u, invalid, out->message, out);
     return false;
   }
   std::vector<PlannedStep> pending;
@@ -909,7 +1084,7 @@ bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedS
     ++failures_;
     out->message = g != GaitStatus::kOk ? "gait: " + error : "splice kept an unexpected number of steps";
     if (stop_on_failure) {
-      stopOrKeep(k_now, t0, u, invalid, out);
+      changeOrKeep(k_now, t0, u, invalid, out->message, out);
     } else {
       // The pending steps cannot be walked from here: stop at the trajectory's end and plan again.
       current_->pending.clear();
@@ -918,6 +1093,7 @@ bool Replanner::spliceFrom(int64_t k_now, double t0, int u, std::vector<PlannedS
     return false;
   }
   emit(std::move(t), std::move(actions), std::move(pending), false, out);
+  if (invalid >= 0) out->change = StepChange::kWayOn;
   state_ = ReplannerState::kExecuting;
   return true;
 }

@@ -43,15 +43,20 @@ class ReplannerTest : public ::testing::Test {
   // Walking to the goal 3 m ahead, during step 1's swing (cycle *k, first uncommitted step *u): a block lands on the
   // landing of step u + 1 and the replanner updates. `before`: the trajectory it had.
   ReplanOutcome blockUncommittedStep(LowerBodyTrajectory* before, int64_t* k, int* u) {
-    replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
-    EXPECT_TRUE(replanner_->update(0, "").emitted);
-    *before = replanner_->trajectory();
-    *k = before->timing[1].swing_begin + 10;
+    *k = walkIntoStepOne(before);
     *u = replanner_->firstUncommitted(*k);
     const Footstep target = before->footsteps[static_cast<size_t>(*u) + 3];
     checker_->boxes.push_back(
         block(target.pose.x - 0.1, target.pose.y - 0.1, target.pose.x + 0.1, target.pose.y + 0.1));
     return replanner_->update(*k, "obstacle moved");
+  }
+  // Walking to the goal 3 m ahead: returns a cycle 10 into step 1's swing (steps 1 and 2 committed); `before`: the
+  // trajectory.
+  int64_t walkIntoStepOne(LowerBodyTrajectory* before) {
+    replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
+    EXPECT_TRUE(replanner_->update(0, "").emitted);
+    *before = replanner_->trajectory();
+    return before->timing[1].swing_begin + 10;
   }
   // The landing of trajectory step j.
   const Footstep& step(int j) const { return replanner_->trajectory().footsteps[static_cast<size_t>(j) + 2]; }
@@ -157,20 +162,34 @@ TEST_F(ReplannerTest, AnObstacleOnAnUncommittedStepIsAvoidedAndCommittedStepsAre
   EXPECT_EQ(replanner_->actions().size(), after.timing.size());
 }
 
+// No plan, and the wall so close after the committed steps that no shorter or turned landing of the next step fits
+// before it (a sole reaches 0.12 m ahead of its centre, the shortest step ahead is 0.05 m): the graded changes come
+// to the stop, before a step back, and the outcome says what was refused on the way.
 TEST_F(ReplannerTest, NoPlanMeansAStopWithTheFeetTogetherBeforeTheInvalidStep) {
-  replanner_->setGoal(Pose2D(3.0, 0.0, 0.0), 0.1, 0.15);
-  ASSERT_TRUE(replanner_->update(0, "").emitted);
-  const LowerBodyTrajectory before = replanner_->trajectory();
-  const int64_t k = before.timing[1].swing_begin + 10;
+  LowerBodyTrajectory before;
+  const int64_t k = walkIntoStepOne(&before);
   const int u = replanner_->firstUncommitted(k);
   // A wall right after the committed steps, across the whole floor.
   const double x =
       std::max(before.footsteps[static_cast<size_t>(u) + 1].pose.x, before.footsteps[static_cast<size_t>(u)].pose.x) +
-      0.2;
+      0.15;
   checker_->boxes.push_back(block(x, -3.0, x + 0.1, 3.0, 2.0));
   const ReplanOutcome o = replanner_->update(k, "obstacle moved");
   ASSERT_TRUE(o.emitted) << o.message;
   EXPECT_TRUE(o.stop);
+  EXPECT_EQ(o.invalid_step, u);
+  EXPECT_EQ(o.changed_step, u);
+  EXPECT_EQ(o.change, StepChange::kStop) << o.refused;
+  EXPECT_NE(o.reason.find("step 3 now collision, change: stop with the feet together"), std::string::npos) << o.reason;
+  const size_t way_on = o.refused.find("new way on: no plan within the reaction budget");
+  const size_t shorter = o.refused.find("shorter landing: ");
+  const size_t turned = o.refused.find("turned landing: ");
+  EXPECT_NE(way_on, std::string::npos) << o.refused;
+  EXPECT_NE(shorter, std::string::npos) << o.refused;
+  EXPECT_NE(turned, std::string::npos) << o.refused;
+  EXPECT_LT(way_on, shorter);
+  EXPECT_LT(shorter, turned);
+  EXPECT_EQ(o.refused.find("step back"), std::string::npos) << o.refused;  // the stop came first
   EXPECT_EQ(replanner_->state(), ReplannerState::kStopping);
   const LowerBodyTrajectory& stop = replanner_->trajectory();
   ASSERT_LE(stop.timing.size(), static_cast<size_t>(u) + 1);  // committed steps, then at most a closing step
@@ -185,6 +204,85 @@ TEST_F(ReplannerTest, NoPlanMeansAStopWithTheFeetTogetherBeforeTheInvalidStep) {
   EXPECT_TRUE(again.replanned);
   EXPECT_FALSE(again.emitted);
   EXPECT_EQ(replanner_->state(), ReplannerState::kStopping);
+}
+
+// No plan (a wall across the floor), and the next step's landing reaches into the wall, but a shorter landing of
+// that step stops short of it: the change is that landing, then the feet together, before a stop is tried.
+TEST_F(ReplannerTest, ABlockedNextLandingIsShortenedWhenAShorterOneIsFree) {
+  LowerBodyTrajectory before;
+  const int64_t k = walkIntoStepOne(&before);
+  const int u = replanner_->firstUncommitted(k);
+  ASSERT_EQ(u, 3);
+  const Footstep support = step(u - 1), planned = step(u);
+  const Pose2D planned_rel = support.pose.relative(planned.pose);
+  // A long step; the same step 0.10 m shorter keeps its sole 1.5 cm short of the wall.
+  ASSERT_GE(planned_rel.x, 0.15);
+  Footstep short_of_wall = planned;
+  short_of_wall.pose = support.pose.compose(Pose2D(planned_rel.x - 0.10, planned_rel.y, planned_rel.yaw));
+  double x = -1e9;
+  for (double side : {-1.0, 1.0}) x = std::max(x, short_of_wall.pose.compose(Pose2D(0.12, side * 0.07, 0.0)).x);
+  x += 0.015;
+  checker_->boxes.push_back(block(x, -3.0, x + 0.1, 3.0, 2.0));
+  const ReplanOutcome o = replanner_->update(k, "obstacle moved");
+  ASSERT_TRUE(o.emitted) << o.message << " / " << o.refused;
+  EXPECT_EQ(o.invalid_step, u);
+  EXPECT_EQ(o.changed_step, u);
+  EXPECT_EQ(o.change, StepChange::kShorterLanding) << o.refused;
+  EXPECT_TRUE(o.stop);
+  EXPECT_TRUE(o.search_pending);
+  EXPECT_EQ(replanner_->state(), ReplannerState::kStopping);
+  // Step u lands with the same foot, shorter, and clear of the wall; then the other foot closes beside it.
+  const LowerBodyTrajectory& t = replanner_->trajectory();
+  ASSERT_EQ(t.timing.size(), static_cast<size_t>(u) + 2);
+  const Footstep& shorter = step(u);
+  EXPECT_EQ(shorter.side, planned.side);
+  const Pose2D rel = support.pose.relative(shorter.pose);
+  EXPECT_GT(rel.x, 0.01);
+  EXPECT_LT(rel.x, planned_rel.x - 0.01);
+  EXPECT_GE(rel.x, planned_rel.x - 0.10 - 1e-6);  // the free one 0.10 m shorter comes before any shorter still
+  const Pose2D closing = step(u).pose.relative(step(u + 1).pose);
+  EXPECT_NEAR(std::abs(closing.y), 0.19, 0.02);
+  EXPECT_NEAR(closing.x, 0.0, 0.02);
+  for (int j = 0; j < u; ++j) EXPECT_EQ(step(j).pose.x, before.footsteps[static_cast<size_t>(j) + 2].pose.x);
+  for (const Footstep& f : t.footsteps) EXPECT_TRUE(checker_->placement(f).valid()) << f.pose.x;
+  EXPECT_EQ(replanner_->actions().size(), t.timing.size());
+  // Which step, what changed, and what could not be.
+  EXPECT_NE(o.reason.find("obstacle moved: step 3 now collision, change: shorter landing"), std::string::npos)
+      << o.reason;
+  EXPECT_NE(o.refused.find("new way on: no plan within the reaction budget"), std::string::npos) << o.refused;
+  EXPECT_EQ(o.refused.find("stop"), std::string::npos) << o.refused;  // not tried: the shorter landing came first
+  EXPECT_NE(o.message.find("shorter landing at step 3, searching on"), std::string::npos) << o.message;
+}
+
+// A committed step whose support sole can no longer lift the other foot (something stands right beside it): no
+// change leaves that stance, and the step is reported lost with every change tried, in order, and why each failed.
+TEST_F(ReplannerTest, ACommittedStepNothingCanChangeSaysWhatWasTriedAndWhy) {
+  LowerBodyTrajectory before;
+  const int64_t k = walkIntoStepOne(&before);
+  ASSERT_EQ(replanner_->firstUncommitted(k), 3);
+  // Beside step 1's landing, outwards: step 1 itself stays valid, nothing lifts off from it.
+  const Footstep s1 = step(1);
+  const Pose2D beside = s1.pose.compose(Pose2D(0.0, sideSign(s1.side) * 0.25, 0.0));
+  checker_->liftoff_clearance = 0.30;
+  checker_->boxes.push_back(block(beside.x - 0.03, beside.y - 0.03, beside.x + 0.03, beside.y + 0.03));
+  ASSERT_TRUE(checker_->placement(s1).valid());
+  const ReplanOutcome o = replanner_->update(k, "obstacle moved");
+  EXPECT_EQ(o.committed_invalid, 2);
+  EXPECT_EQ(o.changed_step, 2);
+  EXPECT_TRUE(o.committed_lost);
+  EXPECT_FALSE(o.committed_saved);
+  EXPECT_EQ(o.change, StepChange::kNone);
+  EXPECT_EQ(replanner_->committedLost(), 1u);
+  EXPECT_NE(o.reason.find("committed step 2 now collision, nothing could be changed"), std::string::npos) << o.reason;
+  size_t at = 0;
+  for (const char* kind :
+       {"new way on: ", "shorter landing: ", "turned landing: ", "stop with the feet together: ", "step back: "}) {
+    const size_t found = o.refused.find(kind, at);
+    ASSERT_NE(found, std::string::npos) << kind << " in " << o.refused;
+    at = found;
+  }
+  EXPECT_NE(o.refused.find("0 free"), std::string::npos) << o.refused;  // every landing's step fails alone
+  EXPECT_NE(o.message.find("no change could be sent (new way on: "), std::string::npos) << o.message;
 }
 
 TEST_F(ReplannerTest, AGoalChangeMidWalkIsSplicedInAndARejectionRollsBack) {

@@ -500,6 +500,15 @@ class PlannerNode {
     if (o.reanchored) ROS_INFO("planner: %s", o.reason.c_str());
     if (!o.message.empty()) last_message_ = o.message;
     if (std::isfinite(o.warning_time_s)) last_warning_time_s_ = o.warning_time_s;
+    static_assert(
+        static_cast<uint8_t>(StepChange::kStepBack) == replan_msgs::PlannerStatus::CHANGE_STEP_BACK &&
+            static_cast<uint8_t>(StepChange::kShorterLanding) == replan_msgs::PlannerStatus::CHANGE_SHORTER_LANDING,
+        "StepChange matches PlannerStatus CHANGE_*");
+    if (o.changed_step >= 0) {
+      last_change_step_ = o.changed_step;
+      last_change_ = static_cast<uint8_t>(o.change);
+      last_change_refused_ = o.refused;
+    }
     if (o.emitted) {
       replan_msgs::LowerBodyTrajectory msg;
       const ros::Time stamp = ros::Time::now();
@@ -585,6 +594,9 @@ class PlannerNode {
     s.committed_lost = static_cast<uint32_t>(replanner_->committedLost());
     s.escapes = static_cast<uint32_t>(replanner_->escapes());
     s.warning_time_s = last_warning_time_s_;
+    s.change_step = last_change_step_;
+    s.change = last_change_;
+    s.change_refused = last_change_refused_;
     s.warning_time_samples = static_cast<uint32_t>(replanner_->warningTimeSamples());
     s.rejected_inputs = rejected_inputs_;
     s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
@@ -640,6 +652,10 @@ class PlannerNode {
   std::string last_reason_, last_message_;
   double last_planning_ms_ = 0.0, last_latency_ms_ = 0.0, last_warning_time_s_ = 0.0;
   uint8_t last_latency_source_ = replan_msgs::PlannerStatus::LATENCY_NONE;
+  // The last reaction to an invalid step (PlannerStatus change_*).
+  int32_t last_change_step_ = -1;
+  uint8_t last_change_ = replan_msgs::PlannerStatus::CHANGE_NONE;
+  std::string last_change_refused_;
   ObstacleChangeWatch obstacle_watch_;
   ros::CallbackQueue watch_queue_;
   ros::Subscriber watch_sub_;

@@ -5,14 +5,22 @@
 ///
 /// Commit horizon (docs/DESIGN.md, "Timeline and trajectory replacement"): the step being executed and the next one are
 /// committed; replanning starts at the first uncommitted step u, and the splice index k0 lies between the lift-off of
-/// step u − 1 and that of step u. No plan in time (or an invalid goal) gives a stop: feet together after the committed
-/// steps, before the first invalid one. A trajectory whose steps fail the replanner's own step check is never emitted.
+/// step u − 1 and that of step u. No plan in time for an invalid step gives the next graded change (below); an invalid
+/// goal gives a stop: feet together after the committed steps. A trajectory whose steps fail the replanner's own step
+/// check is never emitted.
 ///
 /// Inside the commit horizon: the committed steps are revalidated too. One that became invalid (something moved onto
 /// it) is changed at the earliest step the server still accepts a splice for, the invalid step itself while its
-/// lift-off lies beyond the server margin: a new way on from the stance before it, else feet together there. A
-/// committed step that cannot be changed (in the air already, too late, or the gait or the check refuse every change)
-/// is reported as lost (ReplanOutcome::committed_lost, committedLost()), once per step.
+/// lift-off lies beyond the server margin. A committed step that cannot be changed (in the air already, too late, or
+/// the gait or the check refuse every change) is reported as lost (ReplanOutcome::committed_lost, committedLost()),
+/// once per step.
+///
+/// Graded changes: an invalid step, committed or not, is answered by the first of these that the gait walks and the
+/// step check passes, each step at its own time (StepChange, in this order): a new way on (a planning query); a
+/// shorter, else a turned landing of that step (the action set's landings nearest the original), then the feet
+/// together; a stop with the feet together before it; a step back, then the feet together. The outcome says which
+/// step was invalid, what was changed and why each change before it was refused (ReplanOutcome::changed_step,
+/// change, refused).
 ///
 /// Gait horizon: the gait walks at most `horizon_steps` uncommitted steps of the plan, so that a splice costs the
 /// same on a 2 m and on a 20 m walk. The trajectory then ends at rest after its last step (safe if nothing follows);
@@ -58,8 +66,9 @@ struct ReplannerParameters {
   /// reaction latency and costs about its length; the rest of the plan is pending and walked on as usual.
   int replan_horizon_steps = 4;
   /// s, budget of the first planning query once a step became invalid (0: the whole budget at once). When it finds
-  /// nothing, a stop is emitted at once (the valid steps before the invalid one, then feet together) and the
-  /// search goes on in the next update() with the budget the commit horizon leaves (ReplanOutcome::search_pending).
+  /// nothing, the next graded change is emitted at once (a shorter landing, a stop with the feet together, a step
+  /// back; StepChange) and the search goes on in the next update() with the budget the commit horizon leaves
+  /// (ReplanOutcome::search_pending).
   double reaction_budget = 0.025;
   /// m and rad kept from the goal tolerance when planning: the robot ends a little off its planned stance (the
   /// controller's tracking, the last step's settling), and the goal counts as reached with the full tolerance. A
@@ -101,11 +110,23 @@ enum class ReplannerState : uint8_t {
 };
 const char* toString(ReplannerState s);
 
+/// What the reaction to an invalid step sent, the graded changes in the order they are tried. Matches
+/// replan_msgs/PlannerStatus CHANGE_*.
+enum class StepChange : uint8_t {
+  kNone = 0,            ///< nothing could be sent (ReplanOutcome::refused says why)
+  kWayOn = 1,           ///< a new plan from the stance before the invalid step (or from the first uncommitted one)
+  kShorterLanding = 2,  ///< the invalid step lands short of where it was planned, then the feet close
+  kTurnedLanding = 3,   ///< the invalid step lands as far, turned or wider, then the feet close
+  kStop = 4,            ///< the feet close before the invalid step
+  kStepBack = 5,        ///< the invalid step's foot lands behind the stance foot, then the feet close
+};
+const char* toString(StepChange c);
+
 /// What one update() did.
 struct ReplanOutcome {
   bool replanned = false;  ///< a planning query ran
   bool emitted = false;    ///< `trajectory` is new and must be sent
-  bool stop = false;       ///< the emitted trajectory is a stop
+  bool stop = false;       ///< the emitted trajectory ends at rest for want of a way on (any change but kWayOn)
   uint32_t id = 0;         ///< of the emitted trajectory
   std::string reason;      ///< why a replan happened ("goal changed", "obstacle moved: step 5 collides", ...)
   std::string message;     ///< failures
@@ -130,6 +151,12 @@ struct ReplanOutcome {
   int committed_invalid = -1;
   bool committed_saved = false;
   bool committed_lost = false;
+  /// The reaction to an invalid step (committed or not): the trajectory step index found invalid (-1: this update
+  /// answered none), what was sent for it (kNone: nothing could be) and each change tried before it, or instead of
+  /// it, with why it was refused ("new way on: timeout; shorter landing: 9 landings collide, ...").
+  int changed_step = -1;
+  StepChange change = StepChange::kNone;
+  std::string refused;
   /// The query ended early: an environment update was waiting (setPreemption). A search on that found nothing goes
   /// on after it (search_pending), and no failure is counted.
   bool preempted = false;
@@ -346,10 +373,45 @@ class Replanner {
   GaitStatus walkHorizon(const std::vector<PlannedStep>& steps, int horizon, const GaitCall& gait,
                          LowerBodyTrajectory* t, std::vector<int>* actions, std::vector<PlannedStep>* pending,
                          std::string* error) const;
-  /// Emits a stop from the first uncommitted step u: with `invalid` > u the plan's steps u .. invalid − 1 (at most
-  /// the replan horizon) are walked first, then the feet close; if the gait or the check refuses that, the feet
-  /// close right after the committed steps. A current stop that is still valid is kept.
-  void stopOrKeep(int64_t k_now, double t0, int u, int invalid, ReplanOutcome* out);
+  /// No new way on from step u (`no_way_on` says why): emits the first graded change the gait and the check allow for
+  /// the invalid step (changeLanding, changeStop, changeStepBack; a stop in a moving obstacle's margins last), else
+  /// keeps the trajectory. Without an invalid step (a failed goal, a search on) only the stop is tried. A current stop
+  /// that is still valid is kept.
+  void changeOrKeep(int64_t k_now, double t0, int u, int invalid, const std::string& no_way_on, ReplanOutcome* out);
+  /// The graded changes, one per kind; each returns true when it emitted, else adds why to `out->refused`.
+  /// A shorter (kShorterLanding), else a turned or wider (kTurnedLanding) landing of the invalid step after the
+  /// plan's steps u .. invalid − 1, then the feet together.
+  bool changeLanding(int64_t k_now, double t0, int u, int invalid, ReplanOutcome* out);
+  /// The feet together after the plan's steps u .. invalid − 1 (at most the replan horizon), else right after the
+  /// committed steps. `in_margins`: a stop refused only by a moving obstacle's margins is sent too (the last resort:
+  /// it still ends the walk before the invalid step).
+  /// `margins_refused` (may be null): set when a stop was refused only by a moving obstacle's margins.
+  bool changeStop(int64_t k_now, double t0, int u, int invalid, bool in_margins, bool* margins_refused,
+                  ReplanOutcome* out);
+  /// The invalid step's foot lands behind the stance foot instead (the shortest step back first), then the feet
+  /// together.
+  bool changeStepBack(int64_t k_now, double t0, int u, int invalid, ReplanOutcome* out);
+  /// The landings of the invalid step's action set (same support, no crossing action) for `kind`, nearest the
+  /// planned landing first: kShorterLanding ahead of the feet-together stance but short of the planned landing,
+  /// kTurnedLanding as far ahead but another heading or width, kStepBack behind the stance foot.
+  std::vector<int> landingCandidates(int invalid, StepChange kind) const;
+  /// Tries the candidate actions for the invalid step in order (a cheap check of the step alone at its planned
+  /// lift-off first, at most kLandingSplices spliced): the plan's steps u .. invalid − 1, the candidate, the feet
+  /// together. True when one was emitted as `kind`.
+  bool tryLandings(int64_t k_now, double t0, int u, int invalid, const std::vector<int>& candidates, StepChange kind,
+                   ReplanOutcome* out);
+  /// Walks `steps` (the new steps from u on), then brings the feet together, and emits it as a stop of kind `kind`
+  /// when every step from u passes the check at its time (or is refused only by a moving obstacle's margins, with
+  /// `in_margins`; without it such a refusal sets `margins_refused` when given). False with the reason in `why`
+  /// otherwise.
+  bool spliceStop(int64_t k_now, double t0, int u, std::vector<PlannedStep> steps, StepChange kind, bool in_margins,
+                  std::string* why, bool* margins_refused, ReplanOutcome* out);
+  /// The step that brings the trailing foot of `s` beside the one that landed last; none when it stands there.
+  std::optional<Footstep> closingStep(const Stance& s) const;
+  /// The action that left `support` where it stands in `s` (the last landing, else the stance's description).
+  int previousAction(const Stance& s, const Footstep& support) const;
+  /// Appends to `out->reason` what the reaction changed, or that nothing could be.
+  static void describeChange(ReplanOutcome* out);
   int replanHorizon() const;
   /// Splices `steps` (the plan from step u on) into the trajectory from the first uncommitted step u, up to the gait
   /// horizon, and emits the result. On failure returns false and, with `stop_on_failure`, emits a stop (or keeps the
