@@ -1,7 +1,7 @@
 // bench_planner: the footstep planner on the scene suite, against three baselines on the same code, in one process.
 //
 //   bench_planner [--scenes DIR] [--seeds N] [--baseline-seeds N] [--budget S] [--json OUT] [--markdown OUT]
-//                 [--only NAME] [--methods rrt,footprint,legbox,astar]
+//                 [--only NAME] [--methods rrt,footprint,legbox,astar] [--suite 0|1] [--moving N]
 //
 // Methods: rrt (swept volumes, this planner), footprint (baseline a: soles on a 2D projection of the map, the
 // humanoid_navigation footstep_planner model), legbox (baseline b: one box around the legs per step), astar
@@ -9,6 +9,9 @@
 // scene is walked by the gait and its link geometry checked against the map every 1 ms (the exact check).
 // Replanning latency: an obstacle dropped on the 5th uncommitted step of a walk in progress (periodic updates every
 // 0.2 s before it, as in the node), update() timed.
+// Moving scenes: crates crossing the way at known velocities, checked in space and time (environment/
+// moving_obstacles.h); the RRT's success and first-solution time, and each first plan's steps checked again at their
+// own lift-off times (StepChecker::checkStepAt) along the gait's walk of the plan.
 #include <stdlib.h>
 #include <time.h>
 
@@ -115,6 +118,71 @@ Scenario randomClutter(int index, uint32_t seed, double* reference) {
   }
 }
 
+// Moving scenes: crates crossing between start and goal, as a robot's motion capture would estimate them. The
+// planner keeps its new steps clear of where they may be over the node's motion horizon.
+constexpr double kMotionHorizon = 2.0;  // s, planner_node's ~motion_horizon default
+
+struct MovingScene {
+  Scenario scene;  ///< open floor, start and goal; the crates are not in its map
+  std::shared_ptr<MovingObstacles> crates;
+  std::vector<double> speeds;  ///< m/s, of each crate
+};
+
+/// Moving scene `index` of the seeded generator: the goal 5 m ahead (up to 1 m aside), 1 to 3 crates of 0.5 x 0.6 x
+/// 0.7 m starting 1 to 2.5 m beside the way between 1.2 and 3.8 m along it, crossing it at 0.5 to 1.5 m/s (within
+/// 0.3 rad of square to it). Their estimates are exact, with the estimator's noise floor as uncertainty.
+MovingScene randomMoving(int index, uint32_t seed) {
+  std::mt19937 rng(seed * 200003u + static_cast<uint32_t>(index));
+  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  MovingScene m;
+  m.scene.name = "moving_" + std::to_string(index);
+  m.scene.start = Pose2D(0.0, 0.0, 0.0);
+  m.scene.goal = Pose2D(5.0, u(-1.0, 1.0), 0.0);
+  const ObstacleMotionParameters noise;
+  std::vector<MovingObstacle> crates(1 + static_cast<size_t>(u(0.0, 3.0)));
+  for (size_t i = 0; i < crates.size(); ++i) {
+    MovingObstacle& o = crates[i];
+    o.id = "crate_" + std::to_string(i);
+    o.half_extents = Eigen::Vector3d(0.25, 0.3, 0.35);
+    const double side = u(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
+    const double speed = u(0.5, 1.5), heading = -side * M_PI_2 + u(-0.3, 0.3);
+    o.motion.position = Eigen::Vector3d(u(1.2, 3.8), side * u(1.0, 2.5), 0.35);
+    o.motion.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()));
+    o.motion.velocity = Eigen::Vector3d(speed * std::cos(heading), speed * std::sin(heading), 0.0);
+    o.motion.position_sigma = noise.position_noise;
+    o.motion.velocity_sigma = noise.position_noise / noise.window;
+    o.motion.prediction_acceleration = noise.prediction_acceleration;
+    o.motion.still = false;
+    o.motion.samples = noise.min_moving_samples;
+    m.speeds.push_back(speed);
+  }
+  m.crates = std::make_shared<MovingObstacles>();
+  m.crates->set(std::move(crates));
+  return m;
+}
+
+/// The steps of `steps` (from the request's stance) that fail checkStepAt at their lift-off along `walk` (the gait's
+/// trajectory of them from t = 0); the first such step in *first (-1 if none).
+int timedFailures(const StepChecker& checker, const PlanRequest& req, const std::vector<PlannedStep>& steps,
+                  const LowerBodyTrajectory& walk, int* first) {
+  Footstep last[2] = {req.left, req.right};
+  int previous = -1, failures = 0;
+  *first = -1;
+  for (size_t j = 0; j < steps.size() && j < walk.timing.size(); ++j) {
+    const Footstep& f = steps[j].foot;
+    const Footstep& support = last[static_cast<int>(otherSide(f.side))];
+    const int prev = previous >= 0 ? previous : checker.stanceAction(support, last[static_cast<int>(f.side)]);
+    const double lift_off = static_cast<double>(walk.timing[j].swing_begin) * walk.dt;
+    if (!checker.checkStepAt(support, prev, steps[j].action, lift_off).valid()) {
+      if (*first < 0) *first = static_cast<int>(j);
+      ++failures;
+    }
+    last[static_cast<int>(f.side)] = f;
+    previous = steps[j].action;
+  }
+  return failures;
+}
+
 /// {"phase": median ms, ...} over the runs, plus "total".
 std::string phaseJson(const std::vector<PhaseSeconds>& runs) {
   std::ostringstream o;
@@ -140,6 +208,7 @@ int main(int argc, char** argv) {
   std::string scenes_dir = std::string(REPLAN_DESCRIPTION_DIR) + "/../../../tests/scenarios";
   std::string json_path, md_path, only, methods_arg = "rrt,footprint,legbox,astar";
   int seeds = 20, baseline_seeds = 5, replanning = 1, random_scenes = 50, random_seed = 1, replan_guided = 1;
+  int suite = 1, moving_scenes = 20, moving_seeds = 5;
   double improve = PlannerParameters().improvement_time;
   double budget = 1.0;
   CommandLine cl("bench_planner", "Plans every scene of the suite with several seeds and methods; prints JSON.");
@@ -154,6 +223,9 @@ int main(int argc, char** argv) {
       .option("--improve", &improve, "S", "the RRT's improvement time after its first plan")
       .option("--replanning", &replanning, "0|1", "the replanning-latency trials")
       .option("--replan-guided", &replan_guided, "0|1", "the replanning trials with the cost-to-go field")
+      .option("--suite", &suite, "0|1", "the scene suite's scenes")
+      .option("--moving", &moving_scenes, "N", "random scenes with crates crossing the way (the RRT only)")
+      .option("--moving-seeds", &moving_seeds, "N", "seeds per moving scene")
       .option("--only", &only, "NAME", "only the scene of that name")
       .option("--methods", &methods_arg, "LIST", "comma-separated methods");
   if (const int status = cl.run(argc, argv, 1); status >= 0) return status;
@@ -166,6 +238,7 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(scenes_dir)) {
+    if (!suite) break;
     if (e.path().extension() == ".yaml" && (only.empty() || e.path().stem() == only)) files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
@@ -321,6 +394,72 @@ int main(int argc, char** argv) {
     json << "}";
   }
   json << "}";
+
+  // Moving scenes: the RRT with the crates checked in space and time; its first plans checked again at their times.
+  {
+    int runs = 0, solved = 0, timed_checked = 0, timed_valid = 0;
+    std::vector<double> first_ms, ms;
+    json << ", \"moving\": {\"motion_horizon_s\": " << kMotionHorizon << ", \"seeds\": " << moving_seeds
+         << ", \"scenes\": [";
+    for (int i = 0; i < moving_scenes; ++i) {
+      const MovingScene m = randomMoving(i, static_cast<uint32_t>(random_seed));
+      ScenarioWorld w;
+      if (buildScenarioWorld(m.scene, 0.0, OccupancyMapParameters(), 2.0, &w, &error) != MapStatus::kOk) {
+        std::fprintf(stderr, "%s: %s\n", m.scene.name.c_str(), error.c_str());
+        return 1;
+      }
+      auto checker =
+          std::make_shared<EnvironmentStepChecker>(setup.volumes, w.map, w.zones, setup.robot->config, w.floor);
+      checker->setMovingObstacles(m.crates, 0.0, kMotionHorizon);
+      PlanRequest req;
+      stanceAround(m.scene.start, setup.robot->config.feet_separation, &req.left, &req.right);
+      req.goal = m.scene.goal;
+      req.tolerance_xy = m.scene.goal_tolerance_xy;
+      req.tolerance_yaw = m.scene.goal_tolerance_yaw;
+      int scene_solved = 0, failing_steps = -1;
+      std::vector<double> scene_first;
+      for (int seed = 1; seed <= moving_seeds; ++seed) {
+        PlannerParameters pp;
+        pp.time_budget = budget;
+        pp.improvement_time = improve;
+        pp.seed = static_cast<uint32_t>(seed);
+        const PlanResult r = FootstepPlanner(checker, pp).plan(req);
+        ++runs;
+        if (r.status != PlanStatus::kSolved) continue;
+        ++solved;
+        ++scene_solved;
+        first_ms.push_back(r.first_solution_ms);
+        scene_first.push_back(r.first_solution_ms);
+        ms.push_back(r.planning_time_ms);
+        if (failing_steps >= 0) continue;
+        // The first plan, walked by the gait from t = 0: every step again at its own lift-off time.
+        PlanVerification v;
+        LowerBodyTrajectory walk;
+        verifyMotion(*setup.generator, setup.bodies, *w.map, req, r.steps, 0.001, &v, &walk);
+        if (!v.motion_checked) continue;
+        int first = -1;
+        failing_steps = timedFailures(*checker, req, r.steps, walk, &first);
+        ++timed_checked;
+        timed_valid += failing_steps == 0;
+      }
+      json << (i ? ", " : "") << "{\"scene\": \"" << m.scene.name << "\", \"crates\": " << m.speeds.size()
+           << ", \"max_speed\": " << fmt("%.2f", *std::max_element(m.speeds.begin(), m.speeds.end()))
+           << ", \"solved\": " << scene_solved << ", \"median_first_ms\": " << percentile(scene_first, 0.5)
+           << ", \"timed_failing_steps\": " << failing_steps << "}";
+      std::fprintf(stderr, "%s (%zu crates): %d/%d solved, median first %.0f ms, timed check failing steps %d\n",
+                   m.scene.name.c_str(), m.speeds.size(), scene_solved, moving_seeds, percentile(scene_first, 0.5),
+                   failing_steps);
+    }
+    json << "], \"runs\": " << runs << ", \"solved\": " << solved
+         << ", \"success_rate\": " << (runs ? double(solved) / runs : 0.0)
+         << ", \"median_first_ms\": " << percentile(first_ms, 0.5)
+         << ", \"p95_first_ms\": " << percentile(first_ms, 0.95) << ", \"median_ms\": " << percentile(ms, 0.5)
+         << ", \"timed_checked\": " << timed_checked << ", \"timed_valid\": " << timed_valid << "}";
+    md << "\nMoving scenes (" << moving_scenes << ", crates crossing at 0.5 to 1.5 m/s): " << solved << "/" << runs
+       << " solved, first solution p50 " << fmt("%.0f", percentile(first_ms, 0.5)) << " ms, p95 "
+       << fmt("%.0f", percentile(first_ms, 0.95)) << " ms; first plans valid at their own times " << timed_valid << "/"
+       << timed_checked << "\n";
+  }
 
   // Replanning latency: walk open floor, drop a block on the landing of the 5th uncommitted step.
   {
