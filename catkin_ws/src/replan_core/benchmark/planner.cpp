@@ -10,8 +10,9 @@
 // Replanning latency: an obstacle dropped on the 5th uncommitted step of a walk in progress (periodic updates every
 // 0.2 s before it, as in the node), update() timed.
 // Moving scenes: crates crossing the way at known velocities, checked in space and time (environment/
-// moving_obstacles.h); the RRT's success and first-solution time, and each first plan's steps checked again at their
-// own lift-off times (StepChecker::checkStepAt) along the gait's walk of the plan.
+// moving_obstacles.h); the RRT's success and first-solution time, and each first plan's steps checked at their own
+// lift-off times along the gait's walk of the plan (StepChecker::checkStepAt) against where the crates really are then
+// (their constant velocity, no uncertainty).
 #include <stdlib.h>
 #include <time.h>
 
@@ -125,7 +126,8 @@ constexpr double kMotionHorizon = 2.0;  // s, planner_node's ~motion_horizon def
 struct MovingScene {
   Scenario scene;  ///< open floor, start and goal; the crates are not in its map
   std::shared_ptr<MovingObstacles> crates;
-  std::vector<double> speeds;  ///< m/s, of each crate
+  std::shared_ptr<MovingObstacles> truth;  ///< the same crates where they really are: no uncertainty, no allowance
+  std::vector<double> speeds;              ///< m/s, of each crate
 };
 
 /// Moving scene `index` of the seeded generator: the goal 5 m ahead (up to 1 m aside), 1 to 3 crates of 0.5 x 0.6 x
@@ -156,27 +158,29 @@ MovingScene randomMoving(int index, uint32_t seed) {
     o.motion.samples = noise.min_moving_samples;
     m.speeds.push_back(speed);
   }
+  std::vector<MovingObstacle> exact = crates;
+  for (MovingObstacle& o : exact) {
+    o.motion.position_sigma = o.motion.velocity_sigma = o.motion.prediction_acceleration = 0.0;
+  }
   m.crates = std::make_shared<MovingObstacles>();
   m.crates->set(std::move(crates));
+  m.truth = std::make_shared<MovingObstacles>(0.0);
+  m.truth->set(std::move(exact));
   return m;
 }
 
 /// The steps of `steps` (from the request's stance) that fail checkStepAt at their lift-off along `walk` (the gait's
-/// trajectory of them from t = 0); the first such step in *first (-1 if none).
+/// trajectory of them from t = 0).
 int timedFailures(const StepChecker& checker, const PlanRequest& req, const std::vector<PlannedStep>& steps,
-                  const LowerBodyTrajectory& walk, int* first) {
+                  const LowerBodyTrajectory& walk) {
   Footstep last[2] = {req.left, req.right};
   int previous = -1, failures = 0;
-  *first = -1;
   for (size_t j = 0; j < steps.size() && j < walk.timing.size(); ++j) {
     const Footstep& f = steps[j].foot;
     const Footstep& support = last[static_cast<int>(otherSide(f.side))];
     const int prev = previous >= 0 ? previous : checker.stanceAction(support, last[static_cast<int>(f.side)]);
     const double lift_off = static_cast<double>(walk.timing[j].swing_begin) * walk.dt;
-    if (!checker.checkStepAt(support, prev, steps[j].action, lift_off).valid()) {
-      if (*first < 0) *first = static_cast<int>(j);
-      ++failures;
-    }
+    failures += !checker.checkStepAt(support, prev, steps[j].action, lift_off).valid();
     last[static_cast<int>(f.side)] = f;
     previous = steps[j].action;
   }
@@ -395,22 +399,26 @@ int main(int argc, char** argv) {
   }
   json << "}";
 
-  // Moving scenes: the RRT with the crates checked in space and time; its first plans checked again at their times.
+  // Moving scenes: the RRT with the crates checked in space and time; its first plans checked at their times against
+  // where the crates really are.
   {
-    int runs = 0, solved = 0, timed_checked = 0, timed_valid = 0;
+    int runs = 0, solved = 0, truth_checked = 0, truth_free = 0;
     std::vector<double> first_ms, ms;
     json << ", \"moving\": {\"motion_horizon_s\": " << kMotionHorizon << ", \"seeds\": " << moving_seeds
          << ", \"scenes\": [";
     for (int i = 0; i < moving_scenes; ++i) {
       const MovingScene m = randomMoving(i, static_cast<uint32_t>(random_seed));
       ScenarioWorld w;
-      if (buildScenarioWorld(m.scene, 0.0, OccupancyMapParameters(), 2.0, &w, &error) != MapStatus::kOk) {
+      // 4 m of floor beside the way: room to walk round the end of a crate's lane.
+      if (buildScenarioWorld(m.scene, 0.0, OccupancyMapParameters(), 4.0, &w, &error) != MapStatus::kOk) {
         std::fprintf(stderr, "%s: %s\n", m.scene.name.c_str(), error.c_str());
         return 1;
       }
       auto checker =
           std::make_shared<EnvironmentStepChecker>(setup.volumes, w.map, w.zones, setup.robot->config, w.floor);
       checker->setMovingObstacles(m.crates, 0.0, kMotionHorizon);
+      EnvironmentStepChecker truth(setup.volumes, w.map, w.zones, setup.robot->config, w.floor);
+      truth.setMovingObstacles(m.truth, 0.0, kMotionHorizon);
       PlanRequest req;
       stanceAround(m.scene.start, setup.robot->config.feet_separation, &req.left, &req.right);
       req.goal = m.scene.goal;
@@ -432,21 +440,20 @@ int main(int argc, char** argv) {
         scene_first.push_back(r.first_solution_ms);
         ms.push_back(r.planning_time_ms);
         if (failing_steps >= 0) continue;
-        // The first plan, walked by the gait from t = 0: every step again at its own lift-off time.
+        // The first plan, walked by the gait from t = 0: every step at its own time where the crates really are.
         PlanVerification v;
         LowerBodyTrajectory walk;
         verifyMotion(*setup.generator, setup.bodies, *w.map, req, r.steps, 0.001, &v, &walk);
         if (!v.motion_checked) continue;
-        int first = -1;
-        failing_steps = timedFailures(*checker, req, r.steps, walk, &first);
-        ++timed_checked;
-        timed_valid += failing_steps == 0;
+        failing_steps = timedFailures(truth, req, r.steps, walk);
+        ++truth_checked;
+        truth_free += failing_steps == 0;
       }
       json << (i ? ", " : "") << "{\"scene\": \"" << m.scene.name << "\", \"crates\": " << m.speeds.size()
            << ", \"max_speed\": " << fmt("%.2f", *std::max_element(m.speeds.begin(), m.speeds.end()))
            << ", \"solved\": " << scene_solved << ", \"median_first_ms\": " << percentile(scene_first, 0.5)
-           << ", \"timed_failing_steps\": " << failing_steps << "}";
-      std::fprintf(stderr, "%s (%zu crates): %d/%d solved, median first %.0f ms, timed check failing steps %d\n",
+           << ", \"steps_meeting_a_crate\": " << failing_steps << "}";
+      std::fprintf(stderr, "%s (%zu crates): %d/%d solved, median first %.0f ms, steps meeting a crate %d\n",
                    m.scene.name.c_str(), m.speeds.size(), scene_solved, moving_seeds, percentile(scene_first, 0.5),
                    failing_steps);
     }
@@ -454,11 +461,13 @@ int main(int argc, char** argv) {
          << ", \"success_rate\": " << (runs ? double(solved) / runs : 0.0)
          << ", \"median_first_ms\": " << percentile(first_ms, 0.5)
          << ", \"p95_first_ms\": " << percentile(first_ms, 0.95) << ", \"median_ms\": " << percentile(ms, 0.5)
-         << ", \"timed_checked\": " << timed_checked << ", \"timed_valid\": " << timed_valid << "}";
+         << ", \"first_plans_checked\": " << truth_checked << ", \"first_plans_clear_of_the_crates\": " << truth_free
+         << "}";
     md << "\nMoving scenes (" << moving_scenes << ", crates crossing at 0.5 to 1.5 m/s): " << solved << "/" << runs
        << " solved, first solution p50 " << fmt("%.0f", percentile(first_ms, 0.5)) << " ms, p95 "
-       << fmt("%.0f", percentile(first_ms, 0.95)) << " ms; first plans valid at their own times " << timed_valid << "/"
-       << timed_checked << "\n";
+       << fmt("%.0f", percentile(first_ms, 0.95))
+       << " ms; first plans clear of the crates where they are at each step's "
+       << "time " << truth_free << "/" << truth_checked << "\n";
   }
 
   // Replanning latency: walk open floor, drop a block on the landing of the 5th uncommitted step.
