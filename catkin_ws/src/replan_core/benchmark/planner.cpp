@@ -426,6 +426,7 @@ int main(int argc, char** argv) {
       req.tolerance_yaw = m.scene.goal_tolerance_yaw;
       int scene_solved = 0, failing_steps = -1;
       std::vector<double> scene_first;
+      std::string failure;  // the first failed run's status
       for (int seed = 1; seed <= moving_seeds; ++seed) {
         PlannerParameters pp;
         pp.time_budget = budget;
@@ -433,7 +434,10 @@ int main(int argc, char** argv) {
         pp.seed = static_cast<uint32_t>(seed);
         const PlanResult r = FootstepPlanner(checker, pp).plan(req);
         ++runs;
-        if (r.status != PlanStatus::kSolved) continue;
+        if (r.status != PlanStatus::kSolved) {
+          if (failure.empty()) failure = toString(r.status);
+          continue;
+        }
         ++solved;
         ++scene_solved;
         first_ms.push_back(r.first_solution_ms);
@@ -452,10 +456,10 @@ int main(int argc, char** argv) {
       json << (i ? ", " : "") << "{\"scene\": \"" << m.scene.name << "\", \"crates\": " << m.speeds.size()
            << ", \"max_speed\": " << fmt("%.2f", *std::max_element(m.speeds.begin(), m.speeds.end()))
            << ", \"solved\": " << scene_solved << ", \"median_first_ms\": " << percentile(scene_first, 0.5)
-           << ", \"steps_meeting_a_crate\": " << failing_steps << "}";
-      std::fprintf(stderr, "%s (%zu crates): %d/%d solved, median first %.0f ms, steps meeting a crate %d\n",
+           << ", \"steps_meeting_a_crate\": " << failing_steps << ", \"note\": \"" << failure << "\"}";
+      std::fprintf(stderr, "%s (%zu crates): %d/%d solved, median first %.0f ms, steps meeting a crate %d %s\n",
                    m.scene.name.c_str(), m.speeds.size(), scene_solved, moving_seeds, percentile(scene_first, 0.5),
-                   failing_steps);
+                   failing_steps, failure.c_str());
     }
     json << "], \"runs\": " << runs << ", \"solved\": " << solved
          << ", \"success_rate\": " << (runs ? double(solved) / runs : 0.0)
@@ -476,6 +480,7 @@ int main(int argc, char** argv) {
     const std::string open = scenes_dir + "/open_floor_4m.yaml";
     std::vector<double> latency, planning, splicing, cpu, walk_on;
     int emitted = 0, stops = 0, trials = 0, searched_on = 0, halted = 0;
+    std::map<std::string, int> changes;  // the reactions' graded changes (ReplanOutcome::change)
     if (replanning && loadScenario(open, &sc, &error) == ScenarioStatus::kOk) {
       for (int trial = 0; trial < 20; ++trial) {
         ScenarioWorld w;
@@ -530,6 +535,7 @@ int main(int argc, char** argv) {
                        target.pose.y, rep.plannedStepCount(), o.budget_ms, o.reason.c_str());
         }
         ++trials;
+        ++changes[toString(o.change)];
         if (o.emitted) {
           ++emitted;
           stops += o.stop;
@@ -566,7 +572,10 @@ int main(int argc, char** argv) {
          << ", \"splice_ms_p95\": " << percentile(splicing, 0.95) << ", \"searched_on\": " << searched_on
          << ", \"walk_on\": " << walk_on.size() << ", \"halted\": " << halted
          << ", \"walk_on_ms_p50\": " << percentile(walk_on, 0.5)
-         << ", \"walk_on_ms_p95\": " << percentile(walk_on, 0.95) << "}";
+         << ", \"walk_on_ms_p95\": " << percentile(walk_on, 0.95) << ", \"changes\": {";
+    for (auto it = changes.begin(); it != changes.end(); ++it)
+      json << (it == changes.begin() ? "" : ", ") << "\"" << it->first << "\": " << it->second;
+    json << "}}";
     md << "\nReplanning (open_floor_4m, a block dropped on the 5th uncommitted step mid-walk, update() timed): "
        << trials << " trials, " << emitted << " trajectories emitted (" << stops << " stops), latency p50 "
        << fmt("%.1f", percentile(latency, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(latency, 0.95)) << " ms, max "
