@@ -30,6 +30,9 @@ constexpr double kLandingYawWeight = 0.12;  // m/rad
 // that pass: each splice costs a few milliseconds of the reaction.
 constexpr int kLandingChecks = 64;
 constexpr int kLandingSplices = 2;
+// Earlier plans kept for the controller's chain (Replanner::earlier_): each starts later than the one before and the
+// controller plays one at most per step window of the commit horizon, so a few suffice.
+constexpr size_t kEarlierPlans = 8;
 
 // The status text of a failed query (e.g. "goal stance invalid: ..." for an unreachable goal): one wording for the
 // query from standing and the replan while walking.
@@ -156,7 +159,7 @@ void Replanner::setStance(const Footstep& left, const Footstep& right) {
   stance_left_ = left;
   stance_right_ = right;
   current_.reset();
-  previous_.reset();
+  earlier_.clear();
   accepted_.reset();
 }
 
@@ -394,7 +397,19 @@ GaitStatus Replanner::walkHorizon(const std::vector<PlannedStep>& steps, int hor
 
 void Replanner::emit(LowerBodyTrajectory&& t, std::vector<int>&& actions, std::vector<PlannedStep>&& pending, bool stop,
                      ReplanOutcome* out) {
-  previous_ = std::move(current_);
+  if (current_) {
+    // A plan spliced into an earlier one is current again under its own id: keep one copy of each.
+    const uint32_t id = current_->id;
+    earlier_.erase(std::remove_if(earlier_.begin(), earlier_.end(), [id](const EmittedPlan& p) { return p.id == id; }),
+                   earlier_.end());
+    earlier_.push_back(std::move(*current_));
+  }
+  // The new plan replaces every earlier one from its first sample: those starting there or later are never played.
+  const int64_t start = t.start_index;
+  earlier_.erase(std::remove_if(earlier_.begin(), earlier_.end(),
+                                [start](const EmittedPlan& p) { return p.trajectory.start_index >= start; }),
+                 earlier_.end());
+  if (earlier_.size() > kEarlierPlans) earlier_.erase(earlier_.begin(), earlier_.end() - kEarlierPlans);
   current_ = EmittedPlan{std::move(t), std::move(actions), std::move(pending), ++last_id_, stop};
   out->emitted = true;
   out->stop = stop;
@@ -413,9 +428,12 @@ void Replanner::recordQuery(const PlanResult& plan, ReplanOutcome* out) {
 void Replanner::accepted(uint32_t id) {
   if (current_ && id == current_->id) {
     accepted_ = current_;
-  } else if (previous_ && id == previous_->id) {
-    accepted_ = previous_;
-    accepted_->stop = false;  // a previous plan accepted late counts as a walk, even a stop
+  } else {
+    for (const EmittedPlan& p : earlier_) {
+      if (p.id != id) continue;
+      accepted_ = p;
+      accepted_->stop = false;  // an earlier plan accepted late counts as a walk, even a stop
+    }
   }
 }
 
@@ -428,7 +446,7 @@ void Replanner::rejected(uint32_t id) {
     // Nothing of this walk was accepted: the robot still stands at the stance. Plan again from there.
     current_.reset();
   }
-  previous_.reset();
+  earlier_.clear();
   plan_goal_anew_ = true;  // whatever we planned did not happen
 }
 
@@ -951,15 +969,19 @@ bool Replanner::reactInsideCommitHorizon(int64_t k_now, double t0, const std::st
 
 std::optional<Replanner::EmittedPlan> Replanner::spliceIntoPrevious(int64_t k_now, double t0, int c) {
   const int64_t k0 = spliceStart(k_now, t0, c);
-  if (current_->trajectory.contains(k0) || !previous_ || !previous_->trajectory.contains(k0) ||
-      previous_->trajectory.timing.size() <= static_cast<size_t>(c))
+  if (current_->trajectory.contains(k0)) return std::nullopt;
+  // The controller plays at k0 the last plan emitted that starts there or before.
+  auto played = std::find_if(earlier_.rbegin(), earlier_.rend(),
+                             [k0](const EmittedPlan& p) { return p.trajectory.start_index <= k0; });
+  if (played == earlier_.rend() || !played->trajectory.contains(k0) ||
+      played->trajectory.timing.size() <= static_cast<size_t>(c))
     return std::nullopt;
   const Footstep& mine = current_->trajectory.footsteps[static_cast<size_t>(c) + 2];
-  const Footstep& theirs = previous_->trajectory.footsteps[static_cast<size_t>(c) + 2];
+  const Footstep& theirs = played->trajectory.footsteps[static_cast<size_t>(c) + 2];
   if (mine.side != theirs.side || std::hypot(mine.pose.x - theirs.pose.x, mine.pose.y - theirs.pose.y) > 1e-9)
     return std::nullopt;
   std::optional<EmittedPlan> later = std::move(current_);
-  current_ = previous_;
+  current_ = *played;
   return later;
 }
 

@@ -715,42 +715,63 @@ TEST_F(ReplannerTest, ACommittedStepThatCannotBeChangedIsReportedLostOnce) {
   EXPECT_EQ(replanner_->committedSaved(), 0u);
 }
 
-// A walk-on spliced from after the lift-off of the last committed step starts later than a change of that step must:
-// until its first sample the controller plays the trajectory before it, and the change is spliced into that one.
-TEST_F(ReplannerTest, ACommittedStepIsChangedBeforeAWalkOnThatStartsAfterIt) {
-  replanner_->setGoal(Pose2D(4.0, 0.0, 0.0), 0.1, 0.15);  // beyond the gait horizon: the walk goes on by walk-ons
-  ASSERT_TRUE(replanner_->update(0, "").emitted);
-  LowerBodyTrajectory played = replanner_->trajectory();
-  int64_t kw = -1;
-  for (int64_t k = 40; k < 200 * 40 && kw < 0; k += 40) {
-    const LowerBodyTrajectory before = replanner_->trajectory();
-    const ReplanOutcome o = replanner_->update(k, "periodic");
-    if (o.emitted) {
-      kw = k;
-      played = before;
+// Walking to a goal beyond the gait horizon until the first walk-on: returns its cycle; `played`: the trajectory the
+// controller plays before the walk-on's first sample.
+int64_t walkUntilAWalkOn(Replanner* replanner, LowerBodyTrajectory* played) {
+  replanner->setGoal(Pose2D(4.0, 0.0, 0.0), 0.1, 0.15);  // beyond the gait horizon: the walk goes on by walk-ons
+  EXPECT_TRUE(replanner->update(0, "").emitted);
+  *played = replanner->trajectory();
+  for (int64_t k = 40; k < 200 * 40; k += 40) {
+    const LowerBodyTrajectory before = replanner->trajectory();
+    if (replanner->update(k, "periodic").emitted) {
+      *played = before;
+      return k;
     }
   }
+  return -1;
+}
+
+// A walk-on spliced from after the lift-off of the last committed step starts later than a change of that step must:
+// until its first sample the controller plays the trajectory before it, and the change is spliced into that one. With
+// `later_plans` more plans emitted after the walk-on (each from after that lift-off too), the change still goes into
+// the trajectory the controller plays there, the one before them all.
+void expectCommittedStepChangedInThePlayedTrajectory(Replanner* replanner, GridStepChecker* checker, int later_plans) {
+  LowerBodyTrajectory played;
+  const int64_t kw = walkUntilAWalkOn(replanner, &played);
   ASSERT_GE(kw, 0) << "no walk-on";
-  const LowerBodyTrajectory walk_on = replanner_->trajectory();
-  const int c = replanner_->firstUncommitted(kw) - 1;  // the last committed step
+  const LowerBodyTrajectory walk_on = replanner->trajectory();
+  const int c = replanner->firstUncommitted(kw) - 1;  // the last committed step
   ASSERT_GT(walk_on.start_index, kw + 20);
   ASSERT_LT(walk_on.timing[static_cast<size_t>(c)].swing_begin, walk_on.start_index);
-  const Footstep landing = replanner_->plannedStep(c).foot;
-  checker_->boxes.push_back(
+  for (int i = 1; i <= later_plans; ++i) {  // new goals a little aside: plans spliced from the same uncommitted step
+    replanner->setGoal(Pose2D(4.0, 0.02 * i, 0.0), 0.1, 0.15);
+    ASSERT_TRUE(replanner->update(kw + i, "goal changed").emitted);
+    ASSERT_GT(replanner->trajectory().start_index, walk_on.timing[static_cast<size_t>(c)].swing_begin);
+  }
+  const Footstep landing = replanner->plannedStep(c).foot;
+  checker->boxes.push_back(
       block(landing.pose.x - 0.05, landing.pose.y - 0.05, landing.pose.x + 0.05, landing.pose.y + 0.05));
-  const int64_t k = kw + 5;
-  const ReplanOutcome o = replanner_->update(k, "obstacle teleported");
+  const int64_t k = kw + later_plans + 5;
+  const ReplanOutcome o = replanner->update(k, "obstacle teleported");
   ASSERT_EQ(o.committed_invalid, c);
   ASSERT_TRUE(o.committed_saved) << o.message;
   EXPECT_FALSE(o.committed_lost) << o.message;
-  const LowerBodyTrajectory& after = replanner_->trajectory();
+  const LowerBodyTrajectory& after = replanner->trajectory();
   // Spliced into the trajectory the controller plays before the walk-on, before the lift-off of step c.
   EXPECT_LT(after.start_index, walk_on.start_index);
   EXPECT_GT(after.start_index, k);
   ASSERT_TRUE(played.contains(after.start_index));
   for (int q = 0; q < 12; ++q) EXPECT_NEAR(after.samples[0].q[q], played.at(after.start_index).q[q], 1e-9);
-  for (int j = c; j < replanner_->plannedStepCount(); ++j)
-    EXPECT_TRUE(checker_->placement(replanner_->plannedStep(j).foot).valid()) << "step " << j;
+  for (int j = c; j < replanner->plannedStepCount(); ++j)
+    EXPECT_TRUE(checker->placement(replanner->plannedStep(j).foot).valid()) << "step " << j;
+}
+
+TEST_F(ReplannerTest, ACommittedStepIsChangedBeforeAWalkOnThatStartsAfterIt) {
+  expectCommittedStepChangedInThePlayedTrajectory(replanner_.get(), checker_.get(), 0);
+}
+
+TEST_F(ReplannerTest, ACommittedStepIsChangedBeforeSeveralPlansThatStartAfterIt) {
+  expectCommittedStepChangedInThePlayedTrajectory(replanner_.get(), checker_.get(), 3);
 }
 
 // ---- Warning time: from the first update that found a collision to the collision's time. ----

@@ -335,10 +335,11 @@ class Replanner {
   /// A committed step became invalid: changes it at the earliest step a splice still reaches, or reports it lost.
   /// Returns true when it handled the update (a committed step was invalid and could be worked on).
   bool reactInsideCommitHorizon(int64_t k_now, double t0, const std::string& trigger, ReplanOutcome* out);
-  /// The current trajectory starts after the splice a change of committed step c needs (a walk-on or a replan from
-  /// after c's lift-off, its first sample still ahead): until then the controller plays the previous one, which
-  /// carries step c too. Makes the previous one current and returns the later one (to be restored when nothing
-  /// replaces it); empty when the current trajectory holds the splice, or the previous one does not.
+  /// The current trajectory starts after the splice a change of committed step c needs (walk-ons or replans from
+  /// after c's lift-off, their first samples still ahead): until then the controller plays an earlier one, the last
+  /// emitted that starts at or before the splice, which carries step c too. Makes that one current and returns the
+  /// current one (to be restored when nothing replaces it); empty when the current trajectory holds the splice, or
+  /// the one played there does not hold it or lands step c elsewhere.
   std::optional<EmittedPlan> spliceIntoPrevious(int64_t k_now, double t0, int c);
   /// Reports committed step `step` of the current trajectory lost (once per step), with `why`.
   void reportLost(int step, const std::string& why, ReplanOutcome* out);
@@ -435,7 +436,11 @@ class Replanner {
   /// a plan from rest fails or the server rejects what was emitted; cleared once a plan for the goal is emitted, or
   /// once a query for it fails while walking (the stop's state kStopping or kFailed then carries the retry).
   bool plan_goal_anew_ = false;
-  std::optional<EmittedPlan> current_, previous_;
+  std::optional<EmittedPlan> current_;
+  /// Plans emitted before current_ that the controller may still play, oldest first, each starting later than the one
+  /// before it: a plan replaces its predecessors from its first sample on, so one that starts no earlier than a
+  /// later plan is never played and is dropped (at most kEarlierPlans kept).
+  std::vector<EmittedPlan> earlier_;
   // What the controller really plays: plans emitted after it may still be refused.
   std::optional<EmittedPlan> accepted_;
   uint32_t last_id_ = 0;  // of the last plan emitted
