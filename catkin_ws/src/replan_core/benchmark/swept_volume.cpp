@@ -1,9 +1,12 @@
 // Benchmark of the swept-volume step check in a 10 m x 10 m cluttered room at 2 cm, against the 15 ms
 // sampled leg-link check of the original HRP-2 planner and the exact 1 ms sampled check, in one process; and the
 // same on stances 0.2 to 0.6 m from one obstacle (a crate, a wall, a corner or a pillar). Counts which half of the
-// check (lift-off or landing) refuses the steps the exact check finds free; and the cost of the check against moving
-// obstacles (three crates crossing near each step), untimed and timed. Prints JSON. Usage: bench_swept_volume
-// [--robot hrp2c] [--cache DIR] [--steps N] [--seed S]
+// check (lift-off or landing) refuses the steps the exact check finds free; the coarse volumes alone against the
+// check with its second level (the fine volumes where the coarse ones collide), and the second level's cost apart;
+// and the cost of the check against moving obstacles (three crates crossing near each step), untimed and timed.
+// Prints JSON. Usage: bench_swept_volume [--robot hrp2c] [--cache DIR] [--steps N] [--seed S]
+// [--upper-body-margin M] [--fine-piece-travel M] (a set built so: replan_precompute_swept_volumes takes the same
+// options)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -80,6 +83,16 @@ struct StepStats {
   std::vector<double> sv_us, base_us, exact_us, sv_free_us, sv_hit_us;
   int steps = 0, exact_hits = 0, sv_hits = 0, base_hits = 0;
   int sv_false_free = 0, sv_false_collision = 0, base_false_free = 0, base_false_collision = 0;
+  /// The coarse volumes alone (no second level), timed likewise
+  std::vector<double> coarse_us;
+  int coarse_hits = 0, coarse_false_free = 0, coarse_false_collision = 0;
+  /// Steps whose coarse check collided (the second level ran): the full check's time less the coarse one's
+  std::vector<double> refine_us;
+  /// How much of its margin the motion uses (marginUse), worst over the steps of regular walks the planner may take
+  /// (regularContext), lower-body and upper-body links apart
+  int margin_steps = 0;
+  double margin_used_lower = 0.0, margin_used_upper = 0.0;
+  std::string margin_used_lower_body, margin_used_upper_body;
   /// Steps the exact check finds free that each half of the swept volumes refuses (both may)
   int false_collision_up = 0, false_collision_down = 0;
   /// Those steps by the half and link of their earliest colliding piece ("up r_hand_link")
@@ -117,9 +130,65 @@ bool randomWalk(const WalkingPatternGenerator& generator, const ActionSet& actio
   return generator.generate(start, footsteps, 0, &w->traj, &error) == GaitStatus::kOk;
 }
 
-/// Checks step `i` of `w` with the swept volumes (timed over `repeats`), the 15 ms baseline and the exact check.
-void measureStep(const SweptVolumeChecker& checker, const SampledMotionChecker& sampled, double double_support,
-                 int stand, const Walk& w, size_t i, int repeats, StepStats* st) {
+/// How far the box corners of every body stick out of its pieces of the step's coarse volumes shrunk by the body's
+/// margin, every 1 ms of the span [t0, t1] the check covers: the share of the margin that the motion of this context
+/// needs (the volumes' windows and sampling allowance hold the context walks exactly; the margin holds the rest).
+void marginUse(const SweptVolumeSet& set, const RobotBodies& rb, const Walk& w, size_t i, int prev, double t0,
+               double t1, StepStats* st) {
+  const ActionSet& actions = set.actions();
+  const auto& bodies = rb.bodies();
+  std::vector<std::vector<const VolumePiece*>> pieces(bodies.size());
+  const int a = w.ids[i];
+  std::vector<const VolumeRange*> ranges = {&set.downVolume(a)};
+  if (!actions.ownsLiftOff(a)) ranges.push_back(&set.upVolume(actions.action(prev).pose_index));
+  for (const VolumeRange* r : ranges)
+    for (uint32_t k = 0; k < r->piece_count; ++k) {
+      const VolumePiece& p = set.pieces()[r->first_piece + k];
+      if (p.link >= 0 && static_cast<size_t>(p.link) < pieces.size()) pieces[static_cast<size_t>(p.link)].push_back(&p);
+    }
+  const bool mirror = w.sides[i] == Side::kLeft;  // volumes are stored for a left swing (right support)
+  const Eigen::Isometry3d inv = w.supports[i].toIsometry().inverse();
+  std::vector<Eigen::Isometry3d> poses;
+  Eigen::VectorXd q;
+  for (double t = t0; t <= t1 + 1e-9; t += 0.001) {
+    rb.linkPosesAt(w.traj, t, &poses, &q);
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const size_t slot = mirror ? static_cast<size_t>(rb.mirrorBody(static_cast<int>(b))) : b;
+      const double margin = bodies[b].lower_body ? set.parameters().margin : set.parameters().upper_body_margin;
+      double& worst = bodies[b].lower_body ? st->margin_used_lower : st->margin_used_upper;
+      for (const auto& c : bodies[b].corners) {
+        Eigen::Vector3d p = inv * (poses[static_cast<size_t>(bodies[b].link)] * c);
+        if (mirror) p.y() = -p.y();
+        const double best = distanceOutside(p, pieces[slot], margin);
+        if (best > worst) {
+          worst = best;
+          (bodies[b].lower_body ? st->margin_used_lower_body : st->margin_used_upper_body) = bodies[b].name;
+        }
+      }
+    }
+  }
+}
+
+/// Whether step `i` of `w` lies in a context the planner may produce from regular steps alone: the steps up to the
+/// next one regular and each allowed after the one before (ActionSet::canFollow). The random walks also string
+/// crossing actions out of their family's order, contexts their volumes do not cover and the planner never takes.
+bool regularContext(const ActionSet& actions, const Walk& w, size_t i, int stand) {
+  for (size_t k = 0; k <= i + 1 && k < w.ids.size(); ++k)
+    if (actions.isCrossing(w.ids[k]) || !actions.canFollow(k == 0 ? stand : w.ids[k - 1], w.ids[k])) return false;
+  return true;
+}
+
+/// Does one half collide as the check takes it: its coarse volume, then its fine one (when it has one)?
+bool halfCollides(const SweptVolumeChecker& checker, const VolumeRange& coarse, const VolumeRange& fine,
+                  const Pose2D& support, Side side) {
+  return checker.collides(coarse, support, side) && (fine.piece_count == 0 || checker.collides(fine, support, side));
+}
+
+/// Checks step `i` of `w` with the swept volumes (timed over `repeats`; `coarse` is a checker without the second
+/// level), the 15 ms baseline and the exact check.
+void measureStep(const SweptVolumeChecker& checker, const SweptVolumeChecker& coarse,
+                 const SampledMotionChecker& sampled, const RobotBodies& bodies, double double_support, int stand,
+                 const Walk& w, size_t i, int repeats, StepStats* st) {
   const SweptVolumeSet& set = checker.set();
   const ActionSet& actions = set.actions();
   double t0, t1;
@@ -129,20 +198,35 @@ void measureStep(const SweptVolumeChecker& checker, const SampledMotionChecker& 
   const auto a0 = Clock::now();
   for (int r = 0; r < repeats; ++r) c = checker.check(w.supports[i], w.sides[i], prev, a);
   const auto a1 = Clock::now();
+  StepCheck cc = StepCheck::kFree;
+  for (int r = 0; r < repeats; ++r) cc = coarse.check(w.supports[i], w.sides[i], prev, a);
+  const double coarse_us = micros(a1, Clock::now()) / repeats;
+  const auto b1 = Clock::now();
   const bool base = sampled.collides(w.traj, t0, t1, 0.015, false);
   const auto a2 = Clock::now();
   const bool exact = sampled.collides(w.traj, t0, t1, 0.001, true);
   const auto a3 = Clock::now();
   const double us = micros(a0, a1) / repeats;
   st->sv_us.push_back(us);
-  st->base_us.push_back(micros(a1, a2));
+  st->base_us.push_back(micros(b1, a2));
+  st->coarse_us.push_back(coarse_us);
+  const bool coarse_hit = cc == StepCheck::kCollision;
+  if (coarse_hit) st->refine_us.push_back(us - coarse_us);
+  st->coarse_hits += coarse_hit;
+  st->coarse_false_free += exact && !coarse_hit;
+  st->coarse_false_collision += coarse_hit && !exact;
+  if (regularContext(actions, w, i, stand)) {
+    ++st->margin_steps;
+    marginUse(set, bodies, w, i, prev, t0, t1, st);
+  }
   st->exact_us.push_back(micros(a2, a3));
   const bool sv = c == StepCheck::kCollision;
   (sv ? st->sv_hit_us : st->sv_free_us).push_back(us);
   // The halves on their own: the lift-off half of the stance (none for a crossing prep or lead), the landing half.
+  const int pose = actions.action(prev).pose_index;
   const bool up = !actions.ownsLiftOff(a) &&
-                  checker.collides(set.upVolume(actions.action(prev).pose_index), w.supports[i], w.sides[i]);
-  const bool down = checker.collides(set.downVolume(a), w.supports[i], w.sides[i]);
+                  halfCollides(checker, set.upVolume(pose), set.fineUpVolume(pose), w.supports[i], w.sides[i]);
+  const bool down = halfCollides(checker, set.downVolume(a), set.fineDownVolume(a), w.supports[i], w.sides[i]);
   ++st->steps;
   st->exact_hits += exact;
   st->sv_hits += sv;
@@ -183,11 +267,23 @@ void printCheck(const char* name, const StepStats& st, const char* tail) {
       "  \"%s\": {\"steps\": %d, \"exact_collisions\": %d, \"median_us\": %.2f, \"p95_us\": %.2f,"
       " \"max_us\": %.2f, \"checks_per_s\": %.0f, \"median_free_us\": %.2f, \"median_collision_us\": %.2f,"
       " \"collisions\": %d, \"false_free\": %d, \"false_collision\": %d, \"free_refused_rate\": %.4f,"
-      " \"false_collision_up_half\": %d, \"false_collision_down_half\": %d, \"false_collision_first_piece\": %s}%s\n",
+      " \"false_collision_up_half\": %d, \"false_collision_down_half\": %d, \"false_collision_first_piece\": %s,\n",
       name, st.steps, st.exact_hits, percentile(st.sv_us, 0.5), percentile(st.sv_us, 0.95), percentile(st.sv_us, 1.0),
       1e6 * st.sv_us.size() / std::max(1e-9, total), percentile(st.sv_free_us, 0.5), percentile(st.sv_hit_us, 0.5),
       st.sv_hits, st.sv_false_free, st.sv_false_collision, refusedRate(st.sv_false_collision, st.steps, st.exact_hits),
-      st.false_collision_up, st.false_collision_down, topCounts(st.false_collision_pieces, 6).c_str(), tail);
+      st.false_collision_up, st.false_collision_down, topCounts(st.false_collision_pieces, 6).c_str());
+  std::printf(
+      "    \"coarse_only\": {\"median_us\": %.2f, \"collisions\": %d, \"false_free\": %d, \"false_collision\": %d,"
+      " \"free_refused_rate\": %.4f},\n",
+      percentile(st.coarse_us, 0.5), st.coarse_hits, st.coarse_false_free, st.coarse_false_collision,
+      refusedRate(st.coarse_false_collision, st.steps, st.exact_hits));
+  std::printf("    \"second_level\": {\"steps\": %zu, \"median_us\": %.2f, \"p95_us\": %.2f},\n", st.refine_us.size(),
+              percentile(st.refine_us, 0.5), percentile(st.refine_us, 0.95));
+  std::printf(
+      "    \"margin_used_m\": {\"steps\": %d, \"lower_body\": %.4f, \"lower_body_link\": \"%s\", \"upper_body\": %.4f,"
+      " \"upper_body_link\": \"%s\"}}%s\n",
+      st.margin_steps, st.margin_used_lower, st.margin_used_lower_body.c_str(), st.margin_used_upper,
+      st.margin_used_upper_body.c_str(), tail);
 }
 
 /// One obstacle of the near case, and the distance (m) from a floor point to its footprint.
@@ -261,6 +357,8 @@ void measureNearObstacles(const WalkingPatternGenerator& generator, const std::s
     for (size_t k = 0; k < o.parts.size(); ++k)
       map.setObstacle("near" + std::to_string(k), o.parts[k].first, o.parts[k].second);
     const SweptVolumeChecker checker(set, map.fclTree());
+    SweptVolumeChecker coarse(set, map.fclTree());
+    coarse.setRefine(false);
     const SampledMotionChecker sampled(bodies, map.fclTree());
     Walk w;
     if (!randomWalk(generator, actions, centre, 2, rng, &w)) {
@@ -273,7 +371,7 @@ void measureNearObstacles(const WalkingPatternGenerator& generator, const std::s
           i == 0 ? generator.standingState(centre).feet[static_cast<int>(otherSide(w.sides[i]))] : w.supports[i - 1];
       const double d = o.distance(0.5 * (s.x + other.x), 0.5 * (s.y + other.y));
       if (d < 0.2 || d > 0.6) continue;
-      measureStep(checker, sampled, double_support, stand, w, i, repeats, st);
+      measureStep(checker, coarse, sampled, *bodies, double_support, stand, w, i, repeats, st);
     }
   }
 }
@@ -347,11 +445,15 @@ int main(int argc, char** argv) {
   std::string robot_name = "hrp2c", cache = defaultSweptVolumeCacheDir();
   int target_steps = 2000, repeats = 20;
   unsigned seed = 1;
+  SweptVolumeParameters params;
   CommandLine cl("bench_swept_volume", "Times the swept-volume checks; prints JSON.");
   cl.option("--robot", &robot_name, "NAME", "robot name")
       .option("--cache", &cache, "DIR", "swept-volume cache folder")
       .option("--steps", &target_steps, "N", "steps checked")
-      .option("--seed", &seed, "S", "RNG seed");
+      .option("--seed", &seed, "S", "RNG seed")
+      .option("--upper-body-margin", &params.upper_body_margin, "M", "the set's upper-body margin (m)")
+      .option("--fine-piece-travel", &params.fine_piece_travel, "M",
+              "the set's fine volumes' piece travel (m; 0: none)");
   if (const int status = cl.run(argc, argv); status >= 0) return status;
   std::string error;
   auto robot = loadRobotShared(robot_name, &error);
@@ -370,8 +472,7 @@ int main(int argc, char** argv) {
   BuildReport report;
   const auto tb = Clock::now();
   if (loadOrBuildSweptVolumes(bodies, gait, ActionSetParameters::forRobot(robot->config), motionSourceFor(generator),
-                              SweptVolumeParameters(), cache, nullptr, set.get(), &report,
-                              &error) != SweptVolumeStatus::kOk) {
+                              params, cache, nullptr, set.get(), &report, &error) != SweptVolumeStatus::kOk) {
     std::fprintf(stderr, "swept volumes: %s\n", error.c_str());
     return 1;
   }
@@ -381,6 +482,8 @@ int main(int argc, char** argv) {
   OccupancyMap map;
   buildRoom(&map, &rng);
   SweptVolumeChecker checker(set, map.fclTree());
+  SweptVolumeChecker coarse(set, map.fclTree());
+  coarse.setRefine(false);
   SampledMotionChecker sampled(bodies, map.fclTree());
   const ActionSet& actions = set->actions();
   const int stand = actions.standingAction(robot->config.feet_separation);
@@ -397,7 +500,7 @@ int main(int argc, char** argv) {
       continue;
     }
     for (size_t i = 0; i < w.ids.size() && room.steps < target_steps; ++i)
-      measureStep(checker, sampled, gait.double_support, stand, w, i, repeats, &room);
+      measureStep(checker, coarse, sampled, *bodies, gait.double_support, stand, w, i, repeats, &room);
   }
   std::mt19937 near_rng(seed + 1000);
   StepStats near;
@@ -437,9 +540,11 @@ int main(int argc, char** argv) {
       map.resolution(), map.obstacleIds().size(), map.numOccupiedCells(), map.memoryUsage() / 1e6);
   std::printf(
       "  \"swept_volumes\": {\"actions\": %zu, \"landing_poses\": %zu, \"pieces\": %zu, \"memory_mb\": %.2f,"
-      " \"load_or_build_s\": %.2f, \"built\": %s, \"build_threads\": %d, \"margin_m\": %.3f},\n",
+      " \"load_or_build_s\": %.2f, \"built\": %s, \"build_threads\": %d, \"margin_m\": %.3f,"
+      " \"upper_body_margin_m\": %.3f},\n",
       actions.size(), actions.poses().size(), set->pieces().size(), set->memoryUsage() / 1e6, load_or_build_s,
-      report.gait_runs > 0 ? "true" : "false", report.threads, set->parameters().margin);
+      report.gait_runs > 0 ? "true" : "false", report.threads, set->parameters().margin,
+      set->parameters().upper_body_margin);
   std::printf("  \"steps\": %d, \"walks_refused_by_gait\": %d, \"exact_collisions\": %d,\n", room.steps, refused,
               room.exact_hits);
   printCheck("swept_volume_check", room, ",");

@@ -1,5 +1,6 @@
 // Precomputes (or loads from the cache) the swept volumes of a robot's dense action set and prints a JSON
 // summary. Usage: replan_precompute_swept_volumes [--robot hrp2c] [--cache DIR] [--threads N] [--force]
+// [--upper-body-margin M] [--fine-piece-travel M]
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
   cl.option("--robot", &robot_name, "NAME", "robot name")
       .option("--cache", &cache, "DIR", "swept-volume cache folder")
       .option("--threads", &params.threads, "N", "build threads")
+      .option("--upper-body-margin", &params.upper_body_margin, "M", "margin of the upper-body links (m)")
+      .option("--fine-piece-travel", &params.fine_piece_travel, "M", "piece travel of the fine volumes (m; 0: none)")
       .flag("--force", &force, "rebuild even when the cache holds the set");
   if (const int status = cl.run(argc, argv); status >= 0) return status;
   std::string error;

@@ -65,6 +65,11 @@ struct VolumeAccum {
   std::vector<std::vector<PieceAccum>> bodies;  ///< per (canonical) body: its windows
 };
 
+/// One half-step over the context walks at both levels: the coarse volume and the fine one (the second level).
+struct HalfAccum {
+  VolumeAccum coarse, fine;
+};
+
 /// Corner positions of every body at every fine instant of one half, in the canonical support frame.
 struct HalfSamples {
   int instants = 0;
@@ -298,9 +303,10 @@ bool walk(const MotionSource& motion, const Lead& lead, const Pose2D& p, const P
 
 struct PoseResult {
   bool up_ok = false;
-  std::vector<int> kept_actions;               ///< candidate action ids
-  std::vector<std::vector<VolumePiece>> down;  ///< parallel to kept_actions
-  std::vector<VolumePiece> up;
+  std::vector<int> kept_actions;                    ///< candidate action ids
+  std::vector<std::vector<VolumePiece>> down;       ///< parallel to kept_actions
+  std::vector<std::vector<VolumePiece>> fine_down;  ///< likewise; empty without a fine level (crossing poses)
+  std::vector<VolumePiece> up, fine_up;
   size_t runs = 0, failures = 0, pulled = 0;
   double allowance = 0.0;
   std::string last_failure;
@@ -345,15 +351,18 @@ double seconds(const LowerBodyTrajectory& t, int64_t k) { return static_cast<dou
 /// The volumes of one landing pose x: each action's down volume over its contexts, then the pose's up volume.
 class PoseBuilder {
  public:
-  PoseBuilder(const RobotBodies& rb, const ActionSet& cand, int pose, const FamilyContexts& fc,
+  /// `fine`: the bodies of the fine level, none for a crossing pose (its volumes are fine already).
+  PoseBuilder(const RobotBodies& rb, const RobotBodies* fine, const ActionSet& cand, int pose, const FamilyContexts& fc,
               const MotionSource& motion, const SweptVolumeParameters& params, PoseResult* r)
       : rb_(rb),
+        fine_rb_(fine),
         cand_(cand),
         fc_(fc),
         motion_(motion),
         params_(params),
         r_(r),
         sampler_(rb),
+        fine_sampler_(fine ? *fine : rb),
         next_(*fc.next),
         n_covered_(next_.size(), false),
         x_(cand.poses()[static_cast<size_t>(pose)]),
@@ -368,22 +377,25 @@ class PoseBuilder {
     int surviving_level = -1;
     for (int id : ids) {
       const FootstepAction& a = cand_.action(id);
-      VolumeAccum down;
+      HalfAccum down;
       if (!coverContexts(a, &down)) continue;
       coverStops(a, &down);
       if (fc_.from_rest && !coverFromRest(a, &down)) continue;
       surviving_level = id;
       r_->kept_actions.push_back(id);
-      r_->down.push_back(finalize(rb_, down, StepPhase::kDown, params_, &r_->allowance));
+      r_->down.push_back(finalize(rb_, down.coarse, StepPhase::kDown, params_, &r_->allowance));
+      if (fine_rb_) r_->fine_down.push_back(finalize(*fine_rb_, down.fine, StepPhase::kDown, params_, &r_->allowance));
     }
     if (surviving_level < 0) return;
     if (!coverUncoveredNext(cand_.action(surviving_level))) {
       r_->kept_actions.clear();  // the up volume of this pose cannot be certified
       r_->down.clear();
+      r_->fine_down.clear();
       return;
     }
     if (cand_.poseKinds()[static_cast<size_t>(pose)] == ActionKind::kRegular) coverStandingStart();
-    r_->up = finalize(rb_, up_, StepPhase::kUp, params_, &r_->allowance);
+    r_->up = finalize(rb_, up_.coarse, StepPhase::kUp, params_, &r_->allowance);
+    if (fine_rb_) r_->fine_up = finalize(*fine_rb_, up_.fine, StepPhase::kUp, params_, &r_->allowance);
     r_->up_ok = true;
   }
 
@@ -392,18 +404,24 @@ class PoseBuilder {
   void addUp(size_t ni, size_t step) {
     const StepTiming& tn = w_.traj.timing[step];
     const double lift = seconds(w_.traj, tn.swing_begin), mid = 0.5 * (lift + seconds(w_.traj, tn.swing_end));
-    sampler_.sample(w_.traj, lift, mid, params_.sample_period, w_.supports[step].toIsometry(), true, lift, -1.0,
-                    &samples_);
-    accumulate(rb_, sampler_, samples_, travel_, &up_, max_phase_);
+    addHalf(lift, mid, w_.supports[step].toIsometry(), true, lift, -1.0, &up_);
     if (ni < n_covered_.size()) n_covered_[ni] = true;
   }
   /// x's swing at step `k` of the walk into `down`: from its apex (from lift-off for a whole swing) until `until`.
-  void addDown(size_t k, double until, VolumeAccum* down) {
+  void addDown(size_t k, double until, HalfAccum* down) {
     const StepTiming& tx = w_.traj.timing[k];
     const double lift = seconds(w_.traj, tx.swing_begin), touchdown = seconds(w_.traj, tx.swing_end);
-    sampler_.sample(w_.traj, fc_.whole_swing ? lift : 0.5 * (lift + touchdown), until, params_.sample_period,
-                    w_.supports[k].toIsometry(), false, lift, touchdown, &samples_);
-    accumulate(rb_, sampler_, samples_, travel_, down, max_phase_);
+    addHalf(fc_.whole_swing ? lift : 0.5 * (lift + touchdown), until, w_.supports[k].toIsometry(), false, lift,
+            touchdown, down);
+  }
+  /// [t0, t1] of the current walk into both levels of `half` (HalfSampler::sample for the arguments).
+  void addHalf(double t0, double t1, const Eigen::Isometry3d& support, bool mirror, double t_ref, double t_break,
+               HalfAccum* half) {
+    sampler_.sample(w_.traj, t0, t1, params_.sample_period, support, mirror, t_ref, t_break, &samples_);
+    accumulate(rb_, sampler_, samples_, travel_, &half->coarse, max_phase_);
+    if (!fine_rb_) return;
+    fine_sampler_.sample(w_.traj, t0, t1, params_.sample_period, support, mirror, t_ref, t_break, &samples_);
+    accumulate(*fine_rb_, fine_sampler_, samples_, params_.fine_piece_travel, &half->fine, params_.fine_window_phase);
   }
   double nextLift(size_t k) const { return seconds(w_.traj, w_.traj.timing[k + 1].swing_begin); }
   // A regular x opens its walks with itself at the normal apex; a crossing x cannot (a long step at a low apex, or a
@@ -423,7 +441,7 @@ class PoseBuilder {
 
   /// The walks (p, x@h, n) over the previous corners, each with its next corner, and the next steps that only the
   /// down volume covers. False when a context is refused even pulled: the action is dropped.
-  bool coverContexts(const FootstepAction& a, VolumeAccum* down) {
+  bool coverContexts(const FootstepAction& a, HalfAccum* down) {
     const std::vector<Pose2D> previous = previousOf(a);
     for (size_t pi = 0; pi < previous.size(); ++pi) {
       const size_t ni = (static_cast<size_t>(a.apex_level) * fc_.previous->size() + pi) % next_.size();
@@ -449,7 +467,7 @@ class PoseBuilder {
   /// CoM slowing down to stop moves the legs otherwise than in a walk that goes on (the waist stays back over the
   /// support). After each previous corner, pulled towards the stance like its walk on; a stop the gait refuses even
   /// at the stance never happens (the replanner then cuts the walk later), so it needs no volume.
-  void coverStops(const FootstepAction& a, VolumeAccum* down) {
+  void coverStops(const FootstepAction& a, HalfAccum* down) {
     const std::vector<Pose2D> previous = previousOf(a);
     for (size_t pi = 0; pi < previous.size(); ++pi) {
       const Lead l = leadFor(pi);
@@ -470,7 +488,7 @@ class PoseBuilder {
   }
 
   /// x as the first step of a walk, from rest, followed by a next step at the first corner.
-  bool coverFromRest(const FootstepAction& a, VolumeAccum* down) {
+  bool coverFromRest(const FootstepAction& a, HalfAccum* down) {
     ++r_->runs;
     std::string why;
     if (walkSequence(motion_, Side::kLeft, {{x_, a.apex_height}, next_[0], {stance_, 0.05}}, &w_, &why)) {
@@ -512,14 +530,15 @@ class PoseBuilder {
   }
 
   const RobotBodies& rb_;
+  const RobotBodies* fine_rb_;
   const ActionSet& cand_;
   const FamilyContexts& fc_;
   const MotionSource& motion_;
   const SweptVolumeParameters& params_;
   PoseResult* r_;
-  HalfSampler sampler_;
+  HalfSampler sampler_, fine_sampler_;
   HalfSamples samples_;
-  VolumeAccum up_;
+  HalfAccum up_;
   const std::vector<std::pair<Pose2D, double>>& next_;
   std::vector<bool> n_covered_;
   const Pose2D& x_;
@@ -530,9 +549,10 @@ class PoseBuilder {
   Walk w_;
 };
 
-void buildPose(const RobotBodies& rb, const ActionSet& cand, int pose, const FamilyContexts& fc,
-               const MotionSource& motion, const SweptVolumeParameters& params, PoseResult* r) {
-  PoseBuilder(rb, cand, pose, fc, motion, params, r).build(pose);
+void buildPose(const RobotBodies& rb, const RobotBodies* fine, const ActionSet& cand, int pose,
+               const FamilyContexts& fc, const MotionSource& motion, const SweptVolumeParameters& params,
+               PoseResult* r) {
+  PoseBuilder(rb, fine, cand, pose, fc, motion, params, r).build(pose);
 }
 
 /// The 8 extreme regular poses of the candidate set (one per octant of their normalized x/y/θ range) that the gait
@@ -618,12 +638,16 @@ int buildPoses(const RobotBodies& bodies, const ActionSet& cand, const ContextTa
   results->assign(n_poses, PoseResult());
   // The crossing family passes a bar with a few cm to spare: its volumes bound the legs cut into segments.
   const RobotBodies segmented = bodies.segmented(params.crossing_segment_length);
+  // The regular poses' second level: the legs cut likewise, so that a shank turning about the ankle sweeps a narrow
+  // fan near the ankle rather than one box over its whole length.
+  const RobotBodies fine = bodies.segmented(params.fine_segment_length);
   std::atomic<size_t> next{0}, done{0};
   std::mutex progress_mutex;
   auto worker = [&]() {
     for (size_t i = next++; i < n_poses; i = next++) {
-      buildPose(cand.poseKinds()[i] == ActionKind::kRegular ? bodies : segmented, cand, static_cast<int>(i),
-                contexts.contextsOf(i), motion, params, &(*results)[i]);
+      const bool regular = cand.poseKinds()[i] == ActionKind::kRegular;
+      buildPose(regular ? bodies : segmented, regular && params.fine_piece_travel > 0.0 ? &fine : nullptr, cand,
+                static_cast<int>(i), contexts.contextsOf(i), motion, params, &(*results)[i]);
       const size_t d = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
@@ -680,8 +704,13 @@ SweptVolumeStatus assembleSet(const RobotBodies& bodies, const ActionSet& cand, 
     if (pose_of_result[i] < 0) continue;
     PoseResult& r = (*results)[i];
     out->setUpVolume(pose_of_result[i], out->addVolume(std::move(r.up)));
-    for (auto& d : r.down) out->setDownVolume(action_id++, out->addVolume(std::move(d)));
+    if (!r.fine_up.empty()) out->setFineUpVolume(pose_of_result[i], out->addVolume(std::move(r.fine_up)));
+    for (size_t k = 0; k < r.down.size(); ++k, ++action_id) {
+      out->setDownVolume(action_id, out->addVolume(std::move(r.down[k])));
+      if (k < r.fine_down.size()) out->setFineDownVolume(action_id, out->addVolume(std::move(r.fine_down[k])));
+    }
   }
+  out->shrinkToFit();
   report->kept_actions = kept.size();
   report->kept_poses = poses.size();
   return SweptVolumeStatus::kOk;
@@ -720,6 +749,8 @@ uint64_t sweptVolumeContentHash(const Robot& robot, const GaitParameters& g, con
   for (double v : {p.margin, p.upper_body_margin, p.sample_period, p.piece_travel, static_cast<double>(p.leaf_pieces),
                    p.crossing_piece_travel, p.crossing_segment_length})
     h.number(v);
+  if (p.fine_piece_travel > 0.0)  // the fine level's other parameters only matter with it
+    for (double v : {p.fine_piece_travel, p.fine_segment_length, p.fine_window_phase}) h.number(v);
   return h.h;
 }
 

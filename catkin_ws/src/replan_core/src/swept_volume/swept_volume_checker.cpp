@@ -259,6 +259,25 @@ bool SweptVolumeChecker::volumeCollides(const VolumeRange& range, const Eigen::I
   return best >= 0;
 }
 
+bool SweptVolumeChecker::halfCollides(const VolumeRange& coarse, const VolumeRange& fine,
+                                      const Eigen::Isometry3d& support, bool mirror, int* piece) const {
+  const bool refines = refine_ && fine.piece_count > 0;
+  int local = -1;
+  // The coarse volume's earliest piece is only wanted when it answers alone.
+  if (!volumeCollides(coarse, support, mirror, refines || !piece ? nullptr : &local)) return false;
+  if (!refines) {
+    if (piece) *piece = static_cast<int>(coarse.first_piece) + local;
+    return true;
+  }
+  ++counters_.refinements;
+  if (!volumeCollides(fine, support, mirror, piece ? &local : nullptr)) {
+    ++counters_.refined_free;
+    return false;
+  }
+  if (piece) *piece = static_cast<int>(fine.first_piece) + local;
+  return true;
+}
+
 PieceHit SweptVolumeChecker::worldPiece(const VolumePiece& p, const Eigen::Isometry3d& support, bool mirror) const {
   PieceHit h;
   h.phase = p.phase;
@@ -279,21 +298,16 @@ StepCheck SweptVolumeChecker::check(const Pose2D& support, Side support_side, in
   ++counters_.checks;
   const Eigen::Isometry3d s = support.toIsometry(0.0);
   const bool mirror = support_side == Side::kLeft;
-  const VolumeRange& up = set_->upVolume(actions.action(previous_action).pose_index);
-  const VolumeRange& down = set_->downVolume(action);
+  const int pose = actions.action(previous_action).pose_index;
   int piece = -1;
   int* want = hit ? &piece : nullptr;  // without `hit`, stop at the first colliding piece rather than the earliest
   // The up half comes first in time: a collision there is the earliest. A crossing prep's or lead's own volume holds
   // its whole swing; the stance's up volume (regular next steps) is not its motion.
   const bool own_lift_off = actions.ownsLiftOff(action);
-  if (!own_lift_off && volumeCollides(up, s, mirror, want)) {
+  if ((!own_lift_off && halfCollides(set_->upVolume(pose), set_->fineUpVolume(pose), s, mirror, want)) ||
+      halfCollides(set_->downVolume(action), set_->fineDownVolume(action), s, mirror, want)) {
     ++counters_.collisions;
-    if (hit) *hit = worldPiece(set_->pieces()[up.first_piece + static_cast<uint32_t>(piece)], s, mirror);
-    return StepCheck::kCollision;
-  }
-  if (volumeCollides(down, s, mirror, want)) {
-    ++counters_.collisions;
-    if (hit) *hit = worldPiece(set_->pieces()[down.first_piece + static_cast<uint32_t>(piece)], s, mirror);
+    if (hit) *hit = worldPiece(set_->pieces()[static_cast<size_t>(piece)], s, mirror);
     return StepCheck::kCollision;
   }
   return StepCheck::kFree;
@@ -304,8 +318,10 @@ StepCheck SweptVolumeChecker::checkLiftOff(const Pose2D& support, Side support_s
   if (!actions.valid(previous_action)) return StepCheck::kUnknownAction;
   if (!support.isFinite()) return StepCheck::kNonFinitePose;
   ++counters_.checks;
-  const VolumeRange& up = set_->upVolume(actions.action(previous_action).pose_index);
-  if (!volumeCollides(up, support.toIsometry(0.0), support_side == Side::kLeft, nullptr)) return StepCheck::kFree;
+  const int pose = actions.action(previous_action).pose_index;
+  if (!halfCollides(set_->upVolume(pose), set_->fineUpVolume(pose), support.toIsometry(0.0),
+                    support_side == Side::kLeft, nullptr))
+    return StepCheck::kFree;
   ++counters_.collisions;
   return StepCheck::kCollision;
 }
@@ -315,8 +331,9 @@ StepCheck SweptVolumeChecker::checkLanding(const Pose2D& support, Side support_s
   if (!actions.valid(action)) return StepCheck::kUnknownAction;
   if (!support.isFinite()) return StepCheck::kNonFinitePose;
   ++counters_.checks;
-  const VolumeRange& down = set_->downVolume(action);
-  if (!volumeCollides(down, support.toIsometry(0.0), support_side == Side::kLeft, nullptr)) return StepCheck::kFree;
+  if (!halfCollides(set_->downVolume(action), set_->fineDownVolume(action), support.toIsometry(0.0),
+                    support_side == Side::kLeft, nullptr))
+    return StepCheck::kFree;
   ++counters_.collisions;
   return StepCheck::kCollision;
 }
@@ -336,21 +353,37 @@ bool SweptVolumeChecker::stepVolumes(int previous_action, int action, const Volu
   return true;
 }
 
+void SweptVolumeChecker::fineStepVolumes(int previous_action, int action, const VolumeRange** up,
+                                         const VolumeRange** down) const {
+  static const VolumeRange kNone;
+  const ActionSet& actions = set_->actions();
+  *up = actions.ownsLiftOff(action) ? &kNone : &set_->fineUpVolume(actions.action(previous_action).pose_index);
+  *down = &set_->fineDownVolume(action);
+}
+
+bool SweptVolumeChecker::anyPiece(const VolumeRange& range, const Eigen::Isometry3d& support, bool mirror,
+                                  const PieceTest& test) const {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (uint32_t i = 0; i < range.piece_count; ++i) {
+    const VolumePiece& p = set_->pieces()[range.first_piece + i];
+    pose.linear() = support.linear() * mirrored(p.rotation(), mirror);
+    pose.translation() = support * mirrored(p.centre(), mirror);
+    if (test.touches(pose, p.halfExtents(), p.t_begin, p.t_end)) return true;
+  }
+  return false;
+}
+
 bool SweptVolumeChecker::anyStepPiece(const Pose2D& support, Side support_side, int previous_action, int action,
                                       const PieceTest& test) const {
-  const VolumeRange *up = nullptr, *down = nullptr;
+  const VolumeRange *up = nullptr, *down = nullptr, *fine_up = nullptr, *fine_down = nullptr;
   if (!support.isFinite() || !stepVolumes(previous_action, action, &up, &down)) return false;
+  fineStepVolumes(previous_action, action, &fine_up, &fine_down);
   const Eigen::Isometry3d s = support.toIsometry(0.0);
   const bool mirror = support_side == Side::kLeft;
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  for (const VolumeRange* r : {up, down}) {
-    for (uint32_t i = 0; i < r->piece_count; ++i) {
-      const VolumePiece& p = set_->pieces()[r->first_piece + i];
-      pose.linear() = s.linear() * mirrored(p.rotation(), mirror);
-      pose.translation() = s * mirrored(p.centre(), mirror);
-      if (test.touches(pose, p.halfExtents(), p.t_begin, p.t_end)) return true;
-    }
-  }
+  // As in check(): a half the coarse volume meets is decided by its fine volume, when it has one.
+  for (const auto& [coarse, fine] : {std::make_pair(up, fine_up), std::make_pair(down, fine_down)})
+    if (anyPiece(*coarse, s, mirror, test) && (!refine_ || fine->piece_count == 0 || anyPiece(*fine, s, mirror, test)))
+      return true;
   return false;
 }
 

@@ -47,6 +47,11 @@ bool SweptVolumeParameters::validate(std::string* error) const {
     return fail("crossing_piece_travel must lie in [0.005, 1] m");
   if (!(crossing_segment_length == 0.0 || (crossing_segment_length >= 0.02 && crossing_segment_length <= 1.0)))
     return fail("crossing_segment_length must be 0 or lie in [0.02, 1] m");
+  if (!(fine_piece_travel == 0.0 || (fine_piece_travel >= 0.005 && fine_piece_travel <= 1.0)))
+    return fail("fine_piece_travel must be 0 or lie in [0.005, 1] m");
+  if (!(fine_segment_length == 0.0 || (fine_segment_length >= 0.02 && fine_segment_length <= 1.0)))
+    return fail("fine_segment_length must be 0 or lie in [0.02, 1] m");
+  if (!(fine_window_phase > 0.0 && fine_window_phase <= 2.0)) return fail("fine_window_phase must lie in (0, 2]");
   if (leaf_pieces < 1 || leaf_pieces > 64) return fail("leaf_pieces must lie in [1, 64]");
   if (threads < 1 || threads > 64) return fail("threads must lie in [1, 64]");
   return true;
@@ -59,12 +64,23 @@ void pieceCorners(const VolumePiece& p, Eigen::Vector3d corners[8]) {
     corners[i] = c + r * Eigen::Vector3d(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z());
 }
 
+double distanceOutside(const Eigen::Vector3d& point, const std::vector<const VolumePiece*>& pieces, double shrink) {
+  double best = 1e9;
+  for (const VolumePiece* piece : pieces) {
+    const Eigen::Vector3d l = piece->rotation().transpose() * (point - piece->centre());
+    const Eigen::Vector3d half = (piece->halfExtents().array() - shrink).max(0.0).matrix();
+    best = std::min(best, (l.cwiseAbs() - half).cwiseMax(0.0).norm());
+    if (best == 0.0) break;
+  }
+  return best;
+}
+
 size_t SweptVolumeSet::memoryUsage() const {
   size_t bytes = sizeof(*this);
   bytes += actions_.actions().capacity() * sizeof(FootstepAction) + actions_.poses().capacity() * sizeof(Pose2D);
   for (size_t i = 0; i < actions_.poses().size(); ++i)
     bytes += sizeof(std::vector<int>) + actions_.actionsAtPose(static_cast<int>(i)).capacity() * sizeof(int);
-  bytes += (up_.capacity() + down_.capacity()) * sizeof(VolumeRange);
+  bytes += (up_.capacity() + down_.capacity() + fine_up_.capacity() + fine_down_.capacity()) * sizeof(VolumeRange);
   bytes += nodes_.capacity() * sizeof(VolumeNode) + pieces_.capacity() * sizeof(VolumePiece);
   for (const auto& n : link_names_) bytes += sizeof(std::string) + n.capacity();
   return bytes;
@@ -78,6 +94,8 @@ void SweptVolumeSet::reset(const ActionSet& actions, const SweptVolumeParameters
   link_names_ = link_names;
   up_.assign(actions.poses().size(), VolumeRange());
   down_.assign(actions.size(), VolumeRange());
+  fine_up_.assign(actions.poses().size(), VolumeRange());
+  fine_down_.assign(actions.size(), VolumeRange());
   nodes_.clear();
   pieces_.clear();
 }
@@ -219,6 +237,8 @@ SweptVolumeStatus SweptVolumeSet::save(const std::string& path, std::string* err
     }
     putVector(out, up_);
     putVector(out, down_);
+    putVector(out, fine_up_);
+    putVector(out, fine_down_);
     putVector(out, nodes_);
     putVector(out, pieces_);
     put(out, content_hash_);  // trailer: a truncated file never parses
@@ -291,11 +311,14 @@ SweptVolumeStatus SweptVolumeSet::load(const std::string& path, uint64_t expecte
     s.link_names_.push_back(name);
   }
   uint64_t trailer = 0;
-  if (!getVector(in, &s.up_, kMax) || !getVector(in, &s.down_, kMax) || !getVector(in, &s.nodes_, kMax) ||
-      !getVector(in, &s.pieces_, kMax) || !get(in, &trailer) || trailer != hash)
+  if (!getVector(in, &s.up_, kMax) || !getVector(in, &s.down_, kMax) || !getVector(in, &s.fine_up_, kMax) ||
+      !getVector(in, &s.fine_down_, kMax) || !getVector(in, &s.nodes_, kMax) || !getVector(in, &s.pieces_, kMax) ||
+      !get(in, &trailer) || trailer != hash)
     return corrupt("truncated volumes");
-  if (s.up_.size() != poses.size() || s.down_.size() != acts.size()) return corrupt("volume count mismatch");
-  for (const auto* ranges : {&s.up_, &s.down_})
+  if (s.up_.size() != poses.size() || s.down_.size() != acts.size() || s.fine_up_.size() != poses.size() ||
+      s.fine_down_.size() != acts.size())
+    return corrupt("volume count mismatch");
+  for (const auto* ranges : {&s.up_, &s.down_, &s.fine_up_, &s.fine_down_})
     for (const auto& r : *ranges) {
       if (r.first_node + static_cast<uint64_t>(r.node_count) > s.nodes_.size() ||
           r.first_piece + static_cast<uint64_t>(r.piece_count) > s.pieces_.size())

@@ -45,6 +45,14 @@ ActionSetParameters smallParams(const RobotConfig& robot) {
   return ap;
 }
 
+/// The swept-volume parameters of the test's own sets: both levels, each held to the exact check below.
+SweptVolumeParameters testVolumeParams() {
+  SweptVolumeParameters sp;
+  sp.threads = 2;
+  sp.fine_piece_travel = 0.02;
+  return sp;
+}
+
 /// One small action set for the whole file (smallParams), built once and cached on disk; or,
 /// with `long_turned_steps`, forward steps out to the planner's longest, widest and most turned ones (x 0 to 0.24 m,
 /// y 0.16 to 0.28 m, yaw ±0.3 rad: the full set's bounds) at the normal apex.
@@ -109,8 +117,7 @@ struct Volumes {
       ap.yaw_step = 0.15;
       ap.apex_levels = {0.05};
     }
-    SweptVolumeParameters sp;
-    sp.threads = 2;
+    const SweptVolumeParameters sp = testVolumeParams();
     set = std::make_shared<SweptVolumeSet>();
     const SweptVolumeStatus st =
         loadOrBuildSweptVolumes(bodies, gait, ap, motionSourceFor(generator), sp,
@@ -120,11 +127,16 @@ struct Volumes {
 };
 
 /// The volumes a check of step (prev, action) uses: up(prev's pose) and down(action), or down(action) alone for a
-/// crossing prep or lead (it holds the whole swing).
-std::vector<const VolumeRange*> stepVolumes(const Volumes& v, int prev, int action) {
+/// crossing prep or lead (it holds the whole swing). With `fine`, each half's fine volume where it has one.
+std::vector<const VolumeRange*> stepVolumes(const Volumes& v, int prev, int action, bool fine = false) {
   const ActionSet& set = v.set->actions();
-  if (set.ownsLiftOff(action)) return {&v.set->downVolume(action)};
-  return {&v.set->upVolume(set.action(prev).pose_index), &v.set->downVolume(action)};
+  const int pose = set.action(prev).pose_index;
+  const VolumeRange* down = &v.set->downVolume(action);
+  const VolumeRange* up = &v.set->upVolume(pose);
+  if (fine && v.set->fineDownVolume(action).piece_count > 0) down = &v.set->fineDownVolume(action);
+  if (fine && v.set->fineUpVolume(pose).piece_count > 0) up = &v.set->fineUpVolume(pose);
+  if (set.ownsLiftOff(action)) return {down};
+  return {up, down};
 }
 
 /// A walk of actions from the standing stance at the origin, the first swing left.
@@ -158,10 +170,10 @@ bool walkActions(const Volumes& v, const std::vector<int>& actions, Walk* w) {
 }
 
 /// How far the box corners of the bodies stick out of the pieces of step `step`'s volumes (the up volume of the
-/// previous action's pose and the down volume of its action) over the span a check of the step covers, every 1 ms;
-/// 0 when the volumes hold them all. Names the worst body and instant.
+/// previous action's pose and the down volume of its action; with `fine`, their fine volumes) over the span a check
+/// of the step covers, every 1 ms; 0 when the volumes hold them all. Names the worst body and instant.
 double protrusion(const Volumes& v, const LowerBodyTrajectory& traj, const std::vector<int>& actions, size_t step,
-                  std::string* worst_at) {
+                  std::string* worst_at, bool fine = false) {
   const Footstep& f = traj.footsteps[step + 2];
   Pose2D feet[2] = {traj.footsteps[0].pose, traj.footsteps[1].pose};
   for (size_t j = 0; j < step; ++j) feet[static_cast<int>(traj.footsteps[j + 2].side)] = traj.footsteps[j + 2].pose;
@@ -171,7 +183,7 @@ double protrusion(const Volumes& v, const LowerBodyTrajectory& traj, const std::
   const int prev = step == 0 ? set.standingAction(v.robot->config.feet_separation) : actions[step - 1];
   const auto& bodies = v.bodies->bodies();
   std::vector<std::vector<const VolumePiece*>> pieces(bodies.size());
-  for (const VolumeRange* r : stepVolumes(v, prev, actions[step]))
+  for (const VolumeRange* r : stepVolumes(v, prev, actions[step], fine))
     for (uint32_t k = 0; k < r->piece_count; ++k) {
       const VolumePiece& piece = v.set->pieces()[r->first_piece + k];
       pieces[static_cast<size_t>(piece.link)].push_back(&piece);
@@ -189,12 +201,7 @@ double protrusion(const Volumes& v, const LowerBodyTrajectory& traj, const std::
       for (const auto& c : bodies[b].corners) {
         Eigen::Vector3d p = inv * (poses[static_cast<size_t>(bodies[b].link)] * c);
         if (mirror) p.y() = -p.y();
-        double best = 1e9;
-        for (const VolumePiece* piece : pieces[slot]) {
-          const Eigen::Vector3d l = piece->rotation().transpose() * (p - piece->centre());
-          best = std::min(best, (l.cwiseAbs() - piece->halfExtents()).cwiseMax(0.0).norm());
-          if (best == 0.0) break;
-        }
+        const double best = distanceOutside(p, pieces[slot]);
         if (best > worst) {
           worst = best;
           *worst_at = bodies[b].name + " at " + std::to_string(t - t0) + " s after lift-off";
@@ -330,7 +337,7 @@ TEST(SweptVolumes, CacheIsKeyedByContent) {
   const Volumes& v = Volumes::get();
   ASSERT_TRUE(v.set) << v.error;
   const ActionSetParameters ap = ActionSetParameters::forRobot(v.robot->config);
-  SweptVolumeParameters sp;
+  SweptVolumeParameters sp = testVolumeParams();
   const uint64_t h = sweptVolumeContentHash(*v.robot, v.gait, ap, sp);
   sp.threads = 1;  // not part of the content
   EXPECT_EQ(sweptVolumeContentHash(*v.robot, v.gait, ap, sp), h);
@@ -338,15 +345,16 @@ TEST(SweptVolumes, CacheIsKeyedByContent) {
   EXPECT_NE(sweptVolumeContentHash(*v.robot, v.gait, ap, sp), h);
   GaitParameters g = v.gait;
   g.single_support += 0.05;
-  EXPECT_NE(sweptVolumeContentHash(*v.robot, g, ap, SweptVolumeParameters()), h);
+  EXPECT_NE(sweptVolumeContentHash(*v.robot, g, ap, testVolumeParams()), h);
+  sp = testVolumeParams();
+  sp.fine_piece_travel = 0.0;  // the fine level is part of the content
+  EXPECT_NE(sweptVolumeContentHash(*v.robot, v.gait, ap, sp), h);
   // The set the fixture built is found again in the cache: nothing is walked the second time.
   SweptVolumeSet again;
   BuildReport report;
   std::string error;
   const ActionSetParameters small = smallParams(v.robot->config);
-  SweptVolumeParameters two;
-  two.threads = 2;
-  ASSERT_EQ(loadOrBuildSweptVolumes(v.bodies, v.gait, small, motionSourceFor(v.generator), two,
+  ASSERT_EQ(loadOrBuildSweptVolumes(v.bodies, v.gait, small, motionSourceFor(v.generator), testVolumeParams(),
                                     ::testing::TempDir() + "/replan_sv_test_cache", nullptr, &again, &report, &error),
             SweptVolumeStatus::kOk)
       << error;
@@ -367,6 +375,8 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
     int trials = 0, exact_collisions = 0, sv_collisions = 0, false_free = 0, false_collision = 0, walks_failed = 0;
     int walks_stretched = 0;  ///< walks in which the gait stretched a swing to keep the joints within their limits
     int crossing_steps = 0, crossing_collisions = 0;  ///< steps of crossing actions, and those the 1 ms check hits
+    /// The coarse volumes alone (without the second level): their collisions, and those the full check still refuses
+    int coarse_collisions = 0, coarse_false_free = 0, coarse_false_collision = 0, refined_outside_coarse = 0;
     std::string first_false_free;
   };
   auto work = [&](unsigned seed, int quota, Tally* t) {
@@ -418,6 +428,8 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
         map.setObstacle("o" + std::to_string(k), shape, ObstaclePose::fromXyzRpy(x, y, z, 0, 0, yaw));
       }
       SweptVolumeChecker checker(v.set, map.fclTree());
+      SweptVolumeChecker coarse(v.set, map.fclTree());
+      coarse.setRefine(false);
       SampledMotionChecker exact(v.bodies, map.fclTree());
       for (size_t i = 0; i < actions.size() && t->trials < quota; ++i, ++t->trials) {
         double t0, t1;
@@ -425,8 +437,14 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
         double t_hit = 0.0;
         std::string body;
         const bool hit = exact.collides(w.traj, t0, t1, 0.001, true, &t_hit, &body);
-        const bool sv = checker.check(w.supports[i], w.support_sides[i], i == 0 ? stand : actions[i - 1], actions[i]) ==
-                        StepCheck::kCollision;
+        const int prev = i == 0 ? stand : actions[i - 1];
+        const bool sv = checker.check(w.supports[i], w.support_sides[i], prev, actions[i]) == StepCheck::kCollision;
+        const bool sv_coarse =
+            coarse.check(w.supports[i], w.support_sides[i], prev, actions[i]) == StepCheck::kCollision;
+        t->coarse_collisions += sv_coarse;
+        t->coarse_false_collision += sv_coarse && !hit;
+        t->coarse_false_free += hit && !sv_coarse;
+        t->refined_outside_coarse += sv && !sv_coarse;
         t->exact_collisions += hit;
         t->sv_collisions += sv;
         t->crossing_steps += set.isCrossing(actions[i]);
@@ -451,14 +469,21 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
   const int walks_stretched = a.walks_stretched + b.walks_stretched;
   const int crossing_steps = a.crossing_steps + b.crossing_steps;
   const int crossing_collisions = a.crossing_collisions + b.crossing_collisions;
+  const int coarse_false_collision = a.coarse_false_collision + b.coarse_false_collision;
   RecordProperty("exact_collisions", exact_collisions);
   RecordProperty("false_collisions", false_collision);
+  RecordProperty("coarse_false_collisions", coarse_false_collision);
   std::printf(
       "trials %d, exact collisions %d, swept-volume collisions %d, false free %d, false collisions %d, "
-      "walks the gait refused %d, walks with stretched swings %d; crossing steps %d (%d colliding)\n",
+      "walks the gait refused %d, walks with stretched swings %d; crossing steps %d (%d colliding); coarse volumes "
+      "alone: %d collisions, %d false\n",
       trials, exact_collisions, sv_collisions, false_free, false_collision, walks_failed, walks_stretched,
-      crossing_steps, crossing_collisions);
+      crossing_steps, crossing_collisions, a.coarse_collisions + b.coarse_collisions, coarse_false_collision);
   EXPECT_EQ(false_free, 0) << first_false_free;
+  EXPECT_EQ(a.coarse_false_free + b.coarse_false_free, 0);  // the planner's default, without the second level
+  // The second level only ever clears steps the coarse volumes refuse, and it clears some.
+  EXPECT_EQ(a.refined_outside_coarse + b.refined_outside_coarse, 0);
+  EXPECT_LT(false_collision, coarse_false_collision);
   // The obstacles make a real mix, or the test would prove nothing.
   EXPECT_GT(exact_collisions, 1000);
   EXPECT_GT(trials - sv_collisions, 1000);
@@ -477,7 +502,7 @@ TEST(SweptVolumes, ConservativeNextToLargeObstacles) {
   std::mt19937 rng(20261221u);
   std::uniform_int_distribution<int> pick(0, static_cast<int>(set.size()) - 1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  int steps = 0, exact_collisions = 0, false_free = 0, false_collision = 0;
+  int steps = 0, exact_collisions = 0, false_free = 0, false_collision = 0, coarse_false_collision = 0;
   std::string first_false_free;
   while (steps < 900) {
     std::vector<int> actions;
@@ -511,6 +536,8 @@ TEST(SweptVolumes, ConservativeNextToLargeObstacles) {
       }
     }
     SweptVolumeChecker checker(v.set, map.fclTree());
+    SweptVolumeChecker coarse(v.set, map.fclTree());
+    coarse.setRefine(false);
     SampledMotionChecker exact(v.bodies, map.fclTree());
     for (size_t i = 0; i < actions.size(); ++i, ++steps) {
       double t0, t1, t_hit = 0.0;
@@ -521,16 +548,20 @@ TEST(SweptVolumes, ConservativeNextToLargeObstacles) {
       const bool sv = checker.check(w.supports[i], w.support_sides[i], prev, actions[i]) == StepCheck::kCollision;
       exact_collisions += hit;
       false_collision += sv && !hit;
+      coarse_false_collision +=
+          !hit && coarse.check(w.supports[i], w.support_sides[i], prev, actions[i]) == StepCheck::kCollision;
       if (hit && !sv && false_free++ == 0)
         first_false_free = "step " + std::to_string(i) + " action " + std::to_string(actions[i]) + " body " + body +
                            outside(v, w, i, t_hit, body);
     }
   }
-  std::printf("near obstacles: %d steps, %d exact collisions, false free %d, false collisions %d\n", steps,
-              exact_collisions, false_free, false_collision);
+  std::printf(
+      "near obstacles: %d steps, %d exact collisions, false free %d, false collisions %d (coarse volumes alone %d)\n",
+      steps, exact_collisions, false_free, false_collision, coarse_false_collision);
   EXPECT_EQ(false_free, 0) << first_false_free;
-  EXPECT_GT(exact_collisions, 100);          // the obstacles are close enough to matter
-  EXPECT_GT(steps - exact_collisions, 100);  // and leave free steps
+  EXPECT_LT(false_collision, coarse_false_collision);  // the second level clears steps there
+  EXPECT_GT(exact_collisions, 100);                    // the obstacles are close enough to matter
+  EXPECT_GT(steps - exact_collisions, 100);            // and leave free steps
 }
 
 // A 1 cm bar that the legs touch only between two 15 ms samples: the sampled check misses it, the swept
@@ -650,6 +681,8 @@ TEST(SweptVolumes, PlannedBoundedHorizonWalksAreAcceptedAndCoveredByTheVolumes) 
     for (size_t i = 0; i < t.timing.size(); ++i, ++steps) {
       std::string where;
       EXPECT_EQ(protrusion(v, t, replanner.actions(), i, &where), 0.0) << "step " << i << ": " << where;
+      // The fine volumes hold them too: each holds the corners of the links' end segments, the links' own corners.
+      EXPECT_EQ(protrusion(v, t, replanner.actions(), i, &where, true), 0.0) << "step " << i << " (fine): " << where;
     }
   }
   std::printf(

@@ -93,6 +93,50 @@ TEST(SweptVolumeChecker, RightSwingIsTheMirrorImageAndTheSupportPoseIsApplied) {
   for (const auto& p : pieces) EXPECT_NEAR(p.pose.translation().x(), 0.19, 1e-5);
 }
 
+// The second level: where a half's coarse volume collides, its fine volume decides, in check() and in the half checks;
+// the earliest colliding piece is then the fine volume's. Without refinement the coarse volume answers alone.
+TEST(SweptVolumeChecker, TheFineVolumeDecidesWhereTheCoarseOneCollides) {
+  auto set = makeSet();
+  // Action 1's fine landing volume: the same row of boxes, 3 cm lower and 1 cm tall (left swing frame).
+  std::vector<VolumePiece> fine;
+  for (int i = 0; i < 6; ++i)
+    fine.push_back(
+        piece({0.2 * i / 5.0, 0.19, 0.07 - 0.015 * i}, {0.03, 0.02, 0.005}, 0.35f + 0.05f * i, 1, StepPhase::kDown));
+  set->setFineDownVolume(1, set->addVolume(fine));
+  OccupancyMap map;
+  SweptVolumeChecker checker(set, map.fclTree());
+  SweptVolumeChecker coarse(set, map.fclTree());
+  coarse.setRefine(false);
+  const Pose2D support(1.0, 0.0, 0.0);
+  // A bar at x = 1.1 (support frame 0.1), z 0.08 to 0.09 (its cells at most 2 cm larger): in the coarse third piece
+  // (z 0.05 to 0.09), well above the fine one (z 0.035 to 0.045), clear of the up half (x <= 0).
+  ASSERT_EQ(map.setObstacle("bar", ObstacleShape::box(0.01, 1.0, 0.01), at(1.1, 0.0, 0.085)), MapStatus::kOk);
+  EXPECT_EQ(coarse.check(support, Side::kRight, 0, 1), StepCheck::kCollision);
+  EXPECT_EQ(checker.check(support, Side::kRight, 0, 1), StepCheck::kFree);
+  EXPECT_EQ(checker.checkLanding(support, Side::kRight, 1), StepCheck::kFree);
+  EXPECT_EQ(checker.counters().refinements, 2u);
+  EXPECT_EQ(checker.counters().refined_free, 2u);
+  // Action 0 lands short of the bar: its coarse volume clears it, nothing to refine.
+  EXPECT_EQ(checker.check(support, Side::kRight, 0, 0), StepCheck::kFree);
+  EXPECT_EQ(checker.counters().refinements, 2u);
+  // Lower, the bar meets the fine volume too: a collision, named by the fine piece.
+  ASSERT_EQ(map.moveObstacle("bar", at(1.1, 0.0, 0.04)), MapStatus::kOk);
+  PieceHit hit;
+  ASSERT_EQ(checker.check(support, Side::kRight, 0, 1, &hit), StepCheck::kCollision);
+  EXPECT_EQ(hit.phase, StepPhase::kDown);
+  EXPECT_NEAR(hit.half_extents.z(), 0.005, 1e-6);
+  EXPECT_EQ(checker.counters().refined_free, 2u);
+  // The fine ranges survive the cache.
+  const std::string path = ::testing::TempDir() + "/replan_sv_fine_test.bin";
+  std::string error;
+  ASSERT_EQ(set->save(path, &error), SweptVolumeStatus::kOk) << error;
+  SweptVolumeSet loaded;
+  ASSERT_EQ(SweptVolumeSet::load(path, 42, &loaded, &error), SweptVolumeStatus::kOk) << error;
+  EXPECT_EQ(loaded.fineDownVolume(1).piece_count, 6u);
+  EXPECT_EQ(loaded.fineDownVolume(0).piece_count, 0u);
+  std::remove(path.c_str());
+}
+
 TEST(SweptVolumeChecker, BadRequestsAreRejected) {
   auto set = makeSet();
   OccupancyMap map;

@@ -9,6 +9,8 @@
 /// action set sweeps (up to the margin) inside that union. A corner context the gait refuses
 /// (IK, joint limits) is retried with its steps pulled halfway to the stance, then at the stance; an action
 /// the gait cannot walk even then is dropped: every kept action is walkable by the gait.
+/// With SweptVolumeParameters::fine_piece_travel > 0, the same instants of the same walks also build each regular
+/// half's fine volume (the second level, swept_volume_set.h): no walk of its own.
 #pragma once
 
 #include <functional>

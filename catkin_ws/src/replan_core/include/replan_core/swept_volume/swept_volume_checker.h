@@ -1,6 +1,7 @@
 /// @file
 /// The planner's step check: is action a, taken from support sole s after previous action p, free in the
-/// current map? One FCL query per volume in free space; on a collision, the earliest colliding piece.
+/// current map? One FCL query per volume in free space; where a half's coarse volume collides, its fine volume
+/// (the second level, swept_volume_set.h) decides; on a collision, the earliest colliding piece of the fine volume.
 #pragma once
 
 #include <fcl/geometry/octree/octree.h>
@@ -42,6 +43,8 @@ class PieceTest {
 /// Counters, readable from any thread.
 struct CheckCounters {
   uint64_t checks = 0, collisions = 0, fcl_queries = 0;
+  /// Halves whose coarse volume collided and whose fine volume was checked, and those the fine volume found free
+  uint64_t refinements = 0, refined_free = 0;
 };
 
 class SweptVolumeChecker {
@@ -50,6 +53,9 @@ class SweptVolumeChecker {
   SweptVolumeChecker(std::shared_ptr<const SweptVolumeSet> set, std::shared_ptr<const fcl::OcTree<double>> tree);
 
   const SweptVolumeSet& set() const { return *set_; }
+  /// Whether the fine volumes decide where the coarse ones collide (the default); off, the coarse volumes alone
+  /// answer, as before the second level (for benchmarks and tests that compare the two).
+  void setRefine(bool on) { refine_ = on; }
 
   /// Checks the step that lands `action` from support sole `support` (floor pose of the support foot on side
   /// `support_side`), the feet having been placed by `previous_action` (ActionSet::standingAction() for a
@@ -77,7 +83,7 @@ class SweptVolumeChecker {
   bool anyStepPiece(const Pose2D& support, Side support_side, int previous_action, int action,
                     const PieceTest& test) const;
 
-  /// The world boxes of a step's volume (both halves), for visualization.
+  /// The world boxes of a step's coarse volume (both halves), for visualization.
   void stepPieces(const Pose2D& support, Side support_side, int previous_action, int action,
                   std::vector<PieceHit>* pieces) const;
 
@@ -85,16 +91,25 @@ class SweptVolumeChecker {
 
  private:
   bool volumeCollides(const VolumeRange& range, const Eigen::Isometry3d& support, bool mirror, int* piece) const;
+  /// A half: its coarse volume, then its fine one where the coarse one collides (when refining and it has one). Sets
+  /// `piece` (when given) to the earliest colliding piece, an index into the set's pieces.
+  bool halfCollides(const VolumeRange& coarse, const VolumeRange& fine, const Eigen::Isometry3d& support, bool mirror,
+                    int* piece) const;
+  /// anyStepPiece() for one volume.
+  bool anyPiece(const VolumeRange& range, const Eigen::Isometry3d& support, bool mirror, const PieceTest& test) const;
   /// FCL's answer for one piece (world pose).
   bool pieceCollides(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half_extents) const;
   PieceHit worldPiece(const VolumePiece& p, const Eigen::Isometry3d& support, bool mirror) const;
   /// The two volumes a step sweeps, as check() takes them (a crossing prep or lead: its own volume alone); false for
   /// an unknown action.
   bool stepVolumes(int previous_action, int action, const VolumeRange** up, const VolumeRange** down) const;
+  /// The fine volumes of those halves (empty ranges where none).
+  void fineStepVolumes(int previous_action, int action, const VolumeRange** up, const VolumeRange** down) const;
 
   std::shared_ptr<const SweptVolumeSet> set_;
   std::shared_ptr<const fcl::OcTree<double>> tree_;
   mutable CheckCounters counters_;
+  bool refine_ = true;
 };
 
 }  // namespace replan

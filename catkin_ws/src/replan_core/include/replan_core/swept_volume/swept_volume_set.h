@@ -9,9 +9,13 @@
 /// - up(pose): the first half of the next swing, lift-off to apex, when the feet stand at `pose` — union
 ///   over next steps at the extremes of the action set and every apex level.
 /// This is the half-step split (docs/DESIGN.md, "Swept volumes") applied to our gait: each half depends on one relative
-/// foot pose. A crossing prep or lead action (action_set.h) is the exception: its down volume holds its whole swing,
-/// lift-off to the next lift-off, and its step is down(a) alone; the up volume of its pose covers only the actions that
-/// may follow it (a lead after a prep, a trail after a lead).
+/// foot pose. With SweptVolumeParameters::fine_piece_travel > 0, each regular half is stored twice, over the same
+/// context walks: a coarse volume (whole links, 5 cm windows) that clears a step in free space with few queries, and
+/// a fine one (leg links cut into segments, 2 cm windows) that decides where the coarse one collides. Both hold the
+/// sampled motion with the margin, so either alone is conservative and a half is free when either is. A crossing prep
+/// or lead action (action_set.h) is the exception: its down volume holds its whole swing, lift-off to the next
+/// lift-off, and its step is down(a) alone; the up volume of its pose covers only the actions that may follow it (a
+/// lead after a prep, a trail after a lead).
 #pragma once
 
 #include <cstdint>
@@ -25,8 +29,10 @@ namespace replan {
 
 struct SweptVolumeParameters {
   double margin = 0.015;  ///< m added around every piece, on top of the measured sampling allowance
-  /// m, margin of the upper-body links instead: they ride on the waist, whose position depends on the steps
-  /// around (the preview sees 1.6 s ahead) more than the context walks span, and the hands sit far out
+  /// m, margin of the upper-body links instead. They ride on the waist, whose position depends on the steps around
+  /// (the preview sees 1.6 s ahead) and on their timing more than the context walks span, and the hands sit far out:
+  /// in walks whose swings the gait stretches at the joints' speed limits (the context walks never stretch one), the
+  /// hands stick out of their pieces by up to 1.8 cm beyond a 1.5 cm margin (docs/BENCHMARKS.md, 2026-12-25)
   double upper_body_margin = 0.04;
   /// s, sampling of the gait's motion when building; the largest point travel between two samples is added to
   /// every piece, so a coarser period stays conservative and only costs tightness
@@ -39,6 +45,15 @@ struct SweptVolumeParameters {
   /// (RobotBodies::segmented): the landing shank turns about the ankle while the body comes over the bar, and one box
   /// over its whole length reached down to the bar's top behind the heel. 0: whole links.
   double crossing_segment_length = 0.09;
+  /// m, piece travel of the fine volumes (the second level, checked only where the coarse volume collides); 0: no
+  /// fine volumes. Off by default: measured on hrp2c, they clear 8 % of the free steps the coarse volumes refuse (5 %
+  /// near obstacles), for 1.4 times the precompute's CPU and 5.5 times the memory (docs/BENCHMARKS.md, 2026-12-25)
+  double fine_piece_travel = 0.0;
+  /// m, the fine volumes bound the leg links cut into segments this long at most (RobotBodies::segmented); 0: whole
+  double fine_segment_length = 0.09;
+  /// Longest window of a fine volume, in phase of its half-step (1 spans it): the first context walk may barely move
+  /// a link that others move far (a step in place first), and its one window would then hold all of their motion
+  double fine_window_phase = 0.1;
   int leaf_pieces = 2;  ///< pieces per AABB-tree leaf
   int threads = 2;      ///< precompute workers
   bool validate(std::string* error) const;
@@ -61,7 +76,8 @@ class SweptVolumeSet {
   /// 4: the gait's obstacle steps (lift-traverse-lower); 5: down volumes cover x as the last step before a stop;
   /// 6: the crossing family (pose kinds and the lead's rule stored; a lead action's down volume is its whole swing).
   /// 7: the crossing volumes bound segmented leg links (crossing_segment_length).
-  static constexpr uint32_t kFormatVersion = 7;
+  /// 8: the fine volumes of every regular half (second level), and their parameters.
+  static constexpr uint32_t kFormatVersion = 8;
   /// Deepest leaf of a volume's tree (the root at depth 0). addVolume() builds balanced trees, far shallower;
   /// load() rejects deeper ones, so that the checker's fixed-size search stack always suffices.
   static constexpr int kMaxTreeDepth = 40;
@@ -73,6 +89,10 @@ class SweptVolumeSet {
 
   const VolumeRange& upVolume(int pose_index) const { return up_[static_cast<size_t>(pose_index)]; }
   const VolumeRange& downVolume(int action) const { return down_[static_cast<size_t>(action)]; }
+  /// The fine volumes of the same halves (the second level); empty ranges where a half has none (a crossing action's
+  /// volumes are already fine, and sets assembled by tests may have none).
+  const VolumeRange& fineUpVolume(int pose_index) const { return fine_up_[static_cast<size_t>(pose_index)]; }
+  const VolumeRange& fineDownVolume(int action) const { return fine_down_[static_cast<size_t>(action)]; }
   const std::vector<VolumeNode>& nodes() const { return nodes_; }
   const std::vector<VolumePiece>& pieces() const { return pieces_; }
 
@@ -92,6 +112,13 @@ class SweptVolumeSet {
   VolumeRange addVolume(std::vector<VolumePiece> pieces);
   void setUpVolume(int pose_index, const VolumeRange& r) { up_[static_cast<size_t>(pose_index)] = r; }
   void setDownVolume(int action, const VolumeRange& r) { down_[static_cast<size_t>(action)] = r; }
+  /// Releases the spare capacity the assembly left (the set then holds what a load from the cache holds).
+  void shrinkToFit() {
+    nodes_.shrink_to_fit();
+    pieces_.shrink_to_fit();
+  }
+  void setFineUpVolume(int pose_index, const VolumeRange& r) { fine_up_[static_cast<size_t>(pose_index)] = r; }
+  void setFineDownVolume(int action, const VolumeRange& r) { fine_down_[static_cast<size_t>(action)] = r; }
 
  private:
   int buildNode(std::vector<VolumePiece>* pieces, int begin, int end, std::vector<VolumeNode>* nodes) const;
@@ -102,11 +129,17 @@ class SweptVolumeSet {
   std::vector<std::string> link_names_;
   std::vector<VolumeRange> up_;    ///< by pose index
   std::vector<VolumeRange> down_;  ///< by action id
+  std::vector<VolumeRange> fine_up_, fine_down_;
   std::vector<VolumeNode> nodes_;
   std::vector<VolumePiece> pieces_;
 };
 
 /// The corners of a piece's box in its frame (support sole frame, left swing).
 void pieceCorners(const VolumePiece& p, Eigen::Vector3d corners[8]);
+
+/// How far `point` (support sole frame, left swing) lies outside the nearest of `pieces`, each shrunk by `shrink` (m)
+/// on every side (its margin: how much of it a motion needs); 0 inside one. For tests and benchmarks of the volumes.
+double distanceOutside(const Eigen::Vector3d& point, const std::vector<const VolumePiece*>& pieces,
+                       double shrink = 0.0);
 
 }  // namespace replan
