@@ -14,6 +14,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "replan_core/common/command_line.h"
@@ -78,6 +79,16 @@ void buildRoom(OccupancyMap* map, std::mt19937* rng) {
   }
 }
 
+/// How much of their margin the links' motion uses (marginUse): the worst lower-body and upper-body links.
+struct MarginUse {
+  double lower = 0.0, upper = 0.0;
+  std::string lower_body, upper_body;
+  void merge(const MarginUse& o) {
+    if (o.lower > lower) std::tie(lower, lower_body) = std::tie(o.lower, o.lower_body);
+    if (o.upper > upper) std::tie(upper, upper_body) = std::tie(o.upper, o.upper_body);
+  }
+};
+
 /// What the checks answered over a set of steps, against the exact 1 ms check.
 struct StepStats {
   std::vector<double> sv_us, base_us, exact_us, sv_free_us, sv_hit_us;
@@ -88,11 +99,10 @@ struct StepStats {
   int coarse_hits = 0, coarse_false_free = 0, coarse_false_collision = 0;
   /// Steps whose coarse check collided (the second level ran): the full check's time less the coarse one's
   std::vector<double> refine_us;
-  /// How much of its margin the motion uses (marginUse), worst over the steps of regular walks the planner may take
-  /// (regularContext), lower-body and upper-body links apart
-  int margin_steps = 0;
-  double margin_used_lower = 0.0, margin_used_upper = 0.0;
-  std::string margin_used_lower_body, margin_used_upper_body;
+  /// How much of their margin the links' motion uses (marginUse), worst over the steps of regular walks the planner
+  /// may take (regularContext); and over those walks in which the gait stretched no swing (no context walk does)
+  int margin_steps = 0, margin_steps_unstretched = 0;
+  MarginUse margin_used, margin_used_unstretched;
   /// Steps the exact check finds free that each half of the swept volumes refuses (both may)
   int false_collision_up = 0, false_collision_down = 0;
   /// Those steps by the half and link of their earliest colliding piece ("up r_hand_link")
@@ -134,7 +144,7 @@ bool randomWalk(const WalkingPatternGenerator& generator, const ActionSet& actio
 /// margin, every 1 ms of the span [t0, t1] the check covers: the share of the margin that the motion of this context
 /// needs (the volumes' windows and sampling allowance hold the context walks exactly; the margin holds the rest).
 void marginUse(const SweptVolumeSet& set, const RobotBodies& rb, const Walk& w, size_t i, int prev, double t0,
-               double t1, StepStats* st) {
+               double t1, MarginUse* use) {
   const ActionSet& actions = set.actions();
   const auto& bodies = rb.bodies();
   std::vector<std::vector<const VolumePiece*>> pieces(bodies.size());
@@ -155,14 +165,14 @@ void marginUse(const SweptVolumeSet& set, const RobotBodies& rb, const Walk& w, 
     for (size_t b = 0; b < bodies.size(); ++b) {
       const size_t slot = mirror ? static_cast<size_t>(rb.mirrorBody(static_cast<int>(b))) : b;
       const double margin = bodies[b].lower_body ? set.parameters().margin : set.parameters().upper_body_margin;
-      double& worst = bodies[b].lower_body ? st->margin_used_lower : st->margin_used_upper;
+      double& worst = bodies[b].lower_body ? use->lower : use->upper;
       for (const auto& c : bodies[b].corners) {
         Eigen::Vector3d p = inv * (poses[static_cast<size_t>(bodies[b].link)] * c);
         if (mirror) p.y() = -p.y();
         const double best = distanceOutside(p, pieces[slot], margin);
         if (best > worst) {
           worst = best;
-          (bodies[b].lower_body ? st->margin_used_lower_body : st->margin_used_upper_body) = bodies[b].name;
+          (bodies[b].lower_body ? use->lower_body : use->upper_body) = bodies[b].name;
         }
       }
     }
@@ -216,8 +226,14 @@ void measureStep(const SweptVolumeChecker& checker, const SweptVolumeChecker& co
   st->coarse_false_free += exact && !coarse_hit;
   st->coarse_false_collision += coarse_hit && !exact;
   if (regularContext(actions, w, i, stand)) {
+    MarginUse use;
+    marginUse(set, bodies, w, i, prev, t0, t1, &use);
     ++st->margin_steps;
-    marginUse(set, bodies, w, i, prev, t0, t1, st);
+    st->margin_used.merge(use);
+    if (w.traj.checks.slowed_swings == 0) {
+      ++st->margin_steps_unstretched;
+      st->margin_used_unstretched.merge(use);
+    }
   }
   st->exact_us.push_back(micros(a2, a3));
   const bool sv = c == StepCheck::kCollision;
@@ -281,9 +297,11 @@ void printCheck(const char* name, const StepStats& st, const char* tail) {
               percentile(st.refine_us, 0.5), percentile(st.refine_us, 0.95));
   std::printf(
       "    \"margin_used_m\": {\"steps\": %d, \"lower_body\": %.4f, \"lower_body_link\": \"%s\", \"upper_body\": %.4f,"
-      " \"upper_body_link\": \"%s\"}}%s\n",
-      st.margin_steps, st.margin_used_lower, st.margin_used_lower_body.c_str(), st.margin_used_upper,
-      st.margin_used_upper_body.c_str(), tail);
+      " \"upper_body_link\": \"%s\", \"unstretched_steps\": %d, \"unstretched_lower_body\": %.4f,"
+      " \"unstretched_upper_body\": %.4f, \"unstretched_upper_body_link\": \"%s\"}}%s\n",
+      st.margin_steps, st.margin_used.lower, st.margin_used.lower_body.c_str(), st.margin_used.upper,
+      st.margin_used.upper_body.c_str(), st.margin_steps_unstretched, st.margin_used_unstretched.lower,
+      st.margin_used_unstretched.upper, st.margin_used_unstretched.upper_body.c_str(), tail);
 }
 
 /// One obstacle of the near case, and the distance (m) from a floor point to its footprint.

@@ -351,7 +351,8 @@ double seconds(const LowerBodyTrajectory& t, int64_t k) { return static_cast<dou
 /// The volumes of one landing pose x: each action's down volume over its contexts, then the pose's up volume.
 class PoseBuilder {
  public:
-  /// `fine`: the bodies of the fine level, none for a crossing pose (its volumes are fine already).
+  /// `fine`: the bodies of the fine level; none without one (fine_piece_travel 0, or a crossing pose: its volumes are
+  /// fine already).
   PoseBuilder(const RobotBodies& rb, const RobotBodies* fine, const ActionSet& cand, int pose, const FamilyContexts& fc,
               const MotionSource& motion, const SweptVolumeParameters& params, PoseResult* r)
       : rb_(rb),
