@@ -7,11 +7,12 @@ and a loaded machine only slows the simulated clock down. Tests that measure the
 (`wall_clock_*.test`) need the machine to themselves: they run after the others, one at a time.
 
 Each rostest starts its own master on a free port and writes its result files under --results; its output goes to
-<--logs>/<name>.log. One line per test as it ends; exit status 1 when any test failed.
+<--logs>/<name>.log. One line per test as it ends; exit status 1 when any test failed or left no result.
 Usage: run_system_tests.py --results DIR --logs DIR [--lanes N] TEST_FILE...
 """
 import argparse
 import os
+import re
 import subprocess
 import sys
 import threading
@@ -28,6 +29,13 @@ def default_lanes():
     return max(1, min(lanes, os.cpu_count() or 1))
 
 
+def ran_no_test(log):
+    """rostest exits 0 when its test node left no result file it could read (" * TESTS: 0" in its summary)."""
+    with open(log, errors="replace") as f:
+        counts = re.findall(r"^ \* TESTS: (\d+)", f.read(), re.MULTILINE)
+    return not counts or int(counts[-1]) == 0
+
+
 class Runner:
     def __init__(self, args):
         self.args = args
@@ -41,10 +49,12 @@ class Runner:
         with open(log, "w") as out:
             rc = subprocess.call(["rostest", "--results-base-dir=" + self.args.results, "--pkgdir=" + self.args.pkgdir,
                                   "--package=system", test], stdout=out, stderr=subprocess.STDOUT)
+        verdict = "passed" if rc == 0 else "FAILED (exit %d)" % rc
+        if rc == 0 and ran_no_test(log):
+            verdict = "FAILED (no test result: rostest read none, see the log)"
         with self.lock:
-            print("system test %s: %s in %.0f s" % (name, "passed" if rc == 0 else "FAILED (exit %d)" % rc,
-                                                    time.monotonic() - t0), flush=True)
-            if rc != 0:
+            print("system test %s: %s in %.0f s" % (name, verdict, time.monotonic() - t0), flush=True)
+            if verdict != "passed":
                 self.failed.append(name)
 
     def run_lanes(self, tests, lanes):
