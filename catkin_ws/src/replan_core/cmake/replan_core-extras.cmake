@@ -4,6 +4,11 @@
 #   test/test_*.cpp      -> one plain gtest each; test/*.test -> rostests
 
 set(REPLAN_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_UNITY_BUILD)
+  # A unity source #includes the .cpp files, so GCC takes a file's anonymous-namespace types for a header's and warns
+  # where a class of that file holds one (a gtest fixture, a builder's record); one file per unit never warns.
+  list(APPEND REPLAN_WARNINGS -Wno-subobject-linkage)
+endif()
 
 # replan_add_benchmarks(LINK <targets...> [DEFINITIONS <defs...>])
 function(replan_add_benchmarks)

@@ -30,7 +30,7 @@ TEST(ParameterDocs, ThePlannerSectionIsGeneratedFromTheTables) {
 }
 
 TEST(ParameterDocs, TheTablesCheckTheirRanges) {
-  PlannerNodeParameters p;
+  static const PlannerNodeParameters p;  // static: GCC 12 takes a local one for uninitialized inside std::visit
   for (const auto& e : PlannerNodeParameters::parameterTable()) {
     if (e.isFlag()) continue;
     EXPECT_TRUE(e.range.contains(e.value(p))) << e.name << ": the default is outside its range";

@@ -27,12 +27,14 @@ long countAllocations(F&& f) {
 }  // namespace replan
 
 /// Replaces the global operator new and delete of the test binary with counting ones. Once per binary, at file scope.
-#define REPLAN_COUNT_ALLOCATIONS_IN_THIS_BINARY()                          \
-  void* operator new(size_t n) {                                           \
-    if (replan::counting_allocations.load(std::memory_order_relaxed))      \
-      replan::allocations_counted.fetch_add(1, std::memory_order_relaxed); \
-    if (void* p = std::malloc(n ? n : 1)) return p;                        \
-    throw std::bad_alloc();                                                \
-  }                                                                        \
-  void operator delete(void* p) noexcept { std::free(p); }                 \
+/// (GCC's -Wmismatched-new-delete takes the free() of a pointer this operator new returned for a mismatch where the
+/// replaced operator delete inlines; the pair is malloc and free on both sides.)
+#define REPLAN_COUNT_ALLOCATIONS_IN_THIS_BINARY()                                              \
+  _Pragma("GCC diagnostic ignored \"-Wmismatched-new-delete\"") void* operator new(size_t n) { \
+    if (replan::counting_allocations.load(std::memory_order_relaxed))                          \
+      replan::allocations_counted.fetch_add(1, std::memory_order_relaxed);                     \
+    if (void* p = std::malloc(n ? n : 1)) return p;                                            \
+    throw std::bad_alloc();                                                                    \
+  }                                                                                            \
+  void operator delete(void* p) noexcept { std::free(p); }                                     \
   void operator delete(void* p, size_t) noexcept { std::free(p); }
