@@ -41,10 +41,13 @@ void MovingObstacles::sweptBox(const MovingObstacle& o, double t_begin, double t
   const Eigen::Vector3d travel = (pose->linear().transpose() * m.velocity).cwiseAbs() * half_span;
   // The box turns by at most this from its middle pose (plus its uncertainty); no point of it moves farther than its
   // radius times that angle.
-  const double turn =
-      std::min(M_PI, m.angular_velocity.norm() * half_span + sigmas_ * m.rotationSigma(b) + m.rotationAllowance(b));
+  // An oscillating obstacle (envelope_* zero otherwise): anywhere in the range of its recent positions, at any of
+  // its recent turns.
+  const double turn = std::min(M_PI, m.angular_velocity.norm() * half_span + sigmas_ * m.rotationSigma(b) +
+                                         m.rotationAllowance(b) + m.envelope_rotation);
   const double reach = o.half_extents.norm() * 2.0 * std::sin(0.5 * turn);
-  *half = o.half_extents + travel +
+  const Eigen::Vector3d range = pose->linear().transpose().cwiseAbs() * m.envelope_half;
+  *half = o.half_extents + travel + range +
           Eigen::Vector3d::Constant(reach + sigmas_ * m.positionSigma(b) + m.positionAllowance(b));
 }
 

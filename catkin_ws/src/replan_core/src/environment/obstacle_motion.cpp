@@ -10,6 +10,8 @@ namespace {
 /// Prior standard deviations of the velocities of an obstacle seen once: anything a walking-scale obstacle does.
 constexpr double kPriorSpeed = 3.0;         // m/s
 constexpr double kPriorAngularSpeed = 4.0;  // rad/s
+// s between the past poses kept for an oscillating obstacle's envelope: 80 over the default 4 s memory.
+constexpr double kEnvelopeStep = 0.05;
 
 /// exp of a rotation vector (rad) as a quaternion.
 Eigen::Quaterniond rotationOf(const Eigen::Vector3d& v) {
@@ -115,6 +117,8 @@ const ParameterTable<ObstacleMotionParameters>& ObstacleMotionParameters::parame
        "a speed within this many standard deviations of its estimate counts as still"},
       {"stale_after", &P::stale_after, R::openClosed(0.0, 60.0), "s",
        "without a measurement for this long the motion is no longer believed"},
+      {"envelope_memory", &P::envelope_memory, R::closed(0.0, 60.0), "s",
+       "an obstacle whose velocity reversed within this long is checked anywhere in its range over it (0: never)"},
   };
   return table;
 }
@@ -125,7 +129,7 @@ bool ObstacleMotionParameters::validate(std::string* error) const {
 
 ObstaclePose ObstacleMotion::predict(double t) const {
   ObstaclePose p;
-  p.position = position + t * velocity;
+  p.position = oscillating ? envelope_center : Eigen::Vector3d(position + t * velocity);
   p.orientation = (rotationOf(t * angular_velocity) * orientation).normalized();
   return p;
 }
@@ -138,7 +142,12 @@ double ObstacleMotion::rotationSigma(double t) const {
 
 ObstacleMotionEstimator::ObstacleMotionEstimator(const ObstacleMotionParameters& params) : params_(params) {}
 
-void ObstacleMotionEstimator::start(Track* t, double stamp, const ObstaclePose& pose) const {
+void ObstacleMotionEstimator::start(Track* t, double stamp, const ObstaclePose& pose, bool keep_past) const {
+  if (!keep_past) {
+    t->past.clear();
+    t->last_moving_velocity.setZero();
+    t->last_reversal = -1e300;
+  }
   t->window.clear();
   t->reference = pose.orientation.normalized();
   t->outliers_in_row = 0;
@@ -188,6 +197,37 @@ void ObstacleMotionEstimator::fuse(Track* t, double stamp, const ObstaclePose& p
   t->velocity = pos.slope;
   t->angular_velocity = rot.slope;
   classify(&m, pos.slope, rot.slope);
+  updateEnvelope(t);
+}
+
+void ObstacleMotionEstimator::updateEnvelope(Track* t) const {
+  ObstacleMotion& m = t->m;
+  m.oscillating = false;
+  m.envelope_center.setZero();
+  m.envelope_half.setZero();
+  m.envelope_rotation = 0.0;
+  if (params_.envelope_memory <= 0.0) return;
+  if (t->past.empty() || m.stamp - t->past.back().t >= kEnvelopeStep)
+    t->past.push_back({m.stamp, m.position, m.orientation});
+  while (t->past.size() > 1 && m.stamp - t->past.front().t > params_.envelope_memory) t->past.pop_front();
+  if (!m.still) {  // beyond its noise: a velocity against the last one found moving is a reversal
+    if (m.velocity.dot(t->last_moving_velocity) < 0.0) t->last_reversal = m.stamp;
+    t->last_moving_velocity = m.velocity;
+  }
+  if (m.stamp - t->last_reversal > params_.envelope_memory) return;
+  Eigen::Vector3d lo = m.position, hi = m.position;
+  for (const PastPose& p : t->past) {
+    lo = lo.cwiseMin(p.position);
+    hi = hi.cwiseMax(p.position);
+    m.envelope_rotation = std::max(m.envelope_rotation, m.orientation.angularDistance(p.orientation));
+  }
+  m.oscillating = true;
+  m.still = false;
+  m.turning = false;  // the envelope's rotation holds its turns
+  m.velocity.setZero();
+  m.angular_velocity.setZero();
+  m.envelope_center = 0.5 * (lo + hi);
+  m.envelope_half = 0.5 * (hi - lo);
 }
 
 void ObstacleMotionEstimator::classify(ObstacleMotion* m, const Eigen::Vector3d& velocity,
@@ -212,7 +252,7 @@ MotionUpdate ObstacleMotionEstimator::update(const std::string& id, double stamp
   }
   auto it = tracks_.find(id);
   if (it == tracks_.end()) {
-    start(&tracks_[id], stamp, pose);
+    start(&tracks_[id], stamp, pose, false);
     return MotionUpdate::kStarted;
   }
   Track& t = it->second;
@@ -221,7 +261,7 @@ MotionUpdate ObstacleMotionEstimator::update(const std::string& id, double stamp
     return MotionUpdate::kNotMonotonic;
   }
   if (stamp - t.m.stamp > params_.stale_after) {  // its motion since is unknown: no gate to hold it to
-    start(&t, stamp, pose);
+    start(&t, stamp, pose, false);
     return MotionUpdate::kStarted;
   }
   if (withinGate(t, stamp, pose)) {
@@ -234,7 +274,7 @@ MotionUpdate ObstacleMotionEstimator::update(const std::string& id, double stamp
     return MotionUpdate::kOutlier;
   }
   ++jumps_;
-  start(&t, stamp, pose);
+  start(&t, stamp, pose, true);  // where it was still counts for an oscillating one
   return MotionUpdate::kJumped;
 }
 
@@ -275,6 +315,9 @@ bool ObstacleMotionEstimator::at(const std::string& id, double now, ObstacleMoti
     motion->stale = true;
     motion->still = true;
     motion->turning = false;
+    motion->oscillating = false;
+    motion->envelope_half.setZero();
+    motion->envelope_rotation = 0.0;
     motion->velocity.setZero();
     motion->angular_velocity.setZero();
   }

@@ -115,3 +115,23 @@ TEST(MovingObstacles, NeverMissesTheTrueMotion) {
   // Conservative, not blind: the swept boxes stay close to the motion they hold.
   EXPECT_LT(reported, 2 * true_hits) << reported << " reported for " << true_hits << " true";
 }
+
+// An oscillating obstacle is where its envelope says at every instant: a hand-sized box at the far end of the swing
+// is touched even while the bar is at the other end (its velocity, zero, says nothing), one beyond the range is not.
+TEST(MovingObstacles, AnOscillatingObstacleIsAnywhereInItsRange) {
+  MovingObstacle o = obstacle({0.04, 0.04, 0.7}, {2.0, 0.5, 1.6}, Eigen::Vector3d::Zero());
+  o.motion.still = false;
+  o.motion.oscillating = true;
+  o.motion.envelope_center = Eigen::Vector3d(2.0, 0.0, 1.7);
+  o.motion.envelope_half = Eigen::Vector3d(0.0, 0.5, 0.1);
+  MovingObstacles moving;
+  moving.set({o});
+  const Eigen::Vector3d hand(0.05, 0.05, 0.05);
+  EXPECT_TRUE(moving.boxMayTouch(at(2.0, -0.5, 1.6), hand, 0.0, 0.1));   // the swing's far end, now
+  EXPECT_TRUE(moving.boxMayTouch(at(2.0, -0.5, 1.6), hand, 1.9, 2.0));   // and later
+  EXPECT_FALSE(moving.boxMayTouch(at(2.0, -0.7, 1.6), hand, 0.0, 2.0));  // beyond its range
+  o.motion.oscillating = false;  // the same obstacle predicted along its (zero) velocity: only where it is
+  o.motion.envelope_half.setZero();
+  moving.set({o});
+  EXPECT_FALSE(moving.boxMayTouch(at(2.0, -0.5, 1.6), hand, 0.0, 0.1));
+}

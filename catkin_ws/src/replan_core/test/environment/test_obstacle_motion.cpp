@@ -247,3 +247,95 @@ TEST(ObstacleMotion, AVelocityFromAFewFramesIsNotPredictedWith) {
   }
   EXPECT_EQ(first_moving + 1, params.min_moving_samples);  // the frame that fills the window enough
 }
+
+// A bar swinging from a pivot (a pendulum, 0.7 m to its centre, 0.9 rad each way, 2 s there and back): the velocity
+// it has now is not the one it keeps. Once it has reversed it is oscillating, never still (not at its swing's ends
+// either, where it stands for an instant), and the envelope of its recent poses holds where it really is over the
+// next 2 s at every instant.
+TEST(ObstacleMotion, ASwingingBarIsCheckedAnywhereInItsRecentRange) {
+  ObstacleMotionEstimator est;
+  Mocap mocap(0.002, 0.005, 11);
+  const Eigen::Vector3d pivot(2.0, 0.0, 2.3);
+  const double r = 0.7, amplitude = 0.9, omega = M_PI;  // rad/s: a 2 s period
+  auto angle = [&](double t) { return amplitude * std::sin(omega * t); };
+  auto centre = [&](double t) {
+    return Eigen::Vector3d(pivot + r * Eigen::Vector3d(0.0, std::sin(angle(t)), -std::cos(angle(t))));
+  };
+  auto roll = [&](double t) { return Eigen::Quaterniond(Eigen::AngleAxisd(angle(t), Eigen::Vector3d::UnitX())); };
+  int oscillating_checked = 0;
+  for (int i = 0; i <= 800; ++i) {
+    const double t = i * kPeriod;
+    ObstaclePose pose = mocap.measure(centre(t), 0.0);
+    pose.orientation = (pose.orientation * roll(t)).normalized();
+    est.update("bar", t, pose);
+    const ObstacleMotion m = estimate(est, "bar", t);
+    if (t < 0.5) {
+      EXPECT_FALSE(m.oscillating) << t;  // no reversal yet
+      continue;
+    }
+    if (t < 1.2) continue;  // its first reversal is at 0.5 s; the envelope spans a whole swing from 1.5 s
+    ASSERT_TRUE(m.oscillating) << t;
+    EXPECT_FALSE(m.still) << t;
+    EXPECT_EQ(m.velocity.norm(), 0.0);
+    if (t < 1.5) continue;
+    ++oscillating_checked;
+    // Every true centre of the next 2 s lies in the envelope (with the estimate's own uncertainty), and so does the
+    // turn from the present orientation.
+    for (double dt = 0.0; dt <= 2.0; dt += 0.05) {
+      const Eigen::Vector3d d = (centre(t + dt) - m.predict(dt).position).cwiseAbs();
+      const Eigen::Vector3d bound = m.envelope_half.array() + 3.0 * m.positionSigma(dt) + m.positionAllowance(dt);
+      EXPECT_TRUE((d.array() <= bound.array()).all())
+          << "t " << t << " + " << dt << ": " << d.transpose() << " outside " << bound.transpose();
+      EXPECT_LE(std::abs(angle(t + dt) - angle(t)), m.envelope_rotation + 3.0 * m.rotationSigma(dt) + 0.02)
+          << t << " + " << dt;
+    }
+  }
+  EXPECT_GT(oscillating_checked, 600);
+  // The range of a whole swing: about ±0.55 m across, 0.26 m up and down.
+  const ObstacleMotion m = estimate(est, "bar", 8.0);
+  EXPECT_NEAR(m.envelope_half.y(), r * std::sin(amplitude), 0.03);
+  EXPECT_NEAR(m.envelope_half.z(), 0.5 * r * (1.0 - std::cos(amplitude)), 0.03);
+  EXPECT_NEAR(m.envelope_center.y(), 0.0, 0.03);
+  EXPECT_NEAR(m.envelope_rotation, amplitude, 0.05);  // at 8 s it hangs mid-swing: either end is 0.9 rad away
+}
+
+// A swing that dies away: once its last reversal is envelope_memory old it is still again, checked where it hangs.
+TEST(ObstacleMotion, ASwingThatStoppedIsStillAfterTheMemory) {
+  ObstacleMotionParameters p;
+  ObstacleMotionEstimator est(p);
+  Mocap mocap(0.002, 0.005, 12);
+  auto y = [](double t) { return t < 3.0 ? 0.5 * std::sin(M_PI * t) : 0.0; };  // three half swings, then rest
+  double still_since = -1.0;
+  for (int i = 0; i <= 900; ++i) {
+    const double t = i * kPeriod;
+    est.update("bar", t, mocap.measure(Eigen::Vector3d(1.0, y(t), 1.5), 0.0));
+    const ObstacleMotion m = estimate(est, "bar", t);
+    if (t > 1.2 && t < 3.0 + p.envelope_memory - 1.0) {
+      EXPECT_TRUE(m.oscillating) << t;
+    }
+    if (m.still && still_since < 0.0 && t > 3.0) still_since = t;
+  }
+  ASSERT_GT(still_since, 0.0);
+  // The last reversal was at 2.5 s (the third swing's end).
+  EXPECT_GT(still_since, 2.5 + p.envelope_memory - 0.1);
+  EXPECT_LT(still_since, 2.5 + p.envelope_memory + 0.5);
+  EXPECT_FALSE(estimate(est, "bar", 9.0).oscillating);
+}
+
+// A crate that slides and stops never reverses: it is never oscillating, and envelope_memory 0 turns the envelope off.
+TEST(ObstacleMotion, ASlideThatStopsIsNoSwingAndTheEnvelopeCanBeOff) {
+  for (const double memory : {4.0, 0.0}) {
+    ObstacleMotionParameters p;
+    p.envelope_memory = memory;
+    ObstacleMotionEstimator est(p);
+    Mocap mocap(0.002, 0.005, 13);
+    int oscillating = 0;
+    for (int i = 0; i <= 400; ++i) {
+      const double t = i * kPeriod;
+      const double x = memory > 0.0 ? 1.3 * std::min(t, 1.5) : 0.5 * std::sin(M_PI * t);
+      est.update("crate", t, mocap.measure(Eigen::Vector3d(x, 0.0, 0.35), 0.0));
+      oscillating += estimate(est, "crate", t).oscillating;
+    }
+    EXPECT_EQ(oscillating, 0) << "memory " << memory;
+  }
+}

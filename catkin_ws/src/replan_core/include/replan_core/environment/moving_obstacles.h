@@ -5,7 +5,8 @@
 /// Over a window [t_begin, t_end] an obstacle's bounding box is taken at the window's middle and grown to hold it at
 /// every instant of the window: by the way its centre travels, by the reach of its rotation (the box's radius times
 /// the angle turned), by `sigmas` standard deviations of the predicted position and rotation at t_end, and by the
-/// prediction's allowance for acceleration (ObstacleMotion::positionAllowance). The test
+/// prediction's allowance for acceleration (ObstacleMotion::positionAllowance); an oscillating obstacle, taken at
+/// the middle of its recent range, also by that range and its recent turns (ObstacleMotion::envelope_*). The test
 /// against the robot's box is the separating-axis test of two oriented boxes. Conservative by construction: it may
 /// report an overlap where none happens, never the reverse, as long as the obstacle moves within its uncertainty.
 ///

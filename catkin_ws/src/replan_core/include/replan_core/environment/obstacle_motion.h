@@ -12,6 +12,11 @@
 /// bridges it. An obstacle whose speed is below still_speed (or within its noise) is reported still, with zero
 /// velocities, so that the planner checks it as a static obstacle.
 ///
+/// An obstacle whose velocity reversed within the last `envelope_memory` seconds (a swinging bar, a door, a cart
+/// going to and fro) is not predicted along its velocity, which it does not keep: it is reported oscillating, never
+/// still, and checked anywhere in the range its poses took over that memory (ObstacleMotion::envelope_*), however
+/// slowly it moves at the moment (at a swing's end it stands still for an instant).
+///
 /// Frames: poses and velocities in the frame of the measurements (the map); times in seconds on one monotonic clock.
 #pragma once
 
@@ -48,6 +53,9 @@ struct ObstacleMotionParameters {
   int min_moving_samples = 10;
   /// s without a measurement after which the motion is no longer believed (the estimate is kept as still)
   double stale_after = 0.5;
+  /// s: an obstacle whose velocity reversed within this long is checked anywhere in the range of its poses over it
+  /// (oscillating); 0: never, every obstacle is predicted along its velocity
+  double envelope_memory = 4.0;
   bool validate(std::string* error) const;
   /// Name, range, unit and meaning of every field.
   static const ParameterTable<ObstacleMotionParameters>& parameterTable();
@@ -83,8 +91,16 @@ struct ObstacleMotion {
   bool turning = false;
   bool stale = false;  ///< no measurement for stale_after at the time asked (see ObstacleMotionEstimator::at())
   int samples = 0;     ///< measurements in the window
+  /// Its velocity reversed within envelope_memory: predict() gives the middle of the range its positions took over
+  /// that memory (velocities zero), and the range's half extents and the largest turn from the present orientation
+  /// over it are where else it may be. All zero when not oscillating.
+  bool oscillating = false;
+  Eigen::Vector3d envelope_center = Eigen::Vector3d::Zero();  ///< m, map frame
+  Eigen::Vector3d envelope_half = Eigen::Vector3d::Zero();    ///< m, map-frame axes
+  double envelope_rotation = 0.0;                             ///< rad
 
-  /// The pose predicted `t` seconds after `stamp` (t >= 0), extrapolating the velocities. Real-time safe.
+  /// The pose predicted `t` seconds after `stamp` (t >= 0), extrapolating the velocities (an oscillating obstacle:
+  /// the middle of its range, at its present orientation). Real-time safe.
   ObstaclePose predict(double t) const;
   /// m, the standard deviation of the predicted position `t` s after `stamp`, from the estimate's own uncertainty
   /// (position and velocity). Real-time safe.
@@ -131,20 +147,33 @@ class ObstacleMotionEstimator {
     double t;
     Eigen::Vector3d position, rotation;  ///< rotation vector from the window's reference orientation
   };
+  /// A pose of the recent past, for the envelope of an oscillating obstacle (one per kEnvelopeStep).
+  struct PastPose {
+    double t;
+    Eigen::Vector3d position;
+    Eigen::Quaterniond orientation;
+  };
   struct Track {
     ObstacleMotion m;
+    std::deque<PastPose> past;                                       ///< over envelope_memory
+    Eigen::Vector3d last_moving_velocity = Eigen::Vector3d::Zero();  ///< fitted, at the last fuse found moving
+    double last_reversal = -1e300;  ///< s, when the moving velocity last turned against the one before it
     Eigen::Quaterniond reference = Eigen::Quaterniond::Identity();  ///< orientation the rotations are taken from
     std::deque<Sample> window;
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), angular_velocity = Eigen::Vector3d::Zero();  ///< fitted
     int outliers_in_row = 0;
   };
-  void start(Track* t, double stamp, const ObstaclePose& pose) const;
+  /// Restarts the filter at the measurement; `keep_past`: the past poses and reversal too (a jump, not a new track).
+  void start(Track* t, double stamp, const ObstaclePose& pose, bool keep_past) const;
   /// True when the measurement lies within the gate of the track's prediction.
   bool withinGate(const Track& t, double stamp, const ObstaclePose& pose) const;
   /// Adds the measurement, drops what left the window and fits the lines again.
   void fuse(Track* t, double stamp, const ObstaclePose& pose) const;
   /// Still or moving, and the velocities reported accordingly.
   void classify(ObstacleMotion* m, const Eigen::Vector3d& velocity, const Eigen::Vector3d& angular_velocity) const;
+  /// Records the pose, notes a reversal of the moving velocity, and makes an obstacle that reversed within
+  /// envelope_memory oscillating, with the envelope of its recent poses.
+  void updateEnvelope(Track* t) const;
 
   ObstacleMotionParameters params_;
   std::map<std::string, Track> tracks_;
