@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS roscpp replan_core replan_ros replan_msgs geometry_msgs sensor_msgs
-                                        visualization_msgs std_msgs tf2 tf2_ros)
+                                        visualization_msgs std_msgs tf2 tf2_ros diagnostic_msgs)
 find_package(Eigen3 REQUIRED)
 
 catkin_package(

@@ -19,6 +19,7 @@
   <depend>std_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>eigen</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>

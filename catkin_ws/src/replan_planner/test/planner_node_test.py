@@ -11,6 +11,7 @@ import tf2_ros
 from geometry_msgs.msg import PoseStamped, TransformStamped
 from replan_msgs.msg import (ControllerState, Goal, LowerBodyTrajectory, Obstacle3D, Obstacles3D, PlannerStatus,
                              StartSignal)
+from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import PointCloud2, PointField
 from visualization_msgs.msg import MarkerArray
 
@@ -25,7 +26,9 @@ class PlannerNodeBadInput(unittest.TestCase):
         cls.statuses = []
         cls.trajectories = []
         cls.cells = None
+        cls.diagnostic = None
         rospy.Subscriber(NS + "planner/status", PlannerStatus, cls._on_status)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, cls._on_diagnostics)
         rospy.Subscriber(NS + "planner/trajectory", LowerBodyTrajectory, cls._on_trajectory)
         rospy.Subscriber(NS + "planner/occupied_cells", MarkerArray, cls._on_cells)
         cls.static_tf = tf2_ros.StaticTransformBroadcaster()
@@ -44,6 +47,12 @@ class PlannerNodeBadInput(unittest.TestCase):
     def _on_status(cls, msg):
         cls.status = msg
         cls.statuses.append(msg)
+
+    @classmethod
+    def _on_diagnostics(cls, msg):
+        for d in msg.status:
+            if d.name == "replan_planner: replanning":
+                cls.diagnostic = d
 
     @classmethod
     def _on_trajectory(cls, msg):
@@ -256,6 +265,20 @@ class PlannerNodeBadInput(unittest.TestCase):
             end = t.samples[-1].base_pose.position
             self.assertGreater(math.hypot(end.x - 3.0, end.y + 1.2), 0.4,
                                "trajectory %d walks into the teleported crate" % t.id)
+
+
+    def test_diagnostics(self):
+        # After test_bad_input (unittest runs the tests by name): its rejected inputs are on /diagnostics, at 1 Hz.
+        self.assertTrue(self.wait_until(lambda: self.diagnostic is not None, 10.0), "no planner diagnostics")
+        rejected = self.status.rejected_inputs
+        self.assertTrue(self.wait_until(lambda: {v.key: v.value for v in self.diagnostic.values}.get(
+            "rejected inputs") == str(rejected), 5.0), "diagnostics' rejected inputs are not the status' %d: %s" %
+            (rejected, self.diagnostic.values))
+        values = {v.key: v.value for v in self.diagnostic.values}
+        for key in ("state", "committed steps saved", "committed steps lost", "last change", "last change: refused"):
+            self.assertIn(key, values)
+        self.assertEqual(values["committed steps lost"], str(self.status.committed_lost))
+        self.assertEqual(self.diagnostic.hardware_id, "hrp2c")
 
 
 if __name__ == "__main__":

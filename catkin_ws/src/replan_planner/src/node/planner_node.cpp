@@ -1,5 +1,6 @@
 // The planner node (thin): parameters, message conversion and validation, and the core's OccupancyMap, floor
 // zones, footstep planner and replanner. See replan_bringup/launch/planner.launch for the topics.
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <replan_msgs/ControllerState.h>
 #include <replan_msgs/FloorZones.h>
@@ -34,6 +35,7 @@
 #include "replan_planner/obstacle_change_watch.h"
 #include "replan_planner/obstacle_motion_msgs.h"
 #include "replan_planner/planner_conversions.h"
+#include "replan_planner/planner_diagnostics.h"
 #include "replan_planner/planner_node_parameters.h"
 #include "replan_ros/header_checks.h"
 #include "replan_ros/obstacle_conversions.h"
@@ -97,6 +99,7 @@ class PlannerNode {
     cells_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/occupied_cells", 1, true);
     motion_pub_ = nh_.advertise<replan_msgs::ObstacleMotions>("planner/obstacle_motion", 5);
     motion_markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("planner/obstacle_motion_markers", 1, true);
+    diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
     subs_.push_back(nh_.subscribe("obstacles_3d", 5, &PlannerNode::onObstacles, this));
     subs_.push_back(nh_.subscribe("points", 1, &PlannerNode::onCloud, this));
     subs_.push_back(nh_.subscribe("goal", 5, &PlannerNode::onGoal, this));
@@ -108,6 +111,7 @@ class PlannerNode {
     if (node_params_.preempt_searches) watchObstacles();
     timer_ = createSteadyTimer(nh_, 1.0 / node_params_.update_rate, [this] { tick("periodic"); });
     cells_timer_ = createSteadyTimer(nh_, 1.0 / node_params_.marker_rate, [this] { publishCells(); });
+    diagnostics_timer_ = createSteadyTimer(nh_, 1.0, [this] { publishDiagnostics(); });
     search_timer_ = createSteadyTimer(
         nh_, 0.001, [this] { tick("searching on after the reaction's stop"); }, /*oneshot=*/true, /*autostart=*/false);
     publishStatus();
@@ -502,6 +506,7 @@ class PlannerNode {
         static_cast<uint8_t>(StepChange::kStepBack) == replan_msgs::PlannerStatus::CHANGE_STEP_BACK &&
             static_cast<uint8_t>(StepChange::kShorterLanding) == replan_msgs::PlannerStatus::CHANGE_SHORTER_LANDING,
         "StepChange matches PlannerStatus CHANGE_*");
+    if (o.committed_lost) last_lost_ = o.message;
     if (o.changed_step >= 0) {
       last_change_step_ = o.changed_step;
       last_change_ = static_cast<uint8_t>(o.change);
@@ -572,7 +577,16 @@ class PlannerNode {
     cells_pub_.publish(occupiedCellMarkers(map_->octree(), frame_id_, ros::Time::now()));
   }
 
-  void publishStatus() {
+  void publishStatus() { status_pub_.publish(status()); }
+
+  void publishDiagnostics() {
+    diagnostic_msgs::DiagnosticArray diag;
+    diag.header.stamp = ros::Time::now();
+    diag.status.push_back(plannerDiagnostic(status(), robot_name_, last_lost_));
+    diagnostics_pub_.publish(diag);
+  }
+
+  replan_msgs::PlannerStatus status() {
     replan_msgs::PlannerStatus s;
     s.header.stamp = ros::Time::now();
     s.header.frame_id = frame_id_;
@@ -600,7 +614,7 @@ class PlannerNode {
     s.steps_remaining = replanner_->hasTrajectory() ? static_cast<int32_t>(replanner_->trajectory().timing.size()) -
                                                           replanner_->stepInProgress(currentCycle())
                                                     : 0;
-    status_pub_.publish(s);
+    return s;
   }
 
   // Swept volumes shown: the step in progress and the next. A step's volume is about 180 boxes; more steps drew a
@@ -613,11 +627,11 @@ class PlannerNode {
   ros::NodeHandle nh_, pnh_{"~"};
   std::vector<ros::Subscriber> subs_;
   ros::Publisher trajectory_pub_, footsteps_pub_, status_pub_, volumes_pub_, cells_pub_, motion_pub_,
-      motion_markers_pub_;
+      motion_markers_pub_, diagnostics_pub_;
   static constexpr double kMotionRate = 20.0;  // Hz, obstacle motion estimates published at most
   ObstacleMotionEstimator motion_;
   ros::Time last_motion_published_;
-  ros::SteadyTimer timer_, cells_timer_, search_timer_;
+  ros::SteadyTimer timer_, cells_timer_, search_timer_, diagnostics_timer_;
   tf2_ros::Buffer tf_buffer_;
   PlannerNodeParameters node_params_;
   MeasuredStanceParameters measured_params_;
@@ -654,6 +668,7 @@ class PlannerNode {
   int32_t last_change_step_ = -1;
   uint8_t last_change_ = replan_msgs::PlannerStatus::CHANGE_NONE;
   std::string last_change_refused_;
+  std::string last_lost_;  // why the last committed step was lost (the diagnostics' message)
   ObstacleChangeWatch obstacle_watch_;
   ros::CallbackQueue watch_queue_;
   ros::Subscriber watch_sub_;
