@@ -1,5 +1,7 @@
 #include "replan_planner/obstacle_motion_msgs.h"
 
+#include <algorithm>
+
 #include "replan_ros/geometry_conversions.h"
 
 namespace replan {
@@ -22,9 +24,37 @@ void obstacleMotionsToMsg(const ObstacleMotionEstimator& estimator, double now, 
     o.position_sigma_1s = m.positionSigma(1.0) + m.positionAllowance(1.0);
     o.still = m.still;
     o.stale = m.stale;
+    o.oscillating = m.oscillating;
+    o.envelope_center = toPointMsg(m.envelope_center);
+    o.envelope_half = toVectorMsg(m.envelope_half);
+    o.envelope_rotation = m.envelope_rotation;
     msg->obstacles.push_back(o);
   }
 }
+
+namespace {
+
+// The range of an oscillating obstacle's centre, in translucent orange (the arrows' colour), at least 2 cm thick.
+visualization_msgs::Marker envelopeMarker(const std_msgs::Header& header, const replan_msgs::ObstacleMotion& o,
+                                          int id) {
+  visualization_msgs::Marker b;
+  b.header = header;
+  b.ns = "obstacle_envelope";
+  b.id = id;
+  b.type = visualization_msgs::Marker::CUBE;
+  b.action = visualization_msgs::Marker::ADD;
+  b.pose.position = o.envelope_center;
+  b.pose.orientation.w = 1.0;
+  b.scale.x = std::max(0.02, 2.0 * o.envelope_half.x);
+  b.scale.y = std::max(0.02, 2.0 * o.envelope_half.y);
+  b.scale.z = std::max(0.02, 2.0 * o.envelope_half.z);
+  b.color.r = 1.0;
+  b.color.g = 0.45;
+  b.color.a = 0.25;
+  return b;
+}
+
+}  // namespace
 
 void obstacleMotionMarkers(const replan_msgs::ObstacleMotions& motions, visualization_msgs::MarkerArray* markers) {
   markers->markers.clear();
@@ -35,6 +65,10 @@ void obstacleMotionMarkers(const replan_msgs::ObstacleMotions& motions, visualiz
   markers->markers.push_back(clear);
   int id = 0;
   for (const replan_msgs::ObstacleMotion& o : motions.obstacles) {
+    if (o.oscillating) {
+      markers->markers.push_back(envelopeMarker(motions.header, o, id++));
+      continue;
+    }
     if (o.still) continue;
     visualization_msgs::Marker a;
     a.header = motions.header;

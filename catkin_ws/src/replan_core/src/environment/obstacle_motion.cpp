@@ -261,7 +261,8 @@ MotionUpdate ObstacleMotionEstimator::update(const std::string& id, double stamp
     return MotionUpdate::kNotMonotonic;
   }
   if (stamp - t.m.stamp > params_.stale_after) {  // its motion since is unknown: no gate to hold it to
-    start(&t, stamp, pose, false);
+    // Frames dropped while the node was busy: an oscillating obstacle's recent range still bounds it.
+    start(&t, stamp, pose, true);
     return MotionUpdate::kStarted;
   }
   if (withinGate(t, stamp, pose)) {
@@ -274,7 +275,7 @@ MotionUpdate ObstacleMotionEstimator::update(const std::string& id, double stamp
     return MotionUpdate::kOutlier;
   }
   ++jumps_;
-  start(&t, stamp, pose, true);  // where it was still counts for an oscillating one
+  start(&t, stamp, pose, true);  // where it was still counts for an oscillating one (within envelope_memory)
   return MotionUpdate::kJumped;
 }
 

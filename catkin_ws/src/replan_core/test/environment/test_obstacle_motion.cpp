@@ -339,3 +339,21 @@ TEST(ObstacleMotion, ASlideThatStopsIsNoSwingAndTheEnvelopeCanBeOff) {
     EXPECT_EQ(oscillating, 0) << "memory " << memory;
   }
 }
+
+// Frames dropped while the node was busy (0.8 s, longer than stale_after): the filter restarts, but the swing's
+// recent range and reversal are kept, so the bar stays oscillating and its range still covers the swing.
+TEST(ObstacleMotion, ASwingStaysOscillatingAcrossAGapInItsFrames) {
+  ObstacleMotionEstimator est;
+  Mocap mocap(0.002, 0.005, 14);
+  auto y = [](double t) { return 0.5 * std::sin(M_PI * t); };
+  for (int i = 0; i <= 500; ++i) {
+    const double t = i * kPeriod;
+    if (t > 3.0 && t < 3.8) continue;
+    est.update("bar", t, mocap.measure(Eigen::Vector3d(1.0, y(t), 1.5), 0.0));
+    if (t > 1.2) {
+      const ObstacleMotion m = estimate(est, "bar", t);
+      EXPECT_TRUE(m.oscillating) << t;
+      EXPECT_GE(m.envelope_half.y(), t < 3.0 ? 0.0 : 0.45) << t;
+    }
+  }
+}

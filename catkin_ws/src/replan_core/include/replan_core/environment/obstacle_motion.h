@@ -163,7 +163,8 @@ class ObstacleMotionEstimator {
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), angular_velocity = Eigen::Vector3d::Zero();  ///< fitted
     int outliers_in_row = 0;
   };
-  /// Restarts the filter at the measurement; `keep_past`: the past poses and reversal too (a jump, not a new track).
+  /// Restarts the filter at the measurement; `keep_past`: not the past poses and the last reversal (a jump, a gap;
+  /// not a new track), which envelope_memory forgets in its own time.
   void start(Track* t, double stamp, const ObstaclePose& pose, bool keep_past) const;
   /// True when the measurement lies within the gate of the track's prediction.
   bool withinGate(const Track& t, double stamp, const ObstaclePose& pose) const;
