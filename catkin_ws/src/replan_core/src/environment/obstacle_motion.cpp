@@ -200,12 +200,20 @@ void ObstacleMotionEstimator::fuse(Track* t, double stamp, const ObstaclePose& p
   updateEnvelope(t);
 }
 
+namespace {
+
+void clearEnvelope(ObstacleMotion* m) {
+  m->oscillating = false;
+  m->envelope_center.setZero();
+  m->envelope_half.setZero();
+  m->envelope_rotation = 0.0;
+}
+
+}  // namespace
+
 void ObstacleMotionEstimator::updateEnvelope(Track* t) const {
   ObstacleMotion& m = t->m;
-  m.oscillating = false;
-  m.envelope_center.setZero();
-  m.envelope_half.setZero();
-  m.envelope_rotation = 0.0;
+  clearEnvelope(&m);
   if (params_.envelope_memory <= 0.0) return;
   if (t->past.empty() || m.stamp - t->past.back().t >= kEnvelopeStep)
     t->past.push_back({m.stamp, m.position, m.orientation});
@@ -316,9 +324,7 @@ bool ObstacleMotionEstimator::at(const std::string& id, double now, ObstacleMoti
     motion->stale = true;
     motion->still = true;
     motion->turning = false;
-    motion->oscillating = false;
-    motion->envelope_half.setZero();
-    motion->envelope_rotation = 0.0;
+    clearEnvelope(motion);
     motion->velocity.setZero();
     motion->angular_velocity.setZero();
   }

@@ -948,7 +948,7 @@ bool Replanner::reactInsideCommitHorizon(int64_t k_now, double t0, const std::st
   // The earliest step a splice reaches: replan from it as from an invalid first uncommitted step (reaction budget,
   // then feet together before it).
   const uint32_t id = last_id_;
-  std::optional<EmittedPlan> later = spliceIntoPrevious(k_now, t0, c);
+  std::optional<EmittedPlan> later = spliceIntoPlayed(k_now, t0, c);
   replanWalk(k_now, t0, c, c, why, trigger, false, out);
   out->reason = (trigger.empty() ? "" : trigger + ": ") + what;
   const bool sent = out->emitted && last_id_ != id;
@@ -967,7 +967,7 @@ bool Replanner::reactInsideCommitHorizon(int64_t k_now, double t0, const std::st
   return true;
 }
 
-std::optional<Replanner::EmittedPlan> Replanner::spliceIntoPrevious(int64_t k_now, double t0, int c) {
+std::optional<Replanner::EmittedPlan> Replanner::spliceIntoPlayed(int64_t k_now, double t0, int c) {
   const int64_t k0 = spliceStart(k_now, t0, c);
   if (current_->trajectory.contains(k0)) return std::nullopt;
   // The controller plays at k0 the last plan emitted that starts there or before.

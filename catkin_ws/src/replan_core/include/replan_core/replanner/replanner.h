@@ -340,7 +340,7 @@ class Replanner {
   /// emitted that starts at or before the splice, which carries step c too. Makes that one current and returns the
   /// current one (to be restored when nothing replaces it); empty when the current trajectory holds the splice, or
   /// the one played there does not hold it or lands step c elsewhere.
-  std::optional<EmittedPlan> spliceIntoPrevious(int64_t k_now, double t0, int c);
+  std::optional<EmittedPlan> spliceIntoPlayed(int64_t k_now, double t0, int c);
   /// Reports committed step `step` of the current trajectory lost (once per step), with `why`.
   void reportLost(int step, const std::string& why, ReplanOutcome* out);
   /// The valid walk runs short of the gait horizon: splices the pending steps on (no planning).
