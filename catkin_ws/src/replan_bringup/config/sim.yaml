@@ -17,6 +17,7 @@ servo:
 lockstep: false               # true: publish /clock, run as fast as the controller's commands allow
 lockstep_timeout: 1.0         # s of wall time to wait for a command before advancing anyway
 lockstep_startup_timeout: 30.0 # s of wall time a connected controller has for its first command, (0, 600]
+display_clock_rate: 20.0      # Hz of /clock_display (lockstep), the clock the drawing nodes follow, [1, 200]
 wait_for_start: true          # scenario time starts at the start signal (false: at node start)
 publish_goal: true            # goal (latched) at the start, then the scenario's goal changes at their times
 publish_floor_zones: true     # floor_zones (latched) for the server and the planner

@@ -77,13 +77,17 @@
     <node if="$(arg auto_start)" pkg="replan_bringup" type="send_start.py" name="starter" output="screen">
       <param name="delay" value="$(arg start_delay)"/>
     </node>
+    <!-- The nodes that only draw follow the simulated clock at 20 Hz (/clock_display), not at 200 Hz. -->
     <node pkg="replan_bringup" type="monitor_markers.py" name="monitor_markers">
+      <remap if="$(arg lockstep)" from="/clock" to="/clock_display"/>
       <param name="robot_config" command="$(find replan_description)/scripts/robot_description.py --config-path $(arg robot)"/>
       <!-- the status text floats above the robot's head (base frame), in demo.rviz's view that follows the robot -->
       <param name="text_z" value="1.3"/>
     </node>
     <!-- Dragging an obstacle in rviz overrides its pose in the simulator; the planner replans on it. -->
-    <node if="$(arg interactive)" pkg="replan_bringup" type="obstacle_markers.py" name="obstacle_markers"/>
+    <node if="$(arg interactive)" pkg="replan_bringup" type="obstacle_markers.py" name="obstacle_markers">
+      <remap if="$(arg lockstep)" from="/clock" to="/clock_display"/>
+    </node>
   </group>
 
   <!-- Anti-aliasing multiplies the pixels a software renderer (Mesa's llvmpipe: no GPU, Xvfb) fills per frame; off, rviz

@@ -7,7 +7,8 @@
             soles), measured_state (replan_msgs/MeasuredState, 200 Hz), mocap/obstacles_3d (replan_msgs/Obstacles3D,
             100 Hz), sim/contacts (replan_msgs/Contacts, 50 Hz), goal (replan_msgs/Goal), floor_zones
             (replan_msgs/FloorZones), sim/markers (visualization_msgs/MarkerArray), points
-            (sensor_msgs/PointCloud2, when the camera is on), /clock (lockstep only) -->
+            (sensor_msgs/PointCloud2, when the camera is on), /clock and /clock_display (the same clock at
+            display_clock_rate, for the nodes that only draw; lockstep only) -->
 <launch>
   <arg name="ns" default="replan"/>
   <arg name="scenario" default="$(find replan_bringup)/scenarios/demo.yaml"/>

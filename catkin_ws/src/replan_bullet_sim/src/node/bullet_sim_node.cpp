@@ -125,7 +125,8 @@ class BulletSimNode {
   void publishContacts();
   void publishMocap();
   void publishMarkers();
-  void publishClock();
+  /// /clock now; with `display_too`, /clock_display as well.
+  void publishClock(bool display_too = true);
   void publishCamera();
   void finish(const std::string& reason);
 
@@ -166,7 +167,8 @@ class BulletSimNode {
   std::unique_ptr<StepPacer> pacer_;
   std::unique_ptr<RosControllerLink> link_;
   // Physics steps per control boundary (5 ms), joint state (10 ms), contacts (20 ms) and markers (0.5 s).
-  int control_steps_ = 1, publish_steps_ = 1, contact_steps_ = 1, marker_steps_ = 1;
+  int control_steps_ = 1, publish_steps_ = 1, contact_steps_ = 1, marker_steps_ = 1, display_clock_steps_ = 1;
+  double display_clock_rate_ = 20.0;
 
   std::unordered_map<std::string, int> joint_index_;
   Eigen::VectorXd cmd_q_, cmd_qd_, q_, qd_, state_q_, state_qd_;
@@ -179,7 +181,7 @@ class BulletSimNode {
 
   ros::Subscriber command_sub_, start_sub_, planner_sub_, server_sub_, controller_sub_, override_sub_;
   ros::Publisher zones_pub_, joint_state_pub_, measured_pub_, contacts_pub_, mocap_pub_, goal_pub_, markers_pub_,
-      camera_pub_, clock_pub_;
+      camera_pub_, clock_pub_, display_clock_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
   std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf_;
 };
@@ -247,6 +249,7 @@ bool BulletSimNode::readParameters(std::string* error) {
   lockstep_ = np.lockstep;
   lockstep_timeout_ = np.lockstep_timeout;
   lockstep_speed_ = np.lockstep_speed;
+  display_clock_rate_ = np.display_clock_rate;
   lockstep_startup_timeout_ = np.lockstep_startup_timeout;
   realtime_priority_ = np.realtime_priority;
   wait_for_start_ = np.wait_for_start;
@@ -344,7 +347,10 @@ void BulletSimNode::advertise() {
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("sim/markers", 1, true);
   if (publish_floor_zones_) zones_pub_ = nh_.advertise<replan_msgs::FloorZones>("floor_zones", 1, true);
   if (camera_) camera_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("points", 2);
-  if (lockstep_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  if (lockstep_) {
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    display_clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock_display", 10);
+  }
   tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
   static_tf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
   link_ = std::make_unique<RosControllerLink>(
@@ -705,10 +711,11 @@ void BulletSimNode::publishCamera() {
   camera_pub_.publish(cloud);
 }
 
-void BulletSimNode::publishClock() {
+void BulletSimNode::publishClock(bool display_too) {
   rosgraph_msgs::Clock c;
   c.clock = stamp();
   clock_pub_.publish(c);
+  if (display_too) display_clock_pub_.publish(c);
 }
 
 void BulletSimNode::finish(const std::string& reason) {
@@ -815,6 +822,9 @@ void BulletSimNode::startRun() {
   publish_steps_ = std::max(1, static_cast<int>(std::lround(0.01 / dt)));
   contact_steps_ = std::max(1, static_cast<int>(std::lround(0.02 / dt)));
   marker_steps_ = std::max(1, static_cast<int>(std::lround(0.5 / dt)));
+  // On the control boundaries too: the display clock never shows an instant /clock has not.
+  display_clock_steps_ =
+      control_steps_ * std::max(1, static_cast<int>(std::lround(1.0 / (display_clock_rate_ * dt * control_steps_))));
   if (!wait_for_start_) {
     start_time_ = 0.0;
     if (publish_goal_) publishGoal(scene_.goal);
@@ -858,9 +868,10 @@ void BulletSimNode::applyGoalChanges(double run_time) {
 }
 
 void BulletSimNode::publishFlows(int64_t k) {
-  // /clock at the control boundaries only (200 Hz): every node of the stack receives it, rospy ones included.
-  if (lockstep_ && world_.steps() % control_steps_ == 0) publishClock();
+  // The measured state before the tick, so that a controller woken by the tick finds the state of its boundary.
   if (k % control_steps_ == 0) publishMeasuredState();
+  // /clock at the control boundaries only (200 Hz): every node of the stack receives it, rospy ones included.
+  if (lockstep_ && world_.steps() % control_steps_ == 0) publishClock(world_.steps() % display_clock_steps_ == 0);
   if (k % publish_steps_ == 0) publishJointStatesAndTf();
   if (k % contact_steps_ == 0) publishContacts();
   if (k % marker_steps_ == 0) publishMarkers();

@@ -14,6 +14,9 @@ struct SimNodeParameters {
   double lockstep_timeout = 1.0;           ///< wall s to wait for a command before advancing anyway
   double lockstep_startup_timeout = 30.0;  ///< wall s a connected controller has for its first command
   double lockstep_speed = 1.0;             ///< at most this times real time; 0 = as fast as the controller answers
+  /// Hz of /clock_display, the simulated clock for the nodes that only draw (lockstep): a rospy node following the
+  /// 200 Hz /clock wakes two threads at every tick, which cost it several % of a core.
+  double display_clock_rate = 20.0;
   /// SCHED_FIFO priority of the physics thread on the wall clock; 0 = do not ask. Below the controller's (80): the
   /// world must keep real time like the robot it stands for, or the walk it plays lags the controller's clock.
   int realtime_priority = 70;
@@ -36,6 +39,8 @@ struct SimNodeParameters {
          "of wall time a connected controller has for its first command"},
         {"lockstep_speed", &P::lockstep_speed, R::closed(0.0, 100.0), "",
          "at most this times real time (0: as fast as the controller answers)"},
+        {"display_clock_rate", &P::display_clock_rate, R::closed(1.0, 200.0), "Hz",
+         "of /clock_display, the simulated clock at a rate for the nodes that only draw (lockstep)"},
         {"realtime_priority", &P::realtime_priority, R::closed(0, 99), "",
          "SCHED_FIFO priority of the physics thread on the wall clock, below the controller's (0: do not ask)"},
         {"wait_for_start", &P::wait_for_start, R(), "", "hold the robot until the start signal"},

@@ -69,7 +69,7 @@ class ControllerNode {
     if (ros::Time::isSimTime()) {
       ros_clock_.connect(nh_);
       loop_->setClock(&ros_clock_);
-      robot_interface_->setClock(&ros_clock_);
+      robot_interface_->followRosClock(&ros_clock_);
     }
     ROS_INFO("controller: cycle clock %s", loop_->clock().name());
     // A lockstep simulator holds its clock for the commands of a connected controller only: the loop starts once

@@ -15,13 +15,34 @@ namespace control {
 TopicRobotInterface::TopicRobotInterface(ros::NodeHandle& nh, const std::string& command_topic,
                                          const std::string& measured_topic, const std::vector<std::string>& joint_names,
                                          const std::string& frame_id)
-    : joint_names_(joint_names), frame_id_(frame_id) {
+    : nh_(nh), measured_topic_(measured_topic), joint_names_(joint_names), frame_id_(frame_id) {
   sem_init(&available_, 0, 0);
   // 1 s of commands per connection before roscpp drops for a slow subscriber.
   publisher_ = nh.advertise<replan_msgs::JointCommand>(command_topic, 200);
-  subscriber_ =
-      nh.subscribe(measured_topic, 10, &TopicRobotInterface::onMeasured, this, ros::TransportHints().tcpNoDelay());
+  subscribeMeasured(nullptr);
   thread_ = std::thread(&TopicRobotInterface::publisherMain, this);
+}
+
+void TopicRobotInterface::subscribeMeasured(ros::CallbackQueueInterface* queue) {
+  ros::SubscribeOptions ops;
+  ops.init<replan_msgs::MeasuredState>(measured_topic_, 10,
+                                       [this](const replan_msgs::MeasuredState::ConstPtr& m) { onMeasured(m); });
+  ops.callback_queue = queue;  // null: the node's global queue
+  ops.transport_hints = ros::TransportHints().tcpNoDelay();
+  subscriber_ = nh_.subscribe(ops);
+}
+
+void TopicRobotInterface::followRosClock(RosCycleClock* clock) {
+  setClock(clock);
+  prepare(&inline_msg_);
+  publish_inline_ = true;
+  subscriber_.shutdown();
+  subscribeMeasured(clock->queue());
+}
+
+void TopicRobotInterface::prepare(replan_msgs::JointCommand* msg) const {
+  msg->header.frame_id = frame_id_;
+  msg->name = joint_names_;
 }
 
 TopicRobotInterface::~TopicRobotInterface() {
@@ -32,6 +53,13 @@ TopicRobotInterface::~TopicRobotInterface() {
 }
 
 void TopicRobotInterface::write(const JointCommandData& command) {
+  if (publish_inline_) {
+    toMessage(command, &inline_msg_);
+    inline_msg_.header.stamp = rosStamp(command.deadline_ns);
+    publisher_.publish(inline_msg_);
+    published_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
   if (!commands_.push(command)) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return;
@@ -70,10 +98,17 @@ bool TopicRobotInterface::waitForSubscriber(double timeout_s) const {
   return publisher_.getNumSubscribers() > 0;
 }
 
+ros::Time TopicRobotInterface::rosStamp(int64_t deadline_ns) {
+  CycleClock* clock = clock_.load();
+  if (clock->isRosTime()) return ros::Time().fromNSec(static_cast<uint64_t>(deadline_ns));
+  // Another clock: now in ROS time, less the time that has passed since the deadline on the loop's clock.
+  const int64_t since_deadline = std::max<int64_t>(0, clock->nowNs() - deadline_ns);
+  return ros::Time::now() - ros::Duration().fromNSec(since_deadline);
+}
+
 void TopicRobotInterface::publisherMain() {
   replan_msgs::JointCommand msg;
-  msg.header.frame_id = frame_id_;
-  msg.name = joint_names_;
+  prepare(&msg);
   JointCommandData command;
   while (!quit_.load()) {
     timespec deadline;
@@ -86,9 +121,7 @@ void TopicRobotInterface::publisherMain() {
     if (sem_timedwait(&available_, &deadline) != 0) continue;
     while (commands_.pop(&command)) {
       toMessage(command, &msg);
-      // The deadline on the loop's clock, as ROS time: now, less the time that passed since it on that clock.
-      const int64_t since_deadline = std::max<int64_t>(0, clock_.load()->nowNs() - command.deadline_ns);
-      msg.header.stamp = ros::Time::now() - ros::Duration().fromNSec(since_deadline);
+      msg.header.stamp = rosStamp(command.deadline_ns);
       publisher_.publish(msg);
       published_.fetch_add(1, std::memory_order_relaxed);
     }

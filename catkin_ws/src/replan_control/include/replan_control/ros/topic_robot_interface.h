@@ -1,7 +1,8 @@
 /// @file
 /// The simulator's robot interface: the loop's commands go out on a JointCommand topic, the measured state
 /// comes in on a MeasuredState topic. The loop never touches ROS: it pushes into a lock-free ring and posts
-/// a semaphore (sem_post never blocks); a publisher thread drains the ring and publishes.
+/// a semaphore (sem_post never blocks); a publisher thread drains the ring and publishes. Following a lockstep
+/// simulator's /clock (followRosClock()), the loop's thread does that ROS work itself.
 #pragma once
 
 #include <replan_msgs/MeasuredState.h>
@@ -15,6 +16,7 @@
 
 #include "replan_control/cycle_clock.h"
 #include "replan_control/robot_interface.h"
+#include "replan_control/ros/ros_cycle_clock.h"
 #include "replan_control/spsc_ring.h"
 
 namespace replan {
@@ -29,6 +31,7 @@ class TopicRobotInterface : public RobotInterface {
   ~TopicRobotInterface() override;
 
   /// Real-time safe: copies into the ring and posts the semaphore. A full ring drops the command (counted).
+  /// Following /clock: publishes at once, on the caller's thread (not real-time safe).
   void write(const JointCommandData& command) override;
   /// Real-time safe: the newest measured state received since the last call.
   bool readMeasured(MeasuredStateData* measured) override;
@@ -37,6 +40,13 @@ class TopicRobotInterface : public RobotInterface {
   /// with its cycle's deadline in ROS time, not with the instant the publisher thread sends it, so that the robot
   /// side can tell how old a command is. Call before the loop starts; `clock` must outlive the interface.
   void setClock(CycleClock* clock) { clock_.store(clock ? clock : &monotonic_clock_); }
+
+  /// A lockstep simulation: the loop's clock is `clock`, and since nothing is real time there, the loop's thread
+  /// does the ROS work itself: write() publishes at once, and the measured state is received on the clock's queue,
+  /// which the loop serves while it waits for a tick, so it has the state of the boundary it wakes at. The two
+  /// threads this leaves out each cost a wake-up per cycle. Call before the loop starts; `clock` must outlive the
+  /// interface.
+  void followRosClock(RosCycleClock* clock);
 
   /// Waits (wall time, not real-time safe) until a subscriber is connected to the command topic or `timeout_s`
   /// passes, or ROS shuts down. True when connected.
@@ -48,9 +58,17 @@ class TopicRobotInterface : public RobotInterface {
 
  private:
   void publisherMain();
+  void subscribeMeasured(ros::CallbackQueueInterface* queue);
+  void prepare(replan_msgs::JointCommand* msg) const;
+  /// A cycle's deadline on the loop's clock as a ROS stamp.
+  ros::Time rosStamp(int64_t deadline_ns);
   void onMeasured(const replan_msgs::MeasuredState::ConstPtr& msg);
 
+  ros::NodeHandle nh_;
+  std::string measured_topic_;
   ros::Publisher publisher_;
+  bool publish_inline_ = false;           ///< followRosClock(): write() publishes
+  replan_msgs::JointCommand inline_msg_;  ///< the message write() fills, with the names allocated once
   ros::Subscriber subscriber_;
   std::vector<std::string> joint_names_;
   std::string frame_id_;
