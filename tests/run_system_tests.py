@@ -18,15 +18,9 @@ import sys
 import threading
 import time
 
+from lanes import default_lanes, run_lanes
+
 ALONE_PREFIX = "wall_clock_"
-
-
-def default_lanes():
-    try:
-        lanes = int(os.environ.get("REPLAN_TEST_LANES", "2"))
-    except ValueError:
-        lanes = 2
-    return max(1, min(lanes, os.cpu_count() or 1))
 
 
 def ran_no_test(log):
@@ -57,23 +51,6 @@ class Runner:
             if verdict != "passed":
                 self.failed.append(name)
 
-    def run_lanes(self, tests, lanes):
-        queue = list(tests)
-
-        def lane():
-            while True:
-                with self.lock:
-                    if not queue:
-                        return
-                    test = queue.pop(0)
-                self.run_one(test)
-
-        threads = [threading.Thread(target=lane) for _ in range(min(lanes, len(queue)))]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -91,8 +68,8 @@ def main():
     print("system tests: %d in %d lanes, then %d alone" % (len(shared), args.lanes, len(alone)), flush=True)
     runner = Runner(args)
     t0 = time.monotonic()
-    runner.run_lanes(shared, args.lanes)
-    runner.run_lanes(alone, 1)
+    run_lanes(shared, args.lanes, runner.run_one)
+    run_lanes(alone, 1, runner.run_one)
     print("system tests: %d of %d passed in %.0f s%s" % (
         len(args.tests) - len(runner.failed), len(args.tests), time.monotonic() - t0,
         "; failed: " + ", ".join(runner.failed) if runner.failed else ""), flush=True)
