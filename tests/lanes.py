@@ -2,17 +2,18 @@
 
 Used by run_package_tests.py (catkin's run_tests targets) and run_system_tests.py (closed-loop rostests).
 """
+import math
 import os
 import threading
 
 
-def default_lanes():
-    """$REPLAN_TEST_LANES (default 2), at most the number of cores."""
+def default_lanes(variable="REPLAN_TEST_LANES", per_core=1.0):
+    """$<variable>, else `per_core` lanes per core (rounded up); at least 1."""
+    cores = os.cpu_count() or 1
     try:
-        lanes = int(os.environ.get("REPLAN_TEST_LANES", "2"))
-    except ValueError:
-        lanes = 2
-    return max(1, min(lanes, os.cpu_count() or 1))
+        return max(1, int(os.environ[variable]))
+    except (KeyError, ValueError):
+        return max(1, math.ceil(per_core * cores))
 
 
 def run_lanes(jobs, lanes, run_one):

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """Runs the system tests (closed-loop rostests, tests/system/*.test) in parallel lanes and says how each went.
 
-A lockstep walk waits for real time most of the time (the simulator paces it at real time) and needs about half of
-the 2 cores; two walks side by side keep their outcome, because lockstep makes the physics wait for the controller
-and a loaded machine only slows the simulated clock down. Tests that measure the stack on the wall clock
+A lockstep walk waits for real time most of the time (the simulator paces it at real time) and needs about 0.6 of a
+core (the run result's `cpu`); walks side by side keep their outcome, because lockstep makes the physics wait for
+the controller and a loaded machine only slows the simulated clock down. So 1.5 walks per core run at once
+($REPLAN_SYSTEM_TEST_LANES overrides): 3 on 2 cores, where each kept a real-time factor of 0.85 to 1.0 and its
+outcome with the machine loaded besides. Tests that measure the stack on the wall clock
 (`wall_clock_*.test`) need the machine to themselves: they run after the others, one at a time.
 
 Each rostest starts its own master on a free port and writes its result files under --results; its output goes to
@@ -57,7 +59,7 @@ def main():
     p.add_argument("--results", required=True)
     p.add_argument("--logs", required=True)
     p.add_argument("--pkgdir", required=True, help="the folder rostest takes as the 'system' package")
-    p.add_argument("--lanes", type=int, default=default_lanes())
+    p.add_argument("--lanes", type=int, default=default_lanes("REPLAN_SYSTEM_TEST_LANES", per_core=1.5))
     p.add_argument("tests", nargs="*")
     args = p.parse_args()
     if args.lanes < 1:
