@@ -210,8 +210,8 @@ class ControllerNode {
   ros::NodeHandle pnh_{"~"};
   std::shared_ptr<const Robot> robot_;
   std::vector<std::string> leg_names_;
+  RosCycleClock ros_clock_;  // before the interface, which it must outlive (its queue holds their subscriptions)
   std::unique_ptr<TopicRobotInterface> robot_interface_;
-  RosCycleClock ros_clock_;
   std::unique_ptr<ControlLoop> loop_;
   std::vector<ControlSample> samples_;
   ros::Publisher state_pub_, diagnostics_pub_;
