@@ -1,6 +1,7 @@
 // Swept volumes computed from the gait's real motion, checked against the real link geometry.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 #include <thread>
 
@@ -18,29 +19,35 @@ using namespace replan;
 
 namespace {
 
+/// The scale of the robot's full action set against hrp2c's (ActionSetParameters' defaults): forRobot scales the ranges
+/// by the feet separation, and the small set follows it (1 for hrp2c).
+double actionScale(const RobotConfig& robot) {
+  return ActionSetParameters::forRobot(robot).x_step / ActionSetParameters().x_step;
+}
+
 /// The small set's parameters: 4 x 2 x 3 regular poses at 2 apex levels, and a small crossing family (lead landings
-/// 0.33 and 0.39 m ahead, trail landings beside the lead foot, at the feet separation and 3 cm wider, straight, at
-/// the 0.20 m apex).
+/// at the ends of the full set's range, trail landings beside the lead foot, at the feet separation and one crossing
+/// step wider, straight, at the higher apex); for hrp2c x -0.10 to 0.20 m, leads 0.33 and 0.39 m ahead, apexes 0.05
+/// and 0.20 m. Scaled as the robot's full set is (actionScale), on top of that set's other parameters.
 ActionSetParameters smallParams(const RobotConfig& robot) {
-  ActionSetParameters ap;
-  ap.x_min = -0.10;
-  ap.x_max = 0.20;
-  ap.x_step = 0.10;
+  const double k = actionScale(robot), h = std::min(1.0, k);  // forRobot scales the apexes down only
+  ActionSetParameters ap = ActionSetParameters::forRobot(robot);
+  ap.x_min = -0.10 * k;
+  ap.x_max = 0.20 * k;
+  ap.x_step = 0.10 * k;
   ap.y_min = robot.feet_separation;
-  ap.y_max = robot.feet_separation + 0.10;
-  ap.y_step = 0.10;
+  ap.y_max = robot.feet_separation + 0.10 * k;
+  ap.y_step = 0.10 * k;
   ap.yaw_min = -0.2;
   ap.yaw_max = 0.2;
   ap.yaw_step = 0.2;
-  ap.apex_levels = {0.05, 0.20};
-  ap.cross_x_min = 0.33;
-  ap.cross_x_max = 0.39;
-  ap.cross_x_step = 0.06;
+  ap.apex_levels = {0.05 * h, 0.20 * h};
+  ap.cross_x_step = ap.cross_x_max - ap.cross_x_min;
   ap.trail_x_min = 0.0;
   ap.trail_x_max = 0.0;
   ap.cross_y_min = robot.feet_separation;
-  ap.cross_y_max = robot.feet_separation + 0.03;
-  ap.cross_y_step = 0.03;
+  ap.cross_y_max = robot.feet_separation + 0.03 * k;
+  ap.cross_y_step = 0.03 * k;
   ap.cross_yaw_max = 0.0;
   return ap;
 }
@@ -53,7 +60,7 @@ SweptVolumeParameters testVolumeParams() {
   return sp;
 }
 
-/// One small action set for the whole file (smallParams), built once and cached on disk; or,
+/// One small action set per robot for the whole file (smallParams), built once and cached on disk; or, for hrp2c
 /// with `long_turned_steps`, forward steps out to the planner's longest, widest and most turned ones (x 0 to 0.24 m,
 /// y 0.16 to 0.28 m, yaw ±0.3 rad: the full set's bounds) at the normal apex.
 struct Volumes {
@@ -65,15 +72,15 @@ struct Volumes {
   BuildReport report;
   std::string error;
 
-  static const Volumes& get(bool long_turned_steps = false) {
-    static Volumes v[2];
-    static bool built[2] = {false, false};
-    const int i = long_turned_steps ? 1 : 0;
-    if (!built[i]) {
-      built[i] = true;
-      v[i].build(long_turned_steps);
+  static const Volumes& get(const std::string& robot_name = "hrp2c", bool long_turned_steps = false) {
+    static std::map<std::string, Volumes> built;  // by robot and set; entries never move
+    const std::string key = robot_name + (long_turned_steps ? "/long" : "");
+    auto it = built.find(key);
+    if (it == built.end()) {
+      it = built.emplace(key, Volumes()).first;
+      it->second.build(robot_name, long_turned_steps);
     }
-    return v[i];
+    return it->second;
   }
 
   /// The planner's own set (the robot's default action-set and swept-volume parameters), from the default cache:
@@ -97,8 +104,8 @@ struct Volumes {
     return v;
   }
 
-  void build(bool long_turned_steps) {
-    robot = loadRobotShared("hrp2c", &error);
+  void build(const std::string& robot_name, bool long_turned_steps) {
+    robot = loadRobotShared(robot_name, &error);
     if (!robot || !GaitParameters::forRobot(*robot, &gait, &error)) return;
     generator = std::make_shared<WalkingPatternGenerator>(robot, gait);
     bodies = std::make_shared<RobotBodies>();
@@ -363,10 +370,29 @@ TEST(SweptVolumes, CacheIsKeyedByContent) {
   EXPECT_EQ(again.pieces().size(), v.set->pieces().size());
 }
 
-// Zero false-free over >= 10,000 random steps: random action sequences among random obstacles, the real
-// generated trajectory, every link's exact geometry checked every 1 ms.
-TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
-  const Volumes& v = Volumes::get();
+/// A robot the conservativeness checks run for, with the steps each walks: JVRC-1's collision meshes (convex hulls in
+/// the exact check) make its 1 ms checks slower than hrp2c's boxes and cylinders. The checks' floors on colliding and
+/// free steps are shares of these counts.
+struct RobotCase {
+  std::string robot;
+  int random_steps;  ///< ConservativeAgainstTheFinelySampledRealGeometry
+  int near_steps;    ///< ConservativeNextToLargeObstacles
+  /// The floor on the random steps' share of crossing steps. The walks reach a crossing only after one of the two
+  /// regular steps a prep may follow; JVRC-1's small set has 48 regular actions (hrp2c's 30), so they come up
+  /// less often: 3.8 % of its random steps were crossings, 6.1 % of hrp2c's.
+  double crossing_share;
+};
+
+/// Names the case in gtest's messages.
+void PrintTo(const RobotCase& c, std::ostream* os) { *os << c.robot; }
+
+class SweptVolumesOf : public ::testing::TestWithParam<RobotCase> {};
+
+// Zero false-free over the robot's random steps (10,000 for hrp2c): random action sequences among random obstacles,
+// the real generated trajectory, every link's exact geometry checked every 1 ms.
+TEST_P(SweptVolumesOf, ConservativeAgainstTheFinelySampledRealGeometry) {
+  const int n = GetParam().random_steps;
+  const Volumes& v = Volumes::get(GetParam().robot);
   ASSERT_TRUE(v.set) << v.error;
   const ActionSet& set = v.set->actions();
   const int stand = set.standingAction(v.robot->config.feet_separation);
@@ -459,8 +485,8 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
     }
   };
   Tally a, b;
-  std::thread second(work, 20261215u, 5000, &b);
-  work(20261214u, 5000, &a);
+  std::thread second(work, 20261215u, n - n / 2, &b);
+  work(20261214u, n / 2, &a);
   second.join();
   const int trials = a.trials + b.trials, exact_collisions = a.exact_collisions + b.exact_collisions;
   const int sv_collisions = a.sv_collisions + b.sv_collisions, false_free = a.false_free + b.false_free;
@@ -485,17 +511,18 @@ TEST(SweptVolumes, ConservativeAgainstTheFinelySampledRealGeometry) {
   EXPECT_EQ(a.refined_outside_coarse + b.refined_outside_coarse, 0);
   EXPECT_LT(false_collision, coarse_false_collision);
   // The obstacles make a real mix, or the test would prove nothing.
-  EXPECT_GT(exact_collisions, 1000);
-  EXPECT_GT(trials - sv_collisions, 1000);
+  EXPECT_GT(exact_collisions, n / 10);
+  EXPECT_GT(trials - sv_collisions, n / 10);
   // The crossing family is sampled too, with collisions among its steps.
-  EXPECT_GT(crossing_steps, 500);
-  EXPECT_GT(crossing_collisions, 50);
+  EXPECT_GT(crossing_steps, static_cast<int>(n * GetParam().crossing_share));
+  EXPECT_GT(crossing_collisions, n / 200);
 }
 
 // Beside a crate, a wall or a pillar 0.2 to 0.6 m from the feet centre, where the lift-off half of every step from the
 // stance meets the obstacle: the check stays conservative there too.
-TEST(SweptVolumes, ConservativeNextToLargeObstacles) {
-  const Volumes& v = Volumes::get();
+TEST_P(SweptVolumesOf, ConservativeNextToLargeObstacles) {
+  const int n = GetParam().near_steps;
+  const Volumes& v = Volumes::get(GetParam().robot);
   ASSERT_TRUE(v.set) << v.error;
   const ActionSet& set = v.set->actions();
   const int stand = set.standingAction(v.robot->config.feet_separation);
@@ -504,7 +531,7 @@ TEST(SweptVolumes, ConservativeNextToLargeObstacles) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int steps = 0, exact_collisions = 0, false_free = 0, false_collision = 0, coarse_false_collision = 0;
   std::string first_false_free;
-  while (steps < 900) {
+  while (steps < n) {
     std::vector<int> actions;
     for (int i = 0; i < 3; ++i) {
       int a = pick(rng);
@@ -560,9 +587,14 @@ TEST(SweptVolumes, ConservativeNextToLargeObstacles) {
       steps, exact_collisions, false_free, false_collision, coarse_false_collision);
   EXPECT_EQ(false_free, 0) << first_false_free;
   EXPECT_LT(false_collision, coarse_false_collision);  // the second level clears steps there
-  EXPECT_GT(exact_collisions, 100);                    // the obstacles are close enough to matter
-  EXPECT_GT(steps - exact_collisions, 100);            // and leave free steps
+  EXPECT_GT(exact_collisions, n / 9);                  // the obstacles are close enough to matter
+  EXPECT_GT(steps - exact_collisions, n / 9);          // and leave free steps
 }
+
+// hrp2c, and JVRC-1, whose every collision geometry is a mesh (`./replan setup` installs it).
+INSTANTIATE_TEST_SUITE_P(Robots, SweptVolumesOf,
+                         ::testing::Values(RobotCase{"hrp2c", 10000, 900, 0.05}, RobotCase{"jvrc1", 2500, 450, 0.025}),
+                         [](const ::testing::TestParamInfo<RobotCase>& info) { return info.param.robot; });
 
 // A 1 cm bar that the legs touch only between two 15 ms samples: the sampled check misses it, the swept
 // volume does not. A long straight step at both apex levels: the normal step moves fast, the obstacle step (lift,
@@ -634,7 +666,7 @@ TEST(SweptVolumes, ThinBarBetweenTwoSamplesIsCaught) {
 // joint than the builder's context walks did. The gait stretches those swings; each walk must be accepted as cut,
 // stay within the joint speed limits, and every body must stay inside the precomputed volumes of its steps.
 TEST(SweptVolumes, PlannedBoundedHorizonWalksAreAcceptedAndCoveredByTheVolumes) {
-  const Volumes& v = Volumes::get(true);
+  const Volumes& v = Volumes::get("hrp2c", true);
   ASSERT_TRUE(v.set) << v.error;
   auto map = std::make_shared<OccupancyMap>();
   auto zones = std::make_shared<FloorZones>();
