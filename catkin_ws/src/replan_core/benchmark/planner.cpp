@@ -257,21 +257,26 @@ std::vector<std::string> robotList(const std::string& arg) {
 std::string robotFacts(const RobotRuns& rr, std::ostringstream* md) {
   const ActionSet& set = rr.setup.volumes->actions();
   const RobotConfig& c = rr.setup.robot->config;
-  double regular = 0.0, lead = 0.0, apex = 0.0;
+  double regular = 0.0, lead = -1.0, apex = 0.0;  // lead -1: no crossing lead in the set
+  int leads = 0;
   for (int a = 0; a < static_cast<int>(set.size()); ++a) {
     apex = std::max(apex, set.action(a).apex_height);
     if (set.kind(a) == ActionKind::kRegular) regular = std::max(regular, set.action(a).landing.x);
-    if (set.kind(a) == ActionKind::kCrossingLead) lead = std::max(lead, set.action(a).landing.x);
+    if (set.kind(a) != ActionKind::kCrossingLead) continue;
+    ++leads;
+    lead = std::max(lead, set.action(a).landing.x);
   }
+  const double gap = leads ? lead - c.sole_length : -1.0;
   *md << "- " << rr.robot << ": " << set.size() << " actions, sole " << fmt("%.3f", c.sole_length) << " m, feet "
-      << fmt("%.3f", c.feet_separation) << " m apart, longest regular step " << fmt("%.3f", regular)
-      << " m, longest crossing lead " << fmt("%.3f", lead) << " m (gap between the soles "
-      << fmt("%.3f", lead - c.sole_length) << " m), highest apex " << fmt("%.3f", apex) << " m\n";
+      << fmt("%.3f", c.feet_separation) << " m apart, longest regular step " << fmt("%.3f", regular) << " m, "
+      << (leads ? "longest crossing lead " + fmt("%.3f", lead) + " m (gap between the soles " + fmt("%.3f", gap) + " m)"
+                : std::string("no crossing actions"))
+      << ", highest apex " << fmt("%.3f", apex) << " m\n";
   std::ostringstream json;
   json << "\"actions\": " << set.size() << ", \"sole_length_m\": " << c.sole_length
        << ", \"feet_separation_m\": " << c.feet_separation << ", \"longest_regular_step_m\": " << regular
-       << ", \"longest_crossing_lead_m\": " << lead << ", \"lead_sole_gap_m\": " << lead - c.sole_length
-       << ", \"highest_apex_m\": " << apex;
+       << ", \"crossing_leads\": " << leads << ", \"longest_crossing_lead_m\": " << lead
+       << ", \"lead_sole_gap_m\": " << gap << ", \"highest_apex_m\": " << apex;
   return json.str();
 }
 
@@ -566,10 +571,12 @@ bool benchMoving(const PlanningSetup& setup, const std::string& robot, const Ben
        << ", \"median_first_ms\": " << percentile(first_ms, 0.5) << ", \"p95_first_ms\": " << percentile(first_ms, 0.95)
        << ", \"median_ms\": " << percentile(ms, 0.5) << ", \"first_plans_checked\": " << truth_checked
        << ", \"first_plans_clear_of_the_crates\": " << truth_free << "}";
-  md << "\nMoving scenes (" << robot << ", " << moving_scenes << ", crates crossing at 0.5 to 1.5 m/s): " << solved
-     << "/" << runs << " solved, first solution p50 " << fmt("%.0f", percentile(first_ms, 0.5)) << " ms, p95 "
-     << fmt("%.0f", percentile(first_ms, 0.95)) << " ms; first plans clear of the crates where they are at each step's "
-     << "time " << truth_free << "/" << truth_checked << "\n";
+  if (moving_scenes > 0)
+    md << "\nMoving scenes (" << robot << ", " << moving_scenes << ", crates crossing at 0.5 to 1.5 m/s): " << solved
+       << "/" << runs << " solved, first solution p50 " << fmt("%.0f", percentile(first_ms, 0.5)) << " ms, p95 "
+       << fmt("%.0f", percentile(first_ms, 0.95))
+       << " ms; first plans clear of the crates where they are at each step's "
+       << "time " << truth_free << "/" << truth_checked << "\n";
   return true;
 }
 
@@ -690,18 +697,19 @@ void benchReplanning(const PlanningSetup& setup, const std::string& robot, const
   for (auto it = changes.begin(); it != changes.end(); ++it)
     json << (it == changes.begin() ? "" : ", ") << "\"" << it->first << "\": " << it->second;
   json << "}}";
-  md << "\nReplanning (" << robot
-     << ", open_floor_4m, a block dropped on the 5th uncommitted step mid-walk, update() timed): " << trials
-     << " trials, " << emitted << " trajectories emitted (" << stops << " stops), latency p50 "
-     << fmt("%.1f", percentile(latency, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(latency, 0.95)) << " ms, max "
-     << fmt("%.1f", percentile(latency, 1.0)) << " ms; CPU time of update() p50 " << fmt("%.1f", percentile(cpu, 0.5))
-     << " / p95 " << fmt("%.1f", percentile(cpu, 0.95)) << " ms (planning p50 "
-     << fmt("%.1f", percentile(planning, 0.5)) << " / p95 " << fmt("%.1f", percentile(planning, 0.95))
-     << " ms, gait splice p50 " << fmt("%.1f", percentile(splicing, 0.5)) << " / p95 "
-     << fmt("%.1f", percentile(splicing, 0.95)) << " ms); " << searched_on
-     << " searched on after a stop; a walk-on trajectory in " << walk_on.size() << " trials (p50 "
-     << fmt("%.1f", percentile(walk_on, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(walk_on, 0.95))
-     << " ms from the update), none in " << halted << "\n";
+  if (opt.replanning)
+    md << "\nReplanning (" << robot
+       << ", open_floor_4m, a block dropped on the 5th uncommitted step mid-walk, update() timed): " << trials
+       << " trials, " << emitted << " trajectories emitted (" << stops << " stops), latency p50 "
+       << fmt("%.1f", percentile(latency, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(latency, 0.95)) << " ms, max "
+       << fmt("%.1f", percentile(latency, 1.0)) << " ms; CPU time of update() p50 " << fmt("%.1f", percentile(cpu, 0.5))
+       << " / p95 " << fmt("%.1f", percentile(cpu, 0.95)) << " ms (planning p50 "
+       << fmt("%.1f", percentile(planning, 0.5)) << " / p95 " << fmt("%.1f", percentile(planning, 0.95))
+       << " ms, gait splice p50 " << fmt("%.1f", percentile(splicing, 0.5)) << " / p95 "
+       << fmt("%.1f", percentile(splicing, 0.95)) << " ms); " << searched_on
+       << " searched on after a stop; a walk-on trajectory in " << walk_on.size() << " trials (p50 "
+       << fmt("%.1f", percentile(walk_on, 0.5)) << " ms, p95 " << fmt("%.1f", percentile(walk_on, 0.95))
+       << " ms from the update), none in " << halted << "\n";
 }
 
 }  // namespace
