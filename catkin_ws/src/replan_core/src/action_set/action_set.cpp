@@ -91,7 +91,7 @@ CrossingRule ActionSetParameters::crossingRule() const { return crossingRuleOf(*
 
 ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
   ActionSetParameters p;
-  const double k = config.feet_separation > 0.0 ? config.feet_separation / 0.19 : 1.0;
+  const double k = config.feet_separation > 0.0 ? config.feet_separation / kReferenceFeetSeparation : 1.0;
   p.x_min *= k;
   p.x_max *= k;
   p.x_step *= k;
@@ -100,7 +100,7 @@ ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
   p.y_step *= k;
   for (double& h : p.apex_levels) h *= std::min(1.0, k);
   p.sole_clearance *= k;
-  scaleCrossingParameters(k, &p);
+  scaleCrossingParameters(k, config.sole_length, &p);
   for (const auto& kv : config.action_set) applyOverride(kv.first, kv.second, &p);
   return p;
 }

@@ -66,11 +66,17 @@ CrossingRule crossingRuleOf(const ActionSetParameters& p) {
   return r;
 }
 
-void scaleCrossingParameters(double k, ActionSetParameters* p) {
-  for (double* v :
-       {&p->cross_x_min, &p->cross_x_max, &p->cross_x_step, &p->trail_x_min, &p->trail_x_max, &p->cross_y_min,
-        &p->cross_y_max, &p->cross_y_step, &p->approach_x_min, &p->after_trail_x_min, &p->prep_x_max, &p->prep_x_step})
+void scaleCrossingParameters(double k, double sole_length, ActionSetParameters* p) {
+  for (double* v : {&p->cross_x_step, &p->trail_x_min, &p->trail_x_max, &p->cross_y_min, &p->cross_y_max,
+                    &p->cross_y_step, &p->approach_x_min, &p->after_trail_x_min, &p->prep_x_max, &p->prep_x_step})
     *v *= k;
+  // What passes a bar is the gap a lead leaves between the soles (the lead less a sole length), and the bar is the
+  // same for every robot: the lead lands that gap plus the robot's own sole length ahead. Scaling the lead instead
+  // left JVRC-1 (0.25 m soles, feet 0.16 m apart) 7.8 cm, less than a 5 cm bar's map cells. A lead the legs cannot
+  // walk is dropped by the gait's checks. hrp2c's shift is 0: its set is unchanged to the bit.
+  const double lead_shift = sole_length > 0.0 ? sole_length - ActionSetParameters::kReferenceSoleLength : 0.0;
+  p->cross_x_min += lead_shift;
+  p->cross_x_max += lead_shift;
   p->cross_apex_min *= std::min(1.0, k);
 }
 

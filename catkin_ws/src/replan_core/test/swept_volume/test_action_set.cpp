@@ -53,6 +53,30 @@ TEST(ActionSet, DenseGridWithinBoundsAndNoOverlap) {
   EXPECT_NEAR(highest, 0.25, 1e-12);
 }
 
+// A lead passes a bar by the gap it leaves between the soles, and the bar does not shrink with the robot: the leads
+// keep hrp2c's gaps (9 and 15 cm) for another sole length and stance (JVRC-1's 0.25 m soles, feet 0.16 m apart),
+// where scaling the lead with the stance had left 7.8 cm; hrp2c's own leads are unchanged to the bit.
+TEST(ActionSet, CrossingLeadsKeepTheGapBetweenTheSoles) {
+  const ActionSetParameters hrp2c = ActionSetParameters::forRobot(hrp2Like());
+  EXPECT_EQ(hrp2c.cross_x_min, 0.33);
+  EXPECT_EQ(hrp2c.cross_x_max, 0.39);
+  for (const auto& size : {std::pair<double, double>{0.25, 0.16}, {0.14, 0.12}, {0.30, 0.24}}) {
+    RobotConfig c = hrp2Like();
+    c.sole_length = size.first;
+    c.feet_separation = size.second;
+    const ActionSetParameters p = ActionSetParameters::forRobot(c);
+    EXPECT_NEAR(p.cross_x_min - c.sole_length, 0.09, 1e-12) << "sole " << c.sole_length;
+    EXPECT_NEAR(p.cross_x_max - c.sole_length, 0.15, 1e-12) << "sole " << c.sole_length;
+    std::string error;
+    EXPECT_TRUE(p.validate(&error)) << error;
+    const ActionSet set = ActionSet::enumerate(c, p);
+    double longest = 0.0;
+    for (const auto& a : set.actions())
+      if (a.kind == ActionKind::kCrossingLead) longest = std::max(longest, a.landing.x);
+    EXPECT_GT(longest - c.sole_length, 0.12) << "sole " << c.sole_length;  // room for the bar's map cells
+  }
+}
+
 TEST(ActionSet, CrossingFamilyIsSparseLongAndHigh) {
   const RobotConfig c = hrp2Like();
   const ActionSetParameters p = ActionSetParameters::forRobot(c);
@@ -125,11 +149,12 @@ TEST(ActionSet, CrossingFamilyIsSparseLongAndHigh) {
   off.crossing = false;
   const ActionSet grid = ActionSet::enumerate(c, off);
   for (const auto& a : grid.actions()) EXPECT_EQ(a.kind, ActionKind::kRegular);
-  // Bounds scale with the robot.
+  // Bounds scale with the robot; the leads keep the gap between the soles (CrossingLeadsKeepTheGapBetweenTheSoles).
   RobotConfig small = c;
   small.feet_separation = 0.095;
   const ActionSetParameters half = ActionSetParameters::forRobot(small);
-  EXPECT_NEAR(half.cross_x_max, 0.5 * p.cross_x_max, 1e-12);
+  EXPECT_NEAR(half.cross_x_step, 0.5 * p.cross_x_step, 1e-12);
+  EXPECT_EQ(half.cross_x_max, p.cross_x_max);
   EXPECT_NEAR(half.approach_x_min, 0.5 * p.approach_x_min, 1e-12);
   EXPECT_NEAR(half.prep_x_max, 0.5 * p.prep_x_max, 1e-12);
 }

@@ -53,8 +53,11 @@ struct FootstepAction {
 };
 
 struct ActionSetParameters {
-  double x_min = -0.15, x_max = 0.24, x_step = 0.03;  ///< m, forward
-  double y_min = 0.16, y_max = 0.28, y_step = 0.03;   ///< m, lateral towards the swing side (hrp2c reaches ~0.28)
+  /// m, hrp2c's, which the defaults below are for: forRobot scales them by a robot's feet separation.
+  static constexpr double kReferenceFeetSeparation = 0.19;
+  static constexpr double kReferenceSoleLength = 0.24;  ///< m, hrp2c's sole, which the leads' gap is measured from
+  double x_min = -0.15, x_max = 0.24, x_step = 0.03;    ///< m, forward
+  double y_min = 0.16, y_max = 0.28, y_step = 0.03;     ///< m, lateral towards the swing side (hrp2c reaches ~0.28)
   double yaw_min = -0.30, yaw_max = 0.30, yaw_step = 0.075;    ///< rad
   std::vector<double> apex_levels = {0.05, 0.10, 0.17, 0.25};  ///< m
   double sole_clearance = 0.02;                                ///< m, minimal gap between the two soles at landing
@@ -85,8 +88,9 @@ struct ActionSetParameters {
   /// The robot config's `action_set` overrides that forRobot could not apply (unknown name, or a list where a number
   /// belongs), as "name: reason"; validate() refuses parameters that have one.
   std::string override_error;
-  /// The defaults scaled to a robot: ranges in proportion to its feet separation (hrp2c: 0.19 m), then the config's
-  /// `action_set` overrides by name (any scalar field above; apex_levels a list; crossing 0 or 1).
+  /// The defaults scaled to a robot: ranges in proportion to its feet separation (hrp2c: 0.19 m), the crossing leads
+  /// at hrp2c's gap between the soles (scaleCrossingParameters), then the config's `action_set` overrides by name
+  /// (any scalar field above; apex_levels a list; crossing 0 or 1).
   static ActionSetParameters forRobot(const RobotConfig& config);
   bool validate(std::string* error) const;
   /// These parameters with the regular grid's x, y and θ ranges pulled towards their middles by `fraction` of their

@@ -29,8 +29,10 @@ bool takesApexLevel(ActionKind kind, int level, const ActionSetParameters& param
 bool crossingFollows(const ActionSet& set, int previous, int action);
 /// The rule a prep action's previous landing obeys (ActionSetParameters::crossingRule).
 CrossingRule crossingRuleOf(const ActionSetParameters& params);
-/// Scales the crossing family's lengths by `k` and its apex by min(1, k) (ActionSetParameters::forRobot).
-void scaleCrossingParameters(double k, ActionSetParameters* params);
+/// Scales the crossing family's lengths by `k` and its apex by min(1, k), and moves the lead landings by the
+/// difference between `sole_length` (m; 0: none) and hrp2c's, keeping the gap they leave between the soles
+/// (ActionSetParameters::forRobot).
+void scaleCrossingParameters(double k, double sole_length, ActionSetParameters* params);
 /// The crossing parameters' part of ActionSetParameters::validate (the grid's already valid).
 bool validateCrossingParameters(const ActionSetParameters& params, std::string* error);
 
