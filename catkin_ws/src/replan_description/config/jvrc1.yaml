@@ -28,3 +28,9 @@ upper_body_posture:
 gait:
   single_support: 1.0   # s
   double_support: 0.2   # s
+# Crossing leads out to 0.43 m, against the 0.40 m that hrp2c's gaps give its longer soles: JVRC-1's foot (0.25 m
+# long, 0.108 m tall) sweeps lower boxes over a bar than hrp2c's, and with leads to 0.39 m every lead's landing half
+# met the 8 cm bar (0 free before it, 120 free with these). replan_gait_reach --robot jvrc1: 0.44 m from beside at
+# the crossing apexes (0.143 and 0.21 m); one centimetre under it, as hrp2c's 0.39 m is under its 0.40 m.
+action_set:
+  cross_x_max: 0.43   # m
