@@ -5,9 +5,9 @@
 //
 //   replan_crossing_check SCENE.yaml [--robot NAME] [--from M] [--to M] [--step M]
 //
-// The support is the right foot, its sole centre `from` to `to` m along the line (default: the whole line) every
-// `step` m, facing the goal; each lead is tried after each prep that it may follow, each trail after each free lead.
-// The swept volumes come from the default cache (precomputed on a miss).
+// The support is the right foot of a stance whose centre lies `from` to `to` m along the line (default: the whole
+// line) every `step` m, facing the goal; each lead is tried after each prep that it may follow, each trail after each
+// free lead. The swept volumes come from the default cache (precomputed on a miss).
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -16,6 +16,7 @@
 #include "replan_core/common/command_line.h"
 #include "replan_core/common/json.h"
 #include "replan_core/planner/environment_step_checker.h"
+#include "replan_core/planner/footstep_planner.h"
 #include "replan_core/planner/planning_setup.h"
 #include "replan_core/planner/scenario_world.h"
 #include "replan_core/scenario/scenario.h"
@@ -87,12 +88,11 @@ int main(int argc, char** argv) {
   const double dx = scenario.goal.x - scenario.start.x, dy = scenario.goal.y - scenario.start.y;
   const double length = std::hypot(dx, dy), heading = std::atan2(dy, dx);
   if (to < 0.0) to = length;
-  const Pose2D right_sole = scenario.start.compose(Pose2D(0.0, -0.5 * setup.robot->config.feet_separation, 0.0));
   Tally leads, trails;
   for (double d = from; d <= to + 1e-9; d += step) {
-    const Footstep support{Side::kRight,
-                           Pose2D(right_sole.x + d * std::cos(heading), right_sole.y + d * std::sin(heading), heading),
-                           0.05};
+    Footstep left, support;  // the right foot supports
+    stanceAround(Pose2D(scenario.start.x + d * std::cos(heading), scenario.start.y + d * std::sin(heading), heading),
+                 setup.robot->config.feet_separation, &left, &support);
     for (int prep = 0; prep < static_cast<int>(set.size()); ++prep) {
       if (set.action(prep).kind != ActionKind::kCrossingPrep) continue;
       for (int lead = 0; lead < static_cast<int>(set.size()); ++lead) {

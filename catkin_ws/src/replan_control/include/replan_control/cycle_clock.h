@@ -19,8 +19,6 @@ class CycleClock {
   /// Blocks until nowNs() >= deadline_ns. May return early (then the caller sleeps again); real-time safe for
   /// MonotonicCycleClock.
   virtual void sleepUntil(int64_t deadline_ns) = 0;
-  /// True when nowNs() is ROS time (a simulator's /clock): an instant on this clock is then its own ROS stamp.
-  virtual bool isRosTime() const { return false; }
   /// Short name for the logs ("CLOCK_MONOTONIC", "ROS /clock").
   virtual const char* name() const = 0;
 };

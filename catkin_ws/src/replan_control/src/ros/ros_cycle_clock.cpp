@@ -1,16 +1,9 @@
 #include "replan_control/ros/ros_cycle_clock.h"
 
-#include <time.h>
-
 namespace replan {
 namespace control {
 
 namespace {
-void wallSleepNs(long ns) {
-  timespec t{0, ns};
-  nanosleep(&t, nullptr);
-}
-
 constexpr double kTickWaitS = 0.1;  // the longest a wait for a tick blocks before the caller may check for quit
 }  // namespace
 
@@ -28,31 +21,17 @@ void RosCycleClock::onClock(const rosgraph_msgs::Clock::ConstPtr& msg) {
   latest_ns_.store(static_cast<int64_t>(msg->clock.toNSec()));
 }
 
-int64_t RosCycleClock::nowNs() {
-  const int64_t latest = latest_ns_.load();
-  return latest > 0 ? latest : static_cast<int64_t>(ros::Time::now().toNSec());
-}
+int64_t RosCycleClock::nowNs() { return latest_ns_.load(); }
 
 int64_t RosCycleClock::firstDeadline(int64_t period_ns) {
-  if (sub_) {
-    while (latest_ns_.load() == 0 && ros::ok()) queue_.callAvailable(ros::WallDuration(kTickWaitS));
-  }
-  int64_t now = nowNs();
-  while (now == 0 && ros::ok()) {
-    wallSleepNs(1000000);
-    now = nowNs();
-  }
+  while (latest_ns_.load() == 0 && ros::ok()) queue_.callAvailable(ros::WallDuration(kTickWaitS));
   // The next boundary at or after now, never the one before: a first deadline in the past counted the first cycle
   // late by up to a period whenever the loop started while the simulator was between two boundaries.
+  const int64_t now = nowNs();
   return ((now + period_ns - 1) / period_ns) * period_ns;
 }
 
-void RosCycleClock::poll(int64_t deadline_ns) {
-  for (int i = 0; i < 20 && nowNs() < deadline_ns; ++i) wallSleepNs(50000);
-}
-
 void RosCycleClock::sleepUntil(int64_t deadline_ns) {
-  if (!sub_) return poll(deadline_ns);
   if (latest_ns_.load() >= deadline_ns) return;
   queue_.callAvailable(ros::WallDuration(kTickWaitS));
 }

@@ -33,7 +33,6 @@ void TopicRobotInterface::subscribeMeasured(ros::CallbackQueueInterface* queue) 
 }
 
 void TopicRobotInterface::followRosClock(RosCycleClock* clock) {
-  setClock(clock);
   prepare(&inline_msg_);
   publish_inline_ = true;
   subscriber_.shutdown();
@@ -54,10 +53,7 @@ TopicRobotInterface::~TopicRobotInterface() {
 
 void TopicRobotInterface::write(const JointCommandData& command) {
   if (publish_inline_) {
-    toMessage(command, &inline_msg_);
-    inline_msg_.header.stamp = rosStamp(command.deadline_ns);
-    publisher_.publish(inline_msg_);
-    published_.fetch_add(1, std::memory_order_relaxed);
+    publish(command, ros::Time().fromNSec(static_cast<uint64_t>(command.deadline_ns)), &inline_msg_);
     return;
   }
   if (!commands_.push(command)) {
@@ -98,12 +94,12 @@ bool TopicRobotInterface::waitForSubscriber(double timeout_s) const {
   return publisher_.getNumSubscribers() > 0;
 }
 
-ros::Time TopicRobotInterface::rosStamp(int64_t deadline_ns) {
-  CycleClock* clock = clock_.load();
-  if (clock->isRosTime()) return ros::Time().fromNSec(static_cast<uint64_t>(deadline_ns));
-  // Another clock: now in ROS time, less the time that has passed since the deadline on the loop's clock.
-  const int64_t since_deadline = std::max<int64_t>(0, clock->nowNs() - deadline_ns);
-  return ros::Time::now() - ros::Duration().fromNSec(since_deadline);
+void TopicRobotInterface::publish(const JointCommandData& command, const ros::Time& stamp,
+                                  replan_msgs::JointCommand* msg) {
+  toMessage(command, msg);
+  msg->header.stamp = stamp;
+  publisher_.publish(*msg);
+  published_.fetch_add(1, std::memory_order_relaxed);
 }
 
 void TopicRobotInterface::publisherMain() {
@@ -120,10 +116,9 @@ void TopicRobotInterface::publisherMain() {
     }
     if (sem_timedwait(&available_, &deadline) != 0) continue;
     while (commands_.pop(&command)) {
-      toMessage(command, &msg);
-      msg.header.stamp = rosStamp(command.deadline_ns);
-      publisher_.publish(msg);
-      published_.fetch_add(1, std::memory_order_relaxed);
+      // The deadline as ROS time: now, less the time that has passed since it on the loop's clock.
+      const int64_t since_deadline = std::max<int64_t>(0, monotonic_clock_.nowNs() - command.deadline_ns);
+      publish(command, ros::Time::now() - ros::Duration().fromNSec(since_deadline), &msg);
     }
   }
 }

@@ -89,9 +89,13 @@ const char* toString(ActionKind k) {
 
 CrossingRule ActionSetParameters::crossingRule() const { return crossingRuleOf(*this); }
 
+double ActionSetParameters::robotScale(const RobotConfig& config) {
+  return config.feet_separation > 0.0 ? config.feet_separation / kReferenceFeetSeparation : 1.0;
+}
+
 ActionSetParameters ActionSetParameters::forRobot(const RobotConfig& config) {
   ActionSetParameters p;
-  const double k = config.feet_separation > 0.0 ? config.feet_separation / kReferenceFeetSeparation : 1.0;
+  const double k = robotScale(config);
   p.x_min *= k;
   p.x_max *= k;
   p.x_step *= k;

@@ -19,18 +19,14 @@ using namespace replan;
 
 namespace {
 
-/// The scale of the robot's full action set against hrp2c's (ActionSetParameters' defaults): forRobot scales the ranges
-/// by the feet separation, and the small set follows it (1 for hrp2c).
-double actionScale(const RobotConfig& robot) {
-  return ActionSetParameters::forRobot(robot).x_step / ActionSetParameters().x_step;
-}
-
 /// The small set's parameters: 4 x 2 x 3 regular poses at 2 apex levels, and a small crossing family (lead landings
 /// at the ends of the full set's range, trail landings beside the lead foot, at the feet separation and one crossing
 /// step wider, straight, at the higher apex); for hrp2c x -0.10 to 0.20 m, leads 0.33 and 0.39 m ahead, apexes 0.05
-/// and 0.20 m. Scaled as the robot's full set is (actionScale), on top of that set's other parameters.
+/// and 0.20 m. Scaled as the robot's full set is (ActionSetParameters::robotScale), on top of that set's other
+/// parameters.
 ActionSetParameters smallParams(const RobotConfig& robot) {
-  const double k = actionScale(robot), h = std::min(1.0, k);  // forRobot scales the apexes down only
+  const double k = ActionSetParameters::robotScale(robot),
+               h = std::min(1.0, k);  // forRobot scales the apexes down only
   ActionSetParameters ap = ActionSetParameters::forRobot(robot);
   ap.x_min = -0.10 * k;
   ap.x_max = 0.20 * k;

@@ -21,27 +21,24 @@ class RosCycleClock : public CycleClock {
   ~RosCycleClock() override;
   /// Subscribes to /clock on a queue of its own, which the loop's thread serves in sleepUntil(): a tick wakes the
   /// loop directly, with no spinner thread between them and no timeout polling (each wake-up of a thread costs
-  /// tens of microseconds on a virtual machine).
+  /// tens of microseconds on a virtual machine). Call before the clock is used.
   void connect(ros::NodeHandle& nh);
-  /// Connected: the last /clock received on that subscription, ns (roscpp updates ros::Time::now() from a
-  /// subscription of its own, on another thread, so it may still be one tick behind). Not connected, or before
-  /// the first tick: ros::Time::now().
+  /// The last /clock received on that subscription, ns; 0 before the first (roscpp updates ros::Time::now() from a
+  /// subscription of its own, on another thread, so that may still be one tick behind).
   int64_t nowNs() override;
   /// Waits for the first /clock message (or ROS shutdown), then the grid of multiples of the period from the next
   /// boundary at or after the first reading on (a deadline in the past would count the first cycle late): the
   /// simulator's control boundaries are multiples of 5 ms of its clock.
   int64_t firstDeadline(int64_t period_ns) override;
-  /// Connected: takes the ticks that have arrived, or waits for the next one, at most 100 ms of wall time so that
-  /// the caller can quit. Not connected: polls ros::Time every 50 us, for at most 1 ms.
+  /// Takes the ticks that have arrived, or waits for the next one, at most 100 ms of wall time so that the caller
+  /// can quit.
   void sleepUntil(int64_t deadline_ns) override;
-  bool isRosTime() const override { return true; }
   /// The queue the loop's thread serves in sleepUntil(): a subscription on it is called on the loop's thread.
   ros::CallbackQueue* queue() { return &queue_; }
   const char* name() const override { return "ROS /clock (use_sim_time)"; }
 
  private:
   void onClock(const rosgraph_msgs::Clock::ConstPtr& msg);
-  void poll(int64_t deadline_ns);
   std::atomic<int64_t> latest_ns_{0};  ///< the last /clock received; 0 before the first
   ros::CallbackQueue queue_;
   ros::Subscriber sub_;

@@ -36,16 +36,15 @@ class TopicRobotInterface : public RobotInterface {
   /// Real-time safe: the newest measured state received since the last call.
   bool readMeasured(MeasuredStateData* measured) override;
 
-  /// The loop's clock (default CLOCK_MONOTONIC), which JointCommandData::deadline_ns is on: each command is stamped
-  /// with its cycle's deadline in ROS time, not with the instant the publisher thread sends it, so that the robot
-  /// side can tell how old a command is. Call before the loop starts; `clock` must outlive the interface.
-  void setClock(CycleClock* clock) { clock_.store(clock ? clock : &monotonic_clock_); }
-
-  /// A lockstep simulation: the loop's clock is `clock`, and since nothing is real time there, the loop's thread
-  /// does the ROS work itself: write() publishes at once, and the measured state is received on the clock's queue,
-  /// which the loop serves while it waits for a tick, so it has the state of the boundary it wakes at. The two
-  /// threads this leaves out each cost a wake-up per cycle. Call before the loop starts; `clock` must outlive the
-  /// interface.
+  /// Each command is stamped with its cycle's deadline (JointCommandData::deadline_ns) in ROS time, not with the
+  /// instant it is sent, so that the robot side can tell how old a command is. By default the loop runs on
+  /// CLOCK_MONOTONIC and the publisher thread converts the deadline.
+  ///
+  /// A lockstep simulation: the loop's clock is `clock`, ROS time itself (a deadline is its own stamp), and since
+  /// nothing is real time there, the loop's thread does the ROS work itself: write() publishes at once, and the
+  /// measured state is received on the clock's queue, which the loop serves while it waits for a tick, so it has the
+  /// state of the boundary it wakes at. The two threads this leaves out each cost a wake-up per cycle. Call before
+  /// the loop starts; `clock` must outlive the interface.
   void followRosClock(RosCycleClock* clock);
 
   /// Waits (wall time, not real-time safe) until a subscriber is connected to the command topic or `timeout_s`
@@ -60,8 +59,8 @@ class TopicRobotInterface : public RobotInterface {
   void publisherMain();
   void subscribeMeasured(ros::CallbackQueueInterface* queue);
   void prepare(replan_msgs::JointCommand* msg) const;
-  /// A cycle's deadline on the loop's clock as a ROS stamp.
-  ros::Time rosStamp(int64_t deadline_ns);
+  /// Fills `msg` from `command`, stamps it and publishes it.
+  void publish(const JointCommandData& command, const ros::Time& stamp, replan_msgs::JointCommand* msg);
   void onMeasured(const replan_msgs::MeasuredState::ConstPtr& msg);
 
   ros::NodeHandle nh_;
@@ -72,8 +71,7 @@ class TopicRobotInterface : public RobotInterface {
   ros::Subscriber subscriber_;
   std::vector<std::string> joint_names_;
   std::string frame_id_;
-  MonotonicCycleClock monotonic_clock_;
-  std::atomic<CycleClock*> clock_{&monotonic_clock_};
+  MonotonicCycleClock monotonic_clock_;  ///< the loop's clock unless it follows /clock
   SpscRing<JointCommandData, 128> commands_;
   SpscRing<MeasuredStateData, 8> measured_;
   sem_t available_;

@@ -92,6 +92,8 @@ struct ActionSetParameters {
   /// at hrp2c's gap between the soles (scaleCrossingParameters), then the config's `action_set` overrides by name
   /// (any scalar field above; apex_levels a list; crossing 0 or 1).
   static ActionSetParameters forRobot(const RobotConfig& config);
+  /// The factor forRobot scales the ranges by: the robot's feet separation over hrp2c's (1 when it has none).
+  static double robotScale(const RobotConfig& config);
   bool validate(std::string* error) const;
   /// These parameters with the regular grid's x, y and θ ranges pulled towards their middles by `fraction` of their
   /// widths at the ends that `octant` points to (as octantOrder() numbers them: bit 0 x, bit 1 y, bit 2 θ; a set bit

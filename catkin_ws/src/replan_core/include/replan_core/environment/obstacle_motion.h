@@ -163,8 +163,8 @@ class ObstacleMotionEstimator {
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), angular_velocity = Eigen::Vector3d::Zero();  ///< fitted
     int outliers_in_row = 0;
   };
-  /// Restarts the filter at the measurement; `keep_past`: not the past poses and the last reversal (a jump, a gap;
-  /// not a new track), which envelope_memory forgets in its own time.
+  /// Restarts the filter at the measurement; with `keep_past` (a jump, a gap; not a new track) the past poses and
+  /// the last reversal stay, for envelope_memory to forget in its own time.
   void start(Track* t, double stamp, const ObstaclePose& pose, bool keep_past) const;
   /// True when the measurement lies within the gate of the track's prediction.
   bool withinGate(const Track& t, double stamp, const ObstaclePose& pose) const;
