@@ -18,6 +18,7 @@ lockstep: false               # true: publish /clock, run as fast as the control
 lockstep_timeout: 1.0         # s of wall time to wait for a command before advancing anyway
 lockstep_startup_timeout: 30.0 # s of wall time a connected controller has for its first command, (0, 600]
 display_clock_rate: 20.0      # Hz of /clock_display (lockstep), the clock the drawing nodes follow, [1, 200]
+joint_state_rate: 50.0        # Hz of /joint_states and the base's /tf (rviz, the recorder), [1, 1000]
 wait_for_start: true          # scenario time starts at the start signal (false: at node start)
 publish_goal: true            # goal (latched) at the start, then the scenario's goal changes at their times
 publish_floor_zones: true     # floor_zones (latched) for the server and the planner

@@ -55,6 +55,7 @@
 
   <include file="$(find replan_bringup)/launch/controller.launch">
     <arg name="ns" value="$(arg ns)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="robot" value="$(arg robot)"/>
     <arg name="start_x" value="$(arg start_x)"/>
     <arg name="start_y" value="$(arg start_y)"/>

@@ -3,8 +3,8 @@
        in:  joint_command (replan_msgs/JointCommand, 200 Hz from the controller), start (replan_msgs/StartSignal),
             planner/status, server/status, controller/state (for the run result), sim/obstacle_override
             (replan_msgs/Obstacles3D, map frame: ids and poses that hold obstacles in place of their script)
-       out: /joint_states (sensor_msgs/JointState, 100 Hz), tf map->odom->base_link (+ robot_state_publisher: links,
-            soles), measured_state (replan_msgs/MeasuredState, 200 Hz), mocap/obstacles_3d (replan_msgs/Obstacles3D,
+       out: /joint_states (sensor_msgs/JointState, joint_state_rate: 50 Hz), tf map->odom->base_link (+ robot_state_publisher: links,
+            soles), measured_state (replan_msgs/MeasuredState, 200 Hz: each 5 ms boundary), mocap/obstacles_3d (replan_msgs/Obstacles3D,
             100 Hz), sim/contacts (replan_msgs/Contacts, 50 Hz), goal (replan_msgs/Goal), floor_zones
             (replan_msgs/FloorZones), sim/markers (visualization_msgs/MarkerArray), points
             (sensor_msgs/PointCloud2, when the camera is on), /clock and /clock_display (the same clock at

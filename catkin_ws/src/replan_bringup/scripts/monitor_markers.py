@@ -7,8 +7,8 @@
   that follows the robot).
 
 The paths go out once per accepted trajectory on their own latched topic: rviz rebuilds a line strip on every
-message, and the text and the polygon change 5 times a second. tf comes in at the joint-state rate (200 Hz in
-lockstep) with some 30 transforms a message; deserializing each into a tf buffer costs this Python node a fifth of a
+message, and the text and the polygon change 5 times a second. tf comes in at the joint-state rate (the simulator's
+base and robot_state_publisher's links, 50 Hz each) with some 30 transforms a message; deserializing each into a tf buffer costs this Python node a fifth of a
 core, so it keeps the latest raw messages of each tf publisher and reads them only when it draws (LatestTransforms).
 
 Subscribes (relative names, run it in the /replan namespace): trajectory (LowerBodyTrajectory),

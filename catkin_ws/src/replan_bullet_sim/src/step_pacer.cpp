@@ -21,7 +21,7 @@ CommandWaitResult StepPacer::awaitCommand(double t, ControllerLink* link) {
   if (!options_.lockstep || !link->connected()) return result;
   if (lockstep_from_ < 0.0) lockstep_from_ = t;
   const int64_t waiting_since = clock_->nowNs();
-  // Until the first command the controller may still be starting: wait for it (the clock re-sent every 0.1 s, so
+  // Until the first command the controller may still be starting: wait for it (the boundary re-sent every 0.1 s, so
   // that it has a first reading) for up to the startup timeout, never advancing meanwhile: an advance that raced the
   // controller's first wake-up counted that cycle one period late.
   const bool starting = link->commands() == 0;
@@ -31,7 +31,7 @@ CommandWaitResult StepPacer::awaitCommand(double t, ControllerLink* link) {
   while (link->ok() && !link->hasCommandFor(t) && clock_->nowNs() < give_up) {
     link->serve(kPollNs);
     if (starting && clock_->nowNs() > resend) {
-      link->resendClock();
+      link->resendBoundary();
       resend += kResendNs;
     }
   }

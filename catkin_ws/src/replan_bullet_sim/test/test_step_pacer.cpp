@@ -47,7 +47,7 @@ class FakeLink : public ControllerLink {
       ++commands_;
     }
   }
-  void resendClock() override { resends_.push_back(clock_->nowNs()); }
+  void resendBoundary() override { resends_.push_back(clock_->nowNs()); }
   bool ok() override { return ok_; }
 
   /// The next boundary: no command yet.

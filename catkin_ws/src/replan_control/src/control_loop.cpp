@@ -241,6 +241,7 @@ void ControlLoop::step() {
   // Publish the timeline (seqlock: the reader retries while a write is in progress).
   seq_.fetch_add(1, std::memory_order_acq_rel);
   published_cycle_.store(mode_ == ControlMode::kIdle ? 0 : k_, std::memory_order_relaxed);
+  published_deadline_.store(command_.deadline_ns, std::memory_order_relaxed);
   published_play_end_.store(play_end_, std::memory_order_relaxed);
   published_mode_.store(static_cast<uint8_t>(mode_), std::memory_order_relaxed);
   published_stopped_.store(stopped_ || stopping_, std::memory_order_relaxed);
@@ -348,6 +349,7 @@ ControlLoopStatus ControlLoop::status() const {
     const uint64_t before = seq_.load(std::memory_order_acquire);
     if (before & 1u) continue;
     s.cycle = published_cycle_.load(std::memory_order_relaxed);
+    s.cycle_deadline_ns = published_deadline_.load(std::memory_order_relaxed);
     s.buffer_end = published_play_end_.load(std::memory_order_relaxed);
     s.mode = static_cast<ControlMode>(published_mode_.load(std::memory_order_relaxed));
     s.stop_requested = published_stopped_.load(std::memory_order_relaxed);

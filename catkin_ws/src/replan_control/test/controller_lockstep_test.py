@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """rostest of the controller under use_sim_time, with this node as the lockstep simulator: at each 5 ms boundary it
-sends the measured state, then the /clock tick, and waits for the command of that boundary before the next one.
-Checks that the loop sends exactly one command per tick, stamped with the tick's time to the nanosecond (the
-simulator takes a command for its boundary only when its stamp is not before it), never one ahead of the clock,
-none while the clock stands still however long that lasts on the wall clock, and that it receives the measured
-state while it follows the clock (a bad one is counted in its diagnostics)."""
+sends the measured state of that boundary, which is the loop's tick (no /clock: the loop does not need it), and waits
+for the command of that boundary before the next one. Checks that the loop sends exactly one command per boundary,
+stamped with its time to the nanosecond (the simulator takes a command for its boundary only when its stamp is not
+before it), never one ahead, none while no boundary comes however long that lasts on the wall clock, that a state
+with a bad payload still ticks (the simulator must not be left waiting) and is counted, and that a state whose stamp
+is not the next boundary (far ahead, or back in time) ticks nothing and is counted."""
 import threading
 import time
 import unittest
@@ -13,7 +14,6 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from replan_msgs.msg import JointCommand, MeasuredState
-from rosgraph_msgs.msg import Clock
 
 NS = "/replan"
 DT_NS = 5000000
@@ -27,14 +27,12 @@ class ControllerLockstepTest(unittest.TestCase):
         cls.lock = threading.Lock()
         cls.stamps = []  # ns, in arrival order
         cls.rejected = None
-        cls.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
         cls.measured_pub = rospy.Publisher(NS + "/measured_state", MeasuredState, queue_size=10)
         rospy.Subscriber(NS + "/joint_command", JointCommand, cls.on_command, queue_size=None, tcp_nodelay=True)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics, queue_size=20)
-        cls.wait_until(lambda: cls.clock_pub.get_num_connections() > 0 and cls.measured_pub.get_num_connections() > 0,
-                       30.0, "the controller's subscriptions")
+        cls.wait_until(lambda: cls.measured_pub.get_num_connections() > 0, 30.0, "the controller's subscription")
         cls.now_ns = T0_NS
-        cls.tick(cls.now_ns)
+        cls.measured()
 
     @classmethod
     def on_command(cls, msg):
@@ -59,33 +57,26 @@ class ControllerLockstepTest(unittest.TestCase):
             time.sleep(0.001)
 
     @classmethod
-    def measured(cls, valid=True):
+    def measured(cls, valid=True, stamp_ns=None):
         m = MeasuredState()
-        m.header.stamp = rospy.Time(0, cls.now_ns)
+        m.header.stamp = rospy.Time(0, cls.now_ns if stamp_ns is None else stamp_ns)
         m.header.frame_id = "map"
         m.base_pose.position.z = 0.6
         m.base_pose.orientation.w = 1.0 if valid else float("nan")
         m.left_normal_force = m.right_normal_force = 270.0
         cls.measured_pub.publish(m)
 
-    @classmethod
-    def tick(cls, t_ns):
-        msg = Clock()
-        msg.clock = rospy.Time(t_ns // 1000000000, t_ns % 1000000000)
-        cls.clock_pub.publish(msg)
-
     def step(self, valid=True):
-        """One boundary: the measured state, the tick, then the command stamped with the tick's time."""
+        """One boundary: its measured state, then the command stamped with its time."""
         self.__class__.now_ns += DT_NS
         self.measured(valid)
-        self.tick(self.now_ns)
         self.wait_until(lambda: self.count_at(self.now_ns) > 0, 5.0, "command for t = %d ns" % self.now_ns)
 
     def count_at(self, t_ns):
         with self.lock:
             return self.stamps.count(t_ns)
 
-    def test_1_one_command_per_tick_stamped_with_its_boundary(self):
+    def test_1_one_command_per_boundary_stamped_with_it(self):
         first = self.now_ns + DT_NS
         for _ in range(200):
             self.step()
@@ -95,7 +86,7 @@ class ControllerLockstepTest(unittest.TestCase):
         expected = list(range(first, self.now_ns + 1, DT_NS))
         self.assertEqual(stamps, expected)  # one each, in order, exactly on the boundary, none ahead of the clock
 
-    def test_2_no_command_while_the_clock_stands_still(self):
+    def test_2_no_command_while_no_boundary_comes(self):
         self.step()
         with self.lock:
             before = len(self.stamps)
@@ -106,15 +97,33 @@ class ControllerLockstepTest(unittest.TestCase):
         with self.lock:
             self.assertEqual(len(self.stamps), before + 1)
 
-    def test_3_the_measured_state_is_received_while_following_the_clock(self):
+    def rejected_now(self):
         self.wait_until(lambda: self.rejected is not None, 10.0, "controller diagnostics")
         with self.lock:
-            rejected = self.rejected
-        self.step(valid=False)
+            return self.rejected
+
+    def test_3_a_bad_state_still_ticks_and_is_counted(self):
+        rejected = self.rejected_now()
+        self.step(valid=False)  # waits for the command of that boundary
         for _ in range(20):
             self.step()
-        self.wait_until(lambda: self.rejected is not None and self.rejected > rejected, 10.0,
-                        "count of the rejected measured state")
+        self.wait_until(lambda: self.rejected > rejected, 10.0, "count of the rejected measured state")
+
+    def test_4_a_stamp_that_is_not_the_next_boundary_ticks_nothing(self):
+        rejected = self.rejected_now()
+        self.step()
+        with self.lock:
+            before = list(self.stamps)
+        self.measured(stamp_ns=self.now_ns + 100000 * 1000000000)  # far ahead: another publisher, a corrupt header
+        self.measured(stamp_ns=self.now_ns - 10 * DT_NS)  # back in time
+        time.sleep(0.3)
+        with self.lock:
+            self.assertEqual(self.stamps, before)  # no command for either
+        for _ in range(20):
+            self.step()  # the boundaries go on
+        with self.lock:
+            self.assertLessEqual(max(self.stamps), self.now_ns)
+        self.wait_until(lambda: self.rejected >= rejected + 2, 10.0, "count of the two rejected states")
 
 
 if __name__ == "__main__":

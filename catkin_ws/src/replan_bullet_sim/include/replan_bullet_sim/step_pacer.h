@@ -27,8 +27,8 @@ class ControllerLink {
   virtual bool hasCommandFor(double t) = 0;
   /// Handles the messages that arrived, waiting up to `max_wait_ns` of wall time for one.
   virtual void serve(int64_t max_wait_ns) = 0;
-  /// Sends the simulated clock again, so that a starting controller has a first reading.
-  virtual void resendClock() = 0;
+  /// Sends the boundary again (its measured state and /clock), so that a starting controller has a first tick.
+  virtual void resendBoundary() = 0;
   /// False when the process shuts down: stop waiting.
   virtual bool ok() = 0;
 };

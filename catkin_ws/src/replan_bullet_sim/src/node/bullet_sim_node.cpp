@@ -166,9 +166,9 @@ class BulletSimNode {
   MonotonicPacingClock pacing_clock_;
   std::unique_ptr<StepPacer> pacer_;
   std::unique_ptr<RosControllerLink> link_;
-  // Physics steps per control boundary (5 ms), joint state (10 ms), contacts (20 ms) and markers (0.5 s).
+  // Physics steps per control boundary (5 ms), joint state (~joint_state_rate), contacts (20 ms) and markers (0.5 s).
   int control_steps_ = 1, publish_steps_ = 1, contact_steps_ = 1, marker_steps_ = 1, display_clock_steps_ = 1;
-  double display_clock_rate_ = 20.0;
+  double display_clock_rate_ = 20.0, joint_state_rate_ = 50.0;
 
   std::unordered_map<std::string, int> joint_index_;
   Eigen::VectorXd cmd_q_, cmd_qd_, q_, qd_, state_q_, state_qd_;
@@ -250,6 +250,7 @@ bool BulletSimNode::readParameters(std::string* error) {
   lockstep_timeout_ = np.lockstep_timeout;
   lockstep_speed_ = np.lockstep_speed;
   display_clock_rate_ = np.display_clock_rate;
+  joint_state_rate_ = np.joint_state_rate;
   lockstep_startup_timeout_ = np.lockstep_startup_timeout;
   realtime_priority_ = np.realtime_priority;
   wait_for_start_ = np.wait_for_start;
@@ -354,7 +355,12 @@ void BulletSimNode::advertise() {
   tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
   static_tf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
   link_ = std::make_unique<RosControllerLink>(
-      &command_sub_, [this] { publishClock(); }, kClockOffset);
+      &command_sub_,
+      [this] {
+        publishMeasuredState();
+        publishClock();
+      },
+      kClockOffset);
   command_sub_ =
       nh_.subscribe("joint_command", 10, &BulletSimNode::onCommand, this, ros::TransportHints().tcpNoDelay());
   start_sub_ = nh_.subscribe("start", 10, &BulletSimNode::onStart, this);
@@ -819,7 +825,7 @@ void BulletSimNode::startRun() {
   }
   const double dt = world_.timeStep();
   control_steps_ = std::max(1, static_cast<int>(std::lround(0.005 / dt)));
-  publish_steps_ = std::max(1, static_cast<int>(std::lround(0.01 / dt)));
+  publish_steps_ = std::max(1, static_cast<int>(std::lround(1.0 / (joint_state_rate_ * dt))));
   contact_steps_ = std::max(1, static_cast<int>(std::lround(0.02 / dt)));
   marker_steps_ = std::max(1, static_cast<int>(std::lround(0.5 / dt)));
   // On the control boundaries too: the display clock never shows an instant /clock has not.
@@ -830,14 +836,16 @@ void BulletSimNode::startRun() {
     if (publish_goal_) publishGoal(scene_.goal);
   }
   publishMarkers();
-  if (lockstep_) publishClock();  // a controller following /clock takes its first deadline from it
+  // The first boundary: a lockstep controller takes its first deadline from this state.
+  publishMeasuredState();
+  if (lockstep_) publishClock();
   wall_start_ = ros::WallTime::now();
   pacer_->start();
 }
 
 void BulletSimNode::awaitCommand() {
   // Lockstep: once a controller is connected, do not advance past a 5 ms boundary before it has sent the command of
-  // that cycle (stamped at the boundary by a controller following /clock).
+  // that cycle (stamped with the boundary by a lockstep controller).
   const CommandWaitResult wait = pacer_->awaitCommand(world_.time(), link_.get());
   if (wait.outcome == CommandWait::kTimedOut) {
     ROS_WARN_THROTTLE(5.0, "bullet_sim: no controller command for t=%.3f s within %.1f s; advancing (%lu times)",
@@ -868,10 +876,13 @@ void BulletSimNode::applyGoalChanges(double run_time) {
 }
 
 void BulletSimNode::publishFlows(int64_t k) {
-  // The measured state before the tick, so that a controller woken by the tick finds the state of its boundary.
-  if (k % control_steps_ == 0) publishMeasuredState();
-  // /clock at the control boundaries only (200 Hz): every node of the stack receives it, rospy ones included.
-  if (lockstep_ && world_.steps() % control_steps_ == 0) publishClock(world_.steps() % display_clock_steps_ == 0);
+  // At each control boundary the state of that instant, then in lockstep its /clock (200 Hz: every node of the stack
+  // receives it, rospy ones included). The state is the lockstep controller's tick; it waits for the command of that
+  // boundary at the top of the next step.
+  if (world_.steps() % control_steps_ == 0) {
+    publishMeasuredState();
+    if (lockstep_) publishClock(world_.steps() % display_clock_steps_ == 0);
+  }
   if (k % publish_steps_ == 0) publishJointStatesAndTf();
   if (k % contact_steps_ == 0) publishContacts();
   if (k % marker_steps_ == 0) publishMarkers();

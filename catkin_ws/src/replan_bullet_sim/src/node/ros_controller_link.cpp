@@ -8,7 +8,7 @@ namespace sim {
 bool RosControllerLink::connected() { return commands_ > 0 || command_sub_->getNumPublishers() > 0; }
 
 bool RosControllerLink::hasCommandFor(double t) {
-  // Stamped at the boundary by a controller following /clock.
+  // Stamped with its boundary by a lockstep controller.
   return !(last_command_stamp_ < ros::Time(clock_offset_ + t));
 }
 

@@ -1,5 +1,6 @@
 // The controller over ROS, as the simulator's StepPacer waits on it: the joint_command subscription, the stamps of
-// the commands the node accepted, the global callback queue and /clock. Not real-time safe (roscpp): simulation only.
+// the commands the node accepted, the global callback queue and the boundary it resends (the measured state and
+// /clock). Not real-time safe (roscpp): simulation only.
 #pragma once
 
 #include <ros/ros.h>
@@ -13,10 +14,10 @@ namespace sim {
 
 class RosControllerLink : public ControllerLink {
  public:
-  /// `command_sub` outlives the link; `publish_clock` sends /clock; a command for simulated time t is stamped
-  /// `clock_offset` + t.
-  RosControllerLink(const ros::Subscriber* command_sub, std::function<void()> publish_clock, double clock_offset)
-      : command_sub_(command_sub), publish_clock_(std::move(publish_clock)), clock_offset_(clock_offset) {}
+  /// `command_sub` outlives the link; `publish_boundary` sends the current boundary (its measured state, /clock); a
+  /// command for simulated time t is stamped `clock_offset` + t.
+  RosControllerLink(const ros::Subscriber* command_sub, std::function<void()> publish_boundary, double clock_offset)
+      : command_sub_(command_sub), publish_boundary_(std::move(publish_boundary)), clock_offset_(clock_offset) {}
 
   /// The node accepted a command stamped `stamp`.
   void accepted(const ros::Time& stamp) {
@@ -28,12 +29,12 @@ class RosControllerLink : public ControllerLink {
   uint64_t commands() override { return commands_; }
   bool hasCommandFor(double t) override;
   void serve(int64_t max_wait_ns) override;
-  void resendClock() override { publish_clock_(); }
+  void resendBoundary() override { publish_boundary_(); }
   bool ok() override { return ros::ok(); }
 
  private:
   const ros::Subscriber* command_sub_;
-  std::function<void()> publish_clock_;
+  std::function<void()> publish_boundary_;
   double clock_offset_;
   ros::Time last_command_stamp_;
   uint64_t commands_ = 0;

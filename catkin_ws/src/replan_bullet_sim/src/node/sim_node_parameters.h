@@ -17,6 +17,9 @@ struct SimNodeParameters {
   /// Hz of /clock_display, the simulated clock for the nodes that only draw (lockstep): a rospy node following the
   /// 200 Hz /clock wakes two threads at every tick, which cost it several % of a core.
   double display_clock_rate = 20.0;
+  /// Hz of /joint_states and the base's /tf (robot_state_publisher follows): for rviz, the recorder and tf users,
+  /// not for control (the controller has measured_state at every boundary). Each /tf message costs every tf reader.
+  double joint_state_rate = 50.0;
   /// SCHED_FIFO priority of the physics thread on the wall clock; 0 = do not ask. Below the controller's (80): the
   /// world must keep real time like the robot it stands for, or the walk it plays lags the controller's clock.
   int realtime_priority = 70;
@@ -41,6 +44,8 @@ struct SimNodeParameters {
          "at most this times real time (0: as fast as the controller answers)"},
         {"display_clock_rate", &P::display_clock_rate, R::closed(1.0, 200.0), "Hz",
          "of /clock_display, the simulated clock at a rate for the nodes that only draw (lockstep)"},
+        {"joint_state_rate", &P::joint_state_rate, R::closed(1.0, 1000.0), "Hz",
+         "of /joint_states and the base's /tf (robot_state_publisher follows), at most the physics rate"},
         {"realtime_priority", &P::realtime_priority, R::closed(0, 99), "",
          "SCHED_FIFO priority of the physics thread on the wall clock, below the controller's (0: do not ask)"},
         {"wait_for_start", &P::wait_for_start, R(), "", "hold the robot until the start signal"},

@@ -68,8 +68,9 @@ const char* toString(SubmitStatus s);
 /// A consistent-enough view of the loop for the state topic (each field read atomically).
 struct ControlLoopStatus {
   ControlMode mode = ControlMode::kIdle;
-  int64_t cycle = 0;       ///< k of the last cycle run (0 before the start signal)
-  int64_t buffer_end = 0;  ///< first cycle without a sample to play
+  int64_t cycle = 0;              ///< k of the last cycle run (0 before the start signal)
+  int64_t cycle_deadline_ns = 0;  ///< that cycle's deadline on the loop's clock (CycleClock::nowNs()), ns
+  int64_t buffer_end = 0;         ///< first cycle without a sample to play
   uint32_t active_trajectory_id = 0;
   uint64_t trajectories_applied = 0;
   uint64_t trajectories_refused = 0;  ///< handed over too late, or while stopping
@@ -163,6 +164,7 @@ class ControlLoop {
   std::atomic<bool> stop_requested_{false};
   std::atomic<uint64_t> seq_{0};  ///< seqlock over the published_* fields below
   std::atomic<int64_t> published_cycle_{0};
+  std::atomic<int64_t> published_deadline_{0};
   std::atomic<int64_t> published_play_end_{0};
   std::atomic<uint8_t> published_mode_{0};
   std::atomic<bool> published_stopped_{false};

@@ -12,7 +12,7 @@
 #include "replan_control/control_loop.h"
 #include "replan_control/ros/controller_node_parameters.h"
 #include "replan_control/ros/conversions.h"
-#include "replan_control/ros/ros_cycle_clock.h"
+#include "replan_control/ros/lockstep_cycle_clock.h"
 #include "replan_control/ros/topic_robot_interface.h"
 #include "replan_control/standing_posture.h"
 #include "replan_ros/diagnostic_values.h"
@@ -65,11 +65,11 @@ class ControllerNode {
     robot_interface_ = std::make_unique<TopicRobotInterface>(nh_, "joint_command", "measured_state", names, frame_id_);
     loop_ = std::make_unique<ControlLoop>(*robot_, c, robot_interface_.get(), nullptr);
     loop_->setInitialPosture(initial);
-    // Under use_sim_time (a lockstep simulator) the loop follows /clock instead of CLOCK_MONOTONIC.
+    // Under use_sim_time (a lockstep simulator) the loop follows the measured states' boundaries instead of
+    // CLOCK_MONOTONIC.
     if (ros::Time::isSimTime()) {
-      ros_clock_.connect(nh_);
-      loop_->setClock(&ros_clock_);
-      robot_interface_->followRosClock(&ros_clock_);
+      loop_->setClock(&lockstep_clock_);
+      robot_interface_->followLockstep(&lockstep_clock_);
     }
     ROS_INFO("controller: cycle clock %s", loop_->clock().name());
     // A lockstep simulator holds its clock for the commands of a connected controller only: the loop starts once
@@ -143,7 +143,9 @@ class ControllerNode {
     const LatenessSnapshot t = loop_->statistics().snapshot();
     const RealtimeSetup& rt = loop_->realtimeSetup();
     replan_msgs::ControllerState msg;
-    msg.header.stamp = ros::Time::now();
+    // The time of the cycle it reports, so that the server extrapolates the cycle from an exact pair (in lockstep
+    // this node's ROS time follows /clock_display, at 20 Hz).
+    msg.header.stamp = robot_interface_->stampOf(s.cycle_deadline_ns);
     msg.header.frame_id = frame_id_;
     msg.mode = static_cast<uint8_t>(s.mode);
     msg.cycle = s.cycle;
@@ -210,7 +212,7 @@ class ControllerNode {
   ros::NodeHandle pnh_{"~"};
   std::shared_ptr<const Robot> robot_;
   std::vector<std::string> leg_names_;
-  RosCycleClock ros_clock_;  // before the interface, which it must outlive (its queue holds their subscriptions)
+  LockstepCycleClock lockstep_clock_;  // before the interface, which it must outlive (its queue holds a subscription)
   std::unique_ptr<TopicRobotInterface> robot_interface_;
   std::unique_ptr<ControlLoop> loop_;
   std::vector<ControlSample> samples_;

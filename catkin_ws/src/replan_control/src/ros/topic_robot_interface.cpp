@@ -32,9 +32,9 @@ void TopicRobotInterface::subscribeMeasured(ros::CallbackQueueInterface* queue) 
   subscriber_ = nh_.subscribe(ops);
 }
 
-void TopicRobotInterface::followRosClock(RosCycleClock* clock) {
+void TopicRobotInterface::followLockstep(LockstepCycleClock* clock) {
   prepare(&inline_msg_);
-  publish_inline_ = true;
+  lockstep_clock_ = clock;
   subscriber_.shutdown();
   subscribeMeasured(clock->queue());
 }
@@ -52,8 +52,8 @@ TopicRobotInterface::~TopicRobotInterface() {
 }
 
 void TopicRobotInterface::write(const JointCommandData& command) {
-  if (publish_inline_) {
-    publish(command, ros::Time().fromNSec(static_cast<uint64_t>(command.deadline_ns)), &inline_msg_);
+  if (lockstep_clock_) {
+    publish(command, stampOf(command.deadline_ns), &inline_msg_);
     return;
   }
   if (!commands_.push(command)) {
@@ -70,15 +70,27 @@ bool TopicRobotInterface::readMeasured(MeasuredStateData* measured) {
 }
 
 void TopicRobotInterface::onMeasured(const replan_msgs::MeasuredState::ConstPtr& msg) {
+  // In lockstep the stamp is the loop's tick: taken before the payload is checked, so that a bad state still lets
+  // the loop answer its boundary (with the last good state).
+  const bool tick_refused =
+      lockstep_clock_ && !lockstep_clock_->advance(static_cast<int64_t>(msg->header.stamp.toNSec()));
   MeasuredStateData m;
   fromMessage(*msg, &m);
   const double qn = m.base_orientation.norm();
-  if (!m.base_position.allFinite() || !m.zmp.allFinite() || !std::isfinite(qn) || std::abs(qn - 1.0) > 1e-3 ||
-      !std::isfinite(m.left_normal_force) || !std::isfinite(m.right_normal_force)) {
+  if (tick_refused || !m.base_position.allFinite() || !m.zmp.allFinite() || !std::isfinite(qn) ||
+      std::abs(qn - 1.0) > 1e-3 || !std::isfinite(m.left_normal_force) || !std::isfinite(m.right_normal_force)) {
     const uint64_t n = measured_rejected_.fetch_add(1, std::memory_order_relaxed) + 1;
-    ROS_WARN_THROTTLE(5.0,
-                      "controller: rejected a measured state (non-finite value or quaternion norm %.4f; %lu so far)",
-                      qn, static_cast<unsigned long>(n));
+    if (tick_refused) {
+      ROS_WARN_THROTTLE(5.0,
+                        "controller: rejected a measured state stamped %.3f s: not the next lockstep boundary after "
+                        "%.3f s (%lu rejected so far)",
+                        msg->header.stamp.toSec(), 1e-9 * static_cast<double>(lockstep_clock_->nowNs()),
+                        static_cast<unsigned long>(n));
+    } else {
+      ROS_WARN_THROTTLE(5.0,
+                        "controller: rejected a measured state (non-finite value or quaternion norm %.4f; %lu so far)",
+                        qn, static_cast<unsigned long>(n));
+    }
     return;
   }
   timespec t;
@@ -92,6 +104,14 @@ bool TopicRobotInterface::waitForSubscriber(double timeout_s) const {
   while (ros::ok() && publisher_.getNumSubscribers() == 0 && ros::WallTime::now() < give_up)
     ros::WallDuration(0.01).sleep();
   return publisher_.getNumSubscribers() > 0;
+}
+
+ros::Time TopicRobotInterface::stampOf(int64_t deadline_ns) {
+  if (deadline_ns <= 0) return ros::Time::now();  // no cycle has run
+  if (lockstep_clock_) return ros::Time().fromNSec(static_cast<uint64_t>(deadline_ns));
+  const uint64_t since_deadline = static_cast<uint64_t>(std::max<int64_t>(0, monotonic_clock_.nowNs() - deadline_ns));
+  const ros::Time now = ros::Time::now();
+  return since_deadline < now.toNSec() ? now - ros::Duration().fromNSec(static_cast<int64_t>(since_deadline)) : now;
 }
 
 void TopicRobotInterface::publish(const JointCommandData& command, const ros::Time& stamp,
@@ -115,11 +135,7 @@ void TopicRobotInterface::publisherMain() {
       ++deadline.tv_sec;
     }
     if (sem_timedwait(&available_, &deadline) != 0) continue;
-    while (commands_.pop(&command)) {
-      // The deadline as ROS time: now, less the time that has passed since it on the loop's clock.
-      const int64_t since_deadline = std::max<int64_t>(0, monotonic_clock_.nowNs() - command.deadline_ns);
-      publish(command, ros::Time::now() - ros::Duration().fromNSec(since_deadline), &msg);
-    }
+    while (commands_.pop(&command)) publish(command, stampOf(command.deadline_ns), &msg);
   }
 }
 

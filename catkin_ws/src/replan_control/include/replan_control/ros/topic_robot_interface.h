@@ -1,8 +1,8 @@
 /// @file
 /// The simulator's robot interface: the loop's commands go out on a JointCommand topic, the measured state
 /// comes in on a MeasuredState topic. The loop never touches ROS: it pushes into a lock-free ring and posts
-/// a semaphore (sem_post never blocks); a publisher thread drains the ring and publishes. Following a lockstep
-/// simulator's /clock (followRosClock()), the loop's thread does that ROS work itself.
+/// a semaphore (sem_post never blocks); a publisher thread drains the ring and publishes. In lockstep
+/// (followLockstep()), the loop's thread does that ROS work itself, and the measured states are its ticks.
 #pragma once
 
 #include <replan_msgs/MeasuredState.h>
@@ -16,7 +16,7 @@
 
 #include "replan_control/cycle_clock.h"
 #include "replan_control/robot_interface.h"
-#include "replan_control/ros/ros_cycle_clock.h"
+#include "replan_control/ros/lockstep_cycle_clock.h"
 #include "replan_control/spsc_ring.h"
 
 namespace replan {
@@ -31,7 +31,7 @@ class TopicRobotInterface : public RobotInterface {
   ~TopicRobotInterface() override;
 
   /// Real-time safe: copies into the ring and posts the semaphore. A full ring drops the command (counted).
-  /// Following /clock: publishes at once, on the caller's thread (not real-time safe).
+  /// In lockstep: publishes at once, on the caller's thread (not real-time safe).
   void write(const JointCommandData& command) override;
   /// Real-time safe: the newest measured state received since the last call.
   bool readMeasured(MeasuredStateData* measured) override;
@@ -42,10 +42,15 @@ class TopicRobotInterface : public RobotInterface {
   ///
   /// A lockstep simulation: the loop's clock is `clock`, ROS time itself (a deadline is its own stamp), and since
   /// nothing is real time there, the loop's thread does the ROS work itself: write() publishes at once, and the
-  /// measured state is received on the clock's queue, which the loop serves while it waits for a tick, so it has the
-  /// state of the boundary it wakes at. The two threads this leaves out each cost a wake-up per cycle. Call before
-  /// the loop starts; `clock` must outlive the interface.
-  void followRosClock(RosCycleClock* clock);
+  /// measured state is received on the clock's queue, which the loop serves while it waits. Each measured state's
+  /// stamp advances `clock` (LockstepCycleClock::advance), a state with a bad payload too, so that the simulator is
+  /// never left waiting for the command of a boundary; a state whose stamp is not a tick is rejected and counted
+  /// (measuredRejected()). Call before the loop starts; `clock` must outlive the interface.
+  void followLockstep(LockstepCycleClock* clock);
+
+  /// The ROS time of a cycle's deadline on the loop's clock (JointCommandData::deadline_ns): itself in lockstep,
+  /// else now less the time passed since it on CLOCK_MONOTONIC.
+  ros::Time stampOf(int64_t deadline_ns);
 
   /// Waits (wall time, not real-time safe) until a subscriber is connected to the command topic or `timeout_s`
   /// passes, or ROS shuts down. True when connected.
@@ -66,12 +71,12 @@ class TopicRobotInterface : public RobotInterface {
   ros::NodeHandle nh_;
   std::string measured_topic_;
   ros::Publisher publisher_;
-  bool publish_inline_ = false;           ///< followRosClock(): write() publishes
-  replan_msgs::JointCommand inline_msg_;  ///< the message write() fills, with the names allocated once
+  LockstepCycleClock* lockstep_clock_ = nullptr;  ///< followLockstep(): write() publishes, the states tick
+  replan_msgs::JointCommand inline_msg_;          ///< the message write() fills, with the names allocated once
   ros::Subscriber subscriber_;
   std::vector<std::string> joint_names_;
   std::string frame_id_;
-  MonotonicCycleClock monotonic_clock_;  ///< the loop's clock unless it follows /clock
+  MonotonicCycleClock monotonic_clock_;  ///< the loop's clock unless in lockstep
   SpscRing<JointCommandData, 128> commands_;
   SpscRing<MeasuredStateData, 8> measured_;
   sem_t available_;
