@@ -17,6 +17,7 @@ servo:
 lockstep: false               # true: publish /clock, run as fast as the controller's commands allow
 lockstep_timeout: 1.0         # s of wall time to wait for a command before advancing anyway
 lockstep_startup_timeout: 30.0 # s of wall time a connected controller has for its first command, (0, 600]
+clock_rate: 100.0             # Hz of /clock (lockstep), the time base of every node but the controller, [1, 200]
 display_clock_rate: 20.0      # Hz of /clock_display (lockstep), the clock the drawing nodes follow, [1, 200]
 joint_state_rate: 50.0        # Hz of /joint_states and the base's /tf (rviz, the recorder), [1, 1000]
 wait_for_start: true          # scenario time starts at the start signal (false: at node start)

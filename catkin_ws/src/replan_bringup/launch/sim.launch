@@ -7,8 +7,8 @@
             soles), measured_state (replan_msgs/MeasuredState, 200 Hz: each 5 ms boundary), mocap/obstacles_3d (replan_msgs/Obstacles3D,
             100 Hz), sim/contacts (replan_msgs/Contacts, 50 Hz), goal (replan_msgs/Goal), floor_zones
             (replan_msgs/FloorZones), sim/markers (visualization_msgs/MarkerArray), points
-            (sensor_msgs/PointCloud2, when the camera is on), /clock and /clock_display (the same clock at
-            display_clock_rate, for the nodes that only draw; lockstep only) -->
+            (sensor_msgs/PointCloud2, when the camera is on), /clock (clock_rate, 100 Hz) and /clock_display
+            (the same clock at display_clock_rate, for the nodes that only draw; lockstep only) -->
 <launch>
   <arg name="ns" default="replan"/>
   <arg name="scenario" default="$(find replan_bringup)/scenarios/demo.yaml"/>
@@ -16,7 +16,7 @@
   <arg name="robot_override" default=""/>     <!-- non-empty: simulate this robot instead of the scenario's -->
   <arg name="config" default="$(find replan_bringup)/config/sim.yaml"/>
   <arg name="camera" default=""/>              <!-- "", "true" or "false": override the scenario's depth camera -->
-  <arg name="lockstep" default="false"/>         <!-- true: /clock and use_sim_time; the controller follows it -->
+  <arg name="lockstep" default="false"/>         <!-- true: /clock and use_sim_time; waits for each boundary command -->
   <arg name="lockstep_speed" default="1.0"/>     <!-- lockstep at most this times real time (0 = unpaced) -->
   <arg name="shutdown_on_end" default="true"/>   <!-- exit 1 s after the run ends (false: keep simulating) -->
   <arg name="wait_for_start" default="true"/>  <!-- false: scenario time starts with the node, not the start signal -->

@@ -167,8 +167,9 @@ class BulletSimNode {
   std::unique_ptr<StepPacer> pacer_;
   std::unique_ptr<RosControllerLink> link_;
   // Physics steps per control boundary (5 ms), joint state (~joint_state_rate), contacts (20 ms) and markers (0.5 s).
-  int control_steps_ = 1, publish_steps_ = 1, contact_steps_ = 1, marker_steps_ = 1, display_clock_steps_ = 1;
-  double display_clock_rate_ = 20.0, joint_state_rate_ = 50.0;
+  int control_steps_ = 1, publish_steps_ = 1, contact_steps_ = 1, marker_steps_ = 1, clock_steps_ = 1,
+      display_clock_steps_ = 1;
+  double clock_rate_ = 200.0, display_clock_rate_ = 20.0, joint_state_rate_ = 50.0;
 
   std::unordered_map<std::string, int> joint_index_;
   Eigen::VectorXd cmd_q_, cmd_qd_, q_, qd_, state_q_, state_qd_;
@@ -249,6 +250,7 @@ bool BulletSimNode::readParameters(std::string* error) {
   lockstep_ = np.lockstep;
   lockstep_timeout_ = np.lockstep_timeout;
   lockstep_speed_ = np.lockstep_speed;
+  clock_rate_ = np.clock_rate;
   display_clock_rate_ = np.display_clock_rate;
   joint_state_rate_ = np.joint_state_rate;
   lockstep_startup_timeout_ = np.lockstep_startup_timeout;
@@ -829,8 +831,9 @@ void BulletSimNode::startRun() {
   contact_steps_ = std::max(1, static_cast<int>(std::lround(0.02 / dt)));
   marker_steps_ = std::max(1, static_cast<int>(std::lround(0.5 / dt)));
   // On the control boundaries too: the display clock never shows an instant /clock has not.
+  clock_steps_ = control_steps_ * std::max(1, static_cast<int>(std::lround(1.0 / (clock_rate_ * dt * control_steps_))));
   display_clock_steps_ =
-      control_steps_ * std::max(1, static_cast<int>(std::lround(1.0 / (display_clock_rate_ * dt * control_steps_))));
+      clock_steps_ * std::max(1, static_cast<int>(std::lround(1.0 / (display_clock_rate_ * dt * clock_steps_))));
   if (!wait_for_start_) {
     start_time_ = 0.0;
     if (publish_goal_) publishGoal(scene_.goal);
@@ -876,12 +879,12 @@ void BulletSimNode::applyGoalChanges(double run_time) {
 }
 
 void BulletSimNode::publishFlows(int64_t k) {
-  // At each control boundary the state of that instant, then in lockstep its /clock (200 Hz: every node of the stack
-  // receives it, rospy ones included). The state is the lockstep controller's tick; it waits for the command of that
-  // boundary at the top of the next step.
+  // At each control boundary the state of that instant, then in lockstep /clock (at ~clock_rate: every node of the
+  // stack receives it, rospy ones included). The state is the lockstep controller's tick; the simulator waits for the
+  // command of that boundary at the top of the next step.
   if (world_.steps() % control_steps_ == 0) {
     publishMeasuredState();
-    if (lockstep_) publishClock(world_.steps() % display_clock_steps_ == 0);
+    if (lockstep_ && world_.steps() % clock_steps_ == 0) publishClock(world_.steps() % display_clock_steps_ == 0);
   }
   if (k % publish_steps_ == 0) publishJointStatesAndTf();
   if (k % contact_steps_ == 0) publishContacts();

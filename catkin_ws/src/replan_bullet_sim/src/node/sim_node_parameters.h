@@ -14,6 +14,10 @@ struct SimNodeParameters {
   double lockstep_timeout = 1.0;           ///< wall s to wait for a command before advancing anyway
   double lockstep_startup_timeout = 30.0;  ///< wall s a connected controller has for its first command
   double lockstep_speed = 1.0;             ///< at most this times real time; 0 = as fast as the controller answers
+  /// Hz of /clock in lockstep, at control boundaries: the time base of every node but the controller, whose loop
+  /// ticks on the measured state of each boundary. Each tick costs every node two wake-ups (roscpp's poll thread and
+  /// its clock thread); 10 ms of resolution is finer than any timing a node other than the controller keeps.
+  double clock_rate = 100.0;
   /// Hz of /clock_display, the simulated clock for the nodes that only draw (lockstep): a rospy node following the
   /// 200 Hz /clock wakes two threads at every tick, which cost it several % of a core.
   double display_clock_rate = 20.0;
@@ -42,6 +46,8 @@ struct SimNodeParameters {
          "of wall time a connected controller has for its first command"},
         {"lockstep_speed", &P::lockstep_speed, R::closed(0.0, 100.0), "",
          "at most this times real time (0: as fast as the controller answers)"},
+        {"clock_rate", &P::clock_rate, R::closed(1.0, 200.0), "Hz",
+         "of /clock in lockstep, at control boundaries (the controller ticks on the measured state of each one)"},
         {"display_clock_rate", &P::display_clock_rate, R::closed(1.0, 200.0), "Hz",
          "of /clock_display, the simulated clock at a rate for the nodes that only draw (lockstep)"},
         {"joint_state_rate", &P::joint_state_rate, R::closed(1.0, 1000.0), "Hz",
