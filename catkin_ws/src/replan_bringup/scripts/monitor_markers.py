@@ -99,18 +99,24 @@ class LatestTransforms:
         for t in msg.transforms:
             self.static[t.child_frame_id] = (t.header.frame_id, t.transform)
 
-    def tree(self):
+    def tree(self, kept_messages):
+        """The latest transform of every frame in the static ones and the newest `kept_messages` of each publisher."""
         tree = dict(self.static)
         for kept in list(self.raw.values()):
-            for buff in list(kept):
+            for buff in list(kept)[-kept_messages:]:
                 for t in TFMessage().deserialize(buff).transforms:
                     tree[t.child_frame_id] = (t.header.frame_id, t.transform)
         return tree
 
     def lookup(self, target, frames):
         """The transforms from `target` to each of `frames` (latest of each link of the chain), or None when a chain
-        does not reach `target` or a transform is not finite."""
-        tree = self.tree()
+        does not reach `target` or a transform is not finite. The newest message of each publisher usually holds all
+        its frames (deserializing a message costs this node most of its CPU); the older kept ones are read only when
+        a chain does not close without them."""
+        return self.chains(self.tree(1), target, frames) or self.chains(self.tree(self.KEPT), target, frames)
+
+    @staticmethod
+    def chains(tree, target, frames):
         out = []
         for frame in frames:
             pose, seen = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)), set()
