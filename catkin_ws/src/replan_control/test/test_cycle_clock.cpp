@@ -1,4 +1,4 @@
-// The loop thread on an injected clock (what a lockstep simulator's /clock is to the node): one cycle per period
+// The loop thread on an injected clock (what a lockstep simulator's boundaries are to the node): one cycle per period
 // of that clock, on its grid, none while it stands still, lateness measured on it.
 #include <gtest/gtest.h>
 
