@@ -27,7 +27,7 @@ target_link_libraries(replan_control PUBLIC ${catkin_LIBRARIES} Threads::Threads
 target_compile_options(replan_control PRIVATE ${REPLAN_WARNINGS})
 add_dependencies(replan_control ${catkin_EXPORTED_TARGETS})
 
-# ---- ROS glue of the controller: its message conversions, the topic robot interface, the ROS cycle clock (the
+# ---- ROS glue of the controller: its message conversions, the topic robot interface, the lockstep clock (the
 # shared ROS seam, replan_ros, comes through catkin). ----
 file(GLOB CONTROL_ROS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/*.cpp)
 add_library(replan_control_ros SHARED ${CONTROL_ROS_SOURCES})
