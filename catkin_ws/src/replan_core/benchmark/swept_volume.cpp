@@ -107,6 +107,47 @@ struct StepStats {
   int false_collision_up = 0, false_collision_down = 0;
   /// Those steps by the half and link of their earliest colliding piece ("up r_hand_link")
   std::map<std::string, int> false_collision_pieces;
+  /// The exactly free steps by their clearance (Clearance): those the swept volumes refuse, and those they accept
+  std::map<std::string, int> clearance_refused, clearance_accepted;
+  /// The refused ones that clear the map by the ladder's largest margin, by their earliest colliding piece
+  std::map<std::string, int> clear_refused_pieces;
+};
+
+/// How close the real motion of a free step comes to the map: the exact 1 ms check with the robot's shapes grown by
+/// each margin of a ladder (RobotBodies::inflated); the first that collides bounds the clearance from above.
+class Clearance {
+ public:
+  /// Empty (clearances not measured, `why` says why) for a robot whose shapes cannot be grown (meshes).
+  Clearance(const RobotBodies& bodies, std::string* why) {
+    for (double m : {0.005, 0.01, 0.015, 0.02, 0.03, 0.04, 0.06, 0.08, 0.12, 0.16}) {
+      auto grown = std::make_shared<RobotBodies>();
+      if (!bodies.inflated(m, grown.get(), why)) {
+        ladder_.clear();
+        return;
+      }
+      ladder_.emplace_back(m, std::move(grown));
+    }
+  }
+  bool measured() const { return !ladder_.empty(); }
+  /// The class of a span that clears the map by the ladder's largest margin.
+  std::string clearBucket() const { return ">= " + centimetres(ladder_.back().first); }
+  /// The clearance class of the span t0..t1 of `traj` against `tree` ("< 1.5 cm", ..., ">= 8 cm").
+  std::string bucket(const LowerBodyTrajectory& traj, double t0, double t1,
+                     const std::shared_ptr<const fcl::OcTree<double>>& tree) const {
+    for (const auto& [margin, grown] : ladder_) {
+      const SampledMotionChecker checker(grown, tree);
+      if (checker.collides(traj, t0, t1, 0.001, true)) return "< " + centimetres(margin);
+    }
+    return clearBucket();
+  }
+
+ private:
+  static std::string centimetres(double m) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%g cm", 100.0 * m);
+    return buf;
+  }
+  std::vector<std::pair<double, std::shared_ptr<const RobotBodies>>> ladder_;
 };
 
 /// One random walk's steps: the support soles, their sides, the actions, and the gait's trajectory of them.
@@ -197,7 +238,8 @@ bool halfCollides(const SweptVolumeChecker& checker, const VolumeRange& coarse, 
 /// Checks step `i` of `w` with the swept volumes (timed over `repeats`; `coarse` is a checker without the second
 /// level), the 15 ms baseline and the exact check.
 void measureStep(const SweptVolumeChecker& checker, const SweptVolumeChecker& coarse,
-                 const SampledMotionChecker& sampled, const RobotBodies& bodies, double double_support, int stand,
+                 const SampledMotionChecker& sampled, const RobotBodies& bodies, const Clearance& clearance,
+                 const std::shared_ptr<const fcl::OcTree<double>>& tree, double double_support, int stand,
                  const Walk& w, size_t i, int repeats, StepStats* st) {
   const SweptVolumeSet& set = checker.set();
   const ActionSet& actions = set.actions();
@@ -251,13 +293,20 @@ void measureStep(const SweptVolumeChecker& checker, const SweptVolumeChecker& co
   st->sv_false_collision += sv && !exact;
   st->false_collision_up += up && !exact;
   st->false_collision_down += down && !exact;
+  std::string piece;
   if (sv && !exact) {
     PieceHit hit;
     checker.check(w.supports[i], w.sides[i], prev, a, &hit);
-    ++st->false_collision_pieces[std::string(toString(hit.phase)) + " " + hit.link];
+    piece = std::string(toString(hit.phase)) + " " + hit.link;
+    ++st->false_collision_pieces[piece];
   }
   st->base_false_free += exact && !base;
   st->base_false_collision += base && !exact;
+  if (!exact && clearance.measured()) {
+    const std::string bucket = clearance.bucket(w.traj, t0, t1, tree);
+    ++(sv ? st->clearance_refused : st->clearance_accepted)[bucket];
+    if (sv && bucket == clearance.clearBucket()) ++st->clear_refused_pieces[piece];
+  }
 }
 
 /// Free steps (under the exact check) that the swept volumes refuse, as a fraction.
@@ -295,6 +344,9 @@ void printCheck(const char* name, const StepStats& st, const char* tail) {
       refusedRate(st.coarse_false_collision, st.steps, st.exact_hits));
   std::printf("    \"second_level\": {\"steps\": %zu, \"median_us\": %.2f, \"p95_us\": %.2f},\n", st.refine_us.size(),
               percentile(st.refine_us, 0.5), percentile(st.refine_us, 0.95));
+  std::printf("    \"free_step_clearance\": {\"refused\": %s, \"accepted\": %s, \"refused_clear_first_piece\": %s},\n",
+              topCounts(st.clearance_refused, 20).c_str(), topCounts(st.clearance_accepted, 20).c_str(),
+              topCounts(st.clear_refused_pieces, 8).c_str());
   std::printf(
       "    \"margin_used_m\": {\"steps\": %d, \"lower_body\": %.4f, \"lower_body_link\": \"%s\", \"upper_body\": %.4f,"
       " \"upper_body_link\": \"%s\", \"unstretched_steps\": %d, \"unstretched_lower_body\": %.4f,"
@@ -361,8 +413,9 @@ NearObstacle nearObstacle(int kind, std::mt19937* rng) {
 /// Steps from stances whose feet centre lies 0.2 to 0.6 m from one obstacle: walks of two random actions from a
 /// stance drawn at that distance with a random heading; each step whose stance centre lies in the band is counted.
 void measureNearObstacles(const WalkingPatternGenerator& generator, const std::shared_ptr<const SweptVolumeSet>& set,
-                          const std::shared_ptr<const RobotBodies>& bodies, double double_support, int stand,
-                          int target_steps, int repeats, std::mt19937* rng, StepStats* st, int* walks_refused) {
+                          const std::shared_ptr<const RobotBodies>& bodies, const Clearance& clearance,
+                          double double_support, int stand, int target_steps, int repeats, std::mt19937* rng,
+                          StepStats* st, int* walks_refused) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const ActionSet& actions = set->actions();
   for (int trial = 0; st->steps < target_steps; ++trial) {
@@ -389,7 +442,8 @@ void measureNearObstacles(const WalkingPatternGenerator& generator, const std::s
           i == 0 ? generator.standingState(centre).feet[static_cast<int>(otherSide(w.sides[i]))] : w.supports[i - 1];
       const double d = o.distance(0.5 * (s.x + other.x), 0.5 * (s.y + other.y));
       if (d < 0.2 || d > 0.6) continue;
-      measureStep(checker, coarse, sampled, *bodies, double_support, stand, w, i, repeats, st);
+      measureStep(checker, coarse, sampled, *bodies, clearance, map.fclTree(), double_support, stand, w, i, repeats,
+                  st);
     }
   }
 }
@@ -496,6 +550,8 @@ int main(int argc, char** argv) {
   }
   const double load_or_build_s = micros(tb, Clock::now()) * 1e-6;
 
+  std::string clearance_why;
+  const Clearance clearance(*bodies, &clearance_why);
   std::mt19937 rng(seed);
   OccupancyMap map;
   buildRoom(&map, &rng);
@@ -518,13 +574,14 @@ int main(int argc, char** argv) {
       continue;
     }
     for (size_t i = 0; i < w.ids.size() && room.steps < target_steps; ++i)
-      measureStep(checker, coarse, sampled, *bodies, gait.double_support, stand, w, i, repeats, &room);
+      measureStep(checker, coarse, sampled, *bodies, clearance, map.fclTree(), gait.double_support, stand, w, i,
+                  repeats, &room);
   }
   std::mt19937 near_rng(seed + 1000);
   StepStats near;
   int near_refused = 0;
-  measureNearObstacles(*generator, set, bodies, gait.double_support, stand, std::max(1, target_steps / 2), repeats,
-                       &near_rng, &near, &near_refused);
+  measureNearObstacles(*generator, set, bodies, clearance, gait.double_support, stand, std::max(1, target_steps / 2),
+                       repeats, &near_rng, &near, &near_refused);
 
   std::mt19937 moving_rng(seed + 2000);
   const MovingCheckStats moving =
@@ -552,6 +609,10 @@ int main(int argc, char** argv) {
   const double sv_median = percentile(room.sv_us, 0.5), base_median = percentile(room.base_us, 0.5);
   std::printf("{\n  \"benchmark\": \"swept_volume\", \"robot\": \"%s\", \"seed\": %u,\n", robot->config.name.c_str(),
               seed);
+  std::printf("  \"free_step_clearance\": \"%s\",\n",
+              clearance.measured() ? "the exact 1 ms check with the shapes grown by 0.5 to 16 cm; '< m': free, and hit "
+                                     "grown by m"
+                                   : ("not measured: " + clearance_why).c_str());
   std::printf(
       "  \"room\": {\"size_m\": [10, 10], \"resolution_m\": %.3f, \"obstacles\": %zu, \"occupied_cells\": %zu,"
       " \"map_memory_mb\": %.2f},\n",

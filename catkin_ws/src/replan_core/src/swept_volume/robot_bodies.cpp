@@ -172,6 +172,25 @@ RobotBodies RobotBodies::segmented(double max_length) const {
   return out;
 }
 
+bool RobotBodies::inflated(double margin, RobotBodies* out, std::string* error) const {
+  *out = *this;
+  for (RobotBody& body : out->bodies_) {
+    for (auto& shape : body.shapes) {
+      if (const auto* b = dynamic_cast<const fcl::Box<double>*>(shape.get())) {
+        shape = std::make_shared<fcl::Box<double>>(b->side + Eigen::Vector3d::Constant(2.0 * margin));
+      } else if (const auto* c = dynamic_cast<const fcl::Cylinder<double>*>(shape.get())) {
+        shape = std::make_shared<fcl::Cylinder<double>>(c->radius + margin, c->lz + 2.0 * margin);
+      } else if (const auto* sp = dynamic_cast<const fcl::Sphere<double>*>(shape.get())) {
+        shape = std::make_shared<fcl::Sphere<double>>(sp->radius + margin);
+      } else {
+        *error = "body '" + body.name + "': only boxes, cylinders and spheres can be inflated";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 void RobotBodies::linkPosesAt(const LowerBodyTrajectory& traj, double t, std::vector<Eigen::Isometry3d>* link_poses,
                               Eigen::VectorXd* q) const {
   const double f = std::clamp(t / traj.dt, 0.0, static_cast<double>(traj.samples.size() - 1));

@@ -44,6 +44,11 @@ class RobotBodies {
   /// bodies are kept whole. `max_length` <= 0 keeps every body.
   RobotBodies segmented(double max_length) const;
 
+  /// Every exact shape grown by `margin` (m) on all sides: a box's extents by 2 margin, a cylinder's radius by margin
+  /// and its height by 2 margin, a sphere's radius by margin; the real geometry within `margin` of an obstacle then
+  /// collides (for measuring clearances with the exact check). False, `error` saying which, for a mesh's convex hull.
+  bool inflated(double margin, RobotBodies* out, std::string* error) const;
+
   const Robot& robot() const { return *robot_; }
   const std::vector<RobotBody>& bodies() const { return bodies_; }
   /// The body that is this one's mirror image in the sagittal plane (itself for a centre link), found from
