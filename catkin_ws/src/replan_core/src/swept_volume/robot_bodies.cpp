@@ -36,6 +36,28 @@ bool meshShape(const CollisionGeometry& g, std::shared_ptr<fcl::CollisionGeometr
   return false;
 }
 
+/// The bounds, in a box's frame, of the part of a convex hull (vertices and faces in that frame) between two planes
+/// across `axis` (lo <= x[axis] <= hi): that part is a convex polytope whose vertices are hull vertices inside the slab
+/// and the crossings of hull edges with its two planes. False when the hull does not reach into the slab.
+bool sliceBounds(const std::vector<Eigen::Vector3d>& v, const std::vector<int>& faces, int axis, double lo, double hi,
+                 Eigen::AlignedBox3d* bounds) {
+  bounds->setEmpty();
+  for (const auto& p : v)
+    if (p[axis] >= lo && p[axis] <= hi) bounds->extend(p);
+  for (size_t f = 0; f < faces.size(); f += static_cast<size_t>(faces[f]) + 1) {
+    const int n = faces[f];
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d& a = v[static_cast<size_t>(faces[f + 1 + static_cast<size_t>(k)])];
+      const Eigen::Vector3d& b = v[static_cast<size_t>(faces[f + 1 + static_cast<size_t>((k + 1) % n)])];
+      for (double plane : {lo, hi}) {
+        if ((a[axis] - plane) * (b[axis] - plane) > 0.0 || a[axis] == b[axis]) continue;
+        bounds->extend(a + (plane - a[axis]) / (b[axis] - a[axis]) * (b - a));
+      }
+    }
+  }
+  return !bounds->isEmpty();
+}
+
 }  // namespace
 
 bool RobotBodies::fromRobot(std::shared_ptr<const Robot> robot, RobotBodies* out, std::string* error) {
@@ -146,6 +168,16 @@ RobotBodies RobotBodies::segmented(double max_length) const {
                         ? std::max(1, static_cast<int>(std::ceil(2.0 * half[axis] / max_length - 1e-9)))
                         : 1;
       cut = cut || n > 1;
+      // A mesh's hull (in the box's frame): each segment bounds only the part of the hull it cuts out, not a slice of
+      // the hull's box (a foot's toe is lower than its ankle).
+      std::vector<Eigen::Vector3d> hull;
+      const auto* convex = first / 8 < body.shapes.size()
+                               ? dynamic_cast<const fcl::Convex<double>*>(body.shapes[first / 8].get())
+                               : nullptr;
+      if (convex && n > 1) {
+        const Eigen::Isometry3d to_box = origin.inverse() * body.shape_origins[first / 8];
+        for (const auto& p : convex->getVertices()) hull.push_back(to_box * p);
+      }
       for (int k = 0; k < n; ++k) {
         RobotBody seg;
         seg.link = body.link;
@@ -155,6 +187,11 @@ RobotBodies RobotBodies::segmented(double max_length) const {
         Eigen::Vector3d lo = -half, hi = half;
         lo[axis] = -half[axis] + 2.0 * half[axis] * k / n;
         hi[axis] = -half[axis] + 2.0 * half[axis] * (k + 1) / n;
+        Eigen::AlignedBox3d part;
+        if (!hull.empty() && sliceBounds(hull, convex->getFaces(), axis, lo[axis], hi[axis], &part)) {
+          lo = part.min();
+          hi = part.max();
+        }
         seg.box_frames.push_back(origin * Eigen::Translation3d(0.5 * (lo + hi)));
         for (int i = 0; i < 8; ++i)
           seg.corners.push_back(

@@ -117,6 +117,37 @@ TEST(MeshBodies, EveryMeshVertexLiesInItsBodysBoxWholeAndSegmented) {
   EXPECT_GT(checked, 10000);
 }
 
+// A mesh link cut into segments (the crossing family's volumes): each segment bounds the part of the hull between its
+// cuts, so a foot's toe segment is lower than its ankle one, and the segments together are smaller than the box.
+TEST(MeshBodies, SegmentsBoundTheirPartOfTheHullNotASliceOfItsBox) {
+  const Standing s = standing();
+  ASSERT_TRUE(s.bodies);
+  const RobotBodies segmented = s.bodies->segmented(0.09);
+  const auto boxVolume = [](const RobotBody& body, size_t k) {
+    const Eigen::Vector3d half = (body.box_frames[k].inverse() * body.corners[8 * k + 7]).cwiseAbs();
+    return 8.0 * half.prod();
+  };
+  int feet = 0;
+  for (size_t b = 0; b < s.bodies->bodies().size(); ++b) {
+    const RobotBody& body = s.bodies->bodies()[b];
+    double parts = 0.0;
+    int n = 0;
+    for (const RobotBody& seg : segmented.bodies())
+      if (seg.source == static_cast<int>(b))
+        for (size_t k = 0; k < seg.box_frames.size(); ++k, ++n) parts += boxVolume(seg, k);
+    if (n < 2 || body.box_frames.size() != 1) continue;
+    const double whole = boxVolume(body, 0);
+    EXPECT_LE(parts, whole * (1.0 + 1e-9)) << body.name;
+    if (body.link == s.robot->legs[0].soleLink() || body.name == "L_ANKLE_P_S" || body.name == "R_ANKLE_P_S") {
+      // JVRC-1's foot (0.25 x 0.10 x 0.114 m box): its hull is 4 cm lower at the toe than at the ankle (0.87 of the
+      // box in three 8.4 cm segments).
+      EXPECT_LT(parts, 0.95 * whole) << body.name;
+      ++feet;
+    }
+  }
+  EXPECT_EQ(feet, 2);
+}
+
 // One occupied cell inside a body's tight box but clear of its hull: the sampled check says free where the box says
 // hit. One cell on a hull vertex: the sampled check says hit.
 TEST(MeshBodies, SampledCheckSeesTheHullNotItsBox) {

@@ -39,9 +39,10 @@ class RobotBodies {
 
   /// The bodies the swept volumes bound: every lower-body primitive longer than `max_length` along an axis of its
   /// box is cut across that axis into equal segments of at most `max_length`, each a body of its own (same link and
-  /// name, corners only: no exact shapes). A long link that turns about one end (the shank about the ankle) sweeps a
-  /// fan, and one box per instant window bounds the whole fan: near the turning end the segments stay tight. Other
-  /// bodies are kept whole. `max_length` <= 0 keeps every body.
+  /// name, corners only: no exact shapes; a mesh's segment is the box of the part of its convex hull between the
+  /// cuts). A long link that turns about one end (the shank about the ankle) sweeps a fan, and one box per instant
+  /// window bounds the whole fan: near the turning end the segments stay tight. Other bodies are kept whole.
+  /// `max_length` <= 0 keeps every body.
   RobotBodies segmented(double max_length) const;
 
   /// Every exact shape grown by `margin` (m) on all sides: a box's extents by 2 margin, a cylinder's radius by margin

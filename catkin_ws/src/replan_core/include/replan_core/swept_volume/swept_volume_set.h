@@ -77,7 +77,8 @@ class SweptVolumeSet {
   /// 6: the crossing family (pose kinds and the lead's rule stored; a lead action's down volume is its whole swing).
   /// 7: the crossing volumes bound segmented leg links (crossing_segment_length).
   /// 8: the fine volumes of every regular half (second level), and their parameters.
-  static constexpr uint32_t kFormatVersion = 8;
+  /// 9: a mesh link's segments bound the part of its convex hull they cut out, not a slice of the hull's box.
+  static constexpr uint32_t kFormatVersion = 9;
   /// Deepest leaf of a volume's tree (the root at depth 0). addVolume() builds balanced trees, far shallower;
   /// load() rejects deeper ones, so that the checker's fixed-size search stack always suffices.
   static constexpr int kMaxTreeDepth = 40;
