@@ -4,12 +4,16 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <memory>
 
 #include "replan_bullet_sim/ankle_stabilizer.h"
 #include "replan_bullet_sim/contact_monitor.h"
 #include "replan_bullet_sim/fall_detector.h"
 #include "replan_bullet_sim/run_monitor.h"
 #include "replan_bullet_sim/simulated_world.h"
+#include "replan_core/action_set/action_set.h"
+#include "replan_core/gait/multibody_zmp.h"
 #include "replan_core/gait/walking_pattern_generator.h"
 
 using namespace replan;
@@ -55,6 +59,9 @@ struct Tracking {
   uint64_t obstacle_contacts = 0;
   int steps = 0;
   double seconds = 0.0;
+  /// Physics steps × joints at the effort limit, from the first lift-off on (placing the robot at the start, its
+  /// soles a hair above the floor, saturates the legs for a few milliseconds).
+  uint64_t walking_saturations = 0;
 };
 
 void print(const char* name, const Tracking& t) {
@@ -62,23 +69,30 @@ void print(const char* name, const Tracking& t) {
       "{\"case\": \"%s\", \"fell\": %s, \"free_flyer_error_m\": {\"max\": %.4f, \"rms\": %.4f, \"max_horizontal\": "
       "%.4f}, \"orientation_error_rad_max\": %.4f, \"tilt_error_rad_max\": %.4f, \"yaw_error_rad_max\": %.4f, "
       "\"final_feet_error_m\": %.4f, \"obstacle_contacts\": %lu, "
-      "\"steps_measured\": %d, \"simulated_s\": %.1f}\n",
+      "\"steps_measured\": %d, \"simulated_s\": %.1f, \"walking_saturations\": %lu}\n",
       name, t.fell ? "true" : "false", t.max_position_error, t.rms_position_error, t.max_horizontal_error,
       t.max_orientation_error, t.max_tilt_error, t.max_yaw_error, t.final_feet_error,
-      static_cast<unsigned long>(t.obstacle_contacts), t.steps, t.seconds);
+      static_cast<unsigned long>(t.obstacle_contacts), t.steps, t.seconds,
+      static_cast<unsigned long>(t.walking_saturations));
   std::fflush(stdout);
 }
 
 class WalkingInPhysics : public ::testing::Test {
  protected:
-  void SetUp() override {
+  void SetUp() override { load("hrp2c"); }
+
+  // `robot` with its gait from GaitParameters::forRobot, `adjust` applied to those parameters before the generator
+  // is made.
+  void load(const std::string& robot, const std::function<void(GaitParameters*)>& adjust = nullptr) {
     std::string error;
-    robot_ = loadRobotShared("hrp2c", &error);
+    robot_ = loadRobotShared(robot, &error);
     ASSERT_TRUE(robot_) << error;
     GaitParameters params;
     ASSERT_TRUE(GaitParameters::forRobot(*robot_, &params, &error)) << error;
+    if (adjust) adjust(&params);
     gait_ = std::make_unique<WalkingPatternGenerator>(robot_, params);
-    ASSERT_EQ(world_.init(robot_, WorldOptions(), &error), WorldStatus::kOk) << error;
+    world_ = std::make_unique<SimulatedWorld>();
+    ASSERT_EQ(world_->init(robot_, WorldOptions(), &error), WorldStatus::kOk) << error;
   }
 
   int addBar(double x, double height) {
@@ -88,7 +102,7 @@ class WalkingInPhysics : public ::testing::Test {
     bar.pose = Eigen::Isometry3d::Identity();
     bar.pose.translation() = Eigen::Vector3d(x, 0.0, 0.5 * height);
     std::string error;
-    const int i = world_.addObstacle(bar, &error);
+    const int i = world_->addObstacle(bar, &error);
     EXPECT_GE(i, 0) << error;
     return i;
   }
@@ -113,32 +127,35 @@ class WalkingInPhysics : public ::testing::Test {
       return robot_->composeConfiguration(l, r);
     };
     const LowerBodySample& s0 = sampleAt(first.start_index);
-    EXPECT_TRUE(world_.humanoid().setState(s0.base, legs(s0)));
+    EXPECT_TRUE(world_->humanoid().setState(s0.base, legs(s0)));
     FallDetector fall(FallOptions{0.6 * robot_->config.standing_waist_height, 0.6});
-    ContactMonitor contacts(static_cast<int>(robot_->model.links().size()), world_.numObstacles());
-    RunMonitor steps(Scenario(), world_, RunMonitorOptions());
+    ContactMonitor contacts(static_cast<int>(robot_->model.links().size()), world_->numObstacles());
+    RunMonitor steps(Scenario(), *world_, RunMonitorOptions());
     AnkleStabilizer stabilizer(*robot_, AnkleStabilizerOptions());
     Tracking t;
+    const int64_t k_walk = first.timing.empty() ? k_end : first.timing.front().swing_begin;
+    uint64_t saturations_at_walk = 0;
     double sum_sq = 0.0;
     int64_t n = 0;
-    const int substeps = static_cast<int>(std::lround(kControlDt / world_.timeStep()));
+    const int substeps = static_cast<int>(std::lround(kControlDt / world_->timeStep()));
     for (int64_t k = first.start_index; k < k_end; ++k) {
+      if (k == k_walk) saturations_at_walk = world_->motors().saturations();
       const LowerBodySample& s = sampleAt(k);
       const LowerBodySample& s_next = sampleAt(k + 1);
       Eigen::VectorXd q = legs(s);
       const Eigen::VectorXd qd = (legs(s_next) - q) / kControlDt;
       if (use_stabilizer_) {
-        const SimulatedHumanoid& h = world_.humanoid();
-        stabilizer.correct(s, h.basePose(), h.baseAngularVelocity(), world_.footForces(), &q);
+        const SimulatedHumanoid& h = world_->humanoid();
+        stabilizer.correct(s, h.basePose(), h.baseAngularVelocity(), world_->footForces(), &q);
       }
-      world_.motors().setTargets(q, qd);
+      world_->motors().setTargets(q, qd);
       for (int i = 0; i < substeps; ++i) {
-        world_.step();
-        contacts.update(world_.time(), world_.contacts());
-        steps.update(world_, world_.time());
+        world_->step();
+        contacts.update(world_->time(), world_->contacts());
+        steps.update(*world_, world_->time());
       }
       // Compare at the end of the cycle with the sample that commands it.
-      const Eigen::Isometry3d base = world_.humanoid().basePose();
+      const Eigen::Isometry3d base = world_->humanoid().basePose();
       const Eigen::Isometry3d& plan = s_next.base;
       const double e = (base.translation() - plan.translation()).norm();
       sum_sq += e * e;
@@ -151,26 +168,27 @@ class WalkingInPhysics : public ::testing::Test {
       t.max_orientation_error = std::max(t.max_orientation_error, rot.angle());
       t.max_tilt_error = std::max(t.max_tilt_error, rv.head<2>().norm());
       t.max_yaw_error = std::max(t.max_yaw_error, std::abs(rv.z()));
-      if (fall.update(world_.time(), base)) {
+      if (fall.update(world_->time(), base)) {
         t.fell = true;
-        t.fall_reason = fall.reason() + " at t=" + std::to_string(world_.time());
+        t.fall_reason = fall.reason() + " at t=" + std::to_string(world_->time());
         break;
       }
     }
     t.rms_position_error = std::sqrt(sum_sq / std::max<int64_t>(1, n));
     const LowerBodySample& end = last.samples.back();
     const Eigen::Vector3d planned_centre = 0.5 * (end.feet[0].translation() + end.feet[1].translation());
-    const Pose2D c = RunMonitor::feetCentre(world_);
+    const Pose2D c = RunMonitor::feetCentre(*world_);
     t.final_feet_error = std::hypot(c.x - planned_centre.x(), c.y - planned_centre.y());
     t.obstacle_contacts = contacts.totalEvents();
     t.steps = steps.steps();
-    t.seconds = world_.time();
+    t.seconds = world_->time();
+    if (k_walk < k_end) t.walking_saturations = world_->motors().saturations() - saturations_at_walk;
     return t;
   }
 
   std::shared_ptr<const Robot> robot_;
   std::unique_ptr<WalkingPatternGenerator> gait_;
-  SimulatedWorld world_;
+  std::unique_ptr<SimulatedWorld> world_;
   bool use_stabilizer_ = std::getenv("REPLAN_SIM_NO_STABILIZER") == nullptr;
 };
 
@@ -277,6 +295,63 @@ TEST_F(WalkingInPhysics, FollowsAReplanSplicedMidWalk) {
   EXPECT_FALSE(t.fell) << t.fall_reason;
   EXPECT_LT(t.max_horizontal_error, 0.05);
   EXPECT_LT(t.final_feet_error, 0.05);
+}
+
+// JVRC-1, whose URDF limits every joint to 100 N m, walks without the ankle stabilizer, as in the closed loop (the
+// controller's stabilizer is none): 19 straight steps of the action set's longest forward step, then one closing.
+// At hrp2c's timing (0.7 s swings) its gait plans the stance knee at 0.92 of that limit, the servos saturate from the
+// second step on and the waist tilts until it falls; GaitParameters::forRobot stretches the timing until the plan
+// stays within max_stance_effort of the limit, which leaves the servos their headroom.
+class JvrcWalkingInPhysics : public WalkingInPhysics {
+ protected:
+  static constexpr int kSteps = 20;
+  void SetUp() override {}
+
+  Tracking walkStraight(const std::function<void(GaitParameters*)>& adjust, StanceEffortPeak* planned) {
+    load("jvrc1", adjust);
+    use_stabilizer_ = false;
+    const double length = ActionSetParameters::forRobot(robot_->config).x_max;
+    StepBuilder b(Pose2D(), robot_->config.feet_separation);
+    for (int i = 0; i + 1 < kSteps; ++i) b.step(i % 2 ? Side::kRight : Side::kLeft, length, 0, 0);
+    b.step(Side::kLeft, 0.0, 0, 0);
+    LowerBodyTrajectory walk;
+    std::string error;
+    EXPECT_EQ(gait_->generate(gait_->standingState(Pose2D()), b.steps(), 0, &walk, &error), GaitStatus::kOk) << error;
+    LinkMasses masses;
+    EXPECT_TRUE(masses.build(*robot_, &error)) << error;
+    *planned = stanceEffortPeak(masses, *robot_, walk);
+    return walk.samples.empty() ? Tracking() : play(walk);
+  }
+};
+
+TEST_F(JvrcWalkingInPhysics, WalksTwentyStepsOnFlatFloorWithinItsEffortLimits) {
+  StanceEffortPeak planned;
+  const Tracking t = walkStraight(nullptr, &planned);
+  print("jvrc1_walk_20_steps_flat", t);
+  // The nominal walk forRobot timed is 6 steps of this length: the 20 plan the same torques, to a percent.
+  EXPECT_LE(planned.ratio, gait_->parameters().max_stance_effort + 0.01);
+  EXPECT_FALSE(t.fell) << t.fall_reason;
+  EXPECT_EQ(t.steps, kSteps);
+  EXPECT_LT(t.max_horizontal_error, 0.05);
+  EXPECT_LT(t.final_feet_error, 0.05);
+  // What is left are one-millisecond touch-down and lift-off transients of the hip roll: fewer than one a step.
+  EXPECT_LT(t.walking_saturations, static_cast<uint64_t>(kSteps));
+}
+
+TEST_F(JvrcWalkingInPhysics, FallsAtTheTimingThatPlansItsKneesNearTheirLimit) {
+  StanceEffortPeak planned;
+  const Tracking t = walkStraight(
+      [](GaitParameters* p) {
+        const GaitParameters defaults;
+        p->single_support = defaults.single_support;
+        p->double_support = defaults.double_support;
+      },
+      &planned);
+  print("jvrc1_walk_flat_unstretched_timing", t);
+  EXPECT_GT(planned.ratio, gait_->parameters().max_stance_effort);
+  EXPECT_TRUE(t.fell);
+  EXPECT_GT(t.walking_saturations, static_cast<uint64_t>(kSteps));
+  EXPECT_LT(t.steps, kSteps);
 }
 
 }  // namespace

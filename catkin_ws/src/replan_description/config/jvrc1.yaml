@@ -22,12 +22,9 @@ upper_body_posture:
   L_ELBOW_P: -0.52
   R_SHOULDER_R: -0.17
   R_ELBOW_P: -0.52
-# Slower steps than the gait's defaults (0.7 s swing, 0.1 s double support, hrp2c's): the URDF limits every JVRC-1
-# joint to 100 N m, and at the default timing the hip pitch, knees and hip roll reach that limit from the second step
-# on and the robot falls on open floor; at 1.0 / 0.2 s it walks (docs/BENCHMARKS.md, JVRC-1).
-gait:
-  single_support: 1.0   # s
-  double_support: 0.2   # s
+# No gait timing here: the URDF limits every JVRC-1 joint to 100 N m, and GaitParameters::forRobot stretches the
+# default timing (0.7 s swing, 0.1 s double support, hrp2c's) until a nominal walk plans its stance-leg torques within
+# max_stance_effort of those limits (docs/BENCHMARKS.md, JVRC-1 walks in the simulator).
 # Crossing leads out to 0.43 m, against the 0.40 m that hrp2c's gaps give its longer soles: JVRC-1's foot (0.25 m
 # long, 0.108 m tall) sweeps lower boxes over a bar than hrp2c's, and with leads to 0.39 m every lead's landing half
 # met the 8 cm bar (0 free before it, 120 free with these). replan_gait_reach --robot jvrc1: 0.44 m from beside at

@@ -112,4 +112,55 @@ std::vector<Eigen::Vector2d> multibodyZmp(const LinkMasses& masses, const LowerB
   return zmp;
 }
 
+StanceEffortPeak stanceEffortPeak(const LinkMasses& masses, const Robot& robot, const LowerBodyTrajectory& trajectory,
+                                  double gravity) {
+  StanceEffortPeak peak;
+  const size_t n = trajectory.samples.size();
+  const int m = masses.size();
+  if (n < 3) return peak;
+  double effort[2][LegChain::kNumJoints];
+  for (int a = 0; a < 2; ++a) {
+    for (int j = 0; j < LegChain::kNumJoints; ++j)
+      effort[a][j] = robot.model.joints()[robot.model.jointIndex(robot.legs[a].jointNames()[j])].effort;
+  }
+  std::vector<Eigen::Vector3d> coms(3 * m), weight(m);
+  auto fill = [&](size_t k) {
+    const LowerBodySample& s = trajectory.samples[k];
+    masses.linkComs(s.base, Eigen::Map<const Vector6d>(s.q.data()), Eigen::Map<const Vector6d>(s.q.data() + 6),
+                    &coms[(k % 3) * m]);
+  };
+  fill(0);
+  fill(1);
+  const double inv_dt2 = 1.0 / (trajectory.dt * trajectory.dt);
+  for (size_t k = 1; k + 1 < n; ++k) {
+    fill(k + 1);
+    const LowerBodySample& s = trajectory.samples[k];
+    if (s.support == SupportPhase::kDouble) continue;
+    const int st = s.support == SupportPhase::kLeft ? 0 : 1;
+    const Eigen::Vector3d* prev = &coms[((k - 1) % 3) * m];
+    const Eigen::Vector3d* cur = &coms[(k % 3) * m];
+    const Eigen::Vector3d* next = &coms[((k + 1) % 3) * m];
+    for (int i = 0; i < m; ++i)
+      weight[i] = masses.masses()[i] * ((next[i] - 2.0 * cur[i] + prev[i]) * inv_dt2 + Eigen::Vector3d(0, 0, gravity));
+    Eigen::Isometry3d poses[LegChain::kNumJoints];
+    robot.legs[st].linkPoses(Eigen::Map<const Vector6d>(s.q.data() + 6 * st), poses);
+    for (int j = 0; j < LegChain::kNumJoints; ++j) {
+      if (!(effort[st][j] > 0.0)) continue;
+      const Eigen::Vector3d p = s.base * poses[j].translation();
+      const Eigen::Vector3d axis = s.base.linear() * (poses[j].linear() * robot.legs[st].axis(j));
+      Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+      for (int i = 0; i < m; ++i) {
+        // The links between joint j and the stance foot (segments st·6 + j .. st·6 + 5) are on the foot's side.
+        const int seg = masses.segments()[i];
+        if (seg >= 6 * st + j && seg < 6 * st + LegChain::kNumJoints) continue;
+        moment += (cur[i] - p).cross(weight[i]);
+      }
+      const double tau = std::abs(axis.dot(moment));
+      if (tau / effort[st][j] <= peak.ratio) continue;
+      peak = {tau / effort[st][j], tau, trajectory.start_index + static_cast<int64_t>(k), st, j};
+    }
+  }
+  return peak;
+}
+
 }  // namespace replan

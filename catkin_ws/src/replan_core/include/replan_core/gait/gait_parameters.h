@@ -42,12 +42,21 @@ struct GaitParameters {
   /// in different walks (the CoM comes in at another speed after a start from rest, a turn or a long step), so a
   /// step that the swept-volume builder walked at the limit can exceed it in a planned walk by a few percent.
   double max_swing_slowdown = 1.25;
+  /// The largest stance-leg joint torque a walk may plan, as a fraction of the joint's URDF effort limit: forRobot
+  /// stretches single_support and double_support by one factor (whole dt cycles, at most max_effort_slowdown) until
+  /// a nominal walk (straight steps of the action set's longest forward step) plans its stance-leg torques, by
+  /// point-mass inverse dynamics (stanceEffortPeak, multibody_zmp.h), within this. The rest of the limit is the
+  /// servos' headroom for what the plan leaves out: touch-down impacts, tracking errors, the links' rotational
+  /// inertia. 0: the timing is taken as configured.
+  double max_stance_effort = 0.70;
+  double max_effort_slowdown = 2.0;  ///< largest factor forRobot stretches the timing by for max_stance_effort
   /// Use the closed-form leg IK when the leg has the HRP-2 geometry (the generic Newton solver otherwise, and as
   /// its fallback). Tests and benchmarks turn it off to exercise the generic solver.
   bool closed_form_ik = true;
 
-  /// Defaults suited to `robot`, with the robot config's `gait:` overrides applied. Unknown override keys and
-  /// out-of-range values fail with a reason.
+  /// Defaults suited to `robot`, with the robot config's `gait:` overrides applied, then the timing stretched for
+  /// max_stance_effort. Unknown override keys, out-of-range values and a nominal walk the generator refuses fail with
+  /// a reason.
   static bool forRobot(const Robot& robot, GaitParameters* out, std::string* error);
   /// Checks every range; the error names the parameter.
   bool validate(std::string* error) const;

@@ -25,6 +25,9 @@ class LinkMasses {
   int size() const { return static_cast<int>(mass_.size()); }
   double totalMass() const { return total_mass_; }
   const std::vector<double>& masses() const { return mass_; }
+  /// The segment that carries each massive link: -1 the base, else side * 6 + leg joint index (the link moves with
+  /// that joint's child).
+  const std::vector<int>& segments() const { return segment_; }
 
   /// World CoM of every massive link (out[0 .. size()-1]) for a base pose and leg joints. Real-time safe.
   void linkComs(const Eigen::Isometry3d& base, const Vector6d& q_left, const Vector6d& q_right,
@@ -52,5 +55,21 @@ Eigen::Vector2d multibodyZmp(const std::vector<double>& masses, const Eigen::Vec
 /// Multibody ZMP of every sample of a trajectory; the first and last samples take their neighbour's value.
 std::vector<Eigen::Vector2d> multibodyZmp(const LinkMasses& masses, const LowerBodyTrajectory& trajectory,
                                           double gravity = 9.81);
+
+/// The largest stance-leg joint torque of a trajectory against the joint's URDF effort limit.
+struct StanceEffortPeak {
+  double ratio = 0.0;   ///< |τ| / effort limit (0: no single support, or no joint with a limit)
+  double torque = 0.0;  ///< N m, |τ| there
+  int64_t cycle = -1;   ///< absolute cycle of that sample
+  int side = -1;        ///< the stance leg (Side)
+  int joint = -1;       ///< chain index of the joint (0 .. 5)
+};
+
+/// Stance-leg joint torques of every single-support sample by point-mass inverse dynamics: each joint holds the
+/// links on its far side from the stance foot against gravity and their accelerations (central differences of the
+/// link CoMs), τⱼ = aⱼ · Σ (cᵢ − pⱼ) × mᵢ (c̈ᵢ + g ẑ), without the links' rotational inertia. Double support is left
+/// out: how the two feet share the load is not determined by the motion. The first and last samples are skipped.
+StanceEffortPeak stanceEffortPeak(const LinkMasses& masses, const Robot& robot, const LowerBodyTrajectory& trajectory,
+                                  double gravity = 9.81);
 
 }  // namespace replan
