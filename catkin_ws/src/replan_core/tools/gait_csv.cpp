@@ -56,6 +56,28 @@ bool readFootsteps(const std::string& path, std::vector<Footstep>* steps, std::s
   return true;
 }
 
+// The summary line: the checks, the timing and the stance-leg effort peak, as JSON.
+void printSummary(const WalkingPatternGenerator& gen, const LowerBodyTrajectory& traj, const StanceEffortPeak& effort,
+                  const std::string& out_path, const std::string& fs_path) {
+  const Robot& robot = *gen.sharedRobot();
+  const GaitChecks& c = traj.checks;
+  std::printf(
+      "{\"robot\": \"%s\", \"samples\": %zu, \"steps\": %zu, \"duration_s\": %.3f, \"checks\": {\"min_zmp_margin\": "
+      "%.4f, \"min_cart_table_zmp_margin\": %.4f, \"joint_limit_violations\": %d, \"max_joint_speed_ratio\": %.3f, "
+      "\"max_ik_residual\": %.3g, "
+      "\"max_multibody_zmp_deviation\": %.4f, \"min_multibody_zmp_margin\": %.4f, \"max_com_tracking_error\": %.5f, "
+      "\"rest_blend_correction\": %.3g}, "
+      "\"timing_s\": {\"single_support\": %.3f, \"double_support\": %.3f}, "
+      "\"stance_effort\": {\"ratio\": %.3f, \"torque_nm\": %.1f, \"joint\": \"%s\", \"t_s\": %.3f}, "
+      "\"csv\": \"%s\", \"footsteps\": \"%s\"}\n",
+      robot.config.name.c_str(), traj.samples.size(), traj.timing.size(), traj.samples.size() * traj.dt,
+      c.min_zmp_margin, c.min_cart_table_zmp_margin, c.joint_limit_violations, c.max_joint_speed_ratio,
+      c.max_ik_residual, c.max_multibody_zmp_deviation, c.min_multibody_zmp_margin, c.max_com_tracking_error,
+      c.rest_blend_correction, gen.parameters().single_support, gen.parameters().double_support, effort.ratio,
+      effort.torque, effort.joint >= 0 ? robot.legs[effort.side].jointNames()[effort.joint].c_str() : "",
+      static_cast<double>(effort.cycle) * traj.dt, out_path.c_str(), fs_path.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,6 +152,7 @@ int main(int argc, char** argv) {
   LinkMasses masses;
   masses.build(*robot, &error);
   const std::vector<Eigen::Vector2d> mb = multibodyZmp(masses, traj);
+  const StanceEffortPeak effort = stanceEffortPeak(masses, *robot, traj);
   const double zc_g = gen.comHeight() / 9.81;
   std::ofstream csv(out_path);
   if (!csv) {
@@ -190,17 +213,6 @@ int main(int argc, char** argv) {
     }
     fs << "\n";
   }
-  const GaitChecks& c = traj.checks;
-  std::printf(
-      "{\"robot\": \"%s\", \"samples\": %zu, \"steps\": %zu, \"duration_s\": %.3f, \"checks\": {\"min_zmp_margin\": "
-      "%.4f, \"min_cart_table_zmp_margin\": %.4f, \"joint_limit_violations\": %d, \"max_joint_speed_ratio\": %.3f, "
-      "\"max_ik_residual\": %.3g, "
-      "\"max_multibody_zmp_deviation\": %.4f, \"min_multibody_zmp_margin\": %.4f, \"max_com_tracking_error\": %.5f, "
-      "\"rest_blend_correction\": %.3g}, "
-      "\"csv\": \"%s\", \"footsteps\": \"%s\"}\n",
-      robot->config.name.c_str(), traj.samples.size(), traj.timing.size(), traj.samples.size() * traj.dt,
-      c.min_zmp_margin, c.min_cart_table_zmp_margin, c.joint_limit_violations, c.max_joint_speed_ratio,
-      c.max_ik_residual, c.max_multibody_zmp_deviation, c.min_multibody_zmp_margin, c.max_com_tracking_error,
-      c.rest_blend_correction, out_path.c_str(), fs_path.c_str());
+  printSummary(gen, traj, effort, out_path, fs_path);
   return 0;
 }

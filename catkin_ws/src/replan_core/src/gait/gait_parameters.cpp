@@ -106,7 +106,7 @@ bool stretchForEffort(const Robot& robot, GaitParameters* p, std::string* error)
   }
   const GaitParameters s = stretched(*p, hi);
   log().info(
-      "%s: single support %.2f -> %.2f s, double support %.2f -> %.2f s: a nominal walk's stance-leg '%s' "
+      "%s: single support %.3f -> %.3f s, double support %.3f -> %.3f s: a nominal walk's stance-leg '%s' "
       "plans %.2f of its URDF effort limit, %.2f after (gait max_stance_effort %.2f)",
       robot.config.name.c_str(), p->single_support, s.single_support, p->double_support, s.double_support,
       robot.legs[at_one.side].jointNames()[at_one.joint].c_str(), at_one.ratio, peak.ratio, p->max_stance_effort);
