@@ -127,6 +127,9 @@ class BulletSimNode {
   void publishMarkers();
   /// /clock now; with `display_too`, /clock_display as well.
   void publishClock(bool display_too = true);
+  /// The current boundary: its measured state (a lockstep controller's tick), then in lockstep /clock and
+  /// /clock_display.
+  void publishBoundary();
   void publishCamera();
   void finish(const std::string& reason);
 
@@ -357,12 +360,7 @@ void BulletSimNode::advertise() {
   tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
   static_tf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
   link_ = std::make_unique<RosControllerLink>(
-      &command_sub_,
-      [this] {
-        publishMeasuredState();
-        publishClock();
-      },
-      kClockOffset);
+      &command_sub_, [this] { publishBoundary(); }, kClockOffset);
   command_sub_ =
       nh_.subscribe("joint_command", 10, &BulletSimNode::onCommand, this, ros::TransportHints().tcpNoDelay());
   start_sub_ = nh_.subscribe("start", 10, &BulletSimNode::onStart, this);
@@ -719,6 +717,11 @@ void BulletSimNode::publishCamera() {
   camera_pub_.publish(cloud);
 }
 
+void BulletSimNode::publishBoundary() {
+  publishMeasuredState();
+  if (lockstep_) publishClock();
+}
+
 void BulletSimNode::publishClock(bool display_too) {
   rosgraph_msgs::Clock c;
   c.clock = stamp();
@@ -825,23 +828,24 @@ void BulletSimNode::startRun() {
     ROS_WARN("bullet_sim: physics thread: %s; on the wall clock it may fall behind real time under load",
              realtime_.scheduling_message.c_str());
   }
+  // Physics steps between two instants `period` s apart, a multiple of `grid` steps (at least one grid).
   const double dt = world_.timeStep();
-  control_steps_ = std::max(1, static_cast<int>(std::lround(0.005 / dt)));
-  publish_steps_ = std::max(1, static_cast<int>(std::lround(1.0 / (joint_state_rate_ * dt))));
-  contact_steps_ = std::max(1, static_cast<int>(std::lround(0.02 / dt)));
-  marker_steps_ = std::max(1, static_cast<int>(std::lround(0.5 / dt)));
-  // On the control boundaries too: the display clock never shows an instant /clock has not.
-  clock_steps_ = control_steps_ * std::max(1, static_cast<int>(std::lround(1.0 / (clock_rate_ * dt * control_steps_))));
-  display_clock_steps_ =
-      clock_steps_ * std::max(1, static_cast<int>(std::lround(1.0 / (display_clock_rate_ * dt * clock_steps_))));
+  const auto stepsEvery = [dt](double period, int grid) {
+    return grid * std::max(1, static_cast<int>(std::lround(period / (dt * grid))));
+  };
+  control_steps_ = stepsEvery(0.005, 1);
+  publish_steps_ = stepsEvery(1.0 / joint_state_rate_, 1);
+  contact_steps_ = stepsEvery(0.02, 1);
+  marker_steps_ = stepsEvery(0.5, 1);
+  // /clock on the control boundaries, the display clock on /clock's: it never shows an instant /clock has not.
+  clock_steps_ = stepsEvery(1.0 / clock_rate_, control_steps_);
+  display_clock_steps_ = stepsEvery(1.0 / display_clock_rate_, clock_steps_);
   if (!wait_for_start_) {
     start_time_ = 0.0;
     if (publish_goal_) publishGoal(scene_.goal);
   }
   publishMarkers();
-  // The first boundary: a lockstep controller takes its first deadline from this state.
-  publishMeasuredState();
-  if (lockstep_) publishClock();
+  publishBoundary();  // the first one: a lockstep controller takes its first deadline from it
   wall_start_ = ros::WallTime::now();
   pacer_->start();
 }

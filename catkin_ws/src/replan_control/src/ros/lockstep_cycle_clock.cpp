@@ -11,7 +11,7 @@ constexpr double kTickWaitS = 0.1;  // the longest a wait for a tick blocks befo
 
 bool LockstepCycleClock::advance(int64_t stamp_ns) {
   const int64_t last = latest_ns_.load();
-  if (stamp_ns < last || (last > 0 && stamp_ns - last > kMaxTickStepNs) || stamp_ns <= 0) return false;
+  if (stamp_ns <= 0 || stamp_ns < last || (last > 0 && stamp_ns - last > kMaxTickStepNs)) return false;
   latest_ns_.store(stamp_ns);
   return true;
 }

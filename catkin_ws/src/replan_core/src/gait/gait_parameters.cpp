@@ -22,28 +22,29 @@ struct Field {
   double GaitParameters::*member;
   double lo, hi;
   bool zero_allowed;  ///< 0 means "derive" (com_height)
+  bool cycles;        ///< a phase's duration (s): a whole number of dt cycles
 };
 
 const Field kFields[] = {
-    {"dt", &GaitParameters::dt, 0.001, 0.05, false},
-    {"single_support", &GaitParameters::single_support, 0.2, 5.0, false},
-    {"double_support", &GaitParameters::double_support, 0.01, 5.0, false},
-    {"initial_double_support", &GaitParameters::initial_double_support, 0.1, 10.0, false},
-    {"final_settle", &GaitParameters::final_settle, 0.8, 10.0, false},
-    {"preview_horizon", &GaitParameters::preview_horizon, 1.6, 5.0, false},
-    {"com_height", &GaitParameters::com_height, 0.05, 3.0, true},
-    {"default_apex_height", &GaitParameters::default_apex_height, 0.005, 1.0, false},
-    {"max_apex_height", &GaitParameters::max_apex_height, 0.01, 1.0, false},
-    {"slow_swing_apex", &GaitParameters::slow_swing_apex, 0.01, 1.0, true},
-    {"obstacle_apex", &GaitParameters::obstacle_apex, 0.01, 1.0, true},
-    {"obstacle_single_support", &GaitParameters::obstacle_single_support, 0.2, 5.0, false},
-    {"obstacle_double_support", &GaitParameters::obstacle_double_support, 0.01, 5.0, false},
-    {"obstacle_waist_drop", &GaitParameters::obstacle_waist_drop, 0.0, 0.3, true},
-    {"obstacle_waist_ramp", &GaitParameters::obstacle_waist_ramp, 0.1, 5.0, false},
-    {"obstacle_toe_pitch", &GaitParameters::obstacle_toe_pitch, 0.0, 1.0, true},
-    {"max_swing_slowdown", &GaitParameters::max_swing_slowdown, 1.0, 3.0, false},
-    {"max_stance_effort", &GaitParameters::max_stance_effort, 0.05, 1.0, true},
-    {"max_effort_slowdown", &GaitParameters::max_effort_slowdown, 1.0, 4.0, false},
+    {"dt", &GaitParameters::dt, 0.001, 0.05, false, false},
+    {"single_support", &GaitParameters::single_support, 0.2, 5.0, false, true},
+    {"double_support", &GaitParameters::double_support, 0.01, 5.0, false, true},
+    {"initial_double_support", &GaitParameters::initial_double_support, 0.1, 10.0, false, true},
+    {"final_settle", &GaitParameters::final_settle, 0.8, 10.0, false, true},
+    {"preview_horizon", &GaitParameters::preview_horizon, 1.6, 5.0, false, true},
+    {"com_height", &GaitParameters::com_height, 0.05, 3.0, true, false},
+    {"default_apex_height", &GaitParameters::default_apex_height, 0.005, 1.0, false, false},
+    {"max_apex_height", &GaitParameters::max_apex_height, 0.01, 1.0, false, false},
+    {"slow_swing_apex", &GaitParameters::slow_swing_apex, 0.01, 1.0, true, false},
+    {"obstacle_apex", &GaitParameters::obstacle_apex, 0.01, 1.0, true, false},
+    {"obstacle_single_support", &GaitParameters::obstacle_single_support, 0.2, 5.0, false, true},
+    {"obstacle_double_support", &GaitParameters::obstacle_double_support, 0.01, 5.0, false, true},
+    {"obstacle_waist_drop", &GaitParameters::obstacle_waist_drop, 0.0, 0.3, true, false},
+    {"obstacle_waist_ramp", &GaitParameters::obstacle_waist_ramp, 0.1, 5.0, false, true},
+    {"obstacle_toe_pitch", &GaitParameters::obstacle_toe_pitch, 0.0, 1.0, true, false},
+    {"max_swing_slowdown", &GaitParameters::max_swing_slowdown, 1.0, 3.0, false, false},
+    {"max_stance_effort", &GaitParameters::max_stance_effort, 0.05, 1.0, true, false},
+    {"max_effort_slowdown", &GaitParameters::max_effort_slowdown, 1.0, 4.0, false, false},
 };
 
 constexpr int kNominalSteps = 6;             ///< forward steps of the nominal walk, then one closing beside
@@ -101,8 +102,12 @@ bool stretchForEffort(const Robot& robot, GaitParameters* p, std::string* error)
     const double mid = 0.5 * (lo + hi);
     StanceEffortPeak at_mid;
     if (!nominalEffort(robot, stretched(*p, mid), masses, &at_mid, error)) return false;
-    (at_mid.ratio <= p->max_stance_effort ? hi : lo) = mid;
-    if (at_mid.ratio <= p->max_stance_effort) peak = at_mid;
+    if (at_mid.ratio <= p->max_stance_effort) {
+      hi = mid;
+      peak = at_mid;
+    } else {
+      lo = mid;
+    }
   }
   const GaitParameters s = stretched(*p, hi);
   log().info(
@@ -135,13 +140,7 @@ bool GaitParameters::validate(std::string* error) const {
   }
   // Phases are whole numbers of cycles: a duration that is not one would silently be rounded.
   for (const Field& f : kFields) {
-    if (f.member == &GaitParameters::dt || f.member == &GaitParameters::com_height ||
-        f.member == &GaitParameters::default_apex_height || f.member == &GaitParameters::max_apex_height ||
-        f.member == &GaitParameters::slow_swing_apex || f.member == &GaitParameters::obstacle_apex ||
-        f.member == &GaitParameters::obstacle_waist_drop || f.member == &GaitParameters::obstacle_toe_pitch ||
-        f.member == &GaitParameters::max_swing_slowdown || f.member == &GaitParameters::max_stance_effort ||
-        f.member == &GaitParameters::max_effort_slowdown)
-      continue;
+    if (!f.cycles) continue;
     const double cycles = (this->*f.member) / dt;
     if (std::abs(cycles - std::round(cycles)) > 1e-6) {
       if (error)
